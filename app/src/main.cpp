@@ -1,0 +1,26 @@
+// bsr-viewer: main only dispatches to the subcommands and turns every error into one line.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "bsr/error.hpp"
+#include "render_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"bsr-viewer: Buffered Surface Rendering of segmented volumes"};
+  app.require_subcommand(1);
+  bsr::app::add_render_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const bsr::Error& e) {
+    std::fprintf(stderr, "bsr-viewer: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bsr-viewer: internal error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,118 @@
+#include "render_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "bsr/error.hpp"
+#include "bsr/renderer.hpp"
+#include "bsr_vtk/frame_image.hpp"
+#include "cli_values.hpp"
+#include "phantom_scene.hpp"
+
+namespace bsr::app {
+
+namespace {
+
+struct RenderOptions {
+  bool phantom = false;
+  std::string method = "bsr";
+  std::string size = "512x512";
+  std::string view = "0,0";
+  double zoom = 1.0;
+  std::string clip;
+  std::string out;
+  std::string phantom_dims = "180x220x200";
+  std::string spacing = "1,1,1";
+  double noise = 0.0;
+  int threads = 0;
+  bool stats = false;
+};
+
+void print_stats(const Renderer& r, double wall_ms) {
+  const Stats& s = r.stats();
+  std::size_t voxels = 0;
+  for (std::size_t i = 0; i < r.substances().size(); ++i) voxels += r.surface_voxel_count(i);
+  std::printf("surface voxels: %zu in %zu substances; projected %llu, back-facing %llu, "
+              "off-screen %llu\n",
+              voxels, r.substances().size(), static_cast<unsigned long long>(s.voxels_projected),
+              static_cast<unsigned long long>(s.voxels_back_facing),
+              static_cast<unsigned long long>(s.voxels_off_screen));
+  std::printf("%-12s %6s %10s\n", "stage", "runs", "ms");
+  for (std::size_t i = 0; i < kStageCount; ++i) {
+    std::printf("%-12s %6llu %10.2f\n", to_string(static_cast<Stage>(i)),
+                static_cast<unsigned long long>(s.stages[i].runs), s.stages[i].total_ms);
+  }
+  std::printf("%-12s %6s %10.2f\n", "total", "", wall_ms);
+}
+
+void run_render(const RenderOptions& o) {
+  if (o.method != "bsr") {
+    throw Error("render: method '" + o.method +
+                "' is not available in this build; only 'bsr' is (raycast-cpu, raycast-gpu and "
+                "surface come with the comparison views)");
+  }
+  if (!o.phantom) throw Error("render: give --phantom (loading files comes with the I/O layer)");
+  if (!(o.zoom > 0.0) || o.zoom > 1000.0) {
+    throw Error("render: --zoom " + std::to_string(o.zoom) + " must be in (0, 1000]");
+  }
+  const auto size = parse_size("--size", o.size);
+  const auto angles = parse_view("--view", o.view);
+  const auto dims = parse_dims("--phantom-dims", o.phantom_dims);
+  const glm::dvec3 spacing = parse_vec3("--spacing", o.spacing);
+
+  phantom::RasterOptions raster;
+  raster.noise_fraction = o.noise;
+  raster.threads = o.threads;
+  const auto t0 = std::chrono::steady_clock::now();
+  PhantomScene scene = make_phantom_scene(dims, spacing, raster);
+
+  RendererOptions ropt;
+  ropt.threads = o.threads;
+  Renderer renderer(scene.volume, scene.substances, ropt);
+  // Fit the grid's bounding sphere to the shorter side at zoom 1.
+  const double pixel_mm =
+      2.0 * scene.volume->bounding_radius_mm() / std::min(size[0], size[1]) / o.zoom;
+  renderer.set_view(View::anterior(size[0], size[1], pixel_mm).orbited(angles[0], angles[1], angles[2]));
+  if (!o.clip.empty()) {
+    const auto c = parse_clip("--clip", o.clip);
+    renderer.set_clip(ClipPolygon::from_plane_widget(c[0], c[1], c[2]));
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  const Frame& frame = renderer.render();
+  const auto t2 = std::chrono::steady_clock::now();
+  vtk::write_png(frame, o.out);
+  std::printf("wrote %s (%dx%d, BSR)\n", o.out.c_str(), frame.width, frame.height);
+  if (o.stats) {
+    std::printf("phantom %lldx%lldx%lld rasterised in %.1f ms\n", static_cast<long long>(dims[0]),
+                static_cast<long long>(dims[1]), static_cast<long long>(dims[2]),
+                std::chrono::duration<double, std::milli>(t1 - t0).count());
+    print_stats(renderer, std::chrono::duration<double, std::milli>(t2 - t1).count());
+  }
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+  auto opts = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "Render one view of one method to a PNG file");
+  cmd->add_flag("--phantom", opts->phantom, "Render the built-in analytic head phantom");
+  cmd->add_option("--method", opts->method, "bsr (raycast-cpu, raycast-gpu, surface: viewer issue)");
+  cmd->add_option("--size", opts->size, "Output WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--view", opts->view, "AZIMUTH,ELEVATION[,ROLL] degrees from anterior")
+      ->capture_default_str();
+  cmd->add_option("--zoom", opts->zoom, "Zoom; 1 fits the volume")->capture_default_str();
+  cmd->add_option("--clip", opts->clip, "Clip polygon OX,OY,OZ:P1X,P1Y,P1Z:P2X,P2Y,P2Z (mm)");
+  cmd->add_option("--phantom-dims", opts->phantom_dims, "Phantom grid NXxNYxNZ")->capture_default_str();
+  cmd->add_option("--spacing", opts->spacing, "Phantom voxel spacing X,Y,Z (mm)")->capture_default_str();
+  cmd->add_option("--noise", opts->noise, "Phantom noise, fraction of the intensity range");
+  cmd->add_option("--threads", opts->threads, "Threads (0: all)")->capture_default_str();
+  cmd->add_flag("--stats", opts->stats, "Print the stage timings");
+  cmd->add_option("--out", opts->out, "Output PNG")->required();
+  cmd->callback([opts] { run_render(*opts); });
+}
+
+}  // namespace bsr::app

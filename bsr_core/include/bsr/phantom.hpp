@@ -1,0 +1,94 @@
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "bsr/clip_polygon.hpp"
+#include "bsr/light.hpp"
+#include "bsr/substance.hpp"
+#include "bsr/view.hpp"
+#include "bsr/volume.hpp"
+
+namespace bsr::phantom {
+
+struct Ellipsoid {
+  glm::dvec3 centre{0.0};
+  glm::dvec3 radii{1.0};
+  glm::dmat3 axes{1.0};  // columns: the world directions of the three radii
+
+  // f(x) = |M (x - c)| with M = diag(1/r) axes^T: < 1 inside, 1 on the surface.
+  double implicit(const glm::dvec3& x) const;
+  glm::dvec3 implicit_gradient(const glm::dvec3& x) const;
+  // Ray o + t d against the surface: entry and exit t, if it hits.
+  bool intersect(const glm::dvec3& o, const glm::dvec3& d, double& t0, double& t1) const;
+};
+
+// One painted region: later shapes overwrite earlier ones (painter's order), so a label is
+// the last shape that contains the point.
+struct Shape {
+  std::string substance;
+  std::uint16_t label = 0;
+  Ellipsoid ellipsoid;
+  float intensity = 0.0f;  // MR-like, arbitrary units 0..1000
+};
+
+struct RasterOptions {
+  // Gaussian noise, as a fraction of the intensity range (0.02 = 2%).
+  double noise_fraction = 0.0;
+  // Partial-volume blur: a voxel straddling a boundary takes the fraction of its box on each
+  // side (exact for a planar boundary), so intensities fall off over one voxel as a scanner's.
+  bool partial_volume = true;
+  bool with_intensity = true;  // false: a label-only volume
+  std::uint64_t seed = 1;
+  int threads = 0;
+};
+
+// The analytic answer for one view, computed by ray casting the ellipsoids exactly.
+struct Truth {
+  int width = 0;
+  int height = 0;
+  std::vector<std::int32_t> substance;  // frontmost contributing substance index, -1 none
+  std::vector<float> depth_mm;          // view-space depth (BSR's convention), +inf none
+  std::vector<glm::vec3> normal;        // world normal, facing the viewer
+  std::vector<glm::dvec3> colour;       // eqs. 8-10 in double, over the background
+  std::vector<double> opacity;
+  std::vector<std::uint8_t> in_clip;    // 1 where the pixel is inside the clip polygon
+  std::vector<glm::dvec3> clip_point;   // world point on the clip plane (in_clip pixels)
+};
+
+class Phantom {
+ public:
+  // The default head: skin, skull, csf, left and right brain, ventricles, eyes and a
+  // lesion, in LPS millimetres centred on the origin (about 160 x 200 x 190 mm).
+  static Phantom head();
+  // The head scaled to fill `fill` of the smallest extent of the grid (spacing * dims).
+  static Phantom head_for_grid(const std::int64_t dims[3], const glm::dvec3& spacing,
+                               double fill = 0.92);
+
+  Phantom scaled(double factor) const;
+  const std::vector<Shape>& shapes() const { return shapes_; }
+
+  // One substance per label, in label order, with default colours.
+  std::vector<Substance> substances() const;
+
+  std::uint16_t label_at(const glm::dvec3& world) const;
+  float intensity_at(const glm::dvec3& world) const;  // piecewise constant, no blur
+
+  // A grid of dims x spacing centred on the origin, identity direction.
+  Volume rasterise(const std::int64_t dims[3], const glm::dvec3& spacing,
+                   const RasterOptions& options = {}) const;
+
+  // Exact frontmost surfaces, depths, normals, and the composited eq. 8-10 image for the
+  // same view, substances, light and clip as a Renderer over `grid` would use.
+  Truth trace(const Volume& grid, const std::vector<Substance>& substances, const View& view,
+              const Light& light, const std::optional<ClipPolygon>& clip,
+              const glm::vec3& background = glm::vec3(0.0f)) const;
+
+ private:
+  std::vector<Shape> shapes_;
+};
+
+}  // namespace bsr::phantom

@@ -1,0 +1,72 @@
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "bsr/clip_polygon.hpp"
+#include "bsr/frame.hpp"
+#include "bsr/light.hpp"
+#include "bsr/normal_codec.hpp"
+#include "bsr/stats.hpp"
+#include "bsr/substance.hpp"
+#include "bsr/view.hpp"
+#include "bsr/volume.hpp"
+
+namespace bsr {
+
+struct RendererOptions {
+  int threads = 0;  // 0: all the threading library offers
+  NormalEncoding normal_encoding = NormalEncoding::Octahedral;
+  // Sub-pixel phases per axis of the footprint table (stage 3). More phases fit the
+  // voxel's projected silhouette more tightly: the overshoot is at most 1/(2 phases) px.
+  int footprint_phases = 8;
+  bool output_normals = false;  // fill Frame::normal (tests, bench)
+};
+
+// Buffered Surface Rendering. Owns the five cached stages; render() re-runs only those a
+// change invalidated (DESIGN.md's table) and counts and times each in stats().
+class Renderer {
+ public:
+  Renderer(std::shared_ptr<const Volume> volume, std::vector<Substance> substances,
+           RendererOptions options = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+  Renderer(Renderer&&) noexcept;
+  Renderer& operator=(Renderer&&) noexcept;
+
+  const Volume& volume() const;
+  const std::vector<Substance>& substances() const;
+  const View& view() const;
+  const RendererOptions& options() const;
+
+  // Each setter validates first and throws bsr::Error, leaving the renderer unchanged.
+  void set_substance(std::size_t index, const Substance& substance);
+  void set_view(const View& view);
+  void set_light(const Light& light);
+  void set_clip(std::optional<ClipPolygon> clip);
+  void set_background(const glm::vec3& rgb);
+  void set_threads(int threads);
+
+  // Runs the dirty stages and returns the frame; the reference stays valid until the next
+  // render() or destruction.
+  const Frame& render();
+
+  const Stats& stats() const;
+  void reset_stats();
+
+  std::size_t surface_voxel_count(std::size_t substance) const;
+  // World normal stored for a surface voxel of a substance (decoded, not flipped).
+  glm::vec3 stored_normal(std::size_t substance, std::int64_t voxel) const;
+  // Normalised intensity [0,1] of a voxel (the scale center/window apply to).
+  float normalised_intensity(std::int64_t voxel) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bsr

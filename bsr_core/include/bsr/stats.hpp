@@ -1,0 +1,30 @@
+#pragma once
+#include <array>
+#include <cstdint>
+
+namespace bsr {
+
+// The pipeline stages of the paper's figure 3 and DESIGN.md's table.
+enum class Stage : std::uint8_t { Surfaces, Projection, Splatting, Shading, Compositing };
+inline constexpr std::size_t kStageCount = 5;
+const char* to_string(Stage stage);
+
+struct StageStats {
+  std::uint64_t runs = 0;  // per substance for stages 1-4, per frame for compositing
+  double last_ms = 0.0;    // wall time of the stage in the last render()
+  double total_ms = 0.0;
+};
+
+// What ran and what it cost. Tests assert on runs; the viewer shows the milliseconds.
+struct Stats {
+  std::array<StageStats, kStageCount> stages{};
+  std::uint64_t voxels_projected = 0;   // last projection pass, all substances
+  std::uint64_t voxels_back_facing = 0; // skipped: no open face toward the viewer
+  std::uint64_t voxels_off_screen = 0;  // skipped: footprint outside the screen
+  std::uint64_t frames = 0;             // render() calls that produced a new frame
+
+  StageStats& operator[](Stage s) { return stages[static_cast<std::size_t>(s)]; }
+  const StageStats& operator[](Stage s) const { return stages[static_cast<std::size_t>(s)]; }
+};
+
+}  // namespace bsr

@@ -1,0 +1,42 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace bsr {
+
+// The scalar type the intensities had on disk. They are held as float, which represents
+// every u8, i8, u16 and i16 value exactly and keeps f32 as it was, so no range is lost.
+enum class ScalarType : std::uint8_t { None, UInt8, Int8, UInt16, Int16, Float32 };
+
+const char* to_string(ScalarType type);
+
+// A segmented image: the paper's I(p) (intensities, optional) and lambda(p) (labels).
+// Voxel (i, j, k) sits at world position origin + direction * (spacing * (i, j, k)), in mm;
+// label and intensity arrays are x-fastest.
+struct Volume {
+  std::int64_t dims[3] = {0, 0, 0};
+  glm::dvec3 spacing{1.0};
+  glm::dvec3 origin{0.0};
+  glm::dmat3 direction{1.0};  // columns: world directions of the i, j and k axes
+  std::vector<float> intensity;  // empty for a label-only volume
+  ScalarType intensity_type = ScalarType::None;
+  std::vector<std::uint16_t> labels;  // 0 is background; u8 labels are widened
+
+  std::int64_t voxel_count() const { return dims[0] * dims[1] * dims[2]; }
+  bool has_intensity() const { return !intensity.empty(); }
+
+  // Throws bsr::Error naming the first thing that is wrong.
+  void validate() const;
+
+  glm::dvec3 index_to_world(const glm::dvec3& ijk) const;
+  glm::dvec3 world_to_index(const glm::dvec3& world) const;
+  // World position of the grid's centre, the paper's c_O (eq. 2) placed in the world.
+  glm::dvec3 center_world() const;
+  // Radius of the sphere around center_world() that holds every voxel box.
+  double bounding_radius_mm() const;
+};
+
+}  // namespace bsr

@@ -1,0 +1,211 @@
+// Stage 5: front-to-back compositing across the substance buffers, with the clip polygon.
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "bsr/shading.hpp"
+#include "internal/stages.hpp"
+
+namespace bsr::detail {
+
+namespace {
+
+// Past this remaining transmittance nothing behind can move an 8-bit channel by half a
+// level, so the pixel is saturated and compositing stops (the paper's FTB stopping rule).
+constexpr float kSaturated = 1.0f / 512.0f;
+
+struct Entry {
+  std::uint32_t depth_bits;  // ordered float bits of the depth
+  std::uint32_t substance;
+  std::uint32_t index;  // into the substance's surface list
+  float shade;
+};
+
+inline bool before(const Entry& a, const Entry& b) {
+  return a.depth_bits < b.depth_bits || (a.depth_bits == b.depth_bits && a.substance < b.substance);
+}
+
+}  // namespace
+
+void composite(const CompositeInputs& in, Frame& frame, int threads) {
+  assert(in.volume && in.substances && in.surfaces && in.buffers && in.vt && in.clip);
+  const ViewTransform& vt = *in.vt;
+  const int width = vt.width, height = vt.height;
+  const std::size_t npx = static_cast<std::size_t>(width) * height;
+  frame.width = width;
+  frame.height = height;
+  frame.rgba.resize(npx * 4);
+  frame.depth_mm.resize(npx);
+  frame.substance.resize(npx);
+  frame.voxel.resize(npx);
+  if (in.output_normals) {
+    frame.normal.resize(npx);
+  } else {
+    frame.normal.clear();
+  }
+
+  const auto& subs = *in.substances;
+  const auto& bufs = *in.buffers;
+  const auto& surfaces = *in.surfaces;
+  const int tiles_x = (width + kTileSize - 1) / kTileSize;
+  const int tiles_y = (height + kTileSize - 1) / kTileSize;
+  const std::size_t ntiles = static_cast<std::size_t>(tiles_x) * tiles_y;
+
+  // Per tile, the visible substances with coverage there, in substance order. Substances
+  // that cannot contribute (hidden, fully transparent) are left out here, once per frame.
+  std::vector<std::vector<std::uint32_t>> tile_lists(ntiles);
+  for (std::size_t s = 0; s < subs.size(); ++s) {
+    if (!subs[s].visible || subs[s].opacity <= 0.0f) continue;
+    for (std::uint32_t t : bufs[s].tiles) tile_lists[t].push_back(static_cast<std::uint32_t>(s));
+  }
+
+  const ClipRaster& clip = *in.clip;
+  const std::int64_t nx = in.volume->dims[0], ny = in.volume->dims[1];
+  const std::uint16_t* labels = in.volume->labels.data();
+  const auto& lut = *in.label_to_substance;
+  const bool has_intensity = in.normalised_intensity && !in.normalised_intensity->empty();
+  const float* inorm = has_intensity ? in.normalised_intensity->data() : nullptr;
+  const bool paint_colour = in.clip_paint && in.clip_paint->paint == ClipPaint::Colour;
+  const glm::vec3 clip_colour = in.clip_paint ? in.clip_paint->colour : glm::vec3(1.0f);
+  const glm::vec3 forward(glm::dvec3(vt.rotation[0][2], vt.rotation[1][2], vt.rotation[2][2]));
+  const glm::vec3 bg = in.background;
+
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<Entry> entries;
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t t = 0; t < ntiles; ++t) {
+      const int tx = static_cast<int>(t % tiles_x), ty = static_cast<int>(t / tiles_x);
+      const auto& list = tile_lists[t];
+      for (int y = ty * kTileSize; y < std::min(height, (ty + 1) * kTileSize); ++y) {
+        for (int x = tx * kTileSize; x < std::min(width, (tx + 1) * kTileSize); ++x) {
+          entries.clear();
+          for (std::uint32_t s : list) {
+            const SubstanceBuffer& b = bufs[s];
+            if (!b.contains(x, y)) continue;
+            const std::size_t o = static_cast<std::size_t>(y - b.y0) * b.w + (x - b.x0);
+            const std::uint64_t key = b.key[o];
+            if (key == kEmptyKey) continue;
+            entries.push_back({static_cast<std::uint32_t>(key >> 32), s,
+                               static_cast<std::uint32_t>(key & 0xFFFFFFFFu), b.shade[o]});
+          }
+          // Few substances meet at a pixel: insertion sort, FTB by depth then substance.
+          for (std::size_t i = 1; i < entries.size(); ++i) {
+            const Entry e = entries[i];
+            std::size_t j = i;
+            while (j > 0 && before(e, entries[j - 1])) {
+              entries[j] = entries[j - 1];
+              --j;
+            }
+            entries[j] = e;
+          }
+
+          // The clip polygon at this pixel: the plane's depth and the voxel it passes through.
+          bool in_clip = false;
+          std::uint32_t clip_bits = 0;
+          float clip_depth = 0.0f;
+          std::int64_t clip_voxel = -1;
+          std::int32_t cut = -1;  // substance painted on the cut, if any
+          if (clip.active && x >= clip.x0 && y >= clip.y0 && x < clip.x0 + clip.w &&
+              y < clip.y0 + clip.h) {
+            const std::size_t o = static_cast<std::size_t>(y - clip.y0) * clip.w + (x - clip.x0);
+            clip_depth = clip.depth_mm[o];
+            if (!std::isnan(clip_depth)) {
+              in_clip = true;
+              clip_bits = ordered_bits(clip_depth);
+              clip_voxel = clip.voxel[o];
+              if (clip_voxel >= 0) {
+                const std::uint16_t s = lut[labels[clip_voxel]];
+                if (s != kNoSubstanceIndex && subs[s].visible && subs[s].permeable &&
+                    subs[s].opacity > 0.0f) {
+                  cut = s;
+                }
+              }
+            }
+          }
+
+          // Eqs. 9-10, front to back. Eq. 9 as printed omits alpha; with it a transparent
+          // substance would still add its full colour, so the colour term carries alpha as
+          // in ray casting ("identical to those used by ray casting methods").
+          glm::vec3 colour(0.0f);
+          float opacity = 0.0f;
+          bool have_front = false;
+          float front_depth = std::numeric_limits<float>::infinity();
+          std::int32_t front_sub = Frame::kNoSubstance;
+          std::int64_t front_voxel = Frame::kNoVoxel;
+          glm::vec3 front_normal(0.0f);
+          bool clip_done = !in_clip;
+          auto paint_cut = [&]() {
+            clip_done = true;
+            if (cut < 0) return;
+            const Substance& cs = subs[static_cast<std::size_t>(cut)];
+            glm::vec3 c;
+            if (paint_colour) {
+              c = clip_colour;
+            } else if (has_intensity) {
+              const float g = apply_window(inorm[clip_voxel], cs.center, cs.window);
+              c = glm::vec3(g);
+            } else {
+              c = cs.colour;  // label-only: no I(p) to show, the substance's own colour
+            }
+            const float a = cs.opacity * (1.0f - opacity);
+            colour += a * c;
+            opacity += a;
+            if (!have_front) {
+              have_front = true;
+              front_depth = clip_depth;
+              front_sub = cut;
+              front_voxel = clip_voxel;
+              front_normal = clip.normal_world;
+            }
+          };
+          for (const Entry& e : entries) {
+            if (!clip_done && e.depth_bits >= clip_bits) {
+              paint_cut();
+              if (1.0f - opacity < kSaturated) break;
+            }
+            const Substance& s = subs[e.substance];
+            // Between the plane and the viewer, permeable substances are removed.
+            if (in_clip && e.depth_bits < clip_bits && s.permeable) continue;
+            const float a = s.opacity * (1.0f - opacity);
+            colour += (a * e.shade) * s.colour;
+            opacity += a;
+            if (!have_front) {
+              have_front = true;
+              front_depth = from_ordered_bits(e.depth_bits);
+              front_sub = static_cast<std::int32_t>(e.substance);
+              const SurfaceSet& set = surfaces[e.substance];
+              front_voxel = set.x[e.index] +
+                            nx * (static_cast<std::int64_t>(set.y[e.index]) +
+                                  ny * static_cast<std::int64_t>(set.z[e.index]));
+              if (in.output_normals) {
+                glm::vec3 n = in.normal_lut[set.normal[e.index]];
+                if (glm::dot(n, forward) > 0.0f) n = -n;
+                front_normal = n;
+              }
+            }
+            if (1.0f - opacity < kSaturated) break;
+          }
+          if (!clip_done && 1.0f - opacity >= kSaturated) paint_cut();
+
+          const glm::vec3 out = colour + (1.0f - opacity) * bg;
+          const std::size_t p = static_cast<std::size_t>(y) * width + x;
+          for (int c = 0; c < 3; ++c) {
+            frame.rgba[p * 4 + c] =
+                static_cast<std::uint8_t>(std::lround(std::clamp(out[c], 0.0f, 1.0f) * 255.0f));
+          }
+          frame.rgba[p * 4 + 3] =
+              static_cast<std::uint8_t>(std::lround(std::clamp(opacity, 0.0f, 1.0f) * 255.0f));
+          frame.depth_mm[p] = front_depth;
+          frame.substance[p] = front_sub;
+          frame.voxel[p] = front_voxel;
+          if (in.output_normals) frame.normal[p] = front_normal;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace bsr::detail

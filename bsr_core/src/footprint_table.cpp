@@ -1,0 +1,121 @@
+#include "internal/footprint_table.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <vector>
+
+#include "bsr/error.hpp"
+
+namespace bsr::detail {
+
+namespace {
+
+double cross2(const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+// Andrew's monotone chain; counter-clockwise, collinear points dropped.
+std::vector<glm::dvec2> convex_hull(std::vector<glm::dvec2> pts) {
+  std::sort(pts.begin(), pts.end(),
+            [](const glm::dvec2& a, const glm::dvec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  std::vector<glm::dvec2> hull(2 * pts.size());
+  std::size_t k = 0;
+  for (const auto& p : pts) {
+    while (k >= 2 && cross2(hull[k - 2], hull[k - 1], p) <= 1e-15) --k;
+    hull[k++] = p;
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    const auto& p = pts[i];
+    while (k >= t && cross2(hull[k - 2], hull[k - 1], p) <= 1e-15) --k;
+    hull[k++] = p;
+  }
+  hull.resize(k > 1 ? k - 1 : k);
+  return hull;
+}
+
+}  // namespace
+
+FootprintTable FootprintTable::build(const ViewTransform& vt, int phases) {
+  if (phases < 1 || phases > 64) throw Error("footprint: phases must be 1..64");
+  FootprintTable t;
+  t.phases_ = phases;
+
+  // The voxel box's eight corners on the screen, relative to its centre.
+  std::vector<glm::dvec2> corners;
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 l((c & 1) ? 0.5 : -0.5, (c & 2) ? 0.5 : -0.5, (c & 4) ? 0.5 : -0.5);
+    const glm::dvec3 q = vt.a * l;
+    corners.emplace_back(q.x, q.y);
+  }
+  const std::vector<glm::dvec2> hull = convex_hull(corners);
+  for (const auto& c : corners) {
+    t.half_w_ = std::max(t.half_w_, std::abs(c.x));
+    t.half_h_ = std::max(t.half_h_, std::abs(c.y));
+  }
+  // Outward half-planes n.x <= h of the hull's edges (counter-clockwise in u-right, v-down
+  // coordinates, so the outward normal of edge (a, b) is (dy, -dx)).
+  struct HalfPlane {
+    glm::dvec2 n;
+    double h;
+  };
+  std::vector<HalfPlane> planes;
+  for (std::size_t i = 0; i < hull.size() && hull.size() >= 3; ++i) {
+    const glm::dvec2 a = hull[i];
+    const glm::dvec2 b = hull[(i + 1) % hull.size()];
+    glm::dvec2 n(b.y - a.y, -(b.x - a.x));
+    const double len = glm::length(n);
+    if (len < 1e-12) continue;
+    n /= len;
+    planes.push_back({n, glm::dot(n, a)});
+  }
+  const double cell = 1.0 / phases;
+  const double half_cell = 0.5 * cell;
+  const double eps = 1e-9;
+  const int reach_x = static_cast<int>(std::ceil(t.half_w_ + 1.0));
+  const int reach_y = static_cast<int>(std::ceil(t.half_h_ + 1.0));
+  assert(reach_x < 30000 && reach_y < 30000);
+
+  t.start_.assign(static_cast<std::size_t>(phases * phases + 1), 0);
+  for (int pv = 0; pv < phases; ++pv) {
+    for (int pu = 0; pu < phases; ++pu) {
+      const int phase = pv * phases + pu;
+      t.start_[static_cast<std::size_t>(phase)] = static_cast<std::uint32_t>(t.spans_.size());
+      // Voxel centre at (iu + fu, iv + fv), fu in this cell; pixel (iu + dx) has its centre at
+      // offset dx + 0.5 - fu from the voxel centre. Test the cell's centre against the hull
+      // grown by the cell's support in each normal direction (exact Minkowski sum).
+      const double fu = (pu + 0.5) * cell;
+      const double fv = (pv + 0.5) * cell;
+      for (int dy = -reach_y; dy <= reach_y; ++dy) {
+        int first = 1 << 30;
+        int last = -(1 << 30);
+        const double py = dy + 0.5 - fv;
+        if (std::abs(py) > t.half_h_ + half_cell + eps) continue;
+        for (int dx = -reach_x; dx <= reach_x; ++dx) {
+          const double px = dx + 0.5 - fu;
+          if (std::abs(px) > t.half_w_ + half_cell + eps) continue;
+          bool inside = !planes.empty();
+          for (const auto& hp : planes) {
+            const double grow = half_cell * (std::abs(hp.n.x) + std::abs(hp.n.y));
+            if (hp.n.x * px + hp.n.y * py > hp.h + grow + eps) {
+              inside = false;
+              break;
+            }
+          }
+          if (inside) {
+            first = std::min(first, dx);
+            last = std::max(last, dx);
+          }
+        }
+        if (first <= last) {
+          t.spans_.push_back({static_cast<std::int16_t>(dy), static_cast<std::int16_t>(first),
+                              static_cast<std::int16_t>(last)});
+        }
+      }
+    }
+  }
+  t.start_.back() = static_cast<std::uint32_t>(t.spans_.size());
+  return t;
+}
+
+}  // namespace bsr::detail

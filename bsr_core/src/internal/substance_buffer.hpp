@@ -1,0 +1,46 @@
+#pragma once
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace bsr::detail {
+
+inline constexpr std::uint64_t kEmptyKey = std::numeric_limits<std::uint64_t>::max();
+inline constexpr int kTileSize = 32;
+
+// Floats mapped to unsigned integers that sort in the same order (negative values flip all
+// bits, positive values flip the sign bit), so depth and voxel rank pack into one 64-bit
+// z-buffer key: key = depth_bits << 32 | surface-list index. The minimum key is the nearest
+// voxel, ties going to the lower voxel index, whatever order threads write in.
+inline std::uint32_t ordered_bits(float f) {
+  std::uint32_t u;
+  static_assert(sizeof(u) == sizeof(f));
+  __builtin_memcpy(&u, &f, sizeof(u));
+  return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+
+inline float from_ordered_bits(std::uint32_t u) {
+  const std::uint32_t bits = (u & 0x80000000u) ? (u & 0x7FFFFFFFu) : ~u;
+  float f;
+  __builtin_memcpy(&f, &bits, sizeof(f));
+  return f;
+}
+
+// Stage 2-4 buffers of one substance, over the screen rectangle its voxels reach.
+struct SubstanceBuffer {
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+  std::vector<std::uint64_t> key;  // z-buffer: depth and voxel pointer (the paper's two)
+  std::vector<float> shade;        // reflected intensity f(s), eq. 8
+  std::vector<std::uint32_t> tiles;  // screen tiles holding at least one covered pixel
+
+  bool contains(int x, int y) const { return x >= x0 && y >= y0 && x < x0 + w && y < y0 + h; }
+};
+
+// Stage 2 output: one record per voxel that survived face and screen culling.
+struct ProjectedVoxel {
+  float u, v;     // pixels
+  float w;        // mm, of the voxel centre
+  std::uint32_t index;  // into the substance's surface list
+};
+
+}  // namespace bsr::detail

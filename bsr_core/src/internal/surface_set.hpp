@@ -1,0 +1,30 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+namespace bsr::detail {
+
+// Face bits of the six-face masks: bit 2a is the +a face, bit 2a+1 the -a face (a = x, y, z).
+inline constexpr std::uint8_t face_bit(int axis, bool negative) {
+  return static_cast<std::uint8_t>(1u << (2 * axis + (negative ? 1 : 0)));
+}
+
+// Stage 1's output for one substance: its surface voxels V_S (26-neighbourhood rule), in
+// increasing linear index, with the 16-bit encoded normal and the open-face mask (a face is
+// open when the neighbour across it is not the same substance).
+struct SurfaceSet {
+  std::vector<std::uint16_t> x, y, z;
+  std::vector<std::uint16_t> normal;
+  std::vector<std::uint8_t> faces;
+
+  std::size_t size() const { return x.size(); }
+  void clear() {
+    x.clear();
+    y.clear();
+    z.clear();
+    normal.clear();
+    faces.clear();
+  }
+};
+
+}  // namespace bsr::detail

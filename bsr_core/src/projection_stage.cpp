@@ -1,0 +1,90 @@
+// Stage 2: voxel projection (eq. 4) with face and screen culling.
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+#include "internal/stages.hpp"
+
+namespace bsr::detail {
+
+ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
+                                const FootprintTable& footprint, std::vector<ProjectedVoxel>& out,
+                                std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
+                                int threads) {
+  assert(chunk > 0);
+  const std::size_t n = set.size();
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  out.resize(n);
+  chunk_counts.assign(chunks, 0);
+  const std::uint8_t visible = vt.visible_faces;
+  // A footprint reaching past the screen by less than its half extent still touches it.
+  const double lo_u = -footprint.half_width() - 1.0;
+  const double hi_u = vt.width + footprint.half_width() + 1.0;
+  const double lo_v = -footprint.half_height() - 1.0;
+  const double hi_v = vt.height + footprint.half_height() + 1.0;
+  const glm::dmat3& a = vt.a;
+  const glm::dvec3& b = vt.b;
+
+  struct Partial {
+    std::uint64_t projected = 0, back = 0, off = 0;
+    float u0 = std::numeric_limits<float>::max(), u1 = -std::numeric_limits<float>::max();
+    float v0 = std::numeric_limits<float>::max(), v1 = -std::numeric_limits<float>::max();
+  };
+  std::vector<Partial> partial(chunks);
+
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    Partial p;
+    const std::size_t begin = c * chunk;
+    const std::size_t end = std::min(n, begin + chunk);
+    ProjectedVoxel* dst = out.data() + begin;
+    std::uint32_t count = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      // The paper's neighbour determination: a voxel whose open faces all face away is
+      // hidden by its own substance.
+      if ((set.faces[i] & visible) == 0) {
+        ++p.back;
+        continue;
+      }
+      const double x = set.x[i], y = set.y[i], z = set.z[i];
+      const double u = a[0][0] * x + a[1][0] * y + a[2][0] * z + b.x;
+      const double v = a[0][1] * x + a[1][1] * y + a[2][1] * z + b.y;
+      if (u < lo_u || u > hi_u || v < lo_v || v > hi_v) {
+        ++p.off;
+        continue;
+      }
+      const double w = a[0][2] * x + a[1][2] * y + a[2][2] * z + b.z;
+      const auto fu = static_cast<float>(u);
+      const auto fv = static_cast<float>(v);
+      dst[count++] = {fu, fv, static_cast<float>(w), static_cast<std::uint32_t>(i)};
+      p.u0 = std::min(p.u0, fu);
+      p.u1 = std::max(p.u1, fu);
+      p.v0 = std::min(p.v0, fv);
+      p.v1 = std::max(p.v1, fv);
+    }
+    p.projected = count;
+    chunk_counts[c] = count;
+    partial[c] = p;
+  }
+
+  ProjectionResult r;
+  r.u_min = r.v_min = std::numeric_limits<float>::max();
+  r.u_max = r.v_max = -std::numeric_limits<float>::max();
+  for (const Partial& p : partial) {
+    r.projected += p.projected;
+    r.back_facing += p.back;
+    r.off_screen += p.off;
+    r.u_min = std::min(r.u_min, p.u0);
+    r.u_max = std::max(r.u_max, p.u1);
+    r.v_min = std::min(r.v_min, p.v0);
+    r.v_max = std::max(r.v_max, p.v1);
+  }
+  if (r.projected == 0) {
+    r.u_min = r.v_min = 0.0f;
+    r.u_max = r.v_max = -1.0f;
+  }
+  return r;
+}
+
+}  // namespace bsr::detail

@@ -1,0 +1,372 @@
+// The Renderer: validation, the dirty-stage model of DESIGN.md, and stage timing.
+#include "bsr/renderer.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <tuple>
+
+#include "bsr/error.hpp"
+#include "internal/stages.hpp"
+
+namespace bsr {
+
+using detail::SubstanceBuffer;
+using detail::SurfaceSet;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Projection records are produced and splatted in chunks of this many voxels: large enough
+// to amortise scheduling, small enough to balance two to sixteen threads.
+constexpr std::size_t kChunk = 16384;
+
+}  // namespace
+
+struct Renderer::Impl {
+  struct PerSubstance {
+    std::vector<detail::ProjectedVoxel> projected;
+    std::vector<std::uint32_t> chunk_counts;
+    detail::ProjectionResult extent;
+    bool normals_valid = false;
+    bool shading_dirty = true;
+    std::uint64_t projected_view = 0;  // view_version the buffers belong to; 0: never
+  };
+
+  std::shared_ptr<const Volume> volume;
+  RendererOptions options;
+  int threads = 1;
+  std::vector<Substance> substances;
+  std::vector<PerSubstance> state;
+  std::vector<SurfaceSet> surfaces;  // stage 1 output, indexed like substances
+  std::vector<SubstanceBuffer> buffers;
+  std::vector<std::uint16_t> label_to_substance;
+  std::vector<float> normalised_intensity;
+
+  View view;
+  std::uint64_t view_version = 1;
+  detail::ViewTransform vt;
+  std::uint64_t vt_version = 0;
+  detail::FootprintTable footprint;
+  Light light;
+  std::optional<ClipPolygon> clip;
+  detail::ClipRaster clip_raster;
+  std::uint64_t clip_version = 1;
+  std::uint64_t clip_raster_version = 0;  // (clip_version, view_version) it was built for
+  std::uint64_t clip_raster_view = 0;
+  glm::vec3 background{0.0f};
+
+  bool surfaces_done = false;
+  bool composite_dirty = true;
+  Frame frame;
+  Stats stats;
+
+  void run_surfaces();
+  void run_view_stages();
+  void run_composite();
+  void ensure_view_transform();
+};
+
+namespace {
+
+int resolve_threads(int requested) {
+  if (requested < 0) throw Error("renderer: thread count must be >= 0");
+  return requested == 0 ? std::max(1, omp_get_max_threads()) : requested;
+}
+
+}  // namespace
+
+Renderer::Renderer(std::shared_ptr<const Volume> volume, std::vector<Substance> substances,
+                   RendererOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  if (!volume) throw Error("renderer: no volume");
+  volume->validate();
+  if (substances.empty()) throw Error("renderer: no substances");
+  if (substances.size() >= detail::kNoSubstanceIndex) {
+    throw Error("renderer: at most 65534 substances");
+  }
+  if (options.footprint_phases < 1 || options.footprint_phases > 64) {
+    throw Error("renderer: footprint phases must be 1..64");
+  }
+  Impl& m = *impl_;
+  m.threads = resolve_threads(options.threads);
+  m.label_to_substance.assign(65536, detail::kNoSubstanceIndex);
+  for (std::size_t i = 0; i < substances.size(); ++i) {
+    substances[i].validate();
+    auto& slot = m.label_to_substance[substances[i].label];
+    if (slot != detail::kNoSubstanceIndex) {
+      std::ostringstream os;
+      os << "renderer: substances '" << substances[slot].name << "' and '" << substances[i].name
+         << "' share label " << substances[i].label;
+      throw Error(os.str());
+    }
+    slot = static_cast<std::uint16_t>(i);
+  }
+  if (volume->has_intensity()) {
+    // Table 1's center and window live on [0, 1]: intensities are normalised by the range.
+    const auto [lo, hi] = std::minmax_element(volume->intensity.begin(), volume->intensity.end());
+    const float imin = *lo, imax = *hi;
+    if (!std::isfinite(imin) || !std::isfinite(imax)) {
+      throw Error("renderer: the intensities contain NaN or infinity");
+    }
+    const float range = imax - imin;
+    m.normalised_intensity.resize(volume->intensity.size());
+    for (std::size_t i = 0; i < volume->intensity.size(); ++i) {
+      m.normalised_intensity[i] = range > 0.0f ? (volume->intensity[i] - imin) / range : 0.5f;
+    }
+  }
+  m.volume = std::move(volume);
+  m.options = options;
+  m.substances = std::move(substances);
+  m.state.resize(m.substances.size());
+  m.surfaces.resize(m.substances.size());
+  m.buffers.resize(m.substances.size());
+  const double pixel = std::min({m.volume->spacing.x, m.volume->spacing.y, m.volume->spacing.z});
+  m.view = View::anterior(256, 256, pixel);
+}
+
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+const Volume& Renderer::volume() const { return *impl_->volume; }
+const std::vector<Substance>& Renderer::substances() const { return impl_->substances; }
+const View& Renderer::view() const { return impl_->view; }
+const RendererOptions& Renderer::options() const { return impl_->options; }
+const Stats& Renderer::stats() const { return impl_->stats; }
+void Renderer::reset_stats() { impl_->stats = Stats{}; }
+
+void Renderer::set_substance(std::size_t index, const Substance& s) {
+  Impl& m = *impl_;
+  if (index >= m.substances.size()) {
+    throw Error("renderer: substance index " + std::to_string(index) + " out of range");
+  }
+  s.validate();
+  Substance& old = m.substances[index];
+  if (s.label != old.label) {
+    throw Error("renderer: substance '" + old.name + "' cannot change its label");
+  }
+  auto& st = m.state[index];
+  if (s.character != old.character) st.normals_valid = false;  // stage 1, this substance
+  if (s.ambient != old.ambient || s.diffuse != old.diffuse || s.specular != old.specular ||
+      s.specular_exponent != old.specular_exponent) {
+    st.shading_dirty = true;  // stage 4
+  }
+  // Everything else (colour, opacity, visibility, permeability, center/window) is stage 5;
+  // a substance shown again projects at render() only if its buffers are of another view.
+  old = s;
+  m.composite_dirty = true;
+}
+
+void Renderer::set_view(const View& view) {
+  view.validate();
+  Impl& m = *impl_;
+  View v = view;
+  v.rotation = orthonormalize(view.rotation);
+  const bool same = v.rotation == m.view.rotation && v.pixel_mm == m.view.pixel_mm &&
+                    v.width == m.view.width && v.height == m.view.height && v.pan_px == m.view.pan_px;
+  if (same) return;
+  m.view = v;
+  ++m.view_version;
+  m.composite_dirty = true;
+}
+
+void Renderer::set_light(const Light& light) {
+  light.validate();
+  Impl& m = *impl_;
+  m.light = light;
+  for (auto& st : m.state) st.shading_dirty = true;
+  m.composite_dirty = true;
+}
+
+void Renderer::set_clip(std::optional<ClipPolygon> clip) {
+  if (clip) clip->validate();
+  Impl& m = *impl_;
+  m.clip = std::move(clip);
+  ++m.clip_version;
+  m.composite_dirty = true;
+}
+
+void Renderer::set_background(const glm::vec3& rgb) {
+  for (int c = 0; c < 3; ++c) {
+    if (!(rgb[c] >= 0.0f && rgb[c] <= 1.0f)) throw Error("renderer: background must be in [0, 1]");
+  }
+  impl_->background = rgb;
+  impl_->composite_dirty = true;
+}
+
+void Renderer::set_threads(int threads) { impl_->threads = resolve_threads(threads); }
+
+void Renderer::Impl::ensure_view_transform() {
+  if (vt_version == view_version) return;
+  vt = detail::ViewTransform::make(*volume, view);
+  footprint = detail::FootprintTable::build(vt, options.footprint_phases);
+  vt_version = view_version;
+}
+
+void Renderer::Impl::run_surfaces() {
+  if (!surfaces_done) {
+    const auto t0 = Clock::now();
+    detail::determine_surfaces(*volume, label_to_substance, surfaces, threads);
+    surfaces_done = true;
+    stats[Stage::Surfaces].last_ms += ms_since(t0);
+  }
+  for (std::size_t s = 0; s < substances.size(); ++s) {
+    if (state[s].normals_valid) continue;
+    const auto t0 = Clock::now();
+    detail::compute_normals(*volume, substances[s].label, substances[s].character,
+                            options.normal_encoding, surfaces[s], threads);
+    state[s].normals_valid = true;
+    state[s].shading_dirty = true;
+    ++stats[Stage::Surfaces].runs;
+    stats[Stage::Surfaces].last_ms += ms_since(t0);
+    composite_dirty = true;
+  }
+}
+
+void Renderer::Impl::run_view_stages() {
+  ensure_view_transform();
+  bool projected_any = false;
+  for (std::size_t s = 0; s < substances.size(); ++s) {
+    if (!substances[s].visible) continue;  // invisible substances are never projected
+    PerSubstance& st = state[s];
+    if (st.projected_view != view_version) {
+      auto t0 = Clock::now();
+      st.extent = detail::project_voxels(surfaces[s], vt, footprint, st.projected, st.chunk_counts,
+                                         kChunk, threads);
+      ++stats[Stage::Projection].runs;
+      stats[Stage::Projection].last_ms += ms_since(t0);
+      if (!projected_any) {
+        stats.voxels_projected = stats.voxels_back_facing = stats.voxels_off_screen = 0;
+      }
+      stats.voxels_projected += st.extent.projected;
+      stats.voxels_back_facing += st.extent.back_facing;
+      stats.voxels_off_screen += st.extent.off_screen;
+      t0 = Clock::now();
+      detail::splat_voxels(st.projected, st.chunk_counts, kChunk, st.extent, vt, footprint,
+                           buffers[s], threads);
+      ++stats[Stage::Splatting].runs;
+      stats[Stage::Splatting].last_ms += ms_since(t0);
+      st.projected_view = view_version;
+      st.shading_dirty = true;
+      projected_any = true;
+    }
+    if (st.shading_dirty) {
+      const auto t0 = Clock::now();
+      detail::shade_buffer(surfaces[s], substances[s], light, vt,
+                           detail::normal_lut(options.normal_encoding), buffers[s], threads);
+      ++stats[Stage::Shading].runs;
+      stats[Stage::Shading].last_ms += ms_since(t0);
+      st.shading_dirty = false;
+      composite_dirty = true;
+    }
+  }
+  if (projected_any) composite_dirty = true;
+}
+
+void Renderer::Impl::run_composite() {
+  const auto t0 = Clock::now();
+  if (!clip) {
+    clip_raster = detail::ClipRaster{};
+  } else if (clip_raster_version != clip_version || clip_raster_view != view_version) {
+    clip_raster = detail::rasterise_clip(*volume, *clip, vt);
+    clip_raster_version = clip_version;
+    clip_raster_view = view_version;
+  }
+  detail::CompositeInputs in;
+  in.volume = volume.get();
+  in.substances = &substances;
+  in.surfaces = &surfaces;
+  in.buffers = &buffers;
+  in.label_to_substance = &label_to_substance;
+  in.normalised_intensity = &normalised_intensity;
+  in.clip = &clip_raster;
+  in.clip_paint = clip;
+  in.vt = &vt;
+  in.normal_lut = detail::normal_lut(options.normal_encoding);
+  in.background = background;
+  in.output_normals = options.output_normals;
+  detail::composite(in, frame, threads);
+  ++stats[Stage::Compositing].runs;
+  stats[Stage::Compositing].last_ms += ms_since(t0);
+  ++stats.frames;
+  composite_dirty = false;
+}
+
+const Frame& Renderer::render() {
+  Impl& m = *impl_;
+  for (auto& s : m.stats.stages) s.last_ms = 0.0;
+  m.run_surfaces();
+  m.run_view_stages();
+  if (m.composite_dirty || m.frame.width != m.view.width || m.frame.height != m.view.height) {
+    m.run_composite();
+  }
+  for (auto& s : m.stats.stages) s.total_ms += s.last_ms;
+  return m.frame;
+}
+
+std::size_t Renderer::surface_voxel_count(std::size_t substance) const {
+  Impl& m = *impl_;
+  if (substance >= m.substances.size()) throw Error("renderer: substance index out of range");
+  m.run_surfaces();
+  return m.surfaces[substance].size();
+}
+
+glm::vec3 Renderer::stored_normal(std::size_t substance, std::int64_t voxel) const {
+  Impl& m = *impl_;
+  if (substance >= m.substances.size()) throw Error("renderer: substance index out of range");
+  m.run_surfaces();
+  const SurfaceSet& set = m.surfaces[substance];
+  const std::int64_t nx = m.volume->dims[0], ny = m.volume->dims[1];
+  const auto x = static_cast<std::uint16_t>(voxel % nx);
+  const auto y = static_cast<std::uint16_t>((voxel / nx) % ny);
+  const auto z = static_cast<std::uint16_t>(voxel / (nx * ny));
+  // The list is sorted by linear index: binary search on (z, y, x).
+  std::size_t lo = 0, hi = set.size();
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    const auto key = std::make_tuple(set.z[mid], set.y[mid], set.x[mid]);
+    if (key < std::make_tuple(z, y, x)) {
+      lo = mid + 1;
+    } else {
+      hi = mid;
+    }
+  }
+  if (lo >= set.size() || set.x[lo] != x || set.y[lo] != y || set.z[lo] != z) {
+    throw Error("renderer: voxel " + std::to_string(voxel) + " is not a surface voxel of '" +
+                m.substances[substance].name + "'");
+  }
+  return detail::normal_lut(m.options.normal_encoding)[set.normal[lo]];
+}
+
+float Renderer::normalised_intensity(std::int64_t voxel) const {
+  const Impl& m = *impl_;
+  if (m.normalised_intensity.empty()) throw Error("renderer: the volume has no intensities");
+  if (voxel < 0 || voxel >= m.volume->voxel_count()) throw Error("renderer: voxel out of range");
+  return m.normalised_intensity[static_cast<std::size_t>(voxel)];
+}
+
+}  // namespace bsr
+
+namespace bsr {
+
+const char* to_string(Stage stage) {
+  switch (stage) {
+    case Stage::Surfaces: return "surfaces";
+    case Stage::Projection: return "projection";
+    case Stage::Splatting: return "splatting";
+    case Stage::Shading: return "shading";
+    case Stage::Compositing: return "compositing";
+  }
+  return "unknown";
+}
+
+}  // namespace bsr

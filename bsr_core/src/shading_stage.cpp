@@ -1,0 +1,50 @@
+// Stage 4: shading by eq. 8 into each substance's intensity buffer.
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+#include "bsr/shading.hpp"
+#include "internal/stages.hpp"
+
+namespace bsr::detail {
+
+const glm::vec3* normal_lut(NormalEncoding encoding) {
+  static std::array<std::unique_ptr<glm::vec3[]>, 2> tables;
+  static std::once_flag once[2];
+  const auto e = static_cast<std::size_t>(encoding);
+  std::call_once(once[e], [e, encoding] {
+    tables[e] = std::make_unique<glm::vec3[]>(65536);
+    for (std::uint32_t c = 0; c < 65536; ++c) {
+      tables[e][c] = decode_normal(static_cast<std::uint16_t>(c), encoding);
+    }
+  });
+  return tables[e].get();
+}
+
+void shade_buffer(const SurfaceSet& set, const Substance& substance, const Light& light,
+                  const ViewTransform& vt, const glm::vec3* lut, SubstanceBuffer& buffer,
+                  int threads) {
+  assert(lut != nullptr);
+  const auto area = static_cast<std::int64_t>(buffer.key.size());
+  const glm::dvec3 fwd(vt.rotation[0][2], vt.rotation[1][2], vt.rotation[2][2]);
+  const glm::vec3 forward(fwd);
+  const double front = vt.front_mm;
+  const std::uint64_t* keys = buffer.key.data();
+  float* shade = buffer.shade.data();
+  const std::uint16_t* codes = set.normal.data();
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::int64_t p = 0; p < area; ++p) {
+    const std::uint64_t key = keys[p];
+    if (key == kEmptyKey) continue;
+    const auto index = static_cast<std::uint32_t>(key & 0xFFFFFFFFu);
+    const glm::vec3 n = lut[codes[index]];
+    // G flipped toward the viewer: G.S = |n . forward| (S points back toward the screen).
+    const float cos_theta = std::abs(glm::dot(n, forward));
+    const float depth = from_ordered_bits(static_cast<std::uint32_t>(key >> 32));
+    shade[p] = shade_eq8(substance, light, cos_theta, static_cast<double>(depth) - front);
+  }
+}
+
+}  // namespace bsr::detail

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# The main job on the built-in phantom: installs what is missing, builds, then renders the
+# phantom with Buffered Surface Rendering to out/bsr.png and prints the stage timings.
+set -euo pipefail
+cd "$(dirname "$0")"
+bash scripts/deps.sh
+bash scripts/build.sh release
+mkdir -p out
+./build/bin/bsr-viewer render --phantom --method bsr --size 512x512 --view 30,20 --out out/bsr.png --stats "$@"

@@ -1,0 +1,26 @@
+include(GoogleTest)
+
+# Layer `core`: bsr_core alone, no display.
+add_executable(bsr_core_tests
+  core/test_main.cpp
+  core/validation_test.cpp
+  core/normals_test.cpp
+  core/footprint_test.cpp
+  core/accuracy_test.cpp
+  core/dirty_stages_test.cpp
+  core/clip_test.cpp
+  core/determinism_test.cpp
+)
+target_include_directories(bsr_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bsr_core_tests PRIVATE bsr_core GTest::gtest bsr_warnings)
+gtest_discover_tests(bsr_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+
+if(BSR_WITH_VTK)
+  add_test(NAME app.render_phantom_png
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_phantom.png
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/app/render_phantom.cmake)
+  set_tests_properties(app.render_phantom_png PROPERTIES LABELS app)
+  add_test(NAME app.render_rejects_bad_size COMMAND bsr-viewer render --phantom --method bsr --size 0x10
+           --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+  set_tests_properties(app.render_rejects_bad_size PROPERTIES LABELS app WILL_FAIL TRUE)
+endif()

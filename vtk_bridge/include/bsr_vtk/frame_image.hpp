@@ -1,0 +1,20 @@
+#pragma once
+#include <string>
+
+#include <vtkImageData.h>
+#include <vtkSmartPointer.h>
+
+#include "bsr/frame.hpp"
+
+namespace bsr::vtk {
+
+// A copy of the frame's RGBA as a 4-component unsigned char vtkImageData. VTK images have
+// their first row at the bottom, BSR frames at the top, so rows are flipped.
+vtkSmartPointer<vtkImageData> frame_to_image(const Frame& frame);
+
+// Writes the frame as PNG through vtkPNGWriter, atomically: a temporary file in the same
+// folder, renamed over `path` only once VTK reports success. Throws bsr::Error naming the
+// file on any failure, and leaves an existing file untouched.
+void write_png(const Frame& frame, const std::string& path);
+
+}  // namespace bsr::vtk

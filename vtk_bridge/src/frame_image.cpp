@@ -1,0 +1,70 @@
+#include "bsr_vtk/frame_image.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
+
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkErrorCode.h>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkUnsignedCharArray.h>
+
+#include "bsr/error.hpp"
+
+namespace bsr::vtk {
+
+vtkSmartPointer<vtkImageData> frame_to_image(const Frame& frame) {
+  if (frame.width <= 0 || frame.height <= 0 || frame.rgba.size() != frame.pixel_count() * 4) {
+    throw Error("frame_to_image: the frame is empty or inconsistent");
+  }
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(frame.width, frame.height, 1);
+  image->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
+  auto* dst = static_cast<unsigned char*>(image->GetScalarPointer());
+  const std::size_t row = static_cast<std::size_t>(frame.width) * 4;
+  for (int y = 0; y < frame.height; ++y) {
+    std::memcpy(dst + static_cast<std::size_t>(frame.height - 1 - y) * row,
+                frame.rgba.data() + static_cast<std::size_t>(y) * row, row);
+  }
+  return image;
+}
+
+void write_png(const Frame& frame, const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw Error("cannot write '" + path + "': folder '" + dir.string() + "' does not exist");
+  }
+  const fs::path tmp = dir / (".~" + target.filename().string() + ".tmp");
+
+  auto image = frame_to_image(frame);
+  auto writer = vtkSmartPointer<vtkPNGWriter>::New();
+  // VTK reports write failures as ErrorEvents and an error code, not exceptions.
+  bool vtk_error = false;
+  auto observer = vtkSmartPointer<vtkCallbackCommand>::New();
+  observer->SetClientData(&vtk_error);
+  observer->SetCallback([](vtkObject*, unsigned long, void* flag, void*) {
+    *static_cast<bool*>(flag) = true;
+  });
+  writer->AddObserver(vtkCommand::ErrorEvent, observer);
+  writer->SetFileName(tmp.string().c_str());
+  writer->SetInputData(image);
+  writer->Write();
+  if (vtk_error || writer->GetErrorCode() != vtkErrorCode::NoError) {
+    fs::remove(tmp, ec);
+    throw Error("cannot write '" + path + "': " +
+                vtkErrorCode::GetStringFromErrorCode(writer->GetErrorCode()));
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw Error("cannot write '" + path + "': " + ec.message());
+  }
+}
+
+}  // namespace bsr::vtk
