@@ -93,6 +93,9 @@ Renderer::Renderer(std::shared_ptr<const Volume> volume, std::vector<Substance> 
   if (substances.size() >= detail::kNoSubstanceIndex) {
     throw Error("renderer: at most 65534 substances");
   }
+  if (!(options.surface_margin_px >= 0.0 && options.surface_margin_px <= 2.0)) {
+    throw Error("renderer: surface margin must be 0..2 pixels");
+  }
   if (options.footprint_phases < 1 || options.footprint_phases > 64) {
     throw Error("renderer: footprint phases must be 1..64");
   }
@@ -251,7 +254,11 @@ void Renderer::Impl::run_view_stages() {
       stats.voxels_back_facing += st.extent.back_facing;
       stats.voxels_off_screen += st.extent.off_screen;
       t0 = Clock::now();
-      detail::splat_voxels(st.projected, st.chunk_counts, kChunk, st.extent, vt, footprint,
+      detail::SplatOptions splat;
+      splat.surface = options.footprint == Footprint::Surface;
+      splat.margin_px = options.surface_margin_px;
+      splat.normal_lut = detail::normal_lut(options.normal_encoding);
+      detail::splat_voxels(surfaces[s], splat, st.projected, st.chunk_counts, kChunk, st.extent, vt, footprint,
                            buffers[s], threads);
       ++stats[Stage::Splatting].runs;
       stats[Stage::Splatting].last_ms += ms_since(t0);
@@ -357,6 +364,14 @@ float Renderer::normalised_intensity(std::int64_t voxel) const {
 }  // namespace bsr
 
 namespace bsr {
+
+const char* to_string(Footprint footprint) {
+  switch (footprint) {
+    case Footprint::Box: return "box";
+    case Footprint::Surface: return "surface";
+  }
+  return "unknown";
+}
 
 const char* to_string(Stage stage) {
   switch (stage) {

@@ -21,7 +21,8 @@ inline void atomic_min(std::uint64_t& slot, std::uint64_t key) {
 
 }  // namespace
 
-void splat_voxels(const std::vector<ProjectedVoxel>& projected,
+void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
+                  const std::vector<ProjectedVoxel>& projected,
                   const std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
                   const ProjectionResult& extent, const ViewTransform& vt,
                   const FootprintTable& footprint, SubstanceBuffer& buffer, int threads) {
@@ -54,6 +55,16 @@ void splat_voxels(const std::vector<ProjectedVoxel>& projected,
   const glm::dvec3 pl0 = vt.front_planes[0], pl1 = vt.front_planes[1], pl2 = vt.front_planes[2];
   const double half_depth = vt.half_depth_extent_mm;
 
+  const bool surface = options.surface;
+  const glm::dvec3 ex0(-pl0.x, pl0.y, pl0.z), ex1(-pl1.x, pl1.y, pl1.z), ex2(-pl2.x, pl2.y, pl2.z);
+  const std::uint8_t back0 = vt.back_face[0], back1 = vt.back_face[1], back2 = vt.back_face[2];
+  const double r = vt.pixel_mm;
+  const double margin_mm = options.margin_px * r;
+  const glm::mat3 to_view(vt.rotation);
+  const glm::mat3 to_grid(vt.grid_from_world);
+  const glm::vec3 spacing(vt.spacing);
+  assert(!surface || options.normal_lut != nullptr);
+
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (std::size_t c = 0; c < chunks; ++c) {
     const ProjectedVoxel* src = projected.data() + c * chunk;
@@ -67,6 +78,19 @@ void splat_voxels(const std::vector<ProjectedVoxel>& projected,
       const int pu = std::min(phases - 1, static_cast<int>((pv.u - fu_floor) * phases));
       const int pvp = std::min(phases - 1, static_cast<int>((pv.v - fv_floor) * phases));
       const int phase = pvp * phases + pu;
+      // The voxel's surface plane in view space: n . x <= delta (x in mm from the centre).
+      glm::vec3 nv(0.0f);
+      double delta = 0.0;
+      std::uint8_t faces = 0;
+      if (surface) {
+        const glm::vec3 nw = options.normal_lut[set.normal[pv.index]];
+        nv = to_view * nw;
+        const glm::vec3 ng = to_grid * nw;
+        const double width = std::abs(ng.x) * spacing.x + std::abs(ng.y) * spacing.y +
+                             std::abs(ng.z) * spacing.z;
+        delta = set.offset[pv.index] * (1.0 / 254.0) * width;
+        faces = set.faces[pv.index];
+      }
       for (const auto* s = footprint.begin(phase); s != footprint.end(phase); ++s) {
         const int y = iv + s->dy - y0;
         if (y < 0 || y >= bh) continue;
@@ -81,6 +105,41 @@ void splat_voxels(const std::vector<ProjectedVoxel>& projected,
           if (planes > 1) dw = std::max(dw, pl1.x + pl1.y * du + pl1.z * dv);
           if (planes > 2) dw = std::max(dw, pl2.x + pl2.y * du + pl2.z * dv);
           dw = std::clamp(dw, -half_depth, half_depth);
+          if (surface) {
+            // Where the ray leaves the box, and through which face.
+            double exit = ex0.x + ex0.y * du + ex0.z * dv;
+            std::uint8_t back = back0;
+            if (planes > 1) {
+              const double e1 = ex1.x + ex1.y * du + ex1.z * dv;
+              if (e1 < exit) {
+                exit = e1;
+                back = back1;
+              }
+            }
+            if (planes > 2) {
+              const double e2 = ex2.x + ex2.y * du + ex2.z * dv;
+              if (e2 < exit) {
+                exit = e2;
+                back = back2;
+              }
+            }
+            exit = std::clamp(exit, dw, half_depth);
+            const double a = (nv.x * du + nv.y * dv) * r;
+            bool outside;  // the ray misses the surface's inside within this box
+            double enter = dw;
+            if (nv.z < -1e-6f) {
+              enter = (delta - a) / nv.z;
+              outside = (delta + margin_mm - a) / nv.z > exit;
+            } else if (nv.z > 1e-6f) {
+              outside = (delta + margin_mm - a) / nv.z < dw;
+            } else {
+              outside = a > delta + margin_mm;
+            }
+            // Dropped only where the ray then leaves the substance (an open face): behind a
+            // closed face the same substance continues, possibly in a voxel never projected.
+            if (outside && (faces & back) != 0) continue;
+            dw = std::clamp(enter, dw, exit);
+          }
           const auto depth = static_cast<float>(pv.w + dw);
           const std::uint64_t key =
               (static_cast<std::uint64_t>(ordered_bits(depth)) << 32) | pv.index;

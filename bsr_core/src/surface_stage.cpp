@@ -105,8 +105,36 @@ void determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& 
       dst.faces.insert(dst.faces.end(), src.faces.begin(), src.faces.end());
     }
     dst.normal.assign(total, 0);
+    dst.offset.assign(total, 0);
   }
 }
+
+namespace {
+
+// Trilinear intensity at a continuous index position, clamped to the grid.
+double sample_trilinear(const Volume& v, const glm::dvec3& p) {
+  const std::int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
+  const glm::dvec3 q = glm::clamp(p, glm::dvec3(0.0),
+                                  glm::dvec3(static_cast<double>(nx - 1), static_cast<double>(ny - 1),
+                                             static_cast<double>(nz - 1)));
+  const auto i0 = static_cast<std::int64_t>(std::floor(q.x));
+  const auto j0 = static_cast<std::int64_t>(std::floor(q.y));
+  const auto k0 = static_cast<std::int64_t>(std::floor(q.z));
+  const std::int64_t i1 = std::min(i0 + 1, nx - 1), j1 = std::min(j0 + 1, ny - 1),
+                     k1 = std::min(k0 + 1, nz - 1);
+  const double fx = q.x - static_cast<double>(i0), fy = q.y - static_cast<double>(j0),
+               fz = q.z - static_cast<double>(k0);
+  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return static_cast<double>(v.intensity[static_cast<std::size_t>(i + nx * (j + ny * k))]);
+  };
+  const double c00 = at(i0, j0, k0) * (1 - fx) + at(i1, j0, k0) * fx;
+  const double c10 = at(i0, j1, k0) * (1 - fx) + at(i1, j1, k0) * fx;
+  const double c01 = at(i0, j0, k1) * (1 - fx) + at(i1, j0, k1) * fx;
+  const double c11 = at(i0, j1, k1) * (1 - fx) + at(i1, j1, k1) * fx;
+  return (c00 * (1 - fy) + c10 * fy) * (1 - fz) + (c01 * (1 - fy) + c11 * fy) * fz;
+}
+
+}  // namespace
 
 void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter character,
                      NormalEncoding encoding, SurfaceSet& set, int threads) {
@@ -115,12 +143,14 @@ void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter
   const bool has_intensity = volume.has_intensity();
   const GradientKernel intensity_kernel =
       GradientKernel::for_character(character, volume.spacing, 0);
-  const GradientKernel label_kernel = GradientKernel::for_character(character, volume.spacing, 1);
+  const GradientKernel label_kernel = GradientKernel::for_character(character, volume.spacing, 0);
   // Gradients are per grid axis; in the world they transform with the inverse transpose of
   // the direction matrix (the identity's own transpose when it is orthonormal).
   const glm::dmat3 to_world = glm::transpose(glm::inverse(volume.direction));
   const float* data = has_intensity ? volume.intensity.data() : nullptr;
   const std::uint16_t* labels = volume.labels.data();
+  const GradientKernel mask_kernel = GradientKernel::central_difference(volume.spacing);
+  set.offset.resize(set.size());
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (std::int64_t v = 0; v < n; ++v) {
     const std::int64_t i = set.x[static_cast<std::size_t>(v)];
@@ -138,7 +168,53 @@ void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter
         return labels[idx] == label ? 1.0 : 0.0;
       });
     }
-    const glm::dvec3 world = to_world * g;
+    // Orient the normal out of the substance: the gradient of its own mask points in.
+    const auto inside = [labels, label](std::int64_t idx) { return labels[idx] == label ? 1.0 : 0.0; };
+    const glm::dvec3 mask_grad = mask_kernel.apply(volume.dims, i, j, k, inside);
+    const bool oriented = glm::length(mask_grad) > 0.0;
+    if (oriented && glm::dot(g, mask_grad) > 0.0) g = -g;
+    const double glen = glm::length(g);
+    const glm::dvec3 n_grid = glen > 0.0 ? g / glen : glm::dvec3(0, 0, 1);
+    // Sub-voxel surface position from the partial-volume fraction f of the voxel: a box of
+    // width w along the normal straddling a planar boundary is f inside, so the boundary sits
+    // (f - 1/2) w outward from the centre. f comes from the voxel's intensity between the
+    // intensities one and a half widths inside and outside; label-only volumes use the
+    // 3x3x3 mean of the mask (width 3 w). Where contrast or orientation is missing, a quarter
+    // width (the mean for centres uniformly inside the boundary's half-width).
+    const double width = std::abs(n_grid.x) * volume.spacing.x + std::abs(n_grid.y) * volume.spacing.y +
+                         std::abs(n_grid.z) * volume.spacing.z;
+    double t = 0.25;
+    if (oriented) {
+      if (has_intensity) {
+        const glm::dvec3 step = 1.5 * width * n_grid / volume.spacing;  // index units
+        const glm::dvec3 c(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
+        const double i_in = sample_trilinear(volume, c - step);
+        const double i_out = sample_trilinear(volume, c + step);
+        const double i_c = data[i + volume.dims[0] * (j + volume.dims[1] * k)];
+        if (std::abs(i_in - i_out) > 1e-6 * (std::abs(i_in) + std::abs(i_out) + 1.0)) {
+          t = (i_c - i_out) / (i_in - i_out) - 0.5;
+        }
+      } else {
+        double sum = 0.0;
+        int count = 0;
+        for (int dz = -1; dz <= 1; ++dz) {
+          for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+              const std::int64_t x = std::clamp<std::int64_t>(i + dx, 0, volume.dims[0] - 1);
+              const std::int64_t y = std::clamp<std::int64_t>(j + dy, 0, volume.dims[1] - 1);
+              const std::int64_t z = std::clamp<std::int64_t>(k + dz, 0, volume.dims[2] - 1);
+              sum += inside(x + volume.dims[0] * (y + volume.dims[1] * z));
+              ++count;
+            }
+          }
+        }
+        t = 3.0 * (sum / count - 0.5);
+      }
+    }
+    // The centre is inside (labels are by majority), so the surface is not behind it.
+    t = std::clamp(t, 0.0, 0.5);
+    set.offset[static_cast<std::size_t>(v)] = static_cast<std::int8_t>(std::lround(t * 254.0));
+    const glm::dvec3 world = to_world * n_grid;
     set.normal[static_cast<std::size_t>(v)] = encode_normal(world, encoding);
   }
 }

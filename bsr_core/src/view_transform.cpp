@@ -28,6 +28,8 @@ ViewTransform ViewTransform::make(const Volume& volume, const View& view) {
   t.b = glm::dvec3(rel.x / view.pixel_mm + t.center_screen.x,
                    rel.y / view.pixel_mm + t.center_screen.y, rel.z);
   t.front_mm = -volume.bounding_radius_mm();
+  t.spacing = volume.spacing;
+  t.grid_from_world = glm::transpose(volume.direction);
 
   // Box point: centre + A lambda, lambda in [-1/2, 1/2]^3. Along a pixel's ray (du, dv fixed,
   // depth dw varying) lambda = Ainv (du, dv, dw) moves with beta = Ainv's last column; the ray
@@ -39,6 +41,7 @@ ViewTransform ViewTransform::make(const Volume& volume, const View& view) {
     const double scale_k = glm::length(t.a[k]);
     if (std::abs(beta) * scale_k < 1e-12) continue;  // face edge-on: no area, no entry
     t.visible_faces |= face_bit(k, beta > 0.0);
+    t.back_face[static_cast<std::size_t>(t.front_plane_count)] = face_bit(k, beta < 0.0);
     const double c = -0.5 / std::abs(beta);
     const double p = -inv[0][k] / beta;
     const double q = -inv[1][k] / beta;

@@ -42,7 +42,19 @@ void write_png(const Frame& frame, const std::string& path) {
   }
   const fs::path tmp = dir / (".~" + target.filename().string() + ".tmp");
 
-  auto image = frame_to_image(frame);
+  // The PNG is opaque: the frame's colour already has the background composited in, and a
+  // viewer showing alpha would turn the background white.
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  {
+    auto rgba = frame_to_image(frame);
+    image->SetDimensions(frame.width, frame.height, 1);
+    image->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+    const auto* src = static_cast<const unsigned char*>(rgba->GetScalarPointer());
+    auto* dst = static_cast<unsigned char*>(image->GetScalarPointer());
+    for (std::size_t i = 0; i < frame.pixel_count(); ++i) {
+      std::memcpy(dst + i * 3, src + i * 4, 3);
+    }
+  }
   auto writer = vtkSmartPointer<vtkPNGWriter>::New();
   // VTK reports write failures as ErrorEvents and an error code, not exceptions.
   bool vtk_error = false;

@@ -17,12 +17,30 @@
 
 namespace bsr {
 
+// How a projected voxel covers pixels (stage 3).
+enum class Footprint : std::uint8_t {
+  // The exact projection of the voxel box: the union of a substance's boxes is drawn with
+  // its exact front depth. Provably hole-free; silhouettes follow the voxel staircase.
+  Box,
+  // The box, cut by the voxel's sub-voxel surface plane (its outward normal, placed by the
+  // partial-volume fraction of its intensity): depth where the ray meets that plane, and
+  // rim pixels the plane puts outside the surface dropped where the ray would leave the
+  // substance anyway. Sub-voxel accurate silhouettes and depth.
+  Surface,
+};
+
+const char* to_string(Footprint footprint);
+
 struct RendererOptions {
   int threads = 0;  // 0: all the threading library offers
   NormalEncoding normal_encoding = NormalEncoding::Octahedral;
   // Sub-pixel phases per axis of the footprint table (stage 3). More phases fit the
   // voxel's projected silhouette more tightly: the overshoot is at most 1/(2 phases) px.
   int footprint_phases = 8;
+  Footprint footprint = Footprint::Surface;
+  // Surface footprint only: how far (pixels) coverage may reach past the estimated surface,
+  // so that estimation noise never opens a gap inside the true silhouette.
+  double surface_margin_px = 0.25;
   bool output_normals = false;  // fill Frame::normal (tests, bench)
 };
 

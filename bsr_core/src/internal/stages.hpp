@@ -46,8 +46,15 @@ ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
                                 std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
                                 int threads);
 
+struct SplatOptions {
+  bool surface = true;       // Footprint::Surface; false: Footprint::Box
+  double margin_px = 0.25;
+  const glm::vec3* normal_lut = nullptr;
+};
+
 // Stage 3: splat each projected voxel's footprint into the substance's z-buffer.
-void splat_voxels(const std::vector<ProjectedVoxel>& projected,
+void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
+                  const std::vector<ProjectedVoxel>& projected,
                   const std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
                   const ProjectionResult& extent, const ViewTransform& vt,
                   const FootprintTable& footprint, SubstanceBuffer& buffer, int threads);

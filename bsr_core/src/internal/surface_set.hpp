@@ -16,6 +16,10 @@ struct SurfaceSet {
   std::vector<std::uint16_t> x, y, z;
   std::vector<std::uint16_t> normal;
   std::vector<std::uint8_t> faces;
+  // Sub-voxel surface position: the surface plane (normal = the stored normal, which points
+  // out of the substance) lies offset / 254 voxel widths along it from the voxel centre, the
+  // width being the box's extent along the normal. In [0, 127]: centres are inside.
+  std::vector<std::int8_t> offset;
 
   std::size_t size() const { return x.size(); }
   void clear() {
@@ -24,6 +28,7 @@ struct SurfaceSet {
     z.clear();
     normal.clear();
     faces.clear();
+    offset.clear();
   }
 };
 

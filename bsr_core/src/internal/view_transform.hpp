@@ -30,6 +30,11 @@ struct ViewTransform {
   // depth(du, dv) = centre depth + max_k (c_k + p_k du + q_k dv), in mm. Ray/box entry.
   std::array<glm::dvec3, 3> front_planes{};
   int front_plane_count = 0;
+  // The face of each plane's axis the ray leaves through (surface_set.hpp bit): by the box's
+  // symmetry the exit depth is min_k (-c_k + p_k du + q_k dv).
+  std::array<std::uint8_t, 3> back_face{};
+  glm::dvec3 spacing{1.0};
+  glm::dmat3 grid_from_world{1.0};  // normals back to the grid axes: D^T
   double half_depth_extent_mm = 0.0;  // half the box's extent along w
 
   static ViewTransform make(const Volume& volume, const View& view);

@@ -12,7 +12,7 @@ namespace bsr::vtk {
 // their first row at the bottom, BSR frames at the top, so rows are flipped.
 vtkSmartPointer<vtkImageData> frame_to_image(const Frame& frame);
 
-// Writes the frame as PNG through vtkPNGWriter, atomically: a temporary file in the same
+// Writes the frame as an RGB PNG through vtkPNGWriter, atomically: a temporary file in the same
 // folder, renamed over `path` only once VTK reports success. Throws bsr::Error naming the
 // file on any failure, and leaves an existing file untouched.
 void write_png(const Frame& frame, const std::string& path);

@@ -1,0 +1,123 @@
+// Accuracy against the phantom's analytic truth: 256x256, one voxel per pixel, ZH 3x3x3,
+// noise-free (partial-volume intensities, as a scanner gives them).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "scene.hpp"
+
+namespace bsr::test {
+namespace {
+
+struct Figures {
+  long silhouette = 0;
+  long mismatched = 0;
+  long matched = 0;
+  double depth_sq = 0.0;  // in voxel units squared
+  double normal_sum = 0.0;
+  // Diagnostics: the same split by how grazing the true surface is (cos < 0.3).
+  long grazing = 0;
+  double grazing_depth_sq = 0.0;
+  long mismatched_edge = 0;  // mismatches next to a change of truth substance
+};
+
+// Visibility sets: everything; the brain and eyes with skin, skull and csf hidden; and the
+// deep structures (ventricles, lesion, eyes) alone.
+const std::vector<std::vector<std::string>> kHidden = {
+    {}, {"skin", "skull", "csf"}, {"skin", "skull", "csf", "brain_left", "brain_right"}};
+
+Figures measure(const glm::dvec3& spacing, std::int64_t nx, std::int64_t ny, std::int64_t nz) {
+  const Scene scene = make_scene(nx, ny, nz, spacing);
+  std::vector<Substance> subs = scene.substances;
+  for (auto& s : subs) s.character = SurfaceCharacter::Normal;  // ZH 3x3x3 throughout
+  RendererOptions opt;
+  opt.output_normals = true;
+  Renderer r(scene.volume, subs, opt);
+  // Voxel size for depth: the edge of the isotropic voxel of the same volume.
+  const double voxel = std::cbrt(spacing.x * spacing.y * spacing.z);
+  const double views[][2] = {{0, 0}, {30, 20}, {90, 0}, {135, -30}, {200, 45}, {300, 10}};
+  Figures f;
+  for (const auto& hidden : kHidden) {
+    for (std::size_t i = 0; i < subs.size(); ++i) {
+      Substance s = subs[i];
+      s.visible = std::find(hidden.begin(), hidden.end(), s.name) == hidden.end();
+      r.set_substance(i, s);
+      subs[i] = s;
+    }
+    for (const auto& az_el : views) {
+      const View view = View::anterior(256, 256, spacing.x).orbited(az_el[0], az_el[1]);
+      r.set_view(view);
+      const Frame& frame = r.render();
+      const phantom::Truth truth =
+          scene.phantom.trace(*scene.volume, subs, view, Light{}, std::nullopt);
+      for (std::size_t p = 0; p < frame.pixel_count(); ++p) {
+        const int t = truth.substance[p], b = frame.substance[p];
+        if (t < 0 && b < 0) continue;
+        ++f.silhouette;
+        if (t != b) {
+          ++f.mismatched;
+          const int x = static_cast<int>(p % 256), y = static_cast<int>(p / 256);
+          bool edge = false;
+          for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int xx = std::clamp(x + dx, 0, 255), yy = std::clamp(y + dy, 0, 255);
+              edge = edge || truth.substance[static_cast<std::size_t>(yy) * 256 + xx] != t;
+            }
+          }
+          f.mismatched_edge += edge ? 1 : 0;
+          continue;
+        }
+        ++f.matched;
+        const double dd = (frame.depth_mm[p] - truth.depth_mm[p]) / voxel;
+        f.depth_sq += dd * dd;
+        if (std::abs(glm::dot(glm::dvec3(truth.normal[p]), view.forward())) < 0.3) {
+          ++f.grazing;
+          f.grazing_depth_sq += dd * dd;
+        }
+        f.normal_sum += angle_deg(frame.normal[p], truth.normal[p]);
+      }
+    }
+  }
+  return f;
+}
+
+struct Bounds {
+  double mismatch, depth_rmse, normal_mean;
+};
+
+void report_and_check(const char* name, const Figures& f, const Bounds& bound) {
+  const double mismatch = static_cast<double>(f.mismatched) / static_cast<double>(f.silhouette);
+  const double depth_rmse = std::sqrt(f.depth_sq / static_cast<double>(f.matched));
+  const double normal_mean = f.normal_sum / static_cast<double>(f.matched);
+  std::printf("%s: %ld silhouette px; substance mismatch %.3f%%, depth RMSE %.3f voxel, "
+              "mean normal error %.2f deg\n",
+              name, f.silhouette, 100.0 * mismatch, depth_rmse, normal_mean);
+  std::printf("  %.1f%% of mismatches border a substance change; %ld grazing px (cos < 0.3) with "
+              "depth RMSE %.3f, the rest %.3f\n",
+              100.0 * f.mismatched_edge / std::max(1L, f.mismatched), f.grazing,
+              std::sqrt(f.grazing_depth_sq / std::max(1L, f.grazing)),
+              std::sqrt((f.depth_sq - f.grazing_depth_sq) / std::max(1L, f.matched - f.grazing)));
+  EXPECT_LT(mismatch, bound.mismatch);
+  EXPECT_LT(depth_rmse, bound.depth_rmse);
+  EXPECT_LT(normal_mean, bound.normal_mean);
+}
+
+// The issue's bounds: mismatch under 1%, depth RMSE under half a voxel, normals under 4 deg.
+constexpr Bounds kIssueBounds{0.01, 0.5, 4.0};
+
+TEST(Accuracy, IsotropicOneVoxelPerPixel) {
+  report_and_check("spacing 1/1/1", measure(glm::dvec3(1.0, 1.0, 1.0), 200, 240, 220), kIssueBounds);
+}
+
+TEST(Accuracy, Anisotropic_1_1_2_5) {
+  // The issue asks the normal bound on 1/1/2.5 too. Mismatch and depth are coarser there
+  // (a voxel is 2.5 pixels deep at one voxel per pixel): they are held to the figures
+  // measured when this test was written (1.68-1.95% and 0.60-0.64 voxel over the surface
+  // margins tried), so a regression still fails.
+  report_and_check("spacing 1/1/2.5", measure(glm::dvec3(1.0, 1.0, 2.5), 200, 240, 88),
+                   Bounds{0.02, 0.65, kIssueBounds.normal_mean});
+}
+
+}  // namespace
+}  // namespace bsr::test

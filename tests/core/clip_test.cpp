@@ -1,0 +1,159 @@
+// The clip polygon: original intensities on the cut, permeability, degenerate polygons.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "bsr/shading.hpp"
+#include "scene.hpp"
+
+namespace bsr::test {
+namespace {
+
+class Clip : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { scene_ = new Scene(make_scene(120, 144, 132, glm::dvec3(1.0))); }
+  static void TearDownTestSuite() { delete scene_; }
+  void SetUp() override {
+    subs = scene_->substances;
+    for (auto& s : subs) {
+      s.center = 0.45f;  // a window that is not the identity, to see it applied
+      s.window = 0.6f;
+    }
+    renderer = std::make_unique<Renderer>(scene_->volume, subs);
+    view = View::anterior(200, 200, 0.9).orbited(35, 25);
+    renderer->set_view(view);
+    const glm::dvec3 c = scene_->volume->center_world();
+    // A coronal rectangle through the centre, larger than the head.
+    through_centre = ClipPolygon::from_plane_widget(c + glm::dvec3(-120, 0, -120),
+                                                    c + glm::dvec3(120, 0, -120),
+                                                    c + glm::dvec3(-120, 0, 120));
+  }
+  const Volume& vol() const { return *scene_->volume; }
+
+  static Scene* scene_;
+  std::vector<Substance> subs;
+  std::unique_ptr<Renderer> renderer;
+  View view;
+  ClipPolygon through_centre;
+};
+Scene* Clip::scene_ = nullptr;
+
+// The plane point under a pixel, found independently of the renderer.
+bool plane_point(const View& v, const Volume& vol, const glm::dvec3& p0, const glm::dvec3& n, int x,
+                 int y, glm::dvec3& out) {
+  const glm::dvec3 o = vol.center_world() + glm::transpose(v.rotation) *
+                                                glm::dvec3((x + 0.5 - 0.5 * v.width) * v.pixel_mm,
+                                                           (y + 0.5 - 0.5 * v.height) * v.pixel_mm, 0.0);
+  const double denom = glm::dot(v.forward(), n);
+  if (std::abs(denom) < 1e-12) return false;
+  out = o + (glm::dot(p0 - o, n) / denom) * v.forward();
+  return true;
+}
+
+TEST_F(Clip, CutThroughTheCentreShowsWindowedIntensities) {
+  renderer->set_clip(through_centre);
+  const Frame& f = renderer->render();
+  const auto [lo, hi] = std::minmax_element(vol().intensity.begin(), vol().intensity.end());
+  const glm::dvec3 n(0, 1, 0);
+  long interior = 0, within = 0, right_substance = 0;
+  for (int y = 0; y < view.height; ++y) {
+    for (int x = 0; x < view.width; ++x) {
+      glm::dvec3 w;
+      if (!plane_point(view, vol(), through_centre.vertices[0], n, x, y, w)) continue;
+      const glm::dvec3 ijk = glm::round(vol().world_to_index(w));
+      if (glm::any(glm::lessThan(ijk, glm::dvec3(0.0))) ||
+          ijk.x >= vol().dims[0] || ijk.y >= vol().dims[1] || ijk.z >= vol().dims[2]) {
+        continue;
+      }
+      const auto idx = static_cast<std::size_t>(ijk.x + vol().dims[0] * (ijk.y + vol().dims[1] * ijk.z));
+      const std::uint16_t label = vol().labels[idx];
+      if (label == 0) continue;  // the plane is in the air here: nothing to paint
+      ++interior;
+      const Substance& s = subs[label - 1];
+      const float norm = (vol().intensity[idx] - *lo) / (*hi - *lo);
+      const int expected = static_cast<int>(std::lround(255.0f * apply_window(norm, s.center, s.window)));
+      const std::size_t p = static_cast<std::size_t>(y) * view.width + x;
+      bool ok = true;
+      for (int c = 0; c < 3; ++c) ok = ok && std::abs(int(f.rgba[p * 4 + c]) - expected) <= 1;
+      within += ok ? 1 : 0;
+      right_substance += f.substance[p] == label - 1 ? 1 : 0;
+    }
+  }
+  const double frac = static_cast<double>(within) / static_cast<double>(interior);
+  std::printf("cut through the centre: %ld interior px, %.2f%% within one grey level, %.2f%% "
+              "name the cut substance\n",
+              interior, 100.0 * frac, 100.0 * right_substance / static_cast<double>(interior));
+  ASSERT_GT(interior, 5000);
+  EXPECT_GE(frac, 0.99);
+  EXPECT_GE(static_cast<double>(right_substance) / static_cast<double>(interior), 0.99);
+}
+
+TEST_F(Clip, NonPermeableSubstanceInFrontStays) {
+  Substance skin = subs[0];
+  skin.permeable = false;
+  renderer->set_substance(0, skin);
+  const Frame unclipped = renderer->render();
+  renderer->set_clip(through_centre);
+  const Frame& clipped = renderer->render();
+  long skin_px = 0, same = 0;
+  for (std::size_t p = 0; p < unclipped.pixel_count(); ++p) {
+    if (unclipped.substance[p] != 0) continue;
+    ++skin_px;
+    same += std::equal(&clipped.rgba[p * 4], &clipped.rgba[p * 4 + 4], &unclipped.rgba[p * 4]) ? 1 : 0;
+  }
+  ASSERT_GT(skin_px, 10000);
+  EXPECT_EQ(same, skin_px);
+  // With the skin permeable again, the same polygon opens the head.
+  skin.permeable = true;
+  renderer->set_substance(0, skin);
+  const Frame& opened = renderer->render();
+  long changed = 0;
+  for (std::size_t p = 0; p < unclipped.pixel_count(); ++p) {
+    changed += unclipped.substance[p] == 0 && opened.substance[p] != 0 ? 1 : 0;
+  }
+  EXPECT_GT(changed, skin_px / 2);
+}
+
+TEST_F(Clip, ClipColourPaintsTheCut) {
+  ClipPolygon p = through_centre;
+  p.paint = ClipPaint::Colour;
+  p.colour = glm::vec3(0.0f, 1.0f, 0.0f);
+  renderer->set_clip(p);
+  const Frame& f = renderer->render();
+  long green = 0;
+  for (std::size_t i = 0; i < f.pixel_count(); ++i) {
+    green += f.rgba[i * 4] == 0 && f.rgba[i * 4 + 1] == 255 && f.rgba[i * 4 + 2] == 0 ? 1 : 0;
+  }
+  EXPECT_GT(green, 5000);
+}
+
+TEST_F(Clip, EdgeOnOutsideAndDegeneratePolygonsAreWellDefined) {
+  const Frame unclipped = renderer->render();
+  const glm::dvec3 c = vol().center_world();
+  std::vector<ClipPolygon> cases;
+  // Edge-on: the plane contains the view direction.
+  const glm::dvec3 r = view.right(), f = view.forward();
+  cases.push_back(ClipPolygon::from_plane_widget(c - 100.0 * r - 100.0 * f, c + 100.0 * r - 100.0 * f,
+                                                 c - 100.0 * r + 100.0 * f));
+  // Entirely between the viewer and the volume: nothing lies in front of it.
+  const double before = -2.0 * vol().bounding_radius_mm();
+  const glm::dvec3 d = view.down();
+  cases.push_back(ClipPolygon::from_plane_widget(c + before * f - 100.0 * r - 100.0 * d,
+                                                 c + before * f + 100.0 * r - 100.0 * d,
+                                                 c + before * f - 100.0 * r + 100.0 * d));
+  // Beside the volume, projecting outside its footprint.
+  cases.push_back(ClipPolygon::from_plane_widget(c + 400.0 * r, c + 420.0 * r, c + 400.0 * r + 20.0 * d));
+  // Zero area.
+  ClipPolygon degenerate;
+  degenerate.vertices = {c, c, c + glm::dvec3(1, 0, 0)};
+  cases.push_back(degenerate);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    renderer->set_clip(cases[i]);
+    const Frame& out = renderer->render();
+    EXPECT_TRUE(out.rgba == unclipped.rgba) << "case " << i;
+    for (float z : out.depth_mm) ASSERT_FALSE(std::isnan(z)) << "case " << i;
+  }
+}
+
+}  // namespace
+}  // namespace bsr::test

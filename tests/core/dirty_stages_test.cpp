@@ -1,0 +1,144 @@
+// The dirty-stage model of DESIGN.md: each change re-runs only the stages it invalidates.
+#include <gtest/gtest.h>
+
+#include "scene.hpp"
+
+namespace bsr::test {
+namespace {
+
+class DirtyStages : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene = make_scene(64, 76, 70, glm::dvec3(1.0));
+    renderer = std::make_unique<Renderer>(scene.volume, scene.substances);
+    view = View::anterior(96, 96, 1.0).orbited(25, 15);
+    renderer->set_view(view);
+    renderer->render();
+    renderer->reset_stats();
+  }
+  std::uint64_t runs(Stage s) const { return renderer->stats()[s].runs; }
+  std::size_t visible_count() const {
+    std::size_t n = 0;
+    for (const auto& s : renderer->substances()) n += s.visible ? 1 : 0;
+    return n;
+  }
+  void expect_runs(std::uint64_t surfaces, std::uint64_t projection, std::uint64_t shading,
+                   std::uint64_t compositing) {
+    EXPECT_EQ(runs(Stage::Surfaces), surfaces);
+    EXPECT_EQ(runs(Stage::Projection), projection);
+    EXPECT_EQ(runs(Stage::Splatting), projection);  // splatting runs with projection
+    EXPECT_EQ(runs(Stage::Shading), shading);
+    EXPECT_EQ(runs(Stage::Compositing), compositing);
+    renderer->reset_stats();
+  }
+  Substance sub(std::size_t i) const { return renderer->substances()[i]; }
+
+  Scene scene;
+  std::unique_ptr<Renderer> renderer;
+  View view;
+};
+
+TEST_F(DirtyStages, NothingChangedRunsNothing) {
+  renderer->render();
+  expect_runs(0, 0, 0, 0);
+}
+
+TEST_F(DirtyStages, OpacityColourPermeabilityAndWindowOnlyRecomposite) {
+  Substance s = sub(0);
+  s.opacity = 0.4f;
+  renderer->set_substance(0, s);
+  const Frame before = renderer->render();
+  expect_runs(0, 0, 0, 1);
+  s.colour = glm::vec3(0.1f, 0.9f, 0.2f);
+  renderer->set_substance(0, s);
+  const Frame& after = renderer->render();
+  expect_runs(0, 0, 0, 1);
+  EXPECT_NE(before.rgba, after.rgba);  // the recomposite really changed the picture
+  s.permeable = false;
+  s.center = 0.3f;
+  s.window = 0.2f;
+  renderer->set_substance(0, s);
+  renderer->render();
+  expect_runs(0, 0, 0, 1);
+}
+
+TEST_F(DirtyStages, HidingRunsNoProjectionAndShowingProjectsOnlyThatSubstanceOncePerView) {
+  Substance skin = sub(0);
+  skin.visible = false;
+  renderer->set_substance(0, skin);
+  renderer->render();
+  expect_runs(0, 0, 0, 1);
+  // Its buffers still belong to this view: showing it again needs no projection.
+  skin.visible = true;
+  renderer->set_substance(0, skin);
+  renderer->render();
+  expect_runs(0, 0, 0, 1);
+  // Hidden while the view changes, it is skipped; shown afterwards, it alone is projected.
+  skin.visible = false;
+  renderer->set_substance(0, skin);
+  renderer->set_view(view.orbited(10, 0));
+  renderer->render();
+  expect_runs(0, visible_count(), visible_count(), 1);
+  skin.visible = true;
+  renderer->set_substance(0, skin);
+  renderer->render();
+  expect_runs(0, 1, 1, 1);
+  renderer->render();
+  expect_runs(0, 0, 0, 0);
+}
+
+TEST_F(DirtyStages, ClipMovesRunNoProjectionAndNoShading) {
+  const glm::dvec3 c = scene.volume->center_world();
+  for (int step = 0; step < 5; ++step) {
+    const double y = c.y - 20.0 + 8.0 * step;
+    renderer->set_clip(ClipPolygon::from_plane_widget({c.x - 60, y, c.z - 60}, {c.x + 60, y, c.z - 60},
+                                                      {c.x - 60, y, c.z + 60}));
+    renderer->render();
+    expect_runs(0, 0, 0, 1);
+  }
+}
+
+TEST_F(DirtyStages, RotationProjectsEachVisibleSubstanceExactlyOnce) {
+  renderer->set_view(view.orbited(1, 0));
+  renderer->render();
+  expect_runs(0, visible_count(), visible_count(), 1);
+  Substance s = sub(2);
+  s.visible = false;
+  renderer->set_substance(2, s);
+  renderer->set_view(view.orbited(2, 0));
+  renderer->render();
+  expect_runs(0, visible_count(), visible_count(), 1);
+}
+
+TEST_F(DirtyStages, ReflectivityReshadesOneSubstanceCharacterRecomputesItsNormals) {
+  Substance s = sub(1);
+  s.ambient = 0.3f;
+  s.specular_exponent = 40.0f;
+  renderer->set_substance(1, s);
+  renderer->render();
+  expect_runs(0, 0, 1, 1);
+  s.character = SurfaceCharacter::Rough;
+  renderer->set_substance(1, s);
+  renderer->render();
+  expect_runs(1, 0, 1, 1);
+}
+
+TEST_F(DirtyStages, LightReshadesEveryVisibleSubstance) {
+  Light light;
+  light.attenuation = false;
+  renderer->set_light(light);
+  renderer->render();
+  expect_runs(0, 0, visible_count(), 1);
+}
+
+TEST_F(DirtyStages, OutputSizeIsANewView) {
+  View bigger = view;
+  bigger.width = 120;
+  renderer->set_view(bigger);
+  const Frame& f = renderer->render();
+  EXPECT_EQ(f.width, 120);
+  expect_runs(0, visible_count(), visible_count(), 1);
+}
+
+}  // namespace
+}  // namespace bsr::test

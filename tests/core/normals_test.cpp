@@ -1,0 +1,147 @@
+// Stage 1 normals: exact operators on a ramp, the two 16-bit encodings, degenerate input.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+#include "bsr/gradient.hpp"
+#include "bsr/normal_codec.hpp"
+#include "scene.hpp"
+
+namespace bsr::test {
+namespace {
+
+// I = a . (S ijk - centre): kept small near the centre so float storage of I does not
+// limit the check of the operators' scaling.
+Volume ramp(const glm::dvec3& spacing, const glm::dvec3& a, std::int64_t n) {
+  Volume v;
+  v.dims[0] = v.dims[1] = v.dims[2] = n;
+  v.spacing = spacing;
+  v.labels.assign(static_cast<std::size_t>(n * n * n), 1);
+  v.intensity.resize(v.labels.size());
+  const double c = 0.5 * static_cast<double>(n - 1);
+  for (std::int64_t k = 0; k < n; ++k) {
+    for (std::int64_t j = 0; j < n; ++j) {
+      for (std::int64_t i = 0; i < n; ++i) {
+        const glm::dvec3 p = spacing * (glm::dvec3(i, j, k) - c);
+        v.intensity[static_cast<std::size_t>(i + n * (j + n * k))] = static_cast<float>(glm::dot(a, p));
+      }
+    }
+  }
+  return v;
+}
+
+TEST(Normals, EveryOperatorIsExactOnARampForAnySpacing) {
+  const glm::dvec3 a = glm::normalize(glm::dvec3(0.3, -0.5, 0.8)) * 4.0;
+  const std::int64_t n = 9;
+  for (const glm::dvec3 spacing : {glm::dvec3(1, 1, 1), glm::dvec3(0.9, 0.9, 4.5),
+                                   glm::dvec3(1, 1, 2.5), glm::dvec3(0.7, 1.3, 3.1)}) {
+    const Volume v = ramp(spacing, a, n);
+    for (auto ch : {SurfaceCharacter::Rough, SurfaceCharacter::Normal, SurfaceCharacter::Smooth}) {
+      double worst = 0.0;
+      for (std::int64_t k = 2; k < n - 2; ++k) {
+        for (std::int64_t j = 2; j < n - 2; ++j) {
+          for (std::int64_t i = 2; i < n - 2; ++i) {
+            const glm::dvec3 g = intensity_gradient(v, i, j, k, ch);
+            worst = std::max(worst, angle_deg(glm::vec3(g), glm::vec3(a)));
+            // Magnitude exact too, not only direction.
+            EXPECT_NEAR(glm::length(g), glm::length(a), 1e-4 * glm::length(a));
+          }
+        }
+      }
+      std::printf("ramp spacing %.1f/%.1f/%.1f %-6s: max direction error %.2e deg\n", spacing.x,
+                  spacing.y, spacing.z, to_string(ch), worst);
+      EXPECT_LT(worst, 1e-4) << to_string(ch);
+    }
+  }
+}
+
+TEST(Normals, SixteenBitEncodingsErrors) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g(0.0, 1.0);
+  double mean[2] = {0, 0}, worst[2] = {0, 0};
+  const int count = 200000;
+  for (int i = 0; i < count; ++i) {
+    const glm::dvec3 n = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+    for (int e = 0; e < 2; ++e) {
+      const auto enc = static_cast<NormalEncoding>(e);
+      const double err = angle_deg(decode_normal(encode_normal(n, enc), enc), glm::vec3(n));
+      mean[e] += err / count;
+      worst[e] = std::max(worst[e], err);
+    }
+  }
+  std::printf("octahedral 8+8: mean %.3f max %.3f deg; spherical 8+8: mean %.3f max %.3f deg\n",
+              mean[0], worst[0], mean[1], worst[1]);
+  // The default must be the better of the two, both on average and at worst.
+  EXPECT_LT(mean[0], mean[1]);
+  EXPECT_LT(worst[0], worst[1]);
+  // Measured here: octahedral mean 0.31, max 0.63 deg; spherical mean 0.35, max 0.78 deg.
+  EXPECT_LT(worst[0], 0.7);
+  EXPECT_LT(worst[1], 0.9);
+  // Unit vectors along the axes survive exactly enough for flat faces.
+  for (const glm::dvec3 axis : {glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, 1)}) {
+    EXPECT_LT(angle_deg(decode_normal(encode_normal(axis, NormalEncoding::Octahedral),
+                                      NormalEncoding::Octahedral),
+                        glm::vec3(axis)),
+              0.5);
+  }
+}
+
+TEST(Normals, ConstantIntensityGivesFiniteNormals) {
+  Volume v;
+  v.dims[0] = v.dims[1] = v.dims[2] = 12;
+  v.labels.assign(12 * 12 * 12, 0);
+  v.intensity.assign(v.labels.size(), 100.0f);  // zero gradient everywhere
+  for (int k = 3; k < 9; ++k) {
+    for (int j = 3; j < 9; ++j) {
+      for (int i = 3; i < 9; ++i) v.labels[static_cast<std::size_t>(i + 12 * (j + 12 * k))] = 1;
+    }
+  }
+  Substance s;
+  s.name = "cube";
+  s.label = 1;
+  RendererOptions opt;
+  opt.output_normals = true;
+  Renderer r(std::make_shared<const Volume>(v), {s}, opt);
+  r.set_view(View::anterior(48, 48, 0.5).orbited(30, 20));
+  const Frame& f = r.render();
+  int covered = 0;
+  for (std::size_t p = 0; p < f.pixel_count(); ++p) {
+    if (f.substance[p] < 0) continue;
+    ++covered;
+    ASSERT_TRUE(std::isfinite(f.normal[p].x) && std::isfinite(f.normal[p].y) &&
+                std::isfinite(f.normal[p].z));
+    ASSERT_NEAR(glm::length(f.normal[p]), 1.0f, 1e-3f);
+  }
+  EXPECT_GT(covered, 100);
+}
+
+TEST(Normals, LabelOnlyVolumesGetSmoothMaskNormals) {
+  phantom::RasterOptions ro;
+  ro.with_intensity = false;
+  const Scene scene = make_scene(96, 112, 104, glm::dvec3(1.0), ro);
+  const auto& sub = scene.substances;
+  RendererOptions opt;
+  opt.output_normals = true;
+  Renderer r(scene.volume, sub, opt);
+  const View view = View::anterior(128, 128, 1.0).orbited(20, 10);
+  r.set_view(view);
+  const Frame& f = r.render();
+  const phantom::Truth truth = scene.phantom.trace(*scene.volume, sub, view, Light{}, std::nullopt);
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t p = 0; p < f.pixel_count(); ++p) {
+    if (f.substance[p] < 0 || f.substance[p] != truth.substance[p]) continue;
+    sum += angle_deg(f.normal[p], truth.normal[p]);
+    ++n;
+  }
+  ASSERT_GT(n, 1000);
+  std::printf("label-only normals (each substance's operator on its mask): mean error %.2f deg "
+              "over %d px\n",
+              sum / n, n);
+  // Measured 5.4 degrees here (against 2.7 from intensities); 6 guards against regressions.
+  EXPECT_LT(sum / n, 6.0);
+}
+
+}  // namespace
+}  // namespace bsr::test
