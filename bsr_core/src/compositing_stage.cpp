@@ -65,8 +65,9 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
   const std::int64_t nx = in.volume->dims[0], ny = in.volume->dims[1];
   const std::uint16_t* labels = in.volume->labels.data();
   const auto& lut = *in.label_to_substance;
-  const bool has_intensity = in.normalised_intensity && !in.normalised_intensity->empty();
-  const float* inorm = has_intensity ? in.normalised_intensity->data() : nullptr;
+  const bool has_intensity = in.volume->has_intensity();
+  const float* intensity = has_intensity ? in.volume->intensity.data() : nullptr;
+  const float imin = in.intensity_min, iscale = in.intensity_scale;
   const bool paint_colour = in.clip_paint && in.clip_paint->paint == ClipPaint::Colour;
   const glm::vec3 clip_colour = in.clip_paint ? in.clip_paint->colour : glm::vec3(1.0f);
   const glm::vec3 forward(glm::dvec3(vt.rotation[0][2], vt.rotation[1][2], vt.rotation[2][2]));
@@ -145,7 +146,8 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
             if (paint_colour) {
               c = clip_colour;
             } else if (has_intensity) {
-              const float g = apply_window(inorm[clip_voxel], cs.center, cs.window);
+              const float norm = (intensity[clip_voxel] - imin) * iscale;
+              const float g = apply_window(norm, cs.center, cs.window);
               c = glm::vec3(g);
             } else {
               c = cs.colour;  // label-only: no I(p) to show, the substance's own colour

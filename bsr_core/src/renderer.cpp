@@ -49,7 +49,8 @@ struct Renderer::Impl {
   std::vector<SurfaceSet> surfaces;  // stage 1 output, indexed like substances
   std::vector<SubstanceBuffer> buffers;
   std::vector<std::uint16_t> label_to_substance;
-  std::vector<float> normalised_intensity;
+  float intensity_min = 0.0f;
+  float intensity_scale = 1.0f;  // normalised = (I - intensity_min) * intensity_scale
 
   View view;
   std::uint64_t view_version = 1;
@@ -121,10 +122,9 @@ Renderer::Renderer(std::shared_ptr<const Volume> volume, std::vector<Substance> 
       throw Error("renderer: the intensities contain NaN or infinity");
     }
     const float range = imax - imin;
-    m.normalised_intensity.resize(volume->intensity.size());
-    for (std::size_t i = 0; i < volume->intensity.size(); ++i) {
-      m.normalised_intensity[i] = range > 0.0f ? (volume->intensity[i] - imin) / range : 0.5f;
-    }
+    // A constant image maps to mid-grey: (I - (min - range'/2)) / range' with range' = 1.
+    m.intensity_min = range > 0.0f ? imin : imin - 0.5f;
+    m.intensity_scale = range > 0.0f ? 1.0f / range : 1.0f;
   }
   m.volume = std::move(volume);
   m.options = options;
@@ -294,7 +294,8 @@ void Renderer::Impl::run_composite() {
   in.surfaces = &surfaces;
   in.buffers = &buffers;
   in.label_to_substance = &label_to_substance;
-  in.normalised_intensity = &normalised_intensity;
+  in.intensity_min = intensity_min;
+  in.intensity_scale = intensity_scale;
   in.clip = &clip_raster;
   in.clip_paint = clip;
   in.vt = &vt;
@@ -356,9 +357,9 @@ glm::vec3 Renderer::stored_normal(std::size_t substance, std::int64_t voxel) con
 
 float Renderer::normalised_intensity(std::int64_t voxel) const {
   const Impl& m = *impl_;
-  if (m.normalised_intensity.empty()) throw Error("renderer: the volume has no intensities");
+  if (!m.volume->has_intensity()) throw Error("renderer: the volume has no intensities");
   if (voxel < 0 || voxel >= m.volume->voxel_count()) throw Error("renderer: voxel out of range");
-  return m.normalised_intensity[static_cast<std::size_t>(voxel)];
+  return (m.volume->intensity[static_cast<std::size_t>(voxel)] - m.intensity_min) * m.intensity_scale;
 }
 
 }  // namespace bsr

@@ -1,6 +1,5 @@
 // Stage 3: splatting each projected voxel's footprint into its substance's z-buffer.
 #include <algorithm>
-#include <atomic>
 #include <cassert>
 #include <cmath>
 
@@ -10,12 +9,123 @@ namespace bsr::detail {
 
 namespace {
 
-// Deterministic under any thread interleaving: min is commutative, and the key orders by
-// depth first and surface-list index (so voxel index) second.
-inline void atomic_min(std::uint64_t& slot, std::uint64_t key) {
-  std::atomic_ref<std::uint64_t> ref(slot);
-  std::uint64_t cur = ref.load(std::memory_order_relaxed);
-  while (key < cur && !ref.compare_exchange_weak(cur, key, std::memory_order_relaxed)) {
+struct SplatContext {
+  const ProjectedVoxel* projected;
+  const std::uint32_t* chunk_counts;
+  std::size_t chunks, chunk;
+  const FootprintTable* footprint;
+  const SurfaceSet* set;
+  const glm::vec3* normal_lut;
+  std::uint64_t* keys;
+  int x0, y0, bw, bh;
+  // The box's three front-face planes (entry) and, by its symmetry, back-face planes (exit):
+  // entry(du, dv) = max_k (c_k + p_k du + q_k dv), exit = min_k (-c_k + p_k du + q_k dv).
+  float pc[3], pp[3], pq[3];
+  std::uint8_t back[3];
+  float half_depth, pixel_mm, margin_mm;
+  glm::mat3 to_view, to_grid;
+  glm::vec3 spacing;
+};
+
+// Splats every projected voxel's footprint rows within [band_lo, band_hi) of the buffer.
+template <bool Surface>
+void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
+  const int phases = ctx.footprint->phases();
+  const int x0 = ctx.x0, y0 = ctx.y0, bw = ctx.bw;
+  const float pc[3] = {ctx.pc[0], ctx.pc[1], ctx.pc[2]};
+  const float pp[3] = {ctx.pp[0], ctx.pp[1], ctx.pp[2]};
+  const float pq[3] = {ctx.pq[0], ctx.pq[1], ctx.pq[2]};
+  const std::uint8_t back[3] = {ctx.back[0], ctx.back[1], ctx.back[2]};
+  const float half_depth = ctx.half_depth, r = ctx.pixel_mm, margin_mm = ctx.margin_mm;
+  const glm::mat3 to_view = ctx.to_view, to_grid = ctx.to_grid;
+  const glm::vec3 spacing = ctx.spacing;
+  const FootprintTable& footprint = *ctx.footprint;
+  const SurfaceSet& set = *ctx.set;
+  std::uint64_t* const keys = ctx.keys;
+  const std::size_t chunks = ctx.chunks, chunk = ctx.chunk;
+  const ProjectedVoxel* const projected = ctx.projected;
+  const std::uint32_t* const chunk_counts = ctx.chunk_counts;
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const ProjectedVoxel* src = projected + c * chunk;
+    const std::uint32_t count = chunk_counts[c];
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const ProjectedVoxel& pv = src[i];
+      const float fu_floor = std::floor(pv.u);
+      const float fv_floor = std::floor(pv.v);
+      const int iu = static_cast<int>(fu_floor);
+      const int iv = static_cast<int>(fv_floor);
+      const int pu = std::min(phases - 1, static_cast<int>((pv.u - fu_floor) * phases));
+      const int pvp = std::min(phases - 1, static_cast<int>((pv.v - fv_floor) * phases));
+      const int phase = pvp * phases + pu;
+      const auto* first = footprint.begin(phase);
+      const auto* last = footprint.end(phase);
+      if (first == last) continue;
+      // Spans are in row order: the footprint's rows are [first->dy, (last - 1)->dy].
+      if (iv + (last - 1)->dy - y0 < band_lo || iv + first->dy - y0 >= band_hi) continue;
+      // The voxel's surface plane in view space, n . x <= delta (x in mm from the centre),
+      // met by the pixel's ray at depth (delta - a) / n_w with a = (n_u du + n_v dv) r_V.
+      float nu = 0.0f, nv = 0.0f, inv_nw = 0.0f, delta = 0.0f;
+      int plane_kind = 0;  // 0 faces the viewer, 1 faces away, 2 edge-on
+      std::uint8_t faces = 0;
+      if constexpr (Surface) {
+        const glm::vec3 nw = ctx.normal_lut[set.normal[pv.index]];
+        const glm::vec3 n = to_view * nw;
+        const glm::vec3 ng = to_grid * nw;
+        const float width =
+            std::abs(ng.x) * spacing.x + std::abs(ng.y) * spacing.y + std::abs(ng.z) * spacing.z;
+        delta = static_cast<float>(set.offset[pv.index]) * (1.0f / 254.0f) * width;
+        nu = n.x * r;
+        nv = n.y * r;
+        plane_kind = n.z < -1e-6f ? 0 : (n.z > 1e-6f ? 1 : 2);
+        inv_nw = plane_kind == 2 ? 0.0f : 1.0f / n.z;
+        faces = set.faces[pv.index];
+      }
+      const std::uint32_t index = pv.index;
+      for (const auto* s = first; s != last; ++s) {
+        const int y = iv + s->dy - y0;
+        if (y < band_lo || y >= band_hi) continue;
+        const int xa = std::max(0, iu + s->x0 - x0);
+        const int xb = std::min(bw - 1, iu + s->x1 - x0);
+        const float dv = static_cast<float>(y + y0) + 0.5f - pv.v;
+        const float e0 = pc[0] + pq[0] * dv, e1 = pc[1] + pq[1] * dv, e2 = pc[2] + pq[2] * dv;
+        const float x0r = -pc[0] + pq[0] * dv, x1r = -pc[1] + pq[1] * dv, x2r = -pc[2] + pq[2] * dv;
+        const float arow = nv * dv;
+        std::uint64_t* row = keys + static_cast<std::size_t>(y) * bw;
+        for (int x = xa; x <= xb; ++x) {
+          const float du = static_cast<float>(x + x0) + 0.5f - pv.u;
+          // Depth where the ray enters the voxel box: the union of a substance's boxes
+          // then has its exact front surface in the buffer, not a voxel-centre staircase.
+          float dw = std::max({e0 + pp[0] * du, e1 + pp[1] * du, e2 + pp[2] * du});
+          dw = std::clamp(dw, -half_depth, half_depth);
+          if constexpr (Surface) {
+            const float ex0 = x0r + pp[0] * du, ex1 = x1r + pp[1] * du, ex2 = x2r + pp[2] * du;
+            const float exit = std::clamp(std::min({ex0, ex1, ex2}), dw, half_depth);
+            const float a = nu * du + arow;
+            bool outside;  // the ray misses the surface's inside within this box
+            float enter = dw;
+            if (plane_kind == 0) {
+              enter = (delta - a) * inv_nw;
+              outside = (delta + margin_mm - a) * inv_nw > exit;
+            } else if (plane_kind == 1) {
+              outside = (delta + margin_mm - a) * inv_nw < dw;
+            } else {
+              outside = a > delta + margin_mm;
+            }
+            if (outside) {
+              // Dropped only where the ray then leaves the substance (an open face): behind
+              // a closed face the same substance continues, maybe in a voxel never projected.
+              const std::uint8_t leaving =
+                  ex0 <= ex1 ? (ex0 <= ex2 ? back[0] : back[2]) : (ex1 <= ex2 ? back[1] : back[2]);
+              if ((faces & leaving) != 0) continue;
+            }
+            dw = std::clamp(enter, dw, exit);
+          }
+          const std::uint64_t key =
+              (static_cast<std::uint64_t>(ordered_bits(pv.w + dw)) << 32) | index;
+          row[x] = std::min(row[x], key);  // branch-free: the comparison is unpredictable
+        }
+      }
+    }
   }
 }
 
@@ -34,10 +144,14 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
     buffer.shade.clear();
     return;
   }
-  const int x0 = std::max(0, static_cast<int>(std::floor(extent.u_min - footprint.half_width())) - 1);
-  const int y0 = std::max(0, static_cast<int>(std::floor(extent.v_min - footprint.half_height())) - 1);
-  const int x1 = std::min(vt.width, static_cast<int>(std::ceil(extent.u_max + footprint.half_width())) + 2);
-  const int y1 = std::min(vt.height, static_cast<int>(std::ceil(extent.v_max + footprint.half_height())) + 2);
+  const int x0 =
+      std::max(0, static_cast<int>(std::floor(extent.u_min - footprint.half_width())) - 1);
+  const int y0 =
+      std::max(0, static_cast<int>(std::floor(extent.v_min - footprint.half_height())) - 1);
+  const int x1 =
+      std::min(vt.width, static_cast<int>(std::ceil(extent.u_max + footprint.half_width())) + 2);
+  const int y1 =
+      std::min(vt.height, static_cast<int>(std::ceil(extent.v_max + footprint.half_height())) + 2);
   buffer.x0 = x0;
   buffer.y0 = y0;
   buffer.w = std::max(0, x1 - x0);
@@ -47,108 +161,57 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
   buffer.shade.resize(area);
   if (area == 0) return;
 
-  const int phases = footprint.phases();
-  const int bw = buffer.w, bh = buffer.h;
-  const std::size_t chunks = chunk_counts.size();
-  std::uint64_t* keys = buffer.key.data();
-  const int planes = vt.front_plane_count;
-  const glm::dvec3 pl0 = vt.front_planes[0], pl1 = vt.front_planes[1], pl2 = vt.front_planes[2];
-  const double half_depth = vt.half_depth_extent_mm;
+  SplatContext ctx;
+  ctx.projected = projected.data();
+  ctx.chunk_counts = chunk_counts.data();
+  ctx.chunks = chunk_counts.size();
+  ctx.chunk = chunk;
+  ctx.footprint = &footprint;
+  ctx.set = &set;
+  ctx.normal_lut = options.normal_lut;
+  ctx.keys = buffer.key.data();
+  ctx.x0 = x0;
+  ctx.y0 = y0;
+  ctx.bw = buffer.w;
+  ctx.bh = buffer.h;
+  for (int k = 0; k < 3; ++k) {
+    if (k < vt.front_plane_count) {
+      ctx.pc[k] = static_cast<float>(vt.front_planes[static_cast<std::size_t>(k)].x);
+      ctx.pp[k] = static_cast<float>(vt.front_planes[static_cast<std::size_t>(k)].y);
+      ctx.pq[k] = static_cast<float>(vt.front_planes[static_cast<std::size_t>(k)].z);
+      ctx.back[k] = vt.back_face[static_cast<std::size_t>(k)];
+    } else {
+      // Edge-on faces get planes that never win, so the kernel has no branches on count.
+      ctx.pc[k] = -1e30f;
+      ctx.pp[k] = ctx.pq[k] = 0.0f;
+      ctx.back[k] = 0;
+    }
+  }
+  ctx.half_depth = static_cast<float>(vt.half_depth_extent_mm);
+  ctx.pixel_mm = static_cast<float>(vt.pixel_mm);
+  ctx.margin_mm = static_cast<float>(options.margin_px * vt.pixel_mm);
+  ctx.to_view = glm::mat3(vt.rotation);
+  ctx.to_grid = glm::mat3(vt.grid_from_world);
+  ctx.spacing = glm::vec3(vt.spacing);
+  assert(!options.surface || options.normal_lut != nullptr);
 
-  const bool surface = options.surface;
-  const glm::dvec3 ex0(-pl0.x, pl0.y, pl0.z), ex1(-pl1.x, pl1.y, pl1.z), ex2(-pl2.x, pl2.y, pl2.z);
-  const std::uint8_t back0 = vt.back_face[0], back1 = vt.back_face[1], back2 = vt.back_face[2];
-  const double r = vt.pixel_mm;
-  const double margin_mm = options.margin_px * r;
-  const glm::mat3 to_view(vt.rotation);
-  const glm::mat3 to_grid(vt.grid_from_world);
-  const glm::vec3 spacing(vt.spacing);
-  assert(!surface || options.normal_lut != nullptr);
-
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    const ProjectedVoxel* src = projected.data() + c * chunk;
-    const std::uint32_t count = chunk_counts[c];
-    for (std::uint32_t i = 0; i < count; ++i) {
-      const ProjectedVoxel& pv = src[i];
-      const double fu_floor = std::floor(static_cast<double>(pv.u));
-      const double fv_floor = std::floor(static_cast<double>(pv.v));
-      const int iu = static_cast<int>(fu_floor);
-      const int iv = static_cast<int>(fv_floor);
-      const int pu = std::min(phases - 1, static_cast<int>((pv.u - fu_floor) * phases));
-      const int pvp = std::min(phases - 1, static_cast<int>((pv.v - fv_floor) * phases));
-      const int phase = pvp * phases + pu;
-      // The voxel's surface plane in view space: n . x <= delta (x in mm from the centre).
-      glm::vec3 nv(0.0f);
-      double delta = 0.0;
-      std::uint8_t faces = 0;
-      if (surface) {
-        const glm::vec3 nw = options.normal_lut[set.normal[pv.index]];
-        nv = to_view * nw;
-        const glm::vec3 ng = to_grid * nw;
-        const double width = std::abs(ng.x) * spacing.x + std::abs(ng.y) * spacing.y +
-                             std::abs(ng.z) * spacing.z;
-        delta = set.offset[pv.index] * (1.0 / 254.0) * width;
-        faces = set.faces[pv.index];
-      }
-      for (const auto* s = footprint.begin(phase); s != footprint.end(phase); ++s) {
-        const int y = iv + s->dy - y0;
-        if (y < 0 || y >= bh) continue;
-        const int xa = std::max(0, iu + s->x0 - x0);
-        const int xb = std::min(bw - 1, iu + s->x1 - x0);
-        const double dv = (y + y0) + 0.5 - pv.v;
-        for (int x = xa; x <= xb; ++x) {
-          const double du = (x + x0) + 0.5 - pv.u;
-          // Depth where the pixel's ray enters the voxel box: the union of the substance's
-          // boxes then has its exact front surface in the buffer, not a voxel-centre staircase.
-          double dw = pl0.x + pl0.y * du + pl0.z * dv;
-          if (planes > 1) dw = std::max(dw, pl1.x + pl1.y * du + pl1.z * dv);
-          if (planes > 2) dw = std::max(dw, pl2.x + pl2.y * du + pl2.z * dv);
-          dw = std::clamp(dw, -half_depth, half_depth);
-          if (surface) {
-            // Where the ray leaves the box, and through which face.
-            double exit = ex0.x + ex0.y * du + ex0.z * dv;
-            std::uint8_t back = back0;
-            if (planes > 1) {
-              const double e1 = ex1.x + ex1.y * du + ex1.z * dv;
-              if (e1 < exit) {
-                exit = e1;
-                back = back1;
-              }
-            }
-            if (planes > 2) {
-              const double e2 = ex2.x + ex2.y * du + ex2.z * dv;
-              if (e2 < exit) {
-                exit = e2;
-                back = back2;
-              }
-            }
-            exit = std::clamp(exit, dw, half_depth);
-            const double a = (nv.x * du + nv.y * dv) * r;
-            bool outside;  // the ray misses the surface's inside within this box
-            double enter = dw;
-            if (nv.z < -1e-6f) {
-              enter = (delta - a) / nv.z;
-              outside = (delta + margin_mm - a) / nv.z > exit;
-            } else if (nv.z > 1e-6f) {
-              outside = (delta + margin_mm - a) / nv.z < dw;
-            } else {
-              outside = a > delta + margin_mm;
-            }
-            // Dropped only where the ray then leaves the substance (an open face): behind a
-            // closed face the same substance continues, possibly in a voxel never projected.
-            if (outside && (faces & back) != 0) continue;
-            dw = std::clamp(enter, dw, exit);
-          }
-          const auto depth = static_cast<float>(pv.w + dw);
-          const std::uint64_t key =
-              (static_cast<std::uint64_t>(ordered_bits(depth)) << 32) | pv.index;
-          atomic_min(keys[static_cast<std::size_t>(y) * bw + x], key);
-        }
-      }
+  // Each thread owns a band of buffer rows and splats every voxel's footprint rows inside
+  // it: no two threads write one pixel, so the z-buffer needs no atomics, and the minimum
+  // key (depth, then voxel index) wins whatever the order, so the result does not depend on
+  // the thread count.
+  const int bands = std::max(1, std::min(threads, buffer.h));
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int band = 0; band < bands; ++band) {
+    const int lo = buffer.h * band / bands, hi = buffer.h * (band + 1) / bands;
+    if (options.surface) {
+      splat_band<true>(ctx, lo, hi);
+    } else {
+      splat_band<false>(ctx, lo, hi);
     }
   }
 
+  const std::uint64_t* keys = buffer.key.data();
+  const int bw = buffer.w, bh = buffer.h;
   // Tiles with coverage, so compositing skips substances absent from a tile.
   const int tx0 = x0 / kTileSize, ty0 = y0 / kTileSize;
   const int tx1 = (x0 + bw - 1) / kTileSize, ty1 = (y0 + bh - 1) / kTileSize;

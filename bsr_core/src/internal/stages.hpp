@@ -82,7 +82,10 @@ struct CompositeInputs {
   const std::vector<SurfaceSet>* surfaces = nullptr;
   const std::vector<SubstanceBuffer>* buffers = nullptr;
   const std::vector<std::uint16_t>* label_to_substance = nullptr;
-  const std::vector<float>* normalised_intensity = nullptr;  // empty: label-only
+  // Table 1's center/window work on intensities normalised to [0, 1] by the volume's range:
+  // normalised = (I - intensity_min) * intensity_scale.
+  float intensity_min = 0.0f;
+  float intensity_scale = 1.0f;
   const ClipRaster* clip = nullptr;
   std::optional<ClipPolygon> clip_paint;  // paint mode and colour
   const ViewTransform* vt = nullptr;

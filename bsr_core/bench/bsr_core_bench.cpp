@@ -1,0 +1,153 @@
+// Google Benchmark of the BSR stages on the phantom: surface determination, new view,
+// recomposite after an opacity change, and clip-polygon move.
+//   bsr_core_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// Arguments: dataset (0: 256^3 at 1/1/1, 1: 512x512x200 at 0.7/0.7/2.0), output side, threads.
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+
+#include "bsr/phantom.hpp"
+#include "bsr/renderer.hpp"
+
+namespace {
+
+struct Dataset {
+  std::shared_ptr<const bsr::Volume> volume;
+  std::vector<bsr::Substance> substances;
+};
+
+const Dataset& dataset(int which) {
+  static std::map<int, Dataset> cache;
+  auto it = cache.find(which);
+  if (it != cache.end()) return it->second;
+  const std::int64_t dims[2][3] = {{256, 256, 256}, {512, 512, 200}};
+  const glm::dvec3 spacing[2] = {glm::dvec3(1.0), glm::dvec3(0.7, 0.7, 2.0)};
+  const auto ph = bsr::phantom::Phantom::head_for_grid(dims[which], spacing[which]);
+  Dataset d;
+  d.volume = std::make_shared<const bsr::Volume>(ph.rasterise(dims[which], spacing[which]));
+  d.substances = ph.substances();
+  return cache.emplace(which, std::move(d)).first->second;
+}
+
+const char* dataset_name(int which) { return which == 0 ? "256^3" : "512x512x200"; }
+
+bsr::View fitted_view(const bsr::Volume& v, int side) {
+  return bsr::View::anterior(side, side, 2.0 * v.bounding_radius_mm() / side).orbited(30, 20);
+}
+
+std::size_t surface_voxels(const bsr::Renderer& r) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < r.substances().size(); ++i) n += r.surface_voxel_count(i);
+  return n;
+}
+
+void label(benchmark::State& state, int which, int side) {
+  state.SetLabel(std::string(dataset_name(which)) + " out " + std::to_string(side) + " threads " +
+                 std::to_string(state.range(2)));
+}
+
+void BM_SurfaceDetermination(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  const Dataset& d = dataset(which);
+  bsr::RendererOptions opt;
+  opt.threads = static_cast<int>(state.range(2));
+  std::size_t voxels = 0;
+  for (auto _ : state) {
+    bsr::Renderer r(d.volume, d.substances, opt);
+    voxels = surface_voxels(r);  // runs stage 1 for every substance
+    state.SetIterationTime(r.stats()[bsr::Stage::Surfaces].last_ms / 1000.0);
+  }
+  state.counters["surface_Mvox"] = static_cast<double>(voxels) / 1e6;
+  label(state, which, 0);
+}
+
+void BM_NewView(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  const int side = static_cast<int>(state.range(1));
+  const Dataset& d = dataset(which);
+  bsr::RendererOptions opt;
+  opt.threads = static_cast<int>(state.range(2));
+  bsr::Renderer r(d.volume, d.substances, opt);
+  bsr::View view = fitted_view(*d.volume, side);
+  r.set_view(view);
+  r.render();
+  double angle = 0.0;
+  r.reset_stats();
+  for (auto _ : state) {
+    angle += 1.0;  // a 1 degree rotation is a new view: every stage after the first runs
+    r.set_view(view.orbited(angle, 0.0));
+    benchmark::DoNotOptimize(r.render().rgba.data());
+  }
+  const double mvox = static_cast<double>(surface_voxels(r)) / 1e6;
+  const auto n = static_cast<double>(state.iterations());
+  const bsr::Stats& st = r.stats();
+  const double total = st[bsr::Stage::Projection].total_ms + st[bsr::Stage::Splatting].total_ms +
+                       st[bsr::Stage::Shading].total_ms + st[bsr::Stage::Compositing].total_ms;
+  state.counters["surface_Mvox"] = mvox;
+  state.counters["ms_per_Mvox"] = total / n / mvox;
+  state.counters["project_ms"] = st[bsr::Stage::Projection].total_ms / n;
+  state.counters["splat_ms"] = st[bsr::Stage::Splatting].total_ms / n;
+  state.counters["shade_ms"] = st[bsr::Stage::Shading].total_ms / n;
+  state.counters["composite_ms"] = st[bsr::Stage::Compositing].total_ms / n;
+  label(state, which, side);
+}
+
+void BM_Recomposite(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  const int side = static_cast<int>(state.range(1));
+  const Dataset& d = dataset(which);
+  bsr::RendererOptions opt;
+  opt.threads = static_cast<int>(state.range(2));
+  bsr::Renderer r(d.volume, d.substances, opt);
+  r.set_view(fitted_view(*d.volume, side));
+  r.render();
+  bsr::Substance skin = r.substances()[0];
+  int i = 0;
+  for (auto _ : state) {
+    skin.opacity = (++i % 2) ? 0.5f : 0.8f;  // only compositing runs
+    r.set_substance(0, skin);
+    benchmark::DoNotOptimize(r.render().rgba.data());
+  }
+  label(state, which, side);
+}
+
+void BM_ClipMove(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  const int side = static_cast<int>(state.range(1));
+  const Dataset& d = dataset(which);
+  bsr::RendererOptions opt;
+  opt.threads = static_cast<int>(state.range(2));
+  bsr::Renderer r(d.volume, d.substances, opt);
+  r.set_view(fitted_view(*d.volume, side));
+  r.render();
+  const glm::dvec3 c = d.volume->center_world();
+  const double e = d.volume->bounding_radius_mm();
+  int i = 0;
+  for (auto _ : state) {
+    const double y = c.y - 20.0 + (++i % 40);  // a coronal plane sweeping through the head
+    r.set_clip(bsr::ClipPolygon::from_plane_widget({c.x - e, y, c.z - e}, {c.x + e, y, c.z - e},
+                                                    {c.x - e, y, c.z + e}));
+    benchmark::DoNotOptimize(r.render().rgba.data());
+  }
+  label(state, which, side);
+}
+
+void view_args(benchmark::internal::Benchmark* b) {
+  for (int which : {0, 1}) {
+    for (int side : {512, 1024}) {
+      for (int threads : {1, 2}) b->Args({which, side, threads});
+    }
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_SurfaceDetermination)
+    ->Args({0, 0, 1})->Args({0, 0, 2})->Args({1, 0, 1})->Args({1, 0, 2})
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_NewView)->Apply(view_args)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Recomposite)->Apply(view_args)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClipMove)->Apply(view_args)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
