@@ -73,27 +73,54 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
   const glm::vec3 forward(glm::dvec3(vt.rotation[0][2], vt.rotation[1][2], vt.rotation[2][2]));
   const glm::vec3 bg = in.background;
 
+  // Per substance what compositing reads, gathered once per frame: buffer pointers and the
+  // premultiplied alpha * colour of eq. 9.
+  struct Layer {
+    const std::uint64_t* key;
+    const float* shade;
+    int x0, y0, w, h;
+    glm::vec3 alpha_colour;
+    float alpha;
+    bool permeable;
+  };
+  std::vector<Layer> layers(subs.size());
+  std::size_t longest = 0;
+  for (std::size_t s = 0; s < subs.size(); ++s) {
+    const SubstanceBuffer& b = bufs[s];
+    layers[s] = {
+        b.key.data(),    b.shade.data(),   b.x0, b.y0, b.w, b.h, subs[s].opacity * subs[s].colour,
+        subs[s].opacity, subs[s].permeable};
+  }
+  for (const auto& l : tile_lists) longest = std::max(longest, l.size());
+
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<Entry> entries;
+    std::vector<Entry> entry_store(longest + 1);
+    Entry* const entries = entry_store.data();
 #pragma omp for schedule(dynamic, 1)
     for (std::size_t t = 0; t < ntiles; ++t) {
       const int tx = static_cast<int>(t % tiles_x), ty = static_cast<int>(t / tiles_x);
-      const auto& list = tile_lists[t];
+      const std::uint32_t* list = tile_lists[t].data();
+      const std::size_t list_size = tile_lists[t].size();
       for (int y = ty * kTileSize; y < std::min(height, (ty + 1) * kTileSize); ++y) {
         for (int x = tx * kTileSize; x < std::min(width, (tx + 1) * kTileSize); ++x) {
-          entries.clear();
-          for (std::uint32_t s : list) {
-            const SubstanceBuffer& b = bufs[s];
-            if (!b.contains(x, y)) continue;
-            const std::size_t o = static_cast<std::size_t>(y - b.y0) * b.w + (x - b.x0);
+          std::size_t count = 0;
+          for (std::size_t li = 0; li < list_size; ++li) {
+            const std::uint32_t s = list[li];
+            const Layer& b = layers[s];
+            const int lx = x - b.x0, ly = y - b.y0;
+            if (static_cast<unsigned>(lx) >= static_cast<unsigned>(b.w) ||
+                static_cast<unsigned>(ly) >= static_cast<unsigned>(b.h)) {
+              continue;
+            }
+            const std::size_t o = static_cast<std::size_t>(ly) * b.w + lx;
             const std::uint64_t key = b.key[o];
             if (key == kEmptyKey) continue;
-            entries.push_back({static_cast<std::uint32_t>(key >> 32), s,
-                               static_cast<std::uint32_t>(key & 0xFFFFFFFFu), b.shade[o]});
+            entries[count++] = {static_cast<std::uint32_t>(key >> 32), s,
+                                static_cast<std::uint32_t>(key & 0xFFFFFFFFu), b.shade[o]};
           }
           // Few substances meet at a pixel: insertion sort, FTB by depth then substance.
-          for (std::size_t i = 1; i < entries.size(); ++i) {
+          for (std::size_t i = 1; i < count; ++i) {
             const Entry e = entries[i];
             std::size_t j = i;
             while (j > 0 && before(e, entries[j - 1])) {
@@ -163,25 +190,25 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
               front_normal = clip.normal_world;
             }
           };
-          for (const Entry& e : entries) {
+          for (std::size_t ei = 0; ei < count; ++ei) {
+            const Entry& e = entries[ei];
             if (!clip_done && e.depth_bits >= clip_bits) {
               paint_cut();
               if (1.0f - opacity < kSaturated) break;
             }
-            const Substance& s = subs[e.substance];
+            const Layer& s = layers[e.substance];
             // Between the plane and the viewer, permeable substances are removed.
             if (in_clip && e.depth_bits < clip_bits && s.permeable) continue;
-            const float a = s.opacity * (1.0f - opacity);
-            colour += (a * e.shade) * s.colour;
-            opacity += a;
+            const float transmit = 1.0f - opacity;
+            colour += (transmit * e.shade) * s.alpha_colour;
+            opacity += transmit * s.alpha;
             if (!have_front) {
               have_front = true;
               front_depth = from_ordered_bits(e.depth_bits);
               front_sub = static_cast<std::int32_t>(e.substance);
               const SurfaceSet& set = surfaces[e.substance];
-              front_voxel = set.x[e.index] +
-                            nx * (static_cast<std::int64_t>(set.y[e.index]) +
-                                  ny * static_cast<std::int64_t>(set.z[e.index]));
+              front_voxel = set.x[e.index] + nx * (static_cast<std::int64_t>(set.y[e.index]) +
+                                                   ny * static_cast<std::int64_t>(set.z[e.index]));
               if (in.output_normals) {
                 glm::vec3 n = in.normal_lut[set.normal[e.index]];
                 if (glm::dot(n, forward) > 0.0f) n = -n;
@@ -194,12 +221,13 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
 
           const glm::vec3 out = colour + (1.0f - opacity) * bg;
           const std::size_t p = static_cast<std::size_t>(y) * width + x;
+          // Round to nearest by truncating v + 0.5 (the values are non-negative): no libm call.
           for (int c = 0; c < 3; ++c) {
             frame.rgba[p * 4 + c] =
-                static_cast<std::uint8_t>(std::lround(std::clamp(out[c], 0.0f, 1.0f) * 255.0f));
+                static_cast<std::uint8_t>(std::clamp(out[c], 0.0f, 1.0f) * 255.0f + 0.5f);
           }
           frame.rgba[p * 4 + 3] =
-              static_cast<std::uint8_t>(std::lround(std::clamp(opacity, 0.0f, 1.0f) * 255.0f));
+              static_cast<std::uint8_t>(std::clamp(opacity, 0.0f, 1.0f) * 255.0f + 0.5f);
           frame.depth_mm[p] = front_depth;
           frame.substance[p] = front_sub;
           frame.voxel[p] = front_voxel;

@@ -17,8 +17,9 @@ double cross2(const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
 
 // Andrew's monotone chain; counter-clockwise, collinear points dropped.
 std::vector<glm::dvec2> convex_hull(std::vector<glm::dvec2> pts) {
-  std::sort(pts.begin(), pts.end(),
-            [](const glm::dvec2& a, const glm::dvec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  std::sort(pts.begin(), pts.end(), [](const glm::dvec2& a, const glm::dvec2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  });
   std::vector<glm::dvec2> hull(2 * pts.size());
   std::size_t k = 0;
   for (const auto& p : pts) {

@@ -65,18 +65,19 @@ GradientKernel GradientKernel::for_character(SurfaceCharacter character, const g
                                              int extra_radius) {
   switch (character) {
     case SurfaceCharacter::Rough:
-      return extra_radius == 0 ? central_difference(spacing)
-                               : zucker_hummel(extra_radius, spacing);
-    case SurfaceCharacter::Normal: return zucker_hummel(1 + extra_radius, spacing);
-    case SurfaceCharacter::Smooth: return zucker_hummel(2 + extra_radius, spacing);
+      return extra_radius == 0 ? central_difference(spacing) : zucker_hummel(extra_radius, spacing);
+    case SurfaceCharacter::Normal:
+      return zucker_hummel(1 + extra_radius, spacing);
+    case SurfaceCharacter::Smooth:
+      return zucker_hummel(2 + extra_radius, spacing);
   }
   throw Error("gradient: unknown surface character");
 }
 
 }  // namespace detail
 
-glm::dvec3 intensity_gradient(const Volume& volume, std::int64_t i, std::int64_t j,
-                              std::int64_t k, SurfaceCharacter character) {
+glm::dvec3 intensity_gradient(const Volume& volume, std::int64_t i, std::int64_t j, std::int64_t k,
+                              SurfaceCharacter character) {
   if (!volume.has_intensity()) throw Error("gradient: the volume has no intensities");
   const auto kernel = detail::GradientKernel::for_character(character, volume.spacing, 0);
   const float* data = volume.intensity.data();

@@ -8,8 +8,10 @@ namespace bsr {
 
 const char* to_string(NormalEncoding encoding) {
   switch (encoding) {
-    case NormalEncoding::Octahedral: return "octahedral";
-    case NormalEncoding::Spherical: return "spherical";
+    case NormalEncoding::Octahedral:
+      return "octahedral";
+    case NormalEncoding::Spherical:
+      return "spherical";
   }
   return "unknown";
 }

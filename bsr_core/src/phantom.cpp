@@ -158,8 +158,9 @@ Volume Phantom::rasterise(const std::int64_t dims[3], const glm::dvec3& spacing,
   Volume v;
   for (int a = 0; a < 3; ++a) v.dims[a] = dims[a];
   v.spacing = spacing;
-  v.origin = -0.5 * glm::dvec3(static_cast<double>(dims[0] - 1), static_cast<double>(dims[1] - 1),
-                               static_cast<double>(dims[2] - 1)) *
+  v.origin = -0.5 *
+             glm::dvec3(static_cast<double>(dims[0] - 1), static_cast<double>(dims[1] - 1),
+                        static_cast<double>(dims[2] - 1)) *
              spacing;
   for (int a = 0; a < 3; ++a) {
     if (dims[a] <= 0 || dims[a] > 65535) throw Error("phantom: dims must be 1..65535");
@@ -186,7 +187,8 @@ Volume Phantom::rasterise(const std::int64_t dims[3], const glm::dvec3& spacing,
   for (const auto& s : shapes_) {
     glm::dvec3 half(0.0);
     for (int a = 0; a < 3; ++a) {
-      for (int c = 0; c < 3; ++c) half[a] += std::abs(s.ellipsoid.axes[c][a]) * s.ellipsoid.radii[c];
+      for (int c = 0; c < 3; ++c)
+        half[a] += std::abs(s.ellipsoid.axes[c][a]) * s.ellipsoid.radii[c];
     }
     boxes.push_back({s.ellipsoid.centre - half - spacing, s.ellipsoid.centre + half + spacing});
   }
@@ -255,7 +257,8 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
   t.clip_point.assign(npx, glm::dvec3(0.0));
 
   std::vector<int> label_to_sub(65536, -1);
-  for (std::size_t i = 0; i < substances.size(); ++i) label_to_sub[substances[i].label] = static_cast<int>(i);
+  for (std::size_t i = 0; i < substances.size(); ++i)
+    label_to_sub[substances[i].label] = static_cast<int>(i);
   double imin = 0.0, imax = 1.0;
   if (grid.has_intensity()) {
     const auto [lo, hi] = std::minmax_element(grid.intensity.begin(), grid.intensity.end());
@@ -294,8 +297,8 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
     std::vector<Layer> layers;
     for (int px = 0; px < view.width; ++px) {
       const std::size_t p = static_cast<std::size_t>(py) * view.width + px;
-      const glm::dvec3 o =
-          centre + rt * glm::dvec3((px + 0.5 - cv.x) * view.pixel_mm, (py + 0.5 - cv.y) * view.pixel_mm, 0.0);
+      const glm::dvec3 o = centre + rt * glm::dvec3((px + 0.5 - cv.x) * view.pixel_mm,
+                                                    (py + 0.5 - cv.y) * view.pixel_mm, 0.0);
       events.clear();
       for (std::size_t k = 0; k < shapes_.size(); ++k) {
         double t0, t1;
@@ -310,7 +313,8 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
         const double ta = events[e].first, tb = events[e + 1].first;
         if (tb - ta < 1e-9) continue;
         const int s = label_to_sub[label_at(o + 0.5 * (ta + tb) * dir)];
-        if (s >= 0 && entry_t[static_cast<std::size_t>(s)] == std::numeric_limits<double>::infinity()) {
+        if (s >= 0 &&
+            entry_t[static_cast<std::size_t>(s)] == std::numeric_limits<double>::infinity()) {
           entry_t[static_cast<std::size_t>(s)] = ta;
           entry_shape[static_cast<std::size_t>(s)] = events[e].second;
         }
@@ -318,7 +322,8 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
       layers.clear();
       for (std::size_t s = 0; s < substances.size(); ++s) {
         if (!substances[s].visible || substances[s].opacity <= 0.0f) continue;
-        if (std::isfinite(entry_t[s])) layers.push_back({entry_t[s], static_cast<int>(s), entry_shape[s]});
+        if (std::isfinite(entry_t[s]))
+          layers.push_back({entry_t[s], static_cast<int>(s), entry_shape[s]});
       }
       std::sort(layers.begin(), layers.end(), [](const Layer& a, const Layer& b) {
         return a.t < b.t || (a.t == b.t && a.sub < b.sub);
@@ -373,7 +378,8 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
         if (!clip_done && l.t >= tc) paint();
         const Substance& s = substances[static_cast<std::size_t>(l.sub)];
         if (in_clip && l.t < tc && s.permeable) continue;
-        glm::dvec3 n = shapes_[static_cast<std::size_t>(l.shape)].ellipsoid.implicit_gradient(o + l.t * dir);
+        glm::dvec3 n =
+            shapes_[static_cast<std::size_t>(l.shape)].ellipsoid.implicit_gradient(o + l.t * dir);
         n = glm::normalize(n);
         if (glm::dot(n, dir) > 0.0) n = -n;
         const float f = shade_eq8(s, light, static_cast<float>(-glm::dot(n, dir)), l.t - front);

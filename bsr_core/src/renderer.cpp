@@ -175,7 +175,8 @@ void Renderer::set_view(const View& view) {
   View v = view;
   v.rotation = orthonormalize(view.rotation);
   const bool same = v.rotation == m.view.rotation && v.pixel_mm == m.view.pixel_mm &&
-                    v.width == m.view.width && v.height == m.view.height && v.pan_px == m.view.pan_px;
+                    v.width == m.view.width && v.height == m.view.height &&
+                    v.pan_px == m.view.pan_px;
   if (same) return;
   m.view = v;
   ++m.view_version;
@@ -258,8 +259,8 @@ void Renderer::Impl::run_view_stages() {
       splat.surface = options.footprint == Footprint::Surface;
       splat.margin_px = options.surface_margin_px;
       splat.normal_lut = detail::normal_lut(options.normal_encoding);
-      detail::splat_voxels(surfaces[s], splat, st.projected, st.chunk_counts, kChunk, st.extent, vt, footprint,
-                           buffers[s], threads);
+      detail::splat_voxels(surfaces[s], splat, st.projected, st.chunk_counts, kChunk, st.extent, vt,
+                           footprint, buffers[s], threads);
       ++stats[Stage::Splatting].runs;
       stats[Stage::Splatting].last_ms += ms_since(t0);
       st.projected_view = view_version;
@@ -359,7 +360,8 @@ float Renderer::normalised_intensity(std::int64_t voxel) const {
   const Impl& m = *impl_;
   if (!m.volume->has_intensity()) throw Error("renderer: the volume has no intensities");
   if (voxel < 0 || voxel >= m.volume->voxel_count()) throw Error("renderer: voxel out of range");
-  return (m.volume->intensity[static_cast<std::size_t>(voxel)] - m.intensity_min) * m.intensity_scale;
+  return (m.volume->intensity[static_cast<std::size_t>(voxel)] - m.intensity_min) *
+         m.intensity_scale;
 }
 
 }  // namespace bsr
@@ -368,19 +370,26 @@ namespace bsr {
 
 const char* to_string(Footprint footprint) {
   switch (footprint) {
-    case Footprint::Box: return "box";
-    case Footprint::Surface: return "surface";
+    case Footprint::Box:
+      return "box";
+    case Footprint::Surface:
+      return "surface";
   }
   return "unknown";
 }
 
 const char* to_string(Stage stage) {
   switch (stage) {
-    case Stage::Surfaces: return "surfaces";
-    case Stage::Projection: return "projection";
-    case Stage::Splatting: return "splatting";
-    case Stage::Shading: return "shading";
-    case Stage::Compositing: return "compositing";
+    case Stage::Surfaces:
+      return "surfaces";
+    case Stage::Projection:
+      return "projection";
+    case Stage::Splatting:
+      return "splatting";
+    case Stage::Shading:
+      return "shading";
+    case Stage::Compositing:
+      return "compositing";
   }
   return "unknown";
 }

@@ -23,9 +23,14 @@ struct SplatContext {
   float pc[3], pp[3], pq[3];
   std::uint8_t back[3];
   float half_depth, pixel_mm, margin_mm;
-  glm::mat3 to_view, to_grid;
-  glm::vec3 spacing;
+  glm::mat3 to_view;
 };
+
+// floor() without a libm call on baseline x86-64 (no SSE4.1 round instruction).
+inline int floor_to_int(float f) {
+  const int i = static_cast<int>(f);
+  return i - (static_cast<float>(i) > f ? 1 : 0);
+}
 
 // Splats every projected voxel's footprint rows within [band_lo, band_hi) of the buffer.
 template <bool Surface>
@@ -37,8 +42,7 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
   const float pq[3] = {ctx.pq[0], ctx.pq[1], ctx.pq[2]};
   const std::uint8_t back[3] = {ctx.back[0], ctx.back[1], ctx.back[2]};
   const float half_depth = ctx.half_depth, r = ctx.pixel_mm, margin_mm = ctx.margin_mm;
-  const glm::mat3 to_view = ctx.to_view, to_grid = ctx.to_grid;
-  const glm::vec3 spacing = ctx.spacing;
+  const glm::mat3 to_view = ctx.to_view;
   const FootprintTable& footprint = *ctx.footprint;
   const SurfaceSet& set = *ctx.set;
   std::uint64_t* const keys = ctx.keys;
@@ -50,12 +54,12 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
     const std::uint32_t count = chunk_counts[c];
     for (std::uint32_t i = 0; i < count; ++i) {
       const ProjectedVoxel& pv = src[i];
-      const float fu_floor = std::floor(pv.u);
-      const float fv_floor = std::floor(pv.v);
-      const int iu = static_cast<int>(fu_floor);
-      const int iv = static_cast<int>(fv_floor);
-      const int pu = std::min(phases - 1, static_cast<int>((pv.u - fu_floor) * phases));
-      const int pvp = std::min(phases - 1, static_cast<int>((pv.v - fv_floor) * phases));
+      const int iu = floor_to_int(pv.u);
+      const int iv = floor_to_int(pv.v);
+      const int pu =
+          std::min(phases - 1, static_cast<int>((pv.u - static_cast<float>(iu)) * phases));
+      const int pvp =
+          std::min(phases - 1, static_cast<int>((pv.v - static_cast<float>(iv)) * phases));
       const int phase = pvp * phases + pu;
       const auto* first = footprint.begin(phase);
       const auto* last = footprint.end(phase);
@@ -70,10 +74,7 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
       if constexpr (Surface) {
         const glm::vec3 nw = ctx.normal_lut[set.normal[pv.index]];
         const glm::vec3 n = to_view * nw;
-        const glm::vec3 ng = to_grid * nw;
-        const float width =
-            std::abs(ng.x) * spacing.x + std::abs(ng.y) * spacing.y + std::abs(ng.z) * spacing.z;
-        delta = static_cast<float>(set.offset[pv.index]) * (1.0f / 254.0f) * width;
+        delta = set.offset_mm[pv.index];
         nu = n.x * r;
         nv = n.y * r;
         plane_kind = n.z < -1e-6f ? 0 : (n.z > 1e-6f ? 1 : 2);
@@ -191,8 +192,6 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
   ctx.pixel_mm = static_cast<float>(vt.pixel_mm);
   ctx.margin_mm = static_cast<float>(options.margin_px * vt.pixel_mm);
   ctx.to_view = glm::mat3(vt.rotation);
-  ctx.to_grid = glm::mat3(vt.grid_from_world);
-  ctx.spacing = glm::vec3(vt.spacing);
   assert(!options.surface || options.normal_lut != nullptr);
 
   // Each thread owns a band of buffer rows and splats every voxel's footprint rows inside

@@ -10,9 +10,12 @@ namespace bsr {
 
 const char* to_string(SurfaceCharacter character) {
   switch (character) {
-    case SurfaceCharacter::Rough: return "rough";
-    case SurfaceCharacter::Normal: return "normal";
-    case SurfaceCharacter::Smooth: return "smooth";
+    case SurfaceCharacter::Rough:
+      return "rough";
+    case SurfaceCharacter::Normal:
+      return "normal";
+    case SurfaceCharacter::Smooth:
+      return "smooth";
   }
   return "unknown";
 }

@@ -105,7 +105,7 @@ void determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& 
       dst.faces.insert(dst.faces.end(), src.faces.begin(), src.faces.end());
     }
     dst.normal.assign(total, 0);
-    dst.offset.assign(total, 0);
+    dst.offset_mm.assign(total, 0.0f);
   }
 }
 
@@ -114,9 +114,10 @@ namespace {
 // Trilinear intensity at a continuous index position, clamped to the grid.
 double sample_trilinear(const Volume& v, const glm::dvec3& p) {
   const std::int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
-  const glm::dvec3 q = glm::clamp(p, glm::dvec3(0.0),
-                                  glm::dvec3(static_cast<double>(nx - 1), static_cast<double>(ny - 1),
-                                             static_cast<double>(nz - 1)));
+  const glm::dvec3 q =
+      glm::clamp(p, glm::dvec3(0.0),
+                 glm::dvec3(static_cast<double>(nx - 1), static_cast<double>(ny - 1),
+                            static_cast<double>(nz - 1)));
   const auto i0 = static_cast<std::int64_t>(std::floor(q.x));
   const auto j0 = static_cast<std::int64_t>(std::floor(q.y));
   const auto k0 = static_cast<std::int64_t>(std::floor(q.z));
@@ -150,7 +151,7 @@ void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter
   const float* data = has_intensity ? volume.intensity.data() : nullptr;
   const std::uint16_t* labels = volume.labels.data();
   const GradientKernel mask_kernel = GradientKernel::central_difference(volume.spacing);
-  set.offset.resize(set.size());
+  set.offset_mm.resize(set.size());
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (std::int64_t v = 0; v < n; ++v) {
     const std::int64_t i = set.x[static_cast<std::size_t>(v)];
@@ -158,8 +159,9 @@ void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter
     const std::int64_t k = set.z[static_cast<std::size_t>(v)];
     glm::dvec3 g(0.0);
     if (has_intensity) {
-      g = intensity_kernel.apply(volume.dims, i, j, k,
-                                 [data](std::int64_t idx) { return static_cast<double>(data[idx]); });
+      g = intensity_kernel.apply(volume.dims, i, j, k, [data](std::int64_t idx) {
+        return static_cast<double>(data[idx]);
+      });
     }
     // Where the intensity is flat (a constant image, or two substances of equal intensity)
     // the label mask still has a boundary: fall back to it rather than encode a zero vector.
@@ -169,7 +171,9 @@ void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter
       });
     }
     // Orient the normal out of the substance: the gradient of its own mask points in.
-    const auto inside = [labels, label](std::int64_t idx) { return labels[idx] == label ? 1.0 : 0.0; };
+    const auto inside = [labels, label](std::int64_t idx) {
+      return labels[idx] == label ? 1.0 : 0.0;
+    };
     const glm::dvec3 mask_grad = mask_kernel.apply(volume.dims, i, j, k, inside);
     const bool oriented = glm::length(mask_grad) > 0.0;
     if (oriented && glm::dot(g, mask_grad) > 0.0) g = -g;
@@ -181,7 +185,8 @@ void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter
     // intensities one and a half widths inside and outside; label-only volumes use the
     // 3x3x3 mean of the mask (width 3 w). Where contrast or orientation is missing, a quarter
     // width (the mean for centres uniformly inside the boundary's half-width).
-    const double width = std::abs(n_grid.x) * volume.spacing.x + std::abs(n_grid.y) * volume.spacing.y +
+    const double width = std::abs(n_grid.x) * volume.spacing.x +
+                         std::abs(n_grid.y) * volume.spacing.y +
                          std::abs(n_grid.z) * volume.spacing.z;
     double t = 0.25;
     if (oriented) {
@@ -213,7 +218,7 @@ void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter
     }
     // The centre is inside (labels are by majority), so the surface is not behind it.
     t = std::clamp(t, 0.0, 0.5);
-    set.offset[static_cast<std::size_t>(v)] = static_cast<std::int8_t>(std::lround(t * 254.0));
+    set.offset_mm[static_cast<std::size_t>(v)] = static_cast<float>(t * width);
     const glm::dvec3 world = to_world * n_grid;
     set.normal[static_cast<std::size_t>(v)] = encode_normal(world, encoding);
   }

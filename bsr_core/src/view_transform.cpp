@@ -28,8 +28,6 @@ ViewTransform ViewTransform::make(const Volume& volume, const View& view) {
   t.b = glm::dvec3(rel.x / view.pixel_mm + t.center_screen.x,
                    rel.y / view.pixel_mm + t.center_screen.y, rel.z);
   t.front_mm = -volume.bounding_radius_mm();
-  t.spacing = volume.spacing;
-  t.grid_from_world = glm::transpose(volume.direction);
 
   // Box point: centre + A lambda, lambda in [-1/2, 1/2]^3. Along a pixel's ray (du, dv fixed,
   // depth dw varying) lambda = Ainv (du, dv, dw) moves with beta = Ainv's last column; the ray

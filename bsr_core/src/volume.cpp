@@ -10,12 +10,18 @@ namespace bsr {
 
 const char* to_string(ScalarType type) {
   switch (type) {
-    case ScalarType::None: return "none";
-    case ScalarType::UInt8: return "uint8";
-    case ScalarType::Int8: return "int8";
-    case ScalarType::UInt16: return "uint16";
-    case ScalarType::Int16: return "int16";
-    case ScalarType::Float32: return "float32";
+    case ScalarType::None:
+      return "none";
+    case ScalarType::UInt8:
+      return "uint8";
+    case ScalarType::Int8:
+      return "int8";
+    case ScalarType::UInt16:
+      return "uint16";
+    case ScalarType::Int16:
+      return "int16";
+    case ScalarType::Float32:
+      return "float32";
   }
   return "unknown";
 }
@@ -32,13 +38,14 @@ void Volume::validate() const {
   for (int a = 0; a < 3; ++a) {
     if (dims[a] <= 0) {
       std::ostringstream os;
-      os << "volume: dimension " << "xyz"[a] << " is " << dims[a] << ", must be positive";
+      os << "volume: dimension "
+         << "xyz"[a] << " is " << dims[a] << ", must be positive";
       throw Error(os.str());
     }
     if (!std::isfinite(spacing[a]) || spacing[a] <= 0.0) {
       std::ostringstream os;
-      os << "volume: spacing " << "xyz"[a] << " is " << spacing[a]
-         << ", must be a positive finite number of mm";
+      os << "volume: spacing "
+         << "xyz"[a] << " is " << spacing[a] << ", must be a positive finite number of mm";
       throw Error(os.str());
     }
   }
@@ -46,7 +53,8 @@ void Volume::validate() const {
   for (int a = 0; a < 3; ++a) {
     if (dims[a] > 65535) {
       std::ostringstream os;
-      os << "volume: dimension " << "xyz"[a] << " is " << dims[a] << ", at most 65535 supported";
+      os << "volume: dimension "
+         << "xyz"[a] << " is " << dims[a] << ", at most 65535 supported";
       throw Error(os.str());
     }
   }

@@ -12,14 +12,14 @@ namespace bsr {
 // grid axes (not yet rotated by the volume's direction). Every operator is normalised per
 // axis with the voxel spacing, so it is exact on a linear ramp for any spacing. Samples
 // outside the grid repeat the border voxel. Needs intensities.
-glm::dvec3 intensity_gradient(const Volume& volume, std::int64_t i, std::int64_t j,
-                              std::int64_t k, SurfaceCharacter character);
+glm::dvec3 intensity_gradient(const Volume& volume, std::int64_t i, std::int64_t j, std::int64_t k,
+                              SurfaceCharacter character);
 
 // Gradient of the indicator of `label` (1 inside, 0 outside) by the operator of `character`:
 // label-only volumes have no intensity, and the Zucker-Hummel weights smooth the mask's
 // staircase. (Wider supports were measured worse on the phantom: a substance that is a thin
 // shell, like skin, then sees its own inner boundary.)
-glm::dvec3 label_gradient(const Volume& volume, std::int64_t i, std::int64_t j,
-                          std::int64_t k, std::uint16_t label, SurfaceCharacter character);
+glm::dvec3 label_gradient(const Volume& volume, std::int64_t i, std::int64_t j, std::int64_t k,
+                          std::uint16_t label, SurfaceCharacter character);
 
 }  // namespace bsr

@@ -55,8 +55,8 @@ struct Truth {
   std::vector<glm::vec3> normal;        // world normal, facing the viewer
   std::vector<glm::dvec3> colour;       // eqs. 8-10 in double, over the background
   std::vector<double> opacity;
-  std::vector<std::uint8_t> in_clip;    // 1 where the pixel is inside the clip polygon
-  std::vector<glm::dvec3> clip_point;   // world point on the clip plane (in_clip pixels)
+  std::vector<std::uint8_t> in_clip;   // 1 where the pixel is inside the clip polygon
+  std::vector<glm::dvec3> clip_point;  // world point on the clip plane (in_clip pixels)
 };
 
 class Phantom {

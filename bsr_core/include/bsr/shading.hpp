@@ -21,8 +21,8 @@ inline float shade_eq8(const Substance& s, const Light& light, float cos_theta,
   float incident = light.intensity;
   if (light.attenuation) {
     const double d = std::max(0.0, depth_from_front_mm);
-    incident = static_cast<float>(light.intensity * light.attenuation_k_mm /
-                                  (light.attenuation_k_mm + d));
+    incident =
+        static_cast<float>(light.intensity * light.attenuation_k_mm / (light.attenuation_k_mm + d));
   }
   return s.ambient + incident * (s.diffuse * c + s.specular * spec);
 }

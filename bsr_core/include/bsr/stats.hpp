@@ -18,10 +18,10 @@ struct StageStats {
 // What ran and what it cost. Tests assert on runs; the viewer shows the milliseconds.
 struct Stats {
   std::array<StageStats, kStageCount> stages{};
-  std::uint64_t voxels_projected = 0;   // last projection pass, all substances
-  std::uint64_t voxels_back_facing = 0; // skipped: no open face toward the viewer
-  std::uint64_t voxels_off_screen = 0;  // skipped: footprint outside the screen
-  std::uint64_t frames = 0;             // render() calls that produced a new frame
+  std::uint64_t voxels_projected = 0;    // last projection pass, all substances
+  std::uint64_t voxels_back_facing = 0;  // skipped: no open face toward the viewer
+  std::uint64_t voxels_off_screen = 0;   // skipped: footprint outside the screen
+  std::uint64_t frames = 0;              // render() calls that produced a new frame
 
   StageStats& operator[](Stage s) { return stages[static_cast<std::size_t>(s)]; }
   const StageStats& operator[](Stage s) const { return stages[static_cast<std::size_t>(s)]; }

@@ -23,13 +23,13 @@ struct Substance {
   glm::vec3 colour{0.8f, 0.8f, 0.8f};  // [0,1]^3
   SurfaceCharacter character = SurfaceCharacter::Normal;
   bool visible = true;
-  bool permeable = true;  // removed by the clip polygon between the plane and the viewer
-  float opacity = 1.0f;   // alpha in eqs. 9-10
-  float ambient = 0.15f;  // I_a in eq. 8
-  float diffuse = 0.7f;   // k_d
-  float specular = 0.25f; // k_s
+  bool permeable = true;            // removed by the clip polygon between the plane and the viewer
+  float opacity = 1.0f;             // alpha in eqs. 9-10
+  float ambient = 0.15f;            // I_a in eq. 8
+  float diffuse = 0.7f;             // k_d
+  float specular = 0.25f;           // k_s
   float specular_exponent = 16.0f;  // n
-  float center = 0.5f;  // of the normalised intensity, for painting I(p) on the cut
+  float center = 0.5f;              // of the normalised intensity, for painting I(p) on the cut
   float window = 1.0f;
 
   // Throws bsr::Error naming the substance and the value out of range.

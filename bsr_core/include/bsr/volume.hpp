@@ -20,7 +20,7 @@ struct Volume {
   std::int64_t dims[3] = {0, 0, 0};
   glm::dvec3 spacing{1.0};
   glm::dvec3 origin{0.0};
-  glm::dmat3 direction{1.0};  // columns: world directions of the i, j and k axes
+  glm::dmat3 direction{1.0};     // columns: world directions of the i, j and k axes
   std::vector<float> intensity;  // empty for a label-only volume
   ScalarType intensity_type = ScalarType::None;
   std::vector<std::uint16_t> labels;  // 0 is background; u8 labels are widened

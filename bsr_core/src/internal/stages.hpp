@@ -47,7 +47,7 @@ ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
                                 int threads);
 
 struct SplatOptions {
-  bool surface = true;       // Footprint::Surface; false: Footprint::Box
+  bool surface = true;  // Footprint::Surface; false: Footprint::Box
   double margin_px = 0.25;
   const glm::vec3* normal_lut = nullptr;
 };
@@ -68,9 +68,9 @@ void shade_buffer(const SurfaceSet& set, const Substance& substance, const Light
 struct ClipRaster {
   bool active = false;
   int x0 = 0, y0 = 0, w = 0, h = 0;
-  std::vector<float> depth_mm;        // NaN outside the polygon
-  std::vector<std::int64_t> voxel;    // nearest voxel to the plane point, -1 outside the grid
-  glm::vec3 normal_world{0.0f};       // plane normal facing the viewer
+  std::vector<float> depth_mm;      // NaN outside the polygon
+  std::vector<std::int64_t> voxel;  // nearest voxel to the plane point, -1 outside the grid
+  glm::vec3 normal_world{0.0f};     // plane normal facing the viewer
 };
 
 ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon,

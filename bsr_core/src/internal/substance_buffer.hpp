@@ -29,8 +29,8 @@ inline float from_ordered_bits(std::uint32_t u) {
 // Stage 2-4 buffers of one substance, over the screen rectangle its voxels reach.
 struct SubstanceBuffer {
   int x0 = 0, y0 = 0, w = 0, h = 0;
-  std::vector<std::uint64_t> key;  // z-buffer: depth and voxel pointer (the paper's two)
-  std::vector<float> shade;        // reflected intensity f(s), eq. 8
+  std::vector<std::uint64_t> key;    // z-buffer: depth and voxel pointer (the paper's two)
+  std::vector<float> shade;          // reflected intensity f(s), eq. 8
   std::vector<std::uint32_t> tiles;  // screen tiles holding at least one covered pixel
 
   bool contains(int x, int y) const { return x >= x0 && y >= y0 && x < x0 + w && y < y0 + h; }
@@ -38,8 +38,8 @@ struct SubstanceBuffer {
 
 // Stage 2 output: one record per voxel that survived face and screen culling.
 struct ProjectedVoxel {
-  float u, v;     // pixels
-  float w;        // mm, of the voxel centre
+  float u, v;           // pixels
+  float w;              // mm, of the voxel centre
   std::uint32_t index;  // into the substance's surface list
 };
 

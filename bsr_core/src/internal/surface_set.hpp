@@ -17,9 +17,9 @@ struct SurfaceSet {
   std::vector<std::uint16_t> normal;
   std::vector<std::uint8_t> faces;
   // Sub-voxel surface position: the surface plane (normal = the stored normal, which points
-  // out of the substance) lies offset / 254 voxel widths along it from the voxel centre, the
-  // width being the box's extent along the normal. In [0, 127]: centres are inside.
-  std::vector<std::int8_t> offset;
+  // out of the substance) lies offset_mm along it from the voxel centre, between zero (the
+  // centre is inside) and half the box's extent along the normal.
+  std::vector<float> offset_mm;
 
   std::size_t size() const { return x.size(); }
   void clear() {
@@ -28,7 +28,7 @@ struct SurfaceSet {
     z.clear();
     normal.clear();
     faces.clear();
-    offset.clear();
+    offset_mm.clear();
   }
 };
 

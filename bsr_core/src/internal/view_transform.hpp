@@ -33,13 +33,11 @@ struct ViewTransform {
   // The face of each plane's axis the ray leaves through (surface_set.hpp bit): by the box's
   // symmetry the exit depth is min_k (-c_k + p_k du + q_k dv).
   std::array<std::uint8_t, 3> back_face{};
-  glm::dvec3 spacing{1.0};
-  glm::dmat3 grid_from_world{1.0};  // normals back to the grid axes: D^T
   double half_depth_extent_mm = 0.0;  // half the box's extent along w
 
   static ViewTransform make(const Volume& volume, const View& view);
 
-  glm::dvec3 project_world(const glm::dvec3& world) const;  // -> (u px, v px, w mm)
+  glm::dvec3 project_world(const glm::dvec3& world) const;      // -> (u px, v px, w mm)
   glm::dvec3 unproject(double u, double v, double w_mm) const;  // -> world
 };
 
