@@ -238,46 +238,86 @@ void Renderer::Impl::run_surfaces() {
 
 void Renderer::Impl::run_view_stages() {
   ensure_view_transform();
-  bool projected_any = false;
+  struct Job {
+    std::size_t substance;
+    bool project;
+    double ms[3];  // projection, splatting, shading
+  };
+  std::vector<Job> jobs;
   for (std::size_t s = 0; s < substances.size(); ++s) {
     if (!substances[s].visible) continue;  // invisible substances are never projected
+    const bool project = state[s].projected_view != view_version;
+    if (project || state[s].shading_dirty) jobs.push_back({s, project, {0, 0, 0}});
+  }
+  if (jobs.empty()) return;
+  // Largest first, so that substances spread over the threads evenly.
+  std::sort(jobs.begin(), jobs.end(), [this](const Job& a, const Job& b) {
+    const std::size_t na = surfaces[a.substance].size(), nb = surfaces[b.substance].size();
+    return na > nb || (na == nb && a.substance < b.substance);
+  });
+
+  detail::SplatOptions splat;
+  splat.surface = options.footprint == Footprint::Surface;
+  splat.margin_px = options.surface_margin_px;
+  splat.encoding = options.normal_encoding;
+  // Stages 2-4 of one substance back to back, while its records and buffers are in cache.
+  const auto pass = [this, &splat](Job& job, int t) {
+    const std::size_t s = job.substance;
     PerSubstance& st = state[s];
-    if (st.projected_view != view_version) {
+    if (job.project) {
       auto t0 = Clock::now();
       st.extent = detail::project_voxels(surfaces[s], vt, footprint, st.projected, st.chunk_counts,
-                                         kChunk, threads);
-      ++stats[Stage::Projection].runs;
-      stats[Stage::Projection].last_ms += ms_since(t0);
-      if (!projected_any) {
-        stats.voxels_projected = stats.voxels_back_facing = stats.voxels_off_screen = 0;
-      }
-      stats.voxels_projected += st.extent.projected;
-      stats.voxels_back_facing += st.extent.back_facing;
-      stats.voxels_off_screen += st.extent.off_screen;
+                                         kChunk, t);
+      job.ms[0] = ms_since(t0);
       t0 = Clock::now();
-      detail::SplatOptions splat;
-      splat.surface = options.footprint == Footprint::Surface;
-      splat.margin_px = options.surface_margin_px;
-      splat.normal_lut = detail::normal_lut(options.normal_encoding);
       detail::splat_voxels(surfaces[s], splat, st.projected, st.chunk_counts, kChunk, st.extent, vt,
-                           footprint, buffers[s], threads);
-      ++stats[Stage::Splatting].runs;
-      stats[Stage::Splatting].last_ms += ms_since(t0);
+                           footprint, buffers[s], t);
+      job.ms[1] = ms_since(t0);
       st.projected_view = view_version;
-      st.shading_dirty = true;
-      projected_any = true;
     }
-    if (st.shading_dirty) {
-      const auto t0 = Clock::now();
-      detail::shade_buffer(surfaces[s], substances[s], light, vt,
-                           detail::normal_lut(options.normal_encoding), buffers[s], threads);
-      ++stats[Stage::Shading].runs;
-      stats[Stage::Shading].last_ms += ms_since(t0);
-      st.shading_dirty = false;
-      composite_dirty = true;
-    }
+    const auto t0 = Clock::now();
+    detail::shade_buffer(surfaces[s], substances[s], light, vt, options.normal_encoding, buffers[s],
+                         t);
+    job.ms[2] = ms_since(t0);
+    st.shading_dirty = false;
+  };
+  // With enough substances to keep every thread busy, whole substances run in parallel and
+  // each pass is single-threaded; otherwise one substance at a time with the passes' own
+  // threads. Both give the same bits: every pass is deterministic for any thread count.
+  const auto wall0 = Clock::now();
+  const bool across = threads > 1 && jobs.size() >= 2 * static_cast<std::size_t>(threads);
+  if (across) {
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+    for (std::size_t i = 0; i < jobs.size(); ++i) pass(jobs[i], 1);
+  } else {
+    for (Job& job : jobs) pass(job, threads);
   }
-  if (projected_any) composite_dirty = true;
+  const double wall = ms_since(wall0);
+
+  // Per stage, its share of the wall time (in parallel runs the stages overlap, so each gets
+  // the fraction of the threads' time it took).
+  double cpu[3] = {0, 0, 0};
+  for (const Job& j : jobs) {
+    for (int k = 0; k < 3; ++k) cpu[k] += j.ms[k];
+  }
+  const double cpu_total = cpu[0] + cpu[1] + cpu[2];
+  const double scale = across && cpu_total > 0.0 ? wall / cpu_total : 1.0;
+  const Stage stage_of[3] = {Stage::Projection, Stage::Splatting, Stage::Shading};
+  for (int k = 0; k < 3; ++k) stats[stage_of[k]].last_ms += cpu[k] * scale;
+  bool any_projection = false;
+  for (const Job& j : jobs) {
+    if (!j.project) continue;
+    if (!any_projection)
+      stats.voxels_projected = stats.voxels_back_facing = stats.voxels_off_screen = 0;
+    any_projection = true;
+    ++stats[Stage::Projection].runs;
+    ++stats[Stage::Splatting].runs;
+    stats.voxels_projected += state[j.substance].extent.projected;
+    stats.voxels_back_facing += state[j.substance].extent.back_facing;
+    stats.voxels_off_screen += state[j.substance].extent.off_screen;
+  }
+  stats[Stage::Shading].runs += jobs.size();
+  composite_dirty = true;
 }
 
 void Renderer::Impl::run_composite() {

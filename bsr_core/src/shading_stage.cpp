@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "bsr/shading.hpp"
+#include "internal/normal_decode.hpp"
 #include "internal/stages.hpp"
 
 namespace bsr::detail {
@@ -24,9 +25,9 @@ const glm::vec3* normal_lut(NormalEncoding encoding) {
 }
 
 void shade_buffer(const SurfaceSet& set, const Substance& substance, const Light& light,
-                  const ViewTransform& vt, const glm::vec3* lut, SubstanceBuffer& buffer,
+                  const ViewTransform& vt, NormalEncoding encoding, SubstanceBuffer& buffer,
                   int threads) {
-  assert(lut != nullptr);
+  const NormalDecoder decode(encoding);
   const auto area = static_cast<std::int64_t>(buffer.key.size());
   const glm::dvec3 fwd(vt.rotation[0][2], vt.rotation[1][2], vt.rotation[2][2]);
   const glm::vec3 forward(fwd);
@@ -39,7 +40,7 @@ void shade_buffer(const SurfaceSet& set, const Substance& substance, const Light
     const std::uint64_t key = keys[p];
     if (key == kEmptyKey) continue;
     const auto index = static_cast<std::uint32_t>(key & 0xFFFFFFFFu);
-    const glm::vec3 n = lut[codes[index]];
+    const glm::vec3 n = decode(codes[index]);
     // G flipped toward the viewer: G.S = |n . forward| (S points back toward the screen).
     const float cos_theta = std::abs(glm::dot(n, forward));
     const float depth = from_ordered_bits(static_cast<std::uint32_t>(key >> 32));

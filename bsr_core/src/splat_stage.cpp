@@ -3,6 +3,7 @@
 #include <cassert>
 #include <cmath>
 
+#include "internal/normal_decode.hpp"
 #include "internal/stages.hpp"
 
 namespace bsr::detail {
@@ -15,7 +16,7 @@ struct SplatContext {
   std::size_t chunks, chunk;
   const FootprintTable* footprint;
   const SurfaceSet* set;
-  const glm::vec3* normal_lut;
+  const NormalDecoder* decode;
   std::uint64_t* keys;
   int x0, y0, bw, bh;
   // The box's three front-face planes (entry) and, by its symmetry, back-face planes (exit):
@@ -72,7 +73,7 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
       int plane_kind = 0;  // 0 faces the viewer, 1 faces away, 2 edge-on
       std::uint8_t faces = 0;
       if constexpr (Surface) {
-        const glm::vec3 nw = ctx.normal_lut[set.normal[pv.index]];
+        const glm::vec3 nw = (*ctx.decode)(set.normal[pv.index]);
         const glm::vec3 n = to_view * nw;
         delta = set.offset_mm[pv.index];
         nu = n.x * r;
@@ -169,7 +170,8 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
   ctx.chunk = chunk;
   ctx.footprint = &footprint;
   ctx.set = &set;
-  ctx.normal_lut = options.normal_lut;
+  const NormalDecoder decoder(options.encoding);
+  ctx.decode = &decoder;
   ctx.keys = buffer.key.data();
   ctx.x0 = x0;
   ctx.y0 = y0;
@@ -192,7 +194,6 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
   ctx.pixel_mm = static_cast<float>(vt.pixel_mm);
   ctx.margin_mm = static_cast<float>(options.margin_px * vt.pixel_mm);
   ctx.to_view = glm::mat3(vt.rotation);
-  assert(!options.surface || options.normal_lut != nullptr);
 
   // Each thread owns a band of buffer rows and splats every voxel's footprint rows inside
   // it: no two threads write one pixel, so the z-buffer needs no atomics, and the minimum

@@ -49,7 +49,7 @@ ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
 struct SplatOptions {
   bool surface = true;  // Footprint::Surface; false: Footprint::Box
   double margin_px = 0.25;
-  const glm::vec3* normal_lut = nullptr;
+  NormalEncoding encoding = NormalEncoding::Octahedral;
 };
 
 // Stage 3: splat each projected voxel's footprint into the substance's z-buffer.
@@ -61,7 +61,7 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
 
 // Stage 4: eq. 8 for every covered pixel of one substance.
 void shade_buffer(const SurfaceSet& set, const Substance& substance, const Light& light,
-                  const ViewTransform& vt, const glm::vec3* normal_lut, SubstanceBuffer& buffer,
+                  const ViewTransform& vt, NormalEncoding encoding, SubstanceBuffer& buffer,
                   int threads);
 
 // The clip polygon scan-converted for one view (part of stage 5).
