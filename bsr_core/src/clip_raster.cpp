@@ -71,32 +71,58 @@ ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon,
   r.voxel.assign(area, -1);
 
   // w(u, v) = w0 - (n_u (U - U0) + n_v (V - V0)) / n_w, and the voxel index is affine in
-  // (u, v) too: ijk = Minv (unproject(u, v, w(u, v)) - origin).
+  // (u, v) too: ijk = Minv (unproject(u, v, w(u, v)) - origin). Both are interpolated along
+  // each row from their values and steps, as the paper's scan conversion does.
   const glm::dvec3 p0(q[0].x * vt.pixel_mm, q[0].y * vt.pixel_mm, q[0].z);
   const glm::dmat3 to_index = glm::inverse(volume.direction);
+  const auto plane_depth = [&](double pu, double pv) {
+    return p0.z -
+           (normal.x * (pu * vt.pixel_mm - p0.x) + normal.y * (pv * vt.pixel_mm - p0.y)) / normal.z;
+  };
+  const auto index_at = [&](double pu, double pv) {
+    return (to_index * (vt.unproject(pu, pv, plane_depth(pu, pv)) - volume.origin)) /
+           volume.spacing;
+  };
+  const double w00 = plane_depth(0.0, 0.0);
+  const double w_du = plane_depth(1.0, 0.0) - w00, w_dv = plane_depth(0.0, 1.0) - w00;
+  const glm::dvec3 i00 = index_at(0.0, 0.0);
+  const glm::dvec3 i_du = index_at(1.0, 0.0) - i00, i_dv = index_at(0.0, 1.0) - i00;
   const std::int64_t nx = volume.dims[0], ny = volume.dims[1], nz = volume.dims[2];
+  const glm::dvec3 upper(static_cast<double>(nx) - 0.5, static_cast<double>(ny) - 0.5,
+                         static_cast<double>(nz) - 0.5);
   for (int y = y0; y <= y1; ++y) {
     const double pv = y + 0.5;
-    for (int x = x0; x <= x1; ++x) {
-      const double pu = x + 0.5;
-      bool inside = true;
-      for (std::size_t i = 0; i < n && inside; ++i) {
-        const glm::dvec3& a = q[i];
-        const glm::dvec3& b = q[(i + 1) % n];
-        const double e = (b.x - a.x) * (pv - a.y) - (b.y - a.y) * (pu - a.x);
-        inside = e * orient >= 0.0;
+    // The row's interior: each edge function e(pu) = a + b pu must have the polygon's sign.
+    double lo = x0 + 0.5, hi = x1 + 0.5;
+    for (std::size_t i = 0; i < n; ++i) {
+      const glm::dvec3& a = q[i];
+      const glm::dvec3& b = q[(i + 1) % n];
+      const double slope = -(b.y - a.y) * orient;
+      const double base = ((b.x - a.x) * (pv - a.y) + (b.y - a.y) * a.x) * orient;
+      if (slope > 0.0) {
+        lo = std::max(lo, -base / slope);
+      } else if (slope < 0.0) {
+        hi = std::min(hi, -base / slope);
+      } else if (base < 0.0) {
+        hi = lo - 1.0;  // parallel edge with the row outside it
       }
-      if (!inside) continue;
-      const double uu = pu * vt.pixel_mm, vv = pv * vt.pixel_mm;
-      const double w = p0.z - (normal.x * (uu - p0.x) + normal.y * (vv - p0.y)) / normal.z;
-      const std::size_t o = static_cast<std::size_t>(y - y0) * r.w + (x - x0);
-      r.depth_mm[o] = static_cast<float>(w);
-      const glm::dvec3 world = vt.unproject(pu, pv, w);
-      const glm::dvec3 ijk = (to_index * (world - volume.origin)) / volume.spacing;
-      const double fi = std::round(ijk.x), fj = std::round(ijk.y), fk = std::round(ijk.z);
-      if (fi >= 0 && fj >= 0 && fk >= 0 && fi < nx && fj < ny && fk < nz) {
-        r.voxel[o] = static_cast<std::int64_t>(fi) +
-                     nx * (static_cast<std::int64_t>(fj) + ny * static_cast<std::int64_t>(fk));
+    }
+    if (hi < lo) continue;
+    const int xa = std::max(x0, static_cast<int>(std::ceil(lo - 0.5)));
+    const int xb = std::min(x1, static_cast<int>(std::floor(hi - 0.5)));
+    float* depth_row = r.depth_mm.data() + static_cast<std::size_t>(y - y0) * r.w - x0;
+    std::int64_t* voxel_row = r.voxel.data() + static_cast<std::size_t>(y - y0) * r.w - x0;
+    for (int x = xa; x <= xb; ++x) {
+      const double pu = x + 0.5;
+      depth_row[x] = static_cast<float>(w00 + w_du * pu + w_dv * pv);
+      const glm::dvec3 ijk = i00 + i_du * pu + i_dv * pv;
+      // Nearest voxel; outside [-0.5, n - 0.5) the plane is beside the grid.
+      if (ijk.x >= -0.5 && ijk.y >= -0.5 && ijk.z >= -0.5 && ijk.x < upper.x && ijk.y < upper.y &&
+          ijk.z < upper.z) {
+        const auto fi = static_cast<std::int64_t>(ijk.x + 0.5);
+        const auto fj = static_cast<std::int64_t>(ijk.y + 0.5);
+        const auto fk = static_cast<std::int64_t>(ijk.z + 0.5);
+        voxel_row[x] = fi + nx * (fj + ny * fk);
       }
     }
   }

@@ -90,14 +90,16 @@ void report_and_check(const char* name, const Figures& f, const Bounds& bound) {
   const double mismatch = static_cast<double>(f.mismatched) / static_cast<double>(f.silhouette);
   const double depth_rmse = std::sqrt(f.depth_sq / static_cast<double>(f.matched));
   const double normal_mean = f.normal_sum / static_cast<double>(f.matched);
-  std::printf("%s: %ld silhouette px; substance mismatch %.3f%%, depth RMSE %.3f voxel, "
-              "mean normal error %.2f deg\n",
-              name, f.silhouette, 100.0 * mismatch, depth_rmse, normal_mean);
-  std::printf("  %.1f%% of mismatches border a substance change; %ld grazing px (cos < 0.3) with "
-              "depth RMSE %.3f, the rest %.3f\n",
-              100.0 * f.mismatched_edge / std::max(1L, f.mismatched), f.grazing,
-              std::sqrt(f.grazing_depth_sq / std::max(1L, f.grazing)),
-              std::sqrt((f.depth_sq - f.grazing_depth_sq) / std::max(1L, f.matched - f.grazing)));
+  std::printf(
+      "%s: %ld silhouette px; substance mismatch %.3f%%, depth RMSE %.3f voxel, "
+      "mean normal error %.2f deg\n",
+      name, f.silhouette, 100.0 * mismatch, depth_rmse, normal_mean);
+  std::printf(
+      "  %.1f%% of mismatches border a substance change; %ld grazing px (cos < 0.3) with "
+      "depth RMSE %.3f, the rest %.3f\n",
+      100.0 * f.mismatched_edge / std::max(1L, f.mismatched), f.grazing,
+      std::sqrt(f.grazing_depth_sq / std::max(1L, f.grazing)),
+      std::sqrt((f.depth_sq - f.grazing_depth_sq) / std::max(1L, f.matched - f.grazing)));
   EXPECT_LT(mismatch, bound.mismatch);
   EXPECT_LT(depth_rmse, bound.depth_rmse);
   EXPECT_LT(normal_mean, bound.normal_mean);
@@ -107,7 +109,8 @@ void report_and_check(const char* name, const Figures& f, const Bounds& bound) {
 constexpr Bounds kIssueBounds{0.01, 0.5, 4.0};
 
 TEST(Accuracy, IsotropicOneVoxelPerPixel) {
-  report_and_check("spacing 1/1/1", measure(glm::dvec3(1.0, 1.0, 1.0), 200, 240, 220), kIssueBounds);
+  report_and_check("spacing 1/1/1", measure(glm::dvec3(1.0, 1.0, 1.0), 200, 240, 220),
+                   kIssueBounds);
 }
 
 TEST(Accuracy, Anisotropic_1_1_2_5) {

@@ -24,9 +24,8 @@ class Clip : public ::testing::Test {
     renderer->set_view(view);
     const glm::dvec3 c = scene_->volume->center_world();
     // A coronal rectangle through the centre, larger than the head.
-    through_centre = ClipPolygon::from_plane_widget(c + glm::dvec3(-120, 0, -120),
-                                                    c + glm::dvec3(120, 0, -120),
-                                                    c + glm::dvec3(-120, 0, 120));
+    through_centre = ClipPolygon::from_plane_widget(
+        c + glm::dvec3(-120, 0, -120), c + glm::dvec3(120, 0, -120), c + glm::dvec3(-120, 0, 120));
   }
   const Volume& vol() const { return *scene_->volume; }
 
@@ -41,51 +40,84 @@ Scene* Clip::scene_ = nullptr;
 // The plane point under a pixel, found independently of the renderer.
 bool plane_point(const View& v, const Volume& vol, const glm::dvec3& p0, const glm::dvec3& n, int x,
                  int y, glm::dvec3& out) {
-  const glm::dvec3 o = vol.center_world() + glm::transpose(v.rotation) *
-                                                glm::dvec3((x + 0.5 - 0.5 * v.width) * v.pixel_mm,
-                                                           (y + 0.5 - 0.5 * v.height) * v.pixel_mm, 0.0);
+  const glm::dvec3 o =
+      vol.center_world() +
+      glm::transpose(v.rotation) * glm::dvec3((x + 0.5 - 0.5 * v.width) * v.pixel_mm,
+                                              (y + 0.5 - 0.5 * v.height) * v.pixel_mm, 0.0);
   const double denom = glm::dot(v.forward(), n);
   if (std::abs(denom) < 1e-12) return false;
   out = o + (glm::dot(p0 - o, n) / denom) * v.forward();
   return true;
 }
 
+// Through the centre (on a boundary between voxel layers) and 7.3 mm off it (not).
 TEST_F(Clip, CutThroughTheCentreShowsWindowedIntensities) {
-  renderer->set_clip(through_centre);
-  const Frame& f = renderer->render();
-  const auto [lo, hi] = std::minmax_element(vol().intensity.begin(), vol().intensity.end());
-  const glm::dvec3 n(0, 1, 0);
-  long interior = 0, within = 0, right_substance = 0;
-  for (int y = 0; y < view.height; ++y) {
-    for (int x = 0; x < view.width; ++x) {
-      glm::dvec3 w;
-      if (!plane_point(view, vol(), through_centre.vertices[0], n, x, y, w)) continue;
-      const glm::dvec3 ijk = glm::round(vol().world_to_index(w));
-      if (glm::any(glm::lessThan(ijk, glm::dvec3(0.0))) ||
-          ijk.x >= vol().dims[0] || ijk.y >= vol().dims[1] || ijk.z >= vol().dims[2]) {
-        continue;
+  for (const double shift : {0.0, 7.3}) {
+    ClipPolygon polygon = through_centre;
+    for (auto& v : polygon.vertices) v.y += shift;
+    renderer->set_clip(polygon);
+    const Frame& f = renderer->render();
+    const auto [lo, hi] = std::minmax_element(vol().intensity.begin(), vol().intensity.end());
+    const glm::dvec3 n(0, 1, 0);
+    long interior = 0, within = 0, right_substance = 0;
+    for (int y = 0; y < view.height; ++y) {
+      for (int x = 0; x < view.width; ++x) {
+        glm::dvec3 w;
+        if (!plane_point(view, vol(), polygon.vertices[0], n, x, y, w)) continue;
+        // The nearest voxel; where the plane lies on a boundary between two voxel layers
+        // (a tie, as for this plane through the centre of an even grid) either is nearest.
+        const glm::dvec3 exact = vol().world_to_index(w);
+        std::vector<glm::dvec3> candidates{glm::round(exact)};
+        for (int a = 0; a < 3; ++a) {
+          if (std::abs(exact[a] - std::floor(exact[a]) - 0.5) < 1e-6) {
+            const std::size_t count = candidates.size();
+            for (std::size_t c = 0; c < count; ++c) {
+              glm::dvec3 other = candidates[c];
+              other[a] = std::floor(exact[a]) + (other[a] > exact[a] ? 0.0 : 1.0);
+              candidates.push_back(other);
+            }
+          }
+        }
+        const std::size_t p = static_cast<std::size_t>(y) * view.width + x;
+        bool counted = false, ok = false;
+        std::uint16_t label = 0;
+        for (const glm::dvec3& ijk : candidates) {
+          if (glm::any(glm::lessThan(ijk, glm::dvec3(0.0))) || ijk.x >= vol().dims[0] ||
+              ijk.y >= vol().dims[1] || ijk.z >= vol().dims[2]) {
+            continue;
+          }
+          const auto idx =
+              static_cast<std::size_t>(ijk.x + vol().dims[0] * (ijk.y + vol().dims[1] * ijk.z));
+          if (vol().labels[idx] == 0) continue;  // the plane is in the air here: nothing to paint
+          counted = true;
+          label = label == 0 ? vol().labels[idx] : label;
+          const Substance& s = subs[vol().labels[idx] - 1u];
+          const float norm = (vol().intensity[idx] - *lo) / (*hi - *lo);
+          const int expected =
+              static_cast<int>(std::lround(255.0f * apply_window(norm, s.center, s.window)));
+          bool match = true;
+          for (int c = 0; c < 3; ++c)
+            match = match && std::abs(int(f.rgba[p * 4 + c]) - expected) <= 1;
+          if (match) {
+            ok = true;
+            label = vol().labels[idx];
+          }
+        }
+        if (!counted) continue;
+        ++interior;
+        within += ok ? 1 : 0;
+        right_substance += f.substance[p] == label - 1 ? 1 : 0;
       }
-      const auto idx = static_cast<std::size_t>(ijk.x + vol().dims[0] * (ijk.y + vol().dims[1] * ijk.z));
-      const std::uint16_t label = vol().labels[idx];
-      if (label == 0) continue;  // the plane is in the air here: nothing to paint
-      ++interior;
-      const Substance& s = subs[label - 1];
-      const float norm = (vol().intensity[idx] - *lo) / (*hi - *lo);
-      const int expected = static_cast<int>(std::lround(255.0f * apply_window(norm, s.center, s.window)));
-      const std::size_t p = static_cast<std::size_t>(y) * view.width + x;
-      bool ok = true;
-      for (int c = 0; c < 3; ++c) ok = ok && std::abs(int(f.rgba[p * 4 + c]) - expected) <= 1;
-      within += ok ? 1 : 0;
-      right_substance += f.substance[p] == label - 1 ? 1 : 0;
     }
+    const double frac = static_cast<double>(within) / static_cast<double>(interior);
+    std::printf(
+        "cut %.1f mm from the centre: %ld interior px, %.2f%% within one grey level, %.2f%% "
+        "name the cut substance\n",
+        shift, interior, 100.0 * frac, 100.0 * right_substance / static_cast<double>(interior));
+    ASSERT_GT(interior, 5000);
+    EXPECT_GE(frac, 0.99);
+    EXPECT_GE(static_cast<double>(right_substance) / static_cast<double>(interior), 0.99);
   }
-  const double frac = static_cast<double>(within) / static_cast<double>(interior);
-  std::printf("cut through the centre: %ld interior px, %.2f%% within one grey level, %.2f%% "
-              "name the cut substance\n",
-              interior, 100.0 * frac, 100.0 * right_substance / static_cast<double>(interior));
-  ASSERT_GT(interior, 5000);
-  EXPECT_GE(frac, 0.99);
-  EXPECT_GE(static_cast<double>(right_substance) / static_cast<double>(interior), 0.99);
 }
 
 TEST_F(Clip, NonPermeableSubstanceInFrontStays) {
@@ -99,7 +131,8 @@ TEST_F(Clip, NonPermeableSubstanceInFrontStays) {
   for (std::size_t p = 0; p < unclipped.pixel_count(); ++p) {
     if (unclipped.substance[p] != 0) continue;
     ++skin_px;
-    same += std::equal(&clipped.rgba[p * 4], &clipped.rgba[p * 4 + 4], &unclipped.rgba[p * 4]) ? 1 : 0;
+    same +=
+        std::equal(&clipped.rgba[p * 4], &clipped.rgba[p * 4 + 4], &unclipped.rgba[p * 4]) ? 1 : 0;
   }
   ASSERT_GT(skin_px, 10000);
   EXPECT_EQ(same, skin_px);
@@ -133,8 +166,8 @@ TEST_F(Clip, EdgeOnOutsideAndDegeneratePolygonsAreWellDefined) {
   std::vector<ClipPolygon> cases;
   // Edge-on: the plane contains the view direction.
   const glm::dvec3 r = view.right(), f = view.forward();
-  cases.push_back(ClipPolygon::from_plane_widget(c - 100.0 * r - 100.0 * f, c + 100.0 * r - 100.0 * f,
-                                                 c - 100.0 * r + 100.0 * f));
+  cases.push_back(ClipPolygon::from_plane_widget(
+      c - 100.0 * r - 100.0 * f, c + 100.0 * r - 100.0 * f, c - 100.0 * r + 100.0 * f));
   // Entirely between the viewer and the volume: nothing lies in front of it.
   const double before = -2.0 * vol().bounding_radius_mm();
   const glm::dvec3 d = view.down();
@@ -142,7 +175,8 @@ TEST_F(Clip, EdgeOnOutsideAndDegeneratePolygonsAreWellDefined) {
                                                  c + before * f + 100.0 * r - 100.0 * d,
                                                  c + before * f - 100.0 * r + 100.0 * d));
   // Beside the volume, projecting outside its footprint.
-  cases.push_back(ClipPolygon::from_plane_widget(c + 400.0 * r, c + 420.0 * r, c + 400.0 * r + 20.0 * d));
+  cases.push_back(
+      ClipPolygon::from_plane_widget(c + 400.0 * r, c + 420.0 * r, c + 400.0 * r + 20.0 * d));
   // Zero area.
   ClipPolygon degenerate;
   degenerate.vertices = {c, c, c + glm::dvec3(1, 0, 0)};

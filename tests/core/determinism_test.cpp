@@ -14,7 +14,8 @@ void expect_identical(const Frame& a, const Frame& b) {
   EXPECT_TRUE(a.substance == b.substance);
   EXPECT_TRUE(a.voxel == b.voxel);
   ASSERT_EQ(a.depth_mm.size(), b.depth_mm.size());
-  EXPECT_EQ(0, std::memcmp(a.depth_mm.data(), b.depth_mm.data(), a.depth_mm.size() * sizeof(float)));
+  EXPECT_EQ(0,
+            std::memcmp(a.depth_mm.data(), b.depth_mm.data(), a.depth_mm.size() * sizeof(float)));
 }
 
 TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalFrames) {

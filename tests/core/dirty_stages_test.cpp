@@ -91,8 +91,8 @@ TEST_F(DirtyStages, ClipMovesRunNoProjectionAndNoShading) {
   const glm::dvec3 c = scene.volume->center_world();
   for (int step = 0; step < 5; ++step) {
     const double y = c.y - 20.0 + 8.0 * step;
-    renderer->set_clip(ClipPolygon::from_plane_widget({c.x - 60, y, c.z - 60}, {c.x + 60, y, c.z - 60},
-                                                      {c.x - 60, y, c.z + 60}));
+    renderer->set_clip(ClipPolygon::from_plane_widget(
+        {c.x - 60, y, c.z - 60}, {c.x + 60, y, c.z - 60}, {c.x - 60, y, c.z + 60}));
     renderer->render();
     expect_runs(0, 0, 0, 1);
   }

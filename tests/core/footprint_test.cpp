@@ -18,7 +18,8 @@ bool ray_hits_labels(const Volume& v, const glm::dvec3& origin_world, const glm:
   const glm::dvec3 o = v.world_to_index(origin_world);
   const glm::dvec3 d = (glm::inverse(v.direction) * dir_world) / v.spacing;
   // Clip the ray to the grid's box [-0.5, n - 0.5].
-  double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
+  double t0 = -std::numeric_limits<double>::infinity(),
+         t1 = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
     const double lo = -0.5, hi = static_cast<double>(v.dims[a]) - 0.5;
     if (d[a] == 0.0) {
@@ -37,7 +38,8 @@ bool ray_hits_labels(const Volume& v, const glm::dvec3& origin_world, const glm:
   double next[3], step_t[3];
   int step[3];
   for (int a = 0; a < 3; ++a) {
-    cell[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p[a] + 0.5)), 0, v.dims[a] - 1);
+    cell[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p[a] + 0.5)), 0,
+                                       v.dims[a] - 1);
     if (d[a] > 0) {
       step[a] = 1;
       next[a] = tstart + (static_cast<double>(cell[a]) + 0.5 - p[a]) / d[a];
@@ -54,7 +56,8 @@ bool ray_hits_labels(const Volume& v, const glm::dvec3& origin_world, const glm:
   }
   const std::int64_t nx = v.dims[0], ny = v.dims[1];
   while (true) {
-    if (v.labels[static_cast<std::size_t>(cell[0] + nx * (cell[1] + ny * cell[2]))] != 0) return true;
+    if (v.labels[static_cast<std::size_t>(cell[0] + nx * (cell[1] + ny * cell[2]))] != 0)
+      return true;
     const int a = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
     if (next[a] > t1) return false;
     cell[a] += step[a];
@@ -86,8 +89,9 @@ Coverage check_view(const Scene& scene, Renderer& r, const View& view, Footprint
   Coverage c;
   for (int y = 0; y < view.height; ++y) {
     for (int x = 0; x < view.width; ++x) {
-      const glm::dvec3 o = centre + rt * glm::dvec3((x + 0.5 - 0.5 * view.width) * view.pixel_mm,
-                                                    (y + 0.5 - 0.5 * view.height) * view.pixel_mm, back);
+      const glm::dvec3 o =
+          centre + rt * glm::dvec3((x + 0.5 - 0.5 * view.width) * view.pixel_mm,
+                                   (y + 0.5 - 0.5 * view.height) * view.pixel_mm, back);
       const std::size_t p = static_cast<std::size_t>(y) * view.width + x;
       sil[p] = ray_hits_labels(vol, o, view.forward()) ? 1 : 0;
       c.inside += sil[p];
@@ -95,7 +99,8 @@ Coverage check_view(const Scene& scene, Renderer& r, const View& view, Footprint
   }
   std::vector<std::uint8_t> must(sil);
   if (footprint == Footprint::Surface) {
-    const phantom::Truth truth = scene.phantom.trace(vol, scene.substances, view, Light{}, std::nullopt);
+    const phantom::Truth truth =
+        scene.phantom.trace(vol, scene.substances, view, Light{}, std::nullopt);
     std::vector<std::uint8_t> both(sil.size());
     for (std::size_t p = 0; p < sil.size(); ++p) both[p] = sil[p] && truth.substance[p] >= 0;
     const double largest = std::max({vol.spacing.x, vol.spacing.y, vol.spacing.z});
@@ -105,7 +110,8 @@ Coverage check_view(const Scene& scene, Renderer& r, const View& view, Footprint
         bool all = true;
         for (int dy = -reach; dy <= reach; ++dy) {
           for (int dx = -reach; dx <= reach; ++dx) {
-            const int xx = std::clamp(x + dx, 0, view.width - 1), yy = std::clamp(y + dy, 0, view.height - 1);
+            const int xx = std::clamp(x + dx, 0, view.width - 1),
+                      yy = std::clamp(y + dy, 0, view.height - 1);
             all = all && both[static_cast<std::size_t>(yy) * view.width + xx];
           }
         }
@@ -166,22 +172,25 @@ TEST_P(NoHoles, ThousandRandomRotationsAndZooms) {
     overshoot += c.overshoot;
     inside += c.inside;
   }
-  std::printf("%s footprint, spacing %.1f/%.1f/%.1f: 1000 views, %ld silhouette px, %d holes, "
-              "%d px beyond 1 px, %d rim px trimmed\n",
-              to_string(footprint), spacing.x, spacing.y, spacing.z, inside, holes, overshoot, rim);
+  std::printf(
+      "%s footprint, spacing %.1f/%.1f/%.1f: 1000 views, %ld silhouette px, %d holes, "
+      "%d px beyond 1 px, %d rim px trimmed\n",
+      to_string(footprint), spacing.x, spacing.y, spacing.z, inside, holes, overshoot, rim);
   EXPECT_EQ(holes, 0) << "first bad view " << worst_view;
   EXPECT_EQ(overshoot, 0) << "first bad view " << worst_view;
   EXPECT_GT(inside, 100000);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    SpacingsAndFootprints, NoHoles,
-    ::testing::Combine(::testing::Values(glm::dvec3(1.0, 1.0, 1.0), glm::dvec3(0.9, 0.9, 4.5)),
-                       ::testing::Values(Footprint::Box, Footprint::Surface)),
-    [](const auto& info) {
-      return std::string(std::get<0>(info.param).z > 1.0 ? "Anisotropic_0_9_0_9_4_5" : "Isotropic_1_1_1") +
-             "_" + to_string(std::get<1>(info.param));
-    });
+INSTANTIATE_TEST_SUITE_P(SpacingsAndFootprints, NoHoles,
+                         ::testing::Combine(::testing::Values(glm::dvec3(1.0, 1.0, 1.0),
+                                                              glm::dvec3(0.9, 0.9, 4.5)),
+                                            ::testing::Values(Footprint::Box, Footprint::Surface)),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param).z > 1.0
+                                                  ? "Anisotropic_0_9_0_9_4_5"
+                                                  : "Isotropic_1_1_1") +
+                                  "_" + to_string(std::get<1>(info.param));
+                         });
 
 }  // namespace
 }  // namespace bsr::test

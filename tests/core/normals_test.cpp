@@ -24,7 +24,8 @@ Volume ramp(const glm::dvec3& spacing, const glm::dvec3& a, std::int64_t n) {
     for (std::int64_t j = 0; j < n; ++j) {
       for (std::int64_t i = 0; i < n; ++i) {
         const glm::dvec3 p = spacing * (glm::dvec3(i, j, k) - c);
-        v.intensity[static_cast<std::size_t>(i + n * (j + n * k))] = static_cast<float>(glm::dot(a, p));
+        v.intensity[static_cast<std::size_t>(i + n * (j + n * k))] =
+            static_cast<float>(glm::dot(a, p));
       }
     }
   }
@@ -136,9 +137,10 @@ TEST(Normals, LabelOnlyVolumesGetSmoothMaskNormals) {
     ++n;
   }
   ASSERT_GT(n, 1000);
-  std::printf("label-only normals (each substance's operator on its mask): mean error %.2f deg "
-              "over %d px\n",
-              sum / n, n);
+  std::printf(
+      "label-only normals (each substance's operator on its mask): mean error %.2f deg "
+      "over %d px\n",
+      sum / n, n);
   // Measured 5.4 degrees here (against 2.7 from intensities); 6 guards against regressions.
   EXPECT_LT(sum / n, 6.0);
 }

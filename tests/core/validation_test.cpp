@@ -95,8 +95,8 @@ TEST(Validation, RefusesBadSubstances) {
 class ViewValidation : public ::testing::Test {
  protected:
   void SetUp() override {
-    renderer = std::make_unique<Renderer>(std::make_shared<const Volume>(small_volume()),
-                                          one_substance());
+    renderer =
+        std::make_unique<Renderer>(std::make_shared<const Volume>(small_volume()), one_substance());
     renderer->set_view(View::anterior(32, 32, 1.0));
     renderer->render();
     renderer->reset_stats();
