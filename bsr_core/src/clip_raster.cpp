@@ -10,8 +10,8 @@
 
 namespace bsr::detail {
 
-ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon,
-                          const ViewTransform& vt) {
+ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const ViewTransform& vt,
+                          int threads) {
   ClipRaster r;
   const std::size_t n = polygon.vertices.size();
   if (n < 3) return r;
@@ -90,6 +90,7 @@ ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon,
   const std::int64_t nx = volume.dims[0], ny = volume.dims[1], nz = volume.dims[2];
   const glm::dvec3 upper(static_cast<double>(nx) - 0.5, static_cast<double>(ny) - 0.5,
                          static_cast<double>(nz) - 0.5);
+#pragma omp parallel for num_threads(threads) schedule(static)
   for (int y = y0; y <= y1; ++y) {
     const double pv = y + 0.5;
     // The row's interior: each edge function e(pu) = a + b pu must have the polygon's sign.

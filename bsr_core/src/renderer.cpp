@@ -325,7 +325,7 @@ void Renderer::Impl::run_composite() {
   if (!clip) {
     clip_raster = detail::ClipRaster{};
   } else if (clip_raster_version != clip_version || clip_raster_view != view_version) {
-    clip_raster = detail::rasterise_clip(*volume, *clip, vt);
+    clip_raster = detail::rasterise_clip(*volume, *clip, vt, threads);
     clip_raster_version = clip_version;
     clip_raster_view = view_version;
   }

@@ -73,8 +73,8 @@ struct ClipRaster {
   glm::vec3 normal_world{0.0f};     // plane normal facing the viewer
 };
 
-ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon,
-                          const ViewTransform& vt);
+ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const ViewTransform& vt,
+                          int threads);
 
 struct CompositeInputs {
   const Volume* volume = nullptr;
