@@ -23,5 +23,7 @@ if(BSR_WITH_VTK)
   set_tests_properties(app.render_phantom_png PROPERTIES LABELS app)
   add_test(NAME app.render_rejects_bad_size COMMAND bsr-viewer render --phantom --method bsr --size 0x10
            --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
-  set_tests_properties(app.render_rejects_bad_size PROPERTIES LABELS app WILL_FAIL TRUE)
+  # The one-line error must name the option and the value (a crash or a silent exit fails).
+  set_tests_properties(app.render_rejects_bad_size PROPERTIES LABELS app
+                       PASS_REGULAR_EXPRESSION "bsr-viewer: --size: size 0x10 is outside")
 endif()

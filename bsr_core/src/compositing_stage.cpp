@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bsr/shading.hpp"
+#include "internal/normal_decode.hpp"
 #include "internal/stages.hpp"
 
 namespace bsr::detail {
@@ -72,6 +73,7 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
   const glm::vec3 clip_colour = in.clip_paint ? in.clip_paint->colour : glm::vec3(1.0f);
   const glm::vec3 forward(glm::dvec3(vt.rotation[0][2], vt.rotation[1][2], vt.rotation[2][2]));
   const glm::vec3 bg = in.background;
+  const NormalDecoder decode(in.normal_encoding);
 
   // Per substance what compositing reads, gathered once per frame: buffer pointers and the
   // premultiplied alpha * colour of eq. 9.
@@ -212,7 +214,7 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
               front_voxel = set.x[e.index] + nx * (static_cast<std::int64_t>(set.y[e.index]) +
                                                    ny * static_cast<std::int64_t>(set.z[e.index]));
               if (in.output_normals) {
-                glm::vec3 n = in.normal_lut[set.normal[e.index]];
+                glm::vec3 n = decode(set.normal[e.index]);
                 if (glm::dot(n, forward) > 0.0f) n = -n;
                 front_normal = n;
               }

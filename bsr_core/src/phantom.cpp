@@ -59,20 +59,14 @@ Shape shape(const char* name, std::uint16_t label, glm::dvec3 c, glm::dvec3 r, f
 struct Look {
   const char* name;
   glm::vec3 colour;
-  float opacity;
-  SurfaceCharacter character;
 };
 
-// Colours of the default substances, by label.
+// Colours of the default substances, by label; every other property is Substance's default.
 constexpr Look kLooks[] = {
-    {"skin", {0.92f, 0.74f, 0.62f}, 1.0f, SurfaceCharacter::Smooth},
-    {"skull", {0.95f, 0.93f, 0.85f}, 1.0f, SurfaceCharacter::Normal},
-    {"csf", {0.55f, 0.70f, 0.92f}, 1.0f, SurfaceCharacter::Normal},
-    {"brain_left", {0.95f, 0.76f, 0.72f}, 1.0f, SurfaceCharacter::Normal},
-    {"brain_right", {0.93f, 0.72f, 0.70f}, 1.0f, SurfaceCharacter::Normal},
-    {"ventricles", {0.30f, 0.50f, 0.90f}, 1.0f, SurfaceCharacter::Normal},
-    {"eyes", {0.96f, 0.96f, 0.96f}, 1.0f, SurfaceCharacter::Normal},
-    {"lesion", {0.90f, 0.20f, 0.20f}, 1.0f, SurfaceCharacter::Normal},
+    {"skin", {0.92f, 0.74f, 0.62f}},        {"skull", {0.95f, 0.93f, 0.85f}},
+    {"csf", {0.55f, 0.70f, 0.92f}},         {"brain_left", {0.95f, 0.76f, 0.72f}},
+    {"brain_right", {0.93f, 0.72f, 0.70f}}, {"ventricles", {0.30f, 0.50f, 0.90f}},
+    {"eyes", {0.96f, 0.96f, 0.96f}},        {"lesion", {0.90f, 0.20f, 0.20f}},
 };
 
 }  // namespace
@@ -127,11 +121,6 @@ std::vector<Substance> Phantom::substances() const {
     s.name = look.name;
     s.label = static_cast<std::uint16_t>(out.size() + 1);
     s.colour = look.colour;
-    s.opacity = look.opacity;
-    s.character = look.character;
-    // Centre the window on the MR-like range of this phantom (0..1000 -> 0..1 normalised).
-    s.center = 0.5f;
-    s.window = 1.0f;
     out.push_back(s);
   }
   return out;
@@ -255,6 +244,7 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
   t.opacity.assign(npx, 0.0);
   t.in_clip.assign(npx, 0);
   t.clip_point.assign(npx, glm::dvec3(0.0));
+  t.clip_intensity.assign(npx, std::numeric_limits<double>::quiet_NaN());
 
   std::vector<int> label_to_sub(65536, -1);
   for (std::size_t i = 0; i < substances.size(); ++i)
@@ -343,7 +333,10 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
         }
       }
       t.in_clip[p] = in_clip ? 1 : 0;
-      if (in_clip) t.clip_point[p] = xc;
+      if (in_clip) {
+        t.clip_point[p] = xc;
+        t.clip_intensity[p] = imax > imin ? (intensity_at(xc) - imin) / (imax - imin) : 0.5;
+      }
 
       glm::dvec3 c(0.0);
       double op = 0.0;
@@ -359,8 +352,8 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
         if (clip->paint == ClipPaint::Colour) {
           col = glm::dvec3(clip->colour);
         } else if (grid.has_intensity()) {
-          const double norm = imax > imin ? (intensity_at(xc) - imin) / (imax - imin) : 0.5;
-          col = glm::dvec3(apply_window(static_cast<float>(norm), cs.center, cs.window));
+          col = glm::dvec3(
+              apply_window(static_cast<float>(t.clip_intensity[p]), cs.center, cs.window));
         } else {
           col = glm::dvec3(cs.colour);
         }

@@ -340,7 +340,7 @@ void Renderer::Impl::run_composite() {
   in.clip = &clip_raster;
   in.clip_paint = clip;
   in.vt = &vt;
-  in.normal_lut = detail::normal_lut(options.normal_encoding);
+  in.normal_encoding = options.normal_encoding;
   in.background = background;
   in.output_normals = options.output_normals;
   detail::composite(in, frame, threads);
@@ -393,7 +393,7 @@ glm::vec3 Renderer::stored_normal(std::size_t substance, std::int64_t voxel) con
     throw Error("renderer: voxel " + std::to_string(voxel) + " is not a surface voxel of '" +
                 m.substances[substance].name + "'");
   }
-  return detail::normal_lut(m.options.normal_encoding)[set.normal[lo]];
+  return decode_normal(set.normal[lo], m.options.normal_encoding);
 }
 
 float Renderer::normalised_intensity(std::int64_t voxel) const {

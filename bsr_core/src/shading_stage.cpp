@@ -1,28 +1,12 @@
 // Stage 4: shading by eq. 8 into each substance's intensity buffer.
-#include <array>
 #include <cassert>
 #include <cmath>
-#include <memory>
-#include <mutex>
 
 #include "bsr/shading.hpp"
 #include "internal/normal_decode.hpp"
 #include "internal/stages.hpp"
 
 namespace bsr::detail {
-
-const glm::vec3* normal_lut(NormalEncoding encoding) {
-  static std::array<std::unique_ptr<glm::vec3[]>, 2> tables;
-  static std::once_flag once[2];
-  const auto e = static_cast<std::size_t>(encoding);
-  std::call_once(once[e], [e, encoding] {
-    tables[e] = std::make_unique<glm::vec3[]>(65536);
-    for (std::uint32_t c = 0; c < 65536; ++c) {
-      tables[e][c] = decode_normal(static_cast<std::uint16_t>(c), encoding);
-    }
-  });
-  return tables[e].get();
-}
 
 void shade_buffer(const SurfaceSet& set, const Substance& substance, const Light& light,
                   const ViewTransform& vt, NormalEncoding encoding, SubstanceBuffer& buffer,

@@ -27,6 +27,9 @@ struct SplatContext {
   glm::mat3 to_view;
 };
 
+// |n . view direction| below which a voxel's surface plane may trim its footprint.
+constexpr float kGrazing = 0.5f;
+
 // floor() without a libm call on baseline x86-64 (no SSE4.1 round instruction).
 inline int floor_to_int(float f) {
   const int i = static_cast<int>(f);
@@ -72,6 +75,7 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
       float nu = 0.0f, nv = 0.0f, inv_nw = 0.0f, delta = 0.0f;
       int plane_kind = 0;  // 0 faces the viewer, 1 faces away, 2 edge-on
       std::uint8_t faces = 0;
+      bool may_trim = false;
       if constexpr (Surface) {
         const glm::vec3 nw = (*ctx.decode)(set.normal[pv.index]);
         const glm::vec3 n = to_view * nw;
@@ -79,6 +83,10 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
         nu = n.x * r;
         nv = n.y * r;
         plane_kind = n.z < -1e-6f ? 0 : (n.z > 1e-6f ? 1 : 2);
+        // Only surfaces seen at a grazing angle are trimmed: that is where the box staircase
+        // misplaces the silhouette, while on a surface facing the viewer a trimmed pixel gains
+        // nothing and a wrong plane estimate (a thin layer, a noisy voxel) would open a hole.
+        may_trim = std::abs(n.z) < kGrazing;
         inv_nw = plane_kind == 2 ? 0.0f : 1.0f / n.z;
         faces = set.faces[pv.index];
       }
@@ -113,7 +121,7 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
             } else {
               outside = a > delta + margin_mm;
             }
-            if (outside) {
+            if (outside && may_trim) {
               // Dropped only where the ray then leaves the substance (an open face): behind
               // a closed face the same substance continues, maybe in a voxel never projected.
               const std::uint8_t leaving =

@@ -144,7 +144,7 @@ void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter
   const bool has_intensity = volume.has_intensity();
   const GradientKernel intensity_kernel =
       GradientKernel::for_character(character, volume.spacing, 0);
-  const GradientKernel label_kernel = GradientKernel::for_character(character, volume.spacing, 0);
+  const GradientKernel label_kernel = GradientKernel::for_character(character, volume.spacing, 1);
   // Gradients are per grid axis; in the world they transform with the inverse transpose of
   // the direction matrix (the identity's own transpose when it is orthonormal).
   const glm::dmat3 to_world = glm::transpose(glm::inverse(volume.direction));

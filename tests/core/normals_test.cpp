@@ -138,10 +138,11 @@ TEST(Normals, LabelOnlyVolumesGetSmoothMaskNormals) {
   }
   ASSERT_GT(n, 1000);
   std::printf(
-      "label-only normals (each substance's operator on its mask): mean error %.2f deg "
+      "label-only normals (the next wider operator on each mask): mean error %.2f deg "
       "over %d px\n",
       sum / n, n);
-  // Measured 5.4 degrees here (against 2.7 from intensities); 6 guards against regressions.
+  // Measured 5.4 degrees here (7.6 with the substance's own operator, 2.7 from intensities);
+  // 6 guards against regressions.
   EXPECT_LT(sum / n, 6.0);
 }
 

@@ -57,6 +57,8 @@ struct Truth {
   std::vector<double> opacity;
   std::vector<std::uint8_t> in_clip;   // 1 where the pixel is inside the clip polygon
   std::vector<glm::dvec3> clip_point;  // world point on the clip plane (in_clip pixels)
+  // The analytic intensity there, normalised by the grid's intensity range (NaN elsewhere).
+  std::vector<double> clip_intensity;
 };
 
 class Phantom {

@@ -21,7 +21,7 @@ struct GradientKernel {
 
   static GradientKernel zucker_hummel(int radius, const glm::dvec3& spacing);
   static GradientKernel central_difference(const glm::dvec3& spacing);
-  // extra_radius widens the support.
+  // extra_radius widens the support (label-only volumes use +1).
   static GradientKernel for_character(SurfaceCharacter character, const glm::dvec3& spacing,
                                       int extra_radius);
 

@@ -89,7 +89,7 @@ struct CompositeInputs {
   const ClipRaster* clip = nullptr;
   std::optional<ClipPolygon> clip_paint;  // paint mode and colour
   const ViewTransform* vt = nullptr;
-  const glm::vec3* normal_lut = nullptr;
+  NormalEncoding normal_encoding = NormalEncoding::Octahedral;
   glm::vec3 background{0.0f};
   bool output_normals = false;
 };
@@ -97,8 +97,5 @@ struct CompositeInputs {
 // Stage 5: front-to-back compositing across the substance buffers (eqs. 9-10) with the
 // clip polygon, onto the background.
 void composite(const CompositeInputs& in, Frame& frame, int threads);
-
-// 65536 decoded normals for an encoding, built once.
-const glm::vec3* normal_lut(NormalEncoding encoding);
 
 }  // namespace bsr::detail

@@ -1,0 +1,38 @@
+#!/usr/bin/env python3
+"""Turns bsr_core_bench's JSON (--benchmark_out) into the README's Markdown table of medians."""
+import json
+import sys
+
+TARGETS = {
+    "BM_SurfaceDetermination": "<= 500 ms (512x512x200)",
+    "BM_NewView": "<= 10 ms per M surface voxels (512 out)",
+    "BM_Recomposite": "<= 3 ms",
+    "BM_ClipMove": "<= 4 ms",
+}
+
+
+def main(path):
+    with open(path) as f:
+        data = json.load(f)
+    rows = [b for b in data["benchmarks"] if b.get("aggregate_name") == "median"]
+    print("| benchmark | dataset | output | threads | median ms | ms per M surface voxels | "
+          "projection / splat / shade / composite ms | target |")
+    print("|---|---|---|---|---|---|---|---|")
+    for b in rows:
+        name = b["run_name"].split("/")[0]
+        label = b.get("label", "")
+        parts = label.split()
+        dataset = parts[0] if parts else ""
+        out = parts[2] if len(parts) > 2 and parts[2] != "0" else "-"
+        threads = parts[-1] if parts else ""
+        ms = b["real_time"] if b["time_unit"] == "ms" else b["real_time"] / 1e6
+        per_mvox = f'{b["ms_per_Mvox"]:.1f}' if "ms_per_Mvox" in b else ""
+        stages = ""
+        if "splat_ms" in b:
+            stages = " / ".join(f'{b[k]:.1f}' for k in ("project_ms", "splat_ms", "shade_ms", "composite_ms"))
+        print(f"| {name[3:]} | {dataset} | {out} | {threads} | {ms:.1f} | {per_mvox} | {stages} | "
+              f"{TARGETS.get(name, '')} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "bench.json")
