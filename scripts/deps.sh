@@ -4,7 +4,7 @@
 set -euo pipefail
 
 BSR_DEBIAN_PACKAGES=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config git clang-format clang-tidy
   libglm-dev libomp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev

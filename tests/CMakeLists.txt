@@ -1,5 +1,14 @@
 include(GoogleTest)
 
+# Formatting is part of the suite: every tracked C++ file matches .clang-format.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME lint.clang_format
+           COMMAND sh -c "git ls-files '*.cpp' '*.hpp' | xargs ${CLANG_FORMAT} --dry-run --Werror"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(lint.clang_format PROPERTIES LABELS lint)
+endif()
+
 # Layer `core`: bsr_core alone, no display.
 add_executable(bsr_core_tests
   core/test_main.cpp

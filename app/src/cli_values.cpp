@@ -77,7 +77,8 @@ std::array<std::int64_t, 3> parse_dims(const std::string& option, const std::str
   std::array<std::int64_t, 3> d{};
   for (int a = 0; a < 3; ++a) {
     d[a] = integer(option, text, p[a], expected);
-    if (d[a] < 1 || d[a] > 65535) throw Error(option + ": dimension " + p[a] + " is outside 1..65535");
+    if (d[a] < 1 || d[a] > 65535)
+      throw Error(option + ": dimension " + p[a] + " is outside 1..65535");
   }
   return d;
 }

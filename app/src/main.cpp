@@ -8,18 +8,23 @@
 #include "render_command.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"bsr-viewer: Buffered Surface Rendering of segmented volumes"};
-  app.require_subcommand(1);
-  bsr::app::add_render_command(app);
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    CLI::App app{"bsr-viewer: Buffered Surface Rendering of segmented volumes"};
+    app.require_subcommand(1);
+    bsr::app::add_render_command(app);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
   } catch (const bsr::Error& e) {
     std::fprintf(stderr, "bsr-viewer: %s\n", e.what());
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bsr-viewer: internal error: %s\n", e.what());
+    return 2;
+  } catch (...) {
+    std::fprintf(stderr, "bsr-viewer: internal error of unknown type\n");
     return 2;
   }
   return 0;

@@ -36,11 +36,12 @@ void print_stats(const Renderer& r, double wall_ms) {
   const Stats& s = r.stats();
   std::size_t voxels = 0;
   for (std::size_t i = 0; i < r.substances().size(); ++i) voxels += r.surface_voxel_count(i);
-  std::printf("surface voxels: %zu in %zu substances; projected %llu, back-facing %llu, "
-              "off-screen %llu\n",
-              voxels, r.substances().size(), static_cast<unsigned long long>(s.voxels_projected),
-              static_cast<unsigned long long>(s.voxels_back_facing),
-              static_cast<unsigned long long>(s.voxels_off_screen));
+  std::printf(
+      "surface voxels: %zu in %zu substances; projected %llu, back-facing %llu, "
+      "off-screen %llu\n",
+      voxels, r.substances().size(), static_cast<unsigned long long>(s.voxels_projected),
+      static_cast<unsigned long long>(s.voxels_back_facing),
+      static_cast<unsigned long long>(s.voxels_off_screen));
   std::printf("%-12s %6s %10s\n", "stage", "runs", "ms");
   for (std::size_t i = 0; i < kStageCount; ++i) {
     std::printf("%-12s %6llu %10.2f\n", to_string(static_cast<Stage>(i)),
@@ -76,7 +77,8 @@ void run_render(const RenderOptions& o) {
   // Fit the grid's bounding sphere to the shorter side at zoom 1.
   const double pixel_mm =
       2.0 * scene.volume->bounding_radius_mm() / std::min(size[0], size[1]) / o.zoom;
-  renderer.set_view(View::anterior(size[0], size[1], pixel_mm).orbited(angles[0], angles[1], angles[2]));
+  renderer.set_view(
+      View::anterior(size[0], size[1], pixel_mm).orbited(angles[0], angles[1], angles[2]));
   if (!o.clip.empty()) {
     const auto c = parse_clip("--clip", o.clip);
     renderer.set_clip(ClipPolygon::from_plane_widget(c[0], c[1], c[2]));
@@ -100,14 +102,17 @@ void add_render_command(CLI::App& app) {
   auto opts = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render one view of one method to a PNG file");
   cmd->add_flag("--phantom", opts->phantom, "Render the built-in analytic head phantom");
-  cmd->add_option("--method", opts->method, "bsr (raycast-cpu, raycast-gpu, surface: viewer issue)");
+  cmd->add_option("--method", opts->method,
+                  "bsr (raycast-cpu, raycast-gpu, surface: viewer issue)");
   cmd->add_option("--size", opts->size, "Output WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--view", opts->view, "AZIMUTH,ELEVATION[,ROLL] degrees from anterior")
       ->capture_default_str();
   cmd->add_option("--zoom", opts->zoom, "Zoom; 1 fits the volume")->capture_default_str();
   cmd->add_option("--clip", opts->clip, "Clip polygon OX,OY,OZ:P1X,P1Y,P1Z:P2X,P2Y,P2Z (mm)");
-  cmd->add_option("--phantom-dims", opts->phantom_dims, "Phantom grid NXxNYxNZ")->capture_default_str();
-  cmd->add_option("--spacing", opts->spacing, "Phantom voxel spacing X,Y,Z (mm)")->capture_default_str();
+  cmd->add_option("--phantom-dims", opts->phantom_dims, "Phantom grid NXxNYxNZ")
+      ->capture_default_str();
+  cmd->add_option("--spacing", opts->spacing, "Phantom voxel spacing X,Y,Z (mm)")
+      ->capture_default_str();
   cmd->add_option("--noise", opts->noise, "Phantom noise, fraction of the intensity range");
   cmd->add_option("--threads", opts->threads, "Threads (0: all)")->capture_default_str();
   cmd->add_flag("--stats", opts->stats, "Print the stage timings");

@@ -127,7 +127,7 @@ void BM_ClipMove(benchmark::State& state) {
   for (auto _ : state) {
     const double y = c.y - 20.0 + (++i % 40);  // a coronal plane sweeping through the head
     r.set_clip(bsr::ClipPolygon::from_plane_widget({c.x - e, y, c.z - e}, {c.x + e, y, c.z - e},
-                                                    {c.x - e, y, c.z + e}));
+                                                   {c.x - e, y, c.z + e}));
     benchmark::DoNotOptimize(r.render().rgba.data());
   }
   label(state, which, side);
@@ -144,8 +144,13 @@ void view_args(benchmark::internal::Benchmark* b) {
 }  // namespace
 
 BENCHMARK(BM_SurfaceDetermination)
-    ->Args({0, 0, 1})->Args({0, 0, 2})->Args({1, 0, 1})->Args({1, 0, 2})
-    ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3);
+    ->Args({0, 0, 1})
+    ->Args({0, 0, 2})
+    ->Args({1, 0, 1})
+    ->Args({1, 0, 2})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK(BM_NewView)->Apply(view_args)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Recomposite)->Apply(view_args)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClipMove)->Apply(view_args)->Unit(benchmark::kMillisecond);

@@ -117,12 +117,15 @@ ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon, cons
       const double pu = x + 0.5;
       depth_row[x] = static_cast<float>(w00 + w_du * pu + w_dv * pv);
       const glm::dvec3 ijk = i00 + i_du * pu + i_dv * pv;
-      // Nearest voxel; outside [-0.5, n - 0.5) the plane is beside the grid.
+      // Nearest voxel, ties up; outside [-0.5, n - 0.5) the plane is beside the grid. The
+      // values are >= -0.5 here, so truncating v + 0.5 rounds correctly.
+      // NOLINTBEGIN(bugprone-incorrect-roundings)
       if (ijk.x >= -0.5 && ijk.y >= -0.5 && ijk.z >= -0.5 && ijk.x < upper.x && ijk.y < upper.y &&
           ijk.z < upper.z) {
         const auto fi = static_cast<std::int64_t>(ijk.x + 0.5);
         const auto fj = static_cast<std::int64_t>(ijk.y + 0.5);
         const auto fk = static_cast<std::int64_t>(ijk.z + 0.5);
+        // NOLINTEND(bugprone-incorrect-roundings)
         voxel_row[x] = fi + nx * (fj + ny * fk);
       }
     }

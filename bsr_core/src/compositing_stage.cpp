@@ -226,12 +226,14 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
           const glm::vec3 out = colour + (1.0f - opacity) * bg;
           const std::size_t p = static_cast<std::size_t>(y) * width + x;
           // Round to nearest by truncating v + 0.5 (the values are non-negative): no libm call.
+          // NOLINTBEGIN(bugprone-incorrect-roundings)
           for (int c = 0; c < 3; ++c) {
             frame.rgba[p * 4 + c] =
                 static_cast<std::uint8_t>(std::clamp(out[c], 0.0f, 1.0f) * 255.0f + 0.5f);
           }
           frame.rgba[p * 4 + 3] =
               static_cast<std::uint8_t>(std::clamp(opacity, 0.0f, 1.0f) * 255.0f + 0.5f);
+          // NOLINTEND(bugprone-incorrect-roundings)
           frame.depth_mm[p] = front_depth;
           frame.substance[p] = front_sub;
           frame.voxel[p] = front_voxel;

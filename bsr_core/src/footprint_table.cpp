@@ -77,7 +77,7 @@ FootprintTable FootprintTable::build(const ViewTransform& vt, int phases) {
   const int reach_y = static_cast<int>(std::ceil(t.half_h_ + 1.0));
   assert(reach_x < 30000 && reach_y < 30000);
 
-  t.start_.assign(static_cast<std::size_t>(phases * phases + 1), 0);
+  t.start_.assign(static_cast<std::size_t>(phases) * static_cast<std::size_t>(phases) + 1, 0);
   for (int pv = 0; pv < phases; ++pv) {
     for (int pu = 0; pu < phases; ++pu) {
       const int phase = pv * phases + pu;

@@ -77,7 +77,8 @@ void determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& 
   const std::size_t nsub = out.size();
   for (auto& s : out) s.clear();
   const std::int64_t nz = volume.dims[2];
-  const int slabs = static_cast<int>(std::min<std::int64_t>(nz, std::max(1, threads) * 4));
+  const int slabs =
+      static_cast<int>(std::min<std::int64_t>(nz, std::int64_t{4} * std::max(1, threads)));
   // Per-slab lists concatenated in slab order keep every list sorted by linear index,
   // independent of which thread ran which slab.
   std::vector<std::vector<SurfaceSet>> parts(static_cast<std::size_t>(slabs),

@@ -60,17 +60,16 @@ void write_png(const Frame& frame, const std::string& path) {
   bool vtk_error = false;
   auto observer = vtkSmartPointer<vtkCallbackCommand>::New();
   observer->SetClientData(&vtk_error);
-  observer->SetCallback([](vtkObject*, unsigned long, void* flag, void*) {
-    *static_cast<bool*>(flag) = true;
-  });
+  observer->SetCallback(
+      [](vtkObject*, unsigned long, void* flag, void*) { *static_cast<bool*>(flag) = true; });
   writer->AddObserver(vtkCommand::ErrorEvent, observer);
   writer->SetFileName(tmp.string().c_str());
   writer->SetInputData(image);
   writer->Write();
   if (vtk_error || writer->GetErrorCode() != vtkErrorCode::NoError) {
     fs::remove(tmp, ec);
-    throw Error("cannot write '" + path + "': " +
-                vtkErrorCode::GetStringFromErrorCode(writer->GetErrorCode()));
+    throw Error("cannot write '" + path +
+                "': " + vtkErrorCode::GetStringFromErrorCode(writer->GetErrorCode()));
   }
   fs::rename(tmp, target, ec);
   if (ec) {
