@@ -8,10 +8,10 @@
 #include <string>
 
 #include "bsr/error.hpp"
+#include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr_vtk/frame_image.hpp"
 #include "cli_values.hpp"
-#include "phantom_scene.hpp"
 
 namespace bsr::app {
 
@@ -69,7 +69,7 @@ void run_render(const RenderOptions& o) {
   raster.noise_fraction = o.noise;
   raster.threads = o.threads;
   const auto t0 = std::chrono::steady_clock::now();
-  PhantomScene scene = make_phantom_scene(dims, spacing, raster);
+  const phantom::Scene scene = phantom::make_head_scene(dims.data(), spacing, raster);
 
   RendererOptions ropt;
   ropt.threads = o.threads;

@@ -12,22 +12,14 @@
 
 namespace {
 
-struct Dataset {
-  std::shared_ptr<const bsr::Volume> volume;
-  std::vector<bsr::Substance> substances;
-};
-
-const Dataset& dataset(int which) {
-  static std::map<int, Dataset> cache;
+const bsr::phantom::Scene& dataset(int which) {
+  static std::map<int, bsr::phantom::Scene> cache;
   auto it = cache.find(which);
   if (it != cache.end()) return it->second;
   const std::int64_t dims[2][3] = {{256, 256, 256}, {512, 512, 200}};
   const glm::dvec3 spacing[2] = {glm::dvec3(1.0), glm::dvec3(0.7, 0.7, 2.0)};
-  const auto ph = bsr::phantom::Phantom::head_for_grid(dims[which], spacing[which]);
-  Dataset d;
-  d.volume = std::make_shared<const bsr::Volume>(ph.rasterise(dims[which], spacing[which]));
-  d.substances = ph.substances();
-  return cache.emplace(which, std::move(d)).first->second;
+  return cache.emplace(which, bsr::phantom::make_head_scene(dims[which], spacing[which]))
+      .first->second;
 }
 
 const char* dataset_name(int which) { return which == 0 ? "256^3" : "512x512x200"; }
@@ -42,6 +34,18 @@ std::size_t surface_voxels(const bsr::Renderer& r) {
   return n;
 }
 
+// A renderer on the benchmark's dataset and thread count, with one frame of the fitted
+// view at the benchmark's output size already rendered.
+std::unique_ptr<bsr::Renderer> prepared(const benchmark::State& state) {
+  const auto& d = dataset(static_cast<int>(state.range(0)));
+  bsr::RendererOptions opt;
+  opt.threads = static_cast<int>(state.range(2));
+  auto r = std::make_unique<bsr::Renderer>(d.volume, d.substances, opt);
+  r->set_view(fitted_view(*d.volume, static_cast<int>(state.range(1))));
+  r->render();
+  return r;
+}
+
 void label(benchmark::State& state, int which, int side) {
   state.SetLabel(std::string(dataset_name(which)) + " out " + std::to_string(side) + " threads " +
                  std::to_string(state.range(2)));
@@ -49,7 +53,7 @@ void label(benchmark::State& state, int which, int side) {
 
 void BM_SurfaceDetermination(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
-  const Dataset& d = dataset(which);
+  const auto& d = dataset(which);
   bsr::RendererOptions opt;
   opt.threads = static_cast<int>(state.range(2));
   std::size_t voxels = 0;
@@ -65,13 +69,9 @@ void BM_SurfaceDetermination(benchmark::State& state) {
 void BM_NewView(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
   const int side = static_cast<int>(state.range(1));
-  const Dataset& d = dataset(which);
-  bsr::RendererOptions opt;
-  opt.threads = static_cast<int>(state.range(2));
-  bsr::Renderer r(d.volume, d.substances, opt);
-  bsr::View view = fitted_view(*d.volume, side);
-  r.set_view(view);
-  r.render();
+  const auto renderer = prepared(state);
+  bsr::Renderer& r = *renderer;
+  const bsr::View view = r.view();
   double angle = 0.0;
   r.reset_stats();
   for (auto _ : state) {
@@ -96,18 +96,13 @@ void BM_NewView(benchmark::State& state) {
 void BM_Recomposite(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
   const int side = static_cast<int>(state.range(1));
-  const Dataset& d = dataset(which);
-  bsr::RendererOptions opt;
-  opt.threads = static_cast<int>(state.range(2));
-  bsr::Renderer r(d.volume, d.substances, opt);
-  r.set_view(fitted_view(*d.volume, side));
-  r.render();
-  bsr::Substance skin = r.substances()[0];
+  const auto r = prepared(state);
+  bsr::Substance skin = r->substances()[0];
   int i = 0;
   for (auto _ : state) {
     skin.opacity = (++i % 2) ? 0.5f : 0.8f;  // only compositing runs
-    r.set_substance(0, skin);
-    benchmark::DoNotOptimize(r.render().rgba.data());
+    r->set_substance(0, skin);
+    benchmark::DoNotOptimize(r->render().rgba.data());
   }
   label(state, which, side);
 }
@@ -115,20 +110,15 @@ void BM_Recomposite(benchmark::State& state) {
 void BM_ClipMove(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
   const int side = static_cast<int>(state.range(1));
-  const Dataset& d = dataset(which);
-  bsr::RendererOptions opt;
-  opt.threads = static_cast<int>(state.range(2));
-  bsr::Renderer r(d.volume, d.substances, opt);
-  r.set_view(fitted_view(*d.volume, side));
-  r.render();
-  const glm::dvec3 c = d.volume->center_world();
-  const double e = d.volume->bounding_radius_mm();
+  const auto r = prepared(state);
+  const glm::dvec3 c = r->volume().center_world();
+  const double e = r->volume().bounding_radius_mm();
   int i = 0;
   for (auto _ : state) {
     const double y = c.y - 20.0 + (++i % 40);  // a coronal plane sweeping through the head
-    r.set_clip(bsr::ClipPolygon::from_plane_widget({c.x - e, y, c.z - e}, {c.x + e, y, c.z - e},
+    r->set_clip(bsr::ClipPolygon::from_plane_widget({c.x - e, y, c.z - e}, {c.x + e, y, c.z - e},
                                                    {c.x - e, y, c.z + e}));
-    benchmark::DoNotOptimize(r.render().rgba.data());
+    benchmark::DoNotOptimize(r->render().rgba.data());
   }
   label(state, which, side);
 }

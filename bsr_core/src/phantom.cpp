@@ -394,4 +394,13 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
   return t;
 }
 
+Scene make_head_scene(const std::int64_t dims[3], const glm::dvec3& spacing,
+                      const RasterOptions& options) {
+  Scene scene;
+  scene.phantom = Phantom::head_for_grid(dims, spacing);
+  scene.volume = std::make_shared<const Volume>(scene.phantom.rasterise(dims, spacing, options));
+  scene.substances = scene.phantom.substances();
+  return scene;
+}
+
 }  // namespace bsr::phantom

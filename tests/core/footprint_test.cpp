@@ -4,9 +4,21 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <ostream>
 #include <tuple>
 
 #include "scene.hpp"
+
+// Readable parameters in test listings (GoogleTest would print raw bytes).
+namespace glm {
+inline void PrintTo(const dvec3& v, std::ostream* os) {
+  *os << v.x << "/" << v.y << "/" << v.z;
+}
+}  // namespace glm
+
+namespace bsr {
+inline void PrintTo(Footprint f, std::ostream* os) { *os << to_string(f); }
+}  // namespace bsr
 
 namespace bsr::test {
 namespace {

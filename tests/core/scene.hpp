@@ -14,20 +14,12 @@
 
 namespace bsr::test {
 
-struct Scene {
-  phantom::Phantom phantom;
-  std::shared_ptr<const Volume> volume;
-  std::vector<Substance> substances;
-};
+using Scene = phantom::Scene;
 
 inline Scene make_scene(std::int64_t nx, std::int64_t ny, std::int64_t nz, glm::dvec3 spacing,
                         phantom::RasterOptions options = {}) {
-  Scene s;
   const std::int64_t dims[3] = {nx, ny, nz};
-  s.phantom = phantom::Phantom::head_for_grid(dims, spacing);
-  s.volume = std::make_shared<const Volume>(s.phantom.rasterise(dims, spacing, options));
-  s.substances = s.phantom.substances();
-  return s;
+  return phantom::make_head_scene(dims, spacing, options);
 }
 
 // A uniformly distributed rotation (normalised Gaussian quaternion), as a view's T_V.

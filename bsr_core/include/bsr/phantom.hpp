@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,5 +93,15 @@ class Phantom {
  private:
   std::vector<Shape> shapes_;
 };
+
+// The built-in scene: the head scaled to fill a grid, rasterised, with its substances.
+struct Scene {
+  Phantom phantom;
+  std::shared_ptr<const Volume> volume;
+  std::vector<Substance> substances;
+};
+
+Scene make_head_scene(const std::int64_t dims[3], const glm::dvec3& spacing,
+                      const RasterOptions& options = {});
 
 }  // namespace bsr::phantom
