@@ -101,6 +101,23 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
         const float x0r = -pc[0] + pq[0] * dv, x1r = -pc[1] + pq[1] * dv, x2r = -pc[2] + pq[2] * dv;
         const float arow = nv * dv;
         std::uint64_t* row = keys + static_cast<std::size_t>(y) * bw;
+        if constexpr (Surface) {
+          if (!may_trim && plane_kind == 0) {
+            // A surface facing the viewer (|n_w| >= kGrazing): its plane is well conditioned
+            // across the footprint, so depth is the plane's, bounded by the box's depth range,
+            // without the box's per-pixel entry and exit.
+            const float base = (delta - arow) * inv_nw;
+            const float step = -nu * inv_nw;
+            for (int x = xa; x <= xb; ++x) {
+              const float du = static_cast<float>(x + x0) + 0.5f - pv.u;
+              const float dw = std::clamp(base + step * du, -half_depth, half_depth);
+              const std::uint64_t key =
+                  (static_cast<std::uint64_t>(ordered_bits(pv.w + dw)) << 32) | index;
+              row[x] = std::min(row[x], key);
+            }
+            continue;
+          }
+        }
         for (int x = xa; x <= xb; ++x) {
           const float du = static_cast<float>(x + x0) + 0.5f - pv.u;
           // Depth where the ray enters the voxel box: the union of a substance's boxes
