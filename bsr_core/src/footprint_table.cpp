@@ -81,7 +81,8 @@ FootprintTable FootprintTable::build(const ViewTransform& vt, int phases) {
   for (int pv = 0; pv < phases; ++pv) {
     for (int pu = 0; pu < phases; ++pu) {
       const int phase = pv * phases + pu;
-      t.start_[static_cast<std::size_t>(phase)] = static_cast<std::uint32_t>(t.spans_.size());
+      t.start_[static_cast<std::size_t>(phase)] = static_cast<std::uint32_t>(t.pixels_.size());
+      Extent ext{1 << 30, -(1 << 30), 1 << 30, -(1 << 30)};
       // Voxel centre at (iu + fu, iv + fv), fu in this cell; pixel (iu + dx) has its centre at
       // offset dx + 0.5 - fu from the voxel centre. Test the cell's centre against the hull
       // grown by the cell's support in each normal direction (exact Minkowski sum).
@@ -108,14 +109,33 @@ FootprintTable FootprintTable::build(const ViewTransform& vt, int phases) {
             last = std::max(last, dx);
           }
         }
-        if (first <= last) {
-          t.spans_.push_back({static_cast<std::int16_t>(dy), static_cast<std::int16_t>(first),
-                              static_cast<std::int16_t>(last)});
+        for (int dx = first; dx <= last; ++dx) {
+          Pixel px{};
+          px.dx = static_cast<std::int16_t>(dx);
+          px.dy = static_cast<std::int16_t>(dy);
+          px.ox = static_cast<float>(dx + 0.5);
+          px.oy = static_cast<float>(dy + 0.5);
+          for (int k = 0; k < 3; ++k) {
+            if (k < vt.front_plane_count) {
+              const glm::dvec3& pl = vt.front_planes[static_cast<std::size_t>(k)];
+              px.entry[k] = static_cast<float>(pl.x + pl.y * (dx + 0.5) + pl.z * (dy + 0.5));
+              px.exit[k] = static_cast<float>(-pl.x + pl.y * (dx + 0.5) + pl.z * (dy + 0.5));
+            } else {
+              px.entry[k] = -1e30f;  // an edge-on face never bounds the ray
+              px.exit[k] = 1e30f;
+            }
+          }
+          t.pixels_.push_back(px);
+          ext.dx0 = std::min(ext.dx0, dx);
+          ext.dx1 = std::max(ext.dx1, dx);
+          ext.dy0 = std::min(ext.dy0, dy);
+          ext.dy1 = std::max(ext.dy1, dy);
         }
       }
+      t.extents_.push_back(ext);
     }
   }
-  t.start_.back() = static_cast<std::uint32_t>(t.spans_.size());
+  t.start_.back() = static_cast<std::uint32_t>(t.pixels_.size());
   return t;
 }
 

@@ -36,12 +36,13 @@ inline int floor_to_int(float f) {
   return i - (static_cast<float>(i) > f ? 1 : 0);
 }
 
-// Splats every projected voxel's footprint rows within [band_lo, band_hi) of the buffer.
+// Splats every projected voxel's footprint pixels within rows [band_lo, band_hi) of the
+// buffer. Per voxel: its integer position, phase and the planes' voxel terms; per pixel, the
+// table's precomputed terms (FootprintTable) and one z-buffer update.
 template <bool Surface>
 void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
   const int phases = ctx.footprint->phases();
   const int x0 = ctx.x0, y0 = ctx.y0, bw = ctx.bw;
-  const float pc[3] = {ctx.pc[0], ctx.pc[1], ctx.pc[2]};
   const float pp[3] = {ctx.pp[0], ctx.pp[1], ctx.pp[2]};
   const float pq[3] = {ctx.pq[0], ctx.pq[1], ctx.pq[2]};
   const std::uint8_t back[3] = {ctx.back[0], ctx.back[1], ctx.back[2]};
@@ -60,25 +61,29 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
       const ProjectedVoxel& pv = src[i];
       const int iu = floor_to_int(pv.u);
       const int iv = floor_to_int(pv.v);
-      const int pu =
-          std::min(phases - 1, static_cast<int>((pv.u - static_cast<float>(iu)) * phases));
-      const int pvp =
-          std::min(phases - 1, static_cast<int>((pv.v - static_cast<float>(iv)) * phases));
-      const int phase = pvp * phases + pu;
-      const auto* first = footprint.begin(phase);
-      const auto* last = footprint.end(phase);
+      const float fu = pv.u - static_cast<float>(iu);
+      const float fv = pv.v - static_cast<float>(iv);
+      const int phase = std::min(phases - 1, static_cast<int>(fv * phases)) * phases +
+                        std::min(phases - 1, static_cast<int>(fu * phases));
+      const FootprintTable::Pixel* first = footprint.begin(phase);
+      const FootprintTable::Pixel* last = footprint.end(phase);
       if (first == last) continue;
-      // Spans are in row order: the footprint's rows are [first->dy, (last - 1)->dy].
-      if (iv + (last - 1)->dy - y0 < band_lo || iv + first->dy - y0 >= band_hi) continue;
+      const FootprintTable::Extent& ext = footprint.extent(phase);
+      const int by0 = iv + ext.dy0 - y0, by1 = iv + ext.dy1 - y0;
+      if (by1 < band_lo || by0 >= band_hi) continue;
+      const int bx0 = iu + ext.dx0 - x0, bx1 = iu + ext.dx1 - x0;
+      const bool checked = bx0 < 0 || bx1 >= bw || by0 < band_lo || by1 >= band_hi;
+      // The voxel's share of the face planes: p_k fu + q_k fv.
+      const float v0 = pp[0] * fu + pq[0] * fv, v1 = pp[1] * fu + pq[1] * fv,
+                  v2 = pp[2] * fu + pq[2] * fv;
       // The voxel's surface plane in view space, n . x <= delta (x in mm from the centre),
-      // met by the pixel's ray at depth (delta - a) / n_w with a = (n_u du + n_v dv) r_V.
+      // met by the pixel's ray at depth (delta - a) / n_w, a = (n_u du + n_v dv) r_V.
       float nu = 0.0f, nv = 0.0f, inv_nw = 0.0f, delta = 0.0f;
       int plane_kind = 0;  // 0 faces the viewer, 1 faces away, 2 edge-on
       std::uint8_t faces = 0;
       bool may_trim = false;
       if constexpr (Surface) {
-        const glm::vec3 nw = (*ctx.decode)(set.normal[pv.index]);
-        const glm::vec3 n = to_view * nw;
+        const glm::vec3 n = to_view * (*ctx.decode)(set.normal[pv.index]);
         delta = set.offset_mm[pv.index];
         nu = n.x * r;
         nv = n.y * r;
@@ -90,44 +95,32 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
         inv_nw = plane_kind == 2 ? 0.0f : 1.0f / n.z;
         faces = set.faces[pv.index];
       }
+      const bool plane_depth = Surface && !may_trim && plane_kind == 0;
+      const float plane_base = (delta + nu * fu + nv * fv) * inv_nw;
       const std::uint32_t index = pv.index;
-      for (const auto* s = first; s != last; ++s) {
-        const int y = iv + s->dy - y0;
-        if (y < band_lo || y >= band_hi) continue;
-        const int xa = std::max(0, iu + s->x0 - x0);
-        const int xb = std::min(bw - 1, iu + s->x1 - x0);
-        const float dv = static_cast<float>(y + y0) + 0.5f - pv.v;
-        const float e0 = pc[0] + pq[0] * dv, e1 = pc[1] + pq[1] * dv, e2 = pc[2] + pq[2] * dv;
-        const float x0r = -pc[0] + pq[0] * dv, x1r = -pc[1] + pq[1] * dv, x2r = -pc[2] + pq[2] * dv;
-        const float arow = nv * dv;
-        std::uint64_t* row = keys + static_cast<std::size_t>(y) * bw;
-        if constexpr (Surface) {
-          if (!may_trim && plane_kind == 0) {
-            // A surface facing the viewer (|n_w| >= kGrazing): its plane is well conditioned
-            // across the footprint, so depth is the plane's, bounded by the box's depth range,
-            // without the box's per-pixel entry and exit.
-            const float base = (delta - arow) * inv_nw;
-            const float step = -nu * inv_nw;
-            for (int x = xa; x <= xb; ++x) {
-              const float du = static_cast<float>(x + x0) + 0.5f - pv.u;
-              const float dw = std::clamp(base + step * du, -half_depth, half_depth);
-              const std::uint64_t key =
-                  (static_cast<std::uint64_t>(ordered_bits(pv.w + dw)) << 32) | index;
-              row[x] = std::min(row[x], key);
-            }
-            continue;
-          }
+      const float w = pv.w;
+      const std::int64_t origin =
+          static_cast<std::int64_t>(iv - y0) * bw + static_cast<std::int64_t>(iu - x0);
+      for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+        if (checked) {
+          const int x = iu + px->dx - x0, y = iv + px->dy - y0;
+          if (x < 0 || x >= bw || y < band_lo || y >= band_hi) continue;
         }
-        for (int x = xa; x <= xb; ++x) {
-          const float du = static_cast<float>(x + x0) + 0.5f - pv.u;
-          // Depth where the ray enters the voxel box: the union of a substance's boxes
-          // then has its exact front surface in the buffer, not a voxel-centre staircase.
-          float dw = std::max({e0 + pp[0] * du, e1 + pp[1] * du, e2 + pp[2] * du});
+        float dw;
+        if (plane_depth) {
+          // A surface facing the viewer (|n_w| >= kGrazing): its plane is well conditioned
+          // across the footprint, so depth is the plane's, bounded by the box's depth range.
+          dw = std::clamp(plane_base - (nu * px->ox + nv * px->oy) * inv_nw, -half_depth,
+                          half_depth);
+        } else {
+          // Depth where the ray enters the voxel box: the union of a substance's boxes then
+          // has its exact front surface in the buffer, not a voxel-centre staircase.
+          dw = std::max({px->entry[0] - v0, px->entry[1] - v1, px->entry[2] - v2});
           dw = std::clamp(dw, -half_depth, half_depth);
           if constexpr (Surface) {
-            const float ex0 = x0r + pp[0] * du, ex1 = x1r + pp[1] * du, ex2 = x2r + pp[2] * du;
+            const float ex0 = px->exit[0] - v0, ex1 = px->exit[1] - v1, ex2 = px->exit[2] - v2;
             const float exit = std::clamp(std::min({ex0, ex1, ex2}), dw, half_depth);
-            const float a = nu * du + arow;
+            const float a = nu * (px->ox - fu) + nv * (px->oy - fv);
             bool outside;  // the ray misses the surface's inside within this box
             float enter = dw;
             if (plane_kind == 0) {
@@ -147,10 +140,10 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
             }
             dw = std::clamp(enter, dw, exit);
           }
-          const std::uint64_t key =
-              (static_cast<std::uint64_t>(ordered_bits(pv.w + dw)) << 32) | index;
-          row[x] = std::min(row[x], key);  // branch-free: the comparison is unpredictable
         }
+        const std::uint64_t key = (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index;
+        std::uint64_t& slot = keys[origin + static_cast<std::int64_t>(px->dy) * bw + px->dx];
+        slot = std::min(slot, key);  // branch-free: the comparison is unpredictable
       }
     }
   }

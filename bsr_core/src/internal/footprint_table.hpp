@@ -12,12 +12,22 @@ namespace bsr::detail {
 // pixel set per sub-pixel phase cell, made conservative over the cell (the hexagon's
 // Minkowski sum with the cell). Coverage of an exact voxel-box union is then hole-free and
 // overshoots by at most half a cell diagonal.
+//
+// Each covered pixel is kept with the parts of its per-pixel arithmetic that do not depend on
+// the voxel, so the splat kernel does no per-row set-up: for pixel offset (dx, dy) from the
+// voxel's integer position and voxel fraction (fu, fv), the ray's offset from the voxel centre
+// is (ox - fu, oy - fv) with o = d + 1/2, and the box's face planes (ViewTransform) give
+//   entry = max_k (entry_k - (p_k fu + q_k fv)),  exit = min_k (exit_k - (p_k fu + q_k fv)).
 class FootprintTable {
  public:
-  struct Span {
-    std::int16_t dy;
-    std::int16_t x0;
-    std::int16_t x1;  // inclusive
+  struct Pixel {
+    std::int16_t dx, dy;
+    float ox, oy;
+    float entry[3];  // c_k + p_k ox + q_k oy
+    float exit[3];   // -c_k + p_k ox + q_k oy
+  };
+  struct Extent {
+    int dx0, dx1, dy0, dy1;  // inclusive; empty when dx1 < dx0
   };
 
   static FootprintTable build(const ViewTransform& vt, int phases);
@@ -25,16 +35,17 @@ class FootprintTable {
   int phases() const { return phases_; }
   double half_width() const { return half_w_; }
   double half_height() const { return half_h_; }
-  const Span* begin(int phase) const { return spans_.data() + start_[phase]; }
-  const Span* end(int phase) const { return spans_.data() + start_[phase + 1]; }
-  std::size_t total_spans() const { return spans_.size(); }
+  const Pixel* begin(int phase) const { return pixels_.data() + start_[phase]; }
+  const Pixel* end(int phase) const { return pixels_.data() + start_[phase + 1]; }
+  const Extent& extent(int phase) const { return extents_[static_cast<std::size_t>(phase)]; }
 
  private:
   int phases_ = 1;
   double half_w_ = 0.0;
   double half_h_ = 0.0;
-  std::vector<Span> spans_;
+  std::vector<Pixel> pixels_;
   std::vector<std::uint32_t> start_;
+  std::vector<Extent> extents_;
 };
 
 }  // namespace bsr::detail
