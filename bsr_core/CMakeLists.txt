@@ -22,6 +22,8 @@ target_include_directories(bsr_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bsr_core PUBLIC glm::glm PRIVATE OpenMP::OpenMP_CXX bsr_warnings)
+# Kernels call sqrt and floor on values known to be in range; errno is never read.
+target_compile_options(bsr_core PRIVATE -fno-math-errno)
 set_target_properties(bsr_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(BSR_BUILD_BENCHMARKS)

@@ -63,8 +63,9 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
       const int iv = floor_to_int(pv.v);
       const float fu = pv.u - static_cast<float>(iu);
       const float fv = pv.v - static_cast<float>(iv);
-      const int phase = std::min(phases - 1, static_cast<int>(fv * phases)) * phases +
-                        std::min(phases - 1, static_cast<int>(fu * phases));
+      const auto fphases = static_cast<float>(phases);
+      const int phase = std::min(phases - 1, static_cast<int>(fv * fphases)) * phases +
+                        std::min(phases - 1, static_cast<int>(fu * fphases));
       const FootprintTable::Pixel* first = footprint.begin(phase);
       const FootprintTable::Pixel* last = footprint.end(phase);
       if (first == last) continue;
@@ -95,29 +96,53 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
         inv_nw = plane_kind == 2 ? 0.0f : 1.0f / n.z;
         faces = set.faces[pv.index];
       }
-      const bool plane_depth = Surface && !may_trim && plane_kind == 0;
+      // Per voxel, one of three per-pixel depths: the plane's (a surface facing the viewer,
+      // well conditioned across the footprint), the box's entry (no surface plane, or one
+      // facing away that may not trim), or both with the rim test (a grazing surface).
+      enum class Mode { Plane, Box, Trim };
+      const Mode mode = !Surface          ? Mode::Box
+                        : may_trim        ? Mode::Trim
+                        : plane_kind == 0 ? Mode::Plane
+                                          : Mode::Box;
       const float plane_base = (delta + nu * fu + nv * fv) * inv_nw;
       const std::uint32_t index = pv.index;
       const float w = pv.w;
       const std::int64_t origin =
           static_cast<std::int64_t>(iv - y0) * bw + static_cast<std::int64_t>(iu - x0);
-      for (const FootprintTable::Pixel* px = first; px != last; ++px) {
-        if (checked) {
-          const int x = iu + px->dx - x0, y = iv + px->dy - y0;
-          if (x < 0 || x >= bw || y < band_lo || y >= band_hi) continue;
-        }
-        float dw;
-        if (plane_depth) {
-          // A surface facing the viewer (|n_w| >= kGrazing): its plane is well conditioned
-          // across the footprint, so depth is the plane's, bounded by the box's depth range.
-          dw = std::clamp(plane_base - (nu * px->ox + nv * px->oy) * inv_nw, -half_depth,
-                          half_depth);
-        } else {
-          // Depth where the ray enters the voxel box: the union of a substance's boxes then
-          // has its exact front surface in the buffer, not a voxel-centre staircase.
-          dw = std::max({px->entry[0] - v0, px->entry[1] - v1, px->entry[2] - v2});
-          dw = std::clamp(dw, -half_depth, half_depth);
-          if constexpr (Surface) {
+      const auto inside = [&](const FootprintTable::Pixel* px) {
+        if (!checked) return true;
+        const int x = iu + px->dx - x0, y = iv + px->dy - y0;
+        return x >= 0 && x < bw && y >= band_lo && y < band_hi;
+      };
+      const auto store = [&](const FootprintTable::Pixel* px, float dw) {
+        const std::uint64_t key = (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index;
+        std::uint64_t& slot = keys[origin + static_cast<std::int64_t>(px->dy) * bw + px->dx];
+        slot = std::min(slot, key);  // branch-free: the comparison is unpredictable
+      };
+      // Depth where the ray enters the voxel box: the union of a substance's boxes then has
+      // its exact front surface in the buffer, not a voxel-centre staircase.
+      const auto box_entry = [&](const FootprintTable::Pixel* px) {
+        const float dw = std::max({px->entry[0] - v0, px->entry[1] - v1, px->entry[2] - v2});
+        return std::clamp(dw, -half_depth, half_depth);
+      };
+      switch (mode) {
+        case Mode::Plane:
+          for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+            if (!inside(px)) continue;
+            store(px, std::clamp(plane_base - (nu * px->ox + nv * px->oy) * inv_nw, -half_depth,
+                                 half_depth));
+          }
+          break;
+        case Mode::Box:
+          for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+            if (!inside(px)) continue;
+            store(px, box_entry(px));
+          }
+          break;
+        case Mode::Trim:
+          for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+            if (!inside(px)) continue;
+            const float dw = box_entry(px);
             const float ex0 = px->exit[0] - v0, ex1 = px->exit[1] - v1, ex2 = px->exit[2] - v2;
             const float exit = std::clamp(std::min({ex0, ex1, ex2}), dw, half_depth);
             const float a = nu * (px->ox - fu) + nv * (px->oy - fv);
@@ -131,19 +156,16 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
             } else {
               outside = a > delta + margin_mm;
             }
-            if (outside && may_trim) {
+            if (outside) {
               // Dropped only where the ray then leaves the substance (an open face): behind
               // a closed face the same substance continues, maybe in a voxel never projected.
               const std::uint8_t leaving =
                   ex0 <= ex1 ? (ex0 <= ex2 ? back[0] : back[2]) : (ex1 <= ex2 ? back[1] : back[2]);
               if ((faces & leaving) != 0) continue;
             }
-            dw = std::clamp(enter, dw, exit);
+            store(px, std::clamp(enter, dw, exit));
           }
-        }
-        const std::uint64_t key = (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index;
-        std::uint64_t& slot = keys[origin + static_cast<std::int64_t>(px->dy) * bw + px->dx];
-        slot = std::min(slot, key);  // branch-free: the comparison is unpredictable
+          break;
       }
     }
   }
