@@ -97,9 +97,11 @@ void report_and_check(const char* name, const Figures& f, const Bounds& bound) {
   std::printf(
       "  %.1f%% of mismatches border a substance change; %ld grazing px (cos < 0.3) with "
       "depth RMSE %.3f, the rest %.3f\n",
-      100.0 * f.mismatched_edge / std::max(1L, f.mismatched), f.grazing,
-      std::sqrt(f.grazing_depth_sq / std::max(1L, f.grazing)),
-      std::sqrt((f.depth_sq - f.grazing_depth_sq) / std::max(1L, f.matched - f.grazing)));
+      100.0 * static_cast<double>(f.mismatched_edge) /
+          static_cast<double>(std::max(1L, f.mismatched)),
+      f.grazing, std::sqrt(f.grazing_depth_sq / static_cast<double>(std::max(1L, f.grazing))),
+      std::sqrt((f.depth_sq - f.grazing_depth_sq) /
+                static_cast<double>(std::max(1L, f.matched - f.grazing))));
   EXPECT_LT(mismatch, bound.mismatch);
   EXPECT_LT(depth_rmse, bound.depth_rmse);
   EXPECT_LT(normal_mean, bound.normal_mean);

@@ -82,12 +82,14 @@ TEST_F(Clip, CutThroughTheCentreShowsWindowedIntensities) {
         bool counted = false, ok = false;
         std::uint16_t label = 0;
         for (const glm::dvec3& ijk : candidates) {
-          if (glm::any(glm::lessThan(ijk, glm::dvec3(0.0))) || ijk.x >= vol().dims[0] ||
-              ijk.y >= vol().dims[1] || ijk.z >= vol().dims[2]) {
+          const glm::dvec3 dims(static_cast<double>(vol().dims[0]),
+                                static_cast<double>(vol().dims[1]),
+                                static_cast<double>(vol().dims[2]));
+          if (glm::any(glm::lessThan(ijk, glm::dvec3(0.0))) || ijk.x >= dims.x || ijk.y >= dims.y ||
+              ijk.z >= dims.z) {
             continue;
           }
-          const auto idx =
-              static_cast<std::size_t>(ijk.x + vol().dims[0] * (ijk.y + vol().dims[1] * ijk.z));
+          const auto idx = static_cast<std::size_t>(ijk.x + dims.x * (ijk.y + dims.y * ijk.z));
           if (vol().labels[idx] == 0) continue;  // the plane is in the air here: nothing to paint
           counted = true;
           label = label == 0 ? vol().labels[idx] : label;
@@ -113,7 +115,8 @@ TEST_F(Clip, CutThroughTheCentreShowsWindowedIntensities) {
     std::printf(
         "cut %.1f mm from the centre: %ld interior px, %.2f%% within one grey level, %.2f%% "
         "name the cut substance\n",
-        shift, interior, 100.0 * frac, 100.0 * right_substance / static_cast<double>(interior));
+        shift, interior, 100.0 * frac,
+        100.0 * static_cast<double>(right_substance) / static_cast<double>(interior));
     ASSERT_GT(interior, 5000);
     EXPECT_GE(frac, 0.99);
     EXPECT_GE(static_cast<double>(right_substance) / static_cast<double>(interior), 0.99);

@@ -3,17 +3,15 @@
 
 #include <cstdio>
 #include <limits>
-#include <random>
 #include <ostream>
+#include <random>
 #include <tuple>
 
 #include "scene.hpp"
 
 // Readable parameters in test listings (GoogleTest would print raw bytes).
 namespace glm {
-inline void PrintTo(const dvec3& v, std::ostream* os) {
-  *os << v.x << "/" << v.y << "/" << v.z;
-}
+inline void PrintTo(const dvec3& v, std::ostream* os) { *os << v.x << "/" << v.y << "/" << v.z; }
 }  // namespace glm
 
 namespace bsr {
@@ -197,11 +195,11 @@ INSTANTIATE_TEST_SUITE_P(SpacingsAndFootprints, NoHoles,
                          ::testing::Combine(::testing::Values(glm::dvec3(1.0, 1.0, 1.0),
                                                               glm::dvec3(0.9, 0.9, 4.5)),
                                             ::testing::Values(Footprint::Box, Footprint::Surface)),
-                         [](const auto& info) {
-                           return std::string(std::get<0>(info.param).z > 1.0
+                         [](const auto& param_info) {
+                           return std::string(std::get<0>(param_info.param).z > 1.0
                                                   ? "Anisotropic_0_9_0_9_4_5"
                                                   : "Isotropic_1_1_1") +
-                                  "_" + to_string(std::get<1>(info.param));
+                                  "_" + to_string(std::get<1>(param_info.param));
                          });
 
 }  // namespace

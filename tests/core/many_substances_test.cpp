@@ -31,7 +31,8 @@ TEST(ManySubstances, FourThousandLabelsRenderAndAreTellable) {
     Substance s;
     s.name = "cube" + std::to_string(c);
     s.label = label;
-    s.colour = glm::vec3((c % 7) / 7.0f, (c % 11) / 11.0f, (c % 13) / 13.0f);
+    s.colour = glm::vec3(static_cast<float>(c % 7) / 7.0f, static_cast<float>(c % 11) / 11.0f,
+                         static_cast<float>(c % 13) / 13.0f);
     subs.push_back(s);
   }
   Renderer r(std::make_shared<const Volume>(v), subs);
