@@ -117,7 +117,7 @@ void BM_ClipMove(benchmark::State& state) {
   for (auto _ : state) {
     const double y = c.y - 20.0 + (++i % 40);  // a coronal plane sweeping through the head
     r->set_clip(bsr::ClipPolygon::from_plane_widget({c.x - e, y, c.z - e}, {c.x + e, y, c.z - e},
-                                                   {c.x - e, y, c.z + e}));
+                                                    {c.x - e, y, c.z + e}));
     benchmark::DoNotOptimize(r->render().rgba.data());
   }
   label(state, which, side);

@@ -19,9 +19,9 @@ struct SplatContext {
   const NormalDecoder* decode;
   std::uint64_t* keys;
   int x0, y0, bw, bh;
-  // The box's three front-face planes (entry) and, by its symmetry, back-face planes (exit):
-  // entry(du, dv) = max_k (c_k + p_k du + q_k dv), exit = min_k (-c_k + p_k du + q_k dv).
-  float pc[3], pp[3], pq[3];
+  // The slopes p_k, q_k of the box's face planes (FootprintTable holds their pixel terms)
+  // and the face each plane's axis is left through.
+  float pp[3], pq[3];
   std::uint8_t back[3];
   float half_depth, pixel_mm, margin_mm;
   glm::mat3 to_view;
@@ -219,13 +219,11 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
   ctx.bh = buffer.h;
   for (int k = 0; k < 3; ++k) {
     if (k < vt.front_plane_count) {
-      ctx.pc[k] = static_cast<float>(vt.front_planes[static_cast<std::size_t>(k)].x);
       ctx.pp[k] = static_cast<float>(vt.front_planes[static_cast<std::size_t>(k)].y);
       ctx.pq[k] = static_cast<float>(vt.front_planes[static_cast<std::size_t>(k)].z);
       ctx.back[k] = vt.back_face[static_cast<std::size_t>(k)];
     } else {
-      // Edge-on faces get planes that never win, so the kernel has no branches on count.
-      ctx.pc[k] = -1e30f;
+      // Edge-on faces: the table's terms never win for them, and these add nothing.
       ctx.pp[k] = ctx.pq[k] = 0.0f;
       ctx.back[k] = 0;
     }

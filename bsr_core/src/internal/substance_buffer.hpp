@@ -32,8 +32,6 @@ struct SubstanceBuffer {
   std::vector<std::uint64_t> key;    // z-buffer: depth and voxel pointer (the paper's two)
   std::vector<float> shade;          // reflected intensity f(s), eq. 8
   std::vector<std::uint32_t> tiles;  // screen tiles holding at least one covered pixel
-
-  bool contains(int x, int y) const { return x >= x0 && y >= y0 && x < x0 + w && y < y0 + h; }
 };
 
 // Stage 2 output: one record per voxel that survived face and screen culling.
