@@ -3,5 +3,6 @@ add_executable(bsr-viewer
   src/main.cpp
   src/cli_values.cpp
   src/render_command.cpp
+  src/info_command.cpp
 )
 target_link_libraries(bsr-viewer PRIVATE bsr_vtk_bridge bsr_core CLI11::CLI11 bsr_warnings)

@@ -26,6 +26,23 @@ target_link_libraries(bsr_core_tests PRIVATE bsr_core GTest::gtest bsr_warnings)
 gtest_discover_tests(bsr_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
 if(BSR_WITH_VTK)
+  # Layer `io`: the readers in vtk_bridge, on ../shared/data and on bad files they write.
+  find_package(nlohmann_json REQUIRED)
+  add_executable(bsr_io_tests core/test_main.cpp io/nrrd_reader_test.cpp)
+  target_compile_definitions(bsr_io_tests PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}")
+  target_link_libraries(bsr_io_tests PRIVATE bsr_vtk_bridge GTest::gtest nlohmann_json::nlohmann_json
+                                             bsr_warnings)
+  gtest_discover_tests(bsr_io_tests PROPERTIES LABELS io DISCOVERY_TIMEOUT 60)
+
+  if(EXISTS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd")
+    add_test(NAME app.info_frog_segments COMMAND bsr-viewer info "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd")
+    set_tests_properties(app.info_frog_segments PROPERTIES LABELS app
+                         PASS_REGULAR_EXPRESSION "segment +15 stomach +colour 0.85 0.60 0.50")
+  endif()
+  add_test(NAME app.info_rejects_a_non_nrrd COMMAND bsr-viewer info ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt.nrrd)
+  set_tests_properties(app.info_rejects_a_non_nrrd PROPERTIES LABELS app
+                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt.nrrd: cannot read")
+
   add_test(NAME app.render_phantom_png
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_phantom.png
             -P ${CMAKE_CURRENT_SOURCE_DIR}/app/render_phantom.cmake)

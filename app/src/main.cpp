@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bsr/error.hpp"
+#include "info_command.hpp"
 #include "render_command.hpp"
 
 int main(int argc, char** argv) {
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
     CLI::App app{"bsr-viewer: Buffered Surface Rendering of segmented volumes"};
     app.require_subcommand(1);
     bsr::app::add_render_command(app);
+    bsr::app::add_info_command(app);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -1,0 +1,71 @@
+#include "info_command.hpp"
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bsr/error.hpp"
+#include "bsr_vtk/nrrd_reader.hpp"
+
+namespace bsr::app {
+
+namespace {
+
+struct InfoOptions {
+  std::vector<std::string> files;
+  bool labels = false;
+  bool intensity = false;
+};
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void print(const vtk::LoadedVolume& v) {
+  const Volume& g = v.volume;
+  std::printf("%s\n", v.path.c_str());
+  std::printf("  format     %s, encoding %s, space %s\n", v.format.c_str(), v.encoding.c_str(),
+              v.space.empty() ? "(none)" : v.space.c_str());
+  std::printf("  dims       %lld x %lld x %lld\n", static_cast<long long>(g.dims[0]),
+              static_cast<long long>(g.dims[1]), static_cast<long long>(g.dims[2]));
+  std::printf("  spacing    %g %g %g mm\n", g.spacing.x, g.spacing.y, g.spacing.z);
+  std::printf("  origin     %g %g %g mm (LPS)\n", g.origin.x, g.origin.y, g.origin.z);
+  for (int r = 0; r < 3; ++r) {
+    std::printf("  %s %9.6f %9.6f %9.6f\n", r == 0 ? "direction " : "          ", g.direction[0][r],
+                g.direction[1][r], g.direction[2][r]);
+  }
+  std::printf("  data       %s %s, range %g .. %g\n", to_string(v.scalar_type),
+              v.is_label_map ? "labels" : "intensities", v.min_value, v.max_value);
+  for (const auto& s : v.segments) {
+    std::printf("  segment    %5u %-20s colour %.2f %.2f %.2f  layer %d  %llu voxels\n",
+                static_cast<unsigned>(s.label), s.name.c_str(), s.colour.r, s.colour.g, s.colour.b,
+                s.layer, static_cast<unsigned long long>(s.voxels));
+  }
+}
+
+void run_info(const InfoOptions& o) {
+  if (o.labels && o.intensity) throw Error("info: --labels and --intensity exclude each other");
+  vtk::ReadOptions ro;
+  ro.role = o.labels ? vtk::Role::Labels : o.intensity ? vtk::Role::Intensity : vtk::Role::Auto;
+  for (const auto& f : o.files) {
+    if (!ends_with(f, ".nrrd") && !ends_with(f, ".nhdr")) {
+      throw Error(f + ": only NRRD (.nrrd, .nhdr) is read so far");
+    }
+    print(vtk::read_nrrd(f, ro));
+  }
+}
+
+}  // namespace
+
+void add_info_command(CLI::App& app) {
+  auto opts = std::make_shared<InfoOptions>();
+  CLI::App* cmd = app.add_subcommand("info", "Print what volume files hold");
+  cmd->add_option("files", opts->files, "NRRD files (.nrrd, .nhdr, .seg.nrrd)")->required();
+  cmd->add_flag("--labels", opts->labels, "Read the data as a label map");
+  cmd->add_flag("--intensity", opts->intensity, "Read the data as intensities");
+  cmd->callback([opts] { run_info(*opts); });
+}
+
+}  // namespace bsr::app

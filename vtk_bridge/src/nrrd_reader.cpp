@@ -1,0 +1,436 @@
+// NRRD through Teem, guarded: Teem 1.12 (Debian 12) crashes on a `data file` pattern with %s
+// or %n, aborts on error messages over about 1 KB, reads absolute data-file paths, and
+// callocs the whole array before reading. So the header is checked here first, then parsed by
+// Teem with the data skipped and checked against the file sizes, and only then read.
+#include "bsr_vtk/nrrd_reader.hpp"
+
+#include <teem/nrrd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+#include "bsr/error.hpp"
+
+namespace bsr::vtk {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::size_t kMaxHeaderLine = 1000;
+constexpr std::size_t kMaxHeaderLines = 10000;
+constexpr std::size_t kMaxPath = 900;  // keeps every Teem message under its 1 KB limit
+// Deflate cannot shrink data by more than about 1032:1; bzip2 is bounded similarly.
+constexpr double kMaxCompression = 1100.0;
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw Error(path + ": " + what);
+}
+
+std::string trim(std::string s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  const auto e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
+// A data file must lie in (or below) the header's own folder.
+void check_data_name(const std::string& path, const std::string& name) {
+  if (name.empty()) fail(path, "empty 'data file' name");
+  if (name.front() == '/') {
+    fail(path,
+         "data file '" + name + "' is an absolute path; data files must be beside the header");
+  }
+  for (const auto& part : fs::path(name)) {
+    if (part == "..") fail(path, "data file '" + name + "' leaves the header's folder ('..')");
+  }
+}
+
+// `data file: FMT MIN MAX STEP [SUBDIM]` with exactly one integer conversion in FMT.
+void check_data_pattern(const std::string& path, const std::string& value) {
+  std::istringstream in(value);
+  std::string fmt;
+  long long lo = 0, hi = 0, step = 0;
+  if (!(in >> fmt >> lo >> hi >> step)) {
+    fail(path, "data file pattern '" + value + "' is not 'FORMAT MIN MAX STEP'");
+  }
+  int conversions = 0;
+  for (std::size_t i = 0; i < fmt.size(); ++i) {
+    if (fmt[i] != '%') continue;
+    std::size_t j = i + 1;
+    while (j < fmt.size() && std::isdigit(static_cast<unsigned char>(fmt[j]))) ++j;
+    if (j >= fmt.size() || fmt[j] != 'd') {
+      fail(path, "data file pattern '" + fmt + "' may only hold one integer conversion like %03d");
+    }
+    ++conversions;
+    i = j;
+  }
+  if (conversions != 1) fail(path, "data file pattern '" + fmt + "' must hold exactly one %d");
+  if (step == 0 || (hi - lo) * step < 0) {
+    fail(path, "data file pattern steps from " + std::to_string(lo) + " by " +
+                   std::to_string(step) + " and never reaches " + std::to_string(hi));
+  }
+  check_data_name(path, fmt);
+}
+
+// This reader's own pass over the header, before Teem parses it.
+void prescan(const std::string& path) {
+  if (path.size() > kMaxPath) fail(path.substr(0, 80) + "...", "file name is too long");
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec) fail(path, "cannot read: " + ec.message());
+  if (size == 0) fail(path, "empty file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, std::string("cannot open: ") + std::strerror(errno));
+  std::string line;
+  bool list = false;
+  for (std::size_t n = 1; n <= kMaxHeaderLines; ++n) {
+    line.clear();
+    char c;
+    bool eof = true;
+    while (in.get(c)) {
+      eof = false;
+      if (c == '\n') break;
+      line += c;
+      if (line.size() > kMaxHeaderLine) {
+        fail(path, "header line " + std::to_string(n) + " is longer than " +
+                       std::to_string(kMaxHeaderLine) + " characters");
+      }
+    }
+    if (n == 1) {
+      if (line.size() < 8 || line.compare(0, 7, "NRRD000") != 0 ||
+          !std::isdigit(static_cast<unsigned char>(line[7]))) {
+        fail(path, "not a NRRD file (it does not start with NRRD000X)");
+      }
+      continue;
+    }
+    if (eof) return;
+    const std::string t = trim(line);
+    if (list) {  // after 'data file: LIST' every line names a data file
+      if (!t.empty()) check_data_name(path, t);
+      continue;
+    }
+    if (t.empty()) return;  // end of the header; the data follow
+    if (t[0] == '#') continue;
+    const auto colon = t.find(':');
+    if (colon == std::string::npos) continue;  // Teem reports malformed fields
+    const std::string key = t.substr(0, colon);
+    if (key != "data file" && key != "datafile") continue;
+    std::string value = trim(t.substr(colon + 1));
+    if (value.compare(0, 4, "LIST") == 0) {
+      list = true;
+    } else if (value.find('%') != std::string::npos) {
+      check_data_pattern(path, value);
+    } else {
+      check_data_name(path, value);
+    }
+  }
+  fail(path, "header has more than " + std::to_string(kMaxHeaderLines) + " lines");
+}
+
+struct NrrdDeleter {
+  void operator()(Nrrd* n) const { nrrdNuke(n); }
+};
+struct IoDeleter {
+  void operator()(NrrdIoState* n) const { nrrdIoStateNix(n); }
+};
+using NrrdPtr = std::unique_ptr<Nrrd, NrrdDeleter>;
+using IoPtr = std::unique_ptr<NrrdIoState, IoDeleter>;
+
+// Teem's error as one line: its messages stack a line per calling function, outermost
+// first, so the last line is the cause; its "[nrrd] function: " prefix is dropped.
+std::string teem_error() {
+  char* err = biffGetDone(NRRD);
+  std::string msg = err ? err : "unknown Teem error";
+  std::free(err);
+  while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+  const auto nl = msg.rfind('\n');
+  if (nl != std::string::npos) msg = msg.substr(nl + 1);
+  const auto colon = msg.find(": ");
+  if (msg.compare(0, 7, "[nrrd] ") == 0 && colon != std::string::npos) msg = msg.substr(colon + 2);
+  return trim(msg);
+}
+
+std::string key_value(const Nrrd* n, const std::string& key) {
+  char* v = nrrdKeyValueGet(n, key.c_str());
+  if (!v) return {};
+  std::string s(v);
+  std::free(v);
+  return s;
+}
+
+bool has_key(const Nrrd* n, const std::string& key) {
+  char* v = nrrdKeyValueGet(n, key.c_str());
+  const bool found = v != nullptr;
+  std::free(v);
+  return found;
+}
+
+ScalarType scalar_type_of(int type) {
+  switch (type) {
+    case nrrdTypeChar:
+      return ScalarType::Int8;
+    case nrrdTypeUChar:
+      return ScalarType::UInt8;
+    case nrrdTypeShort:
+      return ScalarType::Int16;
+    case nrrdTypeUShort:
+      return ScalarType::UInt16;
+    case nrrdTypeFloat:
+      return ScalarType::Float32;
+    default:
+      return ScalarType::None;
+  }
+}
+
+template <typename T>
+void copy_values(const void* data, std::size_t n, std::vector<double>& out) {
+  const T* p = static_cast<const T*>(data);
+  out.resize(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<double>(p[i]);
+}
+
+std::vector<double> values_of(const Nrrd* n, std::size_t count) {
+  std::vector<double> v;
+  switch (n->type) {
+    case nrrdTypeChar:
+      copy_values<signed char>(n->data, count, v);
+      break;
+    case nrrdTypeUChar:
+      copy_values<unsigned char>(n->data, count, v);
+      break;
+    case nrrdTypeShort:
+      copy_values<short>(n->data, count, v);
+      break;
+    case nrrdTypeUShort:
+      copy_values<unsigned short>(n->data, count, v);
+      break;
+    case nrrdTypeInt:
+      copy_values<int>(n->data, count, v);
+      break;
+    case nrrdTypeUInt:
+      copy_values<unsigned int>(n->data, count, v);
+      break;
+    case nrrdTypeFloat:
+      copy_values<float>(n->data, count, v);
+      break;
+    case nrrdTypeDouble:
+      copy_values<double>(n->data, count, v);
+      break;
+    default:
+      break;
+  }
+  return v;
+}
+
+bool finite3(const double* v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+// Grid: spacing, direction and origin in LPS world mm.
+void read_grid(const std::string& path, const Nrrd* n, LoadedVolume& out) {
+  Volume& v = out.volume;
+  for (int a = 0; a < 3; ++a) v.dims[a] = static_cast<std::int64_t>(n->axis[a].size);
+  if (n->spaceDim == 3) {
+    for (int a = 0; a < 3; ++a) {
+      const double* d = n->axis[a].spaceDirection;
+      if (!finite3(d))
+        fail(path, "space direction of axis " + std::to_string(a) + " is not finite");
+      const glm::dvec3 dir(d[0], d[1], d[2]);
+      const double len = glm::length(dir);
+      if (!(len > 0.0)) fail(path, "space direction of axis " + std::to_string(a) + " is zero");
+      v.spacing[a] = len;
+      v.direction[a] = dir / len;
+    }
+    const double* o = n->spaceOrigin;
+    v.origin = finite3(o) ? glm::dvec3(o[0], o[1], o[2]) : glm::dvec3(0.0);
+    if (!finite3(o) && !(std::isnan(o[0]) && std::isnan(o[1]) && std::isnan(o[2]))) {
+      fail(path, "space origin is not finite");
+    }
+    if (n->space == nrrdSpaceRightAnteriorSuperior) {
+      // RAS -> LPS: x and y change sign.
+      for (int a = 0; a < 3; ++a) {
+        v.direction[a].x = -v.direction[a].x;
+        v.direction[a].y = -v.direction[a].y;
+      }
+      v.origin.x = -v.origin.x;
+      v.origin.y = -v.origin.y;
+    }
+    if (!(std::abs(glm::determinant(v.direction)) > 1e-6))
+      fail(path, "direction matrix is singular");
+  } else {
+    for (int a = 0; a < 3; ++a) {
+      const double s = n->axis[a].spacing;
+      if (std::isnan(s)) {
+        v.spacing[a] = 1.0;  // unspecified: unit spacing
+      } else if (!std::isfinite(s) || s <= 0.0) {
+        fail(path, "spacing of axis " + std::to_string(a) + " is " + std::to_string(s) +
+                       ", must be positive and finite");
+      } else {
+        v.spacing[a] = s;
+      }
+    }
+  }
+  out.space = n->space ? airEnumStr(nrrdSpace, n->space) : "";
+}
+
+std::uint64_t bytes_on_disk(const std::string& path, const NrrdIoState* nio) {
+  std::error_code ec;
+  if (nio->dataFNArr == nullptr || nio->dataFNArr->len == 0) return fs::file_size(path, ec);
+  const fs::path folder = fs::path(path).parent_path();
+  std::uint64_t total = 0;
+  for (unsigned int i = 0; i < nio->dataFNArr->len; ++i) {
+    const fs::path f = folder / nio->dataFN[i];
+    const auto s = fs::file_size(f, ec);
+    if (ec)
+      fail(path, "data file '" + std::string(nio->dataFN[i]) + "' cannot be read: " + ec.message());
+    total += s;
+  }
+  return total;
+}
+
+void read_segments(const std::string& path, const Nrrd* n, LoadedVolume& out) {
+  for (int i = 0;; ++i) {
+    const std::string p = "Segment" + std::to_string(i) + "_";
+    if (!has_key(n, p + "LabelValue") && !has_key(n, p + "Name")) break;
+    Segment s;
+    s.id = key_value(n, p + "ID");
+    s.name = key_value(n, p + "Name");
+    const std::string label = key_value(n, p + "LabelValue");
+    char* end = nullptr;
+    const long value = std::strtol(label.c_str(), &end, 10);
+    if (label.empty() || *end != '\0' || value < 1 || value > 65535) {
+      fail(path, p + "LabelValue '" + label + "' is not a label value (1..65535)");
+    }
+    s.label = static_cast<std::uint16_t>(value);
+    const std::string layer = key_value(n, p + "Layer");
+    if (!layer.empty()) s.layer = std::atoi(layer.c_str());
+    const std::string colour = key_value(n, p + "Color");
+    if (!colour.empty()) {
+      std::istringstream in(colour);
+      for (int c = 0; c < 3; ++c) {
+        double x = std::numeric_limits<double>::quiet_NaN();
+        in >> x;
+        if (!(x >= 0.0 && x <= 1.0)) {
+          fail(path, p + "Color '" + colour + "' must be three numbers in [0, 1]");
+        }
+        s.colour[c] = static_cast<float>(x);
+      }
+    }
+    if (s.name.empty()) s.name = "segment " + std::to_string(s.label);
+    out.segments.push_back(s);
+  }
+}
+
+}  // namespace
+
+LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
+  prescan(path);
+  LoadedVolume out;
+  out.path = path;
+
+  // Teem parses the header with the data skipped.
+  NrrdPtr header(nrrdNew());
+  IoPtr nio(nrrdIoStateNew());
+  nio->skipData = AIR_TRUE;
+  if (nrrdLoad(header.get(), path.c_str(), nio.get())) fail(path, teem_error());
+  const Nrrd* h = header.get();
+  if (h->dim != 3) {
+    fail(path, "has " + std::to_string(h->dim) + " dimensions; a volume has 3" +
+                   (h->dim == 4 ? " (4D layered .seg.nrrd is not read yet)" : ""));
+  }
+  const bool integer = h->type == nrrdTypeChar || h->type == nrrdTypeUChar ||
+                       h->type == nrrdTypeShort || h->type == nrrdTypeUShort ||
+                       h->type == nrrdTypeInt || h->type == nrrdTypeUInt;
+  if (!integer && h->type != nrrdTypeFloat && h->type != nrrdTypeDouble) {
+    fail(path, std::string("type '") + airEnumStr(nrrdType, h->type) + "' is not supported");
+  }
+  std::uint64_t count = 1;
+  for (unsigned a = 0; a < 3; ++a) {
+    if (__builtin_mul_overflow(count, static_cast<std::uint64_t>(h->axis[a].size), &count)) {
+      fail(path, "sizes overflow 64 bits");
+    }
+  }
+  if (count > options.max_voxels) {
+    fail(path, std::to_string(count) + " voxels is over the limit of " +
+                   std::to_string(options.max_voxels));
+  }
+  read_grid(path, h, out);
+  out.encoding = nio->encoding ? nio->encoding->name : "";
+  const std::uint64_t needed = count * nrrdTypeSize[h->type];
+  const std::uint64_t have = bytes_on_disk(path, nio.get());
+  const std::string enc = out.encoding;
+  const bool compressed = enc == "gzip" || enc == "bzip2";
+  const double capacity =
+      compressed       ? kMaxCompression * static_cast<double>(have)
+      : enc == "hex"   ? 0.5 * static_cast<double>(have)
+      : enc == "ascii" ? static_cast<double>(have) * static_cast<double>(nrrdTypeSize[h->type])
+                       : static_cast<double>(have);
+  if (static_cast<double>(needed) > capacity) {
+    fail(path, "holds " + std::to_string(have) + " bytes of " + enc +
+                   " data but the header needs " + std::to_string(needed) + " bytes of voxels");
+  }
+
+  // The data, now that the header and the sizes are known to be sane.
+  NrrdPtr full(nrrdNew());
+  if (nrrdLoad(full.get(), path.c_str(), nullptr)) fail(path, teem_error());
+  const Nrrd* n = full.get();
+  if (n->data == nullptr || nrrdElementNumber(n) != count) fail(path, "data were not read whole");
+
+  read_segments(path, n, out);
+  const bool seg_name = path.size() > 9 && path.compare(path.size() - 9, 9, ".seg.nrrd") == 0;
+  out.is_label_map = options.role == Role::Labels ||
+                     (options.role == Role::Auto && (!out.segments.empty() || seg_name));
+  out.format = seg_name || !out.segments.empty() ? "seg.nrrd" : "nrrd";
+  out.scalar_type = scalar_type_of(n->type);
+
+  const std::vector<double> values = values_of(n, count);
+  out.min_value = std::numeric_limits<double>::infinity();
+  out.max_value = -std::numeric_limits<double>::infinity();
+  for (double x : values) {
+    if (!std::isfinite(x)) fail(path, "data contain NaN or infinity");
+    out.min_value = std::min(out.min_value, x);
+    out.max_value = std::max(out.max_value, x);
+  }
+  if (out.is_label_map) {
+    if (!integer)
+      fail(path,
+           "a label map must have integer data, not " + std::string(airEnumStr(nrrdType, n->type)));
+    if (out.min_value < 0.0 || out.max_value > 65535.0) {
+      fail(path, "label values span " + std::to_string(static_cast<long long>(out.min_value)) +
+                     ".." + std::to_string(static_cast<long long>(out.max_value)) +
+                     ", labels must be 0..65535");
+    }
+    out.volume.labels.resize(count);
+    std::vector<std::uint64_t> histogram(65536, 0);
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto l = static_cast<std::uint16_t>(values[i]);
+      out.volume.labels[i] = l;
+      ++histogram[l];
+    }
+    for (auto& s : out.segments) {
+      s.voxels = histogram[s.label];
+      if (s.voxels == 0) {
+        std::fprintf(stderr,
+                     "bsr-viewer: warning: %s: segment '%s' has label %u, absent from the data\n",
+                     path.c_str(), s.name.c_str(), static_cast<unsigned>(s.label));
+      }
+    }
+  } else {
+    out.volume.intensity.resize(count);
+    for (std::size_t i = 0; i < count; ++i) out.volume.intensity[i] = static_cast<float>(values[i]);
+    out.volume.intensity_type =
+        out.scalar_type == ScalarType::None ? ScalarType::Float32 : out.scalar_type;
+  }
+  return out;
+}
+
+}  // namespace bsr::vtk
