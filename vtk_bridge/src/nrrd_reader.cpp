@@ -6,6 +6,7 @@
 
 #include <teem/nrrd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -282,16 +283,27 @@ void read_grid(const std::string& path, const Nrrd* n, LoadedVolume& out) {
   out.space = n->space ? airEnumStr(nrrdSpace, n->space) : "";
 }
 
+// The bytes the data can come from: the file itself, or its detached data files (listed, or
+// numbered by a format already checked to hold one integer conversion).
 std::uint64_t bytes_on_disk(const std::string& path, const NrrdIoState* nio) {
   std::error_code ec;
-  if (nio->dataFNArr == nullptr || nio->dataFNArr->len == 0) return fs::file_size(path, ec);
   const fs::path folder = fs::path(path).parent_path();
+  std::vector<std::string> names;
+  if (nio->dataFNFormat != nullptr) {
+    const int step = nio->dataFNStep;
+    for (int i = nio->dataFNMin; step > 0 ? i <= nio->dataFNMax : i >= nio->dataFNMax; i += step) {
+      char name[1024];
+      std::snprintf(name, sizeof name, nio->dataFNFormat, i);
+      names.emplace_back(name);
+    }
+  } else if (nio->dataFNArr != nullptr) {
+    for (unsigned int i = 0; i < nio->dataFNArr->len; ++i) names.emplace_back(nio->dataFN[i]);
+  }
+  if (names.empty()) return fs::file_size(path, ec);
   std::uint64_t total = 0;
-  for (unsigned int i = 0; i < nio->dataFNArr->len; ++i) {
-    const fs::path f = folder / nio->dataFN[i];
-    const auto s = fs::file_size(f, ec);
-    if (ec)
-      fail(path, "data file '" + std::string(nio->dataFN[i]) + "' cannot be read: " + ec.message());
+  for (const auto& n : names) {
+    const auto s = fs::file_size(fs::path(n).is_absolute() ? fs::path(n) : folder / n, ec);
+    if (ec) fail(path, "data file '" + n + "' cannot be read: " + ec.message());
     total += s;
   }
   return total;
@@ -334,6 +346,7 @@ void read_segments(const std::string& path, const Nrrd* n, LoadedVolume& out) {
 
 LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
   prescan(path);
+  nrrdStateVerboseIO = 0;  // Teem prints progress lines on stderr otherwise
   LoadedVolume out;
   out.path = path;
 
@@ -365,6 +378,7 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
   }
   read_grid(path, h, out);
   out.encoding = nio->encoding ? nio->encoding->name : "";
+  for (char& c : out.encoding) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const std::uint64_t needed = count * nrrdTypeSize[h->type];
   const std::uint64_t have = bytes_on_disk(path, nio.get());
   const std::string enc = out.encoding;
