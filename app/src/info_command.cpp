@@ -7,6 +7,7 @@
 
 #include "bsr/error.hpp"
 #include "bsr_vtk/nrrd_reader.hpp"
+#include "bsr_vtk/vtk_image_reader.hpp"
 
 namespace bsr::app {
 
@@ -50,10 +51,15 @@ void run_info(const InfoOptions& o) {
   vtk::ReadOptions ro;
   ro.role = o.labels ? vtk::Role::Labels : o.intensity ? vtk::Role::Intensity : vtk::Role::Auto;
   for (const auto& f : o.files) {
-    if (!ends_with(f, ".nrrd") && !ends_with(f, ".nhdr")) {
-      throw Error(f + ": only NRRD (.nrrd, .nhdr) is read so far");
+    if (ends_with(f, ".nrrd") || ends_with(f, ".nhdr")) {
+      print(vtk::read_nrrd(f, ro));
+    } else if (ends_with(f, ".vtk") || ends_with(f, ".vti") || ends_with(f, ".mha") ||
+               ends_with(f, ".mhd")) {
+      print(vtk::read_vtk_image(f, ro));
+    } else {
+      throw Error(f +
+                  ": unknown format; .nrrd, .nhdr, .seg.nrrd, .vtk, .vti, .mha and .mhd are read");
     }
-    print(vtk::read_nrrd(f, ro));
   }
 }
 
@@ -62,7 +68,9 @@ void run_info(const InfoOptions& o) {
 void add_info_command(CLI::App& app) {
   auto opts = std::make_shared<InfoOptions>();
   CLI::App* cmd = app.add_subcommand("info", "Print what volume files hold");
-  cmd->add_option("files", opts->files, "NRRD files (.nrrd, .nhdr, .seg.nrrd)")->required();
+  cmd->add_option("files", opts->files,
+                  "Volume files (.nrrd, .nhdr, .seg.nrrd, .vtk, .vti, .mha, .mhd)")
+      ->required();
   cmd->add_flag("--labels", opts->labels, "Read the data as a label map");
   cmd->add_flag("--intensity", opts->intensity, "Read the data as intensities");
   cmd->callback([opts] { run_info(*opts); });

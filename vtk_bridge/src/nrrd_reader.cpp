@@ -37,7 +37,7 @@ constexpr double kMaxCompression = 1100.0;
   throw Error(path + ": " + what);
 }
 
-std::string trim(std::string s) {
+std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
   const auto e = s.find_last_not_of(" \t\r");
   return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
@@ -320,7 +320,9 @@ void read_segments(const std::string& path, const Nrrd* n, LoadedVolume& out) {
     char* end = nullptr;
     const long value = std::strtol(label.c_str(), &end, 10);
     if (label.empty() || *end != '\0' || value < 1 || value > 65535) {
-      fail(path, p + "LabelValue '" + label + "' is not a label value (1..65535)");
+      std::ostringstream os;
+      os << p << "LabelValue '" << label << "' is not a label value (1..65535)";
+      fail(path, os.str());
     }
     s.label = static_cast<std::uint16_t>(value);
     const std::string layer = key_value(n, p + "Layer");
@@ -332,7 +334,9 @@ void read_segments(const std::string& path, const Nrrd* n, LoadedVolume& out) {
         double x = std::numeric_limits<double>::quiet_NaN();
         in >> x;
         if (!(x >= 0.0 && x <= 1.0)) {
-          fail(path, p + "Color '" + colour + "' must be three numbers in [0, 1]");
+          std::ostringstream os;
+          os << p << "Color '" << colour << "' must be three numbers in [0, 1]";
+          fail(path, os.str());
         }
         s.colour[c] = static_cast<float>(x);
       }
