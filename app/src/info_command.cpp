@@ -6,8 +6,7 @@
 #include <vector>
 
 #include "bsr/error.hpp"
-#include "bsr_vtk/nrrd_reader.hpp"
-#include "bsr_vtk/vtk_image_reader.hpp"
+#include "bsr_vtk/volume_loader.hpp"
 
 namespace bsr::app {
 
@@ -18,11 +17,6 @@ struct InfoOptions {
   bool labels = false;
   bool intensity = false;
 };
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 void print(const vtk::LoadedVolume& v) {
   const Volume& g = v.volume;
@@ -50,17 +44,7 @@ void run_info(const InfoOptions& o) {
   if (o.labels && o.intensity) throw Error("info: --labels and --intensity exclude each other");
   vtk::ReadOptions ro;
   ro.role = o.labels ? vtk::Role::Labels : o.intensity ? vtk::Role::Intensity : vtk::Role::Auto;
-  for (const auto& f : o.files) {
-    if (ends_with(f, ".nrrd") || ends_with(f, ".nhdr")) {
-      print(vtk::read_nrrd(f, ro));
-    } else if (ends_with(f, ".vtk") || ends_with(f, ".vti") || ends_with(f, ".mha") ||
-               ends_with(f, ".mhd")) {
-      print(vtk::read_vtk_image(f, ro));
-    } else {
-      throw Error(f +
-                  ": unknown format; .nrrd, .nhdr, .seg.nrrd, .vtk, .vti, .mha and .mhd are read");
-    }
-  }
+  for (const auto& f : o.files) print(vtk::load_volume(f, ro));
 }
 
 }  // namespace

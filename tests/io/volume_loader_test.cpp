@@ -1,0 +1,43 @@
+// Loading by file name, and pairing a label map with intensities of the same grid.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "bsr/error.hpp"
+#include "bsr_vtk/volume_loader.hpp"
+
+namespace bsr::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kData = BSR_SHARED_DATA_DIR;
+
+TEST(VolumeLoader, PairsLabelsWithIntensitiesOfTheSameGridAndRefusesOthers) {
+  const fs::path head = kData / "nrrd" / "head_mr_u8_raw.nrrd";
+  const fs::path frog = kData / "frog" / "frog.seg.nrrd";
+  if (!fs::exists(head) || !fs::exists(frog)) GTEST_SKIP() << "no ../shared/data";
+  vtk::ReadOptions as_labels;
+  as_labels.role = vtk::Role::Labels;
+  // The head's own bytes as labels, with its float copy as intensities: one grid.
+  const auto labels = vtk::load_volume(head.string(), as_labels);
+  const auto intensity = vtk::load_volume((kData / "nrrd" / "head_mr_f32_gzip.nrrd").string());
+  const Volume paired = vtk::pair_volumes(labels, intensity);
+  EXPECT_EQ(paired.labels.size(), paired.intensity.size());
+  EXPECT_NO_THROW(paired.validate());
+  // The frog's labels on the head's grid: refused, naming both files and both grids.
+  const auto frog_labels = vtk::load_volume(frog.string());
+  try {
+    vtk::pair_volumes(frog_labels, intensity);
+    ADD_FAILURE() << "grids that differ were paired";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("frog.seg.nrrd (500x470x136"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("head_mr_f32_gzip.nrrd (48x62x42"), std::string::npos) << msg;
+  }
+  EXPECT_THROW(vtk::load_volume("scan.dcm"), Error);
+}
+
+}  // namespace
+}  // namespace bsr::test

@@ -1,0 +1,66 @@
+#include "bsr_vtk/volume_loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "bsr/error.hpp"
+#include "bsr_vtk/vtk_image_reader.hpp"
+
+namespace bsr::vtk {
+
+namespace {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string describe(const Volume& v) {
+  std::ostringstream os;
+  os << v.dims[0] << "x" << v.dims[1] << "x" << v.dims[2] << " at " << v.spacing.x << "/"
+     << v.spacing.y << "/" << v.spacing.z << " mm, origin (" << v.origin.x << ", " << v.origin.y
+     << ", " << v.origin.z << ")";
+  return os.str();
+}
+
+}  // namespace
+
+LoadedVolume load_volume(const std::string& path, const ReadOptions& options) {
+  if (ends_with(path, ".nrrd") || ends_with(path, ".nhdr")) return read_nrrd(path, options);
+  if (ends_with(path, ".vtk") || ends_with(path, ".vti") || ends_with(path, ".mha") ||
+      ends_with(path, ".mhd")) {
+    return read_vtk_image(path, options);
+  }
+  throw Error(path +
+              ": unknown format; .nrrd, .nhdr, .seg.nrrd, .vtk, .vti, .mha and .mhd are read");
+}
+
+Volume pair_volumes(const LoadedVolume& labels, const LoadedVolume& intensity, double tolerance) {
+  if (!labels.is_label_map || labels.volume.labels.empty()) {
+    throw Error(labels.path + ": is not a label map");
+  }
+  if (intensity.volume.intensity.empty()) throw Error(intensity.path + ": holds no intensities");
+  const Volume& a = labels.volume;
+  const Volume& b = intensity.volume;
+  bool same = a.dims[0] == b.dims[0] && a.dims[1] == b.dims[1] && a.dims[2] == b.dims[2];
+  const double scale = std::min({a.spacing.x, a.spacing.y, a.spacing.z});
+  const double tol = tolerance * std::max(1.0, scale);
+  for (int k = 0; k < 3 && same; ++k) {
+    same =
+        std::abs(a.spacing[k] - b.spacing[k]) <= tol && std::abs(a.origin[k] - b.origin[k]) <= tol;
+    for (int r = 0; r < 3 && same; ++r)
+      same = std::abs(a.direction[k][r] - b.direction[k][r]) <= tolerance;
+  }
+  if (!same) {
+    throw Error("labels " + labels.path + " (" + describe(a) + ") and intensities " +
+                intensity.path + " (" + describe(b) + ") are not on the same grid");
+  }
+  Volume out = a;
+  out.intensity = b.intensity;
+  out.intensity_type = b.intensity_type;
+  out.validate();
+  return out;
+}
+
+}  // namespace bsr::vtk
