@@ -137,5 +137,35 @@ TEST_F(NrrdRoundTrip, DetachedHeadersSkipsListsAndPatterns) {
   expect_known(read("pattern.nhdr"), "numbered");
 }
 
+// A 3D Slicer segmentation whose two segments overlap: two layers, both with label value 1.
+TEST_F(NrrdRoundTrip, LayeredSegNrrdKeepsOverlappingSegmentsApart) {
+  // Layer 0: x < 3 and y < 3; layer 1: x >= 1 and y >= 1, on a 4x4x4 grid.
+  std::vector<std::uint8_t> data(2 * 4 * 4 * 4, 0);
+  for (int z = 0; z < 4; ++z) {
+    for (int y = 0; y < 4; ++y) {
+      for (int x = 0; x < 4; ++x) {
+        const int i = x + 4 * (y + 4 * z);
+        data[static_cast<std::size_t>(2 * i)] = x < 3 && y < 3 ? 1 : 0;
+        data[static_cast<std::size_t>(2 * i + 1)] = x >= 1 && y >= 1 ? 1 : 0;
+      }
+    }
+  }
+  std::ofstream(dir_ / "layers.raw", std::ios::binary)
+      .write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
+  unu("make -i layers.raw -t uchar -s 2 4 4 4 -e raw -k list domain domain domain -spc LPS "
+      "-orig \"(0,0,0)\" -dirs \"none (1,0,0) (0,1,0) (0,0,1)\" "
+      "-kv Segment0_LabelValue:=1 Segment0_Layer:=0 Segment0_Name:=first "
+      "Segment1_LabelValue:=1 Segment1_Layer:=1 Segment1_Name:=second -o layers.seg.nrrd");
+  const auto v = vtk::read_nrrd((dir_ / "layers.seg.nrrd").string());
+  ASSERT_EQ(v.segments.size(), 2u);
+  EXPECT_EQ(v.segments[0].name, "first");
+  EXPECT_EQ(v.segments[1].name, "second");
+  EXPECT_NE(v.segments[0].label, v.segments[1].label);  // two substances, not one
+  EXPECT_EQ(v.volume.dims[0], 4);
+  // Layer 1 wins the overlap: "second" owns its 3x3 square, "first" the rest of its own.
+  EXPECT_EQ(v.segments[1].voxels, 3u * 3u * 4u);
+  EXPECT_EQ(v.segments[0].voxels, (9u - 4u) * 4u);
+}
+
 }  // namespace
 }  // namespace bsr::test

@@ -237,12 +237,13 @@ bool finite3(const double* v) {
 }
 
 // Grid: spacing, direction and origin in LPS world mm.
-void read_grid(const std::string& path, const Nrrd* n, LoadedVolume& out) {
+// `first` is the index of the first spatial axis (1 for a layered .seg.nrrd).
+void read_grid(const std::string& path, const Nrrd* n, unsigned first, LoadedVolume& out) {
   Volume& v = out.volume;
-  for (int a = 0; a < 3; ++a) v.dims[a] = static_cast<std::int64_t>(n->axis[a].size);
+  for (int a = 0; a < 3; ++a) v.dims[a] = static_cast<std::int64_t>(n->axis[first + a].size);
   if (n->spaceDim == 3) {
     for (int a = 0; a < 3; ++a) {
-      const double* d = n->axis[a].spaceDirection;
+      const double* d = n->axis[first + a].spaceDirection;
       if (!finite3(d))
         fail(path, "space direction of axis " + std::to_string(a) + " is not finite");
       const glm::dvec3 dir(d[0], d[1], d[2]);
@@ -269,7 +270,7 @@ void read_grid(const std::string& path, const Nrrd* n, LoadedVolume& out) {
       fail(path, "direction matrix is singular");
   } else {
     for (int a = 0; a < 3; ++a) {
-      const double s = n->axis[a].spacing;
+      const double s = n->axis[first + a].spacing;
       if (std::isnan(s)) {
         v.spacing[a] = 1.0;  // unspecified: unit spacing
       } else if (!std::isfinite(s) || s <= 0.0) {
@@ -324,7 +325,7 @@ void read_segments(const std::string& path, const Nrrd* n, LoadedVolume& out) {
       os << p << "LabelValue '" << label << "' is not a label value (1..65535)";
       fail(path, os.str());
     }
-    s.label = static_cast<std::uint16_t>(value);
+    s.label = s.file_label = static_cast<std::uint16_t>(value);
     const std::string layer = key_value(n, p + "Layer");
     if (!layer.empty()) s.layer = std::atoi(layer.c_str());
     const std::string colour = key_value(n, p + "Color");
@@ -346,6 +347,53 @@ void read_segments(const std::string& path, const Nrrd* n, LoadedVolume& out) {
   }
 }
 
+// Layers to one label map: every (layer, label value) pair becomes its own substance (named
+// by its segment, or "layer L value V" when the header names none), numbered in segment
+// order. A voxel in several segments takes the last layer's; how many do is reported.
+void merge_layers(const std::string& path, const std::vector<double>& values, std::size_t count,
+                  unsigned layers, LoadedVolume& out) {
+  std::vector<std::vector<std::uint16_t>> label_of(layers, std::vector<std::uint16_t>(65536, 0));
+  std::uint32_t next = 1;
+  for (auto& s : out.segments) {
+    if (s.layer < 0 || static_cast<unsigned>(s.layer) >= layers) {
+      fail(path, "segment '" + s.name + "' is on layer " + std::to_string(s.layer) + " of " +
+                     std::to_string(layers));
+    }
+    s.label = static_cast<std::uint16_t>(next++);
+    label_of[static_cast<std::size_t>(s.layer)][s.file_label] = s.label;
+  }
+  std::uint64_t overlapping = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::uint16_t label = 0;
+    int hits = 0;
+    for (unsigned l = 0; l < layers; ++l) {
+      const auto value =
+          static_cast<std::uint16_t>(values[l + static_cast<std::size_t>(layers) * i]);
+      if (value == 0) continue;
+      std::uint16_t& mapped = label_of[l][value];
+      if (mapped == 0) {
+        if (next > 65535) fail(path, "more than 65535 segments across its layers");
+        Segment s;
+        s.label = mapped = static_cast<std::uint16_t>(next++);
+        s.file_label = value;
+        s.layer = static_cast<int>(l);
+        s.name = "layer " + std::to_string(l) + " value " + std::to_string(value);
+        out.segments.push_back(s);
+      }
+      label = mapped;
+      ++hits;
+    }
+    out.volume.labels[i] = label;
+    overlapping += hits > 1 ? 1 : 0;
+  }
+  if (overlapping > 0) {
+    std::fprintf(stderr,
+                 "bsr-viewer: warning: %s: %llu voxels lie in segments of several layers; each is "
+                 "shown as its last layer's segment\n",
+                 path.c_str(), static_cast<unsigned long long>(overlapping));
+  }
+}
+
 }  // namespace
 
 LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
@@ -360,10 +408,17 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
   nio->skipData = AIR_TRUE;
   if (nrrdLoad(header.get(), path.c_str(), nio.get())) fail(path, teem_error());
   const Nrrd* h = header.get();
-  if (h->dim != 3) {
-    fail(path, "has " + std::to_string(h->dim) + " dimensions; a volume has 3" +
-                   (h->dim == 4 ? " (4D layered .seg.nrrd is not read yet)" : ""));
+  // A 3D Slicer segmentation with overlapping segments is 4D: a list axis of layers first.
+  const bool seg_name = path.size() > 9 && path.compare(path.size() - 9, 9, ".seg.nrrd") == 0;
+  const bool layered = h->dim == 4 && (seg_name || has_key(h, "Segment0_LabelValue")) &&
+                       !(h->spaceDim == 3 && finite3(h->axis[0].spaceDirection));
+  if (h->dim != 3 && !layered) {
+    fail(path, "has " + std::to_string(h->dim) + " dimensions; a volume has 3 (4 for a layered " +
+                   ".seg.nrrd, whose first axis lists the layers)");
   }
+  const unsigned first = layered ? 1 : 0;
+  const std::uint64_t layers = layered ? h->axis[0].size : 1;
+  if (layers > 256) fail(path, std::to_string(layers) + " layers is more than 256");
   const bool integer = h->type == nrrdTypeChar || h->type == nrrdTypeUChar ||
                        h->type == nrrdTypeShort || h->type == nrrdTypeUShort ||
                        h->type == nrrdTypeInt || h->type == nrrdTypeUInt;
@@ -371,7 +426,7 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
     fail(path, std::string("type '") + airEnumStr(nrrdType, h->type) + "' is not supported");
   }
   std::uint64_t count = 1;
-  for (unsigned a = 0; a < 3; ++a) {
+  for (unsigned a = first; a < first + 3; ++a) {
     if (__builtin_mul_overflow(count, static_cast<std::uint64_t>(h->axis[a].size), &count)) {
       fail(path, "sizes overflow 64 bits");
     }
@@ -380,10 +435,10 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
     fail(path, std::to_string(count) + " voxels is over the limit of " +
                    std::to_string(options.max_voxels));
   }
-  read_grid(path, h, out);
+  read_grid(path, h, first, out);
   out.encoding = nio->encoding ? nio->encoding->name : "";
   for (char& c : out.encoding) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const std::uint64_t needed = count * nrrdTypeSize[h->type];
+  const std::uint64_t needed = count * layers * nrrdTypeSize[h->type];
   const std::uint64_t have = bytes_on_disk(path, nio.get());
   const std::string enc = out.encoding;
   const bool compressed = enc == "gzip" || enc == "bzip2";
@@ -401,16 +456,17 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
   NrrdPtr full(nrrdNew());
   if (nrrdLoad(full.get(), path.c_str(), nullptr)) fail(path, teem_error());
   const Nrrd* n = full.get();
-  if (n->data == nullptr || nrrdElementNumber(n) != count) fail(path, "data were not read whole");
+  if (n->data == nullptr || nrrdElementNumber(n) != count * layers) {
+    fail(path, "data were not read whole");
+  }
 
   read_segments(path, n, out);
-  const bool seg_name = path.size() > 9 && path.compare(path.size() - 9, 9, ".seg.nrrd") == 0;
-  out.is_label_map = options.role == Role::Labels ||
+  out.is_label_map = layered || options.role == Role::Labels ||
                      (options.role == Role::Auto && (!out.segments.empty() || seg_name));
   out.format = seg_name || !out.segments.empty() ? "seg.nrrd" : "nrrd";
   out.scalar_type = scalar_type_of(n->type);
 
-  const std::vector<double> values = values_of(n, count);
+  const std::vector<double> values = values_of(n, count * layers);
   out.min_value = std::numeric_limits<double>::infinity();
   out.max_value = -std::numeric_limits<double>::infinity();
   for (double x : values) {
@@ -429,10 +485,15 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
     }
     out.volume.labels.resize(count);
     std::vector<std::uint64_t> histogram(65536, 0);
-    for (std::size_t i = 0; i < count; ++i) {
-      const auto l = static_cast<std::uint16_t>(values[i]);
-      out.volume.labels[i] = l;
-      ++histogram[l];
+    if (layered) {
+      merge_layers(path, values, count, static_cast<unsigned>(layers), out);
+      for (std::uint16_t l : out.volume.labels) ++histogram[l];
+    } else {
+      for (std::size_t i = 0; i < count; ++i) {
+        const auto l = static_cast<std::uint16_t>(values[i]);
+        out.volume.labels[i] = l;
+        ++histogram[l];
+      }
     }
     for (auto& s : out.segments) {
       s.voxels = histogram[s.label];

@@ -13,7 +13,8 @@ namespace bsr::vtk {
 struct Segment {
   std::string id;
   std::string name;
-  std::uint16_t label = 0;
+  std::uint16_t label = 0;       // the substance's label in LoadedVolume::volume
+  std::uint16_t file_label = 0;  // its label value in the file (per layer, for layered files)
   glm::vec3 colour{0.8f};
   int layer = 0;
   std::uint64_t voxels = 0;  // counted in the data
