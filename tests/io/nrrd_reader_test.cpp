@@ -15,13 +15,12 @@
 
 #include "bsr/error.hpp"
 #include "bsr_vtk/nrrd_reader.hpp"
+#include "io_test_support.hpp"
 
 namespace bsr::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-const fs::path kData = BSR_SHARED_DATA_DIR;
 
 #define SKIP_WITHOUT(file) \
   if (!fs::exists(file)) GTEST_SKIP() << "no " << (file) << " (../shared/data absent)"
@@ -101,31 +100,11 @@ TEST(NrrdReader, EncodingsEndiannessAndDetachedHeadersGiveOneVolume) {
   }
 }
 
-class BadNrrd : public ::testing::Test {
+class BadNrrd : public BadFiles {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("bsr_bad_nrrd_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-  // The error names the file and says what is wrong, in one line.
   void expect_refused(const std::string& path, const std::string& needle) {
-    try {
-      vtk::read_nrrd(path);
-      ADD_FAILURE() << path << " was read; expected an error mentioning '" << needle << "'";
-    } catch (const Error& e) {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find(path), std::string::npos) << msg;
-      EXPECT_NE(msg.find(needle), std::string::npos) << msg;
-      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
-    }
+    BadFiles::expect_refused([](const std::string& p) { vtk::read_nrrd(p); }, path, needle);
   }
-  fs::path dir;
 };
 
 const std::string kHead = "NRRD0004\ntype: unsigned char\ndimension: 3\nsizes: 10 10 10\n";

@@ -6,13 +6,12 @@
 
 #include "bsr/error.hpp"
 #include "bsr_vtk/volume_loader.hpp"
+#include "io_test_support.hpp"
 
 namespace bsr::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-const fs::path kData = BSR_SHARED_DATA_DIR;
 
 TEST(VolumeLoader, PairsLabelsWithIntensitiesOfTheSameGridAndRefusesOthers) {
   const fs::path head = kData / "nrrd" / "head_mr_u8_raw.nrrd";

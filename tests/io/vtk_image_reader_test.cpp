@@ -9,13 +9,12 @@
 #include "bsr/error.hpp"
 #include "bsr_vtk/nrrd_reader.hpp"
 #include "bsr_vtk/vtk_image_reader.hpp"
+#include "io_test_support.hpp"
 
 namespace bsr::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-const fs::path kData = BSR_SHARED_DATA_DIR;
 
 TEST(VtkImageReader, FrogAsLegacyAndXmlMatchesTheNrrdVoxelForVoxel) {
   const fs::path seg = kData / "frog" / "frog.seg.nrrd";
@@ -42,29 +41,11 @@ TEST(VtkImageReader, Version1FileWithAspectRatio) {
   EXPECT_GT(v.max_value, v.min_value);
 }
 
-class BadVtk : public ::testing::Test {
+class BadVtk : public BadFiles {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("bsr_bad_vtk_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) {
-    std::ofstream(dir / name, std::ios::binary) << text;
-    return (dir / name).string();
-  }
   void expect_refused(const std::string& path, const std::string& needle) {
-    try {
-      vtk::read_vtk_image(path);
-      ADD_FAILURE() << path << " was read; expected an error mentioning '" << needle << "'";
-    } catch (const Error& e) {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find(path), std::string::npos) << msg;
-      EXPECT_NE(msg.find(needle), std::string::npos) << msg;
-      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
-    }
+    BadFiles::expect_refused([](const std::string& p) { vtk::read_vtk_image(p); }, path, needle);
   }
-  fs::path dir;
 };
 
 const std::string kLegacy = "# vtk DataFile Version 3.0\nbad\nBINARY\nDATASET STRUCTURED_POINTS\n";

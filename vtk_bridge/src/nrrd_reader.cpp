@@ -20,22 +20,21 @@
 #include <vector>
 
 #include "bsr/error.hpp"
+#include "internal/reader_support.hpp"
 
 namespace bsr::vtk {
 
 namespace {
 
 namespace fs = std::filesystem;
+using detail::ends_with;
+using detail::fail;
 
 constexpr std::size_t kMaxHeaderLine = 1000;
 constexpr std::size_t kMaxHeaderLines = 10000;
 constexpr std::size_t kMaxPath = 900;  // keeps every Teem message under its 1 KB limit
 // Deflate cannot shrink data by more than about 1032:1; bzip2 is bounded similarly.
 constexpr double kMaxCompression = 1100.0;
-
-[[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw Error(path + ": " + what);
-}
 
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
@@ -409,7 +408,7 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
   if (nrrdLoad(header.get(), path.c_str(), nio.get())) fail(path, teem_error());
   const Nrrd* h = header.get();
   // A 3D Slicer segmentation with overlapping segments is 4D: a list axis of layers first.
-  const bool seg_name = path.size() > 9 && path.compare(path.size() - 9, 9, ".seg.nrrd") == 0;
+  const bool seg_name = ends_with(path, ".seg.nrrd");
   const bool layered = h->dim == 4 && (seg_name || has_key(h, "Segment0_LabelValue")) &&
                        !(h->spaceDim == 3 && finite3(h->axis[0].spaceDirection));
   if (h->dim != 3 && !layered) {

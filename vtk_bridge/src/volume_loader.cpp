@@ -6,15 +6,13 @@
 
 #include "bsr/error.hpp"
 #include "bsr_vtk/vtk_image_reader.hpp"
+#include "internal/reader_support.hpp"
 
 namespace bsr::vtk {
 
 namespace {
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
+using detail::ends_with;
 
 std::string describe(const Volume& v) {
   std::ostringstream os;

@@ -22,21 +22,15 @@
 #include <vector>
 
 #include "bsr/error.hpp"
+#include "internal/reader_support.hpp"
 
 namespace bsr::vtk {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-[[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw Error(path + ": " + what);
-}
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
+using detail::ends_with;
+using detail::fail;
 
 std::string head_of(const std::string& path, std::size_t bytes) {
   std::ifstream in(path, std::ios::binary);
