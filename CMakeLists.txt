@@ -15,6 +15,7 @@ option(BSR_WITH_VTK "Build vtk_bridge and the bsr-viewer application (needs VTK 
 option(BSR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(BSR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(BSR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BSR_BUILD_FUZZERS "Build the libFuzzer targets (clang; see tests/fuzz/run.sh)" OFF)
 set(BSR_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Real test data (the frog, NRRD variants); tests that need it skip when absent")
 
@@ -44,6 +45,10 @@ if(BSR_WITH_VTK)
   find_package(CLI11 REQUIRED)
   add_subdirectory(vtk_bridge)
   add_subdirectory(app)
+endif()
+
+if(BSR_BUILD_FUZZERS AND BSR_WITH_VTK)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(BSR_BUILD_TESTS)

@@ -1,0 +1,10 @@
+# libFuzzer targets (configure with clang and -DBSR_BUILD_FUZZERS=ON; tests/fuzz/run.sh does).
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "BSR_BUILD_FUZZERS needs clang (libFuzzer)")
+endif()
+foreach(target fuzz_nrrd fuzz_vtk_legacy)
+  add_executable(${target} ${target}.cpp)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${target} PRIVATE bsr_vtk_bridge)
+endforeach()
