@@ -137,6 +137,19 @@ TEST_F(NrrdRoundTrip, DetachedHeadersSkipsListsAndPatterns) {
   expect_known(read("pattern.nhdr"), "numbered");
 }
 
+// Compressed data cut short: refused, not shown as a partial volume.
+TEST_F(NrrdRoundTrip, TruncatedCompressedDataIsRefused) {
+  unu(kMake + "-i v.raw " + kGeometry + " -o base.nrrd");
+  for (const std::string enc : {"gzip", "bzip2"}) {
+    unu("save -i base.nrrd -f nrrd -e " + enc + " -o whole_" + enc + ".nrrd");
+    const fs::path whole = dir_ / ("whole_" + enc + ".nrrd");
+    const fs::path cut = dir_ / ("cut_" + enc + ".nrrd");
+    fs::copy_file(whole, cut, fs::copy_options::overwrite_existing);
+    fs::resize_file(cut, fs::file_size(whole) - 40);
+    EXPECT_THROW(read("cut_" + enc + ".nrrd"), Error) << enc;
+  }
+}
+
 // A 3D Slicer segmentation whose two segments overlap: two layers, both with label value 1.
 TEST_F(NrrdRoundTrip, LayeredSegNrrdKeepsOverlappingSegmentsApart) {
   // Layer 0: x < 3 and y < 3; layer 1: x >= 1 and y >= 1, on a 4x4x4 grid.
