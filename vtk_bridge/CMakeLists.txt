@@ -15,3 +15,10 @@ target_include_directories(bsr_vtk_bridge PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRE
 target_include_directories(bsr_vtk_bridge PRIVATE ${TEEM_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core ${VTK_LIBRARIES} PRIVATE ${TEEM_LIBRARY} bsr_warnings)
 vtk_module_autoinit(TARGETS bsr_vtk_bridge MODULES ${VTK_LIBRARIES})
+
+if(BSR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bsr_io_bench bench/bsr_io_bench.cpp)
+  target_compile_definitions(bsr_io_bench PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}")
+  target_link_libraries(bsr_io_bench PRIVATE bsr_vtk_bridge benchmark::benchmark bsr_warnings)
+endif()

@@ -191,44 +191,37 @@ ScalarType scalar_type_of(int type) {
   }
 }
 
-template <typename T>
-void copy_values(const void* data, std::size_t n, std::vector<double>& out) {
-  const T* p = static_cast<const T*>(data);
-  out.resize(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<double>(p[i]);
-}
-
-std::vector<double> values_of(const Nrrd* n, std::size_t count) {
-  std::vector<double> v;
+// Calls f with the data as a pointer of their own type (no widened copy of the volume).
+template <typename F>
+void with_typed_data(const Nrrd* n, F&& f) {
   switch (n->type) {
     case nrrdTypeChar:
-      copy_values<signed char>(n->data, count, v);
+      f(static_cast<const signed char*>(n->data));
       break;
     case nrrdTypeUChar:
-      copy_values<unsigned char>(n->data, count, v);
+      f(static_cast<const unsigned char*>(n->data));
       break;
     case nrrdTypeShort:
-      copy_values<short>(n->data, count, v);
+      f(static_cast<const short*>(n->data));
       break;
     case nrrdTypeUShort:
-      copy_values<unsigned short>(n->data, count, v);
+      f(static_cast<const unsigned short*>(n->data));
       break;
     case nrrdTypeInt:
-      copy_values<int>(n->data, count, v);
+      f(static_cast<const int*>(n->data));
       break;
     case nrrdTypeUInt:
-      copy_values<unsigned int>(n->data, count, v);
+      f(static_cast<const unsigned int*>(n->data));
       break;
     case nrrdTypeFloat:
-      copy_values<float>(n->data, count, v);
+      f(static_cast<const float*>(n->data));
       break;
     case nrrdTypeDouble:
-      copy_values<double>(n->data, count, v);
+      f(static_cast<const double*>(n->data));
       break;
     default:
       break;
   }
-  return v;
 }
 
 bool finite3(const double* v) {
@@ -349,8 +342,9 @@ void read_segments(const std::string& path, const Nrrd* n, LoadedVolume& out) {
 // Layers to one label map: every (layer, label value) pair becomes its own substance (named
 // by its segment, or "layer L value V" when the header names none), numbered in segment
 // order. A voxel in several segments takes the last layer's; how many do is reported.
-void merge_layers(const std::string& path, const std::vector<double>& values, std::size_t count,
-                  unsigned layers, LoadedVolume& out) {
+template <typename T>
+void merge_layers(const std::string& path, const T* values, std::size_t count, unsigned layers,
+                  LoadedVolume& out) {
   std::vector<std::vector<std::uint16_t>> label_of(layers, std::vector<std::uint16_t>(65536, 0));
   std::uint32_t next = 1;
   for (auto& s : out.segments) {
@@ -465,35 +459,45 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
   out.format = seg_name || !out.segments.empty() ? "seg.nrrd" : "nrrd";
   out.scalar_type = scalar_type_of(n->type);
 
-  const std::vector<double> values = values_of(n, count * layers);
-  out.min_value = std::numeric_limits<double>::infinity();
-  out.max_value = -std::numeric_limits<double>::infinity();
-  for (double x : values) {
-    if (!std::isfinite(x)) fail(path, "data contain NaN or infinity");
-    out.min_value = std::min(out.min_value, x);
-    out.max_value = std::max(out.max_value, x);
-  }
-  if (out.is_label_map) {
-    if (!integer)
+  with_typed_data(n, [&](const auto* values) {
+    const std::size_t total = count * layers;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t i = 0; i < total; ++i) {
+      const auto x = static_cast<double>(values[i]);
+      if (!std::isfinite(x)) fail(path, "data contain NaN or infinity");
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    out.min_value = lo;
+    out.max_value = hi;
+    if (!out.is_label_map) {
+      out.volume.intensity.resize(count);
+      for (std::size_t i = 0; i < count; ++i)
+        out.volume.intensity[i] = static_cast<float>(values[i]);
+      out.volume.intensity_type =
+          out.scalar_type == ScalarType::None ? ScalarType::Float32 : out.scalar_type;
+      return;
+    }
+    if (!integer) {
       fail(path,
-           "a label map must have integer data, not " + std::string(airEnumStr(nrrdType, n->type)));
-    if (out.min_value < 0.0 || out.max_value > 65535.0) {
-      fail(path, "label values span " + std::to_string(static_cast<long long>(out.min_value)) +
-                     ".." + std::to_string(static_cast<long long>(out.max_value)) +
-                     ", labels must be 0..65535");
+           std::string("a label map must have integer data, not ") + airEnumStr(nrrdType, n->type));
+    }
+    if (lo < 0.0 || hi > 65535.0) {
+      fail(path, "label values span " + std::to_string(static_cast<long long>(lo)) + ".." +
+                     std::to_string(static_cast<long long>(hi)) + ", labels must be 0..65535");
     }
     out.volume.labels.resize(count);
-    std::vector<std::uint64_t> histogram(65536, 0);
     if (layered) {
       merge_layers(path, values, count, static_cast<unsigned>(layers), out);
-      for (std::uint16_t l : out.volume.labels) ++histogram[l];
     } else {
       for (std::size_t i = 0; i < count; ++i) {
-        const auto l = static_cast<std::uint16_t>(values[i]);
-        out.volume.labels[i] = l;
-        ++histogram[l];
+        out.volume.labels[i] = static_cast<std::uint16_t>(values[i]);
       }
     }
+  });
+  if (out.is_label_map) {
+    std::vector<std::uint64_t> histogram(65536, 0);
+    for (std::uint16_t l : out.volume.labels) ++histogram[l];
     for (auto& s : out.segments) {
       s.voxels = histogram[s.label];
       if (s.voxels == 0) {
@@ -502,11 +506,6 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
                      path.c_str(), s.name.c_str(), static_cast<unsigned>(s.label));
       }
     }
-  } else {
-    out.volume.intensity.resize(count);
-    for (std::size_t i = 0; i < count; ++i) out.volume.intensity[i] = static_cast<float>(values[i]);
-    out.volume.intensity_type =
-        out.scalar_type == ScalarType::None ? ScalarType::Float32 : out.scalar_type;
   }
   return out;
 }
