@@ -76,6 +76,8 @@ class Renderer {
   const Stats& stats() const;
   void reset_stats();
 
+  // These run stage 1 first if it has not run yet (so they are const in meaning, not in
+  // effect: like render(), call them from one thread at a time).
   std::size_t surface_voxel_count(std::size_t substance) const;
   // World normal stored for a surface voxel of a substance (decoded, not flipped).
   glm::vec3 stored_normal(std::size_t substance, std::int64_t voxel) const;
