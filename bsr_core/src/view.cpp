@@ -58,9 +58,9 @@ View View::orbited(double azimuth_deg, double elevation_deg, double roll_deg) co
   // VTK leaves the view-up as it was, and the next frame orthogonalises it.
   to_camera = rotate(to_camera, -row(r, 0), elevation_deg);
   r = frame_from(to_camera, up);
-  // vtkCamera::Roll: the view-up rotates about the direction of projection by -angle.
+  // vtkCamera::Roll: the view-up rotates about the direction of projection by the angle.
   const glm::dvec3 dop = row(r, 2);
-  up = rotate(-row(r, 1), dop, -roll_deg);
+  up = rotate(-row(r, 1), dop, roll_deg);
   out.rotation = frame_from(to_camera, up);
   return out;
 }
