@@ -30,7 +30,8 @@ if(BSR_WITH_VTK)
   # Layer `io`: the readers in vtk_bridge, on ../shared/data and on bad files they write.
   find_package(nlohmann_json REQUIRED)
   add_executable(bsr_io_tests core/test_main.cpp io/nrrd_reader_test.cpp io/nrrd_roundtrip_test.cpp
-                               io/vtk_image_reader_test.cpp io/volume_loader_test.cpp)
+                               io/vtk_image_reader_test.cpp io/volume_loader_test.cpp
+                               io/colour_table_test.cpp)
   target_compile_definitions(bsr_io_tests PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}")
   target_link_libraries(bsr_io_tests PRIVATE bsr_vtk_bridge GTest::gtest nlohmann_json::nlohmann_json
                                              bsr_warnings)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bsr/error.hpp"
+#include "bsr_vtk/colour_table.hpp"
 #include "bsr_vtk/volume_loader.hpp"
 
 namespace bsr::app {
@@ -16,6 +17,7 @@ struct InfoOptions {
   std::vector<std::string> files;
   bool labels = false;
   bool intensity = false;
+  std::string colours;
 };
 
 void print(const vtk::LoadedVolume& v) {
@@ -44,7 +46,13 @@ void run_info(const InfoOptions& o) {
   if (o.labels && o.intensity) throw Error("info: --labels and --intensity exclude each other");
   vtk::ReadOptions ro;
   ro.role = o.labels ? vtk::Role::Labels : o.intensity ? vtk::Role::Intensity : vtk::Role::Auto;
-  for (const auto& f : o.files) print(vtk::load_volume(f, ro));
+  std::vector<vtk::Segment> table;
+  if (!o.colours.empty()) table = vtk::read_colour_table(o.colours);
+  for (const auto& f : o.files) {
+    vtk::LoadedVolume v = vtk::load_volume(f, ro);
+    if (!table.empty() && v.is_label_map) vtk::apply_colour_table(v, table);
+    print(v);
+  }
 }
 
 }  // namespace
@@ -57,6 +65,8 @@ void add_info_command(CLI::App& app) {
       ->required();
   cmd->add_flag("--labels", opts->labels, "Read the data as a label map");
   cmd->add_flag("--intensity", opts->intensity, "Read the data as intensities");
+  cmd->add_option("--colours", opts->colours,
+                  "Names and colours from an ITK-SNAP label file or a 3D Slicer colour table");
   cmd->callback([opts] { run_info(*opts); });
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "bsr/error.hpp"
+#include "bsr_vtk/colour_table.hpp"
 #include "bsr_vtk/vtk_image_reader.hpp"
 #include "internal/reader_support.hpp"
 
