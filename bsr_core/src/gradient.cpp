@@ -85,12 +85,4 @@ glm::dvec3 intensity_gradient(const Volume& volume, std::int64_t i, std::int64_t
                       [data](std::int64_t idx) { return static_cast<double>(data[idx]); });
 }
 
-glm::dvec3 label_gradient(const Volume& volume, std::int64_t i, std::int64_t j, std::int64_t k,
-                          std::uint16_t label, SurfaceCharacter character) {
-  const auto kernel = detail::GradientKernel::for_character(character, volume.spacing, 1);
-  const std::uint16_t* data = volume.labels.data();
-  return kernel.apply(volume.dims, i, j, k,
-                      [data, label](std::int64_t idx) { return data[idx] == label ? 1.0 : 0.0; });
-}
-
 }  // namespace bsr

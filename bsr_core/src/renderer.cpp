@@ -338,7 +338,7 @@ void Renderer::Impl::run_composite() {
   in.intensity_min = intensity_min;
   in.intensity_scale = intensity_scale;
   in.clip = &clip_raster;
-  in.clip_paint = clip;
+  in.clip_paint = clip ? &*clip : nullptr;
   in.vt = &vt;
   in.normal_encoding = options.normal_encoding;
   in.background = background;

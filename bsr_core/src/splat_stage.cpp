@@ -18,7 +18,7 @@ struct SplatContext {
   const SurfaceSet* set;
   const NormalDecoder* decode;
   std::uint64_t* keys;
-  int x0, y0, bw, bh;
+  int x0, y0, bw;
   // The slopes p_k, q_k of the box's face planes (FootprintTable holds their pixel terms)
   // and the face each plane's axis is left through.
   float pp[3], pq[3];
@@ -216,7 +216,6 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
   ctx.x0 = x0;
   ctx.y0 = y0;
   ctx.bw = buffer.w;
-  ctx.bh = buffer.h;
   for (int k = 0; k < 3; ++k) {
     if (k < vt.front_plane_count) {
       ctx.pp[k] = static_cast<float>(vt.front_planes[static_cast<std::size_t>(k)].y);

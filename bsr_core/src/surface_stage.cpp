@@ -145,6 +145,9 @@ void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter
   const bool has_intensity = volume.has_intensity();
   const GradientKernel intensity_kernel =
       GradientKernel::for_character(character, volume.spacing, 0);
+  // Label-only volumes (and flat intensities) take the gradient of the substance's own mask
+  // by the next wider Zucker-Hummel operator: a binary mask's staircase needs the wider
+  // support (measured on the phantom: 5.4 degrees mean error, 7.6 with the substance's own).
   const GradientKernel label_kernel = GradientKernel::for_character(character, volume.spacing, 1);
   // Gradients are per grid axis; in the world they transform with the inverse transpose of
   // the direction matrix (the identity's own transpose when it is orthonormal).

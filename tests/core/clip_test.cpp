@@ -3,6 +3,7 @@
 
 #include <cstdio>
 
+#include "bsr/error.hpp"
 #include "bsr/shading.hpp"
 #include "scene.hpp"
 
@@ -190,6 +191,43 @@ TEST_F(Clip, EdgeOnOutsideAndDegeneratePolygonsAreWellDefined) {
     EXPECT_TRUE(out.rgba == unclipped.rgba) << "case " << i;
     for (float z : out.depth_mm) ASSERT_FALSE(std::isnan(z)) << "case " << i;
   }
+}
+
+// What a viewer says about the pixel under the cursor: the frame's voxel and substance, the
+// normal stored for that voxel, and the intensity there.
+TEST_F(Clip, PixelQueriesNameTheVoxelUnderTheCursor) {
+  RendererOptions opt;
+  opt.output_normals = true;
+  Renderer r(scene_->volume, subs, opt);
+  r.set_view(view);
+  r.set_clip(through_centre);
+  const Frame& f = r.render();
+  const glm::dvec3 forward = view.forward();
+  int surfaces = 0, cuts = 0;
+  for (std::size_t p = 0; p < f.pixel_count(); ++p) {
+    if (f.substance[p] < 0) continue;
+    const auto s = static_cast<std::size_t>(f.substance[p]);
+    ASSERT_EQ(vol().labels[static_cast<std::size_t>(f.voxel[p])], subs[s].label);
+    const glm::dvec3 pixel_normal(f.normal[p]);
+    // Cut pixels carry the plane's own normal, (0, +-1, 0) exactly; decoded 16-bit surface
+    // normals are never that exact.
+    if (std::abs(pixel_normal.x) < 1e-7 && std::abs(pixel_normal.z) < 1e-7) {
+      // The cut (a coronal plane): its colour is the voxel's windowed intensity.
+      const float g =
+          apply_window(r.normalised_intensity(f.voxel[p]), subs[s].center, subs[s].window);
+      EXPECT_NEAR(f.rgba[p * 4], 255.0f * g, 1.0f);
+      ++cuts;
+      continue;
+    }
+    // A surface: the stored normal, turned to the viewer, is the frame's.
+    glm::dvec3 stored(r.stored_normal(s, f.voxel[p]));
+    if (glm::dot(stored, forward) > 0.0) stored = -stored;
+    EXPECT_LT(glm::length(stored - pixel_normal), 1e-5);
+    ++surfaces;
+  }
+  EXPECT_GT(surfaces, 1000);
+  EXPECT_GT(cuts, 1000);
+  EXPECT_THROW(r.stored_normal(0, 0), Error);  // voxel 0 is air, no surface voxel of skin
 }
 
 }  // namespace

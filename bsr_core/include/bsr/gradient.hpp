@@ -15,11 +15,4 @@ namespace bsr {
 glm::dvec3 intensity_gradient(const Volume& volume, std::int64_t i, std::int64_t j, std::int64_t k,
                               SurfaceCharacter character);
 
-// Gradient of the indicator of `label` (1 inside, 0 outside) by the next larger
-// Zucker-Hummel operator than `character` asks for (central difference -> 3x3x3, 3x3x3 ->
-// 5x5x5, 5x5x5 -> 7x7x7): label-only volumes have no intensity, and a binary mask's staircase
-// needs the wider support (measured on the phantom: 5.4 degrees mean error, 7.6 without it).
-glm::dvec3 label_gradient(const Volume& volume, std::int64_t i, std::int64_t j, std::int64_t k,
-                          std::uint16_t label, SurfaceCharacter character);
-
 }  // namespace bsr

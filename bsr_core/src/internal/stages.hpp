@@ -3,7 +3,6 @@
 // with assertions (the Renderer has validated the user's values) and runs parallel passes
 // with OpenMP; none depends on the thread count for its result.
 #include <cstdint>
-#include <optional>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -87,7 +86,7 @@ struct CompositeInputs {
   float intensity_min = 0.0f;
   float intensity_scale = 1.0f;
   const ClipRaster* clip = nullptr;
-  std::optional<ClipPolygon> clip_paint;  // paint mode and colour
+  const ClipPolygon* clip_paint = nullptr;  // paint mode and colour; null without a clip
   const ViewTransform* vt = nullptr;
   NormalEncoding normal_encoding = NormalEncoding::Octahedral;
   glm::vec3 background{0.0f};
