@@ -16,6 +16,7 @@ add_library(bsr_core
   src/compositing_stage.cpp
   src/renderer.cpp
   src/phantom.cpp
+  src/threshold.cpp
 )
 add_library(bsr::core ALIAS bsr_core)
 target_include_directories(bsr_core

@@ -21,6 +21,7 @@ add_executable(bsr_core_tests
   core/determinism_test.cpp
   core/many_substances_test.cpp
   core/view_test.cpp
+  core/threshold_test.cpp
 )
 target_include_directories(bsr_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bsr_core_tests PRIVATE bsr_core GTest::gtest bsr_warnings)
@@ -31,7 +32,8 @@ if(BSR_WITH_VTK)
   find_package(nlohmann_json REQUIRED)
   add_executable(bsr_io_tests core/test_main.cpp io/nrrd_reader_test.cpp io/nrrd_roundtrip_test.cpp
                                io/vtk_image_reader_test.cpp io/volume_loader_test.cpp
-                               io/colour_table_test.cpp)
+                               io/colour_table_test.cpp io/nifti_reader_test.cpp
+                               io/scene_loader_test.cpp)
   target_compile_definitions(bsr_io_tests PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}")
   target_link_libraries(bsr_io_tests PRIVATE bsr_vtk_bridge GTest::gtest nlohmann_json::nlohmann_json
                                              bsr_warnings)
@@ -55,4 +57,23 @@ if(BSR_WITH_VTK)
   # The one-line error must name the option and the value (a crash or a silent exit fails).
   set_tests_properties(app.render_rejects_bad_size PROPERTIES LABELS app
                        PASS_REGULAR_EXPRESSION "bsr-viewer: --size: size 0x10 is outside")
+
+  if(EXISTS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd")
+    add_test(NAME app.render_frog_seg_nrrd COMMAND bsr-viewer render "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
+             --size 256x256 --view 30,10 --stats --out ${CMAKE_CURRENT_BINARY_DIR}/render_frog.png)
+    set_tests_properties(app.render_frog_seg_nrrd PROPERTIES LABELS app
+                         PASS_REGULAR_EXPRESSION "wrote .*render_frog.png \\(256x256, BSR\\).*in 2[0-9] substances")
+  endif()
+  if(EXISTS "${BSR_SHARED_DATA_DIR}/nrrd/head_mr_s16_bigendian.nrrd")
+    # Intensity-only input: one substance by Otsu's threshold.
+    add_test(NAME app.render_intensity_only COMMAND bsr-viewer render
+             --intensity "${BSR_SHARED_DATA_DIR}/nrrd/head_mr_s16_bigendian.nrrd" --size 128x128
+             --out ${CMAKE_CURRENT_BINARY_DIR}/render_mr.png)
+    set_tests_properties(app.render_intensity_only PROPERTIES LABELS app
+                         PASS_REGULAR_EXPRESSION "substances by intensity threshold: -?[0-9.]+ \\(Otsu\\)\nwrote")
+  endif()
+  add_test(NAME app.render_rejects_phantom_and_file COMMAND bsr-viewer render --phantom x.nrrd
+           --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+  set_tests_properties(app.render_rejects_phantom_and_file PROPERTIES LABELS app
+                       PASS_REGULAR_EXPRESSION "bsr-viewer: render: give either --phantom or volume files")
 endif()

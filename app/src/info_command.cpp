@@ -7,6 +7,7 @@
 
 #include "bsr/error.hpp"
 #include "bsr_vtk/colour_table.hpp"
+#include "bsr_vtk/orientation.hpp"
 #include "bsr_vtk/volume_loader.hpp"
 
 namespace bsr::app {
@@ -33,6 +34,12 @@ void print(const vtk::LoadedVolume& v) {
     std::printf("  %s %9.6f %9.6f %9.6f\n", r == 0 ? "direction " : "          ", g.direction[0][r],
                 g.direction[1][r], g.direction[2][r]);
   }
+  const std::string letters = vtk::axis_letters(g.direction);
+  std::printf("  axes       i->%c j->%c k->%c", letters[0], letters[1], letters[2]);
+  if (const double o = vtk::obliquity_deg(g.direction); o > 1e-3) {
+    std::printf(" (oblique, up to %.2f degrees off)", o);
+  }
+  std::printf("\n");
   std::printf("  data       %s %s, range %g .. %g\n", to_string(v.scalar_type),
               v.is_label_map ? "labels" : "intensities", v.min_value, v.max_value);
   for (const auto& s : v.segments) {
@@ -61,7 +68,7 @@ void add_info_command(CLI::App& app) {
   auto opts = std::make_shared<InfoOptions>();
   CLI::App* cmd = app.add_subcommand("info", "Print what volume files hold");
   cmd->add_option("files", opts->files,
-                  "Volume files (.nrrd, .nhdr, .seg.nrrd, .vtk, .vti, .mha, .mhd)")
+                  "Volume files (.nrrd, .nhdr, .seg.nrrd, .vtk, .vti, .mha, .mhd, .nii, .nii.gz)")
       ->required();
   cmd->add_flag("--labels", opts->labels, "Read the data as a label map");
   cmd->add_flag("--intensity", opts->intensity, "Read the data as intensities");

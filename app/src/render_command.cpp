@@ -6,11 +6,14 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "bsr/error.hpp"
 #include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr_vtk/frame_image.hpp"
+#include "bsr_vtk/scene_loader.hpp"
 #include "cli_values.hpp"
 
 namespace bsr::app {
@@ -19,6 +22,10 @@ namespace {
 
 struct RenderOptions {
   bool phantom = false;
+  std::vector<std::string> files;  // the label map (one)
+  std::string intensity;
+  std::string colours;
+  std::vector<double> thresholds;
   std::string method = "bsr";
   std::string size = "512x512";
   std::string view = "0,0";
@@ -56,27 +63,52 @@ void run_render(const RenderOptions& o) {
                 "' is not available in this build; only 'bsr' is (raycast-cpu, raycast-gpu and "
                 "surface come with the comparison views)");
   }
-  if (!o.phantom) throw Error("render: give --phantom (loading files comes with the I/O layer)");
+  if (o.phantom == !(o.files.empty() && o.intensity.empty())) {
+    throw Error("render: give either --phantom or volume files (LABELS [--intensity FILE])");
+  }
+  if (o.files.size() > 1) throw Error("render: one label map at a time");
   if (!(o.zoom > 0.0) || o.zoom > 1000.0) {
     throw Error("render: --zoom " + std::to_string(o.zoom) + " must be in (0, 1000]");
   }
   const auto size = parse_size("--size", o.size);
   const auto angles = parse_view("--view", o.view);
-  const auto dims = parse_dims("--phantom-dims", o.phantom_dims);
-  const glm::dvec3 spacing = parse_vec3("--spacing", o.spacing);
 
-  phantom::RasterOptions raster;
-  raster.noise_fraction = o.noise;
-  raster.threads = o.threads;
   const auto t0 = std::chrono::steady_clock::now();
-  const phantom::Scene scene = phantom::make_head_scene(dims.data(), spacing, raster);
+  std::shared_ptr<const Volume> volume;
+  std::vector<Substance> substances;
+  std::string what;
+  if (o.phantom) {
+    const auto dims = parse_dims("--phantom-dims", o.phantom_dims);
+    const glm::dvec3 spacing = parse_vec3("--spacing", o.spacing);
+    phantom::RasterOptions raster;
+    raster.noise_fraction = o.noise;
+    raster.threads = o.threads;
+    phantom::Scene scene = phantom::make_head_scene(dims.data(), spacing, raster);
+    volume = scene.volume;
+    substances = std::move(scene.substances);
+    what = "phantom";
+  } else {
+    vtk::SceneFiles files;
+    if (!o.files.empty()) files.labels = o.files[0];
+    files.intensity = o.intensity;
+    files.colours = o.colours;
+    files.thresholds = o.thresholds;
+    vtk::LoadedScene scene = vtk::load_scene(files);
+    volume = scene.volume;
+    substances = std::move(scene.substances);
+    what = files.labels.empty() ? files.intensity : files.labels;
+    if (!scene.thresholds.empty()) {
+      std::printf("substances by intensity threshold%s:", scene.thresholds.size() > 1 ? "s" : "");
+      for (double t : scene.thresholds) std::printf(" %g", t);
+      std::printf("%s\n", o.thresholds.empty() ? " (Otsu)" : "");
+    }
+  }
 
   RendererOptions ropt;
   ropt.threads = o.threads;
-  Renderer renderer(scene.volume, scene.substances, ropt);
+  Renderer renderer(volume, std::move(substances), ropt);
   // Fit the grid's bounding sphere to the shorter side at zoom 1.
-  const double pixel_mm =
-      2.0 * scene.volume->bounding_radius_mm() / std::min(size[0], size[1]) / o.zoom;
+  const double pixel_mm = 2.0 * volume->bounding_radius_mm() / std::min(size[0], size[1]) / o.zoom;
   renderer.set_view(
       View::anterior(size[0], size[1], pixel_mm).orbited(angles[0], angles[1], angles[2]));
   if (!o.clip.empty()) {
@@ -89,8 +121,9 @@ void run_render(const RenderOptions& o) {
   vtk::write_png(frame, o.out);
   std::printf("wrote %s (%dx%d, BSR)\n", o.out.c_str(), frame.width, frame.height);
   if (o.stats) {
-    std::printf("phantom %lldx%lldx%lld rasterised in %.1f ms\n", static_cast<long long>(dims[0]),
-                static_cast<long long>(dims[1]), static_cast<long long>(dims[2]),
+    std::printf("%s %lldx%lldx%lld %s in %.1f ms\n", what.c_str(),
+                static_cast<long long>(volume->dims[0]), static_cast<long long>(volume->dims[1]),
+                static_cast<long long>(volume->dims[2]), o.phantom ? "rasterised" : "loaded",
                 std::chrono::duration<double, std::milli>(t1 - t0).count());
     print_stats(renderer, std::chrono::duration<double, std::milli>(t2 - t1).count());
   }
@@ -102,6 +135,14 @@ void add_render_command(CLI::App& app) {
   auto opts = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render one view of one method to a PNG file");
   cmd->add_flag("--phantom", opts->phantom, "Render the built-in analytic head phantom");
+  cmd->add_option("labels", opts->files, "Label map (.nrrd, .seg.nrrd, .vtk, .vti, .mha, .nii)");
+  cmd->add_option("--intensity", opts->intensity,
+                  "Intensity image on the label map's grid, or alone (substances by threshold)");
+  cmd->add_option("--colours", opts->colours, "ITK-SNAP or 3D Slicer colour table for the labels");
+  cmd->add_option("--threshold", opts->thresholds,
+                  "Intensity-only input: ascending thresholds, each starts a substance "
+                  "(default: one, by Otsu's method)")
+      ->delimiter(',');
   cmd->add_option("--method", opts->method,
                   "bsr (raycast-cpu, raycast-gpu, surface: viewer issue)");
   cmd->add_option("--size", opts->size, "Output WIDTHxHEIGHT")->capture_default_str();

@@ -380,10 +380,9 @@ void merge_layers(const std::string& path, const T* values, std::size_t count, u
     overlapping += hits > 1 ? 1 : 0;
   }
   if (overlapping > 0) {
-    std::fprintf(stderr,
-                 "bsr-viewer: warning: %s: %llu voxels lie in segments of several layers; each is "
-                 "shown as its last layer's segment\n",
-                 path.c_str(), static_cast<unsigned long long>(overlapping));
+    detail::warn(out, std::to_string(overlapping) +
+                          " voxels lie in segments of several layers; each is shown as its last "
+                          "layer's segment");
   }
 }
 
@@ -501,9 +500,8 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
     for (auto& s : out.segments) {
       s.voxels = histogram[s.label];
       if (s.voxels == 0) {
-        std::fprintf(stderr,
-                     "bsr-viewer: warning: %s: segment '%s' has label %u, absent from the data\n",
-                     path.c_str(), s.name.c_str(), static_cast<unsigned>(s.label));
+        detail::warn(out, "segment '" + s.name + "' has label " + std::to_string(s.label) +
+                              ", absent from the data");
       }
     }
   }

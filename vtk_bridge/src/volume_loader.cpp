@@ -28,11 +28,12 @@ std::string describe(const Volume& v) {
 LoadedVolume load_volume(const std::string& path, const ReadOptions& options) {
   if (ends_with(path, ".nrrd") || ends_with(path, ".nhdr")) return read_nrrd(path, options);
   if (ends_with(path, ".vtk") || ends_with(path, ".vti") || ends_with(path, ".mha") ||
-      ends_with(path, ".mhd")) {
+      ends_with(path, ".mhd") || ends_with(path, ".nii") || ends_with(path, ".nii.gz")) {
     return read_vtk_image(path, options);
   }
   throw Error(path +
-              ": unknown format; .nrrd, .nhdr, .seg.nrrd, .vtk, .vti, .mha and .mhd are read");
+              ": unknown format; .nrrd, .nhdr, .seg.nrrd, .vtk, .vti, .mha, .mhd, .nii and "
+              ".nii.gz are read");
 }
 
 Volume pair_volumes(const LoadedVolume& labels, const LoadedVolume& intensity, double tolerance) {

@@ -6,7 +6,10 @@
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkMatrix3x3.h>
+#include <vtkMatrix4x4.h>
 #include <vtkMetaImageReader.h>
+#include <vtkNIFTIImageHeader.h>
+#include <vtkNIFTIImageReader.h>
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
 #include <vtkStructuredPointsReader.h>
@@ -175,6 +178,112 @@ void precheck_meta(const std::string& path, const ReadOptions& options) {
   checked_count(path, d, options);
 }
 
+// NIfTI: the header, read by VTK without the data, against the cap and the file's size.
+// NIfTI-1 and -2 headers hold 64-bit sizes, so the product is checked for overflow here.
+void precheck_nifti(const std::string& path, vtkNIFTIImageHeader* h, const ReadOptions& options,
+                    std::uint64_t file_size) {
+  const auto nd = h->GetDim(0);
+  if (nd < 3 || nd > 7) fail(path, "has " + std::to_string(nd) + " dimensions; a volume has 3");
+  for (int a = 4; a <= nd; ++a) {
+    if (h->GetDim(a) != 1) {
+      fail(path, "has " + std::to_string(h->GetDim(a)) + " samples along dimension " +
+                     std::to_string(a) + "; only single 3D volumes are read");
+    }
+  }
+  const long long d[3] = {h->GetDim(1), h->GetDim(2), h->GetDim(3)};
+  const std::uint64_t n = checked_count(path, d, options);
+  const int bits = h->GetBitPix();
+  if (bits <= 0 || bits % 8 != 0)
+    fail(path, "bitpix " + std::to_string(bits) + " is not supported");
+  if (!ends_with(path, ".gz")) {
+    const auto offset = static_cast<std::uint64_t>(std::max<vtkTypeInt64>(h->GetVoxOffset(), 0));
+    const std::uint64_t needed = offset + n * static_cast<std::uint64_t>(bits / 8);
+    if (needed > file_size) {
+      fail(path, "is " + std::to_string(file_size) + " bytes but its " + std::to_string(n) +
+                     " voxels need " + std::to_string(needed) + " (truncated?)");
+    }
+  }
+  for (int a = 1; a <= 3; ++a) {
+    const double s = h->GetPixDim(a);
+    if (!(std::isfinite(s) && s != 0.0)) {
+      fail(path, "pixdim[" + std::to_string(a) + "] is " + std::to_string(s) +
+                     ", must be finite and non-zero");
+    }
+  }
+}
+
+bool is_finite_matrix(vtkMatrix4x4* m) {
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      if (!std::isfinite(m->GetElement(r, c))) return false;
+    }
+  }
+  return true;
+}
+
+// NIfTI's geometry into LPS. VTK's reader gives voxel (I, J, K) at spacing * (I, J, K) and a
+// matrix M from there to NIfTI's RAS world (qfac already folded in: when qfac is -1 VTK
+// reverses the slices so that M stays a rotation). The sform (method 3) is used when its code
+// is set and it is a rotation times a scale, as nibabel and Slicer do; otherwise the qform
+// (method 2, always rigid); otherwise the Analyze scaling alone (method 1). The sform's
+// columns may carry a scale of their own, so spacing is taken from their lengths. RAS -> LPS
+// negates the first two world axes.
+void nifti_geometry(const std::string& path, vtkNIFTIImageReader* r, LoadedVolume& out) {
+  vtkNIFTIImageHeader* h = r->GetNIFTIHeader();
+  Volume& v = out.volume;
+  vtkMatrix4x4* m = nullptr;
+  if (h->GetSFormCode() > 0 && r->GetSFormMatrix()) {
+    vtkMatrix4x4* s = r->GetSFormMatrix();
+    if (!is_finite_matrix(s)) fail(path, "sform is not finite");
+    glm::dmat3 a(1.0);
+    for (int c = 0; c < 3; ++c) {
+      for (int row = 0; row < 3; ++row) a[c][row] = s->GetElement(row, c);
+    }
+    const glm::dmat3 g = glm::transpose(a) * a;
+    double shear = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        if (i != j) shear = std::max(shear, std::abs(g[i][j]) / std::sqrt(g[i][i] * g[j][j]));
+      }
+    }
+    if (shear <= 1e-4) {
+      m = s;
+      out.space = "RAS (sform)";
+    } else {
+      detail::warn(out, "sform is sheared (cosine " + std::to_string(shear) +
+                            " between axes); using the qform instead");
+    }
+  }
+  if (!m && h->GetQFormCode() > 0 && r->GetQFormMatrix()) {
+    m = r->GetQFormMatrix();
+    if (!is_finite_matrix(m)) fail(path, "qform is not finite");
+    out.space = "RAS (qform)";
+  }
+  glm::dmat3 dir(1.0);
+  glm::dvec3 origin(0.0);
+  if (m) {
+    for (int c = 0; c < 3; ++c) {
+      glm::dvec3 col(m->GetElement(0, c), m->GetElement(1, c), m->GetElement(2, c));
+      const double len = glm::length(col);
+      if (!(len > 0.0)) fail(path, "orientation axis " + std::to_string(c) + " is zero");
+      v.spacing[c] *= len;
+      dir[c] = col / len;
+    }
+    origin = glm::dvec3(m->GetElement(0, 3), m->GetElement(1, 3), m->GetElement(2, 3));
+  } else {
+    out.space = "";  // Analyze-style: no orientation in the file
+    detail::warn(out, "has neither qform nor sform; axes taken as LPS-aligned");
+  }
+  if (!(std::abs(glm::determinant(dir)) > 1e-6)) fail(path, "orientation matrix is singular");
+  if (m) {
+    const glm::dmat3 ras_to_lps(glm::dvec3(-1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, 1));
+    dir = ras_to_lps * dir;
+    origin = ras_to_lps * origin;
+  }
+  v.direction = dir;
+  v.origin = origin;
+}
+
 // The first component of every tuple (colour scalars of label maps carry the label there).
 template <typename F>
 void each_value(vtkDataArray* a, std::size_t n, F&& f) {
@@ -210,6 +319,7 @@ LoadedVolume read_vtk_image(const std::string& path, const ReadOptions& options)
   LoadedVolume out;
   out.path = path;
   vtkSmartPointer<vtkAlgorithm> reader;
+  vtkSmartPointer<vtkNIFTIImageReader> nifti;
   if (ends_with(path, ".vtk")) {
     precheck_legacy(path, options, size);
     auto r = vtkSmartPointer<vtkStructuredPointsReader>::New();
@@ -228,8 +338,14 @@ LoadedVolume read_vtk_image(const std::string& path, const ReadOptions& options)
     r->SetFileName(path.c_str());
     reader = r;
     out.format = "metaimage";
+  } else if (ends_with(path, ".nii") || ends_with(path, ".nii.gz")) {
+    nifti = vtkSmartPointer<vtkNIFTIImageReader>::New();
+    nifti->SetFileName(path.c_str());
+    reader = nifti;
+    out.format = "nifti";
+    out.encoding = ends_with(path, ".gz") ? "gzip" : "raw";
   } else {
-    fail(path, "not a format read by read_vtk_image (.vtk, .vti, .mha, .mhd)");
+    fail(path, "not a format read by read_vtk_image (.vtk, .vti, .mha, .mhd, .nii, .nii.gz)");
   }
 
   // VTK reports trouble as events, not exceptions; both kinds are failures here, because a
@@ -243,18 +359,36 @@ LoadedVolume read_vtk_image(const std::string& path, const ReadOptions& options)
   });
   reader->AddObserver(vtkCommand::ErrorEvent, observer);
   reader->AddObserver(vtkCommand::WarningEvent, observer);
-  try {
-    reader->Update();
-  } catch (const std::exception& e) {
-    fail(path, std::string("VTK could not read it: ") + e.what());
+  auto guarded = [&](auto&& step) {
+    try {
+      step();
+    } catch (const std::exception& e) {
+      fail(path, std::string("VTK could not read it: ") + e.what());
+    }
+    if (!first_problem.empty()) {
+      // VTK's messages start with a location line; the last non-empty line says what happened.
+      std::string line = first_problem;
+      while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
+      if (const auto p = line.rfind('\n'); p != std::string::npos) line = line.substr(p + 1);
+      // "vtkNIFTIImageReader (0x55...): " says nothing to a user.
+      static const std::regex object_prefix("^vtk\\w+ \\(0x[0-9a-fA-F]+\\): ");
+      line = std::regex_replace(line, object_prefix, "");
+      // The one warning that leaves a whole, correctly placed volume: an sform whose
+      // handedness differs from the qform's qfac. The sform is then used as it is (its
+      // reflection kept in the direction matrix), and the user is told.
+      if (nifti && line.find("is flipped compared to QFormMatrix") != std::string::npos) {
+        detail::warn(out, "VTK: " + line);
+        first_problem.clear();
+        return;
+      }
+      fail(path, "VTK: " + line);
+    }
+  };
+  if (nifti) {
+    guarded([&] { nifti->UpdateInformation(); });
+    precheck_nifti(path, nifti->GetNIFTIHeader(), options, size);
   }
-  if (!first_problem.empty()) {
-    // VTK's messages start with a location line; the last non-empty line says what happened.
-    std::string line = first_problem;
-    while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
-    if (const auto p = line.rfind('\n'); p != std::string::npos) line = line.substr(p + 1);
-    fail(path, "VTK: " + line);
-  }
+  guarded([&] { reader->Update(); });
   vtkImageData* image = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
   if (!image) fail(path, "VTK returned no image");
   int d[3];
@@ -281,12 +415,15 @@ LoadedVolume read_vtk_image(const std::string& path, const ReadOptions& options)
     v.spacing[a] = sp[a];
     v.origin[a] = org[a];
   }
-  const vtkMatrix3x3* dir = image->GetDirectionMatrix();
-  for (int c = 0; c < 3; ++c) {
-    for (int r = 0; r < 3; ++r) v.direction[c][r] = dir->GetElement(r, c);
+  if (nifti) {
+    nifti_geometry(path, nifti, out);
+  } else {
+    const vtkMatrix3x3* dir = image->GetDirectionMatrix();
+    for (int c = 0; c < 3; ++c) {
+      for (int r = 0; r < 3; ++r) v.direction[c][r] = dir->GetElement(r, c);
+    }
   }
   if (!(std::abs(glm::determinant(v.direction)) > 1e-6)) fail(path, "direction matrix is singular");
-  out.encoding = "";
   out.scalar_type = scalar_type_of(scalars->GetDataType());
   const bool integer = scalars->GetDataType() != VTK_FLOAT && scalars->GetDataType() != VTK_DOUBLE;
   out.is_label_map = options.role == Role::Labels;
@@ -299,8 +436,25 @@ LoadedVolume read_vtk_image(const std::string& path, const ReadOptions& options)
     v.intensity.resize(n);
     v.intensity_type = out.scalar_type == ScalarType::None ? ScalarType::Float32 : out.scalar_type;
   }
+  // NIfTI's scl_slope/scl_inter calibrate stored values (VTK's reader leaves them to the
+  // caller); slope 0 means none. A label map must not be rescaled: its values are names.
+  double slope = 1.0, inter = 0.0;
+  if (nifti) {
+    const double s = nifti->GetRescaleSlope(), i = nifti->GetRescaleIntercept();
+    if (!std::isfinite(s) || !std::isfinite(i)) fail(path, "scl_slope or scl_inter is not finite");
+    if (s != 0.0 && (s != 1.0 || i != 0.0)) {
+      if (out.is_label_map) {
+        fail(path, "a label map must not be rescaled (scl_slope " + std::to_string(s) +
+                       ", scl_inter " + std::to_string(i) + ")");
+      }
+      slope = s;
+      inter = i;
+      v.intensity_type = ScalarType::Float32;
+    }
+  }
   bool bad = false;
   each_value(scalars, n, [&](std::size_t i, double x) {
+    x = x * slope + inter;
     if (!std::isfinite(x)) bad = true;
     out.min_value = std::min(out.min_value, x);
     out.max_value = std::max(out.max_value, x);

@@ -32,7 +32,8 @@ struct LoadedVolume {
   bool is_label_map = false;
   Volume volume;  // labels filled for a label map, intensity (and empty labels) otherwise
   double min_value = 0.0, max_value = 0.0;
-  std::vector<Segment> segments;  // label maps only
+  std::vector<Segment> segments;      // label maps only
+  std::vector<std::string> warnings;  // problems that did not stop the load, one line each
 };
 
 }  // namespace bsr::vtk

@@ -7,7 +7,7 @@
 namespace bsr::vtk {
 
 // Reads any supported volume file, chosen by its name: .nrrd/.nhdr/.seg.nrrd through Teem,
-// .vtk/.vti/.mha/.mhd through VTK. Throws bsr::Error naming the file.
+// .vtk/.vti/.mha/.mhd/.nii/.nii.gz through VTK. Throws bsr::Error naming the file.
 LoadedVolume load_volume(const std::string& path, const ReadOptions& options = {});
 
 // One bsr::Volume from a label map and an intensity image of the same grid: dims equal,

@@ -8,7 +8,8 @@ namespace bsr::vtk {
 
 // Reads VTK legacy structured points (.vtk, any version VTK 9.1 reads, COLOR_SCALARS and
 // the old ASPECT_RATIO keyword included), VTK XML image data (.vti) and MetaImage
-// (.mha/.mhd) through VTK's readers. Guarded, because those readers return truncated data as
+// (.mha/.mhd) and NIfTI-1/-2 (.nii/.nii.gz; sform, else qform, into LPS; scl_slope applied)
+// through VTK's readers. Guarded, because those readers return truncated data as
 // success and abort on huge extents: the header's sizes are checked against the voxel cap and
 // the file first, VTK's ErrorEvents and WarningEvents are observed, exceptions around
 // Update() are caught, and the result must have as many tuples as voxels and finite geometry.
