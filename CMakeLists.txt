@@ -41,7 +41,10 @@ add_subdirectory(tracking)
 if(BSR_WITH_VTK)
   # Debian's VTK 9.1 package requires MPI's C component to be found first.
   find_package(MPI COMPONENTS C)
-  find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc CommonExecutionModel IOImage IOLegacy IOXML)
+  find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc CommonExecutionModel
+               IOImage IOLegacy IOXML ImagingCore FiltersCore FiltersGeneral RenderingCore
+               RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2 RenderingFreeType
+               InteractionStyle)
   find_package(CLI11 REQUIRED)
   add_subdirectory(vtk_bridge)
   add_subdirectory(app)

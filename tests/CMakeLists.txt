@@ -77,3 +77,10 @@ if(BSR_WITH_VTK)
   set_tests_properties(app.render_rejects_phantom_and_file PROPERTIES LABELS app
                        PASS_REGULAR_EXPRESSION "bsr-viewer: render: give either --phantom or volume files")
 endif()
+
+if(BSR_WITH_VTK)
+  # Layer `render`: VTK's views beside BSR, under an X display (xvfb-run in ./test.sh).
+  add_executable(bsr_render_tests core/test_main.cpp render/agreement_test.cpp)
+  target_link_libraries(bsr_render_tests PRIVATE bsr_vtk_bridge GTest::gtest bsr_warnings)
+  gtest_discover_tests(bsr_render_tests PROPERTIES LABELS "render;vtk" DISCOVERY_TIMEOUT 60)
+endif()

@@ -14,6 +14,7 @@
 #include "bsr/renderer.hpp"
 #include "bsr_vtk/frame_image.hpp"
 #include "bsr_vtk/scene_loader.hpp"
+#include "bsr_vtk/vtk_view.hpp"
 #include "cli_values.hpp"
 
 namespace bsr::app {
@@ -37,6 +38,11 @@ struct RenderOptions {
   double noise = 0.0;
   int threads = 0;
   bool stats = false;
+  std::string blend = "labels";
+  double sample_distance = 0.5;
+  bool linear = false;
+  int smoothing = 0;
+  bool marching_cubes = false;
 };
 
 void print_stats(const Renderer& r, double wall_ms) {
@@ -58,11 +64,8 @@ void print_stats(const Renderer& r, double wall_ms) {
 }
 
 void run_render(const RenderOptions& o) {
-  if (o.method != "bsr") {
-    throw Error("render: method '" + o.method +
-                "' is not available in this build; only 'bsr' is (raycast-cpu, raycast-gpu and "
-                "surface come with the comparison views)");
-  }
+  std::optional<vtk::VtkMethod> vtk_method;
+  if (o.method != "bsr") vtk_method = vtk::parse_vtk_method(o.method);
   if (o.phantom == !(o.files.empty() && o.intensity.empty())) {
     throw Error("render: give either --phantom or volume files (LABELS [--intensity FILE])");
   }
@@ -104,18 +107,44 @@ void run_render(const RenderOptions& o) {
     }
   }
 
+  // Fit the grid's bounding sphere to the shorter side at zoom 1.
+  const double pixel_mm = 2.0 * volume->bounding_radius_mm() / std::min(size[0], size[1]) / o.zoom;
+  const View view =
+      View::anterior(size[0], size[1], pixel_mm).orbited(angles[0], angles[1], angles[2]);
+  std::optional<ClipPolygon> clip;
+  if (!o.clip.empty()) {
+    const auto c = parse_clip("--clip", o.clip);
+    clip = ClipPolygon::from_plane_widget(c[0], c[1], c[2]);
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  if (vtk_method) {
+    vtk::VtkViewOptions vo;
+    vo.method = *vtk_method;
+    vo.blend = vtk::parse_blend(o.blend);
+    vo.sample_distance_voxels = o.sample_distance;
+    vo.linear_interpolation = o.linear;
+    vo.smoothing_iterations = o.smoothing;
+    vo.marching_cubes = o.marching_cubes;
+    vtk::VtkView vtk_view(volume, std::move(substances), vo);
+    vtk_view.set_view(view);
+    vtk_view.set_clip(clip);
+    double frame_ms = 0.0;
+    const Frame frame = vtk_view.render_offscreen(&frame_ms);
+    vtk::write_png(frame, o.out);
+    std::printf("wrote %s (%dx%d, %s)\n", o.out.c_str(), frame.width, frame.height,
+                o.method.c_str());
+    if (o.stats) {
+      std::printf("%s loaded in %.1f ms; VTK preparation %.1f ms; first frame %.1f ms\n",
+                  what.c_str(), std::chrono::duration<double, std::milli>(t1 - t0).count(),
+                  vtk_view.preparation_ms(), frame_ms);
+    }
+    return;
+  }
   RendererOptions ropt;
   ropt.threads = o.threads;
   Renderer renderer(volume, std::move(substances), ropt);
-  // Fit the grid's bounding sphere to the shorter side at zoom 1.
-  const double pixel_mm = 2.0 * volume->bounding_radius_mm() / std::min(size[0], size[1]) / o.zoom;
-  renderer.set_view(
-      View::anterior(size[0], size[1], pixel_mm).orbited(angles[0], angles[1], angles[2]));
-  if (!o.clip.empty()) {
-    const auto c = parse_clip("--clip", o.clip);
-    renderer.set_clip(ClipPolygon::from_plane_widget(c[0], c[1], c[2]));
-  }
-  const auto t1 = std::chrono::steady_clock::now();
+  renderer.set_view(view);
+  renderer.set_clip(clip);
   const Frame& frame = renderer.render();
   const auto t2 = std::chrono::steady_clock::now();
   vtk::write_png(frame, o.out);
@@ -144,7 +173,21 @@ void add_render_command(CLI::App& app) {
                   "(default: one, by Otsu's method)")
       ->delimiter(',');
   cmd->add_option("--method", opts->method,
-                  "bsr (raycast-cpu, raycast-gpu, surface: viewer issue)");
+                  "bsr (no display needed), raycast-cpu, raycast-gpu or surface (under X or "
+                  "xvfb-run)")
+      ->capture_default_str();
+  cmd->add_option("--blend", opts->blend,
+                  "Ray cast: labels (substance colours), or over the intensities composite, mip, "
+                  "average")
+      ->capture_default_str();
+  cmd->add_option("--sample-distance", opts->sample_distance, "Ray cast step, voxels")
+      ->capture_default_str();
+  cmd->add_flag("--linear", opts->linear, "Ray cast: trilinear instead of nearest sampling");
+  cmd->add_option("--smoothing", opts->smoothing,
+                  "Surface: windowed-sinc smoothing iterations (0: off)")
+      ->capture_default_str();
+  cmd->add_flag("--marching-cubes", opts->marching_cubes,
+                "Surface: discrete marching cubes instead of discrete flying edges");
   cmd->add_option("--size", opts->size, "Output WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--view", opts->view, "AZIMUTH,ELEVATION[,ROLL] degrees from anterior")
       ->capture_default_str();

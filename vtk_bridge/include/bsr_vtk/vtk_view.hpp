@@ -1,0 +1,87 @@
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+
+#include "bsr/clip_polygon.hpp"
+#include "bsr/frame.hpp"
+#include "bsr/substance.hpp"
+#include "bsr/view.hpp"
+#include "bsr/volume.hpp"
+
+namespace bsr::vtk {
+
+// The comparison methods VTK renders the same scene with.
+enum class VtkMethod {
+  RaycastCpu,  // vtkFixedPointVolumeRayCastMapper
+  RaycastGpu,  // vtkGPUVolumeRayCastMapper
+  Surface,     // vtkDiscreteFlyingEdges3D (or discrete marching cubes) per substance
+};
+
+// What a ray cast shows: the label map with each substance's colour and opacity, or the
+// intensity volume by the second seed's blend modes.
+enum class Blend { Labels, Composite, MaximumIntensity, Average };
+
+const char* to_string(VtkMethod method);
+const char* to_string(Blend blend);
+// Throws bsr::Error naming the text.
+VtkMethod parse_vtk_method(const std::string& text);
+Blend parse_blend(const std::string& text);
+
+struct VtkViewOptions {
+  VtkMethod method = VtkMethod::RaycastCpu;
+  Blend blend = Blend::Labels;
+  double sample_distance_voxels = 0.5;  // ray step, in units of the smallest spacing
+  bool linear_interpolation = false;    // labels are nearest by nature; intensities may blend
+  bool marching_cubes = false;          // Surface: vtkDiscreteMarchingCubes, not flying edges
+  int smoothing_iterations = 0;         // Surface: vtkWindowedSincPolyDataFilter when > 0
+  // Every substance flat, unlit and opaque in a colour that encodes its index, so the frame's
+  // frontmost substance can be read back from its pixels (agreement tests, bench).
+  bool identity_colours = false;
+};
+
+// One VTK view of a BSR scene: a vtkRenderer whose camera, clip plane and substance
+// properties follow BSR's, so the same scene is compared on the same camera. The volume's
+// grid goes in as an axis-aligned vtkImageData with the direction and origin in the prop's
+// user matrix (every mapper honours that; not every mapper in VTK 9.1 honours an image's
+// direction matrix).
+class VtkView {
+ public:
+  VtkView(std::shared_ptr<const Volume> volume, std::vector<Substance> substances,
+          VtkViewOptions options);
+  ~VtkView();
+  VtkView(const VtkView&) = delete;
+  VtkView& operator=(const VtkView&) = delete;
+
+  vtkRenderer* renderer() const;
+  const VtkViewOptions& options() const;
+
+  // The camera BSR's view describes: parallel projection, its rotation, pixel size and pan.
+  void set_view(const View& view);
+  // The clip polygon's plane clips the permeable substances on the viewer's side (surfaces
+  // per substance; the ray cast clips the whole volume, having one mapper).
+  void set_clip(const std::optional<ClipPolygon>& clip);
+  void set_substance(std::size_t index, const Substance& substance);
+
+  // Time spent building the VTK pipeline's data (surface extraction, ms).
+  double preparation_ms() const;
+
+  // Renders into an offscreen window of the view's size (needs an X display, e.g. xvfb-run)
+  // and reads the pixels back: rgba always; substance (frontmost index or kNoSubstance) when
+  // identity_colours is on. Throws bsr::Error when VTK reports an error.
+  Frame render_offscreen(double* frame_ms = nullptr);
+
+  // The substance whose identity colour is nearest (r, g, b), or Frame::kNoSubstance.
+  static std::int32_t decode_identity(std::uint8_t r, std::uint8_t g, std::uint8_t b);
+  static void identity_colour(std::size_t index, double rgb[3]);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bsr::vtk

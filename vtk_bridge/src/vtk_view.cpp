@@ -1,0 +1,697 @@
+#include "bsr_vtk/vtk_view.hpp"
+
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkCommand.h>
+#include <vtkDiscreteFlyingEdges3D.h>
+#include <vtkDiscreteMarchingCubes.h>
+#include <vtkExtractVOI.h>
+#include <vtkFixedPointVolumeRayCastMapper.h>
+#include <vtkFloatArray.h>
+#include <vtkGPUVolumeRayCastMapper.h>
+#include <vtkImageData.h>
+#include <vtkMatrix4x4.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPlane.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkPolyDataNormals.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnsignedShortArray.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+#include <vtkWindowedSincPolyDataFilter.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "bsr/error.hpp"
+#include "bsr/shading.hpp"
+
+namespace bsr::vtk {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Identity colours: index + 1 in base 6, one digit per channel, levels 51 apart, so rounding
+// and blending of a few levels never turns one substance into another.
+constexpr int kLevels = 6;
+constexpr int kStep = 51;
+
+// Collects the first VTK error or warning a pipeline reports (they are events, not
+// exceptions, and a failed render otherwise looks like a black frame).
+struct ErrorTrap {
+  std::string message;
+  vtkSmartPointer<vtkCallbackCommand> command = vtkSmartPointer<vtkCallbackCommand>::New();
+  ErrorTrap() {
+    command->SetClientData(&message);
+    command->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
+      auto* m = static_cast<std::string*>(client);
+      if (m->empty()) m->assign(call ? static_cast<const char*>(call) : "VTK reported an error");
+    });
+  }
+  void watch(vtkObject* o) { o->AddObserver(vtkCommand::ErrorEvent, command); }
+  void check(const char* what) {
+    if (message.empty()) return;
+    std::string line = message;
+    while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
+    if (const auto p = line.rfind('\n'); p != std::string::npos) line = line.substr(p + 1);
+    message.clear();
+    throw Error(std::string(what) + ": VTK: " + line);
+  }
+};
+
+vtkSmartPointer<vtkMatrix4x4> grid_matrix(const Volume& v) {
+  auto m = vtkSmartPointer<vtkMatrix4x4>::New();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m->SetElement(r, c, v.direction[c][r]);
+    m->SetElement(r, 3, v.origin[r]);
+  }
+  return m;
+}
+
+// The grid as VTK sees it: spacing applied, origin zero, axes aligned (grid_matrix places it).
+// The arrays point into the shared Volume, which the view keeps alive: no copy.
+vtkSmartPointer<vtkImageData> grid_image(const Volume& v, bool intensity) {
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(static_cast<int>(v.dims[0]), static_cast<int>(v.dims[1]),
+                       static_cast<int>(v.dims[2]));
+  image->SetSpacing(v.spacing.x, v.spacing.y, v.spacing.z);
+  image->SetOrigin(0, 0, 0);
+  const auto n = static_cast<vtkIdType>(v.voxel_count());
+  if (intensity) {
+    auto a = vtkSmartPointer<vtkFloatArray>::New();
+    a->SetArray(const_cast<float*>(v.intensity.data()), n, 1);
+    a->SetName("intensity");
+    image->GetPointData()->SetScalars(a);
+  } else {
+    auto a = vtkSmartPointer<vtkUnsignedShortArray>::New();
+    a->SetArray(const_cast<std::uint16_t*>(v.labels.data()), n, 1);
+    a->SetName("labels");
+    image->GetPointData()->SetScalars(a);
+  }
+  return image;
+}
+
+}  // namespace
+
+const char* to_string(VtkMethod method) {
+  switch (method) {
+    case VtkMethod::RaycastCpu:
+      return "raycast-cpu";
+    case VtkMethod::RaycastGpu:
+      return "raycast-gpu";
+    case VtkMethod::Surface:
+      return "surface";
+  }
+  return "?";
+}
+
+const char* to_string(Blend blend) {
+  switch (blend) {
+    case Blend::Labels:
+      return "labels";
+    case Blend::Composite:
+      return "composite";
+    case Blend::MaximumIntensity:
+      return "mip";
+    case Blend::Average:
+      return "average";
+  }
+  return "?";
+}
+
+VtkMethod parse_vtk_method(const std::string& text) {
+  for (auto m : {VtkMethod::RaycastCpu, VtkMethod::RaycastGpu, VtkMethod::Surface}) {
+    if (text == to_string(m)) return m;
+  }
+  throw Error("method '" + text + "' is not one of bsr, raycast-cpu, raycast-gpu, surface");
+}
+
+Blend parse_blend(const std::string& text) {
+  for (auto b : {Blend::Labels, Blend::Composite, Blend::MaximumIntensity, Blend::Average}) {
+    if (text == to_string(b)) return b;
+  }
+  throw Error("blend '" + text + "' is not one of labels, composite, mip, average");
+}
+
+void VtkView::identity_colour(std::size_t index, double rgb[3]) {
+  std::size_t code = index + 1;
+  for (int c = 2; c >= 0; --c) {
+    rgb[c] = static_cast<double>((code % kLevels) * kStep) / 255.0;
+    code /= kLevels;
+  }
+}
+
+std::int32_t VtkView::decode_identity(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  int code = 0;
+  for (std::uint8_t x : {r, g, b}) code = code * kLevels + (x + kStep / 2) / kStep;
+  return code == 0 ? Frame::kNoSubstance : code - 1;
+}
+
+struct VtkView::Impl {
+  std::shared_ptr<const Volume> volume;
+  std::vector<Substance> substances;
+  VtkViewOptions options;
+  View view;
+  std::optional<ClipPolygon> clip;
+  double preparation_ms = 0.0;
+
+  vtkSmartPointer<vtkRenderer> renderer = vtkSmartPointer<vtkRenderer>::New();
+  vtkSmartPointer<vtkRenderWindow> window;
+  vtkSmartPointer<vtkImageData> image;
+  vtkSmartPointer<vtkMatrix4x4> matrix;
+  vtkSmartPointer<vtkPlane> plane = vtkSmartPointer<vtkPlane>::New();
+  vtkSmartPointer<vtkPlane> volume_plane = vtkSmartPointer<vtkPlane>::New();
+  ErrorTrap trap;
+
+  // Ray cast
+  vtkSmartPointer<vtkVolume> prop;
+  vtkSmartPointer<vtkVolumeMapper> volume_mapper;
+  vtkSmartPointer<vtkColorTransferFunction> colours;
+  vtkSmartPointer<vtkPiecewiseFunction> opacities;
+  // Surface: one actor per substance (nullptr where it has no voxels)
+  std::vector<vtkSmartPointer<vtkActor>> actors;
+  // The cut's cap: the clip polygon resliced through the grid, one opaque quad per texel that
+  // lies in a visible, permeable substance, coloured by the original intensity.
+  vtkSmartPointer<vtkActor> cap;
+  float intensity_min = 0.0f, intensity_scale = 1.0f;
+
+  // Nearest-voxel sampling of the grid at a world point; -1 outside.
+  std::int64_t voxel_at(const glm::dvec3& world) const {
+    const glm::dvec3 ijk = volume->world_to_index(world);
+    std::int64_t idx[3];
+    for (int a = 0; a < 3; ++a) {
+      const double r = std::floor(ijk[a] + 0.5);
+      if (!(r >= 0.0 && r < static_cast<double>(volume->dims[a]))) return -1;
+      idx[a] = static_cast<std::int64_t>(r);
+    }
+    return idx[0] + volume->dims[0] * (idx[1] + volume->dims[1] * idx[2]);
+  }
+
+  void update_cap(const glm::dvec3& n, bool usable) {
+    if (cap) {
+      renderer->RemoveActor(cap);
+      cap = nullptr;
+    }
+    if (!usable) return;
+    const auto& poly = clip->vertices;
+    const glm::dvec3 e1 = glm::normalize(poly[1] - poly[0]);
+    const glm::dvec3 e2 = glm::normalize(glm::cross(n, e1));
+    double s0 = 0.0, s1 = 0.0, t0 = 0.0, t1 = 0.0;
+    std::vector<glm::dvec2> st;
+    for (const auto& p : poly) {
+      const glm::dvec2 q(glm::dot(p - poly[0], e1), glm::dot(p - poly[0], e2));
+      st.push_back(q);
+      s0 = std::min(s0, q.x);
+      s1 = std::max(s1, q.x);
+      t0 = std::min(t0, q.y);
+      t1 = std::max(t1, q.y);
+    }
+    // A quarter voxel per texel: where the nearest voxel changes along the plane the cap is
+    // off by at most an eighth of a voxel (BSR samples at each pixel's own ray). At most
+    // 2048 a side.
+    const double texel = 0.25 * std::min({volume->spacing.x, volume->spacing.y, volume->spacing.z});
+    const int ns = std::clamp(static_cast<int>(std::ceil((s1 - s0) / texel)), 1, 2048);
+    const int nt = std::clamp(static_cast<int>(std::ceil((t1 - t0) / texel)), 1, 2048);
+    const double ds = (s1 - s0) / ns, dt = (t1 - t0) / nt;
+    // Inside the convex polygon: on the same side of every edge.
+    auto inside = [&](const glm::dvec2& q) {
+      double sign = 0.0;
+      for (std::size_t i = 0; i < st.size(); ++i) {
+        const glm::dvec2 a = st[i], b = st[(i + 1) % st.size()];
+        const double c = (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x);
+        if (c == 0.0) continue;
+        if (sign == 0.0) sign = c;
+        if (c * sign < 0.0) return false;
+      }
+      return true;
+    };
+    std::vector<std::int32_t> index_of(65536, -1);
+    for (std::size_t i = 0; i < substances.size(); ++i) {
+      const Substance& sub = substances[i];
+      if (sub.visible && sub.permeable) index_of[sub.label] = static_cast<std::int32_t>(i);
+    }
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    points->SetDataTypeToDouble();
+    auto cells = vtkSmartPointer<vtkCellArray>::New();
+    auto rgb = vtkSmartPointer<vtkUnsignedCharArray>::New();
+    rgb->SetNumberOfComponents(3);
+    for (int b = 0; b <= nt; ++b) {
+      for (int a = 0; a <= ns; ++a) {
+        const glm::dvec3 p = poly[0] + (s0 + a * ds) * e1 + (t0 + b * dt) * e2;
+        points->InsertNextPoint(p.x, p.y, p.z);
+      }
+    }
+    for (int b = 0; b < nt; ++b) {
+      for (int a = 0; a < ns; ++a) {
+        const glm::dvec2 q(s0 + (a + 0.5) * ds, t0 + (b + 0.5) * dt);
+        if (!inside(q)) continue;
+        const std::int64_t v = voxel_at(poly[0] + q.x * e1 + q.y * e2);
+        if (v < 0) continue;
+        const std::int32_t s = index_of[volume->labels[static_cast<std::size_t>(v)]];
+        if (s < 0) continue;
+        double c[3];
+        const Substance& sub = substances[static_cast<std::size_t>(s)];
+        if (options.identity_colours) {
+          identity_colour(static_cast<std::size_t>(s), c);
+        } else if (volume->has_intensity()) {
+          // As BSR paints the cut: the intensity through the substance's center/window.
+          const float g = apply_window(
+              (volume->intensity[static_cast<std::size_t>(v)] - intensity_min) * intensity_scale,
+              sub.center, sub.window);
+          c[0] = c[1] = c[2] = g;
+        } else {
+          c[0] = sub.colour.r;
+          c[1] = sub.colour.g;
+          c[2] = sub.colour.b;
+        }
+        const vtkIdType i0 = static_cast<vtkIdType>(b) * (ns + 1) + a;
+        const vtkIdType quad[4] = {i0, i0 + 1, i0 + ns + 2, i0 + ns + 1};
+        cells->InsertNextCell(4, quad);
+        const unsigned char px[3] = {static_cast<unsigned char>(std::lround(255.0 * c[0])),
+                                     static_cast<unsigned char>(std::lround(255.0 * c[1])),
+                                     static_cast<unsigned char>(std::lround(255.0 * c[2]))};
+        rgb->InsertNextTypedTuple(px);
+      }
+    }
+    if (cells->GetNumberOfCells() == 0) return;
+    auto data = vtkSmartPointer<vtkPolyData>::New();
+    data->SetPoints(points);
+    data->SetPolys(cells);
+    data->GetCellData()->SetScalars(rgb);
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    mapper->SetInputData(data);
+    mapper->SetScalarModeToUseCellData();
+    mapper->SetColorModeToDirectScalars();
+    cap = vtkSmartPointer<vtkActor>::New();
+    cap->SetMapper(mapper);
+    cap->GetProperty()->LightingOff();
+    renderer->AddActor(cap);
+  }
+
+  bool raycast() const { return options.method != VtkMethod::Surface; }
+
+  void build_raycast() {
+    const Volume& v = *volume;
+    const bool labels = options.blend == Blend::Labels;
+    if (!labels && !v.has_intensity()) {
+      throw Error(std::string("ray cast blend '") + to_string(options.blend) +
+                  "' needs an intensity volume; this scene has labels only");
+    }
+    if (options.method == VtkMethod::RaycastCpu && options.blend == Blend::Average) {
+      throw Error("vtkFixedPointVolumeRayCastMapper has no average (X-ray) blend; use raycast-gpu");
+    }
+    image = grid_image(v, !labels);
+    if (options.method == VtkMethod::RaycastCpu) {
+      auto m = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
+      m->SetAutoAdjustSampleDistances(0);
+      m->SetLockSampleDistanceToInputSpacing(0);
+      volume_mapper = m;
+    } else {
+      auto m = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
+      m->SetAutoAdjustSampleDistances(0);
+      m->SetLockSampleDistanceToInputSpacing(0);
+      volume_mapper = m;
+    }
+    volume_mapper->SetInputData(image);
+    trap.watch(volume_mapper);
+    switch (options.blend) {
+      case Blend::Labels:
+      case Blend::Composite:
+        volume_mapper->SetBlendModeToComposite();
+        break;
+      case Blend::MaximumIntensity:
+        volume_mapper->SetBlendModeToMaximumIntensity();
+        break;
+      case Blend::Average:
+        volume_mapper->SetBlendModeToAverageIntensity();
+        break;
+    }
+    const double step =
+        options.sample_distance_voxels * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
+    if (auto* cpu = vtkFixedPointVolumeRayCastMapper::SafeDownCast(volume_mapper)) {
+      cpu->SetSampleDistance(static_cast<float>(step));
+      cpu->SetInteractiveSampleDistance(static_cast<float>(step));
+    } else if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(volume_mapper)) {
+      gpu->SetSampleDistance(static_cast<float>(step));
+    }
+    colours = vtkSmartPointer<vtkColorTransferFunction>::New();
+    opacities = vtkSmartPointer<vtkPiecewiseFunction>::New();
+    auto property = vtkSmartPointer<vtkVolumeProperty>::New();
+    property->SetColor(colours);
+    property->SetScalarOpacity(opacities);
+    property->SetInterpolationType(options.linear_interpolation ? VTK_LINEAR_INTERPOLATION
+                                                                : VTK_NEAREST_INTERPOLATION);
+    // BSR's opacity is per surface; the ray cast's per unit of depth: one voxel.
+    property->SetScalarOpacityUnitDistance(std::min({v.spacing.x, v.spacing.y, v.spacing.z}));
+    prop = vtkSmartPointer<vtkVolume>::New();
+    prop->SetMapper(volume_mapper);
+    prop->SetProperty(property);
+    prop->SetUserMatrix(matrix);
+    renderer->AddVolume(prop);
+    update_transfer_functions();
+  }
+
+  void update_transfer_functions() {
+    colours->RemoveAllPoints();
+    opacities->RemoveAllPoints();
+    vtkVolumeProperty* property = prop->GetProperty();
+    if (options.blend != Blend::Labels) {
+      // Intensities: a grey ramp over the data range; opacity rising with intensity.
+      const auto [lo, hi] = std::minmax_element(volume->intensity.begin(), volume->intensity.end());
+      colours->AddRGBPoint(*lo, 0, 0, 0);
+      colours->AddRGBPoint(*hi, 1, 1, 1);
+      opacities->AddPoint(*lo, 0.0);
+      opacities->AddPoint(*hi, options.blend == Blend::Composite ? 0.2 : 1.0);
+      property->SetShade(options.blend == Blend::Composite ? 1 : 0);
+      return;
+    }
+    // A step per label: flat over [label - 0.5, label + 0.5), so nearest sampling reads the
+    // substance's own colour and opacity; background and unlisted labels are transparent.
+    opacities->AddPoint(0.0, 0.0);
+    colours->AddRGBPoint(0.0, 0, 0, 0);
+    constexpr double kEdge = 0.49;
+    for (std::size_t i = 0; i < substances.size(); ++i) {
+      const Substance& s = substances[i];
+      double rgb[3] = {s.colour.r, s.colour.g, s.colour.b};
+      if (options.identity_colours) identity_colour(i, rgb);
+      const double a = s.visible ? (options.identity_colours ? 1.0 : s.opacity) : 0.0;
+      for (double x : {s.label - kEdge, s.label + kEdge}) {
+        colours->AddRGBPoint(x, rgb[0], rgb[1], rgb[2]);
+        opacities->AddPoint(x, a);
+      }
+    }
+    property->SetShade(options.identity_colours ? 0 : 1);
+    if (!substances.empty()) {
+      // One lighting set per volume: the first substance's Table 1 terms.
+      const Substance& s = substances.front();
+      property->SetAmbient(s.ambient);
+      property->SetDiffuse(s.diffuse);
+      property->SetSpecular(s.specular);
+      property->SetSpecularPower(s.specular_exponent);
+    }
+  }
+
+  void build_surfaces() {
+    const Volume& v = *volume;
+    const auto t0 = Clock::now();
+    image = grid_image(v, false);
+    // One pass for every label's bounding box, so each extraction runs on its own box only.
+    struct Box {
+      std::array<std::int64_t, 3> lo{std::numeric_limits<std::int64_t>::max(),
+                                     std::numeric_limits<std::int64_t>::max(),
+                                     std::numeric_limits<std::int64_t>::max()};
+      std::array<std::int64_t, 3> hi{-1, -1, -1};
+    };
+    std::vector<Box> boxes(65536);
+    std::size_t idx = 0;
+    for (std::int64_t k = 0; k < v.dims[2]; ++k) {
+      for (std::int64_t j = 0; j < v.dims[1]; ++j) {
+        for (std::int64_t i = 0; i < v.dims[0]; ++i, ++idx) {
+          Box& b = boxes[v.labels[idx]];
+          const std::int64_t p[3] = {i, j, k};
+          for (int a = 0; a < 3; ++a) {
+            b.lo[a] = std::min(b.lo[a], p[a]);
+            b.hi[a] = std::max(b.hi[a], p[a]);
+          }
+        }
+      }
+    }
+    actors.assign(substances.size(), nullptr);
+    for (std::size_t s = 0; s < substances.size(); ++s) {
+      const Box& b = boxes[substances[s].label];
+      if (b.hi[0] < 0) continue;
+      int extent[6];
+      for (int a = 0; a < 3; ++a) {
+        // One voxel of margin, so the surface closes at the box (and the grid's) faces.
+        extent[2 * a] = static_cast<int>(std::max<std::int64_t>(0, b.lo[a] - 1));
+        extent[2 * a + 1] = static_cast<int>(std::min<std::int64_t>(v.dims[a] - 1, b.hi[a] + 1));
+      }
+      auto voi = vtkSmartPointer<vtkExtractVOI>::New();
+      voi->SetInputData(image);
+      voi->SetVOI(extent);
+      vtkSmartPointer<vtkPolyDataAlgorithm> contour;
+      if (options.marching_cubes) {
+        auto mc = vtkSmartPointer<vtkDiscreteMarchingCubes>::New();
+        mc->SetValue(0, substances[s].label);
+        mc->ComputeNormalsOff();
+        mc->SetInputConnection(voi->GetOutputPort());
+        contour = mc;
+      } else {
+        auto fe = vtkSmartPointer<vtkDiscreteFlyingEdges3D>::New();
+        fe->SetValue(0, substances[s].label);
+        fe->ComputeNormalsOff();
+        fe->SetInputConnection(voi->GetOutputPort());
+        contour = fe;
+      }
+      trap.watch(contour);
+      vtkAlgorithmOutput* last = contour->GetOutputPort();
+      vtkSmartPointer<vtkWindowedSincPolyDataFilter> smooth;
+      if (options.smoothing_iterations > 0) {
+        smooth = vtkSmartPointer<vtkWindowedSincPolyDataFilter>::New();
+        smooth->SetInputConnection(last);
+        smooth->SetNumberOfIterations(options.smoothing_iterations);
+        smooth->SetPassBand(0.1);
+        smooth->BoundarySmoothingOff();
+        smooth->NonManifoldSmoothingOn();
+        smooth->NormalizeCoordinatesOn();
+        last = smooth->GetOutputPort();
+      }
+      auto normals = vtkSmartPointer<vtkPolyDataNormals>::New();
+      normals->SetInputConnection(last);
+      normals->SplittingOff();
+      normals->ConsistencyOn();
+      normals->AutoOrientNormalsOff();
+      normals->Update();
+      trap.check("surface extraction");
+      auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+      mapper->SetInputData(normals->GetOutput());
+      mapper->ScalarVisibilityOff();
+      trap.watch(mapper);
+      auto actor = vtkSmartPointer<vtkActor>::New();
+      actor->SetMapper(mapper);
+      actor->SetUserMatrix(matrix);
+      renderer->AddActor(actor);
+      actors[s] = actor;
+      update_actor(s);
+    }
+    preparation_ms = ms_since(t0);
+  }
+
+  void update_actor(std::size_t s) {
+    vtkActor* actor = actors[s];
+    if (!actor) return;
+    const Substance& sub = substances[s];
+    vtkProperty* p = actor->GetProperty();
+    actor->SetVisibility(sub.visible ? 1 : 0);
+    if (options.identity_colours) {
+      double rgb[3];
+      identity_colour(s, rgb);
+      p->SetColor(rgb);
+      p->LightingOff();
+      p->SetOpacity(1.0);
+      return;
+    }
+    p->SetColor(sub.colour.r, sub.colour.g, sub.colour.b);
+    p->SetOpacity(sub.opacity);
+    p->SetAmbient(sub.ambient);
+    p->SetDiffuse(sub.diffuse);
+    p->SetSpecular(sub.specular);
+    p->SetSpecularPower(sub.specular_exponent);
+    p->SetInterpolationToPhong();
+  }
+
+  // The clip plane removes what lies between it and the viewer: its normal is turned away
+  // from the viewer (VTK keeps the side a clipping plane's normal points to).
+  // The cap depends on the polygon and the substances, not the view: rebuilt only for those.
+  void update_clip(bool rebuild_cap = true) {
+    const bool on = clip && clip->vertices.size() >= 3;
+    glm::dvec3 n(0.0);
+    if (on) {
+      const auto& p = clip->vertices;
+      n = glm::cross(p[1] - p[0], p[2] - p[0]);
+    }
+    const bool usable = on && glm::length(n) > 0.0;
+    if (usable) {
+      n = glm::normalize(n);
+      if (glm::dot(n, view.forward()) < 0.0) n = -n;
+      plane->SetOrigin(clip->vertices[0].x, clip->vertices[0].y, clip->vertices[0].z);
+      plane->SetNormal(n.x, n.y, n.z);
+      // The ray cast starts half a voxel behind the cap, which is opaque geometry on the
+      // plane itself: at equal depth the GPU mapper's samples and the cap's fragments fight.
+      const glm::dvec3 o =
+          clip->vertices[0] +
+          0.5 * std::min({volume->spacing.x, volume->spacing.y, volume->spacing.z}) * n;
+      volume_plane->SetOrigin(o.x, o.y, o.z);
+      volume_plane->SetNormal(n.x, n.y, n.z);
+    }
+    if (rebuild_cap) update_cap(n, usable);
+    if (raycast()) {
+      volume_mapper->RemoveAllClippingPlanes();
+      if (usable) volume_mapper->AddClippingPlane(volume_plane);
+      return;
+    }
+    for (std::size_t s = 0; s < actors.size(); ++s) {
+      if (!actors[s]) continue;
+      vtkMapper* m = actors[s]->GetMapper();
+      m->RemoveAllClippingPlanes();
+      if (usable && substances[s].permeable) m->AddClippingPlane(plane);
+    }
+  }
+};
+
+VtkView::VtkView(std::shared_ptr<const Volume> volume, std::vector<Substance> substances,
+                 VtkViewOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  if (!volume) throw Error("VtkView: no volume");
+  volume->validate();
+  if (volume->labels.empty()) throw Error("VtkView: the volume has no labels");
+  if (volume->dims[0] > std::numeric_limits<int>::max() ||
+      volume->dims[1] > std::numeric_limits<int>::max() ||
+      volume->dims[2] > std::numeric_limits<int>::max()) {
+    throw Error("VtkView: the grid is too large for VTK's int extents");
+  }
+  for (const auto& s : substances) s.validate();
+  if (!(options.sample_distance_voxels > 0.0) || !std::isfinite(options.sample_distance_voxels)) {
+    throw Error("VtkView: sample distance " + std::to_string(options.sample_distance_voxels) +
+                " voxels must be positive");
+  }
+  if (options.smoothing_iterations < 0 || options.smoothing_iterations > 1000) {
+    throw Error("VtkView: smoothing iterations " + std::to_string(options.smoothing_iterations) +
+                " must be in [0, 1000]");
+  }
+  impl_->volume = std::move(volume);
+  impl_->substances = std::move(substances);
+  impl_->options = options;
+  impl_->matrix = grid_matrix(*impl_->volume);
+  if (impl_->volume->has_intensity()) {
+    const auto [lo, hi] =
+        std::minmax_element(impl_->volume->intensity.begin(), impl_->volume->intensity.end());
+    // The same normalisation as bsr::Renderer's, so the cut's grey levels match BSR's.
+    const float range = *hi - *lo;
+    impl_->intensity_min = range > 0.0f ? *lo : *lo - 0.5f;
+    impl_->intensity_scale = range > 0.0f ? 1.0f / range : 1.0f;
+  }
+  impl_->renderer->SetBackground(0, 0, 0);
+  impl_->renderer->GetActiveCamera()->ParallelProjectionOn();
+  if (impl_->raycast()) {
+    impl_->build_raycast();
+  } else {
+    impl_->build_surfaces();
+  }
+  set_view(View::anterior(256, 256, 2.0 * impl_->volume->bounding_radius_mm() / 256.0));
+}
+
+VtkView::~VtkView() = default;
+
+vtkRenderer* VtkView::renderer() const { return impl_->renderer; }
+const VtkViewOptions& VtkView::options() const { return impl_->options; }
+double VtkView::preparation_ms() const { return impl_->preparation_ms; }
+
+void VtkView::set_view(const View& view) {
+  view.validate();
+  impl_->view = view;
+  // BSR puts the grid's centre at the screen centre plus pan (eq. 3); the camera's focal point
+  // is the world point at the screen centre.
+  const glm::dvec3 c = impl_->volume->center_world() -
+                       view.pan_px.x * view.pixel_mm * view.right() -
+                       view.pan_px.y * view.pixel_mm * view.down();
+  const double distance = 4.0 * impl_->volume->bounding_radius_mm() + 1.0;
+  const glm::dvec3 eye = c - distance * view.forward();
+  const glm::dvec3 up = -view.down();
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  cam->SetFocalPoint(c.x, c.y, c.z);
+  cam->SetPosition(eye.x, eye.y, eye.z);
+  cam->SetViewUp(up.x, up.y, up.z);
+  cam->SetParallelScale(0.5 * view.height * view.pixel_mm);
+  cam->SetClippingRange(distance - 2.0 * impl_->volume->bounding_radius_mm() - 1.0,
+                        distance + 2.0 * impl_->volume->bounding_radius_mm() + 1.0);
+  impl_->update_clip(false);
+}
+
+void VtkView::set_clip(const std::optional<ClipPolygon>& clip) {
+  if (clip) clip->validate();
+  impl_->clip = clip;
+  impl_->update_clip();
+}
+
+void VtkView::set_substance(std::size_t index, const Substance& substance) {
+  if (index >= impl_->substances.size()) {
+    throw Error("VtkView: substance " + std::to_string(index) + " does not exist");
+  }
+  substance.validate();
+  if (substance.label != impl_->substances[index].label) {
+    throw Error("VtkView: a substance's label cannot change");
+  }
+  impl_->substances[index] = substance;
+  if (impl_->raycast()) {
+    impl_->update_transfer_functions();
+  } else {
+    impl_->update_actor(index);
+  }
+  impl_->update_clip();
+}
+
+Frame VtkView::render_offscreen(double* frame_ms) {
+  Impl& m = *impl_;
+  const char* display = std::getenv("DISPLAY");
+  if (!display || !*display) {
+    throw Error(std::string(to_string(m.options.method)) +
+                " needs an X display for OpenGL; run it under xvfb-run");
+  }
+  if (!m.window) {
+    m.window = vtkSmartPointer<vtkRenderWindow>::New();
+    m.window->SetOffScreenRendering(1);
+    m.window->SetMultiSamples(0);  // an identity colour must not blend with its neighbours
+    m.window->AddRenderer(m.renderer);
+    m.trap.watch(m.window);
+  }
+  const int w = m.view.width, h = m.view.height;
+  m.window->SetSize(w, h);
+  const auto t0 = Clock::now();
+  m.window->Render();
+  auto pixels = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  m.window->GetPixelData(0, 0, w - 1, h - 1, 0, pixels);
+  if (frame_ms) *frame_ms = ms_since(t0);
+  m.trap.check(to_string(m.options.method));
+  if (pixels->GetNumberOfTuples() != static_cast<vtkIdType>(w) * h) {
+    throw Error(std::string(to_string(m.options.method)) + ": VTK returned " +
+                std::to_string(pixels->GetNumberOfTuples()) + " pixels for a " + std::to_string(w) +
+                "x" + std::to_string(h) + " frame");
+  }
+  Frame f;
+  f.width = w;
+  f.height = h;
+  f.rgba.assign(f.pixel_count() * 4, 255);
+  if (m.options.identity_colours) f.substance.assign(f.pixel_count(), Frame::kNoSubstance);
+  const int comps = pixels->GetNumberOfComponents();
+  for (int y = 0; y < h; ++y) {
+    const int src_row = h - 1 - y;  // VTK's first row is the bottom
+    for (int x = 0; x < w; ++x) {
+      const unsigned char* p = pixels->GetPointer(static_cast<vtkIdType>(src_row * w + x) * comps);
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      for (int c = 0; c < 3; ++c) f.rgba[4 * i + c] = p[c];
+      if (m.options.identity_colours) f.substance[i] = decode_identity(p[0], p[1], p[2]);
+    }
+  }
+  return f;
+}
+
+}  // namespace bsr::vtk
