@@ -4,5 +4,8 @@ add_executable(bsr-viewer
   src/cli_values.cpp
   src/render_command.cpp
   src/info_command.cpp
+  src/compare_command.cpp
+  src/scene_options.cpp
+  src/vtk_options.cpp
 )
 target_link_libraries(bsr-viewer PRIVATE bsr_vtk_bridge bsr_core CLI11::CLI11 bsr_warnings)

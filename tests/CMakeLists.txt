@@ -83,4 +83,21 @@ if(BSR_WITH_VTK)
   add_executable(bsr_render_tests core/test_main.cpp render/agreement_test.cpp)
   target_link_libraries(bsr_render_tests PRIVATE bsr_vtk_bridge GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_render_tests PROPERTIES LABELS "render;vtk" DISCOVERY_TIMEOUT 60)
+
+  # Each VTK method from the command line, and the captioned three-view comparison.
+  foreach(method raycast-cpu raycast-gpu surface)
+    add_test(NAME app.render_phantom_${method} COMMAND bsr-viewer render --phantom --method ${method}
+             --phantom-dims 90x110x100 --spacing 2,2,2 --size 160x160 --view 30,20 --stats
+             --clip=-120,0,-120:120,0,-120:-120,0,120 --out ${CMAKE_CURRENT_BINARY_DIR}/render_${method}.png)
+    set_tests_properties(app.render_phantom_${method} PROPERTIES LABELS "app;render"
+                         PASS_REGULAR_EXPRESSION "wrote .*render_${method}.png \\(160x160, ${method}\\)")
+  endforeach()
+  add_test(NAME app.compare_phantom COMMAND bsr-viewer compare --phantom --phantom-dims 90x110x100
+           --spacing 2,2,2 --size 160x160 --out ${CMAKE_CURRENT_BINARY_DIR}/compare.png)
+  set_tests_properties(app.compare_phantom PROPERTIES LABELS "app;render"
+                       PASS_REGULAR_EXPRESSION "wrote .*compare.png.*\nBSR +[0-9.]+ +[0-9.]+\nraycast-cpu +[0-9.]+ +[0-9.]+\nsurface")
+  add_test(NAME app.render_rejects_unknown_method COMMAND bsr-viewer render --phantom --method splat
+           --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+  set_tests_properties(app.render_rejects_unknown_method PROPERTIES LABELS app
+                       PASS_REGULAR_EXPRESSION "bsr-viewer: method 'splat' is not one of bsr, raycast-cpu")
 endif()

@@ -13,6 +13,7 @@ add_library(bsr_vtk_bridge
   src/orientation.cpp
   src/scene_loader.cpp
   src/vtk_view.cpp
+  src/side_by_side.cpp
 )
 add_library(bsr::vtk_bridge ALIAS bsr_vtk_bridge)
 target_include_directories(bsr_vtk_bridge PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bsr/error.hpp"
+#include "compare_command.hpp"
 #include "info_command.hpp"
 #include "render_command.hpp"
 
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     bsr::app::add_render_command(app);
     bsr::app::add_info_command(app);
+    bsr::app::add_compare_command(app);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
