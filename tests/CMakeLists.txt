@@ -80,7 +80,8 @@ endif()
 
 if(BSR_WITH_VTK)
   # Layer `render`: VTK's views beside BSR, under an X display (xvfb-run in ./test.sh).
-  add_executable(bsr_render_tests core/test_main.cpp render/agreement_test.cpp)
+  add_executable(bsr_render_tests core/test_main.cpp render/agreement_test.cpp
+                                  render/depth_composite_test.cpp)
   target_link_libraries(bsr_render_tests PRIVATE bsr_vtk_bridge GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_render_tests PROPERTIES LABELS "render;vtk" DISCOVERY_TIMEOUT 60)
 

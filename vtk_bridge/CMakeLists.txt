@@ -14,9 +14,13 @@ add_library(bsr_vtk_bridge
   src/scene_loader.cpp
   src/vtk_view.cpp
   src/side_by_side.cpp
+  src/camera_sync.cpp
+  vtkext/vtkBSRImageActor.cxx
 )
 add_library(bsr::vtk_bridge ALIAS bsr_vtk_bridge)
-target_include_directories(bsr_vtk_bridge PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# VTK subclasses live in vtkext/, named as VTK names its classes.
+target_include_directories(bsr_vtk_bridge PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                 $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/vtkext>)
 target_include_directories(bsr_vtk_bridge PRIVATE ${TEEM_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core ${VTK_LIBRARIES} PRIVATE ${TEEM_LIBRARY} bsr_warnings)
 vtk_module_autoinit(TARGETS bsr_vtk_bridge MODULES ${VTK_LIBRARIES})

@@ -38,6 +38,7 @@
 
 #include "bsr/error.hpp"
 #include "bsr/shading.hpp"
+#include "bsr_vtk/camera_sync.hpp"
 
 namespace bsr::vtk {
 
@@ -608,21 +609,7 @@ double VtkView::preparation_ms() const { return impl_->preparation_ms; }
 void VtkView::set_view(const View& view) {
   view.validate();
   impl_->view = view;
-  // BSR puts the grid's centre at the screen centre plus pan (eq. 3); the camera's focal point
-  // is the world point at the screen centre.
-  const glm::dvec3 c = impl_->volume->center_world() -
-                       view.pan_px.x * view.pixel_mm * view.right() -
-                       view.pan_px.y * view.pixel_mm * view.down();
-  const double distance = 4.0 * impl_->volume->bounding_radius_mm() + 1.0;
-  const glm::dvec3 eye = c - distance * view.forward();
-  const glm::dvec3 up = -view.down();
-  vtkCamera* cam = impl_->renderer->GetActiveCamera();
-  cam->SetFocalPoint(c.x, c.y, c.z);
-  cam->SetPosition(eye.x, eye.y, eye.z);
-  cam->SetViewUp(up.x, up.y, up.z);
-  cam->SetParallelScale(0.5 * view.height * view.pixel_mm);
-  cam->SetClippingRange(distance - 2.0 * impl_->volume->bounding_radius_mm() - 1.0,
-                        distance + 2.0 * impl_->volume->bounding_radius_mm() + 1.0);
+  apply_view(impl_->renderer->GetActiveCamera(), *impl_->volume, view);
   impl_->update_clip(false);
 }
 

@@ -1,0 +1,130 @@
+#include "vtkBSRImageActor.h"
+
+#include <vtkCamera.h>
+#include <vtkObjectFactory.h>
+#include <vtkOpenGLQuadHelper.h>
+#include <vtkOpenGLRenderUtilities.h>
+#include <vtkOpenGLRenderWindow.h>
+#include <vtkOpenGLShaderCache.h>
+#include <vtkOpenGLState.h>
+#include <vtkRenderer.h>
+#include <vtkShaderProgram.h>
+#include <vtkSmartPointer.h>
+#include <vtkTextureObject.h>
+#include <vtk_glew.h>
+
+#include <cmath>
+#include <vector>
+
+vtkStandardNewMacro(vtkBSRImageActor);
+
+struct vtkBSRImageActor::Internals {
+  const bsr::Frame* Frame = nullptr;
+  double CenterDistance = 0.0;
+  bool Dirty = true;
+  std::vector<float> Depth;  // rows bottom-first, as the texture wants them
+  std::vector<unsigned char> Colour;
+  vtkSmartPointer<vtkTextureObject> ColourTexture;
+  vtkSmartPointer<vtkTextureObject> DepthTexture;
+  std::unique_ptr<vtkOpenGLQuadHelper> Quad;
+};
+
+vtkBSRImageActor::vtkBSRImageActor() : Internal(std::make_unique<Internals>()) {}
+vtkBSRImageActor::~vtkBSRImageActor() = default;
+
+void vtkBSRImageActor::SetFrame(const bsr::Frame* frame, double center_distance_mm) {
+  this->Internal->Frame = frame;
+  this->Internal->CenterDistance = center_distance_mm;
+  this->Internal->Dirty = true;
+  this->Modified();
+}
+
+void vtkBSRImageActor::ReleaseGraphicsResources(vtkWindow* window) {
+  Internals& m = *this->Internal;
+  if (m.ColourTexture) m.ColourTexture->ReleaseGraphicsResources(window);
+  if (m.DepthTexture) m.DepthTexture->ReleaseGraphicsResources(window);
+  if (m.Quad) m.Quad->ReleaseGraphicsResources(window);
+  m.Quad.reset();
+  m.Dirty = true;
+}
+
+int vtkBSRImageActor::RenderOpaqueGeometry(vtkViewport* viewport) {
+  Internals& m = *this->Internal;
+  auto* renderer = vtkRenderer::SafeDownCast(viewport);
+  if (!renderer || !m.Frame || m.Frame->width <= 0 || m.Frame->height <= 0) return 0;
+  auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
+  if (!window) return 0;
+  const bsr::Frame& f = *m.Frame;
+  const int w = f.width, h = f.height;
+
+  // Window depth of an orthographic camera is linear in the distance d along its axis:
+  // (d - near) / (far - near). Pixels without a substance get 2, which the shader discards.
+  double range[2];
+  renderer->GetActiveCamera()->GetClippingRange(range);
+  const double scale = 1.0 / (range[1] - range[0]);
+  if (m.Dirty || m.Depth.size() != f.pixel_count()) {
+    m.Depth.resize(f.pixel_count());
+    m.Colour.resize(f.pixel_count() * 4);
+    for (int y = 0; y < h; ++y) {
+      const int src = h - 1 - y;  // BSR's first row is the top, OpenGL's the bottom
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(src) * w + x;
+        const std::size_t o = static_cast<std::size_t>(y) * w + x;
+        const float d = f.depth_mm[i];
+        m.Depth[o] =
+            std::isfinite(d) ? static_cast<float>((m.CenterDistance + d - range[0]) * scale) : 2.0f;
+        for (int c = 0; c < 4; ++c) m.Colour[4 * o + c] = f.rgba[4 * i + c];
+      }
+    }
+    if (!m.ColourTexture) {
+      m.ColourTexture = vtkSmartPointer<vtkTextureObject>::New();
+      m.DepthTexture = vtkSmartPointer<vtkTextureObject>::New();
+    }
+    m.ColourTexture->SetContext(window);
+    m.DepthTexture->SetContext(window);
+    m.ColourTexture->Create2DFromRaw(static_cast<unsigned>(w), static_cast<unsigned>(h), 4,
+                                     VTK_UNSIGNED_CHAR, m.Colour.data());
+    m.DepthTexture->Create2DFromRaw(static_cast<unsigned>(w), static_cast<unsigned>(h), 1,
+                                    VTK_FLOAT, m.Depth.data());
+    for (vtkTextureObject* t : {m.ColourTexture.Get(), m.DepthTexture.Get()}) {
+      t->SetMinificationFilter(vtkTextureObject::Nearest);
+      t->SetMagnificationFilter(vtkTextureObject::Nearest);
+      t->SetWrapS(vtkTextureObject::ClampToEdge);
+      t->SetWrapT(vtkTextureObject::ClampToEdge);
+    }
+    m.Dirty = false;
+  }
+
+  if (!m.Quad) {
+    std::string fs = vtkOpenGLRenderUtilities::GetFullScreenQuadFragmentShaderTemplate();
+    vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Decl",
+                                 "uniform sampler2D bsrColour;\n"
+                                 "uniform sampler2D bsrDepth;\n");
+    vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Impl",
+                                 "  float d = texture(bsrDepth, texCoord).r;\n"
+                                 "  if (d > 1.0) discard;\n"
+                                 "  gl_FragData[0] = vec4(texture(bsrColour, texCoord).rgb, 1.0);\n"
+                                 "  gl_FragDepth = d;\n");
+    m.Quad = std::make_unique<vtkOpenGLQuadHelper>(window, nullptr, fs.c_str(), "");
+  } else {
+    window->GetShaderCache()->ReadyShaderProgram(m.Quad->Program);
+  }
+  if (!m.Quad->Program || !m.Quad->Program->GetCompiled()) {
+    vtkErrorMacro("vtkBSRImageActor: the shader did not compile");
+    return 0;
+  }
+  vtkOpenGLState* state = window->GetState();
+  vtkOpenGLState::ScopedglEnableDisable depth_test(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+  state->vtkglEnable(GL_DEPTH_TEST);
+  state->vtkglDisable(GL_BLEND);
+  state->vtkglDepthMask(GL_TRUE);
+  m.ColourTexture->Activate();
+  m.DepthTexture->Activate();
+  m.Quad->Program->SetUniformi("bsrColour", m.ColourTexture->GetTextureUnit());
+  m.Quad->Program->SetUniformi("bsrDepth", m.DepthTexture->GetTextureUnit());
+  m.Quad->Render();
+  m.DepthTexture->Deactivate();
+  m.ColourTexture->Deactivate();
+  return 1;
+}
