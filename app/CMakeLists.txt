@@ -1,11 +1,25 @@
-# bsr-viewer: the command line (and, with the viewer issue, the Qt window).
+# bsr-viewer: the command line and the Qt window. The window's classes are a library of their
+# own so that Qt Test drives the same code the application runs.
+find_package(Qt5 REQUIRED COMPONENTS Widgets Concurrent)
+
+add_library(bsr_gui STATIC
+  src/gui/main_window.cpp
+  src/gui/substance_table.cpp
+  src/gui/gui_app.cpp
+  src/scene_options.cpp
+  src/cli_values.cpp
+)
+set_target_properties(bsr_gui PROPERTIES AUTOMOC ON)
+target_include_directories(bsr_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(bsr_gui PUBLIC bsr_vtk_bridge bsr_core CLI11::CLI11 Qt5::Widgets Qt5::Concurrent
+                              ${VTK_LIBRARIES} PRIVATE bsr_warnings)
+vtk_module_autoinit(TARGETS bsr_gui MODULES ${VTK_LIBRARIES})
+
 add_executable(bsr-viewer
   src/main.cpp
-  src/cli_values.cpp
   src/render_command.cpp
   src/info_command.cpp
   src/compare_command.cpp
-  src/scene_options.cpp
   src/vtk_options.cpp
 )
-target_link_libraries(bsr-viewer PRIVATE bsr_vtk_bridge bsr_core CLI11::CLI11 bsr_warnings)
+target_link_libraries(bsr-viewer PRIVATE bsr_gui bsr_warnings)

@@ -6,13 +6,17 @@
 
 #include "bsr/error.hpp"
 #include "compare_command.hpp"
+#include "gui/gui_app.hpp"
 #include "info_command.hpp"
 #include "render_command.hpp"
 
 int main(int argc, char** argv) {
   try {
     CLI::App app{"bsr-viewer: Buffered Surface Rendering of segmented volumes"};
-    app.require_subcommand(1);
+    // No subcommand: the window (on the phantom, or on the files named).
+    app.require_subcommand(0, 1);
+    bsr::gui::GuiOptions gui;
+    bsr::gui::add_gui_options(app, gui);
     bsr::app::add_render_command(app);
     bsr::app::add_info_command(app);
     bsr::app::add_compare_command(app);
@@ -21,6 +25,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
       return app.exit(e);
     }
+    if (app.get_subcommands().empty()) return bsr::gui::run_gui(gui, argc, argv);
   } catch (const bsr::Error& e) {
     std::fprintf(stderr, "bsr-viewer: %s\n", e.what());
     return 1;

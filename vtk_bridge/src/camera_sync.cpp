@@ -1,5 +1,8 @@
 #include "bsr_vtk/camera_sync.hpp"
 
+#include <algorithm>
+#include <limits>
+
 #include "bsr/error.hpp"
 
 namespace bsr::vtk {
@@ -46,6 +49,24 @@ View view_from_camera(vtkCamera* camera, const Volume& volume, int width, int he
       glm::dvec2(glm::dot(offset, view.right()), glm::dot(offset, view.down())) / view.pixel_mm;
   view.validate();
   return view;
+}
+
+void world_bounds(const Volume& volume, double bounds[6]) {
+  for (int a = 0; a < 3; ++a) {
+    bounds[2 * a] = std::numeric_limits<double>::infinity();
+    bounds[2 * a + 1] = -std::numeric_limits<double>::infinity();
+  }
+  for (int corner = 0; corner < 8; ++corner) {
+    glm::dvec3 ijk(-0.5);
+    for (int a = 0; a < 3; ++a) {
+      if (corner & (1 << a)) ijk[a] = static_cast<double>(volume.dims[a]) - 0.5;
+    }
+    const glm::dvec3 p = volume.index_to_world(ijk);
+    for (int a = 0; a < 3; ++a) {
+      bounds[2 * a] = std::min(bounds[2 * a], p[a]);
+      bounds[2 * a + 1] = std::max(bounds[2 * a + 1], p[a]);
+    }
+  }
 }
 
 }  // namespace bsr::vtk

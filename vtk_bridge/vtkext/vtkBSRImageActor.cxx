@@ -20,6 +20,8 @@ vtkStandardNewMacro(vtkBSRImageActor);
 
 struct vtkBSRImageActor::Internals {
   const bsr::Frame* Frame = nullptr;
+  double Bounds[6] = {0, 0, 0, 0, 0, 0};
+  bool HasBounds = false;
   double CenterDistance = 0.0;
   bool Dirty = true;
   std::vector<float> Depth;  // rows bottom-first, as the texture wants them
@@ -37,6 +39,16 @@ void vtkBSRImageActor::SetFrame(const bsr::Frame* frame, double center_distance_
   this->Internal->CenterDistance = center_distance_mm;
   this->Internal->Dirty = true;
   this->Modified();
+}
+
+void vtkBSRImageActor::SetVolumeBounds(const double bounds[6]) {
+  for (int i = 0; i < 6; ++i) this->Internal->Bounds[i] = bounds[i];
+  this->Internal->HasBounds = true;
+  this->Modified();
+}
+
+double* vtkBSRImageActor::GetBounds() {
+  return this->Internal->HasBounds ? this->Internal->Bounds : nullptr;
 }
 
 void vtkBSRImageActor::ReleaseGraphicsResources(vtkWindow* window) {

@@ -25,6 +25,11 @@ class vtkBSRImageActor : public vtkProp {
   // view (bsr::vtk::apply_view).
   void SetFrame(const bsr::Frame* frame, double center_distance_mm);
 
+  // The volume's world bounds, so that a renderer resetting its clipping range keeps the
+  // BSR surfaces inside it.
+  void SetVolumeBounds(const double bounds[6]);
+  double* GetBounds() override;
+
   int RenderOpaqueGeometry(vtkViewport* viewport) override;
   vtkTypeBool HasTranslucentPolygonalGeometry() override { return 0; }
   void ReleaseGraphicsResources(vtkWindow* window) override;

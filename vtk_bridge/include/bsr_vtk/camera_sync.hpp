@@ -16,4 +16,7 @@ void apply_view(vtkCamera* camera, const Volume& volume, const View& view);
 // given viewport size. Throws bsr::Error if the camera is not a parallel projection.
 View view_from_camera(vtkCamera* camera, const Volume& volume, int width, int height);
 
+// The axis-aligned world box (xmin, xmax, ymin, ymax, zmin, zmax) around every voxel box.
+void world_bounds(const Volume& volume, double bounds[6]);
+
 }  // namespace bsr::vtk

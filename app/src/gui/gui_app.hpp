@@ -1,0 +1,24 @@
+#pragma once
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "../scene_options.hpp"
+
+namespace bsr::gui {
+
+// The window's command line: `bsr-viewer [LABELS [--intensity FILE]] [--screenshot F.png]`;
+// with no file, the built-in phantom.
+struct GuiOptions {
+  app::SceneOptions scene;
+  std::string raycast = "raycast-cpu";
+  std::string screenshot;  // render once, save all views there, exit
+};
+
+void add_gui_options(CLI::App& app, GuiOptions& o);
+
+// Runs the Qt application; returns its exit status. Loading runs off the GUI thread behind a
+// progress dialog that can cancel it; a load error is shown as the I/O layer's one line.
+int run_gui(const GuiOptions& o, int argc, char** argv);
+
+}  // namespace bsr::gui

@@ -1,0 +1,402 @@
+#include "main_window.hpp"
+
+#include <QVTKOpenGLNativeWidget.h>
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QDockWidget>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMenuBar>
+#include <QSplitter>
+#include <QStatusBar>
+#include <QTimer>
+#include <QVBoxLayout>
+
+#include <vtkAnnotatedCubeActor.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
+#include <vtkCommand.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkOrientationMarkerWidget.h>
+#include <vtkPlaneWidget.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "bsr/error.hpp"
+#include "bsr_vtk/camera_sync.hpp"
+#include "bsr_vtk/frame_image.hpp"
+#include "bsr_vtk/side_by_side.hpp"
+#include "substance_table.hpp"
+#include "vtkBSRImageActor.h"
+
+namespace bsr::gui {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Exact comparison: a camera that did not move gives the same view bit for bit, and then
+// BSR must not re-project (moving the plane or an opacity only recomposites).
+bool same_view(const View& a, const View& b) {
+  return a.rotation == b.rotation && a.pixel_mm == b.pixel_mm && a.width == b.width &&
+         a.height == b.height && a.pan_px == b.pan_px;
+}
+
+const char* const kViewNames[MainWindow::kViewCount] = {"BSR", "VTK ray cast", "VTK surfaces"};
+
+// L/R/A/P/S/I on the faces of a cube, in the LPS world every reader converts to: +x is the
+// patient's left, +y posterior, +z superior.
+vtkSmartPointer<vtkAnnotatedCubeActor> orientation_cube() {
+  auto cube = vtkSmartPointer<vtkAnnotatedCubeActor>::New();
+  cube->SetXPlusFaceText("L");
+  cube->SetXMinusFaceText("R");
+  cube->SetYPlusFaceText("P");
+  cube->SetYMinusFaceText("A");
+  cube->SetZPlusFaceText("S");
+  cube->SetZMinusFaceText("I");
+  cube->SetFaceTextScale(0.6);
+  cube->GetCubeProperty()->SetColor(0.25, 0.3, 0.4);
+  return cube;
+}
+
+std::vector<std::size_t> voxel_counts(const Volume& v, const std::vector<Substance>& subs) {
+  std::vector<std::size_t> histogram(65536, 0);
+  for (std::uint16_t l : v.labels) ++histogram[l];
+  std::vector<std::size_t> out;
+  for (const auto& s : subs) out.push_back(histogram[s.label]);
+  return out;
+}
+
+}  // namespace
+
+MainWindow::MainWindow(SceneInput input, QWidget* parent)
+    : QMainWindow(parent), input_(std::move(input)) {
+  if (!input_.volume) throw Error("viewer: no volume");
+  setWindowTitle(QString("bsr-viewer - ") + QString::fromStdString(input_.title));
+  bsr_ = std::make_unique<bsr::Renderer>(input_.volume, input_.substances);
+  vtk::VtkViewOptions ro;
+  ro.method = input_.raycast;
+  raycast_ = std::make_unique<vtk::VtkView>(input_.volume, input_.substances, ro);
+  vtk::VtkViewOptions so;
+  so.method = vtk::VtkMethod::Surface;
+  surface_ = std::make_unique<vtk::VtkView>(input_.volume, input_.substances, so);
+  camera_ = vtkSmartPointer<vtkCamera>::New();
+  vtk::apply_view(camera_, *input_.volume,
+                  View::anterior(512, 512, 2.0 * input_.volume->bounding_radius_mm() / 512.0)
+                      .orbited(30.0, 20.0));
+  build_views();
+  build_menus();
+  // A coronal plane through the centre, larger than the volume: the first cut a user sees.
+  const glm::dvec3 c = input_.volume->center_world();
+  const double r = input_.volume->bounding_radius_mm();
+  set_plane(c + glm::dvec3(-r, 0, -r), c + glm::dvec3(r, 0, -r), c + glm::dvec3(-r, 0, r));
+  resize(1500, 900);
+}
+
+MainWindow::~MainWindow() {
+  for (auto& p : planes_) {
+    if (p) p->Off();
+  }
+  for (auto& m : markers_) {
+    if (m) m->SetEnabled(0);
+  }
+}
+
+void MainWindow::build_views() {
+  auto* splitter = new QSplitter(Qt::Horizontal);
+  vtkRenderer* renderers[kViewCount];
+  bsr_renderer_ = vtkSmartPointer<vtkRenderer>::New();
+  bsr_actor_ = vtkSmartPointer<vtkBSRImageActor>::New();
+  double bounds[6];
+  vtk::world_bounds(*input_.volume, bounds);
+  bsr_actor_->SetVolumeBounds(bounds);
+  bsr_renderer_->AddViewProp(bsr_actor_);
+  renderers[kBsr] = bsr_renderer_;
+  renderers[kRaycast] = raycast_->renderer();
+  renderers[kSurface] = surface_->renderer();
+  auto camera_observer = vtkSmartPointer<vtkCallbackCommand>::New();
+  camera_observer->SetClientData(this);
+  camera_observer->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+    static_cast<MainWindow*>(self)->on_camera_modified();
+  });
+  camera_->AddObserver(vtkCommand::ModifiedEvent, camera_observer);
+  for (int i = 0; i < kViewCount; ++i) {
+    auto* pane = new QWidget;
+    auto* layout = new QVBoxLayout(pane);
+    layout->setContentsMargins(2, 2, 2, 2);
+    captions_[i] = new QLabel(kViewNames[i]);
+    layout->addWidget(captions_[i]);
+    widgets_[i] = new QVTKOpenGLNativeWidget;
+    windows_[i] = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+    widgets_[i]->setRenderWindow(windows_[i]);
+    renderers[i]->SetActiveCamera(camera_);
+    renderers[i]->SetBackground(0, 0, 0);
+    windows_[i]->AddRenderer(renderers[i]);
+    auto style = vtkSmartPointer<vtkInteractorStyleTrackballCamera>::New();
+    windows_[i]->GetInteractor()->SetInteractorStyle(style);
+    layout->addWidget(widgets_[i], 1);
+    panes_[i] = pane;
+    splitter->addWidget(pane);
+    splitter->setStretchFactor(i, 1);
+
+    planes_[i] = vtkSmartPointer<vtkPlaneWidget>::New();
+    planes_[i]->SetInteractor(windows_[i]->GetInteractor());
+    planes_[i]->SetRepresentationToOutline();
+    planes_[i]->SetHandleSize(0.01);
+    planes_[i]->PlaceWidget(bounds);
+    auto plane_observer = vtkSmartPointer<vtkCallbackCommand>::New();
+    plane_observer->SetClientData(this);
+    plane_observer->SetCallback([](vtkObject* caller, unsigned long, void* self, void*) {
+      auto* w = static_cast<MainWindow*>(self);
+      for (int k = 0; k < kViewCount; ++k) {
+        if (w->planes_[k] == caller) w->on_plane_moved(k);
+      }
+    });
+    planes_[i]->AddObserver(vtkCommand::InteractionEvent, plane_observer);
+
+    markers_[i] = vtkSmartPointer<vtkOrientationMarkerWidget>::New();
+    markers_[i]->SetOrientationMarker(orientation_cube());
+    markers_[i]->SetInteractor(windows_[i]->GetInteractor());
+    markers_[i]->SetViewport(0.0, 0.0, 0.18, 0.18);
+  }
+  // BSR renders just before its window does, from the camera the window is about to use.
+  auto start = vtkSmartPointer<vtkCallbackCommand>::New();
+  start->SetClientData(this);
+  start->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+    static_cast<MainWindow*>(self)->update_bsr_if_needed();
+  });
+  windows_[kBsr]->AddObserver(vtkCommand::StartEvent, start);
+
+  auto* central = new QWidget;
+  auto* v = new QVBoxLayout(central);
+  v->addWidget(splitter, 1);
+  stages_label_ = new QLabel;
+  v->addWidget(stages_label_);
+  setCentralWidget(central);
+
+  table_ = new SubstanceTable(input_.substances, voxel_counts(*input_.volume, input_.substances));
+  auto* dock = new QDockWidget("Substances (Table 1)");
+  dock->setWidget(table_);
+  addDockWidget(Qt::BottomDockWidgetArea, dock);
+  connect(table_, &SubstanceTable::substanceEdited, this,
+          [this](int row, const Substance& s) { set_substance(static_cast<std::size_t>(row), s); });
+  connect(table_, &SubstanceTable::editRefused, this,
+          [this](const QString& why) { statusBar()->showMessage(why, 8000); });
+}
+
+void MainWindow::build_menus() {
+  QMenu* file = menuBar()->addMenu("&File");
+  QAction* quit = file->addAction("&Quit");
+  quit->setShortcut(QKeySequence::Quit);
+  connect(quit, &QAction::triggered, this, [this] { close(); });
+  QMenu* view = menuBar()->addMenu("&View");
+  for (int i = 0; i < kViewCount; ++i) {
+    QAction* a = view->addAction(kViewNames[i]);
+    a->setCheckable(true);
+    a->setChecked(true);
+    connect(a, &QAction::toggled, this, [this, i](bool on) { set_view_visible(i, on); });
+  }
+  QAction* clip = view->addAction("Clip plane");
+  clip->setCheckable(true);
+  clip->setChecked(true);
+  connect(clip, &QAction::toggled, this, [this](bool on) { set_clip_enabled(on); });
+}
+
+void MainWindow::on_camera_modified() {
+  bsr_dirty_ = true;
+  if (render_pending_) return;
+  render_pending_ = true;
+  // Coalesced: one render of every view per burst of camera changes.
+  QTimer::singleShot(0, this, [this] {
+    render_pending_ = false;
+    render_all();
+  });
+}
+
+void MainWindow::update_bsr_if_needed() {
+  if (!view_visible(kBsr)) return;
+  int* size = windows_[kBsr]->GetSize();
+  if (size[0] <= 0 || size[1] <= 0) return;
+  const auto t0 = Clock::now();
+  const View view = vtk::view_from_camera(camera_, *input_.volume, size[0], size[1]);
+  if (!same_view(view, bsr_->view())) bsr_->set_view(view);
+  const Stats before = bsr_->stats();
+  frame_ = bsr_->render();
+  const Stats& after = bsr_->stats();
+  for (std::size_t s = 0; s < kStageCount; ++s) {
+    stage_delta_.stages[s].runs = after.stages[s].runs - before.stages[s].runs;
+    stage_delta_.stages[s].total_ms = after.stages[s].total_ms - before.stages[s].total_ms;
+  }
+  bsr_actor_->SetFrame(&frame_, camera_->GetDistance());
+  frame_ms_[kBsr] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  bsr_dirty_ = false;
+}
+
+void MainWindow::enable_widgets() {
+  // VTK widgets need an initialised interactor, which QVTKOpenGLNativeWidget has once shown.
+  if (widgets_enabled_) return;
+  for (int i = 0; i < kViewCount; ++i) {
+    if (!windows_[i]->GetInteractor()->GetInitialized()) return;
+  }
+  for (int i = 0; i < kViewCount; ++i) {
+    markers_[i]->SetEnabled(1);
+    markers_[i]->InteractiveOff();
+    planes_[i]->SetEnabled(clip_enabled_ ? 1 : 0);
+  }
+  widgets_enabled_ = true;
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  auto* splitter = static_cast<QSplitter*>(panes_[0]->parentWidget());
+  const int w = splitter->width() / kViewCount;
+  splitter->setSizes({w, w, w});
+}
+
+void MainWindow::render_all() {
+  enable_widgets();
+  for (int i = 0; i < kViewCount; ++i) {
+    if (!view_visible(i)) continue;  // a hidden view does no work at all
+    const auto t0 = Clock::now();
+    if (i == kBsr) bsr_dirty_ = true;
+    windows_[i]->Render();
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    if (i != kBsr) frame_ms_[i] = ms;
+  }
+  update_status();
+}
+
+void MainWindow::update_status() {
+  for (int i = 0; i < kViewCount; ++i) {
+    captions_[i]->setText(QString("%1  %2 ms").arg(kViewNames[i]).arg(frame_ms_[i], 0, 'f', 1));
+  }
+  QString stages = "BSR stages (last frame):";
+  for (std::size_t s = 0; s < kStageCount; ++s) {
+    stages += QString("  %1 %2x %3 ms")
+                  .arg(to_string(static_cast<Stage>(s)))
+                  .arg(stage_delta_.stages[s].runs)
+                  .arg(stage_delta_.stages[s].total_ms, 0, 'f', 2);
+  }
+  stages_label_->setText(stages);
+}
+
+void MainWindow::set_plane(const glm::dvec3& origin, const glm::dvec3& point1,
+                           const glm::dvec3& point2) {
+  syncing_plane_ = true;
+  for (auto& p : planes_) {
+    p->SetOrigin(origin.x, origin.y, origin.z);
+    p->SetPoint1(point1.x, point1.y, point1.z);
+    p->SetPoint2(point2.x, point2.y, point2.z);
+    p->UpdatePlacement();
+  }
+  syncing_plane_ = false;
+  apply_clip();
+}
+
+void MainWindow::on_plane_moved(int source) {
+  if (syncing_plane_) return;
+  double o[3], p1[3], p2[3];
+  planes_[source]->GetOrigin(o);
+  planes_[source]->GetPoint1(p1);
+  planes_[source]->GetPoint2(p2);
+  set_plane({o[0], o[1], o[2]}, {p1[0], p1[1], p1[2]}, {p2[0], p2[1], p2[2]});
+  render_all();
+}
+
+void MainWindow::apply_clip() {
+  std::optional<ClipPolygon> clip;
+  if (clip_enabled_) {
+    double o[3], p1[3], p2[3];
+    planes_[0]->GetOrigin(o);
+    planes_[0]->GetPoint1(p1);
+    planes_[0]->GetPoint2(p2);
+    clip = ClipPolygon::from_plane_widget({o[0], o[1], o[2]}, {p1[0], p1[1], p1[2]},
+                                          {p2[0], p2[1], p2[2]});
+  }
+  bsr_->set_clip(clip);
+  if (view_visible(kRaycast)) raycast_->set_clip(clip);
+  if (view_visible(kSurface)) surface_->set_clip(clip);
+  bsr_dirty_ = true;
+}
+
+void MainWindow::set_clip_enabled(bool on) {
+  clip_enabled_ = on;
+  if (widgets_enabled_) {
+    for (auto& p : planes_) p->SetEnabled(on ? 1 : 0);
+  }
+  apply_clip();
+  render_all();
+}
+
+void MainWindow::set_substance(std::size_t index, const Substance& substance) {
+  bsr_->set_substance(index, substance);
+  raycast_->set_substance(index, substance);
+  surface_->set_substance(index, substance);
+  bsr_dirty_ = true;
+  render_all();
+}
+
+void MainWindow::set_view_visible(int view, bool visible) {
+  panes_[view]->setVisible(visible);
+  if (visible) {
+    apply_clip();  // a hidden view skipped clip updates
+    render_all();
+  }
+}
+
+bool MainWindow::view_visible(int view) const { return !panes_[view]->isHidden(); }
+
+const Frame& MainWindow::bsr_frame() const { return frame_; }
+const Stats& MainWindow::bsr_stats() const { return bsr_->stats(); }
+const bsr::Renderer& MainWindow::bsr_renderer() const { return *bsr_; }
+vtkCamera* MainWindow::camera() const { return camera_; }
+
+void MainWindow::save_screenshot(const std::string& path) {
+  render_all();
+  std::vector<Frame> frames;
+  std::vector<std::string> captions;
+  for (int i = 0; i < kViewCount; ++i) {
+    if (!view_visible(i)) continue;
+    int* size = windows_[i]->GetSize();
+    auto pixels = vtkSmartPointer<vtkUnsignedCharArray>::New();
+    windows_[i]->GetPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels.Get(), 0);
+    Frame f;
+    f.width = size[0];
+    f.height = size[1];
+    f.rgba.assign(f.pixel_count() * 4, 255);
+    const int comps = pixels->GetNumberOfComponents();
+    for (int y = 0; y < f.height; ++y) {
+      for (int x = 0; x < f.width; ++x) {
+        const unsigned char* p =
+            pixels->GetPointer(static_cast<vtkIdType>((f.height - 1 - y) * f.width + x) * comps);
+        for (int c = 0; c < 3; ++c) {
+          f.rgba[4 * (static_cast<std::size_t>(y) * f.width + x) + c] = p[c];
+        }
+      }
+    }
+    frames.push_back(std::move(f));
+    char caption[96];
+    std::snprintf(caption, sizeof caption, "%s\n%.1f ms", kViewNames[i], frame_ms_[i]);
+    captions.emplace_back(caption);
+  }
+  if (frames.empty()) throw Error("screenshot: every view is hidden");
+  // Views of a splitter may differ in height by a pixel; crop to the smallest.
+  int h = frames[0].height;
+  for (const auto& f : frames) h = std::min(h, f.height);
+  std::vector<const Frame*> ptrs;
+  for (auto& f : frames) {
+    f.rgba.resize(static_cast<std::size_t>(f.width) * h * 4);
+    f.height = h;
+    ptrs.push_back(&f);
+  }
+  vtk::write_png(vtk::side_by_side(ptrs, captions), path);
+}
+
+}  // namespace bsr::gui

@@ -1,0 +1,108 @@
+#pragma once
+#include <QMainWindow>
+#include <QString>
+
+#include <vtkSmartPointer.h>
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bsr/clip_polygon.hpp"
+#include "bsr/frame.hpp"
+#include "bsr/renderer.hpp"
+#include "bsr/stats.hpp"
+#include "bsr_vtk/vtk_view.hpp"
+
+class QLabel;
+class QVTKOpenGLNativeWidget;
+class vtkBSRImageActor;
+class vtkCamera;
+class vtkGenericOpenGLRenderWindow;
+class vtkOrientationMarkerWidget;
+class vtkPlaneWidget;
+class vtkRenderer;
+
+namespace bsr::gui {
+
+class SubstanceTable;
+
+// What the window shows: a volume and its substances, and the VTK ray cast to compare with.
+struct SceneInput {
+  std::shared_ptr<const Volume> volume;
+  std::vector<Substance> substances;
+  std::string title;  // "phantom" or the file
+  vtk::VtkMethod raycast = vtk::VtkMethod::RaycastCpu;
+};
+
+// The three views side by side on one camera (BSR, a VTK ray cast, VTK surfaces), each with
+// the same vtkPlaneWidget, over the substances table. BSR is drawn by vtkBSRImageActor with
+// its depth, so the plane widget hides behind BSR surfaces as it should. Moving the plane
+// re-runs only BSR's clip and compositing; editing a substance only the stages it dirties.
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  enum ViewIndex { kBsr = 0, kRaycast = 1, kSurface = 2, kViewCount = 3 };
+
+  explicit MainWindow(SceneInput input, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  // Everything below is what the menus and widgets call, public so tests and --screenshot can
+  // drive the window the same way.
+  void set_plane(const glm::dvec3& origin, const glm::dvec3& point1, const glm::dvec3& point2);
+  void set_clip_enabled(bool on);
+  void set_substance(std::size_t index, const Substance& substance);
+  void set_view_visible(int view, bool visible);
+  bool view_visible(int view) const;
+  // Renders every visible view now (BSR first, so its frame is current).
+  void render_all();
+  // The frame BSR last rendered, and its stage counters.
+  const Frame& bsr_frame() const;
+  const Stats& bsr_stats() const;
+  const bsr::Renderer& bsr_renderer() const;
+  vtkCamera* camera() const;
+  // The visible views side by side, captioned with their frame times, written atomically.
+  void save_screenshot(const std::string& path);
+
+ private:
+  void showEvent(QShowEvent* event) override;
+  void build_views();
+  void enable_widgets();
+  void build_menus();
+  void on_camera_modified();
+  void on_plane_moved(int source);
+  void update_bsr_if_needed();
+  void update_status();
+  void apply_clip();
+
+  SceneInput input_;
+  std::unique_ptr<bsr::Renderer> bsr_;
+  std::unique_ptr<vtk::VtkView> raycast_;
+  std::unique_ptr<vtk::VtkView> surface_;
+  Frame frame_;
+  bool bsr_dirty_ = true;
+  bool render_pending_ = false;
+  bool syncing_plane_ = false;
+  bool clip_enabled_ = true;
+  bool widgets_enabled_ = false;
+  std::array<double, kViewCount> frame_ms_{};
+  Stats last_stats_{};
+  Stats stage_delta_{};
+
+  vtkSmartPointer<vtkCamera> camera_;
+  vtkSmartPointer<vtkRenderer> bsr_renderer_;
+  vtkSmartPointer<vtkBSRImageActor> bsr_actor_;
+  std::array<QVTKOpenGLNativeWidget*, kViewCount> widgets_{};
+  std::array<QWidget*, kViewCount> panes_{};
+  std::array<QLabel*, kViewCount> captions_{};
+  std::array<vtkSmartPointer<vtkGenericOpenGLRenderWindow>, kViewCount> windows_;
+  std::array<vtkSmartPointer<vtkPlaneWidget>, kViewCount> planes_;
+  std::array<vtkSmartPointer<vtkOrientationMarkerWidget>, kViewCount> markers_;
+  SubstanceTable* table_ = nullptr;
+  QLabel* stages_label_ = nullptr;
+};
+
+}  // namespace bsr::gui

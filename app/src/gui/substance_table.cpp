@@ -1,0 +1,178 @@
+#include "substance_table.hpp"
+
+#include <QColor>
+#include <QHeaderView>
+#include <QStringList>
+
+#include <set>
+
+#include "bsr/error.hpp"
+
+namespace bsr::gui {
+
+namespace {
+
+const char* const kHeaders[SubstanceTable::kColumnCount] = {
+    "name", "voxels", "colour", "surface", "visible", "permeable", "opacity",
+    "Ia",   "kd",     "ks",     "n",       "center",  "window"};
+
+QString colour_text(const glm::vec3& c) {
+  return QColor::fromRgbF(c.r, c.g, c.b).name();  // #rrggbb
+}
+
+QString number(float x) { return QString::number(static_cast<double>(x), 'g', 4); }
+
+bool parse_bool(const QString& t, bool* out) {
+  const QString s = t.trimmed().toLower();
+  if (s == "yes" || s == "true" || s == "1" || s == "on") return *out = true, true;
+  if (s == "no" || s == "false" || s == "0" || s == "off") return *out = false, true;
+  return false;
+}
+
+}  // namespace
+
+SubstanceTable::SubstanceTable(std::vector<Substance> substances,
+                               std::vector<std::size_t> voxel_counts, QWidget* parent)
+    : QTableWidget(static_cast<int>(substances.size()), kColumnCount, parent),
+      substances_(std::move(substances)) {
+  QStringList headers;
+  for (const char* h : kHeaders) headers << h;
+  setHorizontalHeaderLabels(headers);
+  setSelectionBehavior(QAbstractItemView::SelectItems);
+  setSelectionMode(QAbstractItemView::ExtendedSelection);
+  filling_ = true;
+  for (int r = 0; r < rowCount(); ++r) {
+    fill_row(r);
+    auto* voxels = new QTableWidgetItem(
+        r < static_cast<int>(voxel_counts.size()) ? QString::number(voxel_counts[r]) : "");
+    voxels->setFlags(voxels->flags() & ~Qt::ItemIsEditable);
+    setItem(r, kVoxels, voxels);
+  }
+  filling_ = false;
+  horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  connect(this, &QTableWidget::itemChanged, this, &SubstanceTable::on_item_changed);
+}
+
+void SubstanceTable::fill_row(int row) {
+  const Substance& s = substances_[static_cast<std::size_t>(row)];
+  auto set = [&](Column c, const QString& text) {
+    QTableWidgetItem* it = item(row, c);
+    if (!it) {
+      it = new QTableWidgetItem();
+      setItem(row, c, it);
+    }
+    it->setText(text);
+  };
+  const bool was = filling_;
+  filling_ = true;
+  set(kName, QString::fromStdString(s.name));
+  set(kColour, colour_text(s.colour));
+  item(row, kColour)->setBackground(QColor::fromRgbF(s.colour.r, s.colour.g, s.colour.b));
+  set(kCharacter, to_string(s.character));
+  set(kVisible, s.visible ? "yes" : "no");
+  set(kPermeable, s.permeable ? "yes" : "no");
+  set(kOpacity, number(s.opacity));
+  set(kAmbient, number(s.ambient));
+  set(kDiffuse, number(s.diffuse));
+  set(kSpecular, number(s.specular));
+  set(kExponent, number(s.specular_exponent));
+  set(kCenter, number(s.center));
+  set(kWindow, number(s.window));
+  filling_ = was;
+}
+
+bool SubstanceTable::apply(Substance& s, Column column, const QString& text,
+                           QString* reason) const {
+  bool ok = true;
+  const float x = text.trimmed().toFloat(&ok);
+  switch (column) {
+    case kName:
+      s.name = text.toStdString();
+      return true;
+    case kColour: {
+      const QColor c(text.trimmed());
+      if (!c.isValid()) {
+        *reason = "colour '" + text + "' is not #rrggbb or a colour name";
+        return false;
+      }
+      s.colour = {static_cast<float>(c.redF()), static_cast<float>(c.greenF()),
+                  static_cast<float>(c.blueF())};
+      break;
+    }
+    case kCharacter: {
+      const QString t = text.trimmed().toLower();
+      if (t == "rough") {
+        s.character = SurfaceCharacter::Rough;
+      } else if (t == "normal") {
+        s.character = SurfaceCharacter::Normal;
+      } else if (t == "smooth") {
+        s.character = SurfaceCharacter::Smooth;
+      } else {
+        *reason = "surface '" + text + "' is not rough, normal or smooth";
+        return false;
+      }
+      break;
+    }
+    case kVisible:
+    case kPermeable: {
+      bool b = false;
+      if (!parse_bool(text, &b)) {
+        *reason = QString(kHeaders[column]) + " '" + text + "' is not yes or no";
+        return false;
+      }
+      (column == kVisible ? s.visible : s.permeable) = b;
+      break;
+    }
+    default: {
+      if (!ok) {
+        *reason = QString(kHeaders[column]) + " '" + text + "' is not a number";
+        return false;
+      }
+      float* fields[] = {&s.opacity,           &s.ambient, &s.diffuse, &s.specular,
+                         &s.specular_exponent, &s.center,  &s.window};
+      *fields[column - kOpacity] = x;
+      break;
+    }
+  }
+  try {
+    s.validate();
+  } catch (const Error& e) {
+    *reason = e.what();
+    return false;
+  }
+  return true;
+}
+
+void SubstanceTable::edit(int row, Column column, const QString& text) {
+  item(row, column)->setText(text);  // itemChanged applies it
+}
+
+void SubstanceTable::on_item_changed(QTableWidgetItem* changed) {
+  if (filling_ || !changed) return;
+  const int row = changed->row();
+  const auto column = static_cast<Column>(changed->column());
+  if (column == kVoxels) return;
+  const QString text = changed->text();
+  // The edited row, and every other selected row in the same column with it.
+  std::set<int> rows = {row};
+  if (changed->isSelected()) {
+    for (const QTableWidgetItem* it : selectedItems()) {
+      if (it->column() == column) rows.insert(it->row());
+    }
+  }
+  for (int r : rows) {
+    Substance s = substances_[static_cast<std::size_t>(r)];
+    QString reason;
+    if (!apply(s, column, text, &reason)) {
+      fill_row(r);
+      emit editRefused(QString::fromStdString(substances_[static_cast<std::size_t>(r)].name) +
+                       ": " + reason);
+      continue;
+    }
+    substances_[static_cast<std::size_t>(r)] = s;
+    fill_row(r);
+    emit substanceEdited(r, s);
+  }
+}
+
+}  // namespace bsr::gui
