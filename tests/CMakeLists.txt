@@ -102,3 +102,13 @@ if(BSR_WITH_VTK)
   set_tests_properties(app.render_rejects_unknown_method PROPERTIES LABELS app
                        PASS_REGULAR_EXPRESSION "bsr-viewer: method 'splat' is not one of bsr, raycast-cpu")
 endif()
+
+if(BSR_WITH_VTK)
+  # Layer `app`: Qt Test drives the window (under xvfb-run in ./test.sh).
+  find_package(Qt5 REQUIRED COMPONENTS Test)
+  add_executable(bsr_gui_tests gui/main_window_test.cpp)
+  set_target_properties(bsr_gui_tests PROPERTIES AUTOMOC ON)
+  target_link_libraries(bsr_gui_tests PRIVATE bsr_gui Qt5::Test bsr_warnings)
+  add_test(NAME app.gui_main_window COMMAND bsr_gui_tests)
+  set_tests_properties(app.gui_main_window PROPERTIES LABELS "app;vtk")
+endif()

@@ -1,0 +1,183 @@
+// Qt Test drives the viewer's window on the phantom, as a user would through its widgets:
+// moving the plane widget recomposites only (no projection), and only inside the polygon's
+// projection; an opacity edit in the substances table recomposites only; several selected
+// rows take one edit; a bad value is refused and leaves the substance as it was.
+#include <QSignalSpy>
+#include <QtTest/QtTest>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+#include "bsr/phantom.hpp"
+#include "gui/main_window.hpp"
+#include "gui/substance_table.hpp"
+
+namespace bsr::gui {
+
+class MainWindowTest : public QObject {
+  Q_OBJECT
+
+ private:
+  std::unique_ptr<MainWindow> window_;
+  glm::dvec3 centre_{0.0};
+  double radius_ = 0.0;
+
+  SubstanceTable* table() { return window_->findChild<SubstanceTable*>(); }
+
+  static std::uint64_t runs(const Stats& s, Stage stage) { return s[stage].runs; }
+
+ private slots:
+  void initTestCase() {
+    const std::int64_t dims[3] = {90, 110, 100};
+    phantom::Scene scene = phantom::make_head_scene(dims, glm::dvec3(2.0));
+    SceneInput input;
+    input.volume = scene.volume;
+    input.substances = scene.substances;
+    input.title = "phantom";
+    centre_ = scene.volume->center_world();
+    radius_ = scene.volume->bounding_radius_mm();
+    window_ = std::make_unique<MainWindow>(std::move(input));
+    window_->resize(1200, 700);
+    window_->show();
+    QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+    window_->render_all();
+    QVERIFY(window_->bsr_frame().width > 0);
+  }
+
+  void planeMoveOnlyRecompositesInsideThePolygon() {
+    window_->render_all();
+    const Frame before = window_->bsr_frame();
+    const Stats s0 = window_->bsr_stats();
+    // A smaller polygon than the default, through the centre, 2 mm further back.
+    const double h = 0.4 * radius_;
+    const glm::dvec3 o = centre_ + glm::dvec3(-h, 2.0, -h);
+    const glm::dvec3 p1 = centre_ + glm::dvec3(h, 2.0, -h);
+    const glm::dvec3 p2 = centre_ + glm::dvec3(-h, 2.0, h);
+    window_->set_plane(o, p1, p2);
+    window_->render_all();
+    const Frame& after = window_->bsr_frame();
+    const Stats& s1 = window_->bsr_stats();
+    QCOMPARE(runs(s1, Stage::Projection), runs(s0, Stage::Projection));
+    QCOMPARE(runs(s1, Stage::Splatting), runs(s0, Stage::Splatting));
+    QCOMPARE(runs(s1, Stage::Shading), runs(s0, Stage::Shading));
+    QCOMPARE(runs(s1, Stage::Surfaces), runs(s0, Stage::Surfaces));
+    QVERIFY(runs(s1, Stage::Compositing) > runs(s0, Stage::Compositing));
+
+    // Changed pixels must lie inside the union of the old and new polygons' projections
+    // (the old default polygon covers the whole head, so check against it and the new one):
+    // here, every changed pixel is inside the bounding box of the two projections.
+    const View& v = window_->bsr_renderer().view();
+    auto project = [&](const glm::dvec3& x) {
+      const glm::dvec3 r = v.rotation * (x - centre_);
+      return glm::dvec2(r.x / v.pixel_mm + 0.5 * v.width + v.pan_px.x,
+                        r.y / v.pixel_mm + 0.5 * v.height + v.pan_px.y);
+    };
+    const double r = radius_;
+    const glm::dvec3 old_corners[4] = {
+        centre_ + glm::dvec3(-r, 0, -r), centre_ + glm::dvec3(r, 0, -r),
+        centre_ + glm::dvec3(r, 0, r), centre_ + glm::dvec3(-r, 0, r)};
+    glm::dvec2 lo(1e30), hi(-1e30);
+    for (const auto& c : old_corners) {
+      lo = glm::min(lo, project(c));
+      hi = glm::max(hi, project(c));
+    }
+    std::size_t changed = 0, outside = 0;
+    for (int y = 0; y < after.height; ++y) {
+      for (int x = 0; x < after.width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * after.width + x;
+        if (std::memcmp(&before.rgba[4 * i], &after.rgba[4 * i], 4) == 0) continue;
+        ++changed;
+        if (x + 0.5 < lo.x - 1 || x + 0.5 > hi.x + 1 || y + 0.5 < lo.y - 1 || y + 0.5 > hi.y + 1) {
+          ++outside;
+        }
+      }
+    }
+    QVERIFY(changed > 100);
+    QCOMPARE(outside, std::size_t{0});
+
+    // Moving the new, smaller polygon again changes nothing outside its own projection.
+    const Frame mid = after;
+    window_->set_plane(o + glm::dvec3(0, 3, 0), p1 + glm::dvec3(0, 3, 0), p2 + glm::dvec3(0, 3, 0));
+    window_->render_all();
+    const Frame& moved = window_->bsr_frame();
+    glm::dvec2 plo(1e30), phi(-1e30);
+    for (const auto& c : {o, p1, p2, p1 + p2 - o, o + glm::dvec3(0, 3, 0), p1 + glm::dvec3(0, 3, 0),
+                          p2 + glm::dvec3(0, 3, 0), p1 + p2 - o + glm::dvec3(0, 3, 0)}) {
+      plo = glm::min(plo, project(c));
+      phi = glm::max(phi, project(c));
+    }
+    std::size_t changed2 = 0, outside2 = 0;
+    for (int y = 0; y < moved.height; ++y) {
+      for (int x = 0; x < moved.width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * moved.width + x;
+        if (std::memcmp(&mid.rgba[4 * i], &moved.rgba[4 * i], 4) == 0) continue;
+        ++changed2;
+        if (x + 0.5 < plo.x - 1 || x + 0.5 > phi.x + 1 || y + 0.5 < plo.y - 1 ||
+            y + 0.5 > phi.y + 1) {
+          ++outside2;
+        }
+      }
+    }
+    QVERIFY(changed2 > 10);
+    QCOMPARE(outside2, std::size_t{0});
+    QCOMPARE(runs(window_->bsr_stats(), Stage::Projection), runs(s0, Stage::Projection));
+  }
+
+  void opacityEditOnlyRecomposites() {
+    window_->render_all();
+    const Stats s0 = window_->bsr_stats();
+    table()->edit(0, SubstanceTable::kOpacity, "0.5");
+    QCOMPARE(table()->substances()[0].opacity, 0.5f);
+    window_->render_all();
+    const Stats& s1 = window_->bsr_stats();
+    QCOMPARE(runs(s1, Stage::Surfaces), runs(s0, Stage::Surfaces));
+    QCOMPARE(runs(s1, Stage::Projection), runs(s0, Stage::Projection));
+    QCOMPARE(runs(s1, Stage::Splatting), runs(s0, Stage::Splatting));
+    QCOMPARE(runs(s1, Stage::Shading), runs(s0, Stage::Shading));
+    QVERIFY(runs(s1, Stage::Compositing) > runs(s0, Stage::Compositing));
+    QCOMPARE(window_->bsr_renderer().substances()[0].opacity, 0.5f);
+  }
+
+  void oneEditAppliesToEverySelectedRow() {
+    SubstanceTable* t = table();
+    t->clearSelection();
+    for (int row : {1, 2, 3}) t->item(row, SubstanceTable::kAmbient)->setSelected(true);
+    t->edit(2, SubstanceTable::kAmbient, "0.3");
+    for (int row : {1, 2, 3}) {
+      QCOMPARE(window_->bsr_renderer().substances()[static_cast<std::size_t>(row)].ambient, 0.3f);
+    }
+    QVERIFY(window_->bsr_renderer().substances()[4].ambient != 0.3f);
+    t->clearSelection();
+  }
+
+  void badValueRefusedAndKept() {
+    SubstanceTable* t = table();
+    QSignalSpy refused(t, &SubstanceTable::editRefused);
+    const float before = window_->bsr_renderer().substances()[1].opacity;
+    t->edit(1, SubstanceTable::kOpacity, "2.5");
+    QCOMPARE(refused.count(), 1);
+    QCOMPARE(window_->bsr_renderer().substances()[1].opacity, before);
+    QCOMPARE(t->item(1, SubstanceTable::kOpacity)->text().toFloat(), before);
+    t->edit(1, SubstanceTable::kCharacter, "bumpy");
+    QCOMPARE(refused.count(), 2);
+  }
+
+  void hiddenViewDoesNoWork() {
+    window_->set_view_visible(MainWindow::kBsr, false);
+    const Stats s0 = window_->bsr_stats();
+    window_->set_plane(centre_ + glm::dvec3(-10, 5, -10), centre_ + glm::dvec3(10, 5, -10),
+                       centre_ + glm::dvec3(-10, 5, 10));
+    window_->render_all();
+    QCOMPARE(window_->bsr_stats().frames, s0.frames);
+    window_->set_view_visible(MainWindow::kBsr, true);
+    QVERIFY(window_->bsr_stats().frames > s0.frames);
+  }
+
+  void cleanupTestCase() { window_.reset(); }
+};
+
+}  // namespace bsr::gui
+
+QTEST_MAIN(bsr::gui::MainWindowTest)
+#include "main_window_test.moc"
