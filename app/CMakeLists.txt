@@ -8,10 +8,13 @@ add_library(bsr_gui STATIC
   src/gui/gui_app.cpp
   src/scene_options.cpp
   src/cli_values.cpp
+  src/session.cpp
 )
 set_target_properties(bsr_gui PROPERTIES AUTOMOC ON)
 target_include_directories(bsr_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+find_package(nlohmann_json REQUIRED)
 target_link_libraries(bsr_gui PUBLIC bsr_vtk_bridge bsr_core CLI11::CLI11 Qt5::Widgets Qt5::Concurrent
+                              nlohmann_json::nlohmann_json
                               ${VTK_LIBRARIES} PRIVATE bsr_warnings)
 vtk_module_autoinit(TARGETS bsr_gui MODULES ${VTK_LIBRARIES})
 

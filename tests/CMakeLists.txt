@@ -83,7 +83,7 @@ if(BSR_WITH_VTK)
   add_executable(bsr_render_tests core/test_main.cpp render/agreement_test.cpp
                                   render/depth_composite_test.cpp)
   target_link_libraries(bsr_render_tests PRIVATE bsr_vtk_bridge GTest::gtest bsr_warnings)
-  gtest_discover_tests(bsr_render_tests PROPERTIES LABELS "render;vtk" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(bsr_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
   # Each VTK method from the command line, and the captioned three-view comparison.
   foreach(method raycast-cpu raycast-gpu surface)
@@ -111,4 +111,13 @@ if(BSR_WITH_VTK)
   target_link_libraries(bsr_gui_tests PRIVATE bsr_gui Qt5::Test bsr_warnings)
   add_test(NAME app.gui_main_window COMMAND bsr_gui_tests)
   set_tests_properties(app.gui_main_window PROPERTIES LABELS "app;vtk")
+  add_test(NAME app.gui_screenshot COMMAND bsr-viewer --phantom-dims 90x110x100 --spacing 2,2,2
+           --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png)
+  set_tests_properties(app.gui_screenshot PROPERTIES LABELS "app;render"
+                       PASS_REGULAR_EXPRESSION "wrote .*gui_screenshot.png")
+  # A file that is not JSON: one line naming it, no window left waiting.
+  add_test(NAME app.gui_rejects_bad_session COMMAND bsr-viewer --session ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt
+           --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+  set_tests_properties(app.gui_rejects_bad_session PROPERTIES LABELS app
+                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt: not a valid session")
 endif()

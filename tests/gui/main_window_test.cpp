@@ -2,6 +2,9 @@
 // moving the plane widget recomposites only (no projection), and only inside the polygon's
 // projection; an opacity edit in the substances table recomposites only; several selected
 // rows take one edit; a bad value is refused and leaves the substance as it was.
+#include <vtkCamera.h>
+#include <QDir>
+#include <QFile>
 #include <QSignalSpy>
 #include <QtTest/QtTest>
 
@@ -9,9 +12,11 @@
 #include <cstring>
 #include <memory>
 
+#include "bsr/error.hpp"
 #include "bsr/phantom.hpp"
 #include "gui/main_window.hpp"
 #include "gui/substance_table.hpp"
+#include "session.hpp"
 
 namespace bsr::gui {
 
@@ -172,6 +177,99 @@ class MainWindowTest : public QObject {
     QCOMPARE(window_->bsr_stats().frames, s0.frames);
     window_->set_view_visible(MainWindow::kBsr, true);
     QVERIFY(window_->bsr_stats().frames > s0.frames);
+  }
+
+  void sessionRoundTripsEveryProperty() {
+    Substance s = window_->bsr_renderer().substances()[2];
+    s.colour = {0.1f, 0.2f, 0.3f};
+    s.character = SurfaceCharacter::Smooth;
+    s.visible = false;
+    s.permeable = false;
+    s.opacity = 0.25f;
+    s.ambient = 0.05f;
+    s.diffuse = 0.6f;
+    s.specular = 0.4f;
+    s.specular_exponent = 33.0f;
+    s.center = 0.3f;
+    s.window = 0.2f;
+    window_->set_substance(2, s);
+    window_->camera()->Azimuth(17.0);
+    window_->camera()->Elevation(-8.0);
+    window_->camera()->SetParallelScale(window_->camera()->GetParallelScale() * 0.8);
+    window_->set_plane(centre_ + glm::dvec3(-30, 4, -30), centre_ + glm::dvec3(30, 4, -30),
+                       centre_ + glm::dvec3(-30, 4, 30));
+    window_->set_view_visible(MainWindow::kSurface, false);
+    const app::Session saved = window_->session();
+    const QString path = QDir::temp().filePath("bsr_gui_test_session.json");
+    app::save_session(saved, path.toStdString());
+    const app::Session loaded = app::load_session(path.toStdString());
+
+    QCOMPARE(loaded.substances.size(), saved.substances.size());
+    for (std::size_t i = 0; i < saved.substances.size(); ++i) {
+      const Substance& a = saved.substances[i];
+      const Substance& b = loaded.substances[i];
+      QCOMPARE(b.name, a.name);
+      QCOMPARE(b.label, a.label);
+      QVERIFY(glm::all(glm::equal(b.colour, a.colour)));
+      QVERIFY(b.character == a.character);
+      QCOMPARE(b.visible, a.visible);
+      QCOMPARE(b.permeable, a.permeable);
+      QCOMPARE(b.opacity, a.opacity);
+      QCOMPARE(b.ambient, a.ambient);
+      QCOMPARE(b.diffuse, a.diffuse);
+      QCOMPARE(b.specular, a.specular);
+      QCOMPARE(b.specular_exponent, a.specular_exponent);
+      QCOMPARE(b.center, a.center);
+      QCOMPARE(b.window, a.window);
+    }
+    QVERIFY(loaded.camera_position == saved.camera_position);
+    QVERIFY(loaded.camera_focal_point == saved.camera_focal_point);
+    QVERIFY(loaded.camera_view_up == saved.camera_view_up);
+    QCOMPARE(loaded.camera_parallel_scale, saved.camera_parallel_scale);
+    QVERIFY(loaded.plane_origin == saved.plane_origin);
+    QVERIFY(loaded.plane_point1 == saved.plane_point1);
+    QVERIFY(loaded.plane_point2 == saved.plane_point2);
+    QCOMPARE(loaded.clip_enabled, saved.clip_enabled);
+    QVERIFY(loaded.views_visible == saved.views_visible);
+    QCOMPARE(loaded.scene.phantom_dims, saved.scene.phantom_dims);
+
+    // A second window on the same scene takes the session and gives the same one back.
+    SceneInput input;
+    const std::int64_t dims[3] = {90, 110, 100};
+    phantom::Scene scene = phantom::make_head_scene(dims, glm::dvec3(2.0));
+    input.volume = scene.volume;
+    input.substances = scene.substances;
+    MainWindow other(std::move(input));
+    other.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&other));
+    other.apply_session(loaded);
+    const app::Session again = other.session();
+    QCOMPARE(again.substances[2].opacity, 0.25f);
+    QVERIFY(again.substances[2].character == SurfaceCharacter::Smooth);
+    QVERIFY(again.camera_position == saved.camera_position);
+    QVERIFY(again.plane_point2 == saved.plane_point2);
+    QVERIFY(again.views_visible == saved.views_visible);
+    QVERIFY(!other.view_visible(MainWindow::kSurface));
+    window_->set_view_visible(MainWindow::kSurface, true);
+    QFile::remove(path);
+  }
+
+  void truncatedSessionRefused() {
+    const QString path = QDir::temp().filePath("bsr_gui_test_truncated.json");
+    app::save_session(window_->session(), path.toStdString());
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::ReadWrite));
+    const qint64 size = f.size();
+    QVERIFY(f.resize(size / 2));
+    f.close();
+    try {
+      app::load_session(path.toStdString());
+      QFAIL("a session cut in half was loaded");
+    } catch (const Error& e) {
+      const QString msg = e.what();
+      QVERIFY2(msg.contains(path) && msg.contains("truncated"), e.what());
+    }
+    QFile::remove(path);
   }
 
   void cleanupTestCase() { window_.reset(); }

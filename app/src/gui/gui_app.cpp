@@ -11,9 +11,11 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "bsr/error.hpp"
 #include "main_window.hpp"
+#include "session.hpp"
 
 namespace bsr::gui {
 
@@ -21,6 +23,8 @@ void add_gui_options(CLI::App& app, GuiOptions& o) {
   app::add_scene_options(&app, o.scene);
   app.add_option("--raycast", o.raycast, "The ray cast view: raycast-cpu or raycast-gpu")
       ->capture_default_str();
+  app.add_option("--session", o.session,
+                 "Reopen a saved session (files, substances, camera, plane)");
   app.add_option("--screenshot", o.screenshot,
                  "Open the window, render once, save the visible views to this PNG, exit");
 }
@@ -33,64 +37,119 @@ struct Loaded {
   std::string error;
 };
 
+std::string describe(const app::SceneOptions& o) {
+  if (o.phantom) return "the phantom";
+  return o.files.empty() ? o.intensity : o.files[0];
+}
+
+// Owns the window and replaces it when the user opens something else, only once that has
+// loaded: a failed load leaves the current window as it was.
+class Controller {
+ public:
+  Controller(QApplication& qt, vtk::VtkMethod raycast, bool interactive)
+      : qt_(qt), raycast_(raycast), interactive_(interactive) {}
+
+  MainWindow* window() const { return window_.get(); }
+
+  // Loads on a worker thread behind a progress dialog (the event loop keeps running, so the
+  // window never freezes; Cancel abandons the load). Returns the error, empty on success.
+  std::string open(const app::SceneOptions& scene, const std::optional<app::Session>& session) {
+    QProgressDialog progress(QString::fromStdString("Loading " + describe(scene) + " ..."),
+                             "Cancel", 0, 0, window_.get());
+    progress.setWindowModality(Qt::WindowModal);
+    progress.setMinimumDuration(300);
+    QFutureWatcher<Loaded> watcher;
+    watcher.setFuture(QtConcurrent::run([scene] {
+      Loaded l;
+      try {
+        l.scene = app::load_app_scene("bsr-viewer", scene);
+      } catch (const std::exception& e) {
+        l.error = e.what();
+      }
+      return l;
+    }));
+    while (!watcher.isFinished()) {
+      qt_.processEvents(QEventLoop::WaitForMoreEvents, 50);
+      if (progress.wasCanceled()) {
+        watcher.waitForFinished();  // the readers cannot be interrupted; the result is dropped
+        return "loading " + describe(scene) + " cancelled";
+      }
+    }
+    progress.reset();
+    Loaded loaded = watcher.result();
+    if (!loaded.scene) return fail(loaded.error);
+    SceneInput input;
+    input.volume = loaded.scene->volume;
+    input.substances = loaded.scene->substances;
+    input.title = loaded.scene->what;
+    input.raycast = raycast_;
+    input.source = scene;
+    try {
+      auto next = std::make_unique<MainWindow>(std::move(input));
+      if (session) next->apply_session(*session);
+      QObject::connect(next.get(), &MainWindow::openRequested, next.get(),
+                       [this](const app::SceneOptions& o) {
+                         QTimer::singleShot(0, [this, o] { open(o, std::nullopt); });
+                       });
+      QObject::connect(next.get(), &MainWindow::sessionOpenRequested, next.get(),
+                       [this](const QString& path) {
+                         QTimer::singleShot(0, [this, path] { open_session(path.toStdString()); });
+                       });
+      if (window_) next->resize(window_->size());
+      window_ = std::move(next);
+      window_->show();
+      window_->render_all();
+    } catch (const std::exception& e) {
+      return fail(e.what());
+    }
+    return {};
+  }
+
+  std::string open_session(const std::string& path) {
+    app::Session s;
+    try {
+      s = app::load_session(path);
+    } catch (const std::exception& e) {
+      return fail(e.what());
+    }
+    return open(s.scene, s);
+  }
+
+ private:
+  std::string fail(const std::string& error) {
+    if (interactive_)
+      QMessageBox::critical(window_.get(), "bsr-viewer", QString::fromStdString(error));
+    std::fprintf(stderr, "bsr-viewer: %s\n", error.c_str());
+    return error;
+  }
+
+  QApplication& qt_;
+  vtk::VtkMethod raycast_;
+  bool interactive_;
+  std::unique_ptr<MainWindow> window_;
+};
+
 }  // namespace
 
 int run_gui(const GuiOptions& o, int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication qt(argc, argv);
-  app::SceneOptions scene_options = o.scene;
-  if (scene_options.files.empty() && scene_options.intensity.empty()) scene_options.phantom = true;
+  app::SceneOptions scene = o.scene;
+  if (scene.files.empty() && scene.intensity.empty()) scene.phantom = true;
   const vtk::VtkMethod raycast = vtk::parse_vtk_method(o.raycast);
-  if (raycast == vtk::VtkMethod::Surface)
+  if (raycast == vtk::VtkMethod::Surface) {
     throw Error("--raycast must be raycast-cpu or raycast-gpu");
-
-  // Loading (reading or rasterising, surface determination) runs on a worker thread; the
-  // dialog keeps the event loop, so the window never freezes, and Cancel abandons the load.
-  QProgressDialog progress(
-      "Loading " +
-          QString::fromStdString(scene_options.phantom         ? "the phantom"
-                                 : scene_options.files.empty() ? scene_options.intensity
-                                                               : scene_options.files[0]) +
-          " ...",
-      "Cancel", 0, 0);
-  progress.setMinimumDuration(300);
-  QFutureWatcher<Loaded> watcher;
-  QObject::connect(&watcher, &QFutureWatcher<Loaded>::finished, &progress, &QProgressDialog::reset);
-  watcher.setFuture(QtConcurrent::run([scene_options] {
-    Loaded l;
-    try {
-      l.scene = app::load_app_scene("bsr-viewer", scene_options);
-    } catch (const std::exception& e) {
-      l.error = e.what();
-    }
-    return l;
-  }));
-  while (!watcher.isFinished()) {
-    qt.processEvents(QEventLoop::WaitForMoreEvents, 50);
-    if (progress.wasCanceled()) {
-      std::fprintf(stderr, "bsr-viewer: loading cancelled\n");
-      watcher.waitForFinished();  // the readers cannot be interrupted; their result is dropped
-      return 1;
-    }
   }
-  Loaded loaded = watcher.result();
-  if (!loaded.scene) {
-    if (o.screenshot.empty())
-      QMessageBox::critical(nullptr, "bsr-viewer", QString::fromStdString(loaded.error));
-    throw Error(loaded.error);
-  }
-  SceneInput input;
-  input.volume = loaded.scene->volume;
-  input.substances = loaded.scene->substances;
-  input.title = loaded.scene->what;
-  input.raycast = raycast;
-  MainWindow window(std::move(input));
-  window.show();
+  Controller controller(qt, raycast, o.screenshot.empty());
+  const std::string error =
+      o.session.empty() ? controller.open(scene, std::nullopt) : controller.open_session(o.session);
+  if (!error.empty()) return 1;
+  MainWindow* window = controller.window();
   if (!o.screenshot.empty()) {
     int status = 0;
-    QTimer::singleShot(0, &window, [&] {
+    QTimer::singleShot(0, window, [&] {
       try {
-        window.save_screenshot(o.screenshot);
+        controller.window()->save_screenshot(o.screenshot);
         std::printf("wrote %s\n", o.screenshot.c_str());
       } catch (const std::exception& e) {
         std::fprintf(stderr, "bsr-viewer: %s\n", e.what());
@@ -98,9 +157,9 @@ int run_gui(const GuiOptions& o, int argc, char** argv) {
       }
       qt.exit(status);
     });
-    return qt.exec();
+    qt.exec();
+    return status;
   }
-  window.render_all();
   return qt.exec();
 }
 

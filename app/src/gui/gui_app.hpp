@@ -12,6 +12,7 @@ namespace bsr::gui {
 struct GuiOptions {
   app::SceneOptions scene;
   std::string raycast = "raycast-cpu";
+  std::string session;     // reopen a saved session
   std::string screenshot;  // render once, save all views there, exit
 };
 

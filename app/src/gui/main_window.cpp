@@ -5,9 +5,14 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFileDialog>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTimer>
@@ -28,6 +33,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 
 #include "bsr/error.hpp"
 #include "bsr_vtk/camera_sync.hpp"
@@ -97,7 +103,92 @@ MainWindow::MainWindow(SceneInput input, QWidget* parent)
   const glm::dvec3 c = input_.volume->center_world();
   const double r = input_.volume->bounding_radius_mm();
   set_plane(c + glm::dvec3(-r, 0, -r), c + glm::dvec3(r, 0, -r), c + glm::dvec3(-r, 0, r));
+  setAcceptDrops(true);
   resize(1500, 900);
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  if (event->mimeData()->hasUrls()) event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  const auto urls = event->mimeData()->urls();
+  if (urls.isEmpty() || !urls[0].isLocalFile()) return;
+  const QString f = urls[0].toLocalFile();
+  if (f.endsWith(".json")) {
+    emit sessionOpenRequested(f);
+    return;
+  }
+  app::SceneOptions o;
+  o.files = {f.toStdString()};
+  emit openRequested(o);
+}
+
+app::Session MainWindow::session() const {
+  app::Session s;
+  s.scene = input_.source;
+  // Absolute paths, so the session opens from any working folder.
+  for (auto& f : s.scene.files) f = std::filesystem::absolute(f).string();
+  if (!s.scene.intensity.empty()) {
+    s.scene.intensity = std::filesystem::absolute(s.scene.intensity).string();
+  }
+  if (!s.scene.colours.empty())
+    s.scene.colours = std::filesystem::absolute(s.scene.colours).string();
+  s.substances = bsr_->substances();
+  double p[3], f[3], u[3];
+  camera_->GetPosition(p);
+  camera_->GetFocalPoint(f);
+  camera_->GetViewUp(u);
+  s.camera_position = {p[0], p[1], p[2]};
+  s.camera_focal_point = {f[0], f[1], f[2]};
+  s.camera_view_up = {u[0], u[1], u[2]};
+  s.camera_parallel_scale = camera_->GetParallelScale();
+  double o[3], p1[3], p2[3];
+  planes_[0]->GetOrigin(o);
+  planes_[0]->GetPoint1(p1);
+  planes_[0]->GetPoint2(p2);
+  s.plane_origin = {o[0], o[1], o[2]};
+  s.plane_point1 = {p1[0], p1[1], p1[2]};
+  s.plane_point2 = {p2[0], p2[1], p2[2]};
+  s.clip_enabled = clip_enabled_;
+  for (int i = 0; i < kViewCount; ++i)
+    s.views_visible[static_cast<std::size_t>(i)] = view_visible(i);
+  return s;
+}
+
+void MainWindow::apply_session(const app::Session& s) {
+  const auto& current = bsr_->substances();
+  if (s.substances.size() != current.size()) {
+    throw Error("session has " + std::to_string(s.substances.size()) + " substances, the scene " +
+                std::to_string(current.size()));
+  }
+  for (std::size_t i = 0; i < current.size(); ++i) {
+    if (s.substances[i].label != current[i].label) {
+      throw Error("session substance " + std::to_string(i) + " has label " +
+                  std::to_string(s.substances[i].label) + ", the scene's has " +
+                  std::to_string(current[i].label));
+    }
+  }
+  for (std::size_t i = 0; i < current.size(); ++i) {
+    bsr_->set_substance(i, s.substances[i]);
+    raycast_->set_substance(i, s.substances[i]);
+    surface_->set_substance(i, s.substances[i]);
+  }
+  table_->set_substances(s.substances);
+  camera_->SetPosition(s.camera_position.x, s.camera_position.y, s.camera_position.z);
+  camera_->SetFocalPoint(s.camera_focal_point.x, s.camera_focal_point.y, s.camera_focal_point.z);
+  camera_->SetViewUp(s.camera_view_up.x, s.camera_view_up.y, s.camera_view_up.z);
+  camera_->SetParallelScale(s.camera_parallel_scale);
+  clip_enabled_ = s.clip_enabled;
+  set_plane(s.plane_origin, s.plane_point1, s.plane_point2);
+  for (int i = 0; i < kViewCount; ++i) {
+    panes_[i]->setVisible(s.views_visible[static_cast<std::size_t>(i)]);
+  }
+  if (widgets_enabled_) {
+    for (auto& p : planes_) p->SetEnabled(clip_enabled_ ? 1 : 0);
+  }
+  apply_clip();
+  render_all();
 }
 
 MainWindow::~MainWindow() {
@@ -193,6 +284,60 @@ void MainWindow::build_views() {
 
 void MainWindow::build_menus() {
   QMenu* file = menuBar()->addMenu("&File");
+  QAction* open = file->addAction("&Open label map...");
+  open->setShortcut(QKeySequence::Open);
+  connect(open, &QAction::triggered, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(
+        this, "Open a label map", QString(),
+        "Volumes (*.nrrd *.nhdr *.seg.nrrd *.vtk *.vti *.mha *.mhd *.nii *.nii.gz);;All files (*)");
+    if (f.isEmpty()) return;
+    app::SceneOptions o;
+    o.files = {f.toStdString()};
+    emit openRequested(o);
+  });
+  QAction* open_intensity = file->addAction("Open &intensity image (substances by threshold)...");
+  connect(open_intensity, &QAction::triggered, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(
+        this, "Open an intensity image", QString(),
+        "Volumes (*.nrrd *.nhdr *.vtk *.vti *.mha *.mhd *.nii *.nii.gz);;All files (*)");
+    if (f.isEmpty()) return;
+    app::SceneOptions o;
+    o.intensity = f.toStdString();
+    emit openRequested(o);
+  });
+  file->addSeparator();
+  QAction* load = file->addAction("Open &session...");
+  connect(load, &QAction::triggered, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, "Open a session", QString(),
+                                                   "Sessions (*.json);;All files (*)");
+    if (!f.isEmpty()) emit sessionOpenRequested(f);
+  });
+  QAction* save = file->addAction("&Save session...");
+  save->setShortcut(QKeySequence::Save);
+  connect(save, &QAction::triggered, this, [this] {
+    const QString f =
+        QFileDialog::getSaveFileName(this, "Save the session", "session.json", "Sessions (*.json)");
+    if (f.isEmpty()) return;
+    try {
+      app::save_session(session(), f.toStdString());
+      statusBar()->showMessage("saved " + f, 5000);
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, "bsr-viewer", e.what());
+    }
+  });
+  QAction* shot = file->addAction("Screens&hot of the views...");
+  connect(shot, &QAction::triggered, this, [this] {
+    const QString f =
+        QFileDialog::getSaveFileName(this, "Save a screenshot", "views.png", "PNG images (*.png)");
+    if (f.isEmpty()) return;
+    try {
+      save_screenshot(f.toStdString());
+      statusBar()->showMessage("saved " + f, 5000);
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, "bsr-viewer", e.what());
+    }
+  });
+  file->addSeparator();
   QAction* quit = file->addAction("&Quit");
   quit->setShortcut(QKeySequence::Quit);
   connect(quit, &QAction::triggered, this, [this] { close(); });

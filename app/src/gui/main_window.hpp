@@ -15,6 +15,7 @@
 #include "bsr/renderer.hpp"
 #include "bsr/stats.hpp"
 #include "bsr_vtk/vtk_view.hpp"
+#include "session.hpp"
 
 class QLabel;
 class QVTKOpenGLNativeWidget;
@@ -35,6 +36,7 @@ struct SceneInput {
   std::vector<Substance> substances;
   std::string title;  // "phantom" or the file
   vtk::VtkMethod raycast = vtk::VtkMethod::RaycastCpu;
+  app::SceneOptions source;  // what was loaded, for sessions
 };
 
 // The three views side by side on one camera (BSR, a VTK ray cast, VTK surfaces), each with
@@ -66,6 +68,20 @@ class MainWindow : public QMainWindow {
   vtkCamera* camera() const;
   // The visible views side by side, captioned with their frame times, written atomically.
   void save_screenshot(const std::string& path);
+  // The window's state as a session, and back. apply_session throws bsr::Error (naming what
+  // differs) if the session's substances are not this scene's.
+  app::Session session() const;
+  void apply_session(const app::Session& session);
+
+ signals:
+  // File > Open, drag and drop: the controller loads off the GUI thread and replaces this
+  // window only once the load succeeded.
+  void openRequested(const bsr::app::SceneOptions& scene);
+  void sessionOpenRequested(const QString& path);
+
+ protected:
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
 
  private:
   void showEvent(QShowEvent* event) override;

@@ -143,6 +143,11 @@ bool SubstanceTable::apply(Substance& s, Column column, const QString& text,
   return true;
 }
 
+void SubstanceTable::set_substances(const std::vector<Substance>& substances) {
+  substances_ = substances;
+  for (int r = 0; r < rowCount() && r < static_cast<int>(substances_.size()); ++r) fill_row(r);
+}
+
 void SubstanceTable::edit(int row, Column column, const QString& text) {
   item(row, column)->setText(text);  // itemChanged applies it
 }

@@ -36,6 +36,8 @@ class SubstanceTable : public QTableWidget {
                  QWidget* parent = nullptr);
 
   const std::vector<Substance>& substances() const { return substances_; }
+  // Replaces every row's values (a loaded session); emits nothing.
+  void set_substances(const std::vector<Substance>& substances);
   // Sets one cell's text as a user would, then applies it (tests drive the table this way).
   void edit(int row, Column column, const QString& text);
 

@@ -1,0 +1,35 @@
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "bsr/substance.hpp"
+#include "scene_options.hpp"
+
+namespace bsr::app {
+
+// Everything a user would lose by closing the window: what was opened, every substance's
+// Table 1 properties, the camera, the plane widget, which views show.
+struct Session {
+  static constexpr int kVersion = 1;
+  SceneOptions scene;  // files (or the phantom and its grid)
+  std::vector<Substance> substances;
+  glm::dvec3 camera_position{0.0}, camera_focal_point{0.0}, camera_view_up{0.0, 0.0, 1.0};
+  double camera_parallel_scale = 1.0;
+  glm::dvec3 plane_origin{0.0}, plane_point1{1.0, 0.0, 0.0}, plane_point2{0.0, 0.0, 1.0};
+  bool clip_enabled = true;
+  std::array<bool, 3> views_visible{true, true, true};  // BSR, ray cast, surfaces
+};
+
+// JSON, written atomically: a temporary file in the same folder, flushed, then renamed over
+// the target, so a crash never leaves half a session. Throws bsr::Error naming the file.
+void save_session(const Session& session, const std::string& path);
+
+// Throws bsr::Error naming the file and the first thing wrong: not JSON (a file cut short
+// says so), another version, a missing or mistyped field, a substance that does not validate,
+// a non-finite camera or plane.
+Session load_session(const std::string& path);
+
+}  // namespace bsr::app
