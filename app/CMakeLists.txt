@@ -9,9 +9,12 @@ add_library(bsr_gui STATIC
   src/scene_options.cpp
   src/cli_values.cpp
   src/session.cpp
+  src/preset.cpp
+  src/atomic_file.cpp
 )
 set_target_properties(bsr_gui PROPERTIES AUTOMOC ON)
 target_include_directories(bsr_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(bsr_gui PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(bsr_gui PUBLIC bsr_vtk_bridge bsr_core CLI11::CLI11 Qt5::Widgets Qt5::Concurrent
                               nlohmann_json::nlohmann_json

@@ -81,7 +81,7 @@ endif()
 if(BSR_WITH_VTK)
   # Layer `render`: VTK's views beside BSR, under an X display (xvfb-run in ./test.sh).
   add_executable(bsr_render_tests core/test_main.cpp render/agreement_test.cpp
-                                  render/depth_composite_test.cpp)
+                                  render/depth_composite_test.cpp render/many_labels_test.cpp)
   target_link_libraries(bsr_render_tests PRIVATE bsr_vtk_bridge GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
@@ -120,4 +120,12 @@ if(BSR_WITH_VTK)
            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
   set_tests_properties(app.gui_rejects_bad_session PROPERTIES LABELS app
                        PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt: not a valid session")
+endif()
+
+if(BSR_WITH_VTK)
+  # Layer `app`: the application's own code without a window (presets).
+  add_executable(bsr_app_tests core/test_main.cpp app/preset_test.cpp)
+  target_compile_definitions(bsr_app_tests PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
+  target_link_libraries(bsr_app_tests PRIVATE bsr_gui GTest::gtest bsr_warnings)
+  gtest_discover_tests(bsr_app_tests PROPERTIES LABELS app DISCOVERY_TIMEOUT 60)
 endif()

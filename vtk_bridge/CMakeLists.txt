@@ -15,6 +15,7 @@ add_library(bsr_vtk_bridge
   src/vtk_view.cpp
   src/side_by_side.cpp
   src/camera_sync.cpp
+  src/plane_slice.cpp
   vtkext/vtkBSRImageActor.cxx
 )
 add_library(bsr::vtk_bridge ALIAS bsr_vtk_bridge)

@@ -1,7 +1,5 @@
 #include "session.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,68 +7,17 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "atomic_file.hpp"
 #include "bsr/error.hpp"
+#include "json_reader.hpp"
 
 namespace bsr::app {
 
 namespace {
 
 using nlohmann::json;
-namespace fs = std::filesystem;
 
 json vec(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
-
-const char* character_name(SurfaceCharacter c) { return to_string(c); }
-
-SurfaceCharacter character_from(const std::string& path, const std::string& s) {
-  for (auto c : {SurfaceCharacter::Rough, SurfaceCharacter::Normal, SurfaceCharacter::Smooth}) {
-    if (s == to_string(c)) return c;
-  }
-  throw Error(path + ": surface character '" + s + "' is not rough, normal or smooth");
-}
-
-// Reading with the field's name in every error.
-struct Reader {
-  const std::string& path;
-
-  const json& at(const json& j, const char* key, const std::string& where) const {
-    if (!j.is_object() || !j.contains(key)) {
-      throw Error(path + ": " + where + " has no '" + key + "'");
-    }
-    return j.at(key);
-  }
-  double number(const json& j, const char* key, const std::string& where) const {
-    const json& v = at(j, key, where);
-    if (!v.is_number()) throw Error(path + ": " + where + "." + key + " is not a number");
-    const double x = v.get<double>();
-    if (!std::isfinite(x)) throw Error(path + ": " + where + "." + key + " is not finite");
-    return x;
-  }
-  bool boolean(const json& j, const char* key, const std::string& where) const {
-    const json& v = at(j, key, where);
-    if (!v.is_boolean()) throw Error(path + ": " + where + "." + key + " is not true or false");
-    return v.get<bool>();
-  }
-  std::string string(const json& j, const char* key, const std::string& where) const {
-    const json& v = at(j, key, where);
-    if (!v.is_string()) throw Error(path + ": " + where + "." + key + " is not a string");
-    return v.get<std::string>();
-  }
-  glm::dvec3 vec3(const json& j, const char* key, const std::string& where) const {
-    const json& v = at(j, key, where);
-    if (!v.is_array() || v.size() != 3) {
-      throw Error(path + ": " + where + "." + key + " is not three numbers");
-    }
-    glm::dvec3 out;
-    for (int i = 0; i < 3; ++i) {
-      if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) {
-        throw Error(path + ": " + where + "." + key + " is not three finite numbers");
-      }
-      out[i] = v[i].get<double>();
-    }
-    return out;
-  }
-};
 
 }  // namespace
 
@@ -92,7 +39,7 @@ void save_session(const Session& s, const std::string& path) {
     subs.push_back({{"name", x.name},
                     {"label", x.label},
                     {"colour", {x.colour.r, x.colour.g, x.colour.b}},
-                    {"character", character_name(x.character)},
+                    {"character", to_string(x.character)},
                     {"visible", x.visible},
                     {"permeable", x.permeable},
                     {"opacity", x.opacity},
@@ -116,45 +63,23 @@ void save_session(const Session& s, const std::string& path) {
                 {"raycast", s.views_visible[1]},
                 {"surface", s.views_visible[2]}};
 
-  const fs::path target(path);
-  const fs::path tmp =
-      target.parent_path() / (target.filename().string() + ".tmp." + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot write the session (" + tmp.string() + ")");
-    out << j.dump(2) << "\n";
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw Error(path + ": writing the session failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error(path + ": cannot replace the session file: " + ec.message());
-  }
+  write_file_atomically(path, j.dump(2) + "\n");
 }
 
 Session load_session(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the session file");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = read_file(path, "session file");
   json j;
   try {
-    j = json::parse(text.str());
+    j = json::parse(text);
   } catch (const json::parse_error& e) {
     // nlohmann's message names the byte; a file cut short fails at its end.
-    const bool at_end = e.byte >= text.str().size();
+    const bool at_end = e.byte >= text.size();
     throw Error(path + ": not a valid session (" +
                 (at_end ? std::string("the file ends early: truncated?")
                         : "bad JSON at byte " + std::to_string(e.byte)) +
                 ")");
   }
-  const Reader r{path};
+  const detail::JsonReader r{path};
   if (!j.is_object() || !j.contains("bsr_viewer_session")) {
     throw Error(path + ": not a bsr-viewer session (no 'bsr_viewer_session' version)");
   }
@@ -194,7 +119,7 @@ Session load_session(const std::string& path) {
     sub.label = static_cast<std::uint16_t>(label);
     const glm::dvec3 c = r.vec3(x, "colour", where);
     sub.colour = glm::vec3(c);
-    sub.character = character_from(path, r.string(x, "character", where));
+    sub.character = detail::character_from(path, r.string(x, "character", where));
     sub.visible = r.boolean(x, "visible", where);
     sub.permeable = r.boolean(x, "permeable", where);
     sub.opacity = static_cast<float>(r.number(x, "opacity", where));

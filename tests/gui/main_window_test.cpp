@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <set>
 
 #include "bsr/error.hpp"
 #include "bsr/phantom.hpp"
@@ -270,6 +271,53 @@ class MainWindowTest : public QObject {
       QVERIFY2(msg.contains(path) && msg.contains("truncated"), e.what());
     }
     QFile::remove(path);
+  }
+
+  void pointingAtAPixelNamesWhatIsThere() {
+    window_->render_all();
+    const Frame& f = window_->bsr_frame();
+    // The frame's centre shows a substance; its description names it and its voxel.
+    const int x = f.width / 2, y = f.height / 2;
+    const std::size_t i = static_cast<std::size_t>(y) * f.width + x;
+    QVERIFY(f.substance[i] >= 0);
+    const QString text = window_->describe_pixel(x, y);
+    const Substance& s =
+        window_->bsr_renderer().substances()[static_cast<std::size_t>(f.substance[i])];
+    QVERIFY2(text.startsWith(QString::fromStdString(s.name)), qPrintable(text));
+    QVERIFY2(text.contains("voxel") && text.contains("mm (LPS)") && text.contains("intensity"),
+             qPrintable(text));
+    // The voxel named is the one BSR's voxel-index buffer holds.
+    const Volume& v = window_->bsr_renderer().volume();
+    const std::int64_t vox = f.voxel[i];
+    QVERIFY(text.contains(QString("voxel %1 %2 %3")
+                              .arg(vox % v.dims[0])
+                              .arg((vox / v.dims[0]) % v.dims[1])
+                              .arg(vox / (v.dims[0] * v.dims[1]))));
+    QVERIFY(window_->describe_pixel(0, 0).isEmpty());  // the corner is background
+  }
+
+  void slicePanelShowsTheCutWithOutlines() {
+    window_->set_plane(centre_ + glm::dvec3(-radius_, 0, -radius_),
+                       centre_ + glm::dvec3(radius_, 0, -radius_),
+                       centre_ + glm::dvec3(-radius_, 0, radius_));
+    const Frame& s = window_->slice();
+    QVERIFY(s.width > 50 && s.height > 50);
+    std::set<std::int32_t> seen(s.substance.begin(), s.substance.end());
+    seen.erase(Frame::kNoSubstance);
+    QVERIFY2(seen.size() >= 4, "a coronal cut through the head crosses skin, skull, csf, brain");
+    // Outline pixels carry their substance's colour exactly.
+    std::size_t outlined = 0;
+    for (std::size_t i = 0; i < s.pixel_count(); ++i) {
+      if (s.substance[i] < 0) continue;
+      const glm::vec3 c =
+          window_->bsr_renderer().substances()[static_cast<std::size_t>(s.substance[i])].colour;
+      outlined += std::abs(s.rgba[4 * i] - std::lround(255.0f * c.r)) <= 1 &&
+                          std::abs(s.rgba[4 * i + 1] - std::lround(255.0f * c.g)) <= 1 &&
+                          std::abs(s.rgba[4 * i + 2] - std::lround(255.0f * c.b)) <= 1
+                      ? 1
+                      : 0;
+    }
+    QVERIFY(outlined > 100);
   }
 
   void cleanupTestCase() { window_.reset(); }

@@ -12,6 +12,7 @@
 #include <vtkFixedPointVolumeRayCastMapper.h>
 #include <vtkFloatArray.h>
 #include <vtkGPUVolumeRayCastMapper.h>
+#include <vtkImageConstantPad.h>
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
 #include <vtkPiecewiseFunction.h>
@@ -50,10 +51,10 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// Identity colours: index + 1 in base 6, one digit per channel, levels 51 apart, so rounding
-// and blending of a few levels never turns one substance into another.
-constexpr int kLevels = 6;
-constexpr int kStep = 51;
+// Identity colours: index + 1 in base 16, one digit per channel (4095 substances), levels 17
+// apart, so a rounding error of up to 8 levels never turns one substance into another.
+constexpr int kLevels = 16;
+constexpr int kStep = 17;
 
 // Collects the first VTK error or warning a pipeline reports (they are events, not
 // exceptions, and a failed render otherwise looks like a black frame).
@@ -365,7 +366,22 @@ struct VtkView::Impl {
     prop = vtkSmartPointer<vtkVolume>::New();
     prop->SetMapper(volume_mapper);
     prop->SetProperty(property);
-    prop->SetUserMatrix(matrix);
+    if (options.method == VtkMethod::RaycastCpu && !options.linear_interpolation) {
+      // vtkFixedPointVolumeRayCastMapper's nearest sampling takes the voxel whose cell
+      // [i, i+1) holds the sample (it floors), not the nearest voxel centre; moving the grid
+      // half a voxel back puts each voxel's value over its own box, as BSR and the GPU
+      // mapper have it (measured on 4-voxel tiles: 70 % of pixels agreed with BSR before).
+      auto shifted = vtkSmartPointer<vtkMatrix4x4>::New();
+      shifted->DeepCopy(matrix);
+      for (int r = 0; r < 3; ++r) {
+        double t = shifted->GetElement(r, 3);
+        for (int c = 0; c < 3; ++c) t -= 0.5 * v.direction[c][r] * v.spacing[c];
+        shifted->SetElement(r, 3, t);
+      }
+      prop->SetUserMatrix(shifted);
+    } else {
+      prop->SetUserMatrix(matrix);
+    }
     renderer->AddVolume(prop);
     update_transfer_functions();
   }
@@ -448,18 +464,25 @@ struct VtkView::Impl {
       auto voi = vtkSmartPointer<vtkExtractVOI>::New();
       voi->SetInputData(image);
       voi->SetVOI(extent);
+      // A substance touching the grid's faces must be closed there too (BSR treats outside
+      // the grid as background): pad the box with one layer of background all round.
+      auto pad = vtkSmartPointer<vtkImageConstantPad>::New();
+      pad->SetInputConnection(voi->GetOutputPort());
+      pad->SetConstant(0.0);
+      pad->SetOutputWholeExtent(extent[0] - 1, extent[1] + 1, extent[2] - 1, extent[3] + 1,
+                                extent[4] - 1, extent[5] + 1);
       vtkSmartPointer<vtkPolyDataAlgorithm> contour;
       if (options.marching_cubes) {
         auto mc = vtkSmartPointer<vtkDiscreteMarchingCubes>::New();
         mc->SetValue(0, substances[s].label);
         mc->ComputeNormalsOff();
-        mc->SetInputConnection(voi->GetOutputPort());
+        mc->SetInputConnection(pad->GetOutputPort());
         contour = mc;
       } else {
         auto fe = vtkSmartPointer<vtkDiscreteFlyingEdges3D>::New();
         fe->SetValue(0, substances[s].label);
         fe->ComputeNormalsOff();
-        fe->SetInputConnection(voi->GetOutputPort());
+        fe->SetInputConnection(pad->GetOutputPort());
         contour = fe;
       }
       trap.watch(contour);

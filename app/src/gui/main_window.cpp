@@ -4,10 +4,12 @@
 #include <QAction>
 #include <QApplication>
 #include <QCheckBox>
+#include <QDir>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenuBar>
@@ -38,6 +40,7 @@
 #include "bsr/error.hpp"
 #include "bsr_vtk/camera_sync.hpp"
 #include "bsr_vtk/frame_image.hpp"
+#include "bsr_vtk/plane_slice.hpp"
 #include "bsr_vtk/side_by_side.hpp"
 #include "substance_table.hpp"
 #include "vtkBSRImageActor.h"
@@ -122,6 +125,21 @@ void MainWindow::dropEvent(QDropEvent* event) {
   app::SceneOptions o;
   o.files = {f.toStdString()};
   emit openRequested(o);
+}
+
+std::size_t MainWindow::apply_preset(const app::Preset& preset) {
+  std::vector<Substance> subs = bsr_->substances();
+  const std::size_t matched = app::apply_preset(preset, subs);
+  for (std::size_t i = 0; i < subs.size(); ++i) {
+    bsr_->set_substance(i, subs[i]);
+    raycast_->set_substance(i, subs[i]);
+    surface_->set_substance(i, subs[i]);
+  }
+  table_->set_substances(subs);
+  bsr_dirty_ = true;
+  update_slice();
+  render_all();
+  return matched;
 }
 
 app::Session MainWindow::session() const {
@@ -272,6 +290,21 @@ void MainWindow::build_views() {
   v->addWidget(stages_label_);
   setCentralWidget(central);
 
+  // Pointing at the BSR view says what is there.
+  auto move = vtkSmartPointer<vtkCallbackCommand>::New();
+  move->SetClientData(this);
+  move->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+    static_cast<MainWindow*>(self)->on_mouse_move();
+  });
+  windows_[kBsr]->GetInteractor()->AddObserver(vtkCommand::MouseMoveEvent, move);
+
+  slice_label_ = new QLabel;
+  slice_label_->setAlignment(Qt::AlignCenter);
+  slice_label_->setMinimumSize(256, 256);
+  auto* slice_dock = new QDockWidget("Slice on the plane");
+  slice_dock->setWidget(slice_label_);
+  addDockWidget(Qt::RightDockWidgetArea, slice_dock);
+
   table_ = new SubstanceTable(input_.substances, voxel_counts(*input_.volume, input_.substances));
   auto* dock = new QDockWidget("Substances (Table 1)");
   dock->setWidget(table_);
@@ -341,6 +374,52 @@ void MainWindow::build_menus() {
   QAction* quit = file->addAction("&Quit");
   quit->setShortcut(QKeySequence::Quit);
   connect(quit, &QAction::triggered, this, [this] { close(); });
+  QMenu* presets = menuBar()->addMenu("&Presets");
+  const QDir dir(QString(BSR_RESOURCE_DIR) + "/presets");
+  for (const QString& name : dir.entryList({"*.json"}, QDir::Files, QDir::Name)) {
+    const std::string path = dir.filePath(name).toStdString();
+    QString title = name;
+    try {
+      title = QString::fromStdString(app::load_preset(path).name);
+    } catch (const std::exception&) {
+      // listed by its file name; loading it says what is wrong
+    }
+    QAction* a = presets->addAction(title);
+    connect(a, &QAction::triggered, this, [this, path] {
+      try {
+        const std::size_t n = apply_preset(app::load_preset(path));
+        statusBar()->showMessage(QString("preset matched %1 substances").arg(n), 5000);
+      } catch (const std::exception& e) {
+        QMessageBox::warning(this, "bsr-viewer", e.what());
+      }
+    });
+  }
+  presets->addSeparator();
+  QAction* load_preset = presets->addAction("Load preset...");
+  connect(load_preset, &QAction::triggered, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(
+        this, "Load a preset", QString(BSR_RESOURCE_DIR) + "/presets", "Presets (*.json)");
+    if (f.isEmpty()) return;
+    try {
+      const std::size_t n = apply_preset(app::load_preset(f.toStdString()));
+      statusBar()->showMessage(QString("preset matched %1 substances").arg(n), 5000);
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, "bsr-viewer", e.what());
+    }
+  });
+  QAction* save_preset = presets->addAction("Save substances as preset...");
+  connect(save_preset, &QAction::triggered, this, [this] {
+    const QString f =
+        QFileDialog::getSaveFileName(this, "Save a preset", "preset.json", "Presets (*.json)");
+    if (f.isEmpty()) return;
+    try {
+      app::save_preset(app::preset_from(QFileInfo(f).baseName().toStdString(), bsr_->substances()),
+                       f.toStdString());
+      statusBar()->showMessage("saved " + f, 5000);
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, "bsr-viewer", e.what());
+    }
+  });
   QMenu* view = menuBar()->addMenu("&View");
   for (int i = 0; i < kViewCount; ++i) {
     QAction* a = view->addAction(kViewNames[i]);
@@ -443,6 +522,64 @@ void MainWindow::set_plane(const glm::dvec3& origin, const glm::dvec3& point1,
   }
   syncing_plane_ = false;
   apply_clip();
+  update_slice();
+}
+
+void MainWindow::update_slice() {
+  double o[3], p1[3], p2[3];
+  planes_[0]->GetOrigin(o);
+  planes_[0]->GetPoint1(p1);
+  planes_[0]->GetPoint2(p2);
+  try {
+    slice_ = vtk::plane_slice(*input_.volume, bsr_->substances(), {o[0], o[1], o[2]},
+                              {p1[0], p1[1], p1[2]}, {p2[0], p2[1], p2[2]}, 384);
+  } catch (const Error& e) {
+    statusBar()->showMessage(e.what(), 5000);
+    return;
+  }
+  QImage image(slice_.rgba.data(), slice_.width, slice_.height, slice_.width * 4,
+               QImage::Format_RGBA8888);
+  slice_label_->setPixmap(
+      QPixmap::fromImage(image.copy())
+          .scaled(slice_label_->size(), Qt::KeepAspectRatio, Qt::SmoothTransformation));
+}
+
+QString MainWindow::describe_pixel(int x, int y) const {
+  const Frame& f = frame_;
+  if (x < 0 || y < 0 || x >= f.width || y >= f.height) return {};
+  const std::size_t i = static_cast<std::size_t>(y) * f.width + x;
+  const std::int32_t s = f.substance[i];
+  const std::int64_t voxel = f.voxel[i];
+  if (s < 0 || voxel < 0) return {};
+  const Volume& v = *input_.volume;
+  const std::int64_t vi = voxel % v.dims[0];
+  const std::int64_t vj = (voxel / v.dims[0]) % v.dims[1];
+  const std::int64_t vk = voxel / (v.dims[0] * v.dims[1]);
+  const glm::dvec3 p = v.index_to_world(glm::dvec3(vi, vj, vk));
+  const Substance& sub = bsr_->substances()[static_cast<std::size_t>(s)];
+  QString text = QString("%1 (label %2)  voxel %3 %4 %5  at %6, %7, %8 mm (LPS)")
+                     .arg(QString::fromStdString(sub.name))
+                     .arg(sub.label)
+                     .arg(vi)
+                     .arg(vj)
+                     .arg(vk)
+                     .arg(p.x, 0, 'f', 1)
+                     .arg(p.y, 0, 'f', 1)
+                     .arg(p.z, 0, 'f', 1);
+  if (v.has_intensity()) {
+    text += QString("  intensity %1")
+                .arg(static_cast<double>(v.intensity[static_cast<std::size_t>(voxel)]));
+  }
+  return text;
+}
+
+void MainWindow::on_mouse_move() {
+  int pos[2];
+  windows_[kBsr]->GetInteractor()->GetEventPosition(pos);
+  int* size = windows_[kBsr]->GetSize();
+  if (frame_.width != size[0] || frame_.height != size[1]) return;    // a frame of another size
+  const QString text = describe_pixel(pos[0], size[1] - 1 - pos[1]);  // VTK's y is up
+  if (!text.isEmpty()) statusBar()->showMessage(text);
 }
 
 void MainWindow::on_plane_moved(int source) {

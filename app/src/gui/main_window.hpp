@@ -15,6 +15,7 @@
 #include "bsr/renderer.hpp"
 #include "bsr/stats.hpp"
 #include "bsr_vtk/vtk_view.hpp"
+#include "preset.hpp"
 #include "session.hpp"
 
 class QLabel;
@@ -70,6 +71,15 @@ class MainWindow : public QMainWindow {
   void save_screenshot(const std::string& path);
   // The window's state as a session, and back. apply_session throws bsr::Error (naming what
   // differs) if the session's substances are not this scene's.
+  // What is under a pixel of the BSR view (x right, y down, in frame pixels): substance name,
+  // voxel ijk, position in mm (LPS) and intensity, from BSR's voxel-index buffer; empty over
+  // the background.
+  QString describe_pixel(int x, int y) const;
+  // The slice panel's current image: the plane's cut through the intensities, with outlines.
+  const Frame& slice() const { return slice_; }
+  // Applies a preset's rules to the substances (each re-runs only what it dirties); returns
+  // how many substances a rule matched.
+  std::size_t apply_preset(const app::Preset& preset);
   app::Session session() const;
   void apply_session(const app::Session& session);
 
@@ -117,6 +127,11 @@ class MainWindow : public QMainWindow {
   std::array<vtkSmartPointer<vtkGenericOpenGLRenderWindow>, kViewCount> windows_;
   std::array<vtkSmartPointer<vtkPlaneWidget>, kViewCount> planes_;
   std::array<vtkSmartPointer<vtkOrientationMarkerWidget>, kViewCount> markers_;
+  void update_slice();
+  void on_mouse_move();
+
+  Frame slice_;
+  QLabel* slice_label_ = nullptr;
   SubstanceTable* table_ = nullptr;
   QLabel* stages_label_ = nullptr;
 };

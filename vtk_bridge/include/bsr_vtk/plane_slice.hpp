@@ -1,0 +1,22 @@
+#pragma once
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "bsr/frame.hpp"
+#include "bsr/substance.hpp"
+#include "bsr/volume.hpp"
+
+namespace bsr::vtk {
+
+// The slice a clinician reads: the plane widget's rectangle (origin, point1, point2, in world
+// mm) resliced through the grid. Intensities, trilinear, as grey over the volume's range
+// (label-only volumes: each substance's colour, darkened); the outline of every visible
+// substance in its colour; outside the grid black. One pixel per smallest voxel spacing, the
+// longer side at most max_side pixels. Rows top-first: point2's edge at the top, origin at
+// the bottom left. Frame::substance holds the substance under each pixel.
+Frame plane_slice(const Volume& volume, const std::vector<Substance>& substances,
+                  const glm::dvec3& origin, const glm::dvec3& point1, const glm::dvec3& point2,
+                  int max_side = 512);
+
+}  // namespace bsr::vtk
