@@ -31,9 +31,9 @@ void add_gui_options(CLI::App& app, GuiOptions& o) {
 
 namespace {
 
-// The result of loading: a scene, or the one-line error that stopped it.
+// The result of loading: a scene ready for the window, or the one-line error that stopped it.
 struct Loaded {
-  std::optional<app::AppScene> scene;
+  std::optional<SceneInput> input;
   std::string error;
 };
 
@@ -59,10 +59,21 @@ class Controller {
     progress.setWindowModality(Qt::WindowModal);
     progress.setMinimumDuration(300);
     QFutureWatcher<Loaded> watcher;
-    watcher.setFuture(QtConcurrent::run([scene] {
+    const vtk::VtkMethod raycast = raycast_;
+    // Reading, BSR's surface determination and VTK's surface extraction all run here, off
+    // the GUI thread; only what needs the window's OpenGL context is left for it.
+    watcher.setFuture(QtConcurrent::run([scene, raycast] {
       Loaded l;
       try {
-        l.scene = app::load_app_scene("bsr-viewer", scene);
+        app::AppScene loaded = app::load_app_scene("bsr-viewer", scene);
+        SceneInput input;
+        input.volume = loaded.volume;
+        input.substances = std::move(loaded.substances);
+        input.title = loaded.what;
+        input.raycast = raycast;
+        input.source = scene;
+        prepare(input);
+        l.input = std::move(input);
       } catch (const std::exception& e) {
         l.error = e.what();
       }
@@ -77,15 +88,9 @@ class Controller {
     }
     progress.reset();
     Loaded loaded = watcher.result();
-    if (!loaded.scene) return fail(loaded.error);
-    SceneInput input;
-    input.volume = loaded.scene->volume;
-    input.substances = loaded.scene->substances;
-    input.title = loaded.scene->what;
-    input.raycast = raycast_;
-    input.source = scene;
+    if (!loaded.input) return fail(loaded.error);
     try {
-      auto next = std::make_unique<MainWindow>(std::move(input));
+      auto next = std::make_unique<MainWindow>(std::move(*loaded.input));
       if (session) next->apply_session(*session);
       QObject::connect(next.get(), &MainWindow::openRequested, next.get(),
                        [this](const app::SceneOptions& o) {

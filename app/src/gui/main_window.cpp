@@ -85,17 +85,32 @@ std::vector<std::size_t> voxel_counts(const Volume& v, const std::vector<Substan
 
 }  // namespace
 
+void prepare(SceneInput& input) {
+  if (!input.bsr) {
+    input.bsr = std::make_shared<bsr::Renderer>(input.volume, input.substances);
+    // Stage 1 (surface voxels, normals, face masks) runs here rather than at the first frame.
+    for (std::size_t i = 0; i < input.substances.size(); ++i) input.bsr->surface_voxel_count(i);
+  }
+  if (!input.raycast_view) {
+    vtk::VtkViewOptions ro;
+    ro.method = input.raycast;
+    input.raycast_view = std::make_shared<vtk::VtkView>(input.volume, input.substances, ro);
+  }
+  if (!input.surface_view) {
+    vtk::VtkViewOptions so;
+    so.method = vtk::VtkMethod::Surface;
+    input.surface_view = std::make_shared<vtk::VtkView>(input.volume, input.substances, so);
+  }
+}
+
 MainWindow::MainWindow(SceneInput input, QWidget* parent)
     : QMainWindow(parent), input_(std::move(input)) {
   if (!input_.volume) throw Error("viewer: no volume");
   setWindowTitle(QString("bsr-viewer - ") + QString::fromStdString(input_.title));
-  bsr_ = std::make_unique<bsr::Renderer>(input_.volume, input_.substances);
-  vtk::VtkViewOptions ro;
-  ro.method = input_.raycast;
-  raycast_ = std::make_unique<vtk::VtkView>(input_.volume, input_.substances, ro);
-  vtk::VtkViewOptions so;
-  so.method = vtk::VtkMethod::Surface;
-  surface_ = std::make_unique<vtk::VtkView>(input_.volume, input_.substances, so);
+  prepare(input_);
+  bsr_ = input_.bsr;
+  raycast_ = input_.raycast_view;
+  surface_ = input_.surface_view;
   camera_ = vtkSmartPointer<vtkCamera>::New();
   vtk::apply_view(camera_, *input_.volume,
                   View::anterior(512, 512, 2.0 * input_.volume->bounding_radius_mm() / 512.0)

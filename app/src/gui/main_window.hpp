@@ -38,7 +38,15 @@ struct SceneInput {
   std::string title;  // "phantom" or the file
   vtk::VtkMethod raycast = vtk::VtkMethod::RaycastCpu;
   app::SceneOptions source;  // what was loaded, for sessions
+  // Built off the GUI thread where the caller can (surface determination, surface
+  // extraction); built by the window when absent.
+  std::shared_ptr<bsr::Renderer> bsr;
+  std::shared_ptr<vtk::VtkView> raycast_view, surface_view;
 };
+
+// Builds the renderers of `input` that are missing and runs what can run without a window
+// (BSR's stage 1, VTK's surface extraction): call it on a worker thread.
+void prepare(SceneInput& input);
 
 // The three views side by side on one camera (BSR, a VTK ray cast, VTK surfaces), each with
 // the same vtkPlaneWidget, over the substances table. BSR is drawn by vtkBSRImageActor with
@@ -105,9 +113,9 @@ class MainWindow : public QMainWindow {
   void apply_clip();
 
   SceneInput input_;
-  std::unique_ptr<bsr::Renderer> bsr_;
-  std::unique_ptr<vtk::VtkView> raycast_;
-  std::unique_ptr<vtk::VtkView> surface_;
+  std::shared_ptr<bsr::Renderer> bsr_;
+  std::shared_ptr<vtk::VtkView> raycast_;
+  std::shared_ptr<vtk::VtkView> surface_;
   Frame frame_;
   bool bsr_dirty_ = true;
   bool render_pending_ = false;
