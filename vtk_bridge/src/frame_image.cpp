@@ -8,6 +8,7 @@
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkErrorCode.h>
+#include <vtkPNGReader.h>
 #include <vtkPNGWriter.h>
 #include <vtkPointData.h>
 #include <vtkUnsignedCharArray.h>
@@ -76,6 +77,38 @@ void write_png(const Frame& frame, const std::string& path) {
     fs::remove(tmp, ec);
     throw Error("cannot write '" + path + "': " + ec.message());
   }
+}
+
+Frame read_png(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such PNG file");
+  auto reader = vtkSmartPointer<vtkPNGReader>::New();
+  if (!reader->CanReadFile(path.c_str())) throw Error(path + ": not a PNG file");
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  if (reader->GetErrorCode() != vtkErrorCode::NoError)
+    throw Error(path + ": VTK could not read it");
+  vtkImageData* image = reader->GetOutput();
+  int d[3];
+  image->GetDimensions(d);
+  const int comps = image->GetNumberOfScalarComponents();
+  if (image->GetScalarType() != VTK_UNSIGNED_CHAR || (comps != 3 && comps != 4) || d[2] != 1) {
+    throw Error(path + ": not an 8-bit RGB or RGBA image");
+  }
+  Frame f;
+  f.width = d[0];
+  f.height = d[1];
+  f.rgba.assign(f.pixel_count() * 4, 255);
+  const auto* src = static_cast<const unsigned char*>(image->GetScalarPointer());
+  for (int y = 0; y < f.height; ++y) {
+    for (int x = 0; x < f.width; ++x) {
+      const unsigned char* p =
+          src + (static_cast<std::size_t>(f.height - 1 - y) * f.width + x) * comps;
+      for (int c = 0; c < comps; ++c)
+        f.rgba[4 * (static_cast<std::size_t>(y) * f.width + x) + c] = p[c];
+    }
+  }
+  return f;
 }
 
 }  // namespace bsr::vtk

@@ -17,4 +17,8 @@ vtkSmartPointer<vtkImageData> frame_to_image(const Frame& frame);
 // file on any failure, and leaves an existing file untouched.
 void write_png(const Frame& frame, const std::string& path);
 
+// Reads an RGB or RGBA PNG (vtkPNGReader) into a frame's rgba, rows top-first. Throws
+// bsr::Error naming the file when VTK cannot read it.
+Frame read_png(const std::string& path);
+
 }  // namespace bsr::vtk
