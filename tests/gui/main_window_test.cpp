@@ -3,6 +3,8 @@
 // projection; an opacity edit in the substances table recomposites only; several selected
 // rows take one edit; a bad value is refused and leaves the substance as it was.
 #include <vtkCamera.h>
+#include <vtkCommand.h>
+#include <vtkPlaneWidget.h>
 #include <QDir>
 #include <QFile>
 #include <QSignalSpy>
@@ -128,6 +130,31 @@ class MainWindowTest : public QObject {
     QVERIFY(changed2 > 10);
     QCOMPARE(outside2, std::size_t{0});
     QCOMPARE(runs(window_->bsr_stats(), Stage::Projection), runs(s0, Stage::Projection));
+  }
+
+  void draggingTheWidgetInAVtkViewMovesEveryPlane() {
+    window_->render_all();
+    const Stats s0 = window_->bsr_stats();
+    vtkPlaneWidget* w = window_->plane_widget(MainWindow::kSurface);
+    // As the widget's own interaction does: new geometry, then InteractionEvent per step.
+    for (int step = 1; step <= 3; ++step) {
+      const glm::dvec3 o = centre_ + glm::dvec3(-radius_, 2.0 * step, -radius_);
+      const glm::dvec3 p1 = centre_ + glm::dvec3(radius_, 2.0 * step, -radius_);
+      const glm::dvec3 p2 = centre_ + glm::dvec3(-radius_, 2.0 * step, radius_);
+      w->SetOrigin(o.x, o.y, o.z);
+      w->SetPoint1(p1.x, p1.y, p1.z);
+      w->SetPoint2(p2.x, p2.y, p2.z);
+      w->InvokeEvent(vtkCommand::InteractionEvent);
+    }
+    w->InvokeEvent(vtkCommand::EndInteractionEvent);
+    double o_bsr[3], o_ray[3];
+    window_->plane_widget(MainWindow::kBsr)->GetOrigin(o_bsr);
+    window_->plane_widget(MainWindow::kRaycast)->GetOrigin(o_ray);
+    QCOMPARE(o_bsr[1], centre_.y + 6.0);
+    QCOMPARE(o_ray[1], centre_.y + 6.0);
+    const Stats& s1 = window_->bsr_stats();
+    QCOMPARE(runs(s1, Stage::Projection), runs(s0, Stage::Projection));
+    QVERIFY(runs(s1, Stage::Compositing) >= runs(s0, Stage::Compositing) + 3);
   }
 
   void opacityEditOnlyRecomposites() {

@@ -1,8 +1,13 @@
-// Google Benchmark of loading the real data in ../shared/data (skipped where absent).
+// Google Benchmark on the real data in ../shared/data (skipped where absent): loading, and
+// dragging the plane widget over the frog with BSR (the viewer issue's 60 frames per second
+// at 512x512).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <optional>
 
+#include "bsr/renderer.hpp"
+#include "bsr_vtk/scene_loader.hpp"
 #include "bsr_vtk/volume_loader.hpp"
 
 namespace {
@@ -20,8 +25,56 @@ void BM_Load(benchmark::State& state, const char* relative) {
   state.SetLabel(relative);
 }
 
+// A plane drag: the widget moves 1 mm each frame (as a mouse drag does), BSR re-runs its clip
+// and compositing only; items per second is frames per second.
+void BM_FrogPlaneDrag(benchmark::State& state) {
+  const std::filesystem::path path =
+      std::filesystem::path(BSR_SHARED_DATA_DIR) / "frog" / "frog.seg.nrrd";
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError("../shared/data is absent");
+    return;
+  }
+  static const std::optional<bsr::vtk::LoadedScene> scene = [&] {
+    bsr::vtk::SceneFiles files;
+    files.labels = path.string();
+    return std::optional<bsr::vtk::LoadedScene>(bsr::vtk::load_scene(files));
+  }();
+  const int size = static_cast<int>(state.range(0));
+  bsr::RendererOptions options;
+  options.threads = static_cast<int>(state.range(1));
+  bsr::Renderer r(scene->volume, scene->substances, options);
+  const bsr::Volume& v = *scene->volume;
+  r.set_view(bsr::View::anterior(size, size, 2.0 * v.bounding_radius_mm() / size).orbited(30, 10));
+  const glm::dvec3 c = v.center_world();
+  const double h = v.bounding_radius_mm();
+  auto plane_at = [&](double y) {
+    return bsr::ClipPolygon::from_plane_widget(c + glm::dvec3(-h, y, -h), c + glm::dvec3(h, y, -h),
+                                               c + glm::dvec3(-h, y, h));
+  };
+  r.set_clip(plane_at(0.0));
+  r.render();  // stages 1-4 run once, before the drag
+  const auto projections = r.stats()[bsr::Stage::Projection].runs;
+  double y = 0.0;
+  for (auto _ : state) {
+    y = y >= 20.0 ? -20.0 : y + 1.0;
+    r.set_clip(plane_at(y));
+    benchmark::DoNotOptimize(r.render().rgba.data());
+  }
+  if (r.stats()[bsr::Stage::Projection].runs != projections) {
+    state.SkipWithError("a plane move re-ran the projection");
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel("frog " + std::to_string(size) + "x" + std::to_string(size) + ", " +
+                 std::to_string(options.threads) + " threads; items/s = frames/s");
+}
+
 }  // namespace
 
+BENCHMARK(BM_FrogPlaneDrag)
+    ->Args({512, 1})
+    ->Args({512, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_Load, frog_seg_nrrd, "frog/frog.seg.nrrd")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Load, frog_vti, "frog/frog_labels.vti")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Load, head_mr_f32_gzip, "nrrd/head_mr_f32_gzip.nrrd")

@@ -636,10 +636,14 @@ void VtkView::set_view(const View& view) {
   impl_->update_clip(false);
 }
 
-void VtkView::set_clip(const std::optional<ClipPolygon>& clip) {
+void VtkView::set_clip(const std::optional<ClipPolygon>& clip, bool with_cap) {
   if (clip) clip->validate();
   impl_->clip = clip;
-  impl_->update_clip();
+  if (!with_cap && impl_->cap) {
+    impl_->renderer->RemoveActor(impl_->cap);
+    impl_->cap = nullptr;
+  }
+  impl_->update_clip(with_cap);
 }
 
 void VtkView::set_substance(std::size_t index, const Substance& substance) {

@@ -277,13 +277,16 @@ void MainWindow::build_views() {
     planes_[i]->PlaceWidget(bounds);
     auto plane_observer = vtkSmartPointer<vtkCallbackCommand>::New();
     plane_observer->SetClientData(this);
-    plane_observer->SetCallback([](vtkObject* caller, unsigned long, void* self, void*) {
+    plane_observer->SetCallback([](vtkObject* caller, unsigned long event, void* self, void*) {
       auto* w = static_cast<MainWindow*>(self);
       for (int k = 0; k < kViewCount; ++k) {
-        if (w->planes_[k] == caller) w->on_plane_moved(k);
+        if (w->planes_[k] == caller) {
+          w->on_plane_moved(k, event == vtkCommand::EndInteractionEvent);
+        }
       }
     });
     planes_[i]->AddObserver(vtkCommand::InteractionEvent, plane_observer);
+    planes_[i]->AddObserver(vtkCommand::EndInteractionEvent, plane_observer);
 
     markers_[i] = vtkSmartPointer<vtkOrientationMarkerWidget>::New();
     markers_[i]->SetOrientationMarker(orientation_cube());
@@ -597,17 +600,53 @@ void MainWindow::on_mouse_move() {
   if (!text.isEmpty()) statusBar()->showMessage(text);
 }
 
-void MainWindow::on_plane_moved(int source) {
+// While the plane is dragged BSR follows every step (only its clip and compositing run) and
+// the VTK views get the new clip plane without their cap, rendered at most every 150 ms: on
+// llvmpipe a VTK frame takes 100-500 ms and would hold BSR back. On release every view gets
+// the cap and renders.
+void MainWindow::on_plane_moved(int source, bool released) {
   if (syncing_plane_) return;
   double o[3], p1[3], p2[3];
   planes_[source]->GetOrigin(o);
   planes_[source]->GetPoint1(p1);
   planes_[source]->GetPoint2(p2);
-  set_plane({o[0], o[1], o[2]}, {p1[0], p1[1], p1[2]}, {p2[0], p2[1], p2[2]});
-  render_all();
+  syncing_plane_ = true;
+  for (auto& p : planes_) {
+    p->SetOrigin(o);
+    p->SetPoint1(p1);
+    p->SetPoint2(p2);
+    p->UpdatePlacement();
+  }
+  syncing_plane_ = false;
+  apply_clip(released);
+  update_slice();
+  if (released) {
+    render_all();
+    return;
+  }
+  if (view_visible(kBsr)) {
+    const auto t0 = Clock::now();
+    bsr_dirty_ = true;
+    windows_[kBsr]->Render();
+    frame_ms_[kBsr] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    update_status();
+  }
+  if (!vtk_render_pending_) {
+    vtk_render_pending_ = true;
+    QTimer::singleShot(150, this, [this] {
+      vtk_render_pending_ = false;
+      for (int i : {kRaycast, kSurface}) {
+        if (!view_visible(i)) continue;
+        const auto t0 = Clock::now();
+        windows_[i]->Render();
+        frame_ms_[i] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      }
+      update_status();
+    });
+  }
 }
 
-void MainWindow::apply_clip() {
+void MainWindow::apply_clip(bool with_caps) {
   std::optional<ClipPolygon> clip;
   if (clip_enabled_) {
     double o[3], p1[3], p2[3];
@@ -618,8 +657,8 @@ void MainWindow::apply_clip() {
                                           {p2[0], p2[1], p2[2]});
   }
   bsr_->set_clip(clip);
-  if (view_visible(kRaycast)) raycast_->set_clip(clip);
-  if (view_visible(kSurface)) surface_->set_clip(clip);
+  if (view_visible(kRaycast)) raycast_->set_clip(clip, with_caps);
+  if (view_visible(kSurface)) surface_->set_clip(clip, with_caps);
   bsr_dirty_ = true;
 }
 
@@ -654,6 +693,7 @@ const Frame& MainWindow::bsr_frame() const { return frame_; }
 const Stats& MainWindow::bsr_stats() const { return bsr_->stats(); }
 const bsr::Renderer& MainWindow::bsr_renderer() const { return *bsr_; }
 vtkCamera* MainWindow::camera() const { return camera_; }
+vtkPlaneWidget* MainWindow::plane_widget(int view) const { return planes_[view]; }
 
 void MainWindow::save_screenshot(const std::string& path) {
   render_all();

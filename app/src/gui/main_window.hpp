@@ -75,6 +75,7 @@ class MainWindow : public QMainWindow {
   const Stats& bsr_stats() const;
   const bsr::Renderer& bsr_renderer() const;
   vtkCamera* camera() const;
+  vtkPlaneWidget* plane_widget(int view) const;
   // The visible views side by side, captioned with their frame times, written atomically.
   void save_screenshot(const std::string& path);
   // The window's state as a session, and back. apply_session throws bsr::Error (naming what
@@ -107,10 +108,10 @@ class MainWindow : public QMainWindow {
   void enable_widgets();
   void build_menus();
   void on_camera_modified();
-  void on_plane_moved(int source);
+  void on_plane_moved(int source, bool released);
   void update_bsr_if_needed();
   void update_status();
-  void apply_clip();
+  void apply_clip(bool with_caps = true);
 
   SceneInput input_;
   std::shared_ptr<bsr::Renderer> bsr_;
@@ -119,6 +120,7 @@ class MainWindow : public QMainWindow {
   Frame frame_;
   bool bsr_dirty_ = true;
   bool render_pending_ = false;
+  bool vtk_render_pending_ = false;
   bool syncing_plane_ = false;
   bool clip_enabled_ = true;
   bool widgets_enabled_ = false;

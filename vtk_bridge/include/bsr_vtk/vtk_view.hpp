@@ -64,7 +64,9 @@ class VtkView {
   void set_view(const View& view);
   // The clip polygon's plane clips the permeable substances on the viewer's side (surfaces
   // per substance; the ray cast clips the whole volume, having one mapper).
-  void set_clip(const std::optional<ClipPolygon>& clip);
+  // with_cap false leaves the cut open (no intensity cap): rebuilding the cap costs a reslice
+  // of the plane, too much on every step of a drag; call again with true on release.
+  void set_clip(const std::optional<ClipPolygon>& clip, bool with_cap = true);
   void set_substance(std::size_t index, const Substance& substance);
 
   // Time spent building the VTK pipeline's data (surface extraction, ms).
