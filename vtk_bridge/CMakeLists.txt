@@ -16,6 +16,7 @@ add_library(bsr_vtk_bridge
   src/side_by_side.cpp
   src/camera_sync.cpp
   src/plane_slice.cpp
+  src/model_loader.cpp
   vtkext/vtkBSRImageActor.cxx
 )
 add_library(bsr::vtk_bridge ALIAS bsr_vtk_bridge)

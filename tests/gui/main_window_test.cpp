@@ -5,8 +5,10 @@
 #include <vtkCamera.h>
 #include <vtkCommand.h>
 #include <vtkPlaneWidget.h>
+#include <vtkTransform.h>
 #include <QDir>
 #include <QFile>
+#include <QFileInfo>
 #include <QSignalSpy>
 #include <QtTest/QtTest>
 
@@ -345,6 +347,47 @@ class MainWindowTest : public QObject {
                       : 0;
     }
     QVERIFY(outlined > 100);
+  }
+
+  void vtkViewOptionsRebuildOffTheGuiThread() {
+    vtk::VtkViewOptions o = window_->vtk_options(MainWindow::kRaycast);
+    o.method = vtk::VtkMethod::RaycastGpu;
+    o.sample_distance_voxels = 1.0;
+    window_->set_vtk_options(MainWindow::kRaycast, o);
+    vtk::VtkViewOptions so = window_->vtk_options(MainWindow::kSurface);
+    so.smoothing_iterations = 10;
+    so.marching_cubes = true;
+    window_->set_vtk_options(MainWindow::kSurface, so);
+    // The window keeps its old views until the new ones land.
+    QVERIFY(window_->vtk_options(MainWindow::kRaycast).method == vtk::VtkMethod::RaycastCpu);
+    window_->wait_for_views();
+    QVERIFY(window_->vtk_options(MainWindow::kRaycast).method == vtk::VtkMethod::RaycastGpu);
+    QCOMPARE(window_->vtk_options(MainWindow::kRaycast).sample_distance_voxels, 1.0);
+    QCOMPARE(window_->vtk_options(MainWindow::kSurface).smoothing_iterations, 10);
+    QVERIFY(window_->vtk_options(MainWindow::kSurface).marching_cubes);
+    window_->render_all();
+    // A blend over intensities works on this scene (it has them); a screenshot still saves.
+    o.blend = vtk::Blend::MaximumIntensity;
+    window_->set_vtk_options(MainWindow::kRaycast, o);
+    window_->wait_for_views();
+    QVERIFY(window_->vtk_options(MainWindow::kRaycast).blend == vtk::Blend::MaximumIntensity);
+    const QString path = QDir::temp().filePath("bsr_gui_test_views.png");
+    window_->save_screenshot(path.toStdString());
+    QVERIFY(QFileInfo(path).size() > 1000);
+    QFile::remove(path);
+  }
+
+  void movingTheWandCostsBsrNothing() {
+    window_->render_all();
+    const Stats s0 = window_->bsr_stats();
+    auto t = vtkSmartPointer<vtkTransform>::New();
+    t->Translate(centre_.x, centre_.y - radius_, centre_.z);
+    window_->set_prop_transform(MainWindow::kWand, t);
+    window_->set_prop_visible(MainWindow::kFrame, true);
+    const Stats& s1 = window_->bsr_stats();
+    for (std::size_t st = 0; st < kStageCount; ++st) {
+      QCOMPARE(s1.stages[st].runs, s0.stages[st].runs);
+    }
   }
 
   void cleanupTestCase() { window_.reset(); }

@@ -636,6 +636,19 @@ void VtkView::set_view(const View& view) {
   impl_->update_clip(false);
 }
 
+void VtkView::follow_camera() {
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  if (!cam->GetParallelProjection()) return;
+  impl_->view = view_from_camera(cam, *impl_->volume, impl_->view.width, impl_->view.height);
+  impl_->update_clip(false);
+}
+
+bool VtkView::clip_ignores_permeability() const {
+  if (!impl_->raycast() || !impl_->clip) return false;
+  return std::any_of(impl_->substances.begin(), impl_->substances.end(),
+                     [](const Substance& s) { return s.visible && !s.permeable; });
+}
+
 void VtkView::set_clip(const std::optional<ClipPolygon>& clip, bool with_cap) {
   if (clip) clip->validate();
   impl_->clip = clip;

@@ -4,22 +4,30 @@
 #include <QAction>
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDir>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFutureWatcher>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QSpinBox>
 #include <QSplitter>
+#include <QStandardItemModel>
 #include <QStatusBar>
 #include <QTimer>
+#include <QToolBar>
 #include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrent>
 
+#include <vtkActor.h>
 #include <vtkAnnotatedCubeActor.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
@@ -28,9 +36,11 @@
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkOrientationMarkerWidget.h>
 #include <vtkPlaneWidget.h>
+#include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
+#include <vtkTransform.h>
 #include <vtkUnsignedCharArray.h>
 
 #include <chrono>
@@ -40,6 +50,7 @@
 #include "bsr/error.hpp"
 #include "bsr_vtk/camera_sync.hpp"
 #include "bsr_vtk/frame_image.hpp"
+#include "bsr_vtk/model_loader.hpp"
 #include "bsr_vtk/plane_slice.hpp"
 #include "bsr_vtk/side_by_side.hpp"
 #include "substance_table.hpp"
@@ -116,7 +127,9 @@ MainWindow::MainWindow(SceneInput input, QWidget* parent)
                   View::anterior(512, 512, 2.0 * input_.volume->bounding_radius_mm() / 512.0)
                       .orbited(30.0, 20.0));
   build_views();
+  build_props();
   build_menus();
+  build_toolbar();
   // A coronal plane through the centre, larger than the volume: the first cut a user sees.
   const glm::dvec3 c = input_.volume->center_world();
   const double r = input_.volume->bounding_radius_mm();
@@ -333,6 +346,183 @@ void MainWindow::build_views() {
           [this](const QString& why) { statusBar()->showMessage(why, 8000); });
 }
 
+void MainWindow::build_props() {
+  const char* const files[kPropCount] = {"stereotactic_frame.vtp", "wand.vtp"};
+  const double colours[kPropCount][3] = {{0.6, 0.65, 0.75}, {0.2, 0.85, 0.3}};
+  const Volume& v = *input_.volume;
+  const glm::dvec3 c = v.center_world();
+  const double r = v.bounding_radius_mm();
+  // Where the props start until a tracker moves them: the frame's ring below the centre,
+  // the wand's tip outside the volume, anterior-left-superior, pointing at the centre.
+  auto frame = vtkSmartPointer<vtkTransform>::New();
+  frame->Translate(c.x, c.y, c.z - 0.3 * r);
+  auto wand = vtkSmartPointer<vtkTransform>::New();
+  const glm::dvec3 d = glm::normalize(glm::dvec3(1.0, -1.0, 1.0));
+  const glm::dvec3 tip = c + 0.9 * r * d;
+  wand->Translate(tip.x, tip.y, tip.z);
+  // Turn +z (the shaft, away from the tip) onto d: about z x d by the angle between them.
+  const glm::dvec3 axis = glm::cross(glm::dvec3(0, 0, 1), d);
+  wand->RotateWXYZ(glm::degrees(std::acos(d.z)), axis.x, axis.y, axis.z);
+  vtkTransform* poses[kPropCount] = {frame, wand};
+  for (int p = 0; p < kPropCount; ++p) {
+    vtkSmartPointer<vtkPolyData> model;
+    try {
+      model = vtk::load_model(std::string(BSR_RESOURCE_DIR) + "/models/" + files[p]);
+    } catch (const Error& e) {
+      statusBar()->showMessage(e.what(), 8000);  // the viewer works without its props
+      continue;
+    }
+    for (int i = 0; i < kViewCount; ++i) {
+      auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+      mapper->SetInputData(model);
+      auto actor = vtkSmartPointer<vtkActor>::New();
+      actor->SetMapper(mapper);
+      actor->GetProperty()->SetColor(colours[p][0], colours[p][1], colours[p][2]);
+      actor->GetProperty()->SetSpecular(0.3);
+      actor->SetUserTransform(poses[p]);
+      actor->SetVisibility(p == kWand ? 1 : 0);
+      vtkRenderer* renderers[kViewCount] = {bsr_renderer_, raycast_->renderer(),
+                                            surface_->renderer()};
+      renderers[i]->AddActor(actor);
+      props_[static_cast<std::size_t>(p)][static_cast<std::size_t>(i)] = actor;
+    }
+  }
+}
+
+void MainWindow::set_prop_visible(int prop, bool visible) {
+  for (auto& a : props_[static_cast<std::size_t>(prop)]) {
+    if (a) a->SetVisibility(visible ? 1 : 0);
+  }
+  render_all();
+}
+
+void MainWindow::set_prop_transform(int prop, vtkTransform* transform) {
+  for (auto& a : props_[static_cast<std::size_t>(prop)]) {
+    if (a) a->SetUserTransform(transform);
+  }
+  // Only the polygons move: BSR's frame and every stage stay as they are.
+  for (int i = 0; i < kViewCount; ++i) {
+    if (view_visible(i)) windows_[i]->Render();
+  }
+}
+
+void MainWindow::build_toolbar() {
+  QToolBar* bar = addToolBar("VTK views");
+  bar->addWidget(new QLabel(" ray cast: "));
+  auto* mapper = new QComboBox;
+  mapper->addItems({"CPU (fixed point)", "GPU"});
+  mapper->setCurrentIndex(raycast_->options().method == vtk::VtkMethod::RaycastGpu ? 1 : 0);
+  bar->addWidget(mapper);
+  auto* blend = new QComboBox;
+  blend->addItems({"labels", "composite", "mip", "average"});
+  if (!input_.volume->has_intensity()) {
+    for (int i = 1; i < 4; ++i) {
+      qobject_cast<QStandardItemModel*>(blend->model())->item(i)->setEnabled(false);
+    }
+  }
+  bar->addWidget(blend);
+  bar->addWidget(new QLabel(" step (voxels) "));
+  auto* step = new QDoubleSpinBox;
+  step->setRange(0.1, 4.0);
+  step->setSingleStep(0.25);
+  step->setValue(raycast_->options().sample_distance_voxels);
+  bar->addWidget(step);
+  auto* interpolation = new QComboBox;
+  interpolation->addItems({"nearest", "linear"});
+  bar->addWidget(interpolation);
+  bar->addSeparator();
+  bar->addWidget(new QLabel(" surfaces: "));
+  auto* algorithm = new QComboBox;
+  algorithm->addItems({"discrete flying edges", "discrete marching cubes"});
+  bar->addWidget(algorithm);
+  bar->addWidget(new QLabel(" smoothing "));
+  auto* smoothing = new QSpinBox;
+  smoothing->setRange(0, 200);
+  smoothing->setSingleStep(10);
+  bar->addWidget(smoothing);
+
+  auto raycast_changed = [this, mapper, blend, step, interpolation] {
+    vtk::VtkViewOptions o = raycast_->options();
+    o.method =
+        mapper->currentIndex() == 1 ? vtk::VtkMethod::RaycastGpu : vtk::VtkMethod::RaycastCpu;
+    o.blend = vtk::parse_blend(blend->currentText().toStdString());
+    o.sample_distance_voxels = step->value();
+    o.linear_interpolation = interpolation->currentIndex() == 1;
+    set_vtk_options(kRaycast, o);
+  };
+  connect(mapper, QOverload<int>::of(&QComboBox::currentIndexChanged), this, raycast_changed);
+  connect(blend, QOverload<int>::of(&QComboBox::currentIndexChanged), this, raycast_changed);
+  connect(step, &QDoubleSpinBox::editingFinished, this, raycast_changed);
+  connect(interpolation, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+          raycast_changed);
+  auto surface_changed = [this, algorithm, smoothing] {
+    vtk::VtkViewOptions o = surface_->options();
+    o.marching_cubes = algorithm->currentIndex() == 1;
+    o.smoothing_iterations = smoothing->value();
+    set_vtk_options(kSurface, o);
+  };
+  connect(algorithm, QOverload<int>::of(&QComboBox::currentIndexChanged), this, surface_changed);
+  connect(smoothing, &QSpinBox::editingFinished, this, surface_changed);
+}
+
+const vtk::VtkViewOptions& MainWindow::vtk_options(int view) const {
+  if (view == kRaycast) return raycast_->options();
+  if (view == kSurface) return surface_->options();
+  throw Error("viewer: view " + std::to_string(view) + " is not a VTK view");
+}
+
+void MainWindow::set_vtk_options(int view, const vtk::VtkViewOptions& options) {
+  if (view != kRaycast && view != kSurface) {
+    throw Error("viewer: view " + std::to_string(view) + " is not a VTK view");
+  }
+  ++rebuilds_pending_[view];
+  captions_[view]->setText(QString("%1  (rebuilding ...)").arg(kViewNames[view]));
+  auto volume = input_.volume;
+  auto substances = bsr_->substances();
+  auto* watcher = new QFutureWatcher<std::shared_ptr<vtk::VtkView>>(this);
+  connect(watcher, &QFutureWatcher<std::shared_ptr<vtk::VtkView>>::finished, this,
+          [this, watcher, view] {
+            --rebuilds_pending_[view];
+            try {
+              swap_view(view, watcher->result());
+            } catch (const std::exception& e) {
+              statusBar()->showMessage(e.what(), 8000);
+              update_status();
+            }
+            watcher->deleteLater();
+          });
+  watcher->setFuture(QtConcurrent::run([volume, substances, options] {
+    return std::make_shared<vtk::VtkView>(volume, substances, options);
+  }));
+}
+
+void MainWindow::wait_for_views() {
+  while (rebuilds_pending_[kRaycast] > 0 || rebuilds_pending_[kSurface] > 0) {
+    QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 50);
+  }
+}
+
+void MainWindow::swap_view(int view, std::shared_ptr<vtk::VtkView> next) {
+  std::shared_ptr<vtk::VtkView>& slot = view == kRaycast ? raycast_ : surface_;
+  windows_[view]->RemoveRenderer(slot->renderer());
+  slot = std::move(next);
+  vtkRenderer* r = slot->renderer();
+  r->SetActiveCamera(camera_);
+  r->SetBackground(0, 0, 0);
+  windows_[view]->AddRenderer(r);
+  for (auto& prop : props_) {
+    if (prop[static_cast<std::size_t>(view)]) r->AddActor(prop[static_cast<std::size_t>(view)]);
+  }
+  // The plane widget draws in its window's renderer: re-enabling moves it to the new one.
+  if (widgets_enabled_ && clip_enabled_) {
+    planes_[view]->SetCurrentRenderer(r);
+    planes_[view]->Off();
+    planes_[view]->On();
+  }
+  apply_clip();
+  render_all();
+}
+
 void MainWindow::build_menus() {
   QMenu* file = menuBar()->addMenu("&File");
   QAction* open = file->addAction("&Open label map...");
@@ -376,6 +566,20 @@ void MainWindow::build_menus() {
       QMessageBox::warning(this, "bsr-viewer", e.what());
     }
   });
+  for (int i = 0; i < kViewCount; ++i) {
+    QAction* one = file->addAction(QString("Screenshot of the %1 view...").arg(kViewNames[i]));
+    connect(one, &QAction::triggered, this, [this, i] {
+      const QString f =
+          QFileDialog::getSaveFileName(this, "Save a screenshot", "view.png", "PNG images (*.png)");
+      if (f.isEmpty()) return;
+      try {
+        save_screenshot(f.toStdString(), i);
+        statusBar()->showMessage("saved " + f, 5000);
+      } catch (const std::exception& e) {
+        QMessageBox::warning(this, "bsr-viewer", e.what());
+      }
+    });
+  }
   QAction* shot = file->addAction("Screens&hot of the views...");
   connect(shot, &QAction::triggered, this, [this] {
     const QString f =
@@ -445,6 +649,13 @@ void MainWindow::build_menus() {
     a->setChecked(true);
     connect(a, &QAction::toggled, this, [this, i](bool on) { set_view_visible(i, on); });
   }
+  const char* const prop_names[kPropCount] = {"Stereotactic frame", "Wand"};
+  for (int p = 0; p < kPropCount; ++p) {
+    QAction* a = view->addAction(prop_names[p]);
+    a->setCheckable(true);
+    a->setChecked(p == kWand);
+    connect(a, &QAction::toggled, this, [this, p](bool on) { set_prop_visible(p, on); });
+  }
   QAction* clip = view->addAction("Clip plane");
   clip->setCheckable(true);
   clip->setChecked(true);
@@ -504,6 +715,8 @@ void MainWindow::showEvent(QShowEvent* event) {
 
 void MainWindow::render_all() {
   enable_widgets();
+  raycast_->follow_camera();
+  surface_->follow_camera();
   for (int i = 0; i < kViewCount; ++i) {
     if (!view_visible(i)) continue;  // a hidden view does no work at all
     const auto t0 = Clock::now();
@@ -517,7 +730,11 @@ void MainWindow::render_all() {
 
 void MainWindow::update_status() {
   for (int i = 0; i < kViewCount; ++i) {
-    captions_[i]->setText(QString("%1  %2 ms").arg(kViewNames[i]).arg(frame_ms_[i], 0, 'f', 1));
+    QString text = QString("%1  %2 ms").arg(kViewNames[i]).arg(frame_ms_[i], 0, 'f', 1);
+    if (i == kRaycast && raycast_->clip_ignores_permeability()) {
+      text += "  (one volume: the plane cuts non-permeable substances too)";
+    }
+    captions_[i]->setText(text);
   }
   QString stages = "BSR stages (last frame):";
   for (std::size_t s = 0; s < kStageCount; ++s) {
@@ -635,6 +852,8 @@ void MainWindow::on_plane_moved(int source, bool released) {
     vtk_render_pending_ = true;
     QTimer::singleShot(150, this, [this] {
       vtk_render_pending_ = false;
+      raycast_->follow_camera();
+      surface_->follow_camera();
       for (int i : {kRaycast, kSurface}) {
         if (!view_visible(i)) continue;
         const auto t0 = Clock::now();
@@ -695,12 +914,12 @@ const bsr::Renderer& MainWindow::bsr_renderer() const { return *bsr_; }
 vtkCamera* MainWindow::camera() const { return camera_; }
 vtkPlaneWidget* MainWindow::plane_widget(int view) const { return planes_[view]; }
 
-void MainWindow::save_screenshot(const std::string& path) {
+void MainWindow::save_screenshot(const std::string& path, int only) {
   render_all();
   std::vector<Frame> frames;
   std::vector<std::string> captions;
   for (int i = 0; i < kViewCount; ++i) {
-    if (!view_visible(i)) continue;
+    if (!view_visible(i) || (only >= 0 && i != only)) continue;
     int* size = windows_[i]->GetSize();
     auto pixels = vtkSmartPointer<vtkUnsignedCharArray>::New();
     windows_[i]->GetPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels.Get(), 0);
@@ -723,7 +942,7 @@ void MainWindow::save_screenshot(const std::string& path) {
     std::snprintf(caption, sizeof caption, "%s\n%.1f ms", kViewNames[i], frame_ms_[i]);
     captions.emplace_back(caption);
   }
-  if (frames.empty()) throw Error("screenshot: every view is hidden");
+  if (frames.empty()) throw Error("screenshot: no visible view to save");
   // Views of a splitter may differ in height by a pixel; crop to the smallest.
   int h = frames[0].height;
   for (const auto& f : frames) h = std::min(h, f.height);

@@ -26,6 +26,8 @@ class vtkGenericOpenGLRenderWindow;
 class vtkOrientationMarkerWidget;
 class vtkPlaneWidget;
 class vtkRenderer;
+class vtkActor;
+class vtkTransform;
 
 namespace bsr::gui {
 
@@ -67,6 +69,12 @@ class MainWindow : public QMainWindow {
   void set_clip_enabled(bool on);
   void set_substance(std::size_t index, const Substance& substance);
   void set_view_visible(int view, bool visible);
+  // The stereotactic frame and the wand (resources/models), polygons in every view; in the
+  // BSR view they are depth-composited with BSR's surfaces.
+  enum Prop { kFrame = 0, kWand = 1, kPropCount = 2 };
+  void set_prop_visible(int prop, bool visible);
+  // The prop's pose in world mm (the tracking layer drives it; BSR does no work for it).
+  void set_prop_transform(int prop, vtkTransform* transform);
   bool view_visible(int view) const;
   // Renders every visible view now (BSR first, so its frame is current).
   void render_all();
@@ -76,8 +84,16 @@ class MainWindow : public QMainWindow {
   const bsr::Renderer& bsr_renderer() const;
   vtkCamera* camera() const;
   vtkPlaneWidget* plane_widget(int view) const;
-  // The visible views side by side, captioned with their frame times, written atomically.
-  void save_screenshot(const std::string& path);
+  // Rebuilds a VTK view with other options (ray cast mapper, sample distance, interpolation,
+  // blend; surface algorithm, smoothing). The new view is built on a worker thread (surface
+  // extraction can take seconds) and swapped in when ready; wait_for_views() blocks until
+  // every pending rebuild has landed (tests, --screenshot).
+  void set_vtk_options(int view, const vtk::VtkViewOptions& options);
+  const vtk::VtkViewOptions& vtk_options(int view) const;
+  void wait_for_views();
+  // The visible views side by side (or the one view `only`), captioned with their frame
+  // times, written atomically.
+  void save_screenshot(const std::string& path, int only = -1);
   // The window's state as a session, and back. apply_session throws bsr::Error (naming what
   // differs) if the session's substances are not this scene's.
   // What is under a pixel of the BSR view (x right, y down, in frame pixels): substance name,
@@ -137,9 +153,14 @@ class MainWindow : public QMainWindow {
   std::array<vtkSmartPointer<vtkGenericOpenGLRenderWindow>, kViewCount> windows_;
   std::array<vtkSmartPointer<vtkPlaneWidget>, kViewCount> planes_;
   std::array<vtkSmartPointer<vtkOrientationMarkerWidget>, kViewCount> markers_;
+  void build_toolbar();
+  void swap_view(int view, std::shared_ptr<vtk::VtkView> next);
   void update_slice();
   void on_mouse_move();
 
+  void build_props();
+  std::array<int, kViewCount> rebuilds_pending_{};
+  std::array<std::array<vtkSmartPointer<vtkActor>, kViewCount>, kPropCount> props_;
   Frame slice_;
   QLabel* slice_label_ = nullptr;
   SubstanceTable* table_ = nullptr;

@@ -68,6 +68,14 @@ class VtkView {
   // of the plane, too much on every step of a drag; call again with true on release.
   void set_clip(const std::optional<ClipPolygon>& clip, bool with_cap = true);
   void set_substance(std::size_t index, const Substance& substance);
+  // For a renderer whose camera is shared and moved by others (the viewer's one camera): takes
+  // the view from the renderer's active camera without changing it, so the clip plane keeps
+  // removing the viewer's side.
+  void follow_camera();
+  // The ray cast has one volume, so its clip plane cuts every substance, permeable or not;
+  // true when that differs from what BSR shows (a clip is set and some substance is not
+  // permeable), for the view to say so.
+  bool clip_ignores_permeability() const;
 
   // Time spent building the VTK pipeline's data (surface extraction, ms).
   double preparation_ms() const;
