@@ -26,6 +26,7 @@ add_executable(bsr-viewer
   src/render_command.cpp
   src/info_command.cpp
   src/compare_command.cpp
+  src/stress_command.cpp
   src/vtk_options.cpp
 )
 target_link_libraries(bsr-viewer PRIVATE bsr_gui bsr_warnings)
