@@ -14,6 +14,16 @@ namespace bsr::app::detail {
 
 using nlohmann::json;
 
+// "FILE: WHERE WHAT", built without the temporaries a chain of + makes.
+inline std::string message(const std::string& path, const std::string& where,
+                           const std::string& what) {
+  std::string m = path;
+  m += ": ";
+  m += where;
+  m += what;
+  return m;
+}
+
 inline SurfaceCharacter character_from(const std::string& path, const std::string& s) {
   for (auto c : {SurfaceCharacter::Rough, SurfaceCharacter::Normal, SurfaceCharacter::Smooth}) {
     if (s == to_string(c)) return c;

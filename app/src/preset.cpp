@@ -68,9 +68,9 @@ Preset load_preset(const std::string& path) {
     PresetRule rule;
     const json& m = r.at(x, "match", where);
     if (!m.is_array() || m.empty())
-      throw Error(path + ": " + where + ".match is not a list of names");
+      throw Error(detail::message(path, where, ".match is not a list of names"));
     for (const auto& name : m) {
-      if (!name.is_string()) throw Error(path + ": " + where + ".match holds a non-string");
+      if (!name.is_string()) throw Error(detail::message(path, where, ".match holds a non-string"));
       rule.match.push_back(name.get<std::string>());
     }
     auto num = [&](const char* key, std::optional<float>& out) {
@@ -100,7 +100,7 @@ Preset load_preset(const std::string& path) {
     try {
       probe.validate();
     } catch (const Error& e) {
-      throw Error(path + ": " + where + ": " + e.what());
+      throw Error(detail::message(path, where, std::string(": ") + e.what()));
     }
     p.rules.push_back(std::move(rule));
   }

@@ -114,7 +114,7 @@ Session load_session(const std::string& path) {
     sub.name = r.string(x, "name", where);
     const double label = r.number(x, "label", where);
     if (label < 0 || label > 65535 || label != std::floor(label)) {
-      throw Error(path + ": " + where + ".label is not a label value 0..65535");
+      throw Error(detail::message(path, where, ".label is not a label value 0..65535"));
     }
     sub.label = static_cast<std::uint16_t>(label);
     const glm::dvec3 c = r.vec3(x, "colour", where);
@@ -132,7 +132,7 @@ Session load_session(const std::string& path) {
     try {
       sub.validate();
     } catch (const Error& e) {
-      throw Error(path + ": " + where + ": " + e.what());
+      throw Error(detail::message(path, where, std::string(": ") + e.what()));
     }
     s.substances.push_back(sub);
   }

@@ -188,10 +188,12 @@ std::vector<std::uint8_t> interior(const phantom::Truth& t, int r) {
       bool all = true;
       for (int dy = -r; dy <= r && all; ++dy) {
         for (int dx = -r; dx <= r && all; ++dx) {
-          all = t.substance[static_cast<std::size_t>((y + dy) * w + x + dx)] >= 0;
+          all = t.substance[static_cast<std::size_t>(y + dy) * static_cast<std::size_t>(w) +
+                            static_cast<std::size_t>(x + dx)] >= 0;
         }
       }
-      in[static_cast<std::size_t>(y * w + x)] = all ? 1 : 0;
+      in[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] =
+          all ? 1 : 0;
     }
   }
   return in;

@@ -52,7 +52,7 @@ View view_from_camera(vtkCamera* camera, const Volume& volume, int width, int he
 }
 
 void world_bounds(const Volume& volume, double bounds[6]) {
-  for (int a = 0; a < 3; ++a) {
+  for (std::size_t a = 0; a < 3; ++a) {
     bounds[2 * a] = std::numeric_limits<double>::infinity();
     bounds[2 * a + 1] = -std::numeric_limits<double>::infinity();
   }
@@ -62,9 +62,10 @@ void world_bounds(const Volume& volume, double bounds[6]) {
       if (corner & (1 << a)) ijk[a] = static_cast<double>(volume.dims[a]) - 0.5;
     }
     const glm::dvec3 p = volume.index_to_world(ijk);
-    for (int a = 0; a < 3; ++a) {
-      bounds[2 * a] = std::min(bounds[2 * a], p[a]);
-      bounds[2 * a + 1] = std::max(bounds[2 * a + 1], p[a]);
+    for (std::size_t a = 0; a < 3; ++a) {
+      const auto c = static_cast<glm::length_t>(a);
+      bounds[2 * a] = std::min(bounds[2 * a], p[c]);
+      bounds[2 * a + 1] = std::max(bounds[2 * a + 1], p[c]);
     }
   }
 }

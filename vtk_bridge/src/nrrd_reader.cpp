@@ -360,8 +360,9 @@ void merge_layers(const std::string& path, const T* values, std::size_t count, u
     std::uint16_t label = 0;
     int hits = 0;
     for (unsigned l = 0; l < layers; ++l) {
-      const auto value =
-          static_cast<std::uint16_t>(values[l + static_cast<std::size_t>(layers) * i]);
+      // Widened through a signed type first: the values are checked to lie in 0..65535.
+      const auto value = static_cast<std::uint16_t>(
+          static_cast<std::int64_t>(values[l + static_cast<std::size_t>(layers) * i]));
       if (value == 0) continue;
       std::uint16_t& mapped = label_of[l][value];
       if (mapped == 0) {
@@ -490,7 +491,8 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
       merge_layers(path, values, count, static_cast<unsigned>(layers), out);
     } else {
       for (std::size_t i = 0; i < count; ++i) {
-        out.volume.labels[i] = static_cast<std::uint16_t>(values[i]);
+        // Widened through a signed type first: lo >= 0 and hi <= 65535 were checked above.
+        out.volume.labels[i] = static_cast<std::uint16_t>(static_cast<std::int64_t>(values[i]));
       }
     }
   });

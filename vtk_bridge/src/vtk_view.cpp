@@ -323,12 +323,12 @@ struct VtkView::Impl {
     image = grid_image(v, !labels);
     if (options.method == VtkMethod::RaycastCpu) {
       auto m = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
-      m->SetAutoAdjustSampleDistances(0);
+      m->SetAutoAdjustSampleDistances(options.adaptive_sampling ? 1 : 0);
       m->SetLockSampleDistanceToInputSpacing(0);
       volume_mapper = m;
     } else {
       auto m = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
-      m->SetAutoAdjustSampleDistances(0);
+      m->SetAutoAdjustSampleDistances(options.adaptive_sampling ? 1 : 0);
       m->SetLockSampleDistanceToInputSpacing(0);
       volume_mapper = m;
     }
@@ -458,8 +458,9 @@ struct VtkView::Impl {
       int extent[6];
       for (int a = 0; a < 3; ++a) {
         // One voxel of margin, so the surface closes at the box (and the grid's) faces.
-        extent[2 * a] = static_cast<int>(std::max<std::int64_t>(0, b.lo[a] - 1));
-        extent[2 * a + 1] = static_cast<int>(std::min<std::int64_t>(v.dims[a] - 1, b.hi[a] + 1));
+        const auto lo = static_cast<std::size_t>(2 * a);
+        extent[lo] = static_cast<int>(std::max<std::int64_t>(0, b.lo[a] - 1));
+        extent[lo + 1] = static_cast<int>(std::min<std::int64_t>(v.dims[a] - 1, b.hi[a] + 1));
       }
       auto voi = vtkSmartPointer<vtkExtractVOI>::New();
       voi->SetInputData(image);

@@ -90,6 +90,7 @@ std::vector<std::size_t> voxel_counts(const Volume& v, const std::vector<Substan
   std::vector<std::size_t> histogram(65536, 0);
   for (std::uint16_t l : v.labels) ++histogram[l];
   std::vector<std::size_t> out;
+  out.reserve(subs.size());
   for (const auto& s : subs) out.push_back(histogram[s.label]);
   return out;
 }
@@ -105,6 +106,7 @@ void prepare(SceneInput& input) {
   if (!input.raycast_view) {
     vtk::VtkViewOptions ro;
     ro.method = input.raycast;
+    ro.adaptive_sampling = true;
     input.raycast_view = std::make_shared<vtk::VtkView>(input.volume, input.substances, ro);
   }
   if (!input.surface_view) {

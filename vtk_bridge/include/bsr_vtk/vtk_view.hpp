@@ -42,6 +42,11 @@ struct VtkViewOptions {
   // Every substance flat, unlit and opaque in a colour that encodes its index, so the frame's
   // frontmost substance can be read back from its pixels (agreement tests, bench).
   bool identity_colours = false;
+  // Ray cast: let the mapper coarsen its sampling while the user interacts (VTK's own level
+  // of detail, driven by the interactor's desired update rate), full quality when still.
+  // Off for every measurement; on in the window, where a CPU ray cast would otherwise hold
+  // the interaction back.
+  bool adaptive_sampling = false;
 };
 
 // One VTK view of a BSR scene: a vtkRenderer whose camera, clip plane and substance
