@@ -29,4 +29,4 @@ add_executable(bsr-viewer
   src/stress_command.cpp
   src/vtk_options.cpp
 )
-target_link_libraries(bsr-viewer PRIVATE bsr_gui bsr_warnings)
+target_link_libraries(bsr-viewer PRIVATE bsr_gui bsr_tracking bsr_warnings)

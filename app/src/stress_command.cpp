@@ -20,6 +20,8 @@
 #include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr/shading.hpp"
+#include "bsr_tracking/one_euro_filter.hpp"
+#include "bsr_tracking/pose.hpp"
 
 namespace bsr::app {
 
@@ -545,6 +547,60 @@ void extremes(Report& rep, bool quick) {
   }
 }
 
+// 7. Tracker input: what the tracking layer promises for poses that are not poses.
+void tracker_input(Report& rep) {
+  using tracking::PoseStatus;
+  const glm::dmat4 good = [] {
+    glm::dmat4 m(glm::mat3_cast(glm::angleAxis(0.7, glm::normalize(glm::dvec3(1, -2, 0.5)))));
+    m[3] = glm::dvec4(10.0, -20.0, 30.0, 1.0);
+    return m;
+  }();
+  struct Case {
+    const char* name;
+    glm::dmat4 m;
+    PoseStatus expected;
+  };
+  glm::dmat4 nan = good, inf = good, reflected = good, drifted = good, sheared = good;
+  nan[2][1] = std::nan("");
+  inf[3][2] = INFINITY;
+  reflected[1] = -reflected[1];
+  drifted[0] *= 1.0 + 1e-4;
+  drifted[2] += 1e-4 * drifted[1];
+  sheared[0] += 0.3 * sheared[2];
+  const Case cases[] = {{"NaN entry", nan, PoseStatus::Refused},
+                        {"infinite entry", inf, PoseStatus::Refused},
+                        {"reflected (det < 0)", reflected, PoseStatus::Refused},
+                        {"non-orthonormal by 1e-4 (drift)", drifted, PoseStatus::Repaired},
+                        {"non-orthonormal by 0.3 (shear)", sheared, PoseStatus::Refused}};
+  std::size_t wrong = 0;
+  double repaired_error = 0.0;
+  for (const Case& c : cases) {
+    const tracking::Pose p = tracking::pose_from_matrix(c.m, 0.0);
+    if (p.status != c.expected) ++wrong;
+    if (p.status == PoseStatus::Repaired) {
+      repaired_error = std::max(repaired_error, orthogonality_error(glm::dmat3(p.matrix())));
+    }
+  }
+  rep.add("tracker input: NaN, inf, reflected, sheared refused; drift repaired (wrong of 5)",
+          static_cast<double>(wrong), "0", wrong == 0);
+  rep.add("tracker input: repaired rotation's orthogonality error", repaired_error, "< 1e-12",
+          repaired_error < 1e-12);
+  // Never applied: a refused pose passes the filter without touching its state.
+  tracking::OneEuroPoseFilter a, b;
+  const tracking::Pose p0 = tracking::pose_from_matrix(good, 0.0);
+  glm::dmat4 later = good;
+  later[3][0] += 5.0;
+  const tracking::Pose p1 = tracking::pose_from_matrix(later, 0.01);
+  a.filter(p0);
+  b.filter(p0);
+  const tracking::Pose bad = tracking::pose_from_matrix(nan, 0.005);
+  const tracking::Pose passed = b.filter(bad);
+  const glm::dvec3 ta = a.filter(p1).translation, tb = b.filter(p1).translation;
+  const bool untouched = passed.status == PoseStatus::Refused && ta == tb;
+  rep.add("tracker input: a refused pose leaves the filter's estimate unchanged (0/1)",
+          untouched ? 0.0 : 1.0, "0", untouched);
+}
+
 struct StressOptions {
   std::string out_dir;
   bool quick = false;
@@ -562,8 +618,7 @@ int run_stress(const StressOptions& o) {
   determinism(rep, o.quick);
   compositing_precision(rep);
   extremes(rep, o.quick);
-  rep.skip("tracker input: NaN, inf, non-orthonormal and reflected poses",
-           "the tracking layer (its own issue) is not built yet");
+  tracker_input(rep);
   const std::string csv = (std::filesystem::path(o.out_dir) / "stress.csv").string();
   write_file_atomically(csv, rep.csv());
   std::printf("wrote %s in %.0f s; %s\n", csv.c_str(),

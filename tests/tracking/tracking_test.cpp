@@ -1,0 +1,241 @@
+// The tracking layer without a device: pose checks, the One Euro filter, pose logs and their
+// replay, SpaceMouse reports and rate control (through synthesized report bytes).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "bsr/error.hpp"
+#include "bsr_tracking/one_euro_filter.hpp"
+#include "bsr_tracking/pose.hpp"
+#include "bsr_tracking/pose_log.hpp"
+#include "bsr_tracking/spacemouse.hpp"
+
+namespace bsr::tracking {
+namespace {
+
+glm::dmat4 rigid(double angle, const glm::dvec3& axis, const glm::dvec3& t) {
+  glm::dmat4 m(glm::mat3_cast(glm::angleAxis(angle, glm::normalize(axis))));
+  m[3] = glm::dvec4(t, 1.0);
+  return m;
+}
+
+TEST(Pose, RefusesWhatIsNotAPoseAndRepairsDrift) {
+  std::string why;
+  EXPECT_EQ(pose_from_matrix(rigid(0.3, {1, 2, 3}, {4, 5, 6}), 0.0, &why).status,
+            PoseStatus::Valid);
+  glm::dmat4 nan = rigid(0.3, {1, 2, 3}, {4, 5, 6});
+  nan[1][2] = std::nan("");
+  EXPECT_EQ(pose_from_matrix(nan, 0.0, &why).status, PoseStatus::Refused);
+  EXPECT_NE(why.find("not finite"), std::string::npos);
+  glm::dmat4 inf = rigid(0.3, {1, 2, 3}, {4, 5, 6});
+  inf[3][0] = INFINITY;
+  EXPECT_EQ(pose_from_matrix(inf, 0.0, &why).status, PoseStatus::Refused);
+  glm::dmat4 mirror = rigid(0.3, {1, 2, 3}, {4, 5, 6});
+  mirror[0] = -mirror[0];
+  EXPECT_EQ(pose_from_matrix(mirror, 0.0, &why).status, PoseStatus::Refused);
+  EXPECT_NE(why.find("reflection"), std::string::npos);
+  glm::dmat4 singular = rigid(0.3, {1, 2, 3}, {4, 5, 6});
+  singular[2] = glm::dvec4(0.0);
+  EXPECT_EQ(pose_from_matrix(singular, 0.0, &why).status, PoseStatus::Refused);
+  glm::dmat4 sheared = rigid(0.3, {1, 2, 3}, {4, 5, 6});
+  sheared[0] += 0.5 * sheared[1];
+  EXPECT_EQ(pose_from_matrix(sheared, 0.0, &why).status, PoseStatus::Refused);
+  // A small drift is repaired to the nearest rotation, not refused.
+  glm::dmat4 drift = rigid(0.3, {1, 2, 3}, {4, 5, 6});
+  drift[0] *= 1.001;
+  const Pose p = pose_from_matrix(drift, 0.0, &why);
+  EXPECT_EQ(p.status, PoseStatus::Repaired);
+  EXPECT_NEAR(glm::length(p.rotation), 1.0, 1e-12);
+  EXPECT_EQ(pose_from_parts({0, 0, 0}, glm::dquat(2.0, 0, 0, 0), 0.0).status, PoseStatus::Refused);
+}
+
+TEST(OneEuro, StillJitterDropsFiveFoldAndAStepIsFollowedWithin100ms) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.5);  // mm
+  OneEuroPoseFilter f;
+  double raw_var = 0.0, filtered_var = 0.0;
+  const int n = 2000;  // 10 s at 200 Hz
+  for (int i = 0; i < n; ++i) {
+    Pose p = pose_from_parts({10 + noise(rng), 20, 30}, glm::dquat(1, 0, 0, 0), i / 200.0);
+    const Pose out = f.filter(p);
+    if (i > 400) {
+      raw_var += (p.translation.x - 10) * (p.translation.x - 10);
+      filtered_var += (out.translation.x - 10) * (out.translation.x - 10);
+    }
+  }
+  std::printf("jitter std: raw %.3f mm, filtered %.3f mm\n", std::sqrt(raw_var / (n - 401)),
+              std::sqrt(filtered_var / (n - 401)));
+  EXPECT_LT(std::sqrt(filtered_var), std::sqrt(raw_var) / 5.0);
+  // A 50 mm step: within 100 ms the estimate has covered 90 % of it.
+  double t = n / 200.0;
+  Pose out;
+  for (int i = 0; i < 20; ++i, t += 1.0 / 200.0) {
+    out = f.filter(pose_from_parts({60, 20, 30}, glm::dquat(1, 0, 0, 0), t));
+  }
+  EXPECT_GT(out.translation.x, 10 + 0.9 * 50) << "after 100 ms at 200 Hz";
+}
+
+TEST(OneEuro, ZeroTimeStepAndMillionUpdatesStayFinite) {
+  OneEuroPoseFilter f;
+  const Pose a = pose_from_parts({1, 2, 3}, glm::angleAxis(0.2, glm::dvec3(0, 0, 1)), 1.0);
+  f.filter(a);
+  const Pose same_time = f.filter(pose_from_parts({5, 5, 5}, glm::dquat(1, 0, 0, 0), 1.0));
+  EXPECT_TRUE(std::isfinite(same_time.translation.x));
+  EXPECT_TRUE(std::isfinite(same_time.rotation.w));
+  double worst = 0.0;
+  for (int i = 0; i < 1000000; ++i) {
+    const glm::dquat q = glm::angleAxis(0.001 * i, glm::normalize(glm::dvec3(1, 1, 0)));
+    const Pose out = f.filter(pose_from_parts({0, 0, 0}, i % 2 ? q : -q, 2.0 + i * 1e-3));
+    worst = std::max(worst, std::abs(glm::length(out.rotation) - 1.0));
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(PoseLog, RoundTripsAndReplaysAtItsOwnTiming) {
+  PoseLog log;
+  for (int i = 0; i < 5; ++i) {
+    log.records.push_back(
+        {"head", pose_from_parts({double(i), 0, 0}, glm::dquat(1, 0, 0, 0), 10.0 + 0.1 * i)});
+  }
+  log.records.push_back({"wand", pose_from_parts({0, 0, 0}, glm::dquat(1, 0, 0, 0), 10.45)});
+  const PoseLog back = parse_pose_log(format_pose_log(log), "log.csv");
+  ASSERT_EQ(back.records.size(), log.records.size());
+  EXPECT_EQ(back.records[3].pose.translation.x, 3.0);
+  EXPECT_EQ(back.records[5].prop, "wand");
+  PoseReplay replay(back, 0.3);
+  replay.start(100.0);
+  EXPECT_EQ(replay.poll(100.0).size(), 1u);   // t = 0
+  EXPECT_EQ(replay.poll(100.25).size(), 2u);  // 0.1, 0.2
+  EXPECT_EQ(replay.poll(100.5).size(), 3u);   // 0.3, 0.4, wand 0.45
+  EXPECT_TRUE(replay.finished());
+  EXPECT_FALSE(replay.stale("head", 100.6));
+  EXPECT_TRUE(replay.stale("head", 101.0));
+  EXPECT_TRUE(replay.stale("plane", 100.6));  // never seen
+}
+
+TEST(PoseLog, BadLogsRefusedByLine) {
+  const std::string header = "time_s,prop,tx,ty,tz,qw,qx,qy,qz,status\n";
+  auto refused = [](const std::string& text, const std::string& needle) {
+    try {
+      parse_pose_log(text, "log.csv");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  refused("", "empty");
+  refused("t,p\n", "header");
+  refused(header + "1,head,0,0,0,1,0,0\n", "log.csv:2: 8 fields, expected 10");
+  refused(header + "1,head,x,0,0,1,0,0,0,valid\n", "'x' is not a number");
+  refused(header + "2,head,0,0,0,1,0,0,0,valid\n1,head,0,0,0,1,0,0,0,valid\n",
+          "log.csv:3: time goes back");
+  refused(header + "1,head,0,0,0,1,0,0,0,happy\n", "unknown status");
+  // A NaN pose is kept as refused, never as a pose to apply.
+  const PoseLog l = parse_pose_log(header + "1,head,nan,0,0,1,0,0,0,valid\n", "log.csv");
+  EXPECT_EQ(l.records[0].pose.status, PoseStatus::Refused);
+}
+
+std::vector<std::uint8_t> report(std::uint8_t id, std::initializer_list<int> values) {
+  std::vector<std::uint8_t> r{id};
+  for (int v : values) {
+    const auto u = static_cast<std::uint16_t>(static_cast<std::int16_t>(v));
+    r.push_back(static_cast<std::uint8_t>(u & 0xff));
+    r.push_back(static_cast<std::uint8_t>(u >> 8));
+  }
+  return r;
+}
+
+TEST(SpaceMouse, IdsModelsAndBothReportLayouts) {
+  EXPECT_TRUE(is_spacemouse_id(0x256f, 0xc635));
+  EXPECT_TRUE(is_spacemouse_id(0x046d, 0xc626));
+  EXPECT_TRUE(is_spacemouse_id(0x046d, 0xc62b));
+  EXPECT_FALSE(is_spacemouse_id(0x046d, 0xc62a));
+  EXPECT_FALSE(is_spacemouse_id(0x046d, 0xc52b));
+  const SpaceMouseModel* old = find_spacemouse_model(0x046d, 0xc626);
+  const SpaceMouseModel* modern = find_spacemouse_model(0x256f, 0xc635);
+  ASSERT_TRUE(old && modern);
+  SpaceMouseState s;
+  // Old layout: report 1 translation, 2 rotation, 3 buttons (7, 7 and 3 bytes).
+  const auto t = report(1, {100, -200, 300});
+  const auto r = report(2, {-5, 6, -7});
+  EXPECT_TRUE(apply_report(*old, t.data(), t.size(), s));
+  EXPECT_TRUE(apply_report(*old, r.data(), r.size(), s));
+  EXPECT_EQ(s.axes, (std::array<int, 6>{100, -200, 300, -5, 6, -7}));
+  const std::uint8_t buttons[] = {3, 0x02, 0x00};
+  EXPECT_TRUE(apply_report(*old, buttons, sizeof buttons, s));
+  EXPECT_EQ(s.buttons, 2u);
+  EXPECT_TRUE(s.changed_buttons);
+  // New layout: one 13-byte report 1.
+  SpaceMouseState n;
+  const auto both = report(1, {1, 2, 3, 4, 5, 6});
+  EXPECT_TRUE(apply_report(*modern, both.data(), both.size(), n));
+  EXPECT_EQ(n.axes, (std::array<int, 6>{1, 2, 3, 4, 5, 6}));
+  // Beyond +-350: clamped.
+  const auto big = report(1, {32000, -32000, 351, 0, 0, 0});
+  EXPECT_TRUE(apply_report(*modern, big.data(), big.size(), n));
+  EXPECT_EQ(n.axes[0], 350);
+  EXPECT_EQ(n.axes[1], -350);
+  EXPECT_EQ(n.axes[2], 350);
+  // Short, unknown and oversized reports: ignored, state untouched.
+  const SpaceMouseState before = n;
+  const auto short_one = report(1, {1, 2});
+  EXPECT_FALSE(apply_report(*modern, short_one.data(), short_one.size(), n));
+  const auto unknown = report(9, {1, 2, 3});
+  EXPECT_FALSE(apply_report(*modern, unknown.data(), unknown.size(), n));
+  std::vector<std::uint8_t> huge(65, 1);
+  EXPECT_FALSE(apply_report(*modern, huge.data(), huge.size(), n));
+  EXPECT_FALSE(apply_report(*modern, nullptr, 0, n));
+  EXPECT_EQ(n.axes, before.axes);
+}
+
+TEST(SpaceMouse, RateControlDeadZoneTimeoutAndUnplug) {
+  const SpaceMouseModel* modern = find_spacemouse_model(0x256f, 0xc635);
+  ASSERT_TRUE(modern);
+  SpaceMouseIntegrator m(*modern);
+  // Inside the dead zone: the prop stays put.
+  const auto rest = report(1, {5, -8, 3, 2, 0, -4});
+  m.on_report(rest.data(), rest.size(), 0.0);
+  m.advance(0.0);
+  Pose p = m.advance(0.04);
+  EXPECT_EQ(p.translation, glm::dvec3(0.0));
+  // Full deflection on x for one second of 10 ms frames, a report every 20 ms: 120 mm.
+  const auto push = report(1, {350, 0, 0, 0, 0, 0});
+  double t = 0.04;
+  for (int i = 1; i <= 100; ++i) {
+    t += 0.01;
+    if (i % 2 == 1) m.on_report(push.data(), push.size(), t);
+    p = m.advance(t);
+  }
+  EXPECT_NEAR(p.translation.x, 120.0, 1e-6);
+  EXPECT_EQ(p.status, PoseStatus::Valid);
+  // Reports stop (the cap is still held? the device went quiet): past the timeout, no motion.
+  const double x = p.translation.x;
+  for (int i = 0; i < 50; ++i) {
+    t += 0.01;
+    p = m.advance(t);
+  }
+  EXPECT_LT(p.translation.x - x, 120.0 * 0.26 + 1e-9);  // at most the timeout's worth
+  const double held = p.translation.x;
+  p = m.advance(t + 0.5);
+  EXPECT_EQ(p.translation.x, held);
+  EXPECT_EQ(p.status, PoseStatus::Stale);
+  // Unplugged mid-motion: velocity zero at once, the prop marked lost.
+  m.on_report(push.data(), push.size(), t + 1.0);
+  m.on_disconnect();
+  p = m.advance(t + 1.01);
+  EXPECT_EQ(p.translation.x, held);
+  EXPECT_EQ(p.status, PoseStatus::Lost);
+  EXPECT_EQ(m.velocity()[0], 0.0);
+  // A stall of a second does not jump: dt is clamped.
+  SpaceMouseIntegrator j(*modern);
+  j.on_report(push.data(), push.size(), 0.0);
+  j.advance(0.0);
+  j.on_report(push.data(), push.size(), 1.0);
+  const Pose after_stall = j.advance(1.0);
+  EXPECT_LE(after_stall.translation.x, 120.0 * 0.05 + 1e-9);
+}
+
+}  // namespace
+}  // namespace bsr::tracking
