@@ -126,6 +126,19 @@ if(BSR_WITH_VTK)
   target_link_libraries(bsr_gui_tests PRIVATE bsr_gui Qt5::Test bsr_warnings)
   add_test(NAME app.gui_main_window COMMAND bsr_gui_tests)
   set_tests_properties(app.gui_main_window PROPERTIES LABELS "app;vtk")
+  add_executable(bsr_tracking_gui_tests gui/tracking_bindings_test.cpp)
+  set_target_properties(bsr_tracking_gui_tests PROPERTIES AUTOMOC ON)
+  target_link_libraries(bsr_tracking_gui_tests PRIVATE bsr_gui Qt5::Test bsr_warnings)
+  add_test(NAME tracking.gui_bindings COMMAND bsr_tracking_gui_tests)
+  set_tests_properties(tracking.gui_bindings PROPERTIES LABELS "tracking;app")
+  add_test(NAME tracking.replay_demo_log COMMAND bsr-viewer --phantom-dims 90x110x100 --spacing 2,2,2
+           --replay ${PROJECT_SOURCE_DIR}/resources/poses/demo.csv --screenshot ${CMAKE_CURRENT_BINARY_DIR}/replay.png)
+  set_tests_properties(tracking.replay_demo_log PROPERTIES LABELS "tracking;app"
+                       PASS_REGULAR_EXPRESSION "wrote .*replay.png")
+  add_test(NAME tracking.replay_rejects_a_bad_log COMMAND bsr-viewer --phantom-dims 90x110x100
+           --spacing 2,2,2 --replay ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+  set_tests_properties(tracking.replay_rejects_a_bad_log PROPERTIES LABELS "tracking;app"
+                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt:1: the header is not time_s,prop")
   add_test(NAME app.gui_screenshot COMMAND bsr-viewer --phantom-dims 90x110x100 --spacing 2,2,2
            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png)
   set_tests_properties(app.gui_screenshot PROPERTIES LABELS "app;render"

@@ -17,6 +17,7 @@ add_library(bsr_vtk_bridge
   src/camera_sync.cpp
   src/plane_slice.cpp
   src/model_loader.cpp
+  src/tracker_bridge.cpp
   vtkext/vtkBSRImageActor.cxx
 )
 add_library(bsr::vtk_bridge ALIAS bsr_vtk_bridge)
@@ -24,7 +25,7 @@ add_library(bsr::vtk_bridge ALIAS bsr_vtk_bridge)
 target_include_directories(bsr_vtk_bridge PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/vtkext>)
 target_include_directories(bsr_vtk_bridge PRIVATE ${TEEM_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core ${VTK_LIBRARIES} PRIVATE ${TEEM_LIBRARY} bsr_warnings)
+target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core bsr_tracking ${VTK_LIBRARIES} PRIVATE ${TEEM_LIBRARY} bsr_warnings)
 vtk_module_autoinit(TARGETS bsr_vtk_bridge MODULES ${VTK_LIBRARIES})
 
 if(BSR_BUILD_BENCHMARKS)

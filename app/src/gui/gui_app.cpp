@@ -25,6 +25,8 @@ void add_gui_options(CLI::App& app, GuiOptions& o) {
       ->capture_default_str();
   app.add_option("--session", o.session,
                  "Reopen a saved session (files, substances, camera, plane)");
+  app.add_option("--replay", o.replay,
+                 "Drive the head, plane and wand props from a recorded pose log (CSV)");
   app.add_option("--screenshot", o.screenshot,
                  "Open the window, render once, save the visible views to this PNG, exit");
 }
@@ -150,6 +152,7 @@ int run_gui(const GuiOptions& o, int argc, char** argv) {
       o.session.empty() ? controller.open(scene, std::nullopt) : controller.open_session(o.session);
   if (!error.empty()) return 1;
   MainWindow* window = controller.window();
+  if (!o.replay.empty()) window->start_replay(o.replay);
   if (!o.screenshot.empty()) {
     int status = 0;
     QTimer::singleShot(0, window, [&] {

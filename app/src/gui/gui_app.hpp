@@ -13,6 +13,7 @@ struct GuiOptions {
   app::SceneOptions scene;
   std::string raycast = "raycast-cpu";
   std::string session;     // reopen a saved session
+  std::string replay;      // a pose log to drive the props with
   std::string screenshot;  // render once, save all views there, exit
 };
 

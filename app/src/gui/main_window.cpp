@@ -34,6 +34,7 @@
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkMatrix4x4.h>
 #include <vtkOrientationMarkerWidget.h>
 #include <vtkPlaneWidget.h>
 #include <vtkPolyDataMapper.h>
@@ -47,6 +48,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "atomic_file.hpp"
 #include "bsr/error.hpp"
 #include "bsr_vtk/camera_sync.hpp"
 #include "bsr_vtk/frame_image.hpp"
@@ -389,6 +391,91 @@ void MainWindow::build_props() {
       props_[static_cast<std::size_t>(p)][static_cast<std::size_t>(i)] = actor;
     }
   }
+}
+
+void MainWindow::apply_tracking() {
+  const auto updates = tracker_.take();
+  if (updates.empty()) return;
+  const Volume& v = *input_.volume;
+  const glm::dvec3 c = v.center_world();
+  QStringList status;
+  bool moved_widgets = false;
+  for (const auto& u : updates) {
+    status
+        << QString("%1 %2").arg(QString::fromStdString(u.prop)).arg(tracking::to_string(u.status));
+    if (!u.transform) continue;  // stale or lost: the prop holds still
+    vtkMatrix4x4* m = u.transform->GetMatrix();
+    if (u.prop == "head") {
+      // The head turning by R is the camera turning by R^T about the volume's centre.
+      if (!have_camera_reference_) {
+        camera_->GetPosition(camera_reference_[0]);
+        camera_->GetFocalPoint(camera_reference_[1]);
+        camera_->GetViewUp(camera_reference_[2]);
+        have_camera_reference_ = true;
+      }
+      glm::dmat3 r;
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) r[j][i] = m->GetElement(i, j);
+      }
+      const glm::dmat3 rt = glm::transpose(r);
+      auto about_centre = [&](const double* p) {
+        return c + rt * (glm::dvec3(p[0], p[1], p[2]) - c);
+      };
+      const glm::dvec3 pos = about_centre(camera_reference_[0]);
+      const glm::dvec3 focal = about_centre(camera_reference_[1]);
+      const glm::dvec3 up = rt * glm::dvec3(camera_reference_[2][0], camera_reference_[2][1],
+                                            camera_reference_[2][2]);
+      camera_->SetPosition(pos.x, pos.y, pos.z);
+      camera_->SetFocalPoint(focal.x, focal.y, focal.z);
+      camera_->SetViewUp(up.x, up.y, up.z);
+    } else if (u.prop == "plane") {
+      const double h = v.bounding_radius_mm();
+      auto place = [&](double x, double z) {
+        double in[4] = {x, 0.0, z, 1.0}, out[4];
+        m->MultiplyPoint(in, out);
+        return c + glm::dvec3(out[0], out[1], out[2]);
+      };
+      set_plane(place(-h, -h), place(h, -h), place(-h, h));
+      moved_widgets = true;
+    } else if (u.prop == "wand") {
+      auto t = vtkSmartPointer<vtkTransform>::New();
+      t->Translate(c.x, c.y, c.z);
+      t->Concatenate(u.transform);
+      set_prop_transform(kWand, t);
+    }
+  }
+  if (tracking_label_) tracking_label_->setText("tracking: " + status.join(", "));
+  if (moved_widgets) render_all();  // a camera change renders by itself (on_camera_modified)
+}
+
+void MainWindow::start_replay(const std::string& log_path) {
+  start_replay(tracking::parse_pose_log(app::read_file(log_path, "pose log"), log_path));
+}
+
+void MainWindow::start_replay(tracking::PoseLog log) {
+  replay_ = std::make_unique<tracking::PoseReplay>(std::move(log));
+  const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+  replay_->start(now);
+  if (!replay_timer_) {
+    replay_timer_ = new QTimer(this);
+    replay_timer_->setInterval(16);  // about 60 Hz: once per frame
+    connect(replay_timer_, &QTimer::timeout, this, &MainWindow::tracking_tick);
+  }
+  if (!tracking_label_) {
+    tracking_label_ = new QLabel;
+    statusBar()->addPermanentWidget(tracking_label_);
+  }
+  replay_timer_->start();
+}
+
+bool MainWindow::replay_finished() const { return !replay_ || replay_->finished(); }
+
+void MainWindow::tracking_tick() {
+  if (!replay_) return;
+  const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+  for (const auto& r : replay_->poll(now)) tracker_.publish(r.prop, r.pose);
+  apply_tracking();
+  if (replay_->finished()) replay_timer_->stop();
 }
 
 void MainWindow::set_prop_visible(int prop, bool visible) {

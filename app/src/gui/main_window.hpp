@@ -14,11 +14,14 @@
 #include "bsr/frame.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr/stats.hpp"
+#include "bsr_tracking/pose_log.hpp"
+#include "bsr_vtk/tracker_bridge.hpp"
 #include "bsr_vtk/vtk_view.hpp"
 #include "preset.hpp"
 #include "session.hpp"
 
 class QLabel;
+class QTimer;
 class QVTKOpenGLNativeWidget;
 class vtkBSRImageActor;
 class vtkCamera;
@@ -102,6 +105,18 @@ class MainWindow : public QMainWindow {
   QString describe_pixel(int x, int y) const;
   // The slice panel's current image: the plane's cut through the intensities, with outlines.
   const Frame& slice() const { return slice_; }
+  // Tracking. Props by name: "head" turns the volume in every view (BSR re-projects: a new
+  // view), "plane" carries the plane widget's rectangle (BSR only recomposites), "wand" moves
+  // the wand model (BSR does nothing). Poses are relative to the volume's centre, in mm.
+  vtk::TrackerBridge& tracker() { return tracker_; }
+  // Takes what the bridge holds and applies it; called once per frame by the replay timer.
+  void apply_tracking();
+  // Replays a pose log at its own timing through the bridge (60 Hz). Throws bsr::Error for a
+  // log that cannot be read.
+  void start_replay(const std::string& log_path);
+  void start_replay(tracking::PoseLog log);
+  bool replay_finished() const;
+
   // Applies a preset's rules to the substances (each re-runs only what it dirties); returns
   // how many substances a rule matched.
   std::size_t apply_preset(const app::Preset& preset);
@@ -159,6 +174,13 @@ class MainWindow : public QMainWindow {
   void on_mouse_move();
 
   void build_props();
+  void tracking_tick();
+  vtk::TrackerBridge tracker_;
+  std::unique_ptr<tracking::PoseReplay> replay_;
+  QTimer* replay_timer_ = nullptr;
+  double camera_reference_[3][3] = {};  // position, focal point, view-up before the head moved
+  bool have_camera_reference_ = false;
+  QLabel* tracking_label_ = nullptr;
   std::array<int, kViewCount> rebuilds_pending_{};
   std::array<std::array<vtkSmartPointer<vtkActor>, kViewCount>, kPropCount> props_;
   Frame slice_;
