@@ -11,6 +11,7 @@
 #include "bsr_tracking/pose.hpp"
 #include "bsr_tracking/pose_log.hpp"
 #include "bsr_tracking/spacemouse.hpp"
+#include "bsr_tracking/spacemouse_source.hpp"
 
 namespace bsr::tracking {
 namespace {
@@ -235,6 +236,97 @@ TEST(SpaceMouse, RateControlDeadZoneTimeoutAndUnplug) {
   j.on_report(push.data(), push.size(), 1.0);
   const Pose after_stall = j.advance(1.0);
   EXPECT_LE(after_stall.translation.x, 120.0 * 0.05 + 1e-9);
+}
+
+// A HID layer with scripted devices: each open() hands out the next script; a script is a
+// list of reads (bytes, or empty for "nothing waiting"), and -1 after its end (unplugged).
+class FakeBackend : public HidBackend {
+ public:
+  struct Script {
+    std::vector<std::vector<std::uint8_t>> reads;
+    bool unplug_at_end = true;
+  };
+  std::vector<HidDeviceInfo> devices;
+  std::vector<Script> scripts;
+  std::size_t opened = 0;
+
+  std::vector<HidDeviceInfo> enumerate() override { return devices; }
+  std::unique_ptr<HidDevice> open(const HidDeviceInfo&) override {
+    if (opened >= scripts.size()) return nullptr;
+    return std::make_unique<Device>(scripts[opened++]);
+  }
+
+ private:
+  class Device : public HidDevice {
+   public:
+    explicit Device(Script s) : s_(std::move(s)) {}
+    int read(std::uint8_t* buffer, std::size_t size, int) override {
+      if (next_ >= s_.reads.size()) return s_.unplug_at_end ? -1 : 0;
+      const auto& r = s_.reads[next_++];
+      std::copy(r.begin(), r.begin() + static_cast<long>(std::min(size, r.size())), buffer);
+      return static_cast<int>(r.size());
+    }
+
+   private:
+    Script s_;
+    std::size_t next_ = 0;
+  };
+};
+
+TEST(SpaceMouseSource, OpensOnlyTheMultiAxisInterfaceAndReenumeratesAfterUnplug) {
+  auto backend = std::make_unique<FakeBackend>();
+  FakeBackend* fake = backend.get();
+  // The receiver's keyboard interface (usage page 1 / usage 6) must not be opened.
+  fake->devices = {{"/dev/hidraw0", 0x256f, 0xc652, 1, 6, "keyboard"},
+                   {"/dev/hidraw1", 0x256f, 0xc652, 1, 8, "SpaceMouse Wireless"},
+                   {"/dev/hidraw2", 0x046d, 0xc52b, 1, 8, "Unifying receiver"}};
+  const auto push = report(1, {350, 0, 0, 0, 0, 0});
+  // Deflected for 10 polls (one report each), then the cable is pulled.
+  FakeBackend::Script s;
+  for (int i = 0; i < 10; ++i) {
+    s.reads.push_back(push);
+    s.reads.push_back({});  // nothing more waiting in this poll
+  }
+  fake->scripts.push_back(s);
+  FakeBackend::Script replug;
+  replug.unplug_at_end = false;
+  fake->scripts.push_back(replug);
+  SpaceMouseSource source(std::move(backend));
+  Pose p = source.poll(0.0);
+  EXPECT_TRUE(source.connected());
+  EXPECT_EQ(source.device_name(), "SpaceMouse Wireless");
+  for (int i = 1; i < 10; ++i) p = source.poll(0.01 * i);  // the other nine reports
+  EXPECT_GT(p.translation.x, 0.0);
+  EXPECT_EQ(p.status, PoseStatus::Valid);
+  const double x = p.translation.x;
+  const std::size_t before = source.enumerations();
+  p = source.poll(0.10);  // the read fails: unplugged mid-motion
+  EXPECT_FALSE(source.connected());
+  EXPECT_EQ(p.status, PoseStatus::Lost);
+  EXPECT_EQ(p.translation.x, x);  // velocity zero at once: no motion after the pull
+  p = source.poll(0.2);           // it looks again and finds the device plugged back in
+  EXPECT_GT(source.enumerations(), before);
+  EXPECT_TRUE(source.connected());
+  EXPECT_EQ(p.translation.x, x);  // it carries on from where the prop was
+  EXPECT_EQ(p.status, PoseStatus::Valid);
+  EXPECT_EQ(fake->opened, 2u);
+}
+
+TEST(SpaceMouseSource, LeftButtonStepsToTheNextProp) {
+  auto backend = std::make_unique<FakeBackend>();
+  backend->devices = {{"/dev/hidraw1", 0x046d, 0xc626, 1, 8, "SpaceNavigator"}};
+  FakeBackend::Script s;
+  s.unplug_at_end = false;
+  s.reads = {{3, 0x01, 0x00}, {}, {3, 0x00, 0x00}, {}, {3, 0x01, 0x00}, {}};
+  backend->scripts.push_back(s);
+  SpaceMouseSource source(std::move(backend));
+  EXPECT_EQ(source.prop(), "head");
+  source.poll(0.0);
+  EXPECT_EQ(source.prop(), "plane");
+  source.poll(0.01);  // released
+  EXPECT_EQ(source.prop(), "plane");
+  source.poll(0.02);
+  EXPECT_EQ(source.prop(), "wand");
 }
 
 }  // namespace

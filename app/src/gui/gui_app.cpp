@@ -27,6 +27,8 @@ void add_gui_options(CLI::App& app, GuiOptions& o) {
                  "Reopen a saved session (files, substances, camera, plane)");
   app.add_option("--replay", o.replay,
                  "Drive the head, plane and wand props from a recorded pose log (CSV)");
+  app.add_flag("--spacemouse", o.spacemouse,
+               "Drive the head, plane and wand with a 3Dconnexion SpaceMouse (hidapi)");
   app.add_option("--screenshot", o.screenshot,
                  "Open the window, render once, save the visible views to this PNG, exit");
 }
@@ -153,6 +155,7 @@ int run_gui(const GuiOptions& o, int argc, char** argv) {
   if (!error.empty()) return 1;
   MainWindow* window = controller.window();
   if (!o.replay.empty()) window->start_replay(o.replay);
+  if (o.spacemouse) window->start_spacemouse();
   if (!o.screenshot.empty()) {
     int status = 0;
     QTimer::singleShot(0, window, [&] {

@@ -12,9 +12,10 @@ namespace bsr::gui {
 struct GuiOptions {
   app::SceneOptions scene;
   std::string raycast = "raycast-cpu";
-  std::string session;     // reopen a saved session
-  std::string replay;      // a pose log to drive the props with
-  std::string screenshot;  // render once, save all views there, exit
+  std::string session;      // reopen a saved session
+  std::string replay;       // a pose log to drive the props with
+  bool spacemouse = false;  // drive the props with a SpaceMouse
+  std::string screenshot;   // render once, save all views there, exit
 };
 
 void add_gui_options(CLI::App& app, GuiOptions& o);

@@ -468,6 +468,35 @@ void MainWindow::start_replay(tracking::PoseLog log) {
   replay_timer_->start();
 }
 
+void MainWindow::start_spacemouse() {
+  if (!spacemouse_) {
+    spacemouse_ = std::make_unique<tracking::SpaceMouseSource>(tracking::make_hidapi_backend());
+  }
+  if (!tracking_label_) {
+    tracking_label_ = new QLabel;
+    statusBar()->addPermanentWidget(tracking_label_);
+  }
+  if (!spacemouse_timer_) {
+    spacemouse_timer_ = new QTimer(this);
+    spacemouse_timer_->setInterval(16);
+    connect(spacemouse_timer_, &QTimer::timeout, this, [this] {
+      const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+      const tracking::Pose p = spacemouse_->poll(now);
+      if (!spacemouse_->connected()) {
+        tracking_label_->setText("SpaceMouse: no device found (looking once a second)");
+        return;
+      }
+      tracker_.publish(spacemouse_->prop(), p);
+      apply_tracking();
+      tracking_label_->setText(QString("SpaceMouse %1 drives the %2 (%3)")
+                                   .arg(QString::fromStdString(spacemouse_->device_name()))
+                                   .arg(QString::fromStdString(spacemouse_->prop()))
+                                   .arg(tracking::to_string(p.status)));
+    });
+  }
+  spacemouse_timer_->start();
+}
+
 bool MainWindow::replay_finished() const { return !replay_ || replay_->finished(); }
 
 void MainWindow::tracking_tick() {
@@ -745,6 +774,14 @@ void MainWindow::build_menus() {
     a->setChecked(p == kWand);
     connect(a, &QAction::toggled, this, [this, p](bool on) { set_prop_visible(p, on); });
   }
+  QAction* spacemouse = view->addAction("Drive the props with a SpaceMouse");
+  connect(spacemouse, &QAction::triggered, this, [this] {
+    try {
+      start_spacemouse();
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, "bsr-viewer", e.what());
+    }
+  });
   QAction* clip = view->addAction("Clip plane");
   clip->setCheckable(true);
   clip->setChecked(true);

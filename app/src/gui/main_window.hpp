@@ -15,6 +15,7 @@
 #include "bsr/renderer.hpp"
 #include "bsr/stats.hpp"
 #include "bsr_tracking/pose_log.hpp"
+#include "bsr_tracking/spacemouse_source.hpp"
 #include "bsr_vtk/tracker_bridge.hpp"
 #include "bsr_vtk/vtk_view.hpp"
 #include "preset.hpp"
@@ -116,6 +117,9 @@ class MainWindow : public QMainWindow {
   void start_replay(const std::string& log_path);
   void start_replay(tracking::PoseLog log);
   bool replay_finished() const;
+  // Drives the props from a 3Dconnexion SpaceMouse over hidapi (60 Hz); the left button
+  // steps through head, plane and wand. Without a device it says so and keeps looking.
+  void start_spacemouse();
 
   // Applies a preset's rules to the substances (each re-runs only what it dirties); returns
   // how many substances a rule matched.
@@ -177,6 +181,8 @@ class MainWindow : public QMainWindow {
   void tracking_tick();
   vtk::TrackerBridge tracker_;
   std::unique_ptr<tracking::PoseReplay> replay_;
+  std::unique_ptr<tracking::SpaceMouseSource> spacemouse_;
+  QTimer* spacemouse_timer_ = nullptr;
   QTimer* replay_timer_ = nullptr;
   double camera_reference_[3][3] = {};  // position, focal point, view-up before the head moved
   bool have_camera_reference_ = false;
