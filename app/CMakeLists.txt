@@ -6,6 +6,7 @@ add_library(bsr_gui STATIC
   src/gui/main_window.cpp
   src/gui/substance_table.cpp
   src/gui/gui_app.cpp
+  src/gui/controller.cpp
   src/scene_options.cpp
   src/cli_values.cpp
   src/session.cpp

@@ -26,6 +26,7 @@
 
 #include "bsr/error.hpp"
 #include "internal/reader_support.hpp"
+#include "internal/vtk_error_trap.hpp"
 
 namespace bsr::vtk {
 
@@ -348,37 +349,24 @@ LoadedVolume read_vtk_image(const std::string& path, const ReadOptions& options)
     fail(path, "not a format read by read_vtk_image (.vtk, .vti, .mha, .mhd, .nii, .nii.gz)");
   }
 
-  // VTK reports trouble as events, not exceptions; both kinds are failures here, because a
-  // truncated file comes back as a warning and half an image of zeros.
-  std::string first_problem;
-  auto observer = vtkSmartPointer<vtkCallbackCommand>::New();
-  observer->SetClientData(&first_problem);
-  observer->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
-    auto* msg = static_cast<std::string*>(client);
-    if (msg->empty()) msg->assign(call ? static_cast<const char*>(call) : "VTK reported an error");
-  });
-  reader->AddObserver(vtkCommand::ErrorEvent, observer);
-  reader->AddObserver(vtkCommand::WarningEvent, observer);
+  // Warnings are failures here too: a truncated file comes back as a warning and half an
+  // image of zeros.
+  detail::VtkErrorTrap trap;
+  trap.watch(reader, true);
   auto guarded = [&](auto&& step) {
     try {
       step();
     } catch (const std::exception& e) {
       fail(path, std::string("VTK could not read it: ") + e.what());
     }
-    if (!first_problem.empty()) {
-      // VTK's messages start with a location line; the last non-empty line says what happened.
-      std::string line = first_problem;
-      while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
-      if (const auto p = line.rfind('\n'); p != std::string::npos) line = line.substr(p + 1);
-      // "vtkNIFTIImageReader (0x55...): " says nothing to a user.
-      static const std::regex object_prefix("^vtk\\w+ \\(0x[0-9a-fA-F]+\\): ");
-      line = std::regex_replace(line, object_prefix, "");
+    if (trap.caught()) {
+      const std::string line = trap.line();
       // The one warning that leaves a whole, correctly placed volume: an sform whose
       // handedness differs from the qform's qfac. The sform is then used as it is (its
       // reflection kept in the direction matrix), and the user is told.
       if (nifti && line.find("is flipped compared to QFormMatrix") != std::string::npos) {
         detail::warn(out, "VTK: " + line);
-        first_problem.clear();
+        trap.clear();
         return;
       }
       fail(path, "VTK: " + line);

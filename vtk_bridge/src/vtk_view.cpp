@@ -40,6 +40,7 @@
 #include "bsr/error.hpp"
 #include "bsr/shading.hpp"
 #include "bsr_vtk/camera_sync.hpp"
+#include "internal/vtk_error_trap.hpp"
 
 namespace bsr::vtk {
 
@@ -56,28 +57,13 @@ double ms_since(Clock::time_point t0) {
 constexpr int kLevels = 16;
 constexpr int kStep = 17;
 
-// Collects the first VTK error or warning a pipeline reports (they are events, not
-// exceptions, and a failed render otherwise looks like a black frame).
-struct ErrorTrap {
-  std::string message;
-  vtkSmartPointer<vtkCallbackCommand> command = vtkSmartPointer<vtkCallbackCommand>::New();
-  ErrorTrap() {
-    command->SetClientData(&message);
-    command->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
-      auto* m = static_cast<std::string*>(client);
-      if (m->empty()) m->assign(call ? static_cast<const char*>(call) : "VTK reported an error");
-    });
-  }
-  void watch(vtkObject* o) { o->AddObserver(vtkCommand::ErrorEvent, command); }
-  void check(const char* what) {
-    if (message.empty()) return;
-    std::string line = message;
-    while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
-    if (const auto p = line.rfind('\n'); p != std::string::npos) line = line.substr(p + 1);
-    message.clear();
-    throw Error(std::string(what) + ": VTK: " + line);
-  }
-};
+// Throws the first error a pipeline reported, naming what was running.
+void check(detail::VtkErrorTrap& trap, const char* what) {
+  if (!trap.caught()) return;
+  const std::string line = trap.line();
+  trap.clear();
+  throw Error(std::string(what) + ": VTK: " + line);
+}
 
 vtkSmartPointer<vtkMatrix4x4> grid_matrix(const Volume& v) {
   auto m = vtkSmartPointer<vtkMatrix4x4>::New();
@@ -181,7 +167,7 @@ struct VtkView::Impl {
   vtkSmartPointer<vtkMatrix4x4> matrix;
   vtkSmartPointer<vtkPlane> plane = vtkSmartPointer<vtkPlane>::New();
   vtkSmartPointer<vtkPlane> volume_plane = vtkSmartPointer<vtkPlane>::New();
-  ErrorTrap trap;
+  detail::VtkErrorTrap trap;
 
   // Ray cast
   vtkSmartPointer<vtkVolume> prop;
@@ -193,6 +179,8 @@ struct VtkView::Impl {
   // The cut's cap: the clip polygon resliced through the grid, one opaque quad per texel that
   // lies in a visible, permeable substance, coloured by the original intensity.
   vtkSmartPointer<vtkActor> cap;
+  bool cap_dirty = false, cap_usable = false;
+  glm::dvec3 cap_normal{0.0};
   float intensity_min = 0.0f, intensity_scale = 1.0f;
 
   // Nearest-voxel sampling of the grid at a world point; -1 outside.
@@ -505,7 +493,7 @@ struct VtkView::Impl {
       normals->ConsistencyOn();
       normals->AutoOrientNormalsOff();
       normals->Update();
-      trap.check("surface extraction");
+      check(trap, "surface extraction");
       auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
       mapper->SetInputData(normals->GetOutput());
       mapper->ScalarVisibilityOff();
@@ -567,7 +555,12 @@ struct VtkView::Impl {
       volume_plane->SetOrigin(o.x, o.y, o.z);
       volume_plane->SetNormal(n.x, n.y, n.z);
     }
-    if (rebuild_cap) update_cap(n, usable);
+    // The cap is built lazily (prepare_frame): several edits before one frame cost one reslice.
+    if (rebuild_cap) {
+      cap_dirty = true;
+      cap_normal = n;
+      cap_usable = usable;
+    }
     if (raycast()) {
       volume_mapper->RemoveAllClippingPlanes();
       if (usable) volume_mapper->AddClippingPlane(volume_plane);
@@ -653,11 +646,18 @@ bool VtkView::clip_ignores_permeability() const {
 void VtkView::set_clip(const std::optional<ClipPolygon>& clip, bool with_cap) {
   if (clip) clip->validate();
   impl_->clip = clip;
-  if (!with_cap && impl_->cap) {
-    impl_->renderer->RemoveActor(impl_->cap);
+  if (!with_cap) {
+    if (impl_->cap) impl_->renderer->RemoveActor(impl_->cap);
     impl_->cap = nullptr;
+    impl_->cap_dirty = false;
   }
   impl_->update_clip(with_cap);
+}
+
+void VtkView::prepare_frame() {
+  if (!impl_->cap_dirty) return;
+  impl_->cap_dirty = false;
+  impl_->update_cap(impl_->cap_normal, impl_->cap_usable);
 }
 
 void VtkView::set_substance(std::size_t index, const Substance& substance) {
@@ -693,12 +693,13 @@ Frame VtkView::render_offscreen(double* frame_ms) {
   }
   const int w = m.view.width, h = m.view.height;
   m.window->SetSize(w, h);
+  prepare_frame();
   const auto t0 = Clock::now();
   m.window->Render();
   auto pixels = vtkSmartPointer<vtkUnsignedCharArray>::New();
   m.window->GetPixelData(0, 0, w - 1, h - 1, 0, pixels);
   if (frame_ms) *frame_ms = ms_since(t0);
-  m.trap.check(to_string(m.options.method));
+  check(m.trap, to_string(m.options.method));
   if (pixels->GetNumberOfTuples() != static_cast<vtkIdType>(w) * h) {
     throw Error(std::string(to_string(m.options.method)) + ": VTK returned " +
                 std::to_string(pixels->GetNumberOfTuples()) + " pixels for a " + std::to_string(w) +

@@ -790,6 +790,10 @@ void MainWindow::build_menus() {
 
 void MainWindow::on_camera_modified() {
   bsr_dirty_ = true;
+  schedule_render();
+}
+
+void MainWindow::schedule_render() {
   if (render_pending_) return;
   render_pending_ = true;
   // Coalesced: one render of every view per burst of camera changes.
@@ -843,6 +847,8 @@ void MainWindow::render_all() {
   enable_widgets();
   raycast_->follow_camera();
   surface_->follow_camera();
+  if (view_visible(kRaycast)) raycast_->prepare_frame();
+  if (view_visible(kSurface)) surface_->prepare_frame();
   for (int i = 0; i < kViewCount; ++i) {
     if (!view_visible(i)) continue;  // a hidden view does no work at all
     const auto t0 = Clock::now();
@@ -981,6 +987,7 @@ void MainWindow::on_plane_moved(int source, bool released) {
       raycast_->follow_camera();
       surface_->follow_camera();
       for (int i : {kRaycast, kSurface}) {
+        if (view_visible(i)) (i == kRaycast ? raycast_ : surface_)->prepare_frame();
         if (!view_visible(i)) continue;
         const auto t0 = Clock::now();
         windows_[i]->Render();
@@ -1021,7 +1028,9 @@ void MainWindow::set_substance(std::size_t index, const Substance& substance) {
   raycast_->set_substance(index, substance);
   surface_->set_substance(index, substance);
   bsr_dirty_ = true;
-  render_all();
+  update_slice();
+  // Coalesced: an edit applied to many selected rows renders once.
+  schedule_render();
 }
 
 void MainWindow::set_view_visible(int view, bool visible) {

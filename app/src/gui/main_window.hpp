@@ -143,6 +143,7 @@ class MainWindow : public QMainWindow {
   void enable_widgets();
   void build_menus();
   void on_camera_modified();
+  void schedule_render();
   void on_plane_moved(int source, bool released);
   void update_bsr_if_needed();
   void update_status();

@@ -73,6 +73,9 @@ class VtkView {
   // of the plane, too much on every step of a drag; call again with true on release.
   void set_clip(const std::optional<ClipPolygon>& clip, bool with_cap = true);
   void set_substance(std::size_t index, const Substance& substance);
+  // Builds what edits left for the next frame (the cut's cap); render_offscreen calls it,
+  // a window that renders the renderer itself calls it before each frame.
+  void prepare_frame();
   // For a renderer whose camera is shared and moved by others (the viewer's one camera): takes
   // the view from the renderer's active camera without changing it, so the clip plane keeps
   // removing the viewer's side.

@@ -1,0 +1,112 @@
+#include "controller.hpp"
+
+#include <QCoreApplication>
+#include <QFutureWatcher>
+#include <QMessageBox>
+#include <QProgressDialog>
+#include <QTimer>
+#include <QtConcurrent/QtConcurrent>
+
+#include <cstdio>
+
+#include "main_window.hpp"
+
+namespace bsr::gui {
+
+namespace {
+// The result of loading: a scene ready for the window, or the one-line error that stopped it.
+struct Loaded {
+  std::optional<SceneInput> input;
+  std::string error;
+};
+
+std::string describe(const app::SceneOptions& o) {
+  if (o.phantom) return "the phantom";
+  return o.files.empty() ? o.intensity : o.files[0];
+}
+
+}  // namespace
+
+Controller::Controller(vtk::VtkMethod raycast, bool interactive)
+    : raycast_(raycast), interactive_(interactive) {}
+
+Controller::~Controller() = default;
+
+std::string Controller::open(const app::SceneOptions& scene,
+                             const std::optional<app::Session>& session) {
+  // No parent: the window it would belong to may be replaced (and so deleted, with its
+  // children) before this stack object goes.
+  QProgressDialog progress(QString::fromStdString("Loading " + describe(scene) + " ..."), "Cancel",
+                           0, 0);
+  progress.setWindowModality(Qt::ApplicationModal);
+  progress.setMinimumDuration(300);
+  QFutureWatcher<Loaded> watcher;
+  const vtk::VtkMethod raycast = raycast_;
+  // Reading, BSR's surface determination and VTK's surface extraction all run here, off
+  // the GUI thread; only what needs the window's OpenGL context is left for it.
+  watcher.setFuture(QtConcurrent::run([scene, raycast] {
+    Loaded l;
+    try {
+      app::AppScene loaded = app::load_app_scene("bsr-viewer", scene);
+      SceneInput input;
+      input.volume = loaded.volume;
+      input.substances = std::move(loaded.substances);
+      input.title = loaded.what;
+      input.raycast = raycast;
+      input.source = scene;
+      prepare(input);
+      l.input = std::move(input);
+    } catch (const std::exception& e) {
+      l.error = e.what();
+    }
+    return l;
+  }));
+  while (!watcher.isFinished()) {
+    QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 50);
+    if (progress.wasCanceled()) {
+      watcher.waitForFinished();  // the readers cannot be interrupted; the result is dropped
+      return "loading " + describe(scene) + " cancelled";
+    }
+  }
+  progress.reset();
+  Loaded loaded = watcher.result();
+  if (!loaded.input) return fail(loaded.error);
+  try {
+    auto next = std::make_unique<MainWindow>(std::move(*loaded.input));
+    if (session) next->apply_session(*session);
+    QObject::connect(next.get(), &MainWindow::openRequested, next.get(),
+                     [this](const app::SceneOptions& o) {
+                       QTimer::singleShot(0, [this, o] { open(o, std::nullopt); });
+                     });
+    QObject::connect(next.get(), &MainWindow::sessionOpenRequested, next.get(),
+                     [this](const QString& path) {
+                       QTimer::singleShot(0, [this, path] { open_session(path.toStdString()); });
+                     });
+    if (window_) next->resize(window_->size());
+    window_ = std::move(next);
+    window_->show();
+    window_->render_all();
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+  return {};
+}
+
+std::string Controller::open_session(const std::string& path) {
+  app::Session s;
+  try {
+    s = app::load_session(path);
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+  return open(s.scene, s);
+}
+
+std::string Controller::fail(const std::string& error) {
+  if (interactive_)
+    QMessageBox::critical(window_.get(), "bsr-viewer", QString::fromStdString(error));
+  std::fprintf(stderr, "bsr-viewer: %s\n", error.c_str());
+  return error;
+}
+
+}  // namespace bsr::gui
