@@ -54,8 +54,7 @@ bool apply_report(const SpaceMouseModel& model, const std::uint8_t* data, std::s
   next.changed_buttons = false;
   if (id == 1 && model.single_report) {
     if (size < 13) return false;
-    for (int a = 0; a < 6; ++a)
-      next.axes[static_cast<std::size_t>(a)] = clamp_axis(le16(data + 1 + 2 * a));
+    for (std::size_t a = 0; a < 6; ++a) next.axes[a] = clamp_axis(le16(data + 1 + 2 * a));
   } else if (id == 1 || id == 2) {
     if (size < 7) return false;
     const std::size_t base = id == 1 ? 0 : 3;

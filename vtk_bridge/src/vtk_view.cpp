@@ -446,7 +446,7 @@ struct VtkView::Impl {
       int extent[6];
       for (int a = 0; a < 3; ++a) {
         // One voxel of margin, so the surface closes at the box (and the grid's) faces.
-        const auto lo = static_cast<std::size_t>(2 * a);
+        const std::size_t lo = 2 * static_cast<std::size_t>(a);
         extent[lo] = static_cast<int>(std::max<std::int64_t>(0, b.lo[a] - 1));
         extent[lo + 1] = static_cast<int>(std::min<std::int64_t>(v.dims[a] - 1, b.hi[a] + 1));
       }
