@@ -44,7 +44,8 @@ if(BSR_WITH_VTK)
   find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc CommonExecutionModel
                IOImage IOLegacy IOXML ImagingCore FiltersCore FiltersGeneral RenderingCore
                RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2 RenderingFreeType
-               InteractionStyle InteractionWidgets RenderingAnnotation FiltersSources GUISupportQt)
+               InteractionStyle InteractionWidgets RenderingAnnotation FiltersSources GUISupportQt ChartsCore
+               ViewsContext2D RenderingContextOpenGL2)
   find_package(CLI11 REQUIRED)
   add_subdirectory(vtk_bridge)
   add_subdirectory(app)

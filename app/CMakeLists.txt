@@ -28,6 +28,9 @@ add_executable(bsr-viewer
   src/info_command.cpp
   src/compare_command.cpp
   src/stress_command.cpp
+  src/bench_command.cpp
+  src/pareto_plot.cpp
   src/vtk_options.cpp
 )
 target_link_libraries(bsr-viewer PRIVATE bsr_gui bsr_tracking bsr_warnings)
+vtk_module_autoinit(TARGETS bsr-viewer MODULES ${VTK_LIBRARIES})

@@ -85,19 +85,13 @@ endif()
 
 if(BSR_WITH_VTK)
   # Layer `render`: VTK's views beside BSR, under an X display (xvfb-run in ./test.sh).
-  # OpenCV's core and imgproc compute SSIM (Debian ships no CMake package for them alone).
-  find_path(OPENCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
-  find_library(OPENCV_CORE_LIBRARY opencv_core REQUIRED)
-  find_library(OPENCV_IMGPROC_LIBRARY opencv_imgproc REQUIRED)
   add_executable(bsr_render_tests core/test_main.cpp render/agreement_test.cpp
                                   render/depth_composite_test.cpp render/many_labels_test.cpp
                                   render/baseline_test.cpp support/image_compare.cpp)
   target_include_directories(bsr_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_include_directories(bsr_render_tests SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
   target_compile_definitions(bsr_render_tests PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}"
                              BSR_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
-  target_link_libraries(bsr_render_tests PRIVATE bsr_vtk_bridge GTest::gtest ${OPENCV_CORE_LIBRARY}
-                                                 ${OPENCV_IMGPROC_LIBRARY} bsr_warnings)
+  target_link_libraries(bsr_render_tests PRIVATE bsr_vtk_bridge GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
   # Each VTK method from the command line, and the captioned three-view comparison.
@@ -108,6 +102,10 @@ if(BSR_WITH_VTK)
     set_tests_properties(app.render_phantom_${method} PROPERTIES LABELS "app;render"
                          PASS_REGULAR_EXPRESSION "wrote .*render_${method}.png \\(160x160, ${method}\\)")
   endforeach()
+  add_test(NAME app.bench_quick
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_quick
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_quick.cmake)
+  set_tests_properties(app.bench_quick PROPERTIES LABELS "app;render" TIMEOUT 600)
   add_test(NAME app.compare_phantom COMMAND bsr-viewer compare --phantom --phantom-dims 90x110x100
            --spacing 2,2,2 --size 160x160 --out ${CMAKE_CURRENT_BINARY_DIR}/compare.png)
   set_tests_properties(app.compare_phantom PROPERTIES LABELS "app;render"

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench_command.hpp"
 #include "bsr/error.hpp"
 #include "compare_command.hpp"
 #include "gui/gui_app.hpp"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
     bsr::app::add_compare_command(app);
     int exit_code = 0;
     bsr::app::add_stress_command(app, exit_code);
+    bsr::app::add_bench_command(app, exit_code);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -7,8 +7,7 @@
 
 namespace bsr::test {
 
-// Structural similarity (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01,
-// K2 0.03) of the two frames' luma, computed with OpenCV; 1 means identical.
+// Structural similarity of the two frames (bsr::vtk::ssim, OpenCV); 1 means identical.
 double ssim(const Frame& a, const Frame& b);
 
 // The default bound on SSIM against a baseline. Measured on the phantom at 256x256 (printed by

@@ -1,0 +1,675 @@
+#include "bench_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "atomic_file.hpp"
+#include "bsr/error.hpp"
+#include "bsr/phantom.hpp"
+#include "bsr/renderer.hpp"
+#include "bsr/shading.hpp"
+#include "bsr_vtk/frame_image.hpp"
+#include "bsr_vtk/image_metrics.hpp"
+#include "bsr_vtk/scene_loader.hpp"
+#include "bsr_vtk/side_by_side.hpp"
+#include "bsr_vtk/vtk_view.hpp"
+#include "pareto_plot.hpp"
+
+namespace bsr::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// One CSV row: the columns, NaN where a figure does not apply.
+struct Row {
+  std::string dataset, method, variant;
+  int width = 0, height = 0, threads = 0;
+  std::string stage;
+  double ms_median = kNaN, ms_p90 = kNaN;
+  int runs = 0;
+  double id_mismatch = kNaN, hole_px = kNaN, depth_mean_mm = kNaN, depth_p95_mm = kNaN;
+  double normal_mean_deg = kNaN, normal_p95_deg = kNaN;
+  double image_rmse = kNaN, psnr = kNaN, ssim = kNaN, cut_rmse = kNaN;
+};
+
+std::string cell(double x) {
+  if (std::isnan(x)) return "";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+std::string csv(const std::vector<Row>& rows) {
+  std::ostringstream os;
+  os << "dataset,method,variant,width,height,threads,stage,ms_median,ms_p90,runs,id_mismatch,"
+        "hole_px,depth_mean_mm,depth_p95_mm,normal_mean_deg,normal_p95_deg,image_rmse,psnr,"
+        "ssim,cut_rmse\n";
+  for (const Row& r : rows) {
+    os << r.dataset << ',' << r.method << ',' << r.variant << ',' << r.width << ',' << r.height
+       << ',' << r.threads << ',' << r.stage << ',' << cell(r.ms_median) << ',' << cell(r.ms_p90)
+       << ',' << r.runs << ',' << cell(r.id_mismatch) << ',' << cell(r.hole_px) << ','
+       << cell(r.depth_mean_mm) << ',' << cell(r.depth_p95_mm) << ',' << cell(r.normal_mean_deg)
+       << ',' << cell(r.normal_p95_deg) << ',' << cell(r.image_rmse) << ',' << cell(r.psnr) << ','
+       << cell(r.ssim) << ',' << cell(r.cut_rmse) << "\n";
+  }
+  return os.str();
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::min<double>(
+      static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size()))));
+  return v[i];
+}
+
+double mean(const std::vector<double>& v) {
+  if (v.empty()) return kNaN;
+  double s = 0.0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+// Times `step` after one warm-up: median and 90th percentile of `runs` repetitions.
+void timed(Row& r, int runs, const std::function<void()>& step) {
+  step();  // warm-up
+  std::vector<double> ms;
+  for (int k = 0; k < runs; ++k) {
+    const auto t0 = Clock::now();
+    step();
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  r.ms_median = percentile(ms, 0.5);
+  r.ms_p90 = percentile(ms, 0.9);
+  r.runs = runs;
+}
+
+struct Dataset {
+  std::string name;
+  std::shared_ptr<const Volume> volume;
+  std::vector<Substance> substances;
+  std::optional<phantom::Phantom> truth;  // the phantom's analytic answer; none for files
+  double load_ms = 0.0;
+};
+
+// The views every method renders: the same camera, the same clip polygon.
+struct Scene {
+  View view;
+  View turned;  // a new view: the camera turned by 2 degrees
+  ClipPolygon clip;
+  ClipPolygon clip_moved;
+};
+
+Scene scene_for(const Volume& v, int size) {
+  Scene s;
+  s.view = View::anterior(size, size, 2.0 * v.bounding_radius_mm() / size).orbited(30, 20);
+  s.turned = s.view.orbited(2, 0);
+  const glm::dvec3 c = v.center_world() + glm::dvec3(0, 0.25 * v.spacing.y, 0);
+  const double r = v.bounding_radius_mm();
+  s.clip = ClipPolygon::from_plane_widget(c + glm::dvec3(-r, 0, -r), c + glm::dvec3(r, 0, -r),
+                                          c + glm::dvec3(-r, 0, r));
+  const glm::dvec3 d(0, 1.0, 0);
+  s.clip_moved = ClipPolygon::from_plane_widget(
+      c + d + glm::dvec3(-r, 0, -r), c + d + glm::dvec3(r, 0, -r), c + d + glm::dvec3(-r, 0, r));
+  return s;
+}
+
+// Pixels at least one voxel inside the true silhouette.
+std::vector<std::uint8_t> interior(const phantom::Truth& t, int r) {
+  std::vector<std::uint8_t> in(t.substance.size(), 0);
+  for (int y = r; y < t.height - r; ++y) {
+    for (int x = r; x < t.width - r; ++x) {
+      bool all = true;
+      for (int dy = -r; dy <= r && all; ++dy) {
+        for (int dx = -r; dx <= r && all; ++dx) {
+          all = t.substance[static_cast<std::size_t>(y + dy) * static_cast<std::size_t>(t.width) +
+                            static_cast<std::size_t>(x + dx)] >= 0;
+        }
+      }
+      in[static_cast<std::size_t>(y) * static_cast<std::size_t>(t.width) +
+         static_cast<std::size_t>(x)] = all ? 1 : 0;
+    }
+  }
+  return in;
+}
+
+Frame truth_image(const phantom::Truth& t) {
+  Frame f;
+  f.width = t.width;
+  f.height = t.height;
+  f.rgba.assign(f.pixel_count() * 4, 255);
+  for (std::size_t i = 0; i < f.pixel_count(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      f.rgba[4 * i + c] =
+          static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(t.colour[i][c], 0.0, 1.0)));
+    }
+  }
+  return f;
+}
+
+Frame difference_image(const Frame& a, const Frame& b) {
+  Frame d = a;
+  for (std::size_t i = 0; i < a.pixel_count(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      // Four times the difference, so a few levels show.
+      d.rgba[4 * i + c] = static_cast<std::uint8_t>(
+          std::min(255, 4 * std::abs(int{a.rgba[4 * i + c]} - int{b.rgba[4 * i + c]})));
+    }
+  }
+  return d;
+}
+
+// Errors of one frame (and its identity frame, for the substances) against the phantom's
+// truth (or, for real data, against the reference method's frames: agreement).
+struct Errors {
+  double id_mismatch = kNaN, hole_px = kNaN, depth_mean = kNaN, depth_p95 = kNaN;
+  double normal_mean = kNaN, normal_p95 = kNaN, rmse = kNaN, psnr = kNaN, ssim = kNaN;
+  double cut_rmse = kNaN;
+};
+
+Errors against_truth(const Frame& shaded, const Frame& ids, bool has_depth_normals,
+                     const phantom::Phantom& ph, const phantom::Truth& t, const phantom::Truth& tc,
+                     const Frame& cut_frame, const Volume& v, const std::vector<Substance>& subs) {
+  Errors e;
+  const int margin = static_cast<int>(std::ceil(std::max({v.spacing.x, v.spacing.y, v.spacing.z}) /
+                                                (2.0 * v.bounding_radius_mm() / t.width)));
+  const auto in = interior(t, std::max(1, margin));
+  std::size_t silhouette = 0, mismatch = 0, holes = 0;
+  std::vector<double> depth, normal;
+  for (std::size_t i = 0; i < ids.pixel_count(); ++i) {
+    const std::int32_t a = ids.substance[i], b = t.substance[i];
+    if (a >= 0 || b >= 0) {
+      ++silhouette;
+      mismatch += a != b ? 1 : 0;
+    }
+    if (in[i] && a < 0) ++holes;
+    if (has_depth_normals && in[i] && a == b && a >= 0) {
+      depth.push_back(std::abs(static_cast<double>(shaded.depth_mm[i] - t.depth_mm[i])));
+      const double c = std::clamp(static_cast<double>(glm::dot(glm::normalize(shaded.normal[i]),
+                                                               glm::normalize(t.normal[i]))),
+                                  -1.0, 1.0);
+      normal.push_back(std::acos(c) * 180.0 / kPi);
+    }
+  }
+  e.id_mismatch =
+      silhouette ? static_cast<double>(mismatch) / static_cast<double>(silhouette) : 0.0;
+  e.hole_px = static_cast<double>(holes);
+  if (has_depth_normals) {
+    e.depth_mean = mean(depth);
+    e.depth_p95 = percentile(depth, 0.95);
+    e.normal_mean = mean(normal);
+    e.normal_p95 = percentile(normal, 0.95);
+  }
+  const Frame truth = truth_image(t);
+  e.rmse = vtk::rmse(shaded, truth);
+  e.psnr = vtk::psnr(shaded, truth);
+  e.ssim = vtk::ssim(shaded, truth);
+  // The cut: each pixel whose ray meets the clip plane inside a permeable substance, against
+  // the analytic intensity there through that substance's center/window, as BSR paints it
+  // (the phantom's substances are opaque, so the cut is that grey alone). Measured on the quick
+  // phantom: the median pixel is within 0.33 of a level; the RMSE comes from the pixels at
+  // substance boundaries, where a voxel's partial-volume intensity meets a step in the truth.
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < cut_frame.pixel_count(); ++i) {
+    if (!tc.in_clip[i] || !std::isfinite(tc.clip_intensity[i])) continue;
+    const std::uint16_t label = ph.label_at(tc.clip_point[i]);
+    const auto it = std::find_if(subs.begin(), subs.end(),
+                                 [&](const Substance& x) { return x.label == label; });
+    if (label == 0 || it == subs.end()) continue;
+    const Substance& s = *it;
+    if (!s.permeable || !s.visible || s.opacity < 1.0f) continue;
+    const double expected =
+        255.0 * apply_window(static_cast<float>(tc.clip_intensity[i]), s.center, s.window);
+    const double grey = (static_cast<double>(cut_frame.rgba[4 * i]) +
+                         static_cast<double>(cut_frame.rgba[4 * i + 1]) +
+                         static_cast<double>(cut_frame.rgba[4 * i + 2])) /
+                        3.0;
+    sum += (grey - expected) * (grey - expected);
+    ++n;
+  }
+  e.cut_rmse = n ? std::sqrt(sum / static_cast<double>(n)) : kNaN;
+  return e;
+}
+
+// Agreement with the reference method's frames, for data with no truth.
+Errors against_reference(const Frame& shaded, const Frame& ids, const Frame& ref_shaded,
+                         const Frame& ref_ids) {
+  Errors e;
+  std::size_t silhouette = 0, mismatch = 0;
+  for (std::size_t i = 0; i < ids.pixel_count(); ++i) {
+    const std::int32_t a = ids.substance[i], b = ref_ids.substance[i];
+    if (a >= 0 || b >= 0) {
+      ++silhouette;
+      mismatch += a != b ? 1 : 0;
+    }
+  }
+  e.id_mismatch =
+      silhouette ? static_cast<double>(mismatch) / static_cast<double>(silhouette) : 0.0;
+  e.rmse = vtk::rmse(shaded, ref_shaded);
+  e.psnr = vtk::psnr(shaded, ref_shaded);
+  e.ssim = vtk::ssim(shaded, ref_shaded);
+  return e;
+}
+
+void put(Row& r, const Errors& e) {
+  r.id_mismatch = e.id_mismatch;
+  r.hole_px = e.hole_px;
+  r.depth_mean_mm = e.depth_mean;
+  r.depth_p95_mm = e.depth_p95;
+  r.normal_mean_deg = e.normal_mean;
+  r.normal_p95_deg = e.normal_p95;
+  r.image_rmse = e.rmse;
+  r.psnr = e.psnr;
+  r.ssim = e.ssim;
+  r.cut_rmse = e.cut_rmse;
+}
+
+struct BenchOptions {
+  bool phantom = false;
+  std::vector<std::string> data;
+  std::vector<std::string> intensity;
+  bool quick = false;
+  std::string out_dir;
+};
+
+struct Plan {
+  std::vector<glm::dvec3> spacings;
+  std::vector<double> noises;
+  std::vector<int> sizes;
+  std::vector<int> threads;
+  std::vector<SurfaceCharacter> operators;
+  std::vector<Footprint> footprints;
+  std::vector<double> samples;
+  std::vector<bool> linear;
+  std::vector<int> smoothing;
+  std::vector<bool> marching_cubes;
+  int runs = 5;
+  double grid_scale = 1.0;  // of the phantom's default 180x220x200 grid
+};
+
+Plan make_plan(bool quick) {
+  Plan p;
+  if (quick) {
+    p.spacings = {glm::dvec3(1, 1, 1), glm::dvec3(1, 1, 2.5)};
+    p.noises = {0.0};
+    p.sizes = {256};
+    p.threads = {2};
+    p.operators = {SurfaceCharacter::Rough, SurfaceCharacter::Normal, SurfaceCharacter::Smooth};
+    p.footprints = {Footprint::Box, Footprint::Surface};
+    p.samples = {0.5, 1.0};
+    p.linear = {false};
+    p.smoothing = {0};
+    p.marching_cubes = {false};
+    p.runs = 3;
+    p.grid_scale = 1.0;  // the bsr_core accuracy bounds are for the full grid
+  } else {
+    p.spacings = {glm::dvec3(1, 1, 1), glm::dvec3(1, 1, 2.5), glm::dvec3(1, 1, 5)};
+    p.noises = {0.0, 0.02};
+    p.sizes = {256, 512, 1024};
+    p.threads = {1, 2};
+    p.operators = {SurfaceCharacter::Rough, SurfaceCharacter::Normal, SurfaceCharacter::Smooth};
+    p.footprints = {Footprint::Box, Footprint::Surface};
+    p.samples = {0.25, 0.5, 1.0, 2.0};
+    p.linear = {false, true};
+    p.smoothing = {0, 20};
+    p.marching_cubes = {false, true};
+    p.runs = 5;
+  }
+  return p;
+}
+
+std::string spacing_name(const glm::dvec3& s) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%g_%g_%g", s.x, s.y, s.z);
+  return buf;
+}
+
+std::vector<Dataset> datasets(const BenchOptions& o, const Plan& plan) {
+  std::vector<Dataset> out;
+  if (o.phantom || o.data.empty()) {
+    for (const glm::dvec3& sp : plan.spacings) {
+      for (double noise : plan.noises) {
+        const std::int64_t dims[3] = {
+            std::llround(180 * plan.grid_scale), std::llround(220 * plan.grid_scale),
+            std::max<std::int64_t>(8, std::llround(200 * plan.grid_scale / sp.z))};
+        const glm::dvec3 spacing = sp / plan.grid_scale;
+        phantom::RasterOptions ro;
+        ro.noise_fraction = noise;
+        const auto t0 = Clock::now();
+        phantom::Scene s = phantom::make_head_scene(dims, spacing, ro);
+        Dataset d;
+        d.load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        char name[96];
+        std::snprintf(name, sizeof name, "phantom_%s_noise%g", spacing_name(sp).c_str(),
+                      noise * 100);
+        d.name = name;
+        d.volume = s.volume;
+        d.substances = s.substances;
+        d.truth = s.phantom;
+        out.push_back(std::move(d));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < o.data.size(); ++i) {
+    vtk::SceneFiles f;
+    f.labels = o.data[i];
+    if (i < o.intensity.size()) f.intensity = o.intensity[i];
+    const auto t0 = Clock::now();
+    vtk::LoadedScene s = vtk::load_scene(f);
+    Dataset d;
+    d.load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    d.name = fs::path(o.data[i]).filename().string();
+    for (char& c : d.name) c = (c == ',' || c == ' ') ? '_' : c;
+    d.volume = s.volume;
+    d.substances = s.substances;
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+void write_images(const fs::path& dir, const std::string& stem, const Frame& frame,
+                  const Frame& reference, const char* reference_name) {
+  const Frame diff = difference_image(frame, reference);
+  const Frame strip =
+      vtk::side_by_side({&frame, &reference, &diff}, {stem, reference_name, "difference x4"});
+  vtk::write_png(strip, (dir / (stem + ".png")).string());
+}
+
+int run_bench(const BenchOptions& o) {
+  if (o.intensity.size() > o.data.size()) {
+    throw Error("bench: more --intensity files than --data files");
+  }
+  const Plan plan = make_plan(o.quick);
+  const fs::path out(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(out / "images", ec);
+  if (ec) throw Error(o.out_dir + ": cannot create the output folder: " + ec.message());
+  std::vector<Row> rows;
+  const auto start = Clock::now();
+  Light light;
+  light.attenuation = false;  // the VTK views have no distance term: off for the comparison
+
+  for (const Dataset& d : datasets(o, plan)) {
+    std::printf(
+        "bench: %s (%lldx%lldx%lld)\n", d.name.c_str(), static_cast<long long>(d.volume->dims[0]),
+        static_cast<long long>(d.volume->dims[1]), static_cast<long long>(d.volume->dims[2]));
+    std::fflush(stdout);
+    Row load;
+    load.dataset = d.name;
+    load.method = "input";
+    load.variant = d.truth ? "rasterise" : "read";
+    load.stage = "load";
+    load.ms_median = load.ms_p90 = d.load_ms;
+    load.runs = 1;
+    rows.push_back(load);
+    std::map<int, std::pair<Frame, Frame>> reference;  // size -> BSR's shaded and id frames
+    for (int size : plan.sizes) {
+      const Scene sc = scene_for(*d.volume, size);
+      std::optional<phantom::Truth> truth, truth_cut;
+      if (d.truth) {
+        truth = d.truth->trace(*d.volume, d.substances, sc.view, light, std::nullopt);
+        truth_cut = d.truth->trace(*d.volume, d.substances, sc.view, light, sc.clip);
+        write_images(out / "images", d.name + "_truth_" + std::to_string(size), truth_image(*truth),
+                     truth_image(*truth), "truth");
+      }
+      // BSR, every operator and footprint.
+      for (SurfaceCharacter op : plan.operators) {
+        for (Footprint fp : plan.footprints) {
+          for (int threads : plan.threads) {
+            std::vector<Substance> subs = d.substances;
+            for (auto& s : subs) s.character = op;
+            RendererOptions ro;
+            ro.footprint = fp;
+            ro.threads = threads;
+            ro.output_normals = true;
+            const std::string variant = std::string(to_string(op)) + "_" + to_string(fp);
+            Row base;
+            base.dataset = d.name;
+            base.method = "bsr";
+            base.variant = variant;
+            base.width = base.height = size;
+            base.threads = threads;
+            Row surf = base;
+            surf.stage = "surface_determination";
+            std::unique_ptr<Renderer> r;
+            timed(surf, std::max(1, plan.runs / 2), [&] {
+              r = std::make_unique<Renderer>(d.volume, subs, ro);
+              r->set_light(light);
+              r->surface_voxel_count(0);
+            });
+            r->set_view(sc.view);
+            r->render();
+            Row nv = base;
+            nv.stage = "new_view";
+            bool flip = false;
+            timed(nv, plan.runs, [&] {
+              flip = !flip;
+              r->set_view(flip ? sc.turned : sc.view);
+              r->render();
+            });
+            r->set_view(sc.view);
+            const Frame shaded = r->render();
+            r->set_clip(sc.clip);
+            const Frame cut = r->render();
+            r->set_clip(std::nullopt);
+            if (truth) {
+              put(nv, against_truth(shaded, shaded, true, *d.truth, *truth, *truth_cut, cut,
+                                    *d.volume, subs));
+            }
+            if (op == SurfaceCharacter::Normal && fp == Footprint::Surface &&
+                threads == plan.threads.back()) {
+              reference[size] = {shaded, shaded};
+              write_images(out / "images", d.name + "_bsr_" + std::to_string(size), shaded,
+                           truth ? truth_image(*truth) : shaded, truth ? "truth" : "itself");
+            }
+            rows.push_back(nv);
+            Row rc = base;
+            rc.stage = "recomposite_opacity";
+            bool half = false;
+            timed(rc, plan.runs, [&] {
+              half = !half;
+              Substance s = subs[0];
+              s.opacity = half ? 0.5f : 1.0f;
+              r->set_substance(0, s);
+              r->render();
+            });
+            rows.push_back(rc);
+            Row cm = base;
+            cm.stage = "clip_move";
+            bool moved = false;
+            timed(cm, plan.runs, [&] {
+              moved = !moved;
+              r->set_clip(moved ? sc.clip_moved : sc.clip);
+              r->render();
+            });
+            rows.push_back(cm);
+            Row cc = base;
+            cc.stage = "colour_change";
+            bool red = false;
+            timed(cc, plan.runs, [&] {
+              red = !red;
+              Substance s = subs[0];
+              s.colour = red ? glm::vec3(1, 0, 0) : d.substances[0].colour;
+              r->set_substance(0, s);
+              r->render();
+            });
+            rows.push_back(cc);
+            rows.push_back(surf);
+          }
+        }
+      }
+      // VTK: the two ray casts and the surfaces.
+      struct VtkVariant {
+        vtk::VtkViewOptions options;
+        std::string method, variant;
+      };
+      std::vector<VtkVariant> variants;
+      for (auto m : {vtk::VtkMethod::RaycastCpu, vtk::VtkMethod::RaycastGpu}) {
+        for (double step : plan.samples) {
+          for (bool lin : plan.linear) {
+            VtkVariant v;
+            v.options.method = m;
+            v.options.sample_distance_voxels = step;
+            v.options.linear_interpolation = lin;
+            char name[64];
+            std::snprintf(name, sizeof name, "step%g_%s", step, lin ? "linear" : "nearest");
+            v.method = vtk::to_string(m);
+            v.variant = name;
+            variants.push_back(v);
+          }
+        }
+      }
+      for (bool mc : plan.marching_cubes) {
+        for (int smooth : plan.smoothing) {
+          VtkVariant v;
+          v.options.method = vtk::VtkMethod::Surface;
+          v.options.marching_cubes = mc;
+          v.options.smoothing_iterations = smooth;
+          v.method = "surface";
+          v.variant = std::string(mc ? "discrete_mc" : "discrete_fe") + (smooth ? "_smooth" : "");
+          variants.push_back(v);
+        }
+      }
+      for (const VtkVariant& vv : variants) {
+        Row base;
+        base.dataset = d.name;
+        base.method = vv.method;
+        base.variant = vv.variant;
+        base.width = base.height = size;
+        base.threads = 0;  // VTK's own
+        std::unique_ptr<vtk::VtkView> view;
+        Row prep = base;
+        prep.stage =
+            vv.options.method == vtk::VtkMethod::Surface ? "surface_extraction" : "pipeline_setup";
+        const auto t0 = Clock::now();
+        view = std::make_unique<vtk::VtkView>(d.volume, d.substances, vv.options);
+        prep.ms_median = prep.ms_p90 =
+            std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        prep.runs = 1;
+        view->set_view(sc.view);
+        Row nv = base;
+        nv.stage = "new_view";
+        bool flip = false;
+        timed(nv, plan.runs, [&] {
+          flip = !flip;
+          view->set_view(flip ? sc.turned : sc.view);
+          view->render_offscreen();
+        });
+        view->set_view(sc.view);
+        const Frame shaded = view->render_offscreen();
+        view->set_clip(sc.clip);
+        const Frame cut = view->render_offscreen();
+        view->set_clip(std::nullopt);
+        vtk::VtkViewOptions id_options = vv.options;
+        id_options.identity_colours = true;
+        vtk::VtkView id_view(d.volume, d.substances, id_options);
+        id_view.set_view(sc.view);
+        const Frame ids = id_view.render_offscreen();
+        if (truth) {
+          put(nv, against_truth(shaded, ids, false, *d.truth, *truth, *truth_cut, cut, *d.volume,
+                                d.substances));
+        } else if (reference.count(size)) {
+          put(nv, against_reference(shaded, ids, reference[size].first, reference[size].second));
+        }
+        const bool first_variant = vv.variant == variants.front().variant || vv.method == "surface";
+        if (first_variant && (vv.variant.find("step0.5_nearest") != std::string::npos ||
+                              vv.variant == "discrete_fe")) {
+          write_images(out / "images", d.name + "_" + vv.method + "_" + std::to_string(size),
+                       shaded, truth ? truth_image(*truth) : reference[size].first,
+                       truth ? "truth" : "BSR (reference)");
+        }
+        rows.push_back(nv);
+        Row rc = base;
+        rc.stage = "recomposite_opacity";
+        bool half = false;
+        timed(rc, plan.runs, [&] {
+          half = !half;
+          Substance s = d.substances[0];
+          s.opacity = half ? 0.5f : 1.0f;
+          view->set_substance(0, s);
+          view->render_offscreen();
+        });
+        rows.push_back(rc);
+        Row cm = base;
+        cm.stage = "clip_move";
+        bool moved = false;
+        timed(cm, plan.runs, [&] {
+          moved = !moved;
+          view->set_clip(moved ? sc.clip_moved : sc.clip);
+          view->render_offscreen();
+        });
+        rows.push_back(cm);
+        Row cc = base;
+        cc.stage = "colour_change";
+        bool red = false;
+        timed(cc, plan.runs, [&] {
+          red = !red;
+          Substance s = d.substances[0];
+          s.colour = red ? glm::vec3(1, 0, 0) : d.substances[0].colour;
+          view->set_substance(0, s);
+          view->render_offscreen();
+        });
+        rows.push_back(cc);
+        rows.push_back(prep);
+      }
+    }
+  }
+  const std::string csv_path = (out / "results.csv").string();
+  write_file_atomically(csv_path, csv(rows));
+
+  // The plots and the report: new-view rows only, one point per variant.
+  std::vector<ParetoPoint> points;
+  for (const Row& r : rows) {
+    if (r.stage != "new_view") continue;
+    ParetoPoint p;
+    p.dataset = r.dataset;
+    p.label = r.method + " " + r.variant + " " + std::to_string(r.width) +
+              (r.threads ? ", " + std::to_string(r.threads) + " threads" : "");
+    p.group = r.method;
+    p.ms = r.ms_median;
+    p.image_rmse = r.image_rmse;
+    p.normal_deg = r.normal_mean_deg;
+    points.push_back(p);
+  }
+  const std::string plot = (out / "pareto.png").string();
+  draw_pareto(points, plot);
+  write_file_atomically((out / "report.md").string(), bench_report(rows.size(), points, o.quick));
+  std::printf("bench: %zu rows to %s, %s, %s/report.md, %s/images/ in %.0f s\n", rows.size(),
+              csv_path.c_str(), plot.c_str(), o.out_dir.c_str(), o.out_dir.c_str(),
+              std::chrono::duration<double>(Clock::now() - start).count());
+  return 0;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, int& exit_code) {
+  auto opts = std::make_shared<BenchOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Run time against error for every method, one process, one camera");
+  cmd->add_flag("--phantom", opts->phantom, "The phantom datasets (default when no --data)");
+  cmd->add_option("--data", opts->data, "A label map to add (repeatable)");
+  cmd->add_option("--intensity", opts->intensity, "The intensity image of the --data before it");
+  cmd->add_flag("--quick", opts->quick, "A small plan (under 2 minutes here)");
+  cmd->add_option("--out-dir", opts->out_dir, "Folder for results.csv, pareto.png, report.md")
+      ->required();
+  cmd->callback([opts, &exit_code] { exit_code = run_bench(*opts); });
+}
+
+}  // namespace bsr::app

@@ -1,0 +1,11 @@
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace bsr::app {
+
+// `bsr-viewer bench [--phantom] [--data LABELS [--intensity FILE]]... [--quick] --out-dir DIR`:
+// every method's run time against its error in one process, same camera and output size;
+// DIR/results.csv, DIR/pareto.png, DIR/images/, DIR/report.md.
+void add_bench_command(CLI::App& app, int& exit_code);
+
+}  // namespace bsr::app

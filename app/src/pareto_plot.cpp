@@ -1,0 +1,210 @@
+#include "pareto_plot.hpp"
+
+#include <vtkAxis.h>
+#include <vtkChartLegend.h>
+#include <vtkChartXY.h>
+#include <vtkContextScene.h>
+#include <vtkContextView.h>
+#include <vtkDoubleArray.h>
+#include <vtkPen.h>
+#include <vtkPlot.h>
+#include <vtkPlotPoints.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkTable.h>
+#include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "bsr/error.hpp"
+#include "bsr/frame.hpp"
+#include "bsr_vtk/frame_image.hpp"
+
+namespace bsr::app {
+
+namespace {
+
+// Within one dataset: a point is on the front when no other is at least as fast and at least
+// as accurate, and better in one.
+template <typename Get>
+void mark(std::vector<ParetoPoint>& pts, Get error, bool ParetoPoint::*flag) {
+  for (auto& p : pts) {
+    const double e = error(p);
+    if (!std::isfinite(e) || !std::isfinite(p.ms)) continue;
+    bool dominated = false;
+    for (const auto& q : pts) {
+      const double f = error(q);
+      if (&q == &p || q.dataset != p.dataset || !std::isfinite(f)) continue;
+      if (q.ms <= p.ms && f <= e && (q.ms < p.ms || f < e)) {
+        dominated = true;
+        break;
+      }
+    }
+    p.*flag = !dominated;
+  }
+}
+
+const double kColours[][3] = {{220, 60, 40}, {40, 120, 220}, {40, 170, 80}, {200, 140, 20}};
+
+void add_chart(vtkContextScene* scene, const std::vector<ParetoPoint>& pts, bool normal, float x0,
+               float x1) {
+  auto chart = vtkSmartPointer<vtkChartXY>::New();
+  chart->SetAutoSize(false);
+  chart->SetSize(vtkRectf(x0, 0.0f, x1 - x0, 600.0f));
+  chart->SetShowLegend(true);
+  chart->SetTitle(normal ? "new view: time against normal error"
+                         : "new view: time against image RMSE (vs truth)");
+  chart->GetAxis(vtkAxis::BOTTOM)->SetTitle("ms per new view (log)");
+  chart->GetAxis(vtkAxis::BOTTOM)->SetLogScale(true);
+  chart->GetAxis(vtkAxis::LEFT)
+      ->SetTitle(normal ? "mean normal error, degrees" : "image RMSE, 8-bit levels");
+  std::map<std::string, std::vector<const ParetoPoint*>> groups;
+  std::vector<const ParetoPoint*> front;
+  for (const auto& p : pts) {
+    const double e = normal ? p.normal_deg : p.image_rmse;
+    if (!std::isfinite(e) || !(p.ms > 0.0)) continue;
+    groups[p.group].push_back(&p);
+    if (normal ? p.front_normal : p.front_rmse) front.push_back(&p);
+  }
+  int colour = 0;
+  for (const auto& [name, members] : groups) {
+    auto table = vtkSmartPointer<vtkTable>::New();
+    auto xs = vtkSmartPointer<vtkDoubleArray>::New();
+    xs->SetName("ms");
+    auto ys = vtkSmartPointer<vtkDoubleArray>::New();
+    ys->SetName(name.c_str());
+    for (const ParetoPoint* p : members) {
+      xs->InsertNextValue(p->ms);
+      ys->InsertNextValue(normal ? p->normal_deg : p->image_rmse);
+    }
+    table->AddColumn(xs);
+    table->AddColumn(ys);
+    vtkPlot* plot = chart->AddPlot(vtkChart::POINTS);
+    plot->SetInputData(table, 0, 1);
+    const double* c = kColours[colour++ % 4];
+    plot->SetColor(static_cast<unsigned char>(c[0]), static_cast<unsigned char>(c[1]),
+                   static_cast<unsigned char>(c[2]), 255);
+    vtkPlotPoints::SafeDownCast(plot)->SetMarkerSize(8.0f);
+  }
+  if (front.size() >= 2) {
+    std::sort(front.begin(), front.end(),
+              [](const ParetoPoint* a, const ParetoPoint* b) { return a->ms < b->ms; });
+    auto table = vtkSmartPointer<vtkTable>::New();
+    auto xs = vtkSmartPointer<vtkDoubleArray>::New();
+    xs->SetName("ms");
+    auto ys = vtkSmartPointer<vtkDoubleArray>::New();
+    ys->SetName("Pareto front");
+    for (const ParetoPoint* p : front) {
+      xs->InsertNextValue(p->ms);
+      ys->InsertNextValue(normal ? p->normal_deg : p->image_rmse);
+    }
+    table->AddColumn(xs);
+    table->AddColumn(ys);
+    vtkPlot* line = chart->AddPlot(vtkChart::LINE);
+    line->SetInputData(table, 0, 1);
+    line->SetColor(0, 0, 0, 255);
+    line->SetWidth(1.5f);
+  }
+  scene->AddItem(chart);
+}
+
+}  // namespace
+
+void mark_fronts(std::vector<ParetoPoint>& points) {
+  mark(
+      points, [](const ParetoPoint& p) { return p.image_rmse; }, &ParetoPoint::front_rmse);
+  mark(
+      points, [](const ParetoPoint& p) { return p.normal_deg; }, &ParetoPoint::front_normal);
+}
+
+void draw_pareto(std::vector<ParetoPoint>& points, const std::string& png_path) {
+  const char* display = std::getenv("DISPLAY");
+  if (!display || !*display) throw Error("bench: the plot needs an X display; run under xvfb-run");
+  mark_fronts(points);
+  std::vector<ParetoPoint> first;
+  for (const auto& p : points) {
+    if (p.dataset == points.front().dataset) first.push_back(p);
+  }
+  auto view = vtkSmartPointer<vtkContextView>::New();
+  view->GetRenderer()->SetBackground(1, 1, 1);
+  view->GetRenderWindow()->SetOffScreenRendering(1);
+  view->GetRenderWindow()->SetSize(1400, 600);
+  add_chart(view->GetScene(), first, false, 0.0f, 700.0f);
+  add_chart(view->GetScene(), first, true, 700.0f, 1400.0f);
+  // The charts lay their plots out during the first paint; the second draws them there.
+  view->GetRenderWindow()->Render();
+  view->GetRenderWindow()->Render();
+  auto pixels = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  view->GetRenderWindow()->GetPixelData(0, 0, 1399, 599, 0, pixels);
+  Frame f;
+  f.width = 1400;
+  f.height = 600;
+  f.rgba.assign(f.pixel_count() * 4, 255);
+  const int comps = pixels->GetNumberOfComponents();
+  for (int y = 0; y < f.height; ++y) {
+    for (int x = 0; x < f.width; ++x) {
+      const unsigned char* p =
+          pixels->GetPointer(static_cast<vtkIdType>((f.height - 1 - y) * f.width + x) * comps);
+      for (int c = 0; c < 3; ++c)
+        f.rgba[4 * (static_cast<std::size_t>(y) * f.width + x) + c] = p[c];
+    }
+  }
+  vtk::write_png(f, png_path);
+}
+
+std::string bench_report(std::size_t rows, const std::vector<ParetoPoint>& points, bool quick) {
+  std::ostringstream os;
+  os << "# bsr-viewer bench" << (quick ? " (--quick)" : "") << "\n\n"
+     << rows << " rows in `results.csv` (every stage of every variant). Below: the new-view "
+     << "figures, medians; errors against the phantom's analytic truth, or for real data the "
+     << "agreement with BSR (normal operator, surface footprint) labelled as such. Distance "
+     << "attenuation is off in BSR for the comparison (the VTK views have none). The plot "
+     << "(`pareto.png`) shows the first dataset.\n\n![pareto](pareto.png)\n\n";
+  std::set<std::string> datasets;
+  for (const auto& p : points) datasets.insert(p.dataset);
+  char buf[512];
+  for (const auto& d : datasets) {
+    std::vector<const ParetoPoint*> pts;
+    for (const auto& p : points) {
+      if (p.dataset == d) pts.push_back(&p);
+    }
+    std::sort(pts.begin(), pts.end(),
+              [](const ParetoPoint* a, const ParetoPoint* b) { return a->ms < b->ms; });
+    os << "## " << d
+       << "\n\n| variant | ms per new view | image RMSE | normal error, deg | on the front "
+          "|\n|---|---|---|---|---|\n";
+    std::map<std::string, double> fastest;
+    for (const ParetoPoint* p : pts) {
+      std::snprintf(
+          buf, sizeof buf, "| %s | %.2f | %s | %s | %s |\n", p->label.c_str(), p->ms,
+          std::isfinite(p->image_rmse) ? std::to_string(p->image_rmse).substr(0, 6).c_str() : "",
+          std::isfinite(p->normal_deg) ? std::to_string(p->normal_deg).substr(0, 5).c_str() : "",
+          p->front_rmse ? (p->front_normal ? "RMSE, normal" : "RMSE")
+                        : (p->front_normal ? "normal" : ""));
+      os << buf;
+      auto [it, fresh] = fastest.emplace(p->group, p->ms);
+      if (!fresh) it->second = std::min(it->second, p->ms);
+    }
+    if (fastest.count("bsr")) {
+      os << "\nFastest new view, BSR against each VTK method (same run, same camera):";
+      for (const auto& [m, ms] : fastest) {
+        if (m == "bsr") continue;
+        std::snprintf(buf, sizeof buf, " %s %.2f ms, %.1fx BSR's %.2f ms;", m.c_str(), ms,
+                      ms / fastest["bsr"], fastest["bsr"]);
+        os << buf;
+      }
+      os << "\n\n";
+    }
+  }
+  return os.str();
+}
+
+}  // namespace bsr::app
