@@ -588,9 +588,8 @@ int run_bench(const BenchOptions& o) {
         } else if (reference.count(size)) {
           put(nv, against_reference(shaded, ids, reference[size].first, reference[size].second));
         }
-        const bool first_variant = vv.variant == variants.front().variant || vv.method == "surface";
-        if (first_variant && (vv.variant.find("step0.5_nearest") != std::string::npos ||
-                              vv.variant == "discrete_fe")) {
+        // One picture per method: the ray casts at half-voxel steps, nearest; flying edges.
+        if (vv.variant == "step0.5_nearest" || vv.variant == "discrete_fe") {
           write_images(out / "images", d.name + "_" + vv.method + "_" + std::to_string(size),
                        shaded, truth ? truth_image(*truth) : reference[size].first,
                        truth ? "truth" : "BSR (reference)");
