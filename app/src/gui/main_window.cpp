@@ -594,15 +594,17 @@ void MainWindow::set_vtk_options(int view, const vtk::VtkViewOptions& options) {
     throw Error("viewer: view " + std::to_string(view) + " is not a VTK view");
   }
   ++rebuilds_pending_[view];
+  // Only the newest request lands: an older rebuild finishing later is dropped.
+  const int generation = ++rebuild_generation_[view];
   captions_[view]->setText(QString("%1  (rebuilding ...)").arg(kViewNames[view]));
   auto volume = input_.volume;
   auto substances = bsr_->substances();
   auto* watcher = new QFutureWatcher<std::shared_ptr<vtk::VtkView>>(this);
   connect(watcher, &QFutureWatcher<std::shared_ptr<vtk::VtkView>>::finished, this,
-          [this, watcher, view] {
+          [this, watcher, view, generation] {
             --rebuilds_pending_[view];
             try {
-              swap_view(view, watcher->result());
+              if (generation == rebuild_generation_[view]) swap_view(view, watcher->result());
             } catch (const std::exception& e) {
               statusBar()->showMessage(e.what(), 8000);
               update_status();
@@ -624,6 +626,10 @@ void MainWindow::swap_view(int view, std::shared_ptr<vtk::VtkView> next) {
   std::shared_ptr<vtk::VtkView>& slot = view == kRaycast ? raycast_ : surface_;
   windows_[view]->RemoveRenderer(slot->renderer());
   slot = std::move(next);
+  // Edits made while it was being built.
+  for (std::size_t i = 0; i < bsr_->substances().size(); ++i) {
+    slot->set_substance(i, bsr_->substances()[i]);
+  }
   vtkRenderer* r = slot->renderer();
   r->SetActiveCamera(camera_);
   r->SetBackground(0, 0, 0);

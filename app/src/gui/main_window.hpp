@@ -189,6 +189,7 @@ class MainWindow : public QMainWindow {
   bool have_camera_reference_ = false;
   QLabel* tracking_label_ = nullptr;
   std::array<int, kViewCount> rebuilds_pending_{};
+  std::array<int, kViewCount> rebuild_generation_{};
   std::array<std::array<vtkSmartPointer<vtkActor>, kViewCount>, kPropCount> props_;
   Frame slice_;
   QLabel* slice_label_ = nullptr;
