@@ -281,6 +281,48 @@ void put(Row& r, const Errors& e) {
   r.cut_rmse = e.cut_rmse;
 }
 
+// The edit stages every method is timed on, each toggled between two states: an opacity
+// change of the first substance, a clip move of 1 mm, a colour change. The clip ends unset.
+template <typename SetSubstance, typename SetClip, typename Render>
+void time_edits(std::vector<Row>& rows, const Row& base, int runs, const Scene& sc,
+                const Substance& first, SetSubstance&& set_substance, SetClip&& set_clip,
+                Render&& render) {
+  Row rc = base;
+  rc.stage = "recomposite_opacity";
+  bool half = false;
+  timed(rc, runs, [&] {
+    half = !half;
+    Substance s = first;
+    s.opacity = half ? 0.5f : 1.0f;
+    set_substance(s);
+    render();
+  });
+  set_substance(first);
+  rows.push_back(rc);
+  Row cm = base;
+  cm.stage = "clip_move";
+  bool moved = false;
+  timed(cm, runs, [&] {
+    moved = !moved;
+    set_clip(std::optional<ClipPolygon>(moved ? sc.clip_moved : sc.clip));
+    render();
+  });
+  set_clip(std::optional<ClipPolygon>());
+  rows.push_back(cm);
+  Row cc = base;
+  cc.stage = "colour_change";
+  bool red = false;
+  timed(cc, runs, [&] {
+    red = !red;
+    Substance s = first;
+    s.colour = red ? glm::vec3(1, 0, 0) : first.colour;
+    set_substance(s);
+    render();
+  });
+  set_substance(first);
+  rows.push_back(cc);
+}
+
 struct BenchOptions {
   bool phantom = false;
   std::vector<std::string> data;
@@ -480,37 +522,10 @@ int run_bench(const BenchOptions& o) {
                            truth ? truth_image(*truth) : shaded, truth ? "truth" : "itself");
             }
             rows.push_back(nv);
-            Row rc = base;
-            rc.stage = "recomposite_opacity";
-            bool half = false;
-            timed(rc, plan.runs, [&] {
-              half = !half;
-              Substance s = subs[0];
-              s.opacity = half ? 0.5f : 1.0f;
-              r->set_substance(0, s);
-              r->render();
-            });
-            rows.push_back(rc);
-            Row cm = base;
-            cm.stage = "clip_move";
-            bool moved = false;
-            timed(cm, plan.runs, [&] {
-              moved = !moved;
-              r->set_clip(moved ? sc.clip_moved : sc.clip);
-              r->render();
-            });
-            rows.push_back(cm);
-            Row cc = base;
-            cc.stage = "colour_change";
-            bool red = false;
-            timed(cc, plan.runs, [&] {
-              red = !red;
-              Substance s = subs[0];
-              s.colour = red ? glm::vec3(1, 0, 0) : d.substances[0].colour;
-              r->set_substance(0, s);
-              r->render();
-            });
-            rows.push_back(cc);
+            time_edits(
+                rows, base, plan.runs, sc, subs[0],
+                [&](const Substance& x) { r->set_substance(0, x); },
+                [&](const std::optional<ClipPolygon>& c) { r->set_clip(c); }, [&] { r->render(); });
             rows.push_back(surf);
           }
         }
@@ -595,37 +610,11 @@ int run_bench(const BenchOptions& o) {
                        truth ? "truth" : "BSR (reference)");
         }
         rows.push_back(nv);
-        Row rc = base;
-        rc.stage = "recomposite_opacity";
-        bool half = false;
-        timed(rc, plan.runs, [&] {
-          half = !half;
-          Substance s = d.substances[0];
-          s.opacity = half ? 0.5f : 1.0f;
-          view->set_substance(0, s);
-          view->render_offscreen();
-        });
-        rows.push_back(rc);
-        Row cm = base;
-        cm.stage = "clip_move";
-        bool moved = false;
-        timed(cm, plan.runs, [&] {
-          moved = !moved;
-          view->set_clip(moved ? sc.clip_moved : sc.clip);
-          view->render_offscreen();
-        });
-        rows.push_back(cm);
-        Row cc = base;
-        cc.stage = "colour_change";
-        bool red = false;
-        timed(cc, plan.runs, [&] {
-          red = !red;
-          Substance s = d.substances[0];
-          s.colour = red ? glm::vec3(1, 0, 0) : d.substances[0].colour;
-          view->set_substance(0, s);
-          view->render_offscreen();
-        });
-        rows.push_back(cc);
+        time_edits(
+            rows, base, plan.runs, sc, d.substances[0],
+            [&](const Substance& x) { view->set_substance(0, x); },
+            [&](const std::optional<ClipPolygon>& c) { view->set_clip(c); },
+            [&] { view->render_offscreen(); });
         rows.push_back(prep);
       }
     }

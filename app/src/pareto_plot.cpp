@@ -14,7 +14,6 @@
 #include <vtkSmartPointer.h>
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
-#include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
 #include <cmath>
@@ -142,21 +141,7 @@ void draw_pareto(std::vector<ParetoPoint>& points, const std::string& png_path) 
   // The charts lay their plots out during the first paint; the second draws them there.
   view->GetRenderWindow()->Render();
   view->GetRenderWindow()->Render();
-  auto pixels = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  view->GetRenderWindow()->GetPixelData(0, 0, 1399, 599, 0, pixels);
-  Frame f;
-  f.width = 1400;
-  f.height = 600;
-  f.rgba.assign(f.pixel_count() * 4, 255);
-  const int comps = pixels->GetNumberOfComponents();
-  for (int y = 0; y < f.height; ++y) {
-    for (int x = 0; x < f.width; ++x) {
-      const unsigned char* p =
-          pixels->GetPointer(static_cast<vtkIdType>((f.height - 1 - y) * f.width + x) * comps);
-      for (int c = 0; c < 3; ++c)
-        f.rgba[4 * (static_cast<std::size_t>(y) * f.width + x) + c] = p[c];
-    }
-  }
+  const Frame f = vtk::read_window(view->GetRenderWindow());
   vtk::write_png(f, png_path);
 }
 

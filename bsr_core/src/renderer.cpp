@@ -116,15 +116,9 @@ Renderer::Renderer(std::shared_ptr<const Volume> volume, std::vector<Substance> 
   }
   if (volume->has_intensity()) {
     // Table 1's center and window live on [0, 1]: intensities are normalised by the range.
-    const auto [lo, hi] = std::minmax_element(volume->intensity.begin(), volume->intensity.end());
-    const float imin = *lo, imax = *hi;
-    if (!std::isfinite(imin) || !std::isfinite(imax)) {
-      throw Error("renderer: the intensities contain NaN or infinity");
-    }
-    const float range = imax - imin;
-    // A constant image maps to mid-grey: (I - (min - range'/2)) / range' with range' = 1.
-    m.intensity_min = range > 0.0f ? imin : imin - 0.5f;
-    m.intensity_scale = range > 0.0f ? 1.0f / range : 1.0f;
+    const IntensityNormalisation n = volume->intensity_normalisation();
+    m.intensity_min = n.min;
+    m.intensity_scale = n.scale;
   }
   m.volume = std::move(volume);
   m.options = options;

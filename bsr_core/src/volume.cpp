@@ -1,5 +1,7 @@
 #include "bsr/volume.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -76,6 +78,21 @@ void Volume::validate() const {
     os << "volume: " << intensity.size() << " intensities but " << n << " labels";
     throw Error(os.str());
   }
+}
+
+IntensityNormalisation Volume::intensity_normalisation() const {
+  IntensityNormalisation n;
+  if (intensity.empty()) return n;
+  const auto [lo, hi] = std::minmax_element(intensity.begin(), intensity.end());
+  const float imin = *lo, imax = *hi;
+  if (!std::isfinite(imin) || !std::isfinite(imax)) {
+    throw Error("volume: the intensities contain NaN or infinity");
+  }
+  const float range = imax - imin;
+  // A constant image maps to mid-grey: (I - (min - range'/2)) / range' with range' = 1.
+  n.min = range > 0.0f ? imin : imin - 0.5f;
+  n.scale = range > 0.0f ? 1.0f / range : 1.0f;
+  return n;
 }
 
 glm::dvec3 Volume::index_to_world(const glm::dvec3& ijk) const {

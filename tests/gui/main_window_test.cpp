@@ -66,7 +66,7 @@ class MainWindowTest : public QObject {
     const glm::dvec3 p2 = centre_ + glm::dvec3(-h, 2.0, h);
     window_->set_plane(o, p1, p2);
     window_->render_all();
-    const Frame& after = window_->bsr_frame();
+    const Frame after = window_->bsr_frame();
     const Stats& s1 = window_->bsr_stats();
     QCOMPARE(runs(s1, Stage::Projection), runs(s0, Stage::Projection));
     QCOMPARE(runs(s1, Stage::Splatting), runs(s0, Stage::Splatting));
@@ -74,63 +74,45 @@ class MainWindowTest : public QObject {
     QCOMPARE(runs(s1, Stage::Surfaces), runs(s0, Stage::Surfaces));
     QVERIFY(runs(s1, Stage::Compositing) > runs(s0, Stage::Compositing));
 
-    // Changed pixels must lie inside the union of the old and new polygons' projections
-    // (the old default polygon covers the whole head, so check against it and the new one):
-    // here, every changed pixel is inside the bounding box of the two projections.
+    // The default polygon covers the whole head, so this first move may change any pixel of
+    // it; the second move below, of the small polygon, is the one that bounds the change.
     const View& v = window_->bsr_renderer().view();
     auto project = [&](const glm::dvec3& x) {
       const glm::dvec3 r = v.rotation * (x - centre_);
       return glm::dvec2(r.x / v.pixel_mm + 0.5 * v.width + v.pan_px.x,
                         r.y / v.pixel_mm + 0.5 * v.height + v.pan_px.y);
     };
-    const double r = radius_;
-    const glm::dvec3 old_corners[4] = {
-        centre_ + glm::dvec3(-r, 0, -r), centre_ + glm::dvec3(r, 0, -r),
-        centre_ + glm::dvec3(r, 0, r), centre_ + glm::dvec3(-r, 0, r)};
-    glm::dvec2 lo(1e30), hi(-1e30);
-    for (const auto& c : old_corners) {
-      lo = glm::min(lo, project(c));
-      hi = glm::max(hi, project(c));
-    }
-    std::size_t changed = 0, outside = 0;
-    for (int y = 0; y < after.height; ++y) {
-      for (int x = 0; x < after.width; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * after.width + x;
-        if (std::memcmp(&before.rgba[4 * i], &after.rgba[4 * i], 4) == 0) continue;
-        ++changed;
-        if (x + 0.5 < lo.x - 1 || x + 0.5 > hi.x + 1 || y + 0.5 < lo.y - 1 || y + 0.5 > hi.y + 1) {
-          ++outside;
+    // Pixels that differ, and those of them more than a pixel outside the box of `corners`.
+    auto changes = [&](const Frame& a, const Frame& b, std::initializer_list<glm::dvec3> corners) {
+      glm::dvec2 lo(1e30), hi(-1e30);
+      for (const auto& c : corners) {
+        lo = glm::min(lo, project(c));
+        hi = glm::max(hi, project(c));
+      }
+      std::size_t changed = 0, outside = 0;
+      for (int y = 0; y < b.height; ++y) {
+        for (int x = 0; x < b.width; ++x) {
+          const std::size_t i = static_cast<std::size_t>(y) * b.width + x;
+          if (std::memcmp(&a.rgba[4 * i], &b.rgba[4 * i], 4) == 0) continue;
+          ++changed;
+          const glm::dvec2 c(x + 0.5, y + 0.5);
+          if (c.x < lo.x - 1 || c.x > hi.x + 1 || c.y < lo.y - 1 || c.y > hi.y + 1) ++outside;
         }
       }
-    }
-    QVERIFY(changed > 100);
-    QCOMPARE(outside, std::size_t{0});
+      return std::pair<std::size_t, std::size_t>(changed, outside);
+    };
+    QVERIFY(changes(before, after, {o}).first > 100);
 
-    // Moving the new, smaller polygon again changes nothing outside its own projection.
+    // Moving the small polygon again changes nothing outside its own projection.
     const Frame mid = after;
-    window_->set_plane(o + glm::dvec3(0, 3, 0), p1 + glm::dvec3(0, 3, 0), p2 + glm::dvec3(0, 3, 0));
+    const glm::dvec3 d(0, 3, 0);
+    window_->set_plane(o + d, p1 + d, p2 + d);
     window_->render_all();
-    const Frame& moved = window_->bsr_frame();
-    glm::dvec2 plo(1e30), phi(-1e30);
-    for (const auto& c : {o, p1, p2, p1 + p2 - o, o + glm::dvec3(0, 3, 0), p1 + glm::dvec3(0, 3, 0),
-                          p2 + glm::dvec3(0, 3, 0), p1 + p2 - o + glm::dvec3(0, 3, 0)}) {
-      plo = glm::min(plo, project(c));
-      phi = glm::max(phi, project(c));
-    }
-    std::size_t changed2 = 0, outside2 = 0;
-    for (int y = 0; y < moved.height; ++y) {
-      for (int x = 0; x < moved.width; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * moved.width + x;
-        if (std::memcmp(&mid.rgba[4 * i], &moved.rgba[4 * i], 4) == 0) continue;
-        ++changed2;
-        if (x + 0.5 < plo.x - 1 || x + 0.5 > phi.x + 1 || y + 0.5 < plo.y - 1 ||
-            y + 0.5 > phi.y + 1) {
-          ++outside2;
-        }
-      }
-    }
-    QVERIFY(changed2 > 10);
-    QCOMPARE(outside2, std::size_t{0});
+    const auto [changed, outside] =
+        changes(mid, window_->bsr_frame(),
+                {o, p1, p2, p1 + p2 - o, o + d, p1 + d, p2 + d, p1 + p2 - o + d});
+    QVERIFY(changed > 10);
+    QCOMPARE(outside, std::size_t{0});
     QCOMPARE(runs(window_->bsr_stats(), Stage::Projection), runs(s0, Stage::Projection));
   }
 

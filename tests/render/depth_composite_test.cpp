@@ -10,7 +10,6 @@
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
-#include <vtkUnsignedCharArray.h>
 
 #include <array>
 #include <cstdlib>
@@ -18,6 +17,7 @@
 #include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr_vtk/camera_sync.hpp"
+#include "bsr_vtk/frame_image.hpp"
 #include "vtkBSRImageActor.h"
 
 namespace bsr::test {
@@ -81,14 +81,10 @@ std::vector<std::array<unsigned char, 3>> render_with_square(double w) {
   window->SetSize(kSize, kSize);
   window->AddRenderer(renderer);
   window->Render();
-  auto pixels = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  window->GetPixelData(0, 0, kSize - 1, kSize - 1, 0, pixels);
-  std::vector<std::array<unsigned char, 3>> out(kSize * kSize);
-  for (int y = 0; y < kSize; ++y) {
-    for (int x = 0; x < kSize; ++x) {
-      const unsigned char* p = pixels->GetPointer(((kSize - 1 - y) * kSize + x) * 3);
-      out[static_cast<std::size_t>(y) * kSize + x] = {p[0], p[1], p[2]};
-    }
+  const Frame f = vtk::read_window(window);
+  std::vector<std::array<unsigned char, 3>> out(f.pixel_count());
+  for (std::size_t i = 0; i < f.pixel_count(); ++i) {
+    out[i] = {f.rgba[4 * i], f.rgba[4 * i + 1], f.rgba[4 * i + 2]};
   }
   return out;
 }

@@ -111,4 +111,29 @@ Frame read_png(const std::string& path) {
   return f;
 }
 
+Frame read_window(vtkRenderWindow* window) {
+  const int* size = window->GetSize();
+  const int w = size[0], h = size[1];
+  if (w <= 0 || h <= 0) throw Error("read_window: the window has no pixels");
+  auto pixels = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  window->GetPixelData(0, 0, w - 1, h - 1, 0, pixels);
+  if (pixels->GetNumberOfTuples() != static_cast<vtkIdType>(w) * h) {
+    throw Error("read_window: VTK returned " + std::to_string(pixels->GetNumberOfTuples()) +
+                " pixels for a " + std::to_string(w) + "x" + std::to_string(h) + " window");
+  }
+  Frame f;
+  f.width = w;
+  f.height = h;
+  f.rgba.assign(f.pixel_count() * 4, 255);
+  const int comps = pixels->GetNumberOfComponents();
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const unsigned char* p =
+          pixels->GetPointer(static_cast<vtkIdType>((h - 1 - y) * w + x) * comps);
+      for (int c = 0; c < 3; ++c) f.rgba[4 * (static_cast<std::size_t>(y) * w + x) + c] = p[c];
+    }
+  }
+  return f;
+}
+
 }  // namespace bsr::vtk

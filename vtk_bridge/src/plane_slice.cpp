@@ -42,9 +42,9 @@ bool trilinear(const Volume& v, const glm::dvec3& ijk, float* out) {
 
 }  // namespace
 
-Frame plane_slice(const Volume& volume, const std::vector<Substance>& substances,
-                  const glm::dvec3& origin, const glm::dvec3& point1, const glm::dvec3& point2,
-                  int max_side) {
+Frame plane_slice(const Volume& volume, const IntensityNormalisation& normalise,
+                  const std::vector<Substance>& substances, const glm::dvec3& origin,
+                  const glm::dvec3& point1, const glm::dvec3& point2, int max_side) {
   volume.validate();
   const glm::dvec3 e1 = point1 - origin, e2 = point2 - origin;
   const double l1 = glm::length(e1), l2 = glm::length(e2);
@@ -62,12 +62,6 @@ Frame plane_slice(const Volume& volume, const std::vector<Substance>& substances
   std::vector<std::int32_t> index_of(65536, Frame::kNoSubstance);
   for (std::size_t s = 0; s < substances.size(); ++s) {
     index_of[substances[s].label] = static_cast<std::int32_t>(s);
-  }
-  float lo = 0.0f, scale = 1.0f;
-  if (volume.has_intensity()) {
-    const auto [mn, mx] = std::minmax_element(volume.intensity.begin(), volume.intensity.end());
-    lo = *mn;
-    scale = *mx > *mn ? 1.0f / (*mx - *mn) : 1.0f;
   }
   std::vector<float> grey(f.pixel_count(), 0.0f);
   for (int y = 0; y < f.height; ++y) {
@@ -89,7 +83,7 @@ Frame plane_slice(const Volume& volume, const std::vector<Substance>& substances
       float value = 0.0f;
       if (volume.has_intensity()) {
         if (!trilinear(volume, ijk, &value)) value = volume.intensity[voxel];
-        grey[i] = std::clamp((value - lo) * scale, 0.0f, 1.0f);
+        grey[i] = std::clamp(normalise(value), 0.0f, 1.0f);
       }
     }
   }

@@ -8,7 +8,6 @@
 #include <vtkSmartPointer.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
-#include <vtkUnsignedCharArray.h>
 
 #include <cstdlib>
 
@@ -61,24 +60,7 @@ Frame side_by_side(const std::vector<const Frame*>& frames,
     x += frames[i]->width;
   }
   window->Render();
-  auto pixels = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  window->GetPixelData(0, 0, w - 1, h - 1, 0, pixels);
-  if (pixels->GetNumberOfTuples() != static_cast<vtkIdType>(w) * h) {
-    throw Error("side_by_side: VTK returned a frame of the wrong size");
-  }
-  Frame out;
-  out.width = w;
-  out.height = h;
-  out.rgba.assign(out.pixel_count() * 4, 255);
-  const int comps = pixels->GetNumberOfComponents();
-  for (int y = 0; y < h; ++y) {
-    for (int px = 0; px < w; ++px) {
-      const unsigned char* p =
-          pixels->GetPointer(static_cast<vtkIdType>((h - 1 - y) * w + px) * comps);
-      for (int c = 0; c < 3; ++c) out.rgba[4 * (static_cast<std::size_t>(y) * w + px) + c] = p[c];
-    }
-  }
-  return out;
+  return read_window(window);
 }
 
 }  // namespace bsr::vtk

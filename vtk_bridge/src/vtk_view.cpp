@@ -40,6 +40,7 @@
 #include "bsr/error.hpp"
 #include "bsr/shading.hpp"
 #include "bsr_vtk/camera_sync.hpp"
+#include "bsr_vtk/frame_image.hpp"
 #include "internal/vtk_error_trap.hpp"
 
 namespace bsr::vtk {
@@ -181,7 +182,7 @@ struct VtkView::Impl {
   vtkSmartPointer<vtkActor> cap;
   bool cap_dirty = false, cap_usable = false;
   glm::dvec3 cap_normal{0.0};
-  float intensity_min = 0.0f, intensity_scale = 1.0f;
+  IntensityNormalisation intensity;
 
   // Nearest-voxel sampling of the grid at a world point; -1 outside.
   std::int64_t voxel_at(const glm::dvec3& world) const {
@@ -263,9 +264,8 @@ struct VtkView::Impl {
           identity_colour(static_cast<std::size_t>(s), c);
         } else if (volume->has_intensity()) {
           // As BSR paints the cut: the intensity through the substance's center/window.
-          const float g = apply_window(
-              (volume->intensity[static_cast<std::size_t>(v)] - intensity_min) * intensity_scale,
-              sub.center, sub.window);
+          const float g = apply_window(intensity(volume->intensity[static_cast<std::size_t>(v)]),
+                                       sub.center, sub.window);
           c[0] = c[1] = c[2] = g;
         } else {
           c[0] = sub.colour.r;
@@ -599,14 +599,8 @@ VtkView::VtkView(std::shared_ptr<const Volume> volume, std::vector<Substance> su
   impl_->substances = std::move(substances);
   impl_->options = options;
   impl_->matrix = grid_matrix(*impl_->volume);
-  if (impl_->volume->has_intensity()) {
-    const auto [lo, hi] =
-        std::minmax_element(impl_->volume->intensity.begin(), impl_->volume->intensity.end());
-    // The same normalisation as bsr::Renderer's, so the cut's grey levels match BSR's.
-    const float range = *hi - *lo;
-    impl_->intensity_min = range > 0.0f ? *lo : *lo - 0.5f;
-    impl_->intensity_scale = range > 0.0f ? 1.0f / range : 1.0f;
-  }
+  // The same normalisation as bsr::Renderer's, so the cut's grey levels match BSR's.
+  impl_->intensity = impl_->volume->intensity_normalisation();
   impl_->renderer->SetBackground(0, 0, 0);
   impl_->renderer->GetActiveCamera()->ParallelProjectionOn();
   if (impl_->raycast()) {
@@ -696,28 +690,13 @@ Frame VtkView::render_offscreen(double* frame_ms) {
   prepare_frame();
   const auto t0 = Clock::now();
   m.window->Render();
-  auto pixels = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  m.window->GetPixelData(0, 0, w - 1, h - 1, 0, pixels);
+  Frame f = read_window(m.window);
   if (frame_ms) *frame_ms = ms_since(t0);
   check(m.trap, to_string(m.options.method));
-  if (pixels->GetNumberOfTuples() != static_cast<vtkIdType>(w) * h) {
-    throw Error(std::string(to_string(m.options.method)) + ": VTK returned " +
-                std::to_string(pixels->GetNumberOfTuples()) + " pixels for a " + std::to_string(w) +
-                "x" + std::to_string(h) + " frame");
-  }
-  Frame f;
-  f.width = w;
-  f.height = h;
-  f.rgba.assign(f.pixel_count() * 4, 255);
-  if (m.options.identity_colours) f.substance.assign(f.pixel_count(), Frame::kNoSubstance);
-  const int comps = pixels->GetNumberOfComponents();
-  for (int y = 0; y < h; ++y) {
-    const int src_row = h - 1 - y;  // VTK's first row is the bottom
-    for (int x = 0; x < w; ++x) {
-      const unsigned char* p = pixels->GetPointer(static_cast<vtkIdType>(src_row * w + x) * comps);
-      const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      for (int c = 0; c < 3; ++c) f.rgba[4 * i + c] = p[c];
-      if (m.options.identity_colours) f.substance[i] = decode_identity(p[0], p[1], p[2]);
+  if (m.options.identity_colours) {
+    f.substance.assign(f.pixel_count(), Frame::kNoSubstance);
+    for (std::size_t i = 0; i < f.pixel_count(); ++i) {
+      f.substance[i] = decode_identity(f.rgba[4 * i], f.rgba[4 * i + 1], f.rgba[4 * i + 2]);
     }
   }
   return f;

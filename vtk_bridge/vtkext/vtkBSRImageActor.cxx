@@ -23,8 +23,9 @@ struct vtkBSRImageActor::Internals {
   double Bounds[6] = {0, 0, 0, 0, 0, 0};
   bool HasBounds = false;
   double CenterDistance = 0.0;
-  bool Dirty = true;
-  std::vector<float> Depth;  // rows bottom-first, as the texture wants them
+  bool Dirty = true;                 // a new frame: colour and depth to upload
+  double UsedRange[2] = {0.0, 0.0};  // the clipping range the depth texture was made for
+  std::vector<float> Depth;          // rows bottom-first, as the texture wants them
   std::vector<unsigned char> Colour;
   vtkSmartPointer<vtkTextureObject> ColourTexture;
   vtkSmartPointer<vtkTextureObject> DepthTexture;
@@ -74,9 +75,13 @@ int vtkBSRImageActor::RenderOpaqueGeometry(vtkViewport* viewport) {
   double range[2];
   renderer->GetActiveCamera()->GetClippingRange(range);
   const double scale = 1.0 / (range[1] - range[0]);
-  if (m.Dirty || m.Depth.size() != f.pixel_count()) {
+  // Depth depends on the camera's clipping range too, which a renderer may reset without
+  // BSR drawing anew: then only the depth texture is made again.
+  const bool range_changed = range[0] != m.UsedRange[0] || range[1] != m.UsedRange[1];
+  if (m.Dirty || range_changed || m.Depth.size() != f.pixel_count()) {
+    const bool new_frame = m.Dirty || m.Depth.size() != f.pixel_count();
     m.Depth.resize(f.pixel_count());
-    m.Colour.resize(f.pixel_count() * 4);
+    if (new_frame) m.Colour.resize(f.pixel_count() * 4);
     for (int y = 0; y < h; ++y) {
       const int src = h - 1 - y;  // BSR's first row is the top, OpenGL's the bottom
       for (int x = 0; x < w; ++x) {
@@ -85,7 +90,9 @@ int vtkBSRImageActor::RenderOpaqueGeometry(vtkViewport* viewport) {
         const float d = f.depth_mm[i];
         m.Depth[o] =
             std::isfinite(d) ? static_cast<float>((m.CenterDistance + d - range[0]) * scale) : 2.0f;
-        for (int c = 0; c < 4; ++c) m.Colour[4 * o + c] = f.rgba[4 * i + c];
+        if (new_frame) {
+          for (int c = 0; c < 4; ++c) m.Colour[4 * o + c] = f.rgba[4 * i + c];
+        }
       }
     }
     if (!m.ColourTexture) {
@@ -94,8 +101,10 @@ int vtkBSRImageActor::RenderOpaqueGeometry(vtkViewport* viewport) {
     }
     m.ColourTexture->SetContext(window);
     m.DepthTexture->SetContext(window);
-    m.ColourTexture->Create2DFromRaw(static_cast<unsigned>(w), static_cast<unsigned>(h), 4,
-                                     VTK_UNSIGNED_CHAR, m.Colour.data());
+    if (new_frame) {
+      m.ColourTexture->Create2DFromRaw(static_cast<unsigned>(w), static_cast<unsigned>(h), 4,
+                                       VTK_UNSIGNED_CHAR, m.Colour.data());
+    }
     m.DepthTexture->Create2DFromRaw(static_cast<unsigned>(w), static_cast<unsigned>(h), 1,
                                     VTK_FLOAT, m.Depth.data());
     for (vtkTextureObject* t : {m.ColourTexture.Get(), m.DepthTexture.Get()}) {
@@ -104,6 +113,8 @@ int vtkBSRImageActor::RenderOpaqueGeometry(vtkViewport* viewport) {
       t->SetWrapS(vtkTextureObject::ClampToEdge);
       t->SetWrapT(vtkTextureObject::ClampToEdge);
     }
+    m.UsedRange[0] = range[0];
+    m.UsedRange[1] = range[1];
     m.Dirty = false;
   }
 

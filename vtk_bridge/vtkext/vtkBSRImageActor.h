@@ -18,12 +18,12 @@ class vtkBSRImageActor : public vtkProp {
   static vtkBSRImageActor* New();
   vtkTypeMacro(vtkBSRImageActor, vtkProp)
 
-  // The frame to show (not copied: it must outlive the next render or the next SetFrame).
-  // Its depth_mm is BSR's view-space depth w, measured from the plane through the volume's
-  // centre; `center_distance_mm` is the camera's distance to that plane, so the depth along
-  // the camera's axis is center_distance_mm + w. The renderer's camera must be the frame's
-  // view (bsr::vtk::apply_view).
-  void SetFrame(const bsr::Frame* frame, double center_distance_mm);
+      // The frame to show (not copied: it must outlive the next render or the next SetFrame).
+      // Its depth_mm is BSR's view-space depth w, measured from the plane through the volume's
+      // centre; `center_distance_mm` is the camera's distance to that plane, so the depth along
+      // the camera's axis is center_distance_mm + w. The renderer's camera must be the frame's
+      // view (bsr::vtk::apply_view).
+      void SetFrame(const bsr::Frame* frame, double center_distance_mm);
 
   // The volume's world bounds, so that a renderer resetting its clipping range keeps the
   // BSR surfaces inside it.

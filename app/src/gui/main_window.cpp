@@ -42,7 +42,6 @@
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
 #include <vtkTransform.h>
-#include <vtkUnsignedCharArray.h>
 
 #include <chrono>
 #include <cstdio>
@@ -123,6 +122,7 @@ MainWindow::MainWindow(SceneInput input, QWidget* parent)
   if (!input_.volume) throw Error("viewer: no volume");
   setWindowTitle(QString("bsr-viewer - ") + QString::fromStdString(input_.title));
   prepare(input_);
+  normalise_ = input_.volume->intensity_normalisation();
   bsr_ = input_.bsr;
   raycast_ = input_.raycast_view;
   surface_ = input_.surface_view;
@@ -817,13 +817,14 @@ void MainWindow::update_bsr_if_needed() {
   const View view = vtk::view_from_camera(camera_, *input_.volume, size[0], size[1]);
   if (!same_view(view, bsr_->view())) bsr_->set_view(view);
   const Stats before = bsr_->stats();
-  frame_ = bsr_->render();
+  frame_ = &bsr_->render();
   const Stats& after = bsr_->stats();
   for (std::size_t s = 0; s < kStageCount; ++s) {
     stage_delta_.stages[s].runs = after.stages[s].runs - before.stages[s].runs;
     stage_delta_.stages[s].total_ms = after.stages[s].total_ms - before.stages[s].total_ms;
   }
-  bsr_actor_->SetFrame(&frame_, camera_->GetDistance());
+  // Only a new frame is uploaded again (the window also renders for widget hovers).
+  if (after.frames != before.frames) bsr_actor_->SetFrame(frame_, camera_->GetDistance());
   frame_ms_[kBsr] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   bsr_dirty_ = false;
 }
@@ -904,7 +905,7 @@ void MainWindow::update_slice() {
   planes_[0]->GetPoint1(p1);
   planes_[0]->GetPoint2(p2);
   try {
-    slice_ = vtk::plane_slice(*input_.volume, bsr_->substances(), {o[0], o[1], o[2]},
+    slice_ = vtk::plane_slice(*input_.volume, normalise_, bsr_->substances(), {o[0], o[1], o[2]},
                               {p1[0], p1[1], p1[2]}, {p2[0], p2[1], p2[2]}, 384);
   } catch (const Error& e) {
     statusBar()->showMessage(e.what(), 5000);
@@ -918,7 +919,8 @@ void MainWindow::update_slice() {
 }
 
 QString MainWindow::describe_pixel(int x, int y) const {
-  const Frame& f = frame_;
+  if (!frame_) return {};
+  const Frame& f = *frame_;
   if (x < 0 || y < 0 || x >= f.width || y >= f.height) return {};
   const std::size_t i = static_cast<std::size_t>(y) * f.width + x;
   const std::int32_t s = f.substance[i];
@@ -950,7 +952,8 @@ void MainWindow::on_mouse_move() {
   int pos[2];
   windows_[kBsr]->GetInteractor()->GetEventPosition(pos);
   int* size = windows_[kBsr]->GetSize();
-  if (frame_.width != size[0] || frame_.height != size[1]) return;    // a frame of another size
+  if (!frame_ || frame_->width != size[0] || frame_->height != size[1])
+    return;                                                           // a frame of another size
   const QString text = describe_pixel(pos[0], size[1] - 1 - pos[1]);  // VTK's y is up
   if (!text.isEmpty()) statusBar()->showMessage(text);
 }
@@ -1049,7 +1052,10 @@ void MainWindow::set_view_visible(int view, bool visible) {
 
 bool MainWindow::view_visible(int view) const { return !panes_[view]->isHidden(); }
 
-const Frame& MainWindow::bsr_frame() const { return frame_; }
+const Frame& MainWindow::bsr_frame() const {
+  static const Frame kNone;
+  return frame_ ? *frame_ : kNone;
+}
 const Stats& MainWindow::bsr_stats() const { return bsr_->stats(); }
 const bsr::Renderer& MainWindow::bsr_renderer() const { return *bsr_; }
 vtkCamera* MainWindow::camera() const { return camera_; }
@@ -1061,24 +1067,7 @@ void MainWindow::save_screenshot(const std::string& path, int only) {
   std::vector<std::string> captions;
   for (int i = 0; i < kViewCount; ++i) {
     if (!view_visible(i) || (only >= 0 && i != only)) continue;
-    int* size = windows_[i]->GetSize();
-    auto pixels = vtkSmartPointer<vtkUnsignedCharArray>::New();
-    windows_[i]->GetPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels.Get(), 0);
-    Frame f;
-    f.width = size[0];
-    f.height = size[1];
-    f.rgba.assign(f.pixel_count() * 4, 255);
-    const int comps = pixels->GetNumberOfComponents();
-    for (int y = 0; y < f.height; ++y) {
-      for (int x = 0; x < f.width; ++x) {
-        const unsigned char* p =
-            pixels->GetPointer(static_cast<vtkIdType>((f.height - 1 - y) * f.width + x) * comps);
-        for (int c = 0; c < 3; ++c) {
-          f.rgba[4 * (static_cast<std::size_t>(y) * f.width + x) + c] = p[c];
-        }
-      }
-    }
-    frames.push_back(std::move(f));
+    frames.push_back(vtk::read_window(windows_[i]));
     char caption[96];
     std::snprintf(caption, sizeof caption, "%s\n%.1f ms", kViewNames[i], frame_ms_[i]);
     captions.emplace_back(caption);

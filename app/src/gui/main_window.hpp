@@ -153,7 +153,7 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<bsr::Renderer> bsr_;
   std::shared_ptr<vtk::VtkView> raycast_;
   std::shared_ptr<vtk::VtkView> surface_;
-  Frame frame_;
+  const Frame* frame_ = nullptr;  // BSR's own frame, valid until its next render
   bool bsr_dirty_ = true;
   bool render_pending_ = false;
   bool vtk_render_pending_ = false;
@@ -192,6 +192,7 @@ class MainWindow : public QMainWindow {
   std::array<int, kViewCount> rebuild_generation_{};
   std::array<std::array<vtkSmartPointer<vtkActor>, kViewCount>, kPropCount> props_;
   Frame slice_;
+  IntensityNormalisation normalise_;
   QLabel* slice_label_ = nullptr;
   SubstanceTable* table_ = nullptr;
   QLabel* stages_label_ = nullptr;

@@ -13,6 +13,14 @@ enum class ScalarType : std::uint8_t { None, UInt8, Int8, UInt16, Int16, Float32
 
 const char* to_string(ScalarType type);
 
+// How intensities map onto [0, 1], the scale Table 1's center and window live on: by the
+// volume's range; a constant image maps to mid-grey.
+struct IntensityNormalisation {
+  float min = 0.0f;
+  float scale = 1.0f;
+  float operator()(float intensity) const { return (intensity - min) * scale; }
+};
+
 // A segmented image: the paper's I(p) (intensities, optional) and lambda(p) (labels).
 // Voxel (i, j, k) sits at world position origin + direction * (spacing * (i, j, k)), in mm;
 // label and intensity arrays are x-fastest.
@@ -30,6 +38,10 @@ struct Volume {
 
   // Throws bsr::Error naming the first thing that is wrong.
   void validate() const;
+
+  // Over the intensities (identity when there are none). Throws bsr::Error if one is NaN or
+  // infinite. One pass over the data: callers keep the result.
+  IntensityNormalisation intensity_normalisation() const;
 
   glm::dvec3 index_to_world(const glm::dvec3& ijk) const;
   glm::dvec3 world_to_index(const glm::dvec3& world) const;

@@ -2,6 +2,7 @@
 #include <string>
 
 #include <vtkImageData.h>
+#include <vtkRenderWindow.h>
 #include <vtkSmartPointer.h>
 
 #include "bsr/frame.hpp"
@@ -16,6 +17,10 @@ vtkSmartPointer<vtkImageData> frame_to_image(const Frame& frame);
 // folder, renamed over `path` only once VTK reports success. Throws bsr::Error naming the
 // file on any failure, and leaves an existing file untouched.
 void write_png(const Frame& frame, const std::string& path);
+
+// The window's front-to-be-shown pixels (its last Render) as a frame: RGB, rows top-first
+// (VTK's first row is the bottom), alpha 255. Throws bsr::Error if VTK returns another size.
+Frame read_window(vtkRenderWindow* window);
 
 // Reads an RGB or RGBA PNG (vtkPNGReader) into a frame's rgba, rows top-first. Throws
 // bsr::Error naming the file when VTK cannot read it.

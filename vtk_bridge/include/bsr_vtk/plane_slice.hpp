@@ -14,9 +14,11 @@ namespace bsr::vtk {
 // (label-only volumes: each substance's colour, darkened); the outline of every visible
 // substance in its colour; outside the grid black. One pixel per smallest voxel spacing, the
 // longer side at most max_side pixels. Rows top-first: point2's edge at the top, origin at
-// the bottom left. Frame::substance holds the substance under each pixel.
-Frame plane_slice(const Volume& volume, const std::vector<Substance>& substances,
-                  const glm::dvec3& origin, const glm::dvec3& point1, const glm::dvec3& point2,
-                  int max_side = 512);
+// the bottom left. Frame::substance holds the substance under each pixel. `normalise` is the
+// volume's intensity_normalisation(), passed in because a slice follows every plane move and
+// the range is a pass over the whole volume.
+Frame plane_slice(const Volume& volume, const IntensityNormalisation& normalise,
+                  const std::vector<Substance>& substances, const glm::dvec3& origin,
+                  const glm::dvec3& point1, const glm::dvec3& point2, int max_side = 512);
 
 }  // namespace bsr::vtk
