@@ -9,7 +9,7 @@ BSR_DEBIAN_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   libvtk9-dev libvtk9-qt-dev qtbase5-dev libqt5opengl5-dev libteem-dev teem-apps
-  libopencv-core-dev libopencv-imgproc-dev libhidapi-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-contrib-dev libhidapi-dev
   xvfb xauth
 )
 

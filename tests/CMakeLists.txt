@@ -28,7 +28,7 @@ target_link_libraries(bsr_core_tests PRIVATE bsr_core GTest::gtest bsr_warnings)
 gtest_discover_tests(bsr_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
 # Layer `tracking`: poses, filters, logs and device reports, no device and no display.
-add_executable(bsr_tracking_tests core/test_main.cpp tracking/tracking_test.cpp)
+add_executable(bsr_tracking_tests core/test_main.cpp tracking/tracking_test.cpp tracking/aruco_test.cpp)
 target_link_libraries(bsr_tracking_tests PRIVATE bsr_tracking GTest::gtest bsr_warnings)
 gtest_discover_tests(bsr_tracking_tests PROPERTIES LABELS tracking DISCOVERY_TIMEOUT 60)
 

@@ -8,6 +8,9 @@ add_library(bsr_tracking
   src/spacemouse.cpp
   src/spacemouse_source.cpp
   src/hidapi_backend.cpp
+  src/camera_intrinsics.cpp
+  src/aruco_tracker.cpp
+  src/aruco_source.cpp
 )
 add_library(bsr::tracking ALIAS bsr_tracking)
 target_include_directories(bsr_tracking PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -16,3 +19,12 @@ target_link_libraries(bsr_tracking PUBLIC bsr_core glm::glm PRIVATE bsr_warnings
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
 target_link_libraries(bsr_tracking PRIVATE PkgConfig::HIDAPI)
+# ArUco markers (Debian libopencv-contrib-dev), pose by calib3d, frames by videoio. Debian
+# ships no CMake package for OpenCV's modules one by one.
+find_path(OPENCV_ARUCO_INCLUDE_DIR opencv2/aruco.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(module core imgproc calib3d aruco videoio)
+  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
+  list(APPEND BSR_TRACKING_OPENCV ${OPENCV_${module}_LIBRARY})
+endforeach()
+target_include_directories(bsr_tracking SYSTEM PUBLIC ${OPENCV_ARUCO_INCLUDE_DIR})
+target_link_libraries(bsr_tracking PUBLIC ${BSR_TRACKING_OPENCV})
