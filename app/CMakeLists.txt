@@ -7,6 +7,9 @@ add_library(bsr_gui STATIC
   src/gui/substance_table.cpp
   src/gui/gui_app.cpp
   src/gui/controller.cpp
+  src/gui/tracking_panel.cpp
+  src/gui/aruco_thread.cpp
+  src/aruco_config.cpp
   src/scene_options.cpp
   src/cli_values.cpp
   src/session.cpp

@@ -28,7 +28,9 @@ target_link_libraries(bsr_core_tests PRIVATE bsr_core GTest::gtest bsr_warnings)
 gtest_discover_tests(bsr_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
 # Layer `tracking`: poses, filters, logs and device reports, no device and no display.
-add_executable(bsr_tracking_tests core/test_main.cpp tracking/tracking_test.cpp tracking/aruco_test.cpp)
+add_executable(bsr_tracking_tests core/test_main.cpp tracking/tracking_test.cpp tracking/aruco_test.cpp
+                                      support/synthetic_camera.cpp)
+target_include_directories(bsr_tracking_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bsr_tracking_tests PRIVATE bsr_tracking GTest::gtest bsr_warnings)
 gtest_discover_tests(bsr_tracking_tests PROPERTIES LABELS tracking DISCOVERY_TIMEOUT 60)
 
@@ -129,7 +131,8 @@ if(BSR_WITH_VTK)
   target_link_libraries(bsr_controller_tests PRIVATE bsr_gui Qt5::Test bsr_warnings)
   add_test(NAME app.gui_controller COMMAND bsr_controller_tests)
   set_tests_properties(app.gui_controller PROPERTIES LABELS app)
-  add_executable(bsr_tracking_gui_tests gui/tracking_bindings_test.cpp)
+  add_executable(bsr_tracking_gui_tests gui/tracking_bindings_test.cpp support/synthetic_camera.cpp)
+  target_include_directories(bsr_tracking_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(bsr_tracking_gui_tests PROPERTIES AUTOMOC ON)
   target_link_libraries(bsr_tracking_gui_tests PRIVATE bsr_gui Qt5::Test bsr_warnings)
   add_test(NAME tracking.gui_bindings COMMAND bsr_tracking_gui_tests)
@@ -142,6 +145,15 @@ if(BSR_WITH_VTK)
            --spacing 2,2,2 --replay ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
   set_tests_properties(tracking.replay_rejects_a_bad_log PROPERTIES LABELS "tracking;app"
                        PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt:1: the header is not time_s,prop")
+  add_test(NAME tracking.aruco_rejects_a_bad_config COMMAND bsr-viewer --phantom-dims 90x110x100
+           --spacing 2,2,2 --aruco ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+  set_tests_properties(tracking.aruco_rejects_a_bad_config PROPERTIES LABELS "tracking;app"
+                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt: not valid JSON")
+  add_test(NAME tracking.aruco_names_a_missing_camera_file COMMAND bsr-viewer --phantom-dims 90x110x100
+           --spacing 2,2,2 --aruco ${PROJECT_SOURCE_DIR}/tests/tracking/missing_video.json
+           --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+  set_tests_properties(tracking.aruco_names_a_missing_camera_file PROPERTIES LABELS "tracking;app"
+                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*no_such_video.avi: cannot open")
   add_test(NAME app.gui_screenshot COMMAND bsr-viewer --phantom-dims 90x110x100 --spacing 2,2,2
            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png)
   set_tests_properties(app.gui_screenshot PROPERTIES LABELS "app;render"
@@ -154,8 +166,13 @@ if(BSR_WITH_VTK)
 endif()
 
 if(BSR_WITH_VTK)
+  # The tracker-to-vtkTransform bridge, no display.
+  add_executable(bsr_tracker_bridge_tests core/test_main.cpp tracking/tracker_bridge_test.cpp)
+  target_link_libraries(bsr_tracker_bridge_tests PRIVATE bsr_vtk_bridge GTest::gtest bsr_warnings)
+  gtest_discover_tests(bsr_tracker_bridge_tests PROPERTIES LABELS "tracking;vtk" DISCOVERY_TIMEOUT 60)
+
   # Layer `app`: the application's own code without a window (presets).
-  add_executable(bsr_app_tests core/test_main.cpp app/preset_test.cpp)
+  add_executable(bsr_app_tests core/test_main.cpp app/preset_test.cpp app/aruco_config_test.cpp)
   target_compile_definitions(bsr_app_tests PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
   target_link_libraries(bsr_app_tests PRIVATE bsr_gui GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_app_tests PROPERTIES LABELS app DISCOVERY_TIMEOUT 60)

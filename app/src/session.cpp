@@ -9,6 +9,7 @@
 
 #include "atomic_file.hpp"
 #include "bsr/error.hpp"
+#include "bsr_tracking/pose.hpp"
 #include "json_reader.hpp"
 
 namespace bsr::app {
@@ -62,6 +63,13 @@ void save_session(const Session& s, const std::string& path) {
   j["views"] = {{"bsr", s.views_visible[0]},
                 {"raycast", s.views_visible[1]},
                 {"surface", s.views_visible[2]}};
+  json calibration = json::object();
+  for (const auto& [prop, m] : s.calibrations) {
+    json rows = json::array();
+    for (int r = 0; r < 4; ++r) rows.push_back({m[0][r], m[1][r], m[2][r], m[3][r]});
+    calibration[prop] = rows;
+  }
+  j["tracking"] = {{"calibration", calibration}};
 
   write_file_atomically(path, j.dump(2) + "\n");
 }
@@ -150,6 +158,29 @@ Session load_session(const std::string& path) {
   const json& views = r.at(j, "views", "session");
   s.views_visible = {r.boolean(views, "bsr", "views"), r.boolean(views, "raycast", "views"),
                      r.boolean(views, "surface", "views")};
+  if (j.contains("tracking")) {
+    const json& calibration = r.at(r.at(j, "tracking", "session"), "calibration", "tracking");
+    if (!calibration.is_object()) throw Error(path + ": tracking.calibration is not an object");
+    for (const auto& [prop, rows] : calibration.items()) {
+      const std::string where = "tracking.calibration." + prop;
+      glm::dmat4 m(1.0);
+      bool ok = rows.is_array() && rows.size() == 4;
+      for (int r4 = 0; ok && r4 < 4; ++r4) {
+        const json& row = rows[static_cast<std::size_t>(r4)];
+        ok = row.is_array() && row.size() == 4;
+        for (int c = 0; ok && c < 4; ++c) {
+          ok = row[static_cast<std::size_t>(c)].is_number();
+          if (ok) m[c][r4] = row[static_cast<std::size_t>(c)].get<double>();
+        }
+      }
+      if (!ok) throw Error(path + ": " + where + " is not a 4x4 matrix of numbers");
+      std::string why;
+      if (!tracking::pose_from_matrix(m, 0.0, &why, 1e-6).usable()) {
+        throw Error(path + ": " + where + " is not a rigid transform: " + why);
+      }
+      s.calibrations[prop] = m;
+    }
+  }
   return s;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct Session {
   glm::dvec3 plane_origin{0.0}, plane_point1{1.0, 0.0, 0.0}, plane_point2{0.0, 0.0, 1.0};
   bool clip_enabled = true;
   std::array<bool, 3> views_visible{true, true, true};  // BSR, ray cast, surfaces
+  // Per tracked prop, its calibration (prop to marker or device, a rigid transform). Optional
+  // in the file: sessions saved before tracking had calibrations load without it.
+  std::map<std::string, glm::dmat4> calibrations;
 };
 
 // JSON, written atomically: a temporary file in the same folder, flushed, then renamed over
@@ -29,7 +33,7 @@ void save_session(const Session& session, const std::string& path);
 
 // Throws bsr::Error naming the file and the first thing wrong: not JSON (a file cut short
 // says so), another version, a missing or mistyped field, a substance that does not validate,
-// a non-finite camera or plane.
+// a non-finite camera or plane, a calibration that is not a rigid transform.
 Session load_session(const std::string& path);
 
 }  // namespace bsr::app

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "bsr/error.hpp"
@@ -21,6 +22,9 @@ ArucoSource::ArucoSource(const ArucoSourceConfig& config)
     : capture_(std::make_unique<cv::VideoCapture>()), tracker_(make_tracker(config)) {
   if (!(config.stale_after_s > 0.0)) throw Error("ArUco: stale_after_s must be positive");
   bool opened = false;
+  // OpenCV tries every video backend in turn and logs each one's complaint; the user gets
+  // one line from us instead.
+  const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   try {
     if (config.camera >= 0) {
       name_ = "camera " + std::to_string(config.camera);
@@ -31,8 +35,13 @@ ArucoSource::ArucoSource(const ArucoSourceConfig& config)
       opened = capture_->open(config.video);
     }
   } catch (const cv::Exception& e) {
+    cv::utils::logging::setLogLevel(level);
     throw Error(name_ + ": cannot open (" + e.err + ")");
+  } catch (...) {
+    cv::utils::logging::setLogLevel(level);
+    throw;
   }
+  cv::utils::logging::setLogLevel(level);
   if (!opened) throw Error(name_ + ": cannot open as a camera or video");
   const double fps = capture_->get(cv::CAP_PROP_FPS);
   if (std::isfinite(fps) && fps > 0.0 && fps < 1000.0) frame_interval_s_ = 1.0 / fps;

@@ -26,6 +26,12 @@ void add_gui_options(CLI::App& app, GuiOptions& o) {
                  "Drive the head, plane and wand props from a recorded pose log (CSV)");
   app.add_flag("--spacemouse", o.spacemouse,
                "Drive the head, plane and wand with a 3Dconnexion SpaceMouse (hidapi)");
+  app.add_option("--aruco", o.aruco,
+                 "Drive the props with ArUco markers: a JSON file naming the camera or video, "
+                 "the intrinsics and each prop's marker (resources/tracking/aruco_example.json)");
+  app.add_option("--record", o.record,
+                 "Record every tracked pose to this pose log (CSV), written when the window "
+                 "closes");
   app.add_option("--screenshot", o.screenshot,
                  "Open the window, render once, save the visible views to this PNG, exit");
 }
@@ -46,6 +52,8 @@ int run_gui(const GuiOptions& o, int argc, char** argv) {
   MainWindow* window = controller.window();
   if (!o.replay.empty()) window->start_replay(o.replay);
   if (o.spacemouse) window->start_spacemouse();
+  if (!o.aruco.empty()) window->start_aruco(o.aruco);
+  if (!o.record.empty()) window->start_recording(o.record);
   if (!o.screenshot.empty()) {
     int status = 0;
     QTimer::singleShot(0, window, [&] {

@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -15,6 +16,8 @@ struct GuiOptions {
   std::string session;      // reopen a saved session
   std::string replay;       // a pose log to drive the props with
   bool spacemouse = false;  // drive the props with a SpaceMouse
+  std::string aruco;        // an ArUco configuration (camera or video, markers per prop)
+  std::string record;       // record every pose to this log, written when the window closes
   std::string screenshot;   // render once, save all views there, exit
 };
 

@@ -47,6 +47,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "aruco_config.hpp"
+#include "aruco_thread.hpp"
 #include "atomic_file.hpp"
 #include "bsr/error.hpp"
 #include "bsr_vtk/camera_sync.hpp"
@@ -55,6 +57,7 @@
 #include "bsr_vtk/plane_slice.hpp"
 #include "bsr_vtk/side_by_side.hpp"
 #include "substance_table.hpp"
+#include "tracking_panel.hpp"
 #include "vtkBSRImageActor.h"
 
 namespace bsr::gui {
@@ -203,6 +206,7 @@ app::Session MainWindow::session() const {
   s.clip_enabled = clip_enabled_;
   for (int i = 0; i < kViewCount; ++i)
     s.views_visible[static_cast<std::size_t>(i)] = view_visible(i);
+  s.calibrations = tracker_.calibrations();
   return s;
 }
 
@@ -225,6 +229,8 @@ void MainWindow::apply_session(const app::Session& s) {
     surface_->set_substance(i, s.substances[i]);
   }
   table_->set_substances(s.substances);
+  for (const auto& [prop, m] : s.calibrations) tracker_.set_calibration(prop, m);
+  if (tracking_panel_) tracking_panel_->refresh();
   camera_->SetPosition(s.camera_position.x, s.camera_position.y, s.camera_position.z);
   camera_->SetFocalPoint(s.camera_focal_point.x, s.camera_focal_point.y, s.camera_focal_point.z);
   camera_->SetViewUp(s.camera_view_up.x, s.camera_view_up.y, s.camera_view_up.z);
@@ -242,6 +248,15 @@ void MainWindow::apply_session(const app::Session& s) {
 }
 
 MainWindow::~MainWindow() {
+  aruco_.reset();  // its thread publishes into tracker_: stop it first
+  if (!record_path_.empty()) {
+    try {
+      stop_recording();
+    } catch (const std::exception& e) {
+      // A destructor must not throw; the user still has to hear that the log is not there.
+      std::fprintf(stderr, "bsr-viewer: %s\n", e.what());
+    }
+  }
   for (auto& p : planes_) {
     if (p) p->Off();
   }
@@ -273,6 +288,9 @@ void MainWindow::build_views() {
     auto* layout = new QVBoxLayout(pane);
     layout->setContentsMargins(2, 2, 2, 2);
     captions_[i] = new QLabel(kViewNames[i]);
+    // Text that changes every frame must not resize the window (a resized view is a new view
+    // for BSR): clipped where the pane is narrow, whole in the tooltip.
+    captions_[i]->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
     layout->addWidget(captions_[i]);
     widgets_[i] = new QVTKOpenGLNativeWidget;
     windows_[i] = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
@@ -322,6 +340,7 @@ void MainWindow::build_views() {
   auto* v = new QVBoxLayout(central);
   v->addWidget(splitter, 1);
   stages_label_ = new QLabel;
+  stages_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   v->addWidget(stages_label_);
   setCentralWidget(central);
 
@@ -336,6 +355,9 @@ void MainWindow::build_views() {
   slice_label_ = new QLabel;
   slice_label_->setAlignment(Qt::AlignCenter);
   slice_label_->setMinimumSize(256, 256);
+  // The pixmap is scaled to the label, so the label must not size itself by the pixmap: that
+  // loop re-lays the window out and resizes the views (a new view for BSR).
+  slice_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Ignored);
   auto* slice_dock = new QDockWidget("Slice on the plane");
   slice_dock->setWidget(slice_label_);
   addDockWidget(Qt::RightDockWidgetArea, slice_dock);
@@ -348,6 +370,26 @@ void MainWindow::build_views() {
           [this](int row, const Substance& s) { set_substance(static_cast<std::size_t>(row), s); });
   connect(table_, &SubstanceTable::editRefused, this,
           [this](const QString& why) { statusBar()->showMessage(why, 8000); });
+
+  // Made now, not when a source starts: a widget added later re-lays the window out, and a
+  // resized view is a new view for BSR. Never wider than the window has room for.
+  tracking_label_ = new QLabel;
+  tracking_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  statusBar()->addPermanentWidget(tracking_label_, 1);
+  tracking_panel_ = new TrackingPanel(tracker_);
+  auto* tracking_dock = new QDockWidget("Tracking");
+  tracking_dock->setObjectName("tracking_dock");
+  tracking_dock->setWidget(tracking_panel_);
+  addDockWidget(Qt::BottomDockWidgetArea, tracking_dock);
+  tabifyDockWidget(dock, tracking_dock);
+  dock->raise();
+  connect(tracking_panel_, &TrackingPanel::calibrateRequested, this,
+          [this](const QString& prop) { calibrate_prop(prop.toStdString()); });
+  connect(tracking_panel_, &TrackingPanel::clearCalibrationRequested, this,
+          [this](const QString& prop) {
+            tracker_.clear_calibration(prop.toStdString());
+            tracking_panel_->refresh();
+          });
 }
 
 void MainWindow::build_props() {
@@ -398,11 +440,8 @@ void MainWindow::apply_tracking() {
   if (updates.empty()) return;
   const Volume& v = *input_.volume;
   const glm::dvec3 c = v.center_world();
-  QStringList status;
   bool moved_widgets = false;
   for (const auto& u : updates) {
-    status
-        << QString("%1 %2").arg(QString::fromStdString(u.prop)).arg(tracking::to_string(u.status));
     if (!u.transform) continue;  // stale or lost: the prop holds still
     vtkMatrix4x4* m = u.transform->GetMatrix();
     if (u.prop == "head") {
@@ -444,67 +483,130 @@ void MainWindow::apply_tracking() {
       set_prop_transform(kWand, t);
     }
   }
-  if (tracking_label_) tracking_label_->setText("tracking: " + status.join(", "));
   if (moved_widgets) render_all();  // a camera change renders by itself (on_camera_modified)
 }
 
 void MainWindow::start_replay(const std::string& log_path) {
   start_replay(tracking::parse_pose_log(app::read_file(log_path, "pose log"), log_path));
+  replay_name_ = "replay " + std::filesystem::path(log_path).filename().string();
+  update_tracking_sources();
 }
 
 void MainWindow::start_replay(tracking::PoseLog log) {
   replay_ = std::make_unique<tracking::PoseReplay>(std::move(log));
-  const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
-  replay_->start(now);
-  if (!replay_timer_) {
-    replay_timer_ = new QTimer(this);
-    replay_timer_->setInterval(16);  // about 60 Hz: once per frame
-    connect(replay_timer_, &QTimer::timeout, this, &MainWindow::tracking_tick);
-  }
-  if (!tracking_label_) {
-    tracking_label_ = new QLabel;
-    statusBar()->addPermanentWidget(tracking_label_);
-  }
-  replay_timer_->start();
+  replay_name_ = "replay";
+  replay_->start(vtk::TrackerBridge::now_s());
+  update_tracking_sources();
+  start_tracking_timer();
 }
 
 void MainWindow::start_spacemouse() {
   if (!spacemouse_) {
     spacemouse_ = std::make_unique<tracking::SpaceMouseSource>(tracking::make_hidapi_backend());
   }
-  if (!tracking_label_) {
-    tracking_label_ = new QLabel;
-    statusBar()->addPermanentWidget(tracking_label_);
+  update_tracking_sources();
+  start_tracking_timer();
+}
+
+void MainWindow::start_aruco(const std::string& config_path) {
+  const tracking::ArucoSourceConfig config = app::read_aruco_config(config_path);
+  aruco_.reset();  // one camera at a time: the old thread stops before the new one opens
+  tracker_.set_stale_after(config.stale_after_s);
+  for (const auto& t : config.aruco.targets) {
+    tracker_.set_filter(t.prop, config.filter, tracking::OneEuroParameters{1.0, 0.02, 1.0});
   }
-  if (!spacemouse_timer_) {
-    spacemouse_timer_ = new QTimer(this);
-    spacemouse_timer_->setInterval(16);
-    connect(spacemouse_timer_, &QTimer::timeout, this, [this] {
-      const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
-      const tracking::Pose p = spacemouse_->poll(now);
-      if (!spacemouse_->connected()) {
-        tracking_label_->setText("SpaceMouse: no device found (looking once a second)");
-        return;
-      }
-      tracker_.publish(spacemouse_->prop(), p);
-      apply_tracking();
-      tracking_label_->setText(QString("SpaceMouse %1 drives the %2 (%3)")
-                                   .arg(QString::fromStdString(spacemouse_->device_name()))
-                                   .arg(QString::fromStdString(spacemouse_->prop()))
-                                   .arg(tracking::to_string(p.status)));
-    });
+  aruco_ = std::make_unique<ArucoThread>(config, tracker_);
+  update_tracking_sources();
+  start_tracking_timer();
+}
+
+void MainWindow::start_recording(const std::string& path) {
+  // Fail now, not at the end of the session, if the folder cannot take the file.
+  const auto folder = std::filesystem::absolute(path).parent_path();
+  if (!std::filesystem::is_directory(folder)) {
+    throw Error(path + ": cannot record there (no folder " + folder.string() + ")");
   }
-  spacemouse_timer_->start();
+  record_path_ = path;
+  tracker_.start_recording();
+  update_tracking_sources();
+}
+
+void MainWindow::stop_recording() {
+  if (record_path_.empty()) return;
+  const tracking::PoseLog log = tracker_.stop_recording();
+  const std::string path = record_path_;
+  record_path_.clear();
+  app::write_file_atomically(path, tracking::format_pose_log(log));
+  statusBar()->showMessage(
+      QString("recorded %1 poses to %2").arg(log.records.size()).arg(QString::fromStdString(path)),
+      8000);
+  update_tracking_sources();
+}
+
+bool MainWindow::calibrate_prop(const std::string& prop) {
+  try {
+    tracker_.calibrate_to_reference(prop);
+  } catch (const Error& e) {
+    statusBar()->showMessage(e.what(), 8000);
+    return false;
+  }
+  statusBar()->showMessage(
+      QString("%1 calibrated: its pose now is its reference").arg(QString::fromStdString(prop)),
+      8000);
+  apply_tracking();
+  if (tracking_panel_) tracking_panel_->refresh();
+  return true;
+}
+
+void MainWindow::update_tracking_sources() {
+  QStringList sources;
+  if (replay_) sources << QString::fromStdString(replay_name_);
+  if (spacemouse_) {
+    sources << (spacemouse_->connected()
+                    ? QString("SpaceMouse %1 (drives the %2)")
+                          .arg(QString::fromStdString(spacemouse_->device_name()))
+                          .arg(QString::fromStdString(spacemouse_->prop()))
+                    : QString("SpaceMouse: no device found (looking once a second)"));
+  }
+  if (aruco_) {
+    sources << QString::fromStdString(aruco_->name()) + (aruco_->ended() ? " (ended)" : "");
+  }
+  if (!record_path_.empty()) sources << "recording to " + QString::fromStdString(record_path_);
+  if (tracking_panel_) tracking_panel_->set_sources(sources);
+  tracking_label_->setText(sources.isEmpty() ? QString() : "tracking: " + sources.join(", "));
+}
+
+void MainWindow::start_tracking_timer() {
+  if (!tracking_timer_) {
+    tracking_timer_ = new QTimer(this);
+    tracking_timer_->setInterval(16);  // about 60 Hz: once per frame
+    connect(tracking_timer_, &QTimer::timeout, this, &MainWindow::tracking_tick);
+  }
+  tracking_timer_->start();
 }
 
 bool MainWindow::replay_finished() const { return !replay_ || replay_->finished(); }
 
 void MainWindow::tracking_tick() {
-  if (!replay_) return;
-  const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
-  for (const auto& r : replay_->poll(now)) tracker_.publish(r.prop, r.pose);
+  const double now = vtk::TrackerBridge::now_s();
+  if (replay_ && !replay_->finished()) {
+    for (const auto& r : replay_->poll(now)) tracker_.publish(r.prop, r.pose, replay_name_);
+  }
+  if (spacemouse_) {
+    const bool was_connected = spacemouse_->connected();
+    const std::string prop = spacemouse_->prop();
+    const tracking::Pose p = spacemouse_->poll(now);
+    if (spacemouse_->connected()) tracker_.publish(spacemouse_->prop(), p, "SpaceMouse", now);
+    if (was_connected != spacemouse_->connected() || prop != spacemouse_->prop()) {
+      update_tracking_sources();
+    }
+  }
   apply_tracking();
-  if (replay_->finished()) replay_timer_->stop();
+  // The panel a few times a second: rates and latencies are read, not watched.
+  if (++tracking_ticks_ % 15 == 0) {
+    if (aruco_ && aruco_->ended()) update_tracking_sources();
+    if (tracking_panel_) tracking_panel_->refresh();
+  }
 }
 
 void MainWindow::set_prop_visible(int prop, bool visible) {
@@ -780,18 +882,42 @@ void MainWindow::build_menus() {
     a->setChecked(p == kWand);
     connect(a, &QAction::toggled, this, [this, p](bool on) { set_prop_visible(p, on); });
   }
-  QAction* spacemouse = view->addAction("Drive the props with a SpaceMouse");
-  connect(spacemouse, &QAction::triggered, this, [this] {
-    try {
-      start_spacemouse();
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, "bsr-viewer", e.what());
-    }
-  });
   QAction* clip = view->addAction("Clip plane");
   clip->setCheckable(true);
   clip->setChecked(true);
   connect(clip, &QAction::toggled, this, [this](bool on) { set_clip_enabled(on); });
+
+  QMenu* tracking = menuBar()->addMenu("&Tracking");
+  auto guarded = [this](auto&& start) {
+    try {
+      start();
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, "bsr-viewer", e.what());
+    }
+  };
+  connect(tracking->addAction("Drive the props with a SpaceMouse"), &QAction::triggered, this,
+          [this, guarded] { guarded([this] { start_spacemouse(); }); });
+  connect(tracking->addAction("ArUco markers (camera or video)..."), &QAction::triggered, this,
+          [this, guarded] {
+            const QString f = QFileDialog::getOpenFileName(this, "ArUco configuration",
+                                                           QString(BSR_RESOURCE_DIR) + "/tracking",
+                                                           "ArUco configuration (*.json)");
+            if (!f.isEmpty()) guarded([&] { start_aruco(f.toStdString()); });
+          });
+  connect(tracking->addAction("Replay a pose log..."), &QAction::triggered, this, [this, guarded] {
+    const QString f = QFileDialog::getOpenFileName(
+        this, "Pose log", QString(BSR_RESOURCE_DIR) + "/poses", "Pose logs (*.csv)");
+    if (!f.isEmpty()) guarded([&] { start_replay(f.toStdString()); });
+  });
+  QAction* record = tracking->addAction("Record poses...");
+  QAction* stop = tracking->addAction("Stop recording");
+  connect(record, &QAction::triggered, this, [this, guarded] {
+    const QString f =
+        QFileDialog::getSaveFileName(this, "Record poses to", "poses.csv", "Pose logs (*.csv)");
+    if (!f.isEmpty()) guarded([&] { start_recording(f.toStdString()); });
+  });
+  connect(stop, &QAction::triggered, this,
+          [this, guarded] { guarded([this] { stop_recording(); }); });
 }
 
 void MainWindow::on_camera_modified() {
@@ -874,6 +1000,7 @@ void MainWindow::update_status() {
       text += "  (one volume: the plane cuts non-permeable substances too)";
     }
     captions_[i]->setText(text);
+    captions_[i]->setToolTip(text);
   }
   QString stages = "BSR stages (last frame):";
   for (std::size_t s = 0; s < kStageCount; ++s) {
@@ -883,6 +1010,7 @@ void MainWindow::update_status() {
                   .arg(stage_delta_.stages[s].total_ms, 0, 'f', 2);
   }
   stages_label_->setText(stages);
+  stages_label_->setToolTip(stages);
 }
 
 void MainWindow::set_plane(const glm::dvec3& origin, const glm::dvec3& point1,

@@ -36,6 +36,8 @@ class vtkTransform;
 namespace bsr::gui {
 
 class SubstanceTable;
+class TrackingPanel;
+class ArucoThread;
 
 // What the window shows: a volume and its substances, and the VTK ray cast to compare with.
 struct SceneInput {
@@ -110,7 +112,8 @@ class MainWindow : public QMainWindow {
   // view), "plane" carries the plane widget's rectangle (BSR only recomposites), "wand" moves
   // the wand model (BSR does nothing). Poses are relative to the volume's centre, in mm.
   vtk::TrackerBridge& tracker() { return tracker_; }
-  // Takes what the bridge holds and applies it; called once per frame by the replay timer.
+  // Takes what the bridge holds and applies it; called once per frame by the tracking timer
+  // while any source runs.
   void apply_tracking();
   // Replays a pose log at its own timing through the bridge (60 Hz). Throws bsr::Error for a
   // log that cannot be read.
@@ -120,6 +123,17 @@ class MainWindow : public QMainWindow {
   // Drives the props from a 3Dconnexion SpaceMouse over hidapi (60 Hz); the left button
   // steps through head, plane and wand. Without a device it says so and keeps looking.
   void start_spacemouse();
+  // Drives the props from ArUco markers (a camera or a video file, read on its own thread),
+  // as the JSON file at config_path describes. Throws bsr::Error naming what is wrong.
+  void start_aruco(const std::string& config_path);
+  // Records every pose any source publishes from now on; stop_recording writes them as a
+  // pose log (atomically) to `path`, and so does closing the window.
+  void start_recording(const std::string& path);
+  void stop_recording();
+  // The calibration step: the prop is held in its reference pose, so its latest pose becomes
+  // the reference. Returns false (and says why in the status bar) when it has no pose.
+  bool calibrate_prop(const std::string& prop);
+  TrackingPanel* tracking_panel() const { return tracking_panel_; }
 
   // Applies a preset's rules to the substances (each re-runs only what it dirties); returns
   // how many substances a rule matched.
@@ -180,11 +194,17 @@ class MainWindow : public QMainWindow {
 
   void build_props();
   void tracking_tick();
+  void start_tracking_timer();
+  void update_tracking_sources();
   vtk::TrackerBridge tracker_;
   std::unique_ptr<tracking::PoseReplay> replay_;
+  std::string replay_name_;
   std::unique_ptr<tracking::SpaceMouseSource> spacemouse_;
-  QTimer* spacemouse_timer_ = nullptr;
-  QTimer* replay_timer_ = nullptr;
+  std::unique_ptr<ArucoThread> aruco_;
+  std::string record_path_;
+  QTimer* tracking_timer_ = nullptr;
+  int tracking_ticks_ = 0;
+  TrackingPanel* tracking_panel_ = nullptr;
   double camera_reference_[3][3] = {};  // position, focal point, view-up before the head moved
   bool have_camera_reference_ = false;
   QLabel* tracking_label_ = nullptr;
