@@ -108,6 +108,10 @@ if(BSR_WITH_VTK)
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_quick
             -P ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_quick.cmake)
   set_tests_properties(app.bench_quick PROPERTIES LABELS "app;render" TIMEOUT 600)
+  add_test(NAME app.stress
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stress
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/app/stress.cmake)
+  set_tests_properties(app.stress PROPERTIES LABELS "app;core" TIMEOUT 600)
   add_test(NAME app.compare_phantom COMMAND bsr-viewer compare --phantom --phantom-dims 90x110x100
            --spacing 2,2,2 --size 160x160 --out ${CMAKE_CURRENT_BINARY_DIR}/compare.png)
   set_tests_properties(app.compare_phantom PROPERTIES LABELS "app;render"

@@ -343,7 +343,13 @@ struct Plan {
   std::vector<int> smoothing;
   std::vector<bool> marching_cubes;
   int runs = 5;
+  int vtk_runs = 5;  // VTK's frames take 10-1000x BSR's here: fewer repeats keep the run short
   double grid_scale = 1.0;  // of the phantom's default 180x220x200 grid
+  // Every VTK knob (sample distance x interpolation, both mappers; both surface algorithms
+  // with and without smoothing) is swept at sweep_size on the sweep datasets; elsewhere, and
+  // at every size, VTK runs its default variants (half-voxel steps, nearest; flying edges).
+  int sweep_size = 256;
+  std::vector<std::string> sweep_datasets;  // names; a --data file is always swept
 };
 
 Plan make_plan(bool quick) {
@@ -360,7 +366,10 @@ Plan make_plan(bool quick) {
     p.smoothing = {0};
     p.marching_cubes = {false};
     p.runs = 3;
+    p.vtk_runs = 3;
     p.grid_scale = 1.0;  // the bsr_core accuracy bounds are for the full grid
+    p.sweep_size = 256;
+    p.sweep_datasets = {"phantom_1_1_1_noise0", "phantom_1_1_2.5_noise0"};
   } else {
     p.spacings = {glm::dvec3(1, 1, 1), glm::dvec3(1, 1, 2.5), glm::dvec3(1, 1, 5)};
     p.noises = {0.0, 0.02};
@@ -373,6 +382,9 @@ Plan make_plan(bool quick) {
     p.smoothing = {0, 20};
     p.marching_cubes = {false, true};
     p.runs = 5;
+    p.vtk_runs = 3;
+    p.sweep_size = 512;
+    p.sweep_datasets = {"phantom_1_1_1_noise0", "phantom_1_1_5_noise2"};
   }
   return p;
 }
@@ -461,41 +473,52 @@ int run_bench(const BenchOptions& o) {
     load.ms_median = load.ms_p90 = d.load_ms;
     load.runs = 1;
     rows.push_back(load);
-    std::map<int, std::pair<Frame, Frame>> reference;  // size -> BSR's shaded and id frames
-    for (int size : plan.sizes) {
-      const Scene sc = scene_for(*d.volume, size);
+    // Every size's scene and truth first: each renderer is then built once and shown them all.
+    struct SizedScene {
+      int size;
+      Scene sc;
       std::optional<phantom::Truth> truth, truth_cut;
+    };
+    std::vector<SizedScene> scenes;
+    for (int size : plan.sizes) {
+      SizedScene ss{size, scene_for(*d.volume, size), std::nullopt, std::nullopt};
       if (d.truth) {
-        truth = d.truth->trace(*d.volume, d.substances, sc.view, light, std::nullopt);
-        truth_cut = d.truth->trace(*d.volume, d.substances, sc.view, light, sc.clip);
-        write_images(out / "images", d.name + "_truth_" + std::to_string(size), truth_image(*truth),
-                     truth_image(*truth), "truth");
+        ss.truth = d.truth->trace(*d.volume, d.substances, ss.sc.view, light, std::nullopt);
+        ss.truth_cut = d.truth->trace(*d.volume, d.substances, ss.sc.view, light, ss.sc.clip);
+        write_images(out / "images", d.name + "_truth_" + std::to_string(size),
+                     truth_image(*ss.truth), truth_image(*ss.truth), "truth");
       }
-      // BSR, every operator and footprint.
-      for (SurfaceCharacter op : plan.operators) {
-        for (Footprint fp : plan.footprints) {
-          for (int threads : plan.threads) {
-            std::vector<Substance> subs = d.substances;
-            for (auto& s : subs) s.character = op;
-            RendererOptions ro;
-            ro.footprint = fp;
-            ro.threads = threads;
-            ro.output_normals = true;
-            const std::string variant = std::string(to_string(op)) + "_" + to_string(fp);
-            Row base;
-            base.dataset = d.name;
-            base.method = "bsr";
-            base.variant = variant;
-            base.width = base.height = size;
-            base.threads = threads;
-            Row surf = base;
-            surf.stage = "surface_determination";
-            std::unique_ptr<Renderer> r;
-            timed(surf, std::max(1, plan.runs / 2), [&] {
-              r = std::make_unique<Renderer>(d.volume, subs, ro);
-              r->set_light(light);
-              r->surface_voxel_count(0);
-            });
+      scenes.push_back(std::move(ss));
+    }
+    std::map<int, Frame> reference;  // size -> BSR's shaded frame (ids in the same frame)
+    // BSR, every operator, footprint and thread count, at every size.
+    for (SurfaceCharacter op : plan.operators) {
+      for (Footprint fp : plan.footprints) {
+        for (int threads : plan.threads) {
+          std::vector<Substance> subs = d.substances;
+          for (auto& s : subs) s.character = op;
+          RendererOptions ro;
+          ro.footprint = fp;
+          ro.threads = threads;
+          ro.output_normals = true;
+          const std::string variant = std::string(to_string(op)) + "_" + to_string(fp);
+          Row base;
+          base.dataset = d.name;
+          base.method = "bsr";
+          base.variant = variant;
+          base.threads = threads;
+          Row surf = base;
+          surf.stage = "surface_determination";
+          std::unique_ptr<Renderer> r;
+          timed(surf, std::max(1, plan.runs / 2), [&] {
+            r = std::make_unique<Renderer>(d.volume, subs, ro);
+            r->set_light(light);
+            r->surface_voxel_count(0);
+          });
+          rows.push_back(surf);  // no output size: it does not depend on one
+          for (const SizedScene& ss : scenes) {
+            const Scene& sc = ss.sc;
+            base.width = base.height = ss.size;
             r->set_view(sc.view);
             r->render();
             Row nv = base;
@@ -511,78 +534,94 @@ int run_bench(const BenchOptions& o) {
             r->set_clip(sc.clip);
             const Frame cut = r->render();
             r->set_clip(std::nullopt);
-            if (truth) {
-              put(nv, against_truth(shaded, shaded, true, *d.truth, *truth, *truth_cut, cut,
+            if (ss.truth) {
+              put(nv, against_truth(shaded, shaded, true, *d.truth, *ss.truth, *ss.truth_cut, cut,
                                     *d.volume, subs));
             }
             if (op == SurfaceCharacter::Normal && fp == Footprint::Surface &&
                 threads == plan.threads.back()) {
-              reference[size] = {shaded, shaded};
-              write_images(out / "images", d.name + "_bsr_" + std::to_string(size), shaded,
-                           truth ? truth_image(*truth) : shaded, truth ? "truth" : "itself");
+              reference[ss.size] = shaded;
+              write_images(out / "images", d.name + "_bsr_" + std::to_string(ss.size), shaded,
+                           ss.truth ? truth_image(*ss.truth) : shaded,
+                           ss.truth ? "truth" : "itself");
             }
             rows.push_back(nv);
             time_edits(
                 rows, base, plan.runs, sc, subs[0],
                 [&](const Substance& x) { r->set_substance(0, x); },
                 [&](const std::optional<ClipPolygon>& c) { r->set_clip(c); }, [&] { r->render(); });
-            rows.push_back(surf);
           }
         }
       }
-      // VTK: the two ray casts and the surfaces.
-      struct VtkVariant {
-        vtk::VtkViewOptions options;
-        std::string method, variant;
-      };
-      std::vector<VtkVariant> variants;
-      for (auto m : {vtk::VtkMethod::RaycastCpu, vtk::VtkMethod::RaycastGpu}) {
-        for (double step : plan.samples) {
-          for (bool lin : plan.linear) {
-            VtkVariant v;
-            v.options.method = m;
-            v.options.sample_distance_voxels = step;
-            v.options.linear_interpolation = lin;
-            char name[64];
-            std::snprintf(name, sizeof name, "step%g_%s", step, lin ? "linear" : "nearest");
-            v.method = vtk::to_string(m);
-            v.variant = name;
-            variants.push_back(v);
-          }
-        }
-      }
-      for (bool mc : plan.marching_cubes) {
-        for (int smooth : plan.smoothing) {
+    }
+    // VTK: the two ray casts and the surfaces.
+    struct VtkVariant {
+      vtk::VtkViewOptions options;
+      std::string method, variant;
+      bool default_variant = false;
+    };
+    std::vector<VtkVariant> variants;
+    for (auto m : {vtk::VtkMethod::RaycastCpu, vtk::VtkMethod::RaycastGpu}) {
+      for (double step : plan.samples) {
+        for (bool lin : plan.linear) {
           VtkVariant v;
-          v.options.method = vtk::VtkMethod::Surface;
-          v.options.marching_cubes = mc;
-          v.options.smoothing_iterations = smooth;
-          v.method = "surface";
-          v.variant = std::string(mc ? "discrete_mc" : "discrete_fe") + (smooth ? "_smooth" : "");
+          v.options.method = m;
+          v.options.sample_distance_voxels = step;
+          v.options.linear_interpolation = lin;
+          char name[64];
+          std::snprintf(name, sizeof name, "step%g_%s", step, lin ? "linear" : "nearest");
+          v.method = vtk::to_string(m);
+          v.variant = name;
+          v.default_variant = step == 0.5 && !lin;
           variants.push_back(v);
         }
       }
-      for (const VtkVariant& vv : variants) {
-        Row base;
-        base.dataset = d.name;
-        base.method = vv.method;
-        base.variant = vv.variant;
-        base.width = base.height = size;
-        base.threads = 0;  // VTK's own
-        std::unique_ptr<vtk::VtkView> view;
-        Row prep = base;
-        prep.stage =
-            vv.options.method == vtk::VtkMethod::Surface ? "surface_extraction" : "pipeline_setup";
-        const auto t0 = Clock::now();
-        view = std::make_unique<vtk::VtkView>(d.volume, d.substances, vv.options);
-        prep.ms_median = prep.ms_p90 =
-            std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-        prep.runs = 1;
+    }
+    for (bool mc : plan.marching_cubes) {
+      for (int smooth : plan.smoothing) {
+        VtkVariant v;
+        v.options.method = vtk::VtkMethod::Surface;
+        v.options.marching_cubes = mc;
+        v.options.smoothing_iterations = smooth;
+        v.method = "surface";
+        v.variant = std::string(mc ? "discrete_mc" : "discrete_fe") + (smooth ? "_smooth" : "");
+        v.default_variant = !mc && smooth == 0;
+        variants.push_back(v);
+      }
+    }
+    const bool sweep = !d.truth || std::find(plan.sweep_datasets.begin(), plan.sweep_datasets.end(),
+                                             d.name) != plan.sweep_datasets.end();
+    for (const VtkVariant& vv : variants) {
+      std::vector<const SizedScene*> at;
+      for (const SizedScene& ss : scenes) {
+        if (vv.default_variant || (sweep && ss.size == plan.sweep_size)) at.push_back(&ss);
+      }
+      if (at.empty()) continue;
+      Row base;
+      base.dataset = d.name;
+      base.method = vv.method;
+      base.variant = vv.variant;
+      base.threads = 0;  // VTK's own
+      Row prep = base;
+      prep.stage =
+          vv.options.method == vtk::VtkMethod::Surface ? "surface_extraction" : "pipeline_setup";
+      const auto t0 = Clock::now();
+      auto view = std::make_unique<vtk::VtkView>(d.volume, d.substances, vv.options);
+      prep.ms_median = prep.ms_p90 =
+          std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      prep.runs = 1;
+      rows.push_back(prep);
+      vtk::VtkViewOptions id_options = vv.options;
+      id_options.identity_colours = true;
+      vtk::VtkView id_view(d.volume, d.substances, id_options);
+      for (const SizedScene* ss : at) {
+        const Scene& sc = ss->sc;
+        base.width = base.height = ss->size;
         view->set_view(sc.view);
         Row nv = base;
         nv.stage = "new_view";
         bool flip = false;
-        timed(nv, plan.runs, [&] {
+        timed(nv, plan.vtk_runs, [&] {
           flip = !flip;
           view->set_view(flip ? sc.turned : sc.view);
           view->render_offscreen();
@@ -592,31 +631,30 @@ int run_bench(const BenchOptions& o) {
         view->set_clip(sc.clip);
         const Frame cut = view->render_offscreen();
         view->set_clip(std::nullopt);
-        vtk::VtkViewOptions id_options = vv.options;
-        id_options.identity_colours = true;
-        vtk::VtkView id_view(d.volume, d.substances, id_options);
         id_view.set_view(sc.view);
         const Frame ids = id_view.render_offscreen();
-        if (truth) {
-          put(nv, against_truth(shaded, ids, false, *d.truth, *truth, *truth_cut, cut, *d.volume,
-                                d.substances));
-        } else if (reference.count(size)) {
-          put(nv, against_reference(shaded, ids, reference[size].first, reference[size].second));
+        if (ss->truth) {
+          put(nv, against_truth(shaded, ids, false, *d.truth, *ss->truth, *ss->truth_cut, cut,
+                                *d.volume, d.substances));
+        } else if (reference.count(ss->size)) {
+          put(nv, against_reference(shaded, ids, reference[ss->size], reference[ss->size]));
         }
         // One picture per method: the ray casts at half-voxel steps, nearest; flying edges.
-        if (vv.variant == "step0.5_nearest" || vv.variant == "discrete_fe") {
-          write_images(out / "images", d.name + "_" + vv.method + "_" + std::to_string(size),
-                       shaded, truth ? truth_image(*truth) : reference[size].first,
-                       truth ? "truth" : "BSR (reference)");
+        if (vv.default_variant) {
+          write_images(out / "images", d.name + "_" + vv.method + "_" + std::to_string(ss->size),
+                       shaded, ss->truth ? truth_image(*ss->truth) : reference[ss->size],
+                       ss->truth ? "truth" : "BSR (reference)");
         }
         rows.push_back(nv);
         time_edits(
-            rows, base, plan.runs, sc, d.substances[0],
+            rows, base, plan.vtk_runs, sc, d.substances[0],
             [&](const Substance& x) { view->set_substance(0, x); },
             [&](const std::optional<ClipPolygon>& c) { view->set_clip(c); },
             [&] { view->render_offscreen(); });
-        rows.push_back(prep);
       }
+      std::printf("bench:   %s %s (%.0f s so far)\n", vv.method.c_str(), vv.variant.c_str(),
+                  std::chrono::duration<double>(Clock::now() - start).count());
+      std::fflush(stdout);
     }
   }
   const std::string csv_path = (out / "results.csv").string();
@@ -628,6 +666,7 @@ int run_bench(const BenchOptions& o) {
     if (r.stage != "new_view") continue;
     ParetoPoint p;
     p.dataset = r.dataset;
+    p.size = r.width;
     p.label = r.method + " " + r.variant + " " + std::to_string(r.width) +
               (r.threads ? ", " + std::to_string(r.threads) + " threads" : "");
     p.group = r.method;
@@ -636,12 +675,29 @@ int run_bench(const BenchOptions& o) {
     p.normal_deg = r.normal_mean_deg;
     points.push_back(p);
   }
-  const std::string plot = (out / "pareto.png").string();
-  draw_pareto(points, plot);
-  write_file_atomically((out / "report.md").string(), bench_report(rows.size(), points, o.quick));
-  std::printf("bench: %zu rows to %s, %s, %s/report.md, %s/images/ in %.0f s\n", rows.size(),
-              csv_path.c_str(), plot.c_str(), o.out_dir.c_str(), o.out_dir.c_str(),
-              std::chrono::duration<double>(Clock::now() - start).count());
+  mark_fronts(points);
+  // One plot per swept dataset, at the size where every knob was run.
+  std::vector<std::pair<std::string, std::string>> plots;
+  for (const Row& r : rows) {
+    if (r.stage != "new_view" || r.width != plan.sweep_size) continue;
+    const bool swept = std::any_of(rows.begin(), rows.end(), [&](const Row& q) {
+      return q.dataset == r.dataset && q.stage == "new_view" && q.method == "raycast-cpu" &&
+             q.width == plan.sweep_size && q.variant != "step0.5_nearest";
+    });
+    if (!swept) continue;
+    if (std::any_of(plots.begin(), plots.end(),
+                    [&](const auto& p) { return p.first == r.dataset; }))
+      continue;
+    const std::string file = plots.empty() ? "pareto.png" : "pareto_" + r.dataset + ".png";
+    draw_pareto(points, r.dataset, plan.sweep_size, (out / file).string());
+    plots.emplace_back(r.dataset, file);
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  write_file_atomically(
+      (out / "report.md").string(),
+      bench_report(rows.size(), points, o.quick, describe_machine(), plots, seconds));
+  std::printf("bench: %zu rows to %s, %zu plots, %s/report.md, %s/images/ in %.0f s\n", rows.size(),
+              csv_path.c_str(), plots.size(), o.out_dir.c_str(), o.out_dir.c_str(), seconds);
   return 0;
 }
 

@@ -19,9 +19,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "bsr/error.hpp"
 #include "bsr/frame.hpp"
@@ -31,8 +33,8 @@ namespace bsr::app {
 
 namespace {
 
-// Within one dataset: a point is on the front when no other is at least as fast and at least
-// as accurate, and better in one.
+// Within one dataset and size: a point is on the front when no other is at least as fast and at
+// least as accurate, and better in one.
 template <typename Get>
 void mark(std::vector<ParetoPoint>& pts, Get error, bool ParetoPoint::*flag) {
   for (auto& p : pts) {
@@ -41,7 +43,7 @@ void mark(std::vector<ParetoPoint>& pts, Get error, bool ParetoPoint::*flag) {
     bool dominated = false;
     for (const auto& q : pts) {
       const double f = error(q);
-      if (&q == &p || q.dataset != p.dataset || !std::isfinite(f)) continue;
+      if (&q == &p || q.dataset != p.dataset || q.size != p.size || !std::isfinite(f)) continue;
       if (q.ms <= p.ms && f <= e && (q.ms < p.ms || f < e)) {
         dominated = true;
         break;
@@ -124,13 +126,13 @@ void mark_fronts(std::vector<ParetoPoint>& points) {
       points, [](const ParetoPoint& p) { return p.normal_deg; }, &ParetoPoint::front_normal);
 }
 
-void draw_pareto(std::vector<ParetoPoint>& points, const std::string& png_path) {
+void draw_pareto(const std::vector<ParetoPoint>& points, const std::string& dataset, int size,
+                 const std::string& png_path) {
   const char* display = std::getenv("DISPLAY");
   if (!display || !*display) throw Error("bench: the plot needs an X display; run under xvfb-run");
-  mark_fronts(points);
   std::vector<ParetoPoint> first;
   for (const auto& p : points) {
-    if (p.dataset == points.front().dataset) first.push_back(p);
+    if (p.dataset == dataset && p.size == size) first.push_back(p);
   }
   auto view = vtkSmartPointer<vtkContextView>::New();
   view->GetRenderer()->SetBackground(1, 1, 1);
@@ -145,48 +147,105 @@ void draw_pareto(std::vector<ParetoPoint>& points, const std::string& png_path) 
   vtk::write_png(f, png_path);
 }
 
-std::string bench_report(std::size_t rows, const std::vector<ParetoPoint>& points, bool quick) {
+BenchMachine describe_machine() {
+  BenchMachine m;
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);) {
+    if (line.rfind("model name", 0) == 0) {
+      m.cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  }
+  std::ifstream meminfo("/proc/meminfo");
+  for (std::string line; std::getline(meminfo, line);) {
+    if (line.rfind("MemTotal:", 0) == 0) {
+      const double kib = std::atof(line.substr(9).c_str());
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.1f GiB", kib / (1024.0 * 1024.0));
+      m.memory = buf;
+      break;
+    }
+  }
+  m.threads = std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
+  // The OpenGL the VTK views render with (llvmpipe where there is no GPU).
+  auto window = vtkSmartPointer<vtkRenderWindow>::New();
+  window->SetOffScreenRendering(1);
+  window->SetSize(8, 8);
+  window->Render();
+  std::istringstream caps(window->ReportCapabilities());
+  for (std::string line; std::getline(caps, line);) {
+    if (line.find("OpenGL renderer string:") != std::string::npos) {
+      m.opengl = line.substr(line.find(':') + 2);
+    }
+  }
+  return m;
+}
+
+std::string bench_report(std::size_t rows, const std::vector<ParetoPoint>& points, bool quick,
+                         const BenchMachine& machine,
+                         const std::vector<std::pair<std::string, std::string>>& plots,
+                         double seconds) {
   std::ostringstream os;
-  os << "# bsr-viewer bench" << (quick ? " (--quick)" : "") << "\n\n"
-     << rows << " rows in `results.csv` (every stage of every variant). Below: the new-view "
-     << "figures, medians; errors against the phantom's analytic truth, or for real data the "
-     << "agreement with BSR (normal operator, surface footprint) labelled as such. Distance "
-     << "attenuation is off in BSR for the comparison (the VTK views have none). The plot "
-     << "(`pareto.png`) shows the first dataset.\n\n![pareto](pareto.png)\n\n";
-  std::set<std::string> datasets;
-  for (const auto& p : points) datasets.insert(p.dataset);
   char buf[512];
+  std::snprintf(buf, sizeof buf, "%.0f s", seconds);
+  os << "# bsr-viewer bench" << (quick ? " (--quick)" : "") << "\n\n"
+     << "Machine: " << machine.cpu << ", " << machine.threads << ", " << machine.memory
+     << "; OpenGL: " << machine.opengl << ". The whole run took " << buf << ".\n\n"
+     << rows << " rows in `results.csv` (every stage of every variant: load, surface "
+     << "determination or extraction, new view, opacity, clip move, colour). Below: the "
+     << "new-view figures, medians, per dataset and output size; errors against the "
+     << "phantom's analytic truth, or for real data the agreement with BSR (ZH 3x3x3 normals, "
+     << "surface footprint) labelled as such. Distance attenuation is off in BSR for the "
+     << "comparison (the VTK views have none). A point is on the front when no variant at the "
+     << "same size is both as fast and as accurate. The ratios compare the fastest variants of "
+     << "each method at one size, measured in this one run.\n\n";
+  for (const auto& [dataset, file] : plots) {
+    os << "![" << dataset << "](" << file << ")\n\n";
+  }
+  std::vector<std::string> datasets;
+  for (const auto& p : points) {
+    if (std::find(datasets.begin(), datasets.end(), p.dataset) == datasets.end()) {
+      datasets.push_back(p.dataset);
+    }
+  }
   for (const auto& d : datasets) {
-    std::vector<const ParetoPoint*> pts;
+    std::set<int> sizes;
     for (const auto& p : points) {
-      if (p.dataset == d) pts.push_back(&p);
+      if (p.dataset == d) sizes.insert(p.size);
     }
-    std::sort(pts.begin(), pts.end(),
-              [](const ParetoPoint* a, const ParetoPoint* b) { return a->ms < b->ms; });
-    os << "## " << d
-       << "\n\n| variant | ms per new view | image RMSE | normal error, deg | on the front "
-          "|\n|---|---|---|---|---|\n";
-    std::map<std::string, double> fastest;
-    for (const ParetoPoint* p : pts) {
-      std::snprintf(
-          buf, sizeof buf, "| %s | %.2f | %s | %s | %s |\n", p->label.c_str(), p->ms,
-          std::isfinite(p->image_rmse) ? std::to_string(p->image_rmse).substr(0, 6).c_str() : "",
-          std::isfinite(p->normal_deg) ? std::to_string(p->normal_deg).substr(0, 5).c_str() : "",
-          p->front_rmse ? (p->front_normal ? "RMSE, normal" : "RMSE")
-                        : (p->front_normal ? "normal" : ""));
-      os << buf;
-      auto [it, fresh] = fastest.emplace(p->group, p->ms);
-      if (!fresh) it->second = std::min(it->second, p->ms);
-    }
-    if (fastest.count("bsr")) {
-      os << "\nFastest new view, BSR against each VTK method (same run, same camera):";
-      for (const auto& [m, ms] : fastest) {
-        if (m == "bsr") continue;
-        std::snprintf(buf, sizeof buf, " %s %.2f ms, %.1fx BSR's %.2f ms;", m.c_str(), ms,
-                      ms / fastest["bsr"], fastest["bsr"]);
-        os << buf;
+    os << "## " << d << "\n\n";
+    for (const int size : sizes) {
+      std::vector<const ParetoPoint*> pts;
+      for (const auto& p : points) {
+        if (p.dataset == d && p.size == size) pts.push_back(&p);
       }
-      os << "\n\n";
+      std::sort(pts.begin(), pts.end(),
+                [](const ParetoPoint* a, const ParetoPoint* b) { return a->ms < b->ms; });
+      os << "### " << size << " x " << size << "\n\n"
+         << "| variant | ms per new view | image RMSE | normal error, deg | on the front "
+            "|\n|---|---|---|---|---|\n";
+      std::map<std::string, double> fastest;
+      for (const ParetoPoint* p : pts) {
+        std::snprintf(
+            buf, sizeof buf, "| %s | %.2f | %s | %s | %s |\n", p->label.c_str(), p->ms,
+            std::isfinite(p->image_rmse) ? std::to_string(p->image_rmse).substr(0, 6).c_str() : "",
+            std::isfinite(p->normal_deg) ? std::to_string(p->normal_deg).substr(0, 5).c_str() : "",
+            p->front_rmse ? (p->front_normal ? "RMSE, normal" : "RMSE")
+                          : (p->front_normal ? "normal" : ""));
+        os << buf;
+        auto [it, fresh] = fastest.emplace(p->group, p->ms);
+        if (!fresh) it->second = std::min(it->second, p->ms);
+      }
+      if (fastest.count("bsr")) {
+        os << "\nFastest new view at " << size << " x " << size << ", each VTK method against BSR:";
+        for (const auto& [m, ms] : fastest) {
+          if (m == "bsr") continue;
+          std::snprintf(buf, sizeof buf, " %s %.2f ms, %.1fx BSR's %.2f ms;", m.c_str(), ms,
+                        ms / fastest["bsr"], fastest["bsr"]);
+          os << buf;
+        }
+        os << "\n\n";
+      }
     }
   }
   return os.str();
