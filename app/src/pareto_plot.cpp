@@ -175,7 +175,8 @@ BenchMachine describe_machine() {
   std::istringstream caps(window->ReportCapabilities());
   for (std::string line; std::getline(caps, line);) {
     if (line.find("OpenGL renderer string:") != std::string::npos) {
-      m.opengl = line.substr(line.find(':') + 2);
+      m.opengl = line.substr(line.find(':') + 1);
+      m.opengl.erase(0, m.opengl.find_first_not_of(' '));
     }
   }
   return m;

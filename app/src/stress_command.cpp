@@ -17,6 +17,7 @@
 
 #include "atomic_file.hpp"
 #include "bsr/error.hpp"
+#include "bsr/gradient.hpp"
 #include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr/shading.hpp"
@@ -41,6 +42,11 @@ class Report {
  public:
   void add(const std::string& name, double measured, const std::string& bound, bool pass) {
     rows_.push_back({name, measured, bound, pass ? "PASS" : "FAIL"});
+    print(rows_.back());
+  }
+  // A figure that explains others, with no bound of its own.
+  void info(const std::string& name, double measured, const std::string& what) {
+    rows_.push_back({name, measured, what, "INFO"});
     print(rows_.back());
   }
   void skip(const std::string& name, const std::string& why) {
@@ -249,6 +255,74 @@ void anisotropy_and_zoom(Report& rep, bool quick) {
     const double p95 = errors.empty() ? 0.0 : errors[errors.size() * 95 / 100];
     rep.add(std::string(name) + ": normal error mean, deg (ZH 3x3x3)", mean, "< 3", mean < 3.0);
     rep.add(std::string(name) + ": normal error 95th, deg", p95, "< 7", p95 < 7.0);
+  }
+}
+
+// What the grid itself allows: ZH 3x3x3 on exactly box-sampled planes (each voxel the
+// fraction of its box inside, as the phantom's partial-volume rasterisation gives for a
+// planar boundary), random orientations and offsets through the centre voxel. No rendering,
+// no curvature, no noise: the error left is the operator's on that grid. Where slices are
+// h_z apart, the z difference spans 2 h_z across an edge whose ramp is only about
+// h_z |n_z| + h_x |n_x| + h_y |n_y| wide, so it saturates and the z component comes out short:
+// the figures below are the floor under the anisotropy case's normal error.
+void planar_floor(Report& rep, bool quick) {
+  for (const double ratio : {1.0, 2.5, 5.0, 8.0}) {
+    const glm::dvec3 spacing(1.0, 1.0, ratio);
+    Volume v;
+    v.dims[0] = v.dims[1] = v.dims[2] = 5;
+    v.spacing = spacing;
+    v.labels.assign(125, 1);
+    v.intensity_type = ScalarType::Float32;
+    v.intensity.assign(125, 0.0f);
+    std::mt19937_64 rng(static_cast<std::uint64_t>(ratio * 100));
+    std::normal_distribution<double> g(0.0, 1.0);
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    constexpr int kSub = 10;  // sub-samples per axis: fractions to 1/1000
+    std::vector<double> errors;
+    const int planes = quick ? 300 : 2000;
+    const glm::dvec3 centre = v.index_to_world(glm::dvec3(2.0));
+    for (int n = 0; n < planes; ++n) {
+      const glm::dvec3 normal = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+      // Through the centre voxel's box: offset within its half-extent along the normal.
+      const double reach = 0.5 * glm::dot(glm::abs(normal), spacing);
+      const double d = 2.0 * reach * u(rng);
+      for (std::int64_t k = 0; k < 5; ++k) {
+        for (std::int64_t j = 0; j < 5; ++j) {
+          for (std::int64_t i = 0; i < 5; ++i) {
+            int inside = 0;
+            for (int c = 0; c < kSub; ++c) {
+              for (int b = 0; b < kSub; ++b) {
+                for (int a = 0; a < kSub; ++a) {
+                  const glm::dvec3 idx(static_cast<double>(i) + (a + 0.5) / kSub - 0.5,
+                                       static_cast<double>(j) + (b + 0.5) / kSub - 0.5,
+                                       static_cast<double>(k) + (c + 0.5) / kSub - 0.5);
+                  inside += glm::dot(normal, v.index_to_world(idx) - centre) < d ? 1 : 0;
+                }
+              }
+            }
+            v.intensity[static_cast<std::size_t>((k * 5 + j) * 5 + i)] =
+                static_cast<float>(inside) / (kSub * kSub * kSub);
+          }
+        }
+      }
+      const glm::dvec3 grad = intensity_gradient(v, 2, 2, 2, SurfaceCharacter::Normal);
+      if (!(glm::length(grad) > 0.0)) continue;
+      // Inside is bright, so the gradient points against the outward normal.
+      const double c = std::clamp(glm::dot(-glm::normalize(grad), normal), -1.0, 1.0);
+      errors.push_back(std::acos(c) * 180.0 / kPi);
+    }
+    std::sort(errors.begin(), errors.end());
+    double mean = 0.0;
+    for (double e : errors) mean += e;
+    mean /= static_cast<double>(std::max<std::size_t>(errors.size(), 1));
+    const double p95 = errors.empty() ? 0.0 : errors[errors.size() * 95 / 100];
+    char name[96];
+    std::snprintf(name, sizeof name, "grid floor z/x %.1f: ZH 3x3x3 on exact planes, mean deg",
+                  ratio);
+    rep.info(name, mean, "the operator's own error on this grid");
+    std::snprintf(name, sizeof name, "grid floor z/x %.1f: ZH 3x3x3 on exact planes, 95th deg",
+                  ratio);
+    rep.info(name, p95, "the operator's own error on this grid");
   }
 }
 
@@ -614,6 +688,7 @@ int run_stress(const StressOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   rotation_drift(rep, o.quick);
   anisotropy_and_zoom(rep, o.quick);
+  planar_floor(rep, o.quick);
   degenerate_clips(rep);
   determinism(rep, o.quick);
   compositing_precision(rep);

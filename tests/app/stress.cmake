@@ -1,8 +1,9 @@
 # `bsr-viewer stress` in CTest. The command exits non-zero on any FAIL, and two of its cases
 # fail by measurement on this project's own phantom: the ZH 3x3x3 normal-error bound (mean
 # under 3, 95th under 7 degrees) at z/x spacing 5 and 8, where a 3x3x3 gradient of data
-# sampled 5-8 mm apart along z cannot resolve a surface's tilt (the tracking of issue 5 says
-# why). The bound is not loosened: those four lines are listed here as known failures, this
+# sampled 5-8 mm apart along z cannot resolve a surface's tilt: stress's own "grid floor"
+# lines measure the operator on exactly box-sampled planes there, already above the bound
+# (README, Stress). The bound is not loosened: those four lines are listed here as known failures, this
 # test fails on any other FAIL, on a known failure that starts to pass (take it off the list),
 # on a missing case, and on an exit status that disagrees with the lines.
 file(REMOVE_RECURSE "${OUT}")
@@ -22,6 +23,7 @@ string(REPLACE ";" "," lines "${out}")
 string(REPLACE "\n" ";" lines "${lines}")
 set(fails 0)
 set(passes 0)
+set(infos 0)
 foreach(line IN LISTS lines)
   if(line MATCHES "^FAIL  (.*[^ ]) +[-0-9.e+]+  \\(")
     set(name "${CMAKE_MATCH_1}")
@@ -36,6 +38,8 @@ foreach(line IN LISTS lines)
       message(FATAL_ERROR "stress: the known failure '${CMAKE_MATCH_1}' now passes: take it off the list in ${CMAKE_CURRENT_LIST_FILE}")
     endif()
     math(EXPR passes "${passes} + 1")
+  elseif(line MATCHES "^INFO  ")
+    math(EXPR infos "${infos} + 1")  # figures that explain others, without a bound
   elseif(line MATCHES "^SKIP")
     message(FATAL_ERROR "stress: the full run skipped a case: ${line}")
   endif()
@@ -53,8 +57,9 @@ file(READ "${OUT}/stress.csv" csv)
 string(REGEX MATCHALL "\n" newlines "${csv}")
 list(LENGTH newlines n_rows)
 math(EXPR n_rows "${n_rows} - 1")  # the header
-if(NOT n_rows EQUAL total)
-  message(FATAL_ERROR "stress.csv has ${n_rows} cases, the output ${total}")
+math(EXPR printed "${total} + ${infos}")
+if(NOT n_rows EQUAL printed)
+  message(FATAL_ERROR "stress.csv has ${n_rows} rows, the output ${printed}")
 endif()
 if(rc EQUAL 0)
   message(FATAL_ERROR "stress exited 0 although cases failed")
