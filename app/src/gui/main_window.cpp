@@ -229,6 +229,8 @@ void MainWindow::apply_session(const app::Session& s) {
     surface_->set_substance(i, s.substances[i]);
   }
   table_->set_substances(s.substances);
+  // The session's calibrations replace the window's: a prop it does not calibrate has none.
+  for (const auto& [prop, m] : tracker_.calibrations()) tracker_.clear_calibration(prop);
   for (const auto& [prop, m] : s.calibrations) tracker_.set_calibration(prop, m);
   if (tracking_panel_) tracking_panel_->refresh();
   camera_->SetPosition(s.camera_position.x, s.camera_position.y, s.camera_position.z);
