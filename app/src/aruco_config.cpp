@@ -62,7 +62,8 @@ tracking::ArucoSourceConfig read_aruco_config(const std::string& path) {
       const json& b = p["board"];
       if (!b.is_array() || b.size() != 2 || !b[0].is_number_integer() ||
           !b[1].is_number_integer() || b[0].get<int>() < 1 || b[1].get<int>() < 1) {
-        throw Error(path + ": " + where + ".board must be [markers_x, markers_y], each >= 1");
+        throw Error(
+            detail::message(path, where, ".board must be [markers_x, markers_y], each >= 1"));
       }
       t.markers_x = b[0].get<int>();
       t.markers_y = b[1].get<int>();

@@ -173,10 +173,10 @@ Session load_session(const std::string& path) {
           if (ok) m[c][r4] = row[static_cast<std::size_t>(c)].get<double>();
         }
       }
-      if (!ok) throw Error(path + ": " + where + " is not a 4x4 matrix of numbers");
+      if (!ok) throw Error(detail::message(path, where, " is not a 4x4 matrix of numbers"));
       std::string why;
       if (!tracking::pose_from_matrix(m, 0.0, &why, 1e-6).usable()) {
-        throw Error(path + ": " + where + " is not a rigid transform: " + why);
+        throw Error(detail::message(path, where, " is not a rigid transform: ") + why);
       }
       s.calibrations[prop] = m;
     }

@@ -188,6 +188,7 @@ Pose ArucoTracker::pose_from_corners(const std::string& prop,
   if (it == config_.targets.end()) throw Error("ArUco: no prop '" + prop + "'");
   if (it->board()) throw Error("ArUco prop '" + prop + "' is a board, not one marker");
   std::vector<cv::Point2f> image;
+  image.reserve(corners.size());
   for (const auto& c : corners) {
     image.emplace_back(static_cast<float>(c.x), static_cast<float>(c.y));
   }

@@ -1,6 +1,7 @@
 #pragma once
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -22,6 +23,8 @@ class ArucoThread {
 
   const std::string& name() const { return name_; }
   bool ended() const { return ended_; }
+  // Why the source stopped, when an error stopped it; empty otherwise.
+  std::string error() const;
 
  private:
   void run();
@@ -31,6 +34,8 @@ class ArucoThread {
   std::string name_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> ended_{false};
+  mutable std::mutex error_mutex_;
+  std::string error_;
   std::thread thread_;
 };
 

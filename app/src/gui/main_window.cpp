@@ -571,7 +571,11 @@ void MainWindow::update_tracking_sources() {
                     : QString("SpaceMouse: no device found (looking once a second)"));
   }
   if (aruco_) {
-    sources << QString::fromStdString(aruco_->name()) + (aruco_->ended() ? " (ended)" : "");
+    const std::string error = aruco_->error();
+    sources << QString::fromStdString(aruco_->name()) +
+                   (!error.empty()    ? QString(" (stopped: %1)").arg(QString::fromStdString(error))
+                    : aruco_->ended() ? QString(" (ended)")
+                                      : QString());
   }
   if (!record_path_.empty()) sources << "recording to " + QString::fromStdString(record_path_);
   if (tracking_panel_) tracking_panel_->set_sources(sources);
