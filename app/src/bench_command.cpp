@@ -281,6 +281,30 @@ void put(Row& r, const Errors& e) {
   r.cut_rmse = e.cut_rmse;
 }
 
+// A new view timed (the camera turned by 2 degrees and back, each a new view), then the
+// frames the errors are measured on: the view itself, and cut by the clip polygon.
+struct ViewFrames {
+  Frame shaded, cut;
+};
+template <typename SetView, typename SetClip, typename Render>
+ViewFrames time_new_view(Row& nv, int runs, const Scene& sc, SetView&& set_view, SetClip&& set_clip,
+                         Render&& render) {
+  nv.stage = "new_view";
+  bool flip = false;
+  timed(nv, runs, [&] {
+    flip = !flip;
+    set_view(flip ? sc.turned : sc.view);
+    render();
+  });
+  set_view(sc.view);
+  ViewFrames f;
+  f.shaded = render();
+  set_clip(std::optional<ClipPolygon>(sc.clip));
+  f.cut = render();
+  set_clip(std::optional<ClipPolygon>());
+  return f;
+}
+
 // The edit stages every method is timed on, each toggled between two states: an opacity
 // change of the first substance, a clip move of 1 mm, a colour change. The clip ends unset.
 template <typename SetSubstance, typename SetClip, typename Render>
@@ -456,6 +480,7 @@ int run_bench(const BenchOptions& o) {
   fs::create_directories(out / "images", ec);
   if (ec) throw Error(o.out_dir + ": cannot create the output folder: " + ec.message());
   std::vector<Row> rows;
+  std::vector<std::string> swept;  // datasets where every VTK knob ran, in order
   const auto start = Clock::now();
   Light light;
   light.attenuation = false;  // the VTK views have no distance term: off for the comparison
@@ -519,21 +544,11 @@ int run_bench(const BenchOptions& o) {
           for (const SizedScene& ss : scenes) {
             const Scene& sc = ss.sc;
             base.width = base.height = ss.size;
-            r->set_view(sc.view);
-            r->render();
             Row nv = base;
-            nv.stage = "new_view";
-            bool flip = false;
-            timed(nv, plan.runs, [&] {
-              flip = !flip;
-              r->set_view(flip ? sc.turned : sc.view);
-              r->render();
-            });
-            r->set_view(sc.view);
-            const Frame shaded = r->render();
-            r->set_clip(sc.clip);
-            const Frame cut = r->render();
-            r->set_clip(std::nullopt);
+            const auto [shaded, cut] = time_new_view(
+                nv, plan.runs, sc, [&](const View& v) { r->set_view(v); },
+                [&](const std::optional<ClipPolygon>& c) { r->set_clip(c); },
+                [&]() -> const Frame& { return r->render(); });  // no copy inside the timing
             if (ss.truth) {
               put(nv, against_truth(shaded, shaded, true, *d.truth, *ss.truth, *ss.truth_cut, cut,
                                     *d.volume, subs));
@@ -591,6 +606,7 @@ int run_bench(const BenchOptions& o) {
     }
     const bool sweep = !d.truth || std::find(plan.sweep_datasets.begin(), plan.sweep_datasets.end(),
                                              d.name) != plan.sweep_datasets.end();
+    if (sweep) swept.push_back(d.name);
     for (const VtkVariant& vv : variants) {
       std::vector<const SizedScene*> at;
       for (const SizedScene& ss : scenes) {
@@ -617,20 +633,11 @@ int run_bench(const BenchOptions& o) {
       for (const SizedScene* ss : at) {
         const Scene& sc = ss->sc;
         base.width = base.height = ss->size;
-        view->set_view(sc.view);
         Row nv = base;
-        nv.stage = "new_view";
-        bool flip = false;
-        timed(nv, plan.vtk_runs, [&] {
-          flip = !flip;
-          view->set_view(flip ? sc.turned : sc.view);
-          view->render_offscreen();
-        });
-        view->set_view(sc.view);
-        const Frame shaded = view->render_offscreen();
-        view->set_clip(sc.clip);
-        const Frame cut = view->render_offscreen();
-        view->set_clip(std::nullopt);
+        const auto [shaded, cut] = time_new_view(
+            nv, plan.vtk_runs, sc, [&](const View& v) { view->set_view(v); },
+            [&](const std::optional<ClipPolygon>& c) { view->set_clip(c); },
+            [&] { return view->render_offscreen(); });
         id_view.set_view(sc.view);
         const Frame ids = id_view.render_offscreen();
         if (ss->truth) {
@@ -678,19 +685,10 @@ int run_bench(const BenchOptions& o) {
   mark_fronts(points);
   // One plot per swept dataset, at the size where every knob was run.
   std::vector<std::pair<std::string, std::string>> plots;
-  for (const Row& r : rows) {
-    if (r.stage != "new_view" || r.width != plan.sweep_size) continue;
-    const bool swept = std::any_of(rows.begin(), rows.end(), [&](const Row& q) {
-      return q.dataset == r.dataset && q.stage == "new_view" && q.method == "raycast-cpu" &&
-             q.width == plan.sweep_size && q.variant != "step0.5_nearest";
-    });
-    if (!swept) continue;
-    if (std::any_of(plots.begin(), plots.end(),
-                    [&](const auto& p) { return p.first == r.dataset; }))
-      continue;
-    const std::string file = plots.empty() ? "pareto.png" : "pareto_" + r.dataset + ".png";
-    draw_pareto(points, r.dataset, plan.sweep_size, (out / file).string());
-    plots.emplace_back(r.dataset, file);
+  for (const std::string& name : swept) {
+    const std::string file = plots.empty() ? "pareto.png" : "pareto_" + name + ".png";
+    draw_pareto(points, name, plan.sweep_size, (out / file).string());
+    plots.emplace_back(name, file);
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   write_file_atomically(
