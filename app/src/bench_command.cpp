@@ -383,8 +383,10 @@ Plan make_plan(bool quick) {
     p.noises = {0.0};
     p.sizes = {256};
     p.threads = {2};
-    p.operators = {SurfaceCharacter::Rough, SurfaceCharacter::Normal, SurfaceCharacter::Smooth};
-    p.footprints = {Footprint::Box, Footprint::Surface};
+    // The reference variant (ZH 3x3x3, surface footprint) first: on real data every other
+    // variant is measured against its frames.
+    p.operators = {SurfaceCharacter::Normal, SurfaceCharacter::Rough, SurfaceCharacter::Smooth};
+    p.footprints = {Footprint::Surface, Footprint::Box};
     p.samples = {0.5, 1.0};
     p.linear = {false};
     p.smoothing = {0};
@@ -399,8 +401,10 @@ Plan make_plan(bool quick) {
     p.noises = {0.0, 0.02};
     p.sizes = {256, 512, 1024};
     p.threads = {1, 2};
-    p.operators = {SurfaceCharacter::Rough, SurfaceCharacter::Normal, SurfaceCharacter::Smooth};
-    p.footprints = {Footprint::Box, Footprint::Surface};
+    // The reference variant (ZH 3x3x3, surface footprint) first: on real data every other
+    // variant is measured against its frames.
+    p.operators = {SurfaceCharacter::Normal, SurfaceCharacter::Rough, SurfaceCharacter::Smooth};
+    p.footprints = {Footprint::Surface, Footprint::Box};
     p.samples = {0.25, 0.5, 1.0, 2.0};
     p.linear = {false, true};
     p.smoothing = {0, 20};
@@ -481,6 +485,8 @@ int run_bench(const BenchOptions& o) {
   if (ec) throw Error(o.out_dir + ": cannot create the output folder: " + ec.message());
   std::vector<Row> rows;
   std::vector<std::string> swept;  // datasets where every VTK knob ran, in order
+  std::vector<std::string> real;   // datasets with no truth (errors are agreement)
+  const std::string csv_path = (out / "results.csv").string();
   const auto start = Clock::now();
   Light light;
   light.attenuation = false;  // the VTK views have no distance term: off for the comparison
@@ -549,12 +555,16 @@ int run_bench(const BenchOptions& o) {
                 nv, plan.runs, sc, [&](const View& v) { r->set_view(v); },
                 [&](const std::optional<ClipPolygon>& c) { r->set_clip(c); },
                 [&]() -> const Frame& { return r->render(); });  // no copy inside the timing
+            // Frames do not depend on the thread count, so the first is the reference's.
+            const bool is_reference = op == SurfaceCharacter::Normal && fp == Footprint::Surface &&
+                                      threads == plan.threads.front();
             if (ss.truth) {
               put(nv, against_truth(shaded, shaded, true, *d.truth, *ss.truth, *ss.truth_cut, cut,
                                     *d.volume, subs));
+            } else if (reference.count(ss.size) && !is_reference) {
+              put(nv, against_reference(shaded, shaded, reference[ss.size], reference[ss.size]));
             }
-            if (op == SurfaceCharacter::Normal && fp == Footprint::Surface &&
-                threads == plan.threads.back()) {
+            if (is_reference) {
               reference[ss.size] = shaded;
               write_images(out / "images", d.name + "_bsr_" + std::to_string(ss.size), shaded,
                            ss.truth ? truth_image(*ss.truth) : shaded,
@@ -607,6 +617,7 @@ int run_bench(const BenchOptions& o) {
     const bool sweep = !d.truth || std::find(plan.sweep_datasets.begin(), plan.sweep_datasets.end(),
                                              d.name) != plan.sweep_datasets.end();
     if (sweep) swept.push_back(d.name);
+    if (!d.truth) real.push_back(d.name);
     for (const VtkVariant& vv : variants) {
       std::vector<const SizedScene*> at;
       for (const SizedScene& ss : scenes) {
@@ -663,9 +674,10 @@ int run_bench(const BenchOptions& o) {
                   std::chrono::duration<double>(Clock::now() - start).count());
       std::fflush(stdout);
     }
+    // The rows so far, after each dataset: a long run that dies (VTK aborts the process when
+    // it cannot make a GL context) keeps what it measured. The report is written at the end.
+    write_file_atomically(csv_path, csv(rows));
   }
-  const std::string csv_path = (out / "results.csv").string();
-  write_file_atomically(csv_path, csv(rows));
 
   // The plots and the report: new-view rows only, one point per variant.
   std::vector<ParetoPoint> points;
@@ -680,6 +692,11 @@ int run_bench(const BenchOptions& o) {
     p.ms = r.ms_median;
     p.image_rmse = r.image_rmse;
     p.normal_deg = r.normal_mean_deg;
+    p.agreement = std::find(real.begin(), real.end(), r.dataset) != real.end();
+    if (p.agreement && r.method == "bsr" && r.variant == "normal_surface" &&
+        r.threads == plan.threads.front()) {
+      p.label += " (reference)";
+    }
     points.push_back(p);
   }
   mark_fronts(points);

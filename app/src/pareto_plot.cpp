@@ -222,9 +222,12 @@ std::string bench_report(std::size_t rows, const std::vector<ParetoPoint>& point
       }
       std::sort(pts.begin(), pts.end(),
                 [](const ParetoPoint* a, const ParetoPoint* b) { return a->ms < b->ms; });
+      const bool agreement =
+          std::any_of(pts.begin(), pts.end(), [](const ParetoPoint* p) { return p->agreement; });
       os << "### " << size << " x " << size << "\n\n"
-         << "| variant | ms per new view | image RMSE | normal error, deg | on the front "
-            "|\n|---|---|---|---|---|\n";
+         << "| variant | ms per new view | "
+         << (agreement ? "image RMSE against the reference (agreement, no truth)" : "image RMSE")
+         << " | normal error, deg | on the front |\n|---|---|---|---|---|\n";
       std::map<std::string, double> fastest;
       for (const ParetoPoint* p : pts) {
         std::snprintf(

@@ -14,6 +14,8 @@ struct ParetoPoint {
   double image_rmse = 0.0;  // NaN where not measured
   double normal_deg = 0.0;  // NaN where the method yields no normals
   bool front_rmse = false, front_normal = false;
+  // Real data: the errors are agreement with BSR's reference variant, not truth.
+  bool agreement = false;
 };
 
 // Marks the Pareto fronts (time and error both minimised) within each dataset and output
