@@ -10,7 +10,7 @@ BSR_DEBIAN_PACKAGES=(
   libcli11-dev nlohmann-json3-dev
   libvtk9-dev libvtk9-qt-dev qtbase5-dev libqt5opengl5-dev libteem-dev teem-apps
   libopencv-core-dev libopencv-imgproc-dev libopencv-contrib-dev libhidapi-dev
-  xvfb xauth
+  libx11-dev xvfb xauth
 )
 
 missing=()

@@ -89,12 +89,24 @@ if(BSR_WITH_VTK)
   # Layer `render`: VTK's views beside BSR, under an X display (xvfb-run in ./test.sh).
   add_executable(bsr_render_tests core/test_main.cpp render/agreement_test.cpp
                                   render/depth_composite_test.cpp render/many_labels_test.cpp
-                                  render/baseline_test.cpp support/image_compare.cpp)
+                                  render/baseline_test.cpp render/offscreen_window_test.cpp
+                                  support/image_compare.cpp)
   target_include_directories(bsr_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(bsr_render_tests PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}"
                              BSR_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
   target_link_libraries(bsr_render_tests PRIVATE bsr_vtk_bridge GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+
+  # The window test again under an X server of its own: in the shared one another test's
+  # connection can keep the server from resetting, and the test could not fail.
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    add_test(NAME render.offscreen_windows_own_server
+             COMMAND ${XVFB_RUN} -a -s "-screen 0 320x240x24" $<TARGET_FILE:bsr_render_tests>
+                     --gtest_filter=OffscreenWindow.WindowsMadeAndDroppedInTurn*)
+    set_tests_properties(render.offscreen_windows_own_server PROPERTIES LABELS render TIMEOUT 300
+                         PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] 1 test")
+  endif()
 
   # Each VTK method from the command line, and the captioned three-view comparison.
   foreach(method raycast-cpu raycast-gpu surface)

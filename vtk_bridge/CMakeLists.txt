@@ -19,6 +19,7 @@ add_library(bsr_vtk_bridge
   src/model_loader.cpp
   src/tracker_bridge.cpp
   src/image_metrics.cpp
+  src/offscreen_window.cpp
   vtkext/vtkBSRImageActor.cxx
 )
 add_library(bsr::vtk_bridge ALIAS bsr_vtk_bridge)
@@ -27,11 +28,14 @@ find_path(OPENCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
 find_library(OPENCV_CORE_LIBRARY opencv_core REQUIRED)
 find_library(OPENCV_IMGPROC_LIBRARY opencv_imgproc REQUIRED)
 
+# Xlib, to hold one X display connection for the process (bsr_vtk/offscreen_window.hpp).
+find_package(X11 REQUIRED)
+
 # VTK subclasses live in vtkext/, named as VTK names its classes.
 target_include_directories(bsr_vtk_bridge PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/vtkext>)
 target_include_directories(bsr_vtk_bridge PRIVATE ${TEEM_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core bsr_tracking ${VTK_LIBRARIES} PRIVATE ${TEEM_LIBRARY} ${OPENCV_CORE_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} bsr_warnings)
+target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core bsr_tracking ${VTK_LIBRARIES} PRIVATE ${TEEM_LIBRARY} ${OPENCV_CORE_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} X11::X11 bsr_warnings)
 target_include_directories(bsr_vtk_bridge SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 vtk_module_autoinit(TARGETS bsr_vtk_bridge MODULES ${VTK_LIBRARIES})
 

@@ -28,6 +28,7 @@
 #include "bsr/error.hpp"
 #include "bsr/frame.hpp"
 #include "bsr_vtk/frame_image.hpp"
+#include "bsr_vtk/offscreen_window.hpp"
 
 namespace bsr::app {
 
@@ -128,8 +129,7 @@ void mark_fronts(std::vector<ParetoPoint>& points) {
 
 void draw_pareto(const std::vector<ParetoPoint>& points, const std::string& dataset, int size,
                  const std::string& png_path) {
-  const char* display = std::getenv("DISPLAY");
-  if (!display || !*display) throw Error("bench: the plot needs an X display; run under xvfb-run");
+  vtk::hold_display("bench: the plot");
   std::vector<ParetoPoint> first;
   for (const auto& p : points) {
     if (p.dataset == dataset && p.size == size) first.push_back(p);
@@ -168,8 +168,7 @@ BenchMachine describe_machine() {
   }
   m.threads = std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
   // The OpenGL the VTK views render with (llvmpipe where there is no GPU).
-  auto window = vtkSmartPointer<vtkRenderWindow>::New();
-  window->SetOffScreenRendering(1);
+  auto window = vtk::new_offscreen_window("bench");
   window->SetSize(8, 8);
   window->Render();
   std::istringstream caps(window->ReportCapabilities());

@@ -18,6 +18,7 @@
 #include "bsr/renderer.hpp"
 #include "bsr_vtk/camera_sync.hpp"
 #include "bsr_vtk/frame_image.hpp"
+#include "bsr_vtk/offscreen_window.hpp"
 #include "vtkBSRImageActor.h"
 
 namespace bsr::test {
@@ -75,8 +76,7 @@ std::vector<std::array<unsigned char, 3>> render_with_square(double w) {
   square->GetProperty()->LightingOff();
   renderer->AddActor(square);
 
-  auto window = vtkSmartPointer<vtkRenderWindow>::New();
-  window->SetOffScreenRendering(1);
+  auto window = vtk::new_offscreen_window("DepthComposite");
   window->SetMultiSamples(0);
   window->SetSize(kSize, kSize);
   window->AddRenderer(renderer);

@@ -13,6 +13,7 @@
 
 #include "bsr/error.hpp"
 #include "bsr_vtk/frame_image.hpp"
+#include "bsr_vtk/offscreen_window.hpp"
 
 namespace bsr::vtk {
 
@@ -20,10 +21,6 @@ Frame side_by_side(const std::vector<const Frame*>& frames,
                    const std::vector<std::string>& captions) {
   if (frames.empty()) throw Error("side_by_side: no frames");
   if (captions.size() != frames.size()) throw Error("side_by_side: one caption per frame");
-  const char* display = std::getenv("DISPLAY");
-  if (!display || !*display) {
-    throw Error("captioned pictures need an X display for VTK's text; run under xvfb-run");
-  }
   const int h = frames[0]->height;
   int w = 0;
   for (const Frame* f : frames) {
@@ -32,8 +29,7 @@ Frame side_by_side(const std::vector<const Frame*>& frames,
     }
     w += f->width;
   }
-  auto window = vtkSmartPointer<vtkRenderWindow>::New();
-  window->SetOffScreenRendering(1);
+  auto window = new_offscreen_window("captioned pictures (VTK's text)");
   window->SetSize(w, h);
   auto renderer = vtkSmartPointer<vtkRenderer>::New();
   renderer->SetBackground(0, 0, 0);

@@ -41,6 +41,7 @@
 #include "bsr/shading.hpp"
 #include "bsr_vtk/camera_sync.hpp"
 #include "bsr_vtk/frame_image.hpp"
+#include "bsr_vtk/offscreen_window.hpp"
 #include "internal/vtk_error_trap.hpp"
 
 namespace bsr::vtk {
@@ -169,6 +170,7 @@ struct VtkView::Impl {
   vtkSmartPointer<vtkPlane> plane = vtkSmartPointer<vtkPlane>::New();
   vtkSmartPointer<vtkPlane> volume_plane = vtkSmartPointer<vtkPlane>::New();
   detail::VtkErrorTrap trap;
+  detail::VtkErrorTrap window_trap{true};
 
   // Ray cast
   vtkSmartPointer<vtkVolume> prop;
@@ -673,17 +675,11 @@ void VtkView::set_substance(std::size_t index, const Substance& substance) {
 
 Frame VtkView::render_offscreen(double* frame_ms) {
   Impl& m = *impl_;
-  const char* display = std::getenv("DISPLAY");
-  if (!display || !*display) {
-    throw Error(std::string(to_string(m.options.method)) +
-                " needs an X display for OpenGL; run it under xvfb-run");
-  }
   if (!m.window) {
-    m.window = vtkSmartPointer<vtkRenderWindow>::New();
-    m.window->SetOffScreenRendering(1);
+    m.window = new_offscreen_window(to_string(m.options.method));
     m.window->SetMultiSamples(0);  // an identity colour must not blend with its neighbours
     m.window->AddRenderer(m.renderer);
-    m.trap.watch(m.window);
+    m.window_trap.watch(m.window);
   }
   const int w = m.view.width, h = m.view.height;
   m.window->SetSize(w, h);
@@ -692,6 +688,7 @@ Frame VtkView::render_offscreen(double* frame_ms) {
   m.window->Render();
   Frame f = read_window(m.window);
   if (frame_ms) *frame_ms = ms_since(t0);
+  check(m.window_trap, to_string(m.options.method));
   check(m.trap, to_string(m.options.method));
   if (m.options.identity_colours) {
     f.substance.assign(f.pixel_count(), Frame::kNoSubstance);

@@ -7,6 +7,7 @@
 #include <vtkObject.h>
 #include <vtkSmartPointer.h>
 
+#include <cstdio>
 #include <regex>
 #include <string>
 
@@ -14,13 +15,24 @@ namespace bsr::vtk::detail {
 
 class VtkErrorTrap {
  public:
-  VtkErrorTrap() {
-    command_->SetClientData(&message_);
+  // echo: also write each message to stderr as it comes. For render windows: VTK's X window
+  // code reports a failed display or GLX context and then calls abort(), so a message kept
+  // for later would die with the process unseen.
+  explicit VtkErrorTrap(bool echo = false) : echo_(echo) {
+    command_->SetClientData(this);
     command_->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
-      auto* m = static_cast<std::string*>(client);
-      if (m->empty()) m->assign(call ? static_cast<const char*>(call) : "VTK reported an error");
+      auto* trap = static_cast<VtkErrorTrap*>(client);
+      const char* text = call ? static_cast<const char*>(call) : "VTK reported an error";
+      if (trap->echo_) {
+        std::fputs(text, stderr);
+        std::fflush(stderr);
+      }
+      if (trap->message_.empty()) trap->message_.assign(text);
     });
   }
+  // The callback holds this object's address.
+  VtkErrorTrap(const VtkErrorTrap&) = delete;
+  VtkErrorTrap& operator=(const VtkErrorTrap&) = delete;
   // Errors always; warnings too where VTK uses them for failures (truncated data).
   void watch(vtkObject* object, bool warnings = false) {
     object->AddObserver(vtkCommand::ErrorEvent, command_);
@@ -39,6 +51,7 @@ class VtkErrorTrap {
   }
 
  private:
+  bool echo_ = false;
   std::string message_;
   vtkSmartPointer<vtkCallbackCommand> command_ = vtkSmartPointer<vtkCallbackCommand>::New();
 };
