@@ -57,13 +57,14 @@ void mark(std::vector<ParetoPoint>& pts, Get error, bool ParetoPoint::*flag) {
 const double kColours[][3] = {{220, 60, 40}, {40, 120, 220}, {40, 170, 80}, {200, 140, 20}};
 
 void add_chart(vtkContextScene* scene, const std::vector<ParetoPoint>& pts, bool normal, float x0,
-               float x1) {
+               float x1, bool agreement) {
   auto chart = vtkSmartPointer<vtkChartXY>::New();
   chart->SetAutoSize(false);
   chart->SetSize(vtkRectf(x0, 0.0f, x1 - x0, 600.0f));
   chart->SetShowLegend(true);
-  chart->SetTitle(normal ? "new view: time against normal error"
-                         : "new view: time against image RMSE (vs truth)");
+  chart->SetTitle(normal      ? "new view: time against normal error"
+                  : agreement ? "new view: time against image RMSE (vs BSR's reference: agreement)"
+                              : "new view: time against image RMSE (vs truth)");
   chart->GetAxis(vtkAxis::BOTTOM)->SetTitle("ms per new view (log)");
   chart->GetAxis(vtkAxis::BOTTOM)->SetLogScale(true);
   chart->GetAxis(vtkAxis::LEFT)
@@ -134,12 +135,17 @@ void draw_pareto(const std::vector<ParetoPoint>& points, const std::string& data
   for (const auto& p : points) {
     if (p.dataset == dataset && p.size == size) first.push_back(p);
   }
+  const bool agreement =
+      std::any_of(first.begin(), first.end(), [](const ParetoPoint& p) { return p.agreement; });
+  // Real data has no normal truth: no second chart to leave empty.
+  const bool normals = std::any_of(
+      first.begin(), first.end(), [](const ParetoPoint& p) { return std::isfinite(p.normal_deg); });
   auto view = vtkSmartPointer<vtkContextView>::New();
   view->GetRenderer()->SetBackground(1, 1, 1);
   view->GetRenderWindow()->SetOffScreenRendering(1);
-  view->GetRenderWindow()->SetSize(1400, 600);
-  add_chart(view->GetScene(), first, false, 0.0f, 700.0f);
-  add_chart(view->GetScene(), first, true, 700.0f, 1400.0f);
+  view->GetRenderWindow()->SetSize(normals ? 1400 : 700, 600);
+  add_chart(view->GetScene(), first, false, 0.0f, 700.0f, agreement);
+  if (normals) add_chart(view->GetScene(), first, true, 700.0f, 1400.0f, agreement);
   // The charts lay their plots out during the first paint; the second draws them there.
   view->GetRenderWindow()->Render();
   view->GetRenderWindow()->Render();
