@@ -5,10 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <optional>
+#include <string>
 
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 
+#include "bsr/error.hpp"
 #include "bsr_vtk/frame_image.hpp"
 #include "bsr_vtk/offscreen_window.hpp"
 
@@ -33,25 +36,38 @@ TEST(OffscreenWindow, WindowsMadeAndDroppedInTurnOutliveTheServerReset) {
   }
 }
 
+// Restores DISPLAY however the test leaves.
+class DisplayVariable {
+ public:
+  explicit DisplayVariable(const char* value) {
+    const char* old = std::getenv("DISPLAY");
+    if (old) saved_ = old;
+    setenv("DISPLAY", value, 1);
+  }
+  ~DisplayVariable() {
+    if (saved_) {
+      setenv("DISPLAY", saved_->c_str(), 1);
+    } else {
+      unsetenv("DISPLAY");
+    }
+  }
+  DisplayVariable(const DisplayVariable&) = delete;
+  DisplayVariable& operator=(const DisplayVariable&) = delete;
+
+ private:
+  std::optional<std::string> saved_;
+};
+
 TEST(OffscreenWindow, NoDisplayIsAnErrorNamingWhatNeedsIt) {
-  // Only where no display was held yet in this process: the test runs alone per process.
-  const char* saved = std::getenv("DISPLAY");
-  const std::string keep = saved ? saved : "";
-  setenv("DISPLAY", ":31999", 1);  // no such server
+  // CTest runs each test in a process of its own, so no display is held yet.
+  const DisplayVariable no_server(":31999");
   try {
     bsr::vtk::hold_display("the test's view");
-    if (!saved) unsetenv("DISPLAY");
-    GTEST_SKIP() << "a display was already held by this process";
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("the test's view needs an X display"), std::string::npos)
-        << e.what();
-    EXPECT_NE(std::string(e.what()).find("DISPLAY=:31999 cannot be opened"), std::string::npos)
-        << e.what();
-  }
-  if (saved) {
-    setenv("DISPLAY", keep.c_str(), 1);
-  } else {
-    unsetenv("DISPLAY");
+    GTEST_SKIP() << "a display was already held by this process, or :31999 exists";
+  } catch (const bsr::Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("the test's view needs an X display"), std::string::npos) << what;
+    EXPECT_NE(what.find("DISPLAY=:31999 cannot be opened"), std::string::npos) << what;
   }
 }
 
