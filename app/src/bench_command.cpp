@@ -25,6 +25,7 @@
 #include "bsr_vtk/side_by_side.hpp"
 #include "bsr_vtk/vtk_view.hpp"
 #include "pareto_plot.hpp"
+#include "statistics.hpp"
 
 namespace bsr::app {
 
@@ -71,19 +72,13 @@ std::string csv(const std::vector<Row>& rows) {
   return os.str();
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return kNaN;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::min<double>(
-      static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size()))));
-  return v[i];
+// A BSR variant's name in the rows: normal operator and footprint.
+std::string bsr_variant(SurfaceCharacter op, Footprint fp) {
+  return std::string(to_string(op)) + "_" + to_string(fp);
 }
-
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return kNaN;
-  double s = 0.0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
+// The variant real data is measured against (agreement): ZH 3x3x3 normals, surface footprint.
+std::string reference_variant() {
+  return bsr_variant(SurfaceCharacter::Normal, Footprint::Surface);
 }
 
 // Times `step` after one warm-up: median and 90th percentile of `runs` repetitions.
@@ -532,7 +527,7 @@ int run_bench(const BenchOptions& o) {
           ro.footprint = fp;
           ro.threads = threads;
           ro.output_normals = true;
-          const std::string variant = std::string(to_string(op)) + "_" + to_string(fp);
+          const std::string variant = bsr_variant(op, fp);
           Row base;
           base.dataset = d.name;
           base.method = "bsr";
@@ -556,8 +551,8 @@ int run_bench(const BenchOptions& o) {
                 [&](const std::optional<ClipPolygon>& c) { r->set_clip(c); },
                 [&]() -> const Frame& { return r->render(); });  // no copy inside the timing
             // Frames do not depend on the thread count, so the first is the reference's.
-            const bool is_reference = op == SurfaceCharacter::Normal && fp == Footprint::Surface &&
-                                      threads == plan.threads.front();
+            const bool is_reference =
+                variant == reference_variant() && threads == plan.threads.front();
             if (ss.truth) {
               put(nv, against_truth(shaded, shaded, true, *d.truth, *ss.truth, *ss.truth_cut, cut,
                                     *d.volume, subs));
@@ -693,7 +688,7 @@ int run_bench(const BenchOptions& o) {
     p.image_rmse = r.image_rmse;
     p.normal_deg = r.normal_mean_deg;
     p.agreement = std::find(real.begin(), real.end(), r.dataset) != real.end();
-    if (p.agreement && r.method == "bsr" && r.variant == "normal_surface" &&
+    if (p.agreement && r.method == "bsr" && r.variant == reference_variant() &&
         r.threads == plan.threads.front()) {
       p.label += " (reference)";
     }

@@ -23,6 +23,7 @@
 #include "bsr/shading.hpp"
 #include "bsr_tracking/one_euro_filter.hpp"
 #include "bsr_tracking/pose.hpp"
+#include "statistics.hpp"
 
 namespace bsr::app {
 
@@ -248,11 +249,7 @@ void anisotropy_and_zoom(Report& rep, bool quick) {
     char name[64];
     std::snprintf(name, sizeof name, "anisotropy z/x %.1f, zoom 1-8x", ratio);
     rep.add(std::string(name) + ": hole pixels", static_cast<double>(holes), "0", holes == 0);
-    std::sort(errors.begin(), errors.end());
-    double mean = 0.0;
-    for (double e : errors) mean += e;
-    mean /= static_cast<double>(std::max<std::size_t>(errors.size(), 1));
-    const double p95 = errors.empty() ? 0.0 : errors[errors.size() * 95 / 100];
+    const double mean = app::mean(errors), p95 = percentile(errors, 0.95);
     rep.add(std::string(name) + ": normal error mean, deg (ZH 3x3x3)", mean, "< 3", mean < 3.0);
     rep.add(std::string(name) + ": normal error 95th, deg", p95, "< 7", p95 < 7.0);
   }
@@ -311,11 +308,7 @@ void planar_floor(Report& rep, bool quick) {
       const double c = std::clamp(glm::dot(-glm::normalize(grad), normal), -1.0, 1.0);
       errors.push_back(std::acos(c) * 180.0 / kPi);
     }
-    std::sort(errors.begin(), errors.end());
-    double mean = 0.0;
-    for (double e : errors) mean += e;
-    mean /= static_cast<double>(std::max<std::size_t>(errors.size(), 1));
-    const double p95 = errors.empty() ? 0.0 : errors[errors.size() * 95 / 100];
+    const double mean = app::mean(errors), p95 = percentile(errors, 0.95);
     char name[96];
     std::snprintf(name, sizeof name, "grid floor z/x %.1f: ZH 3x3x3 on exact planes, mean deg",
                   ratio);
