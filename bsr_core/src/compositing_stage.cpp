@@ -84,14 +84,22 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
     glm::vec3 alpha_colour;
     float alpha;
     bool permeable;
+    bool saturates;  // alone it saturates a pixel: nothing behind it shows
   };
   std::vector<Layer> layers(subs.size());
   std::size_t longest = 0;
   for (std::size_t s = 0; s < subs.size(); ++s) {
     const SubstanceBuffer& b = bufs[s];
-    layers[s] = {
-        b.key.data(),    b.shade.data(),   b.x0, b.y0, b.w, b.h, subs[s].opacity * subs[s].colour,
-        subs[s].opacity, subs[s].permeable};
+    layers[s] = {b.key.data(),
+                 b.shade.data(),
+                 b.x0,
+                 b.y0,
+                 b.w,
+                 b.h,
+                 subs[s].opacity * subs[s].colour,
+                 subs[s].opacity,
+                 subs[s].permeable,
+                 1.0f - subs[s].opacity < kSaturated};
   }
   for (const auto& l : tile_lists) longest = std::max(longest, l.size());
 
@@ -106,10 +114,49 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
       const int tx = static_cast<int>(t % tiles_x), ty = static_cast<int>(t / tiles_x);
       const std::uint32_t* list = tile_lists[t].data();
       const std::size_t list_size = tile_lists[t].size();
-      for (int y = ty * kTileSize; y < std::min(height, (ty + 1) * kTileSize); ++y) {
-        for (int x = tx * kTileSize; x < std::min(width, (tx + 1) * kTileSize); ++x) {
+      const int tile_x0 = tx * kTileSize, tile_x1 = std::min(width, (tx + 1) * kTileSize);
+      const int tile_y0 = ty * kTileSize, tile_y1 = std::min(height, (ty + 1) * kTileSize);
+      // Where every substance present saturates a pixel alone and the clip polygon is
+      // absent, the front-to-back loop below stops at the nearest entry, so that entry is
+      // all it needs: a minimum instead of gathering and sorting every layer (the default
+      // scene, all opaque, is composited this way).
+      const bool clip_here = clip.active && tile_x1 > clip.x0 && tile_x0 < clip.x0 + clip.w &&
+                             tile_y1 > clip.y0 && tile_y0 < clip.y0 + clip.h;
+      bool nearest_only = !clip_here;
+      for (std::size_t li = 0; li < list_size; ++li) {
+        nearest_only = nearest_only && layers[list[li]].saturates;
+      }
+      for (int y = tile_y0; y < tile_y1; ++y) {
+        for (int x = tile_x0; x < tile_x1; ++x) {
           std::size_t count = 0;
-          for (std::size_t li = 0; li < list_size; ++li) {
+          if (nearest_only) {
+            // In substance order with a strict comparison: the same tie-break as before().
+            std::uint64_t best = kEmptyKey;
+            std::uint32_t best_sub = 0;
+            std::size_t best_o = 0;
+            for (std::size_t li = 0; li < list_size; ++li) {
+              const std::uint32_t s = list[li];
+              const Layer& b = layers[s];
+              const int lx = x - b.x0, ly = y - b.y0;
+              if (static_cast<unsigned>(lx) >= static_cast<unsigned>(b.w) ||
+                  static_cast<unsigned>(ly) >= static_cast<unsigned>(b.h)) {
+                continue;
+              }
+              const std::size_t o = static_cast<std::size_t>(ly) * b.w + lx;
+              const std::uint64_t key = b.key[o];
+              if ((key >> 32) < (best >> 32)) {
+                best = key;
+                best_sub = s;
+                best_o = o;
+              }
+            }
+            if (best != kEmptyKey) {
+              entries[count++] = {static_cast<std::uint32_t>(best >> 32), best_sub,
+                                  static_cast<std::uint32_t>(best & 0xFFFFFFFFu),
+                                  layers[best_sub].shade[best_o]};
+            }
+          }
+          for (std::size_t li = 0; li < list_size && !nearest_only; ++li) {
             const std::uint32_t s = list[li];
             const Layer& b = layers[s];
             const int lx = x - b.x0, ly = y - b.y0;
@@ -124,7 +171,7 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
                                 static_cast<std::uint32_t>(key & 0xFFFFFFFFu), b.shade[o]};
           }
           // Few substances meet at a pixel: insertion sort, FTB by depth then substance.
-          for (std::size_t i = 1; i < count; ++i) {
+          for (std::size_t i = 1; i < count && !nearest_only; ++i) {
             const Entry e = entries[i];
             std::size_t j = i;
             while (j > 0 && before(e, entries[j - 1])) {

@@ -136,6 +136,20 @@ FootprintTable FootprintTable::build(const ViewTransform& vt, int phases) {
     }
   }
   t.start_.back() = static_cast<std::uint32_t>(t.pixels_.size());
+  const int nphases = phases * phases;
+  for (int ph = 0; ph < nphases; ++ph) {
+    t.padded_count_ = std::max(t.padded_count_, static_cast<int>(t.end(ph) - t.begin(ph)));
+  }
+  t.padded_.reserve(static_cast<std::size_t>(nphases) * t.padded_count_);
+  for (int ph = 0; ph < nphases; ++ph) {
+    const Pixel* first = t.begin(ph);
+    const Pixel* last = t.end(ph);
+    for (int k = 0; k < t.padded_count_; ++k) {
+      Pixel px = first != last ? (first + k < last ? first[k] : last[-1]) : Pixel{};
+      px.pad = first + k < last ? 0 : ~std::uint64_t{0};
+      t.padded_.push_back(px);
+    }
+  }
   return t;
 }
 

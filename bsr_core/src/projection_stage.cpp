@@ -25,6 +25,14 @@ ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
   const double hi_v = vt.height + footprint.half_height() + 1.0;
   const glm::dmat3& a = vt.a;
   const glm::dvec3& b = vt.b;
+  // The list runs along x in rows of increasing y in slices of increasing z. Walked
+  // backwards where the depth w falls with z (nearer is smaller), the slices come
+  // nearest-first, and so do the voxels whose occluders of the same substance lie in nearer
+  // slices: splatting then finds most hidden voxels already covered and skips them. Rows and
+  // voxels within a slice follow the slices' direction, nearest-first in half the views;
+  // walking slices and rows each their own way reads the list in jumps, which measured
+  // slower than the better order gains.
+  const bool reverse = a[2][2] < 0.0;
 
   struct Partial {
     std::uint64_t projected = 0, back = 0, off = 0;
@@ -36,11 +44,16 @@ ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (std::size_t c = 0; c < chunks; ++c) {
     Partial p;
+    // Chunk c holds walking positions [begin, end); position j is voxel j, or n - 1 - j.
     const std::size_t begin = c * chunk;
     const std::size_t end = std::min(n, begin + chunk);
     ProjectedVoxel* dst = out.data() + begin;
     std::uint32_t count = 0;
-    for (std::size_t i = begin; i < end; ++i) {
+    const std::ptrdiff_t step = reverse ? -1 : 1;
+    const auto first = static_cast<std::ptrdiff_t>(reverse ? n - 1 - begin : begin);
+    for (std::ptrdiff_t pos = first, left = static_cast<std::ptrdiff_t>(end - begin); left > 0;
+         pos += step, --left) {
+      const auto i = static_cast<std::size_t>(pos);
       // The paper's neighbour determination: a voxel whose open faces all face away is
       // hidden by its own substance.
       if ((set.faces[i] & visible) == 0) {

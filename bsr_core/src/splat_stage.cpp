@@ -42,6 +42,7 @@ inline int floor_to_int(float f) {
 template <bool Surface>
 void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
   const int phases = ctx.footprint->phases();
+  const int padded = ctx.footprint->padded_count();
   const int x0 = ctx.x0, y0 = ctx.y0, bw = ctx.bw;
   const float pp[3] = {ctx.pp[0], ctx.pp[1], ctx.pp[2]};
   const float pq[3] = {ctx.pq[0], ctx.pq[1], ctx.pq[2]};
@@ -66,14 +67,40 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
       const auto fphases = static_cast<float>(phases);
       const int phase = std::min(phases - 1, static_cast<int>(fv * fphases)) * phases +
                         std::min(phases - 1, static_cast<int>(fu * fphases));
-      const FootprintTable::Pixel* first = footprint.begin(phase);
-      const FootprintTable::Pixel* last = footprint.end(phase);
-      if (first == last) continue;
+      if (footprint.begin(phase) == footprint.end(phase)) continue;
+      const FootprintTable::Pixel* first = footprint.padded(phase);
+      const FootprintTable::Pixel* last = first + padded;
       const FootprintTable::Extent& ext = footprint.extent(phase);
       const int by0 = iv + ext.dy0 - y0, by1 = iv + ext.dy1 - y0;
       if (by1 < band_lo || by0 >= band_hi) continue;
       const int bx0 = iu + ext.dx0 - x0, bx1 = iu + ext.dx1 - x0;
       const bool checked = bx0 < 0 || bx1 >= bw || by0 < band_lo || by1 >= band_hi;
+      const std::int64_t origin =
+          static_cast<std::int64_t>(iv - y0) * bw + static_cast<std::int64_t>(iu - x0);
+      const auto inside = [&](const FootprintTable::Pixel* px) {
+        if (!checked) return true;
+        const int x = iu + px->dx - x0, y = iv + px->dy - y0;
+        return x >= 0 && x < bw && y >= band_lo && y < band_hi;
+      };
+      const auto slot_of = [&](const FootprintTable::Pixel* px) -> std::uint64_t& {
+        return keys[origin + static_cast<std::int64_t>(px->dy) * bw + px->dx];
+      };
+      // Exactly hidden: every footprint pixel already holds a depth nearer than the nearest
+      // this voxel can write (w + dw with dw >= -half_depth, and float rounding is monotonic),
+      // so no store below could change the buffer. Tested before the voxel's set-up, which is
+      // half its cost; its occluders of the same substance mostly come first in projection's
+      // nearest-first walk, so most hidden voxels are found here.
+      {
+        const std::uint32_t nearest = ordered_bits(pv.w - half_depth);
+        bool hidden = true;
+        for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+          if (inside(px) && static_cast<std::uint32_t>(slot_of(px) >> 32) >= nearest) {
+            hidden = false;
+            break;
+          }
+        }
+        if (hidden) continue;
+      }
       // The voxel's share of the face planes: p_k fu + q_k fv.
       const float v0 = pp[0] * fu + pq[0] * fv, v1 = pp[1] * fu + pq[1] * fv,
                   v2 = pp[2] * fu + pq[2] * fv;
@@ -107,16 +134,10 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
       const float plane_base = (delta + nu * fu + nv * fv) * inv_nw;
       const std::uint32_t index = pv.index;
       const float w = pv.w;
-      const std::int64_t origin =
-          static_cast<std::int64_t>(iv - y0) * bw + static_cast<std::int64_t>(iu - x0);
-      const auto inside = [&](const FootprintTable::Pixel* px) {
-        if (!checked) return true;
-        const int x = iu + px->dx - x0, y = iv + px->dy - y0;
-        return x >= 0 && x < bw && y >= band_lo && y < band_hi;
-      };
       const auto store = [&](const FootprintTable::Pixel* px, float dw) {
-        const std::uint64_t key = (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index;
-        std::uint64_t& slot = keys[origin + static_cast<std::int64_t>(px->dy) * bw + px->dx];
+        const std::uint64_t key =
+            (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index | px->pad;
+        std::uint64_t& slot = slot_of(px);
         slot = std::min(slot, key);  // branch-free: the comparison is unpredictable
       };
       // Depth where the ray enters the voxel box: the union of a substance's boxes then has

@@ -25,6 +25,10 @@ class FootprintTable {
     float ox, oy;
     float entry[3];  // c_k + p_k ox + q_k oy
     float exit[3];   // -c_k + p_k ox + q_k oy
+    // All ones on the padding that makes every phase's list equally long (a copy of one of
+    // its pixels, whose key this turns into the empty key): the splat loop then runs the
+    // same number of times for every voxel, a branch the CPU predicts.
+    std::uint64_t pad;
   };
   struct Extent {
     int dx0, dx1, dy0, dy1;  // inclusive; empty when dx1 < dx0
@@ -37,6 +41,11 @@ class FootprintTable {
   double half_height() const { return half_h_; }
   const Pixel* begin(int phase) const { return pixels_.data() + start_[phase]; }
   const Pixel* end(int phase) const { return pixels_.data() + start_[phase + 1]; }
+  // The phase's pixels padded to padded_count() (none: an empty phase stays empty).
+  int padded_count() const { return padded_count_; }
+  const Pixel* padded(int phase) const {
+    return padded_.data() + static_cast<std::size_t>(phase) * padded_count_;
+  }
   const Extent& extent(int phase) const { return extents_[static_cast<std::size_t>(phase)]; }
 
  private:
@@ -44,6 +53,8 @@ class FootprintTable {
   double half_w_ = 0.0;
   double half_h_ = 0.0;
   std::vector<Pixel> pixels_;
+  int padded_count_ = 0;
+  std::vector<Pixel> padded_;
   std::vector<std::uint32_t> start_;
   std::vector<Extent> extents_;
 };

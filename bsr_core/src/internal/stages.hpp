@@ -39,7 +39,8 @@ struct ProjectionResult {
 };
 
 // Stage 2: eq. 4 for every surface voxel with an open face toward the viewer and a
-// footprint on the screen; chunk c's records are out[c * chunk, c * chunk + counts[c]).
+// footprint on the screen; chunk c's records are out[c * chunk, c * chunk + counts[c]). The
+// list is walked backwards where that brings the nearer slices first (projection_stage.cpp).
 ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
                                 const FootprintTable& footprint, std::vector<ProjectedVoxel>& out,
                                 std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
