@@ -258,8 +258,9 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
               front_depth = from_ordered_bits(e.depth_bits);
               front_sub = static_cast<std::int32_t>(e.substance);
               const SurfaceSet& set = surfaces[e.substance];
-              front_voxel = set.x[e.index] + nx * (static_cast<std::int64_t>(set.y[e.index]) +
-                                                   ny * static_cast<std::int64_t>(set.z[e.index]));
+              const VoxelPos& at = set.pos[e.index];
+              front_voxel = at.x + nx * (static_cast<std::int64_t>(at.y) +
+                                         ny * static_cast<std::int64_t>(at.z));
               if (in.output_normals) {
                 glm::vec3 n = decode(set.normal[e.index]);
                 if (glm::dot(n, forward) > 0.0f) n = -n;

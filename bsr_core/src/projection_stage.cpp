@@ -60,7 +60,8 @@ ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
         ++p.back;
         continue;
       }
-      const double x = set.x[i], y = set.y[i], z = set.z[i];
+      const VoxelPos& at = set.pos[i];
+      const double x = at.x, y = at.y, z = at.z;
       const double u = a[0][0] * x + a[1][0] * y + a[2][0] * z + b.x;
       const double v = a[0][1] * x + a[1][1] * y + a[2][1] * z + b.y;
       if (u < lo_u || u > hi_u || v < lo_v || v > hi_v) {

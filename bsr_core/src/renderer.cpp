@@ -376,14 +376,14 @@ glm::vec3 Renderer::stored_normal(std::size_t substance, std::int64_t voxel) con
   std::size_t lo = 0, hi = set.size();
   while (lo < hi) {
     const std::size_t mid = (lo + hi) / 2;
-    const auto key = std::make_tuple(set.z[mid], set.y[mid], set.x[mid]);
+    const auto key = std::make_tuple(set.pos[mid].z, set.pos[mid].y, set.pos[mid].x);
     if (key < std::make_tuple(z, y, x)) {
       lo = mid + 1;
     } else {
       hi = mid;
     }
   }
-  if (lo >= set.size() || set.x[lo] != x || set.y[lo] != y || set.z[lo] != z) {
+  if (lo >= set.size() || set.pos[lo].x != x || set.pos[lo].y != y || set.pos[lo].z != z) {
     throw Error("renderer: voxel " + std::to_string(voxel) + " is not a surface voxel of '" +
                 m.substances[substance].name + "'");
   }

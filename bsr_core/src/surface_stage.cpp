@@ -60,9 +60,8 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
         }
         if (!surface) continue;
         SurfaceSet& set = out[s];
-        set.x.push_back(static_cast<std::uint16_t>(x));
-        set.y.push_back(static_cast<std::uint16_t>(y));
-        set.z.push_back(static_cast<std::uint16_t>(z));
+        set.pos.push_back({static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y),
+                           static_cast<std::uint16_t>(z)});
         set.faces.push_back(open);
       }
     }
@@ -94,15 +93,11 @@ void determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& 
     SurfaceSet& dst = out[sub];
     std::size_t total = 0;
     for (const auto& p : parts) total += p[sub].size();
-    dst.x.reserve(total);
-    dst.y.reserve(total);
-    dst.z.reserve(total);
+    dst.pos.reserve(total);
     dst.faces.reserve(total);
     for (auto& p : parts) {
       const SurfaceSet& src = p[sub];
-      dst.x.insert(dst.x.end(), src.x.begin(), src.x.end());
-      dst.y.insert(dst.y.end(), src.y.begin(), src.y.end());
-      dst.z.insert(dst.z.end(), src.z.begin(), src.z.end());
+      dst.pos.insert(dst.pos.end(), src.pos.begin(), src.pos.end());
       dst.faces.insert(dst.faces.end(), src.faces.begin(), src.faces.end());
     }
     dst.normal.assign(total, 0);
@@ -158,9 +153,8 @@ void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter
   set.offset_mm.resize(set.size());
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (std::int64_t v = 0; v < n; ++v) {
-    const std::int64_t i = set.x[static_cast<std::size_t>(v)];
-    const std::int64_t j = set.y[static_cast<std::size_t>(v)];
-    const std::int64_t k = set.z[static_cast<std::size_t>(v)];
+    const VoxelPos& at = set.pos[static_cast<std::size_t>(v)];
+    const std::int64_t i = at.x, j = at.y, k = at.z;
     glm::dvec3 g(0.0);
     if (has_intensity) {
       g = intensity_kernel.apply(volume.dims, i, j, k, [data](std::int64_t idx) {

@@ -9,11 +9,17 @@ inline constexpr std::uint8_t face_bit(int axis, bool negative) {
   return static_cast<std::uint8_t>(1u << (2 * axis + (negative ? 1 : 0)));
 }
 
+// A voxel's grid position, in one record so that a lookup by list index (compositing's voxel
+// under each pixel, at random) reads one cache line rather than one per coordinate.
+struct VoxelPos {
+  std::uint16_t x, y, z;
+};
+
 // Stage 1's output for one substance: its surface voxels V_S (26-neighbourhood rule), in
 // increasing linear index, with the 16-bit encoded normal and the open-face mask (a face is
 // open when the neighbour across it is not the same substance).
 struct SurfaceSet {
-  std::vector<std::uint16_t> x, y, z;
+  std::vector<VoxelPos> pos;
   std::vector<std::uint16_t> normal;
   std::vector<std::uint8_t> faces;
   // Sub-voxel surface position: the surface plane (normal = the stored normal, which points
@@ -21,11 +27,9 @@ struct SurfaceSet {
   // centre is inside) and half the box's extent along the normal.
   std::vector<float> offset_mm;
 
-  std::size_t size() const { return x.size(); }
+  std::size_t size() const { return pos.size(); }
   void clear() {
-    x.clear();
-    y.clear();
-    z.clear();
+    pos.clear();
     normal.clear();
     faces.clear();
     offset_mm.clear();
