@@ -57,6 +57,8 @@ struct Renderer::Impl {
   detail::ViewTransform vt;
   std::uint64_t vt_version = 0;
   detail::FootprintTable footprint;
+  std::vector<float> facing;     // stage 4's G.S per normal code, for view facing_view
+  std::uint64_t facing_view = 0;
   Light light;
   std::optional<ClipPolygon> clip;
   detail::ClipRaster clip_raster;
@@ -244,6 +246,12 @@ void Renderer::Impl::run_view_stages() {
     if (project || state[s].shading_dirty) jobs.push_back({s, project, {0, 0, 0}});
   }
   if (jobs.empty()) return;
+  if (facing_view != view_version) {
+    const auto t0 = Clock::now();
+    detail::facing_table(vt, options.normal_encoding, facing, threads);
+    facing_view = view_version;
+    stats[Stage::Shading].last_ms += ms_since(t0);
+  }
   // Largest first, so that substances spread over the threads evenly.
   std::sort(jobs.begin(), jobs.end(), [this](const Job& a, const Job& b) {
     const std::size_t na = surfaces[a.substance].size(), nb = surfaces[b.substance].size();
@@ -270,8 +278,7 @@ void Renderer::Impl::run_view_stages() {
       st.projected_view = view_version;
     }
     const auto t0 = Clock::now();
-    detail::shade_buffer(surfaces[s], substances[s], light, vt, options.normal_encoding, buffers[s],
-                         t);
+    detail::shade_buffer(surfaces[s], substances[s], light, vt, facing, buffers[s], t);
     job.ms[2] = ms_since(t0);
     st.shading_dirty = false;
   };

@@ -59,10 +59,16 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
                   const ProjectionResult& extent, const ViewTransform& vt,
                   const FootprintTable& footprint, SubstanceBuffer& buffer, int threads);
 
-// Stage 4: eq. 8 for every covered pixel of one substance.
-void shade_buffer(const SurfaceSet& set, const Substance& substance, const Light& light,
-                  const ViewTransform& vt, NormalEncoding encoding, SubstanceBuffer& buffer,
+// Stage 4's view term, G.S = |n . forward| (the normal flipped toward the viewer), for each
+// of the 65536 normal codes: once per view for every substance, so that shading looks it up
+// instead of decoding a normal per pixel.
+void facing_table(const ViewTransform& vt, NormalEncoding encoding, std::vector<float>& out,
                   int threads);
+
+// Stage 4: eq. 8 for every covered pixel of one substance; facing from facing_table().
+void shade_buffer(const SurfaceSet& set, const Substance& substance, const Light& light,
+                  const ViewTransform& vt, const std::vector<float>& facing,
+                  SubstanceBuffer& buffer, int threads);
 
 // The clip polygon scan-converted for one view (part of stage 5).
 struct ClipRaster {
