@@ -13,11 +13,26 @@ namespace bsr {
 // undefined; it is clamped to 0 there (the reflected ray points away from the viewer).
 // depth_from_front_mm >= 0 is q.k measured from the front of the volume; I_i is scaled by K
 // so that a surface at the front receives I_i.
+// x^n for the specular term. Table 1's exponents are whole numbers in practice, and for
+// those repeated squaring (at most 11 multiplications for n <= 1024, a relative error of a few
+// float ulps) is cheaper than powf, which shading calls once per pixel.
+inline float specular_power(float x, float n) {
+  if (n >= 0.0f && n <= 1024.0f && n == static_cast<float>(static_cast<int>(n))) {
+    float result = 1.0f;
+    for (auto k = static_cast<unsigned>(n); k != 0; k >>= 1) {
+      if ((k & 1u) != 0) result *= x;
+      x *= x;
+    }
+    return result;
+  }
+  return std::pow(x, n);
+}
+
 inline float shade_eq8(const Substance& s, const Light& light, float cos_theta,
                        double depth_from_front_mm) {
   const float c = std::clamp(cos_theta, 0.0f, 1.0f);
   const float spec_base = std::max(0.0f, 2.0f * c * c - 1.0f);
-  const float spec = spec_base > 0.0f ? std::pow(spec_base, s.specular_exponent) : 0.0f;
+  const float spec = spec_base > 0.0f ? specular_power(spec_base, s.specular_exponent) : 0.0f;
   float incident = light.intensity;
   if (light.attenuation) {
     const double d = std::max(0.0, depth_from_front_mm);
