@@ -107,6 +107,9 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
   {
     std::vector<Entry> entry_store(longest + 1);
     Entry* const entries = entry_store.data();
+    // A tile's nearest key and its substance per pixel (the nearest-only path).
+    std::vector<std::uint64_t> near_key(static_cast<std::size_t>(kTileSize) * kTileSize);
+    std::vector<std::uint32_t> near_sub(near_key.size());
 // Static: each thread takes a contiguous run of tiles (measured 2.4x faster than handing
 // out single tiles dynamically at 512x512 on two threads).
 #pragma omp for schedule(static)
@@ -126,34 +129,48 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
       for (std::size_t li = 0; li < list_size; ++li) {
         nearest_only = nearest_only && layers[list[li]].saturates;
       }
+      if (nearest_only) {
+        // Layer by layer over the rows the layer covers, in substance order with a strict
+        // comparison: the same tie-break as before(), and no per-pixel bounds tests.
+        std::fill(near_key.begin(), near_key.end(), kEmptyKey);
+        for (std::size_t li = 0; li < list_size; ++li) {
+          const std::uint32_t s = list[li];
+          const Layer& b = layers[s];
+          const int xa = std::max(tile_x0, b.x0), xb = std::min(tile_x1, b.x0 + b.w);
+          const int ya = std::max(tile_y0, b.y0), yb = std::min(tile_y1, b.y0 + b.h);
+          for (int y = ya; y < yb; ++y) {
+            const std::uint64_t* row = b.key + (static_cast<std::ptrdiff_t>(y - b.y0) * b.w - b.x0);
+            const std::ptrdiff_t t0 =
+                static_cast<std::ptrdiff_t>(y - tile_y0) * kTileSize - tile_x0;
+            std::uint64_t* nk = near_key.data() + t0;
+            std::uint32_t* ns = near_sub.data() + t0;
+            for (int x = xa; x < xb; ++x) {
+              const bool nearer = (row[x] >> 32) < (nk[x] >> 32);
+              nk[x] = nearer ? row[x] : nk[x];
+              ns[x] = nearer ? s : ns[x];
+            }
+          }
+        }
+        // The front voxels' grid positions are read below at random: ask for all of the
+        // tile's at once, so that their cache misses overlap instead of one per pixel.
+        for (std::size_t k = 0; k < near_key.size(); ++k) {
+          if (near_key[k] == kEmptyKey) continue;
+          __builtin_prefetch(surfaces[near_sub[k]].pos.data() + (near_key[k] & 0xFFFFFFFFu));
+        }
+      }
       for (int y = tile_y0; y < tile_y1; ++y) {
         for (int x = tile_x0; x < tile_x1; ++x) {
           std::size_t count = 0;
           if (nearest_only) {
-            // In substance order with a strict comparison: the same tie-break as before().
-            std::uint64_t best = kEmptyKey;
-            std::uint32_t best_sub = 0;
-            std::size_t best_o = 0;
-            for (std::size_t li = 0; li < list_size; ++li) {
-              const std::uint32_t s = list[li];
-              const Layer& b = layers[s];
-              const int lx = x - b.x0, ly = y - b.y0;
-              if (static_cast<unsigned>(lx) >= static_cast<unsigned>(b.w) ||
-                  static_cast<unsigned>(ly) >= static_cast<unsigned>(b.h)) {
-                continue;
-              }
-              const std::size_t o = static_cast<std::size_t>(ly) * b.w + lx;
-              const std::uint64_t key = b.key[o];
-              if ((key >> 32) < (best >> 32)) {
-                best = key;
-                best_sub = s;
-                best_o = o;
-              }
-            }
+            const std::size_t t0 =
+                static_cast<std::size_t>(y - tile_y0) * kTileSize + (x - tile_x0);
+            const std::uint64_t best = near_key[t0];
             if (best != kEmptyKey) {
-              entries[count++] = {static_cast<std::uint32_t>(best >> 32), best_sub,
-                                  static_cast<std::uint32_t>(best & 0xFFFFFFFFu),
-                                  layers[best_sub].shade[best_o]};
+              const std::uint32_t s = near_sub[t0];
+              const Layer& b = layers[s];
+              const std::size_t o = static_cast<std::size_t>(y - b.y0) * b.w + (x - b.x0);
+              entries[count++] = {static_cast<std::uint32_t>(best >> 32), s,
+                                  static_cast<std::uint32_t>(best & 0xFFFFFFFFu), b.shade[o]};
             }
           }
           for (std::size_t li = 0; li < list_size && !nearest_only; ++li) {

@@ -57,7 +57,7 @@ struct Renderer::Impl {
   detail::ViewTransform vt;
   std::uint64_t vt_version = 0;
   detail::FootprintTable footprint;
-  std::vector<float> facing;     // stage 4's G.S per normal code, for view facing_view
+  std::vector<float> facing;  // stage 4's G.S per normal code, for view facing_view
   std::uint64_t facing_view = 0;
   Light light;
   std::optional<ClipPolygon> clip;
