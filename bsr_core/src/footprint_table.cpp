@@ -140,6 +140,9 @@ FootprintTable FootprintTable::build(const ViewTransform& vt, int phases) {
   for (int ph = 0; ph < nphases; ++ph) {
     t.padded_count_ = std::max(t.padded_count_, static_cast<int>(t.end(ph) - t.begin(ph)));
   }
+  // Long lists (a voxel many pixels wide) gain nothing from padding, whose copy they would
+  // double in memory: the loop's one mispredicted exit is then small against its length.
+  if (t.padded_count_ > kMaxPadded) t.padded_count_ = 0;
   t.padded_.reserve(static_cast<std::size_t>(nphases) * t.padded_count_);
   for (int ph = 0; ph < nphases; ++ph) {
     const Pixel* first = t.begin(ph);

@@ -41,7 +41,10 @@ class FootprintTable {
   double half_height() const { return half_h_; }
   const Pixel* begin(int phase) const { return pixels_.data() + start_[phase]; }
   const Pixel* end(int phase) const { return pixels_.data() + start_[phase + 1]; }
-  // The phase's pixels padded to padded_count() (none: an empty phase stays empty).
+  // Lists of at most this many pixels are also kept padded to one length.
+  static constexpr int kMaxPadded = 16;
+
+  // The phase's pixels padded to padded_count(); 0: not padded (use begin() and end()).
   int padded_count() const { return padded_count_; }
   const Pixel* padded(int phase) const {
     return padded_.data() + static_cast<std::size_t>(phase) * padded_count_;
