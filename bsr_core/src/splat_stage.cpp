@@ -76,119 +76,128 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
       if (by1 < band_lo || by0 >= band_hi) continue;
       const int bx0 = iu + ext.dx0 - x0, bx1 = iu + ext.dx1 - x0;
       const bool checked = bx0 < 0 || bx1 >= bw || by0 < band_lo || by1 >= band_hi;
-      const std::int64_t origin =
-          static_cast<std::int64_t>(iv - y0) * bw + static_cast<std::int64_t>(iu - x0);
-      const auto inside = [&](const FootprintTable::Pixel* px) {
-        if (!checked) return true;
-        const int x = iu + px->dx - x0, y = iv + px->dy - y0;
-        return x >= 0 && x < bw && y >= band_lo && y < band_hi;
-      };
-      const auto slot_of = [&](const FootprintTable::Pixel* px) -> std::uint64_t& {
-        return keys[origin + static_cast<std::int64_t>(px->dy) * bw + px->dx];
-      };
-      // Exactly hidden: every footprint pixel already holds a depth nearer than the nearest
-      // this voxel can write (w + dw with dw >= -half_depth, and float rounding is monotonic),
-      // so no store below could change the buffer. Tested before the voxel's set-up and pixel
-      // work. Its occluders of the same substance mostly come first in projection's
-      // nearest-slice-first walk: 57 % of the projected voxels of the 256^3 phantom at 512x512
-      // are skipped here.
-      {
-        const std::uint32_t nearest = ordered_bits(pv.w - half_depth);
-        bool hidden = true;
-        for (const FootprintTable::Pixel* px = first; px != last; ++px) {
-          if (inside(px) && static_cast<std::uint32_t>(slot_of(px) >> 32) >= nearest) {
-            hidden = false;
-            break;
+      // Most voxels' footprints lie wholly inside the band: they run without per-pixel
+      // bounds tests (Checked = false).
+      const auto splat_voxel = [&]<bool Checked>() {
+        const std::int64_t origin =
+            static_cast<std::int64_t>(iv - y0) * bw + static_cast<std::int64_t>(iu - x0);
+        const auto inside = [&](const FootprintTable::Pixel* px) {
+          if constexpr (!Checked) return true;
+          const int x = iu + px->dx - x0, y = iv + px->dy - y0;
+          return x >= 0 && x < bw && y >= band_lo && y < band_hi;
+        };
+        const auto slot_of = [&](const FootprintTable::Pixel* px) -> std::uint64_t& {
+          return keys[origin + static_cast<std::int64_t>(px->dy) * bw + px->dx];
+        };
+        // Exactly hidden: every footprint pixel already holds a depth nearer than the nearest
+        // this voxel can write (w + dw with dw >= -half_depth, and float rounding is monotonic),
+        // so no store below could change the buffer. Tested before the voxel's set-up and pixel
+        // work. Its occluders of the same substance mostly come first in projection's
+        // nearest-slice-first walk: 57 % of the projected voxels of the 256^3 phantom at 512x512
+        // are skipped here.
+        {
+          const std::uint32_t nearest = ordered_bits(pv.w - half_depth);
+          bool hidden = true;
+          for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+            if (inside(px) && static_cast<std::uint32_t>(slot_of(px) >> 32) >= nearest) {
+              hidden = false;
+              break;
+            }
           }
+          if (hidden) return;
         }
-        if (hidden) continue;
-      }
-      // The voxel's share of the face planes: p_k fu + q_k fv.
-      const float v0 = pp[0] * fu + pq[0] * fv, v1 = pp[1] * fu + pq[1] * fv,
-                  v2 = pp[2] * fu + pq[2] * fv;
-      // The voxel's surface plane in view space, n . x <= delta (x in mm from the centre),
-      // met by the pixel's ray at depth (delta - a) / n_w, a = (n_u du + n_v dv) r_V.
-      float nu = 0.0f, nv = 0.0f, inv_nw = 0.0f, delta = 0.0f;
-      int plane_kind = 0;  // 0 faces the viewer, 1 faces away, 2 edge-on
-      std::uint8_t faces = 0;
-      bool may_trim = false;
-      if constexpr (Surface) {
-        const glm::vec3 n = to_view * (*ctx.decode)(set.normal[pv.index]);
-        delta = set.offset_mm[pv.index];
-        nu = n.x * r;
-        nv = n.y * r;
-        plane_kind = n.z < -1e-6f ? 0 : (n.z > 1e-6f ? 1 : 2);
-        // Only surfaces seen at a grazing angle are trimmed: that is where the box staircase
-        // misplaces the silhouette, while on a surface facing the viewer a trimmed pixel gains
-        // nothing and a wrong plane estimate (a thin layer, a noisy voxel) would open a hole.
-        may_trim = std::abs(n.z) < kGrazing;
-        inv_nw = plane_kind == 2 ? 0.0f : 1.0f / n.z;
-        faces = set.faces[pv.index];
-      }
-      // Per voxel, one of three per-pixel depths: the plane's (a surface facing the viewer,
-      // well conditioned across the footprint), the box's entry (no surface plane, or one
-      // facing away that may not trim), or both with the rim test (a grazing surface).
-      enum class Mode { Plane, Box, Trim };
-      const Mode mode = !Surface          ? Mode::Box
-                        : may_trim        ? Mode::Trim
-                        : plane_kind == 0 ? Mode::Plane
-                                          : Mode::Box;
-      const float plane_base = (delta + nu * fu + nv * fv) * inv_nw;
-      const std::uint32_t index = pv.index;
-      const float w = pv.w;
-      const auto store = [&](const FootprintTable::Pixel* px, float dw) {
-        const std::uint64_t key =
-            (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index | px->pad;
-        std::uint64_t& slot = slot_of(px);
-        slot = std::min(slot, key);  // branch-free: the comparison is unpredictable
-      };
-      // Depth where the ray enters the voxel box: the union of a substance's boxes then has
-      // its exact front surface in the buffer, not a voxel-centre staircase.
-      const auto box_entry = [&](const FootprintTable::Pixel* px) {
-        const float dw = std::max({px->entry[0] - v0, px->entry[1] - v1, px->entry[2] - v2});
-        return std::clamp(dw, -half_depth, half_depth);
-      };
-      switch (mode) {
-        case Mode::Plane:
-          for (const FootprintTable::Pixel* px = first; px != last; ++px) {
-            if (!inside(px)) continue;
-            store(px, std::clamp(plane_base - (nu * px->ox + nv * px->oy) * inv_nw, -half_depth,
-                                 half_depth));
-          }
-          break;
-        case Mode::Box:
-          for (const FootprintTable::Pixel* px = first; px != last; ++px) {
-            if (!inside(px)) continue;
-            store(px, box_entry(px));
-          }
-          break;
-        case Mode::Trim:
-          for (const FootprintTable::Pixel* px = first; px != last; ++px) {
-            if (!inside(px)) continue;
-            const float dw = box_entry(px);
-            const float ex0 = px->exit[0] - v0, ex1 = px->exit[1] - v1, ex2 = px->exit[2] - v2;
-            const float exit = std::clamp(std::min({ex0, ex1, ex2}), dw, half_depth);
-            const float a = nu * (px->ox - fu) + nv * (px->oy - fv);
-            bool outside;  // the ray misses the surface's inside within this box
-            float enter = dw;
-            if (plane_kind == 0) {
-              enter = (delta - a) * inv_nw;
-              outside = (delta + margin_mm - a) * inv_nw > exit;
-            } else if (plane_kind == 1) {
-              outside = (delta + margin_mm - a) * inv_nw < dw;
-            } else {
-              outside = a > delta + margin_mm;
+        // The voxel's share of the face planes: p_k fu + q_k fv.
+        const float v0 = pp[0] * fu + pq[0] * fv, v1 = pp[1] * fu + pq[1] * fv,
+                    v2 = pp[2] * fu + pq[2] * fv;
+        // The voxel's surface plane in view space, n . x <= delta (x in mm from the centre),
+        // met by the pixel's ray at depth (delta - a) / n_w, a = (n_u du + n_v dv) r_V.
+        float nu = 0.0f, nv = 0.0f, inv_nw = 0.0f, delta = 0.0f;
+        int plane_kind = 0;  // 0 faces the viewer, 1 faces away, 2 edge-on
+        std::uint8_t faces = 0;
+        bool may_trim = false;
+        if constexpr (Surface) {
+          const glm::vec3 n = to_view * (*ctx.decode)(set.normal[pv.index]);
+          delta = set.offset_mm[pv.index];
+          nu = n.x * r;
+          nv = n.y * r;
+          plane_kind = n.z < -1e-6f ? 0 : (n.z > 1e-6f ? 1 : 2);
+          // Only surfaces seen at a grazing angle are trimmed: that is where the box staircase
+          // misplaces the silhouette, while on a surface facing the viewer a trimmed pixel gains
+          // nothing and a wrong plane estimate (a thin layer, a noisy voxel) would open a hole.
+          may_trim = std::abs(n.z) < kGrazing;
+          inv_nw = plane_kind == 2 ? 0.0f : 1.0f / n.z;
+          faces = set.faces[pv.index];
+        }
+        // Per voxel, one of three per-pixel depths: the plane's (a surface facing the viewer,
+        // well conditioned across the footprint), the box's entry (no surface plane, or one
+        // facing away that may not trim), or both with the rim test (a grazing surface).
+        enum class Mode { Plane, Box, Trim };
+        const Mode mode = !Surface          ? Mode::Box
+                          : may_trim        ? Mode::Trim
+                          : plane_kind == 0 ? Mode::Plane
+                                            : Mode::Box;
+        const float plane_base = (delta + nu * fu + nv * fv) * inv_nw;
+        const std::uint32_t index = pv.index;
+        const float w = pv.w;
+        const auto store = [&](const FootprintTable::Pixel* px, float dw) {
+          const std::uint64_t key =
+              (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index | px->pad;
+          std::uint64_t& slot = slot_of(px);
+          slot = std::min(slot, key);  // branch-free: the comparison is unpredictable
+        };
+        // Depth where the ray enters the voxel box: the union of a substance's boxes then has
+        // its exact front surface in the buffer, not a voxel-centre staircase.
+        const auto box_entry = [&](const FootprintTable::Pixel* px) {
+          const float dw = std::max({px->entry[0] - v0, px->entry[1] - v1, px->entry[2] - v2});
+          return std::clamp(dw, -half_depth, half_depth);
+        };
+        switch (mode) {
+          case Mode::Plane:
+            for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+              if (!inside(px)) continue;
+              store(px, std::clamp(plane_base - (nu * px->ox + nv * px->oy) * inv_nw, -half_depth,
+                                   half_depth));
             }
-            if (outside) {
-              // Dropped only where the ray then leaves the substance (an open face): behind
-              // a closed face the same substance continues, maybe in a voxel never projected.
-              const std::uint8_t leaving =
-                  ex0 <= ex1 ? (ex0 <= ex2 ? back[0] : back[2]) : (ex1 <= ex2 ? back[1] : back[2]);
-              if ((faces & leaving) != 0) continue;
+            break;
+          case Mode::Box:
+            for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+              if (!inside(px)) continue;
+              store(px, box_entry(px));
             }
-            store(px, std::clamp(enter, dw, exit));
-          }
-          break;
+            break;
+          case Mode::Trim:
+            for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+              if (!inside(px)) continue;
+              const float dw = box_entry(px);
+              const float ex0 = px->exit[0] - v0, ex1 = px->exit[1] - v1, ex2 = px->exit[2] - v2;
+              const float exit = std::clamp(std::min({ex0, ex1, ex2}), dw, half_depth);
+              const float a = nu * (px->ox - fu) + nv * (px->oy - fv);
+              bool outside;  // the ray misses the surface's inside within this box
+              float enter = dw;
+              if (plane_kind == 0) {
+                enter = (delta - a) * inv_nw;
+                outside = (delta + margin_mm - a) * inv_nw > exit;
+              } else if (plane_kind == 1) {
+                outside = (delta + margin_mm - a) * inv_nw < dw;
+              } else {
+                outside = a > delta + margin_mm;
+              }
+              if (outside) {
+                // Dropped only where the ray then leaves the substance (an open face): behind
+                // a closed face the same substance continues, maybe in a voxel never projected.
+                const std::uint8_t leaving = ex0 <= ex1 ? (ex0 <= ex2 ? back[0] : back[2])
+                                                        : (ex1 <= ex2 ? back[1] : back[2]);
+                if ((faces & leaving) != 0) continue;
+              }
+              store(px, std::clamp(enter, dw, exit));
+            }
+            break;
+        }
+      };
+      if (checked) {
+        splat_voxel.template operator()<true>();
+      } else {
+        splat_voxel.template operator()<false>();
       }
     }
   }
