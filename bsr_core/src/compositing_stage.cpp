@@ -158,22 +158,60 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
           __builtin_prefetch(surfaces[near_sub[k]].pos.data() + (near_key[k] & 0xFFFFFFFFu));
         }
       }
+      // NOLINTBEGIN(bugprone-incorrect-roundings): round to nearest by truncating v + 0.5
+      // (the values are non-negative), no libm call.
+      const auto to_byte = [](float v) {
+        return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+      };
+      // NOLINTEND(bugprone-incorrect-roundings)
+      if (nearest_only) {
+        // The loop below for one saturating entry and no clip, without its general machinery:
+        // the same expressions, so the same bits.
+        for (int y = tile_y0; y < tile_y1; ++y) {
+          for (int x = tile_x0; x < tile_x1; ++x) {
+            const std::size_t t0 =
+                static_cast<std::size_t>(y - tile_y0) * kTileSize + (x - tile_x0);
+            const std::size_t p = static_cast<std::size_t>(y) * width + x;
+            const std::uint64_t best = near_key[t0];
+            glm::vec3 colour(0.0f);
+            float opacity = 0.0f;
+            float depth = std::numeric_limits<float>::infinity();
+            std::int32_t sub = Frame::kNoSubstance;
+            std::int64_t voxel = Frame::kNoVoxel;
+            glm::vec3 normal(0.0f);
+            if (best != kEmptyKey) {
+              const std::uint32_t s = near_sub[t0];
+              const auto index = static_cast<std::uint32_t>(best & 0xFFFFFFFFu);
+              const Layer& b = layers[s];
+              const std::size_t o = static_cast<std::size_t>(y - b.y0) * b.w + (x - b.x0);
+              colour += (1.0f * b.shade[o]) * b.alpha_colour;
+              opacity += 1.0f * b.alpha;
+              depth = from_ordered_bits(static_cast<std::uint32_t>(best >> 32));
+              sub = static_cast<std::int32_t>(s);
+              const SurfaceSet& set = surfaces[s];
+              const VoxelPos& at = set.pos[index];
+              voxel = at.x +
+                      nx * (static_cast<std::int64_t>(at.y) + ny * static_cast<std::int64_t>(at.z));
+              if (in.output_normals) {
+                normal = decode(set.normal[index]);
+                if (glm::dot(normal, forward) > 0.0f) normal = -normal;
+              }
+            }
+            const glm::vec3 out = colour + (1.0f - opacity) * bg;
+            for (int c = 0; c < 3; ++c) frame.rgba[p * 4 + c] = to_byte(out[c]);
+            frame.rgba[p * 4 + 3] = to_byte(opacity);
+            frame.depth_mm[p] = depth;
+            frame.substance[p] = sub;
+            frame.voxel[p] = voxel;
+            if (in.output_normals) frame.normal[p] = normal;
+          }
+        }
+        continue;
+      }
       for (int y = tile_y0; y < tile_y1; ++y) {
         for (int x = tile_x0; x < tile_x1; ++x) {
           std::size_t count = 0;
-          if (nearest_only) {
-            const std::size_t t0 =
-                static_cast<std::size_t>(y - tile_y0) * kTileSize + (x - tile_x0);
-            const std::uint64_t best = near_key[t0];
-            if (best != kEmptyKey) {
-              const std::uint32_t s = near_sub[t0];
-              const Layer& b = layers[s];
-              const std::size_t o = static_cast<std::size_t>(y - b.y0) * b.w + (x - b.x0);
-              entries[count++] = {static_cast<std::uint32_t>(best >> 32), s,
-                                  static_cast<std::uint32_t>(best & 0xFFFFFFFFu), b.shade[o]};
-            }
-          }
-          for (std::size_t li = 0; li < list_size && !nearest_only; ++li) {
+          for (std::size_t li = 0; li < list_size; ++li) {
             const std::uint32_t s = list[li];
             const Layer& b = layers[s];
             const int lx = x - b.x0, ly = y - b.y0;
@@ -188,7 +226,7 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
                                 static_cast<std::uint32_t>(key & 0xFFFFFFFFu), b.shade[o]};
           }
           // Few substances meet at a pixel: insertion sort, FTB by depth then substance.
-          for (std::size_t i = 1; i < count && !nearest_only; ++i) {
+          for (std::size_t i = 1; i < count; ++i) {
             const Entry e = entries[i];
             std::size_t j = i;
             while (j > 0 && before(e, entries[j - 1])) {
@@ -290,15 +328,8 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
 
           const glm::vec3 out = colour + (1.0f - opacity) * bg;
           const std::size_t p = static_cast<std::size_t>(y) * width + x;
-          // Round to nearest by truncating v + 0.5 (the values are non-negative): no libm call.
-          // NOLINTBEGIN(bugprone-incorrect-roundings)
-          for (int c = 0; c < 3; ++c) {
-            frame.rgba[p * 4 + c] =
-                static_cast<std::uint8_t>(std::clamp(out[c], 0.0f, 1.0f) * 255.0f + 0.5f);
-          }
-          frame.rgba[p * 4 + 3] =
-              static_cast<std::uint8_t>(std::clamp(opacity, 0.0f, 1.0f) * 255.0f + 0.5f);
-          // NOLINTEND(bugprone-incorrect-roundings)
+          for (int c = 0; c < 3; ++c) frame.rgba[p * 4 + c] = to_byte(out[c]);
+          frame.rgba[p * 4 + 3] = to_byte(opacity);
           frame.depth_mm[p] = front_depth;
           frame.substance[p] = front_sub;
           frame.voxel[p] = front_voxel;
