@@ -51,15 +51,23 @@ ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
     std::uint32_t count = 0;
     const std::ptrdiff_t step = reverse ? -1 : 1;
     const auto first = static_cast<std::ptrdiff_t>(reverse ? n - 1 - begin : begin);
+    // Pass 1, branch-free: the voxels with an open face toward the viewer (the paper's
+    // neighbour determination: a voxel whose open faces all face away is hidden by its own
+    // substance). Along the list the answer flips every few voxels, so as a branch in the
+    // projection loop it was mispredicted often.
+    thread_local std::vector<std::uint32_t> facing;
+    facing.resize(end - begin);
+    std::uint32_t nfacing = 0;
     for (std::ptrdiff_t pos = first, left = static_cast<std::ptrdiff_t>(end - begin); left > 0;
          pos += step, --left) {
       const auto i = static_cast<std::size_t>(pos);
-      // The paper's neighbour determination: a voxel whose open faces all face away is
-      // hidden by its own substance.
-      if ((set.faces[i] & visible) == 0) {
-        ++p.back;
-        continue;
-      }
+      facing[nfacing] = static_cast<std::uint32_t>(i);
+      nfacing += static_cast<std::uint32_t>((set.faces[i] & visible) != 0);
+    }
+    p.back = (end - begin) - nfacing;
+    // Pass 2: eq. 4 for those, and the screen test.
+    for (std::uint32_t k = 0; k < nfacing; ++k) {
+      const std::uint32_t i = facing[k];
       const VoxelPos& at = set.pos[i];
       const double x = at.x, y = at.y, z = at.z;
       const double u = a[0][0] * x + a[1][0] * y + a[2][0] * z + b.x;
@@ -71,7 +79,7 @@ ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
       const double w = a[0][2] * x + a[1][2] * y + a[2][2] * z + b.z;
       const auto fu = static_cast<float>(u);
       const auto fv = static_cast<float>(v);
-      dst[count++] = {fu, fv, static_cast<float>(w), static_cast<std::uint32_t>(i)};
+      dst[count++] = {fu, fv, static_cast<float>(w), i};
       p.u0 = std::min(p.u0, fu);
       p.u1 = std::max(p.u1, fu);
       p.v0 = std::min(p.v0, fv);
