@@ -139,6 +139,7 @@ FootprintTable FootprintTable::build(const ViewTransform& vt, int phases) {
   const int nphases = phases * phases;
   for (int ph = 0; ph < nphases; ++ph) {
     t.padded_count_ = std::max(t.padded_count_, static_cast<int>(t.end(ph) - t.begin(ph)));
+    t.has_empty_phase_ = t.has_empty_phase_ || t.end(ph) == t.begin(ph);
   }
   // Long lists (a voxel many pixels wide) gain nothing from padding, whose copy they would
   // double in memory: the loop's one mispredicted exit is then small against its length.

@@ -43,6 +43,7 @@ template <bool Surface>
 void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
   const int phases = ctx.footprint->phases();
   const int padded = ctx.footprint->padded_count();
+  const bool may_be_empty = ctx.footprint->has_empty_phase();
   const int x0 = ctx.x0, y0 = ctx.y0, bw = ctx.bw;
   const float pp[3] = {ctx.pp[0], ctx.pp[1], ctx.pp[2]};
   const float pq[3] = {ctx.pq[0], ctx.pq[1], ctx.pq[2]};
@@ -67,7 +68,7 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
       const auto fphases = static_cast<float>(phases);
       const int phase = std::min(phases - 1, static_cast<int>(fv * fphases)) * phases +
                         std::min(phases - 1, static_cast<int>(fu * fphases));
-      if (footprint.begin(phase) == footprint.end(phase)) continue;
+      if (may_be_empty && footprint.begin(phase) == footprint.end(phase)) continue;
       const FootprintTable::Pixel* first =
           padded > 0 ? footprint.padded(phase) : footprint.begin(phase);
       const FootprintTable::Pixel* last = padded > 0 ? first + padded : footprint.end(phase);

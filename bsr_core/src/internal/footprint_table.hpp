@@ -41,6 +41,8 @@ class FootprintTable {
   double half_height() const { return half_h_; }
   const Pixel* begin(int phase) const { return pixels_.data() + start_[phase]; }
   const Pixel* end(int phase) const { return pixels_.data() + start_[phase + 1]; }
+  // Whether some phase covers no pixel (a footprint smaller than a pixel).
+  bool has_empty_phase() const { return has_empty_phase_; }
   // Lists of at most this many pixels are also kept padded to one length.
   static constexpr int kMaxPadded = 16;
 
@@ -57,6 +59,7 @@ class FootprintTable {
   double half_h_ = 0.0;
   std::vector<Pixel> pixels_;
   int padded_count_ = 0;
+  bool has_empty_phase_ = false;
   std::vector<Pixel> padded_;
   std::vector<std::uint32_t> start_;
   std::vector<Extent> extents_;
