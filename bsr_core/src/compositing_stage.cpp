@@ -158,12 +158,18 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
           __builtin_prefetch(surfaces[near_sub[k]].pos.data() + (near_key[k] & 0xFFFFFFFFu));
         }
       }
-      // NOLINTBEGIN(bugprone-incorrect-roundings): round to nearest by truncating v + 0.5
-      // (the values are non-negative), no libm call.
-      const auto to_byte = [](float v) {
-        return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+      // The colour and alpha at pixel p, composited over the background.
+      const auto write_colour = [&](std::size_t p, const glm::vec3& colour, float opacity) {
+        // NOLINTBEGIN(bugprone-incorrect-roundings): round to nearest by truncating v + 0.5
+        // (the values are non-negative), no libm call.
+        const auto to_byte = [](float v) {
+          return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+        };
+        // NOLINTEND(bugprone-incorrect-roundings)
+        const glm::vec3 out = colour + (1.0f - opacity) * bg;
+        for (int c = 0; c < 3; ++c) frame.rgba[p * 4 + c] = to_byte(out[c]);
+        frame.rgba[p * 4 + 3] = to_byte(opacity);
       };
-      // NOLINTEND(bugprone-incorrect-roundings)
       if (nearest_only) {
         // The loop below for one saturating entry and no clip, without its general machinery:
         // the same expressions, so the same bits.
@@ -197,9 +203,7 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
                 if (glm::dot(normal, forward) > 0.0f) normal = -normal;
               }
             }
-            const glm::vec3 out = colour + (1.0f - opacity) * bg;
-            for (int c = 0; c < 3; ++c) frame.rgba[p * 4 + c] = to_byte(out[c]);
-            frame.rgba[p * 4 + 3] = to_byte(opacity);
+            write_colour(p, colour, opacity);
             frame.depth_mm[p] = depth;
             frame.substance[p] = sub;
             frame.voxel[p] = voxel;
@@ -326,10 +330,8 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
           }
           if (!clip_done && 1.0f - opacity >= kSaturated) paint_cut();
 
-          const glm::vec3 out = colour + (1.0f - opacity) * bg;
           const std::size_t p = static_cast<std::size_t>(y) * width + x;
-          for (int c = 0; c < 3; ++c) frame.rgba[p * 4 + c] = to_byte(out[c]);
-          frame.rgba[p * 4 + 3] = to_byte(opacity);
+          write_colour(p, colour, opacity);
           frame.depth_mm[p] = front_depth;
           frame.substance[p] = front_sub;
           frame.voxel[p] = front_voxel;

@@ -1,0 +1,33 @@
+#!/bin/bash
+# In-process A/B timing of bsr_core's new view: REV's library (A) against the working tree's
+# (B), both built into one program and run in alternating rounds, so that a shared machine's
+# drift cancels out of the ratio (separate bench runs minutes apart differ by a third here).
+#   bsr_core/bench/ab.sh REV [rounds=16] [threads=2]
+# Needs only g++ with OpenMP and GLM (scripts/deps.sh installs them). Writes under a temporary
+# directory, removed on exit.
+set -euo pipefail
+rev=${1:?usage: bsr_core/bench/ab.sh REV [rounds] [threads]}
+rounds=${2:-16}
+threads=${3:-2}
+root=$(git -C "$(dirname "$0")" rev-parse --show-toplevel)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+mkdir -p "$tmp/a"
+git -C "$root" archive "$rev" bsr_core | tar -x -C "$tmp/a"
+objs=()
+build() {  # build VARIANT TREE
+  local v=$1 tree=$2
+  mkdir -p "$tmp/obj_$v"
+  for f in "$tree"/bsr_core/src/*.cpp "$root/bsr_core/bench/ab/ab_variant.cpp"; do
+    local o="$tmp/obj_$v/$(basename "$f" .cpp).o"
+    g++ -std=c++20 -O3 -DNDEBUG -fopenmp -Dbsr="bsr_$v" -I"$tree/bsr_core/include" \
+        -I"$tree/bsr_core/src" -c "$f" -o "$o" &
+    objs+=("$o")
+  done
+  wait
+}
+build a "$tmp/a"
+build b "$root"
+g++ -std=c++20 -O2 "$root/bsr_core/bench/ab/ab_main.cpp" "${objs[@]}" -fopenmp -o "$tmp/ab"
+echo "A: $rev   B: working tree"
+"$tmp/ab" "$rounds" "$threads"

@@ -1,0 +1,63 @@
+// bsr_core/bench/ab.sh's driver: two variants of bsr_core in one process, their new views
+// timed in alternating rounds, so that both see the same machine (on a shared machine the
+// speed drifts by a third between minutes). Prints the medians and the median of the
+// per-round ratios B/A.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+namespace bsr_a {
+void* ab_make(int threads);
+void ab_run(void* scene, int frames, double* out);
+void ab_free(void* scene);
+}  // namespace bsr_a
+namespace bsr_b {
+void* ab_make(int threads);
+void ab_run(void* scene, int frames, double* out);
+void ab_free(void* scene);
+}  // namespace bsr_b
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int rounds = argc > 1 ? std::atoi(argv[1]) : 16;
+  const int threads = argc > 2 ? std::atoi(argv[2]) : 2;
+  constexpr int kFrames = 10;
+  constexpr int kValues = 5;
+  const char* names[kValues] = {"total", "projection", "splatting", "shading", "compositing"};
+  void* a = bsr_a::ab_make(threads);
+  void* b = bsr_b::ab_make(threads);
+  std::vector<double> va[kValues], vb[kValues], ratio[kValues];
+  for (int r = 0; r < rounds; ++r) {
+    double oa[kValues], ob[kValues];
+    if (r % 2 == 0) {
+      bsr_a::ab_run(a, kFrames, oa);
+      bsr_b::ab_run(b, kFrames, ob);
+    } else {
+      bsr_b::ab_run(b, kFrames, ob);
+      bsr_a::ab_run(a, kFrames, oa);
+    }
+    for (int i = 0; i < kValues; ++i) {
+      va[i].push_back(oa[i]);
+      vb[i].push_back(ob[i]);
+      ratio[i].push_back(ob[i] / oa[i]);
+    }
+  }
+  std::printf("new view, 256^3 phantom, 512x512, %d thread(s), %d rounds of %d frames, ms:\n",
+              threads, rounds, kFrames);
+  for (int i = 0; i < kValues; ++i) {
+    std::printf("  %-12s A %7.2f  B %7.2f  B/A %.3f\n", names[i], median(va[i]), median(vb[i]),
+                median(ratio[i]));
+  }
+  bsr_a::ab_free(a);
+  bsr_b::ab_free(b);
+  return 0;
+}
