@@ -7,15 +7,11 @@
 
 namespace bsr {
 
-// Eq. 8: i = I_a + I_i / (K + q.k) * (k_d (G.S) + k_s (2 (G.S)^2 - 1)^n).
-// cos_theta is G.S with G already flipped toward the viewer (so it is >= 0). The specular
-// base 2cos^2 - 1 = cos(2 theta) (eq. 7) is negative past 45 degrees, where a real power is
-// undefined; it is clamped to 0 there (the reflected ray points away from the viewer).
-// depth_from_front_mm >= 0 is q.k measured from the front of the volume; I_i is scaled by K
-// so that a surface at the front receives I_i.
 // x^n for the specular term. Table 1's exponents are whole numbers in practice, and for
-// those repeated squaring (at most 11 multiplications for n <= 1024, a relative error of a few
-// float ulps) is cheaper than powf, which shading calls once per pixel.
+// those repeated squaring (at most 20 multiplications for n <= 1024) is cheaper than powf,
+// which shading calls once per pixel. A rounding error made early is raised to the rest of the
+// power, so the result is within about n float ulps (relative 2^-24 n: 1e-6 for the default
+// n = 16, 6e-5 for n = 1024), far under the 8-bit output's step of 1/255.
 inline float specular_power(float x, float n) {
   if (n >= 0.0f && n <= 1024.0f && n == static_cast<float>(static_cast<int>(n))) {
     float result = 1.0f;
@@ -28,6 +24,12 @@ inline float specular_power(float x, float n) {
   return std::pow(x, n);
 }
 
+// Eq. 8: i = I_a + I_i / (K + q.k) * (k_d (G.S) + k_s (2 (G.S)^2 - 1)^n).
+// cos_theta is G.S with G already flipped toward the viewer (so it is >= 0). The specular
+// base 2cos^2 - 1 = cos(2 theta) (eq. 7) is negative past 45 degrees, where a real power is
+// undefined; it is clamped to 0 there (the reflected ray points away from the viewer).
+// depth_from_front_mm >= 0 is q.k measured from the front of the volume; I_i is scaled by K
+// so that a surface at the front receives I_i.
 inline float shade_eq8(const Substance& s, const Light& light, float cos_theta,
                        double depth_from_front_mm) {
   const float c = std::clamp(cos_theta, 0.0f, 1.0f);
