@@ -32,10 +32,11 @@ void print_stats(const Renderer& r, double wall_ms) {
   for (std::size_t i = 0; i < r.substances().size(); ++i) voxels += r.surface_voxel_count(i);
   std::printf(
       "surface voxels: %zu in %zu substances; projected %llu, back-facing %llu, "
-      "off-screen %llu\n",
+      "off-screen %llu; skipped in splatting as hidden %llu\n",
       voxels, r.substances().size(), static_cast<unsigned long long>(s.voxels_projected),
       static_cast<unsigned long long>(s.voxels_back_facing),
-      static_cast<unsigned long long>(s.voxels_off_screen));
+      static_cast<unsigned long long>(s.voxels_off_screen),
+      static_cast<unsigned long long>(s.voxels_occluded));
   std::printf("%-12s %6s %10s\n", "stage", "runs", "ms");
   for (std::size_t i = 0; i < kStageCount; ++i) {
     std::printf("%-12s %6llu %10.2f\n", to_string(static_cast<Stage>(i)),

@@ -90,6 +90,11 @@ void BM_NewView(benchmark::State& state) {
   state.counters["splat_ms"] = st[bsr::Stage::Splatting].total_ms / n;
   state.counters["shade_ms"] = st[bsr::Stage::Shading].total_ms / n;
   state.counters["composite_ms"] = st[bsr::Stage::Compositing].total_ms / n;
+  // Of the last view's projected voxels, the share the splat skipped as hidden.
+  state.counters["occluded_share"] =
+      st.voxels_projected > 0
+          ? static_cast<double>(st.voxels_occluded) / static_cast<double>(st.voxels_projected)
+          : 0.0;
   label(state, which, side);
 }
 

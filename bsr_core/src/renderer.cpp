@@ -36,6 +36,7 @@ struct Renderer::Impl {
     std::vector<detail::ProjectedVoxel> projected;
     std::vector<std::uint32_t> chunk_counts;
     detail::ProjectionResult extent;
+    std::uint64_t occluded = 0;  // voxels the last splat skipped as hidden
     bool normals_valid = false;
     bool shading_dirty = true;
     std::uint64_t projected_view = 0;  // view_version the buffers belong to; 0: never
@@ -272,8 +273,8 @@ void Renderer::Impl::run_view_stages() {
                                          kChunk, t);
       job.ms[0] = ms_since(t0);
       t0 = Clock::now();
-      detail::splat_voxels(surfaces[s], splat, st.projected, st.chunk_counts, kChunk, st.extent, vt,
-                           footprint, buffers[s], t);
+      st.occluded = detail::splat_voxels(surfaces[s], splat, st.projected, st.chunk_counts, kChunk,
+                                         st.extent, vt, footprint, buffers[s], t);
       job.ms[1] = ms_since(t0);
       st.projected_view = view_version;
     }
@@ -309,13 +310,15 @@ void Renderer::Impl::run_view_stages() {
   for (const Job& j : jobs) {
     if (!j.project) continue;
     if (!any_projection)
-      stats.voxels_projected = stats.voxels_back_facing = stats.voxels_off_screen = 0;
+      stats.voxels_projected = stats.voxels_back_facing = stats.voxels_off_screen =
+          stats.voxels_occluded = 0;
     any_projection = true;
     ++stats[Stage::Projection].runs;
     ++stats[Stage::Splatting].runs;
     stats.voxels_projected += state[j.substance].extent.projected;
     stats.voxels_back_facing += state[j.substance].extent.back_facing;
     stats.voxels_off_screen += state[j.substance].extent.off_screen;
+    stats.voxels_occluded += state[j.substance].occluded;
   }
   stats[Stage::Shading].runs += jobs.size();
   composite_dirty = true;

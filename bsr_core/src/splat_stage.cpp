@@ -18,7 +18,7 @@ struct SplatContext {
   const SurfaceSet* set;
   const NormalDecoder* decode;
   std::uint64_t* keys;
-  int x0, y0, bw;
+  int x0, y0, bw, bh;
   // The slopes p_k, q_k of the box's face planes (FootprintTable holds their pixel terms)
   // and the face each plane's axis is left through.
   float pp[3], pq[3];
@@ -39,8 +39,11 @@ inline int floor_to_int(float f) {
 // Splats every projected voxel's footprint pixels within rows [band_lo, band_hi) of the
 // buffer. Per voxel: its integer position, phase and the planes' voxel terms; per pixel, the
 // table's precomputed terms (FootprintTable) and one z-buffer update.
+// Returns how many voxels it skipped as hidden, of those whose centre row (clamped into the
+// buffer) lies in the band, so that the bands' counts add up to each voxel once.
 template <bool Surface>
-void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
+std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
+  std::uint64_t occluded = 0;
   const int phases = ctx.footprint->phases();
   const int padded = ctx.footprint->padded_count();
   const bool may_be_empty = ctx.footprint->has_empty_phase();
@@ -105,7 +108,11 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
               break;
             }
           }
-          if (hidden) return;
+          if (hidden) {
+            const int centre_row = std::clamp(iv - y0, 0, ctx.bh - 1);
+            occluded += static_cast<std::uint64_t>(centre_row >= band_lo && centre_row < band_hi);
+            return;
+          }
         }
         // The voxel's share of the face planes: p_k fu + q_k fv.
         const float v0 = pp[0] * fu + pq[0] * fv, v1 = pp[1] * fu + pq[1] * fv,
@@ -202,22 +209,23 @@ void splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
       }
     }
   }
+  return occluded;
 }
 
 }  // namespace
 
-void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
-                  const std::vector<ProjectedVoxel>& projected,
-                  const std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
-                  const ProjectionResult& extent, const ViewTransform& vt,
-                  const FootprintTable& footprint, SubstanceBuffer& buffer, int threads) {
+std::uint64_t splat_voxels(const SurfaceSet& set, const SplatOptions& options,
+                           const std::vector<ProjectedVoxel>& projected,
+                           const std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
+                           const ProjectionResult& extent, const ViewTransform& vt,
+                           const FootprintTable& footprint, SubstanceBuffer& buffer, int threads) {
   assert(chunk > 0);
   buffer.tiles.clear();
   if (extent.u_max < extent.u_min) {
     buffer.x0 = buffer.y0 = buffer.w = buffer.h = 0;
     buffer.key.clear();
     buffer.shade.clear();
-    return;
+    return 0;
   }
   const int x0 =
       std::max(0, static_cast<int>(std::floor(extent.u_min - footprint.half_width())) - 1);
@@ -234,7 +242,7 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
   const std::size_t area = static_cast<std::size_t>(buffer.w) * buffer.h;
   buffer.key.assign(area, kEmptyKey);
   buffer.shade.resize(area);
-  if (area == 0) return;
+  if (area == 0) return 0;
 
   SplatContext ctx;
   ctx.projected = projected.data();
@@ -249,6 +257,7 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
   ctx.x0 = x0;
   ctx.y0 = y0;
   ctx.bw = buffer.w;
+  ctx.bh = buffer.h;
   for (int k = 0; k < 3; ++k) {
     if (k < vt.front_plane_count) {
       ctx.pp[k] = static_cast<float>(vt.front_planes[static_cast<std::size_t>(k)].y);
@@ -270,14 +279,11 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
   // key (depth, then voxel index) wins whatever the order, so the result does not depend on
   // the thread count.
   const int bands = std::max(1, std::min(threads, buffer.h));
-#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  std::uint64_t occluded = 0;
+#pragma omp parallel for num_threads(threads) schedule(static, 1) reduction(+ : occluded)
   for (int band = 0; band < bands; ++band) {
     const int lo = buffer.h * band / bands, hi = buffer.h * (band + 1) / bands;
-    if (options.surface) {
-      splat_band<true>(ctx, lo, hi);
-    } else {
-      splat_band<false>(ctx, lo, hi);
-    }
+    occluded += options.surface ? splat_band<true>(ctx, lo, hi) : splat_band<false>(ctx, lo, hi);
   }
 
   const std::uint64_t* keys = buffer.key.data();
@@ -305,6 +311,7 @@ void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
       if (any) buffer.tiles.push_back(static_cast<std::uint32_t>(ty * tiles_x + tx));
     }
   }
+  return occluded;
 }
 
 }  // namespace bsr::detail

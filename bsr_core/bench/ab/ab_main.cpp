@@ -3,18 +3,19 @@
 // speed drifts by a third between minutes). Prints the medians and the median of the
 // per-round ratios B/A.
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
 
 namespace bsr_a {
 void* ab_make(int threads);
-void ab_run(void* scene, int frames, double* out);
+void ab_run(void* scene, int frames, double* out, std::uint64_t* hash);
 void ab_free(void* scene);
 }  // namespace bsr_a
 namespace bsr_b {
 void* ab_make(int threads);
-void ab_run(void* scene, int frames, double* out);
+void ab_run(void* scene, int frames, double* out, std::uint64_t* hash);
 void ab_free(void* scene);
 }  // namespace bsr_b
 
@@ -36,14 +37,17 @@ int main(int argc, char** argv) {
   void* a = bsr_a::ab_make(threads);
   void* b = bsr_b::ab_make(threads);
   std::vector<double> va[kValues], vb[kValues], ratio[kValues];
+  // Both variants render the same views in the same order, so equal hashes mean frames that
+  // are the same bits.
+  std::uint64_t ha = 1469598103934665603ull, hb = ha;
   for (int r = 0; r < rounds; ++r) {
     double oa[kValues], ob[kValues];
     if (r % 2 == 0) {
-      bsr_a::ab_run(a, kFrames, oa);
-      bsr_b::ab_run(b, kFrames, ob);
+      bsr_a::ab_run(a, kFrames, oa, &ha);
+      bsr_b::ab_run(b, kFrames, ob, &hb);
     } else {
-      bsr_b::ab_run(b, kFrames, ob);
-      bsr_a::ab_run(a, kFrames, oa);
+      bsr_b::ab_run(b, kFrames, ob, &hb);
+      bsr_a::ab_run(a, kFrames, oa, &ha);
     }
     for (int i = 0; i < kValues; ++i) {
       va[i].push_back(oa[i]);
@@ -57,6 +61,8 @@ int main(int argc, char** argv) {
     std::printf("  %-12s A %7.2f  B %7.2f  B/A %.3f\n", names[i], median(va[i]), median(vb[i]),
                 median(ratio[i]));
   }
+  std::printf("  frames (colour, depth, substance, voxel) of A and B: %s\n",
+              ha == hb ? "the same bits" : "DIFFERENT");
   bsr_a::ab_free(a);
   bsr_b::ab_free(b);
   return 0;

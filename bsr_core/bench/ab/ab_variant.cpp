@@ -1,7 +1,9 @@
 // One side of bsr_core/bench/ab.sh's in-process comparison: compiled once per variant of the
 // library with -Dbsr=bsr_a or -Dbsr=bsr_b, so that both link into one program. Uses only the
 // public API.
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
@@ -31,15 +33,26 @@ void* ab_make(int threads) {
   return s;
 }
 
+// FNV-1a over a buffer's bytes, folded into h.
+template <typename T>
+std::uint64_t fold(const std::vector<T>& v, std::uint64_t h) {
+  const auto* b = reinterpret_cast<const unsigned char*>(v.data());
+  for (std::size_t i = 0; i < v.size() * sizeof(T); ++i) h = (h ^ b[i]) * 1099511628211ull;
+  return h;
+}
+
 // Renders `frames` new views, each 1 degree on; out: per frame, the stages' total, then
-// projection, splatting, shading and compositing, in ms.
-void ab_run(void* scene, int frames, double* out) {
+// projection, splatting, shading and compositing, in ms. *hash: of every frame's colour,
+// depth, substance and voxel buffers (outside the timed stages), so that the two variants'
+// frames can be compared.
+void ab_run(void* scene, int frames, double* out, std::uint64_t* hash) {
   auto* s = static_cast<AbScene*>(scene);
   s->renderer->reset_stats();
   for (int i = 0; i < frames; ++i) {
     s->angle += 1.0;
     s->renderer->set_view(s->view.orbited(s->angle, 0.0));
-    s->renderer->render();
+    const Frame& f = s->renderer->render();
+    *hash = fold(f.voxel, fold(f.substance, fold(f.depth_mm, fold(f.rgba, *hash))));
   }
   const Stats& st = s->renderer->stats();
   out[1] = st[Stage::Projection].total_ms / frames;

@@ -21,7 +21,11 @@ struct Stats {
   std::uint64_t voxels_projected = 0;    // last projection pass, all substances
   std::uint64_t voxels_back_facing = 0;  // skipped: no open face toward the viewer
   std::uint64_t voxels_off_screen = 0;   // skipped: footprint outside the screen
-  std::uint64_t frames = 0;              // render() calls that produced a new frame
+  // Projected but skipped in splatting: every footprint pixel already held a nearer depth of
+  // the same substance (part of voxels_projected; where a substance's splat runs in several
+  // bands of rows, within the band holding the voxel's centre row).
+  std::uint64_t voxels_occluded = 0;
+  std::uint64_t frames = 0;  // render() calls that produced a new frame
 
   StageStats& operator[](Stage s) { return stages[static_cast<std::size_t>(s)]; }
   const StageStats& operator[](Stage s) const { return stages[static_cast<std::size_t>(s)]; }

@@ -52,12 +52,13 @@ struct SplatOptions {
   NormalEncoding encoding = NormalEncoding::Octahedral;
 };
 
-// Stage 3: splat each projected voxel's footprint into the substance's z-buffer.
-void splat_voxels(const SurfaceSet& set, const SplatOptions& options,
-                  const std::vector<ProjectedVoxel>& projected,
-                  const std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
-                  const ProjectionResult& extent, const ViewTransform& vt,
-                  const FootprintTable& footprint, SubstanceBuffer& buffer, int threads);
+// Stage 3: splat each projected voxel's footprint into the substance's z-buffer. Returns how
+// many voxels it skipped as hidden by nearer voxels already in the buffer.
+std::uint64_t splat_voxels(const SurfaceSet& set, const SplatOptions& options,
+                           const std::vector<ProjectedVoxel>& projected,
+                           const std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
+                           const ProjectionResult& extent, const ViewTransform& vt,
+                           const FootprintTable& footprint, SubstanceBuffer& buffer, int threads);
 
 // Stage 4's view term, G.S = |n . forward| (the normal flipped toward the viewer), for each
 // of the 65536 normal codes: once per view for every substance, so that shading looks it up
