@@ -12,6 +12,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 
 # All options in one place.
 option(BSR_WITH_VTK "Build vtk_bridge and the bsr-viewer application (needs VTK 9)" ON)
+option(BSR_WITH_APP "Build the rendering bridge and the application (OFF: the readers alone)" ON)
 option(BSR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(BSR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(BSR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -36,7 +37,6 @@ find_package(glm REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_subdirectory(bsr_core)
-add_subdirectory(tracking)
 
 if(BSR_WITH_VTK)
   # Debian's VTK 9.1 package requires MPI's C component to be found first.
@@ -46,6 +46,12 @@ if(BSR_WITH_VTK)
                RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2 RenderingFreeType
                InteractionStyle InteractionWidgets RenderingAnnotation FiltersSources GUISupportQt ChartsCore
                ViewsContext2D RenderingContextOpenGL2)
+endif()
+# The input side first: the file gate is used by tracking and the application alike.
+add_subdirectory(vtk_bridge/io)
+add_subdirectory(tracking)
+
+if(BSR_WITH_VTK AND BSR_WITH_APP)
   find_package(CLI11 REQUIRED)
   add_subdirectory(vtk_bridge)
   add_subdirectory(app)

@@ -36,16 +36,22 @@ target_link_libraries(bsr_tracking_tests PRIVATE bsr_tracking GTest::gtest bsr_w
 gtest_discover_tests(bsr_tracking_tests PROPERTIES LABELS tracking DISCOVERY_TIMEOUT 60)
 
 if(BSR_WITH_VTK)
-  # Layer `io`: the readers in vtk_bridge, on ../shared/data and on bad files they write.
+  # Layer `io`: the readers (vtk_bridge/io), on ../shared/data and on bad files they write.
   find_package(nlohmann_json REQUIRED)
   add_executable(bsr_io_tests core/test_main.cpp io/nrrd_reader_test.cpp io/nrrd_roundtrip_test.cpp
                                io/vtk_image_reader_test.cpp io/volume_loader_test.cpp
                                io/colour_table_test.cpp io/nifti_reader_test.cpp
-                               io/scene_loader_test.cpp)
+                               io/scene_loader_test.cpp io/hostile_files_test.cpp
+                               io/file_gate_test.cpp)
   target_compile_definitions(bsr_io_tests PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}")
-  target_link_libraries(bsr_io_tests PRIVATE bsr_vtk_bridge GTest::gtest nlohmann_json::nlohmann_json
-                                             bsr_warnings)
-  gtest_discover_tests(bsr_io_tests PROPERTIES LABELS io DISCOVERY_TIMEOUT 60)
+  find_package(ZLIB REQUIRED)
+  find_package(BZip2 REQUIRED)
+  target_link_libraries(bsr_io_tests PRIVATE bsr_io GTest::gtest nlohmann_json::nlohmann_json
+                                             ZLIB::ZLIB BZip2::BZip2 bsr_warnings)
+  gtest_discover_tests(bsr_io_tests PROPERTIES LABELS io DISCOVERY_TIMEOUT 120)
+endif()
+
+if(BSR_WITH_VTK AND BSR_WITH_APP)
 
   if(EXISTS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd")
     add_test(NAME app.info_frog_segments COMMAND bsr-viewer info "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd")
@@ -54,7 +60,7 @@ if(BSR_WITH_VTK)
   endif()
   add_test(NAME app.info_rejects_a_non_nrrd COMMAND bsr-viewer info ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt.nrrd)
   set_tests_properties(app.info_rejects_a_non_nrrd PROPERTIES LABELS app
-                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt.nrrd: cannot read")
+                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt.nrrd: cannot open the NRRD: No such file")
 
   add_test(NAME app.render_phantom_png
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_phantom.png
@@ -86,7 +92,7 @@ if(BSR_WITH_VTK)
                        PASS_REGULAR_EXPRESSION "bsr-viewer: render: give either --phantom or volume files")
 endif()
 
-if(BSR_WITH_VTK)
+if(BSR_WITH_VTK AND BSR_WITH_APP)
   # Layer `render`: VTK's views beside BSR, under an X display (xvfb-run in ./test.sh).
   add_executable(bsr_render_tests core/test_main.cpp render/agreement_test.cpp
                                   render/depth_composite_test.cpp render/many_labels_test.cpp
@@ -135,7 +141,7 @@ if(BSR_WITH_VTK)
                        PASS_REGULAR_EXPRESSION "bsr-viewer: method 'splat' is not one of bsr, raycast-cpu")
 endif()
 
-if(BSR_WITH_VTK)
+if(BSR_WITH_VTK AND BSR_WITH_APP)
   # Layer `app`: Qt Test drives the window (under xvfb-run in ./test.sh).
   find_package(Qt5 REQUIRED COMPONENTS Test)
   add_executable(bsr_gui_tests gui/main_window_test.cpp)
@@ -165,7 +171,7 @@ if(BSR_WITH_VTK)
   add_test(NAME tracking.aruco_rejects_a_bad_config COMMAND bsr-viewer --phantom-dims 90x110x100
            --spacing 2,2,2 --aruco ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
   set_tests_properties(tracking.aruco_rejects_a_bad_config PROPERTIES LABELS "tracking;app"
-                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt: not valid JSON")
+                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt: not a valid ArUco configuration")
   add_test(NAME tracking.aruco_names_a_missing_camera_file COMMAND bsr-viewer --phantom-dims 90x110x100
            --spacing 2,2,2 --aruco ${PROJECT_SOURCE_DIR}/tests/tracking/missing_video.json
            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
@@ -182,7 +188,7 @@ if(BSR_WITH_VTK)
                        PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt: not a valid session")
 endif()
 
-if(BSR_WITH_VTK)
+if(BSR_WITH_VTK AND BSR_WITH_APP)
   # The tracker-to-vtkTransform bridge, no display.
   add_executable(bsr_tracker_bridge_tests core/test_main.cpp tracking/tracker_bridge_test.cpp)
   target_link_libraries(bsr_tracker_bridge_tests PRIVATE bsr_vtk_bridge GTest::gtest bsr_warnings)
@@ -190,7 +196,7 @@ if(BSR_WITH_VTK)
 
   # Layer `app`: the application's own code without a window (presets).
   add_executable(bsr_app_tests core/test_main.cpp app/preset_test.cpp app/aruco_config_test.cpp
-                             app/session_calibration_test.cpp)
+                             app/session_calibration_test.cpp app/hostile_documents_test.cpp)
   target_compile_definitions(bsr_app_tests PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
   target_link_libraries(bsr_app_tests PRIVATE bsr_gui GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_app_tests PROPERTIES LABELS app DISCOVERY_TIMEOUT 60)

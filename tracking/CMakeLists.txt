@@ -14,7 +14,7 @@ add_library(bsr_tracking
 )
 add_library(bsr::tracking ALIAS bsr_tracking)
 target_include_directories(bsr_tracking PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(bsr_tracking PUBLIC bsr_core glm::glm PRIVATE bsr_warnings)
+target_link_libraries(bsr_tracking PUBLIC bsr_core bsr_io_files glm::glm PRIVATE bsr_warnings)
 # hidapi's hidraw implementation (Debian libhidapi-dev): the SpaceMouse without a vendor SDK.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)

@@ -1,17 +1,8 @@
-# vtk_bridge: everything that speaks VTK (frames as vtkImageData, PNG output; readers, views
-# and widgets arrive with the I/O and viewer issues).
-# Teem, the NRRD format's reference library (Debian libteem-dev).
-find_path(TEEM_INCLUDE_DIR teem/nrrd.h REQUIRED)
-find_library(TEEM_LIBRARY teem REQUIRED)
+# vtk_bridge: what speaks VTK rendering: frames as vtkImageData, PNG output, the VTK views,
+# widgets, the tracker bridge. The readers are io/ (bsr_io), which this links.
 
 add_library(bsr_vtk_bridge
   src/frame_image.cpp
-  src/nrrd_reader.cpp
-  src/vtk_image_reader.cpp
-  src/volume_loader.cpp
-  src/colour_table.cpp
-  src/orientation.cpp
-  src/scene_loader.cpp
   src/vtk_view.cpp
   src/side_by_side.cpp
   src/camera_sync.cpp
@@ -34,8 +25,8 @@ find_package(X11 REQUIRED)
 # VTK subclasses live in vtkext/, named as VTK names its classes.
 target_include_directories(bsr_vtk_bridge PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/vtkext>)
-target_include_directories(bsr_vtk_bridge PRIVATE ${TEEM_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core bsr_tracking ${VTK_LIBRARIES} PRIVATE ${TEEM_LIBRARY} ${OPENCV_CORE_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} X11::X11 bsr_warnings)
+target_include_directories(bsr_vtk_bridge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core bsr_io bsr_tracking ${VTK_LIBRARIES} PRIVATE ${OPENCV_CORE_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} X11::X11 bsr_warnings)
 target_include_directories(bsr_vtk_bridge SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 vtk_module_autoinit(TARGETS bsr_vtk_bridge MODULES ${VTK_LIBRARIES})
 

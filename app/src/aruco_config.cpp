@@ -6,6 +6,7 @@
 
 #include "atomic_file.hpp"
 #include "bsr/error.hpp"
+#include "bsr_io/file_gate.hpp"
 #include "json_reader.hpp"
 
 namespace bsr::app {
@@ -30,16 +31,9 @@ int whole(const detail::JsonReader& r, const json& j, const char* key, const std
   return static_cast<int>(x);
 }
 
-}  // namespace
-
-tracking::ArucoSourceConfig read_aruco_config(const std::string& path) {
-  const std::string text = read_file(path, "ArUco configuration");
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(path + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
-  }
+tracking::ArucoSourceConfig read_config(const std::string& path) {
+  const json j =
+      io::parse_json(io::read_text_file(path, "ArUco configuration"), path, "ArUco configuration");
   if (!j.is_object()) throw Error(path + ": not a JSON object");
   const detail::JsonReader r{path};
   tracking::ArucoSourceConfig c;
@@ -60,13 +54,17 @@ tracking::ArucoSourceConfig read_aruco_config(const std::string& path) {
     t.marker_length_mm = r.number(p, "length_mm", where);
     if (p.contains("board")) {
       const json& b = p["board"];
-      if (!b.is_array() || b.size() != 2 || !b[0].is_number_integer() ||
-          !b[1].is_number_integer() || b[0].get<int>() < 1 || b[1].get<int>() < 1) {
+      // Each side at most 1024, the largest predefined dictionary's size (ARUCO_ORIGINAL);
+      // the tracker checks the product against the dictionary chosen.
+      const auto side = [&](const json& x) {
+        return x.is_number_integer() && x.get<std::int64_t>() >= 1 && x.get<std::int64_t>() <= 1024;
+      };
+      if (!b.is_array() || b.size() != 2 || !side(b[0]) || !side(b[1])) {
         throw Error(
-            detail::message(path, where, ".board must be [markers_x, markers_y], each >= 1"));
+            detail::message(path, where, ".board must be [markers_x, markers_y], each 1..1024"));
       }
-      t.markers_x = b[0].get<int>();
-      t.markers_y = b[1].get<int>();
+      t.markers_x = static_cast<int>(b[0].get<std::int64_t>());
+      t.markers_y = static_cast<int>(b[1].get<std::int64_t>());
       t.separation_mm = r.number(p, "separation_mm", where);
     }
     c.aruco.targets.push_back(t);
@@ -84,6 +82,12 @@ tracking::ArucoSourceConfig read_aruco_config(const std::string& path) {
     if (!(c.stale_after_s > 0.0)) throw Error(path + ": stale_after_s must be > 0");
   }
   return c;
+}
+
+}  // namespace
+
+tracking::ArucoSourceConfig read_aruco_config(const std::string& path) {
+  return io::guard_file(path, [&] { return read_config(path); });
 }
 
 }  // namespace bsr::app

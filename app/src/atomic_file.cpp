@@ -4,9 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "bsr/error.hpp"
+#include "bsr_io/file_gate.hpp"
 
 namespace bsr::app {
 
@@ -38,11 +38,7 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 }
 
 std::string read_file(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the " + what);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return io::read_text_file(path, what, io::kMaxDocumentBytes);
 }
 
 }  // namespace bsr::app

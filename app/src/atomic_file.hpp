@@ -8,7 +8,8 @@ namespace bsr::app {
 // existing file stays as it was. Throws bsr::Error naming the file.
 void write_file_atomically(const std::string& path, const std::string& text);
 
-// The whole file; throws bsr::Error naming it if it cannot be read.
+// The whole file through the gate (a regular file of at most 16 MiB); throws bsr::Error
+// naming it if it cannot be read.
 std::string read_file(const std::string& path, const char* what);
 
 }  // namespace bsr::app

@@ -19,9 +19,9 @@
 #include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr/shading.hpp"
+#include "bsr_io/scene_loader.hpp"
 #include "bsr_vtk/frame_image.hpp"
 #include "bsr_vtk/image_metrics.hpp"
-#include "bsr_vtk/scene_loader.hpp"
 #include "bsr_vtk/side_by_side.hpp"
 #include "bsr_vtk/vtk_view.hpp"
 #include "pareto_plot.hpp"
@@ -445,11 +445,11 @@ std::vector<Dataset> datasets(const BenchOptions& o, const Plan& plan) {
     }
   }
   for (std::size_t i = 0; i < o.data.size(); ++i) {
-    vtk::SceneFiles f;
+    io::SceneFiles f;
     f.labels = o.data[i];
     if (i < o.intensity.size()) f.intensity = o.intensity[i];
     const auto t0 = Clock::now();
-    vtk::LoadedScene s = vtk::load_scene(f);
+    io::LoadedScene s = io::load_scene(f);
     Dataset d;
     d.load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     d.name = fs::path(o.data[i]).filename().string();

@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "bsr/error.hpp"
-#include "bsr_vtk/colour_table.hpp"
-#include "bsr_vtk/orientation.hpp"
-#include "bsr_vtk/volume_loader.hpp"
+#include "bsr_io/colour_table.hpp"
+#include "bsr_io/orientation.hpp"
+#include "bsr_io/volume_loader.hpp"
 
 namespace bsr::app {
 
@@ -21,7 +21,7 @@ struct InfoOptions {
   std::string colours;
 };
 
-void print(const vtk::LoadedVolume& v) {
+void print(const io::LoadedVolume& v) {
   const Volume& g = v.volume;
   std::printf("%s\n", v.path.c_str());
   std::printf("  format     %s, encoding %s, space %s\n", v.format.c_str(), v.encoding.c_str(),
@@ -34,9 +34,9 @@ void print(const vtk::LoadedVolume& v) {
     std::printf("  %s %9.6f %9.6f %9.6f\n", r == 0 ? "direction " : "          ", g.direction[0][r],
                 g.direction[1][r], g.direction[2][r]);
   }
-  const std::string letters = vtk::axis_letters(g.direction);
+  const std::string letters = io::axis_letters(g.direction);
   std::printf("  axes       i->%c j->%c k->%c", letters[0], letters[1], letters[2]);
-  if (const double o = vtk::obliquity_deg(g.direction); o > 1e-3) {
+  if (const double o = io::obliquity_deg(g.direction); o > 1e-3) {
     std::printf(" (oblique, up to %.2f degrees off)", o);
   }
   std::printf("\n");
@@ -51,13 +51,13 @@ void print(const vtk::LoadedVolume& v) {
 
 void run_info(const InfoOptions& o) {
   if (o.labels && o.intensity) throw Error("info: --labels and --intensity exclude each other");
-  vtk::ReadOptions ro;
-  ro.role = o.labels ? vtk::Role::Labels : o.intensity ? vtk::Role::Intensity : vtk::Role::Auto;
-  std::vector<vtk::Segment> table;
-  if (!o.colours.empty()) table = vtk::read_colour_table(o.colours);
+  io::ReadOptions ro;
+  ro.role = o.labels ? io::Role::Labels : o.intensity ? io::Role::Intensity : io::Role::Auto;
+  std::vector<io::Segment> table;
+  if (!o.colours.empty()) table = io::read_colour_table(o.colours);
   for (const auto& f : o.files) {
-    vtk::LoadedVolume v = vtk::load_volume(f, ro);
-    if (!table.empty() && v.is_label_map) vtk::apply_colour_table(v, table);
+    io::LoadedVolume v = io::load_volume(f, ro);
+    if (!table.empty() && v.is_label_map) io::apply_colour_table(v, table);
     print(v);
   }
 }

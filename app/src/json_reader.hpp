@@ -9,6 +9,7 @@
 
 #include "bsr/error.hpp"
 #include "bsr/substance.hpp"
+#include "bsr_io/file_gate.hpp"
 
 namespace bsr::app::detail {
 
@@ -28,7 +29,19 @@ inline SurfaceCharacter character_from(const std::string& path, const std::strin
   for (auto c : {SurfaceCharacter::Rough, SurfaceCharacter::Normal, SurfaceCharacter::Smooth}) {
     if (s == to_string(c)) return c;
   }
-  throw Error(path + ": surface character '" + s + "' is not rough, normal or smooth");
+  throw Error(path + ": surface character " + io::quote(s) + " is not rough, normal or smooth");
+}
+
+// A document's version: a whole number equal to `expected` (as a 64-bit value: 4294967297 is
+// not 1). The value is quoted, cut at 80 characters.
+inline void check_version(const std::string& path, const json& v, int expected, const char* what) {
+  const bool ok =
+      (v.is_number_unsigned() && v.get<std::uint64_t>() == static_cast<std::uint64_t>(expected)) ||
+      (v.is_number_integer() && v.get<std::int64_t>() == expected);
+  if (!ok) {
+    throw Error(path + ": " + what + " version " + io::quote(v.dump(), 80) + " is not " +
+                std::to_string(expected));
+  }
 }
 
 // Reading with the field's name in every error.
@@ -37,7 +50,7 @@ struct JsonReader {
 
   const json& at(const json& j, const char* key, const std::string& where) const {
     if (!j.is_object() || !j.contains(key)) {
-      throw Error(path + ": " + where + " has no '" + key + "'");
+      throw Error(path + ": " + where + " has no " + io::quote(key));
     }
     return j.at(key);
   }

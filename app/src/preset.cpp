@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "atomic_file.hpp"
+#include "bsr_io/file_gate.hpp"
 #include "json_reader.hpp"
 
 namespace bsr::app {
@@ -38,24 +39,12 @@ void apply_rule(const PresetRule& r, Substance& s) {
   if (r.window) s.window = *r.window;
 }
 
-}  // namespace
-
-Preset load_preset(const std::string& path) {
-  const std::string text = read_file(path, "preset");
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(path + ": not a valid preset (bad JSON at byte " + std::to_string(e.byte) + ")");
-  }
+Preset read_preset(const std::string& path) {
+  const json j = io::parse_json(io::read_text_file(path, "preset"), path, "preset");
   if (!j.is_object() || !j.contains("bsr_viewer_preset")) {
     throw Error(path + ": not a bsr-viewer preset (no 'bsr_viewer_preset' version)");
   }
-  if (!j["bsr_viewer_preset"].is_number_integer() ||
-      j["bsr_viewer_preset"].get<int>() != Preset::kVersion) {
-    throw Error(path + ": preset version " + j["bsr_viewer_preset"].dump() + " is not " +
-                std::to_string(Preset::kVersion));
-  }
+  detail::check_version(path, j["bsr_viewer_preset"], Preset::kVersion, "preset");
   const detail::JsonReader r{path};
   Preset p;
   p.name = r.string(j, "name", "preset");
@@ -105,6 +94,12 @@ Preset load_preset(const std::string& path) {
     p.rules.push_back(std::move(rule));
   }
   return p;
+}
+
+}  // namespace
+
+Preset load_preset(const std::string& path) {
+  return io::guard_file(path, [&] { return read_preset(path); });
 }
 
 void save_preset(const Preset& p, const std::string& path) {

@@ -6,7 +6,7 @@
 
 #include "bsr/error.hpp"
 #include "bsr/phantom.hpp"
-#include "bsr_vtk/scene_loader.hpp"
+#include "bsr_io/scene_loader.hpp"
 #include "cli_values.hpp"
 
 namespace bsr::app {
@@ -56,12 +56,12 @@ AppScene load_app_scene(const std::string& command, const SceneOptions& o) {
     s.substances = std::move(scene.substances);
     s.what = "phantom";
   } else {
-    vtk::SceneFiles files;
+    io::SceneFiles files;
     if (!o.files.empty()) files.labels = o.files[0];
     files.intensity = o.intensity;
     files.colours = o.colours;
     files.thresholds = o.thresholds;
-    vtk::LoadedScene scene = vtk::load_scene(files);
+    io::LoadedScene scene = io::load_scene(files);
     s.volume = scene.volume;
     s.substances = std::move(scene.substances);
     s.what = files.labels.empty() ? files.intensity : files.labels;

@@ -9,6 +9,7 @@
 
 #include "atomic_file.hpp"
 #include "bsr/error.hpp"
+#include "bsr_io/file_gate.hpp"
 #include "bsr_tracking/pose.hpp"
 #include "json_reader.hpp"
 
@@ -74,29 +75,17 @@ void save_session(const Session& s, const std::string& path) {
   write_file_atomically(path, j.dump(2) + "\n");
 }
 
-Session load_session(const std::string& path) {
-  const std::string text = read_file(path, "session file");
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    // nlohmann's message names the byte; a file cut short fails at its end.
-    const bool at_end = e.byte >= text.size();
-    throw Error(path + ": not a valid session (" +
-                (at_end ? std::string("the file ends early: truncated?")
-                        : "bad JSON at byte " + std::to_string(e.byte)) +
-                ")");
-  }
+namespace {
+
+Session read_session(const std::string& path) {
+  const json j = io::parse_json(io::read_text_file(path, "session"), path, "session");
   const detail::JsonReader r{path};
   if (!j.is_object() || !j.contains("bsr_viewer_session")) {
     throw Error(path + ": not a bsr-viewer session (no 'bsr_viewer_session' version)");
   }
-  if (!j["bsr_viewer_session"].is_number_integer() ||
-      j["bsr_viewer_session"].get<int>() != Session::kVersion) {
-    throw Error(path + ": session version " + j["bsr_viewer_session"].dump() + " is not " +
-                std::to_string(Session::kVersion));
-  }
+  detail::check_version(path, j["bsr_viewer_session"], Session::kVersion, "session");
   Session s;
+  s.source = path;
   const json& scene = r.at(j, "scene", "session");
   s.scene.phantom = r.boolean(scene, "phantom", "scene");
   const std::string labels = r.string(scene, "labels", "scene");
@@ -150,11 +139,24 @@ Session load_session(const std::string& path) {
   s.camera_view_up = r.vec3(cam, "view_up", "camera");
   s.camera_parallel_scale = r.number(cam, "parallel_scale", "camera");
   if (!(s.camera_parallel_scale > 0.0)) throw Error(path + ": camera.parallel_scale must be > 0");
+  // A camera VTK can use: a direction of view, and an up not along it.
+  const glm::dvec3 look = s.camera_focal_point - s.camera_position;
+  if (!(glm::length(look) > 1e-9)) throw Error(path + ": camera.position is its focal_point");
+  if (!(glm::length(glm::cross(glm::normalize(look), s.camera_view_up)) > 1e-6)) {
+    throw Error(path + ": camera.view_up is zero or along the direction of view");
+  }
   const json& plane = r.at(j, "plane", "session");
   s.plane_origin = r.vec3(plane, "origin", "plane");
   s.plane_point1 = r.vec3(plane, "point1", "plane");
   s.plane_point2 = r.vec3(plane, "point2", "plane");
   s.clip_enabled = r.boolean(plane, "enabled", "plane");
+  // A plane widget's rectangle: two edges from the origin that span an area.
+  const glm::dvec3 e1 = s.plane_point1 - s.plane_origin, e2 = s.plane_point2 - s.plane_origin;
+  if (!(glm::length(glm::cross(e1, e2)) >
+        1e-9 * std::max(1.0, glm::dot(e1, e1) + glm::dot(e2, e2)))) {
+    throw Error(path +
+                ": plane.origin, point1 and point2 do not span a rectangle (degenerate plane)");
+  }
   const json& views = r.at(j, "views", "session");
   s.views_visible = {r.boolean(views, "bsr", "views"), r.boolean(views, "raycast", "views"),
                      r.boolean(views, "surface", "views")};
@@ -162,7 +164,7 @@ Session load_session(const std::string& path) {
     const json& calibration = r.at(r.at(j, "tracking", "session"), "calibration", "tracking");
     if (!calibration.is_object()) throw Error(path + ": tracking.calibration is not an object");
     for (const auto& [prop, rows] : calibration.items()) {
-      const std::string where = "tracking.calibration." + prop;
+      const std::string where = "tracking.calibration." + io::quote(prop, 40);
       glm::dmat4 m(1.0);
       bool ok = rows.is_array() && rows.size() == 4;
       for (int r4 = 0; ok && r4 < 4; ++r4) {
@@ -182,6 +184,12 @@ Session load_session(const std::string& path) {
     }
   }
   return s;
+}
+
+}  // namespace
+
+Session load_session(const std::string& path) {
+  return io::guard_file(path, [&] { return read_session(path); });
 }
 
 }  // namespace bsr::app

@@ -25,6 +25,7 @@ struct Session {
   // Per tracked prop, its calibration (prop to marker or device, a rigid transform). Optional
   // in the file: sessions saved before tracking had calibrations load without it.
   std::map<std::string, glm::dmat4> calibrations;
+  std::string source;  // the file it was loaded from (for messages), empty when made here
 };
 
 // JSON, written atomically: a temporary file in the same folder, flushed, then renamed over
@@ -33,7 +34,9 @@ void save_session(const Session& session, const std::string& path);
 
 // Throws bsr::Error naming the file and the first thing wrong: not JSON (a file cut short
 // says so), another version, a missing or mistyped field, a substance that does not validate,
-// a non-finite camera or plane, a calibration that is not a rigid transform.
+// a non-finite or degenerate camera or plane, a calibration that is not a rigid transform.
+// The file goes through the gate (bsr_io/file_gate.hpp): a regular file of at most 16 MiB,
+// JSON nested at most 64 deep.
 Session load_session(const std::string& path);
 
 }  // namespace bsr::app

@@ -43,7 +43,7 @@ TEST(ArucoConfig, ShippedExampleReads) {
 
 TEST(ArucoConfig, MistakesAreNamed) {
   const std::string props = R"("props": [{"prop": "head", "id": 0, "length_mm": 60}])";
-  EXPECT_NE(error_of("{").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(error_of("{").find("not a valid ArUco configuration"), std::string::npos);
   EXPECT_NE(error_of(R"({"intrinsics": "c.yml", )" + props + "}").find("exactly one of"),
             std::string::npos);
   EXPECT_NE(error_of(R"({"camera": 0, "video": "v.avi", "intrinsics": "c.yml", )" + props + "}")

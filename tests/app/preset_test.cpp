@@ -89,7 +89,8 @@ TEST(Preset, BadPresetsRefusedWithFileAndRule) {
   expect(
       R"({"bsr_viewer_preset": 1, "name": "x", "substances": [{"match": ["a"], "character": "fuzzy"}]})",
       "fuzzy");
-  expect(R"({"bsr_viewer_preset": 1, "name": )", "bad JSON");
+  expect(R"({"bsr_viewer_preset": 1, "name": )", "ends early");
+  expect(R"({"bsr_viewer_preset": 1, "name": ]})", "bad JSON at byte");
   fs::remove(path);
 }
 

@@ -21,6 +21,7 @@ TEST(SessionCalibration, RoundTripsAndRefusesANonRigidOne) {
   const std::string path = (dir / "s.json").string();
   Session s;
   s.scene.phantom = true;
+  s.camera_position = {0.0, -500.0, 0.0};  // a camera that looks somewhere
   glm::dmat4 m(glm::mat3_cast(glm::angleAxis(0.3, glm::normalize(glm::dvec3(1, 2, 3)))));
   m[3] = glm::dvec4(4.0, -5.0, 6.0, 1.0);
   s.calibrations["wand"] = m;
@@ -39,7 +40,7 @@ TEST(SessionCalibration, RoundTripsAndRefusesANonRigidOne) {
     load_session(path);
     ADD_FAILURE() << "a sheared calibration was read";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("tracking.calibration.wand is not a rigid transform"),
+    EXPECT_NE(std::string(e.what()).find("tracking.calibration.'wand' is not a rigid transform"),
               std::string::npos)
         << e.what();
   }

@@ -1,5 +1,5 @@
 // libFuzzer target: the NRRD header, Slicer segment metadata and data-size paths of
-// bsr::vtk::read_nrrd. Every input must be read or refused with bsr::Error; anything else
+// bsr::io::read_nrrd. Every input must be read or refused with bsr::Error; anything else
 // (a crash, an abort, another exception, a sanitizer report) is a finding.
 #include <unistd.h>
 
@@ -10,7 +10,7 @@
 #include <string>
 
 #include "bsr/error.hpp"
-#include "bsr_vtk/nrrd_reader.hpp"
+#include "bsr_io/nrrd_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   // A private folder: a fuzzed `data file:` may only name files beside the input.
@@ -24,10 +24,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   }
-  bsr::vtk::ReadOptions options;
+  bsr::io::ReadOptions options;
   options.max_voxels = std::uint64_t{1} << 22;  // keep each run small
   try {
-    bsr::vtk::read_nrrd(path, options);
+    bsr::io::read_nrrd(path, options);
   } catch (const bsr::Error&) {
   }
   return 0;

@@ -1,4 +1,4 @@
-// libFuzzer target: the VTK legacy header path of bsr::vtk::read_vtk_image (pre-check, VTK's
+// libFuzzer target: the VTK legacy header path of bsr::io::read_vtk_image (pre-check, VTK's
 // reader with its events observed, the result checks). Read or refused with bsr::Error only.
 #include <unistd.h>
 
@@ -10,7 +10,7 @@
 #include <vtkObject.h>
 
 #include "bsr/error.hpp"
-#include "bsr_vtk/vtk_image_reader.hpp"
+#include "bsr_io/vtk_image_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const bool quiet = [] {
@@ -29,10 +29,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   }
-  bsr::vtk::ReadOptions options;
+  bsr::io::ReadOptions options;
   options.max_voxels = std::uint64_t{1} << 22;
   try {
-    bsr::vtk::read_vtk_image(path, options);
+    bsr::io::read_vtk_image(path, options);
   } catch (const bsr::Error&) {
   }
   return 0;

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "bsr_vtk/colour_table.hpp"
+#include "bsr_io/colour_table.hpp"
 #include "io_test_support.hpp"
 
 namespace bsr::test {
@@ -11,8 +11,8 @@ namespace {
 
 class ColourTables : public BadFiles {
  protected:
-  vtk::LoadedVolume labels(std::vector<std::uint16_t> values) {
-    vtk::LoadedVolume v;
+  io::LoadedVolume labels(std::vector<std::uint16_t> values) {
+    io::LoadedVolume v;
     v.is_label_map = true;
     v.volume.dims[0] = static_cast<std::int64_t>(values.size());
     v.volume.dims[1] = v.volume.dims[2] = 1;
@@ -28,7 +28,7 @@ TEST_F(ColourTables, ItkSnapAndSlicerFilesNameTheLabels) {
                                  "    0     0    0    0        0  0  0    \"Clear Label\"\n"
                                  "    1   255    0    0        1  1  1    \"tumour core\"\n"
                                  "  300     0  128  255     0.5  1  1    \"oedema, left\"\n");
-  const auto t = vtk::read_colour_table(snap);
+  const auto t = io::read_colour_table(snap);
   ASSERT_EQ(t.size(), 2u);  // the clear label is the background
   EXPECT_EQ(t[0].name, "tumour core");
   EXPECT_EQ(t[1].label, 300);
@@ -39,7 +39,7 @@ TEST_F(ColourTables, ItkSnapAndSlicerFilesNameTheLabels) {
                                    "# Color table file\n# 3 values\n0 Background 0 0 0 0\n"
                                    "4 white_matter 250 250 225 255\n7 ventricles 88 106 215 255\n");
   auto volume = labels({0, 4, 4, 7, 9});
-  vtk::apply_colour_table(volume, vtk::read_colour_table(slicer));
+  io::apply_colour_table(volume, io::read_colour_table(slicer));
   ASSERT_EQ(volume.segments.size(), 3u);
   EXPECT_EQ(volume.segments[0].name, "white_matter");
   EXPECT_EQ(volume.segments[0].voxels, 2u);
@@ -50,8 +50,8 @@ TEST_F(ColourTables, ItkSnapAndSlicerFilesNameTheLabels) {
 TEST_F(ColourTables, DefaultPaletteIsDeterministicAndDistinct) {
   auto a = labels({1, 2, 3, 1000});
   auto b = labels({1000, 3, 2, 1});
-  vtk::add_default_segments(a);
-  vtk::add_default_segments(b);
+  io::add_default_segments(a);
+  io::add_default_segments(b);
   ASSERT_EQ(a.segments.size(), 4u);
   for (std::size_t i = 0; i < 4; ++i) {
     EXPECT_EQ(a.segments[i].label, b.segments[i].label);
@@ -65,7 +65,7 @@ TEST_F(ColourTables, DefaultPaletteIsDeterministicAndDistinct) {
 }
 
 TEST_F(ColourTables, MalformedTablesAreRefused) {
-  const auto read = [](const std::string& p) { vtk::read_colour_table(p); };
+  const auto read = [](const std::string& p) { io::read_colour_table(p); };
   expect_refused(read, write("bright.txt", "1 300 0 0 1 1 1 \"x\"\n"), "line 1: colour component");
   expect_refused(read, write("short.ctbl", "# t\n2 name 10 20\n"),
                  "line 2: expected IDX NAME R G B A");

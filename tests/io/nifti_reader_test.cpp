@@ -16,8 +16,8 @@
 #include <glm/glm.hpp>
 
 #include "bsr/error.hpp"
-#include "bsr_vtk/volume_loader.hpp"
-#include "bsr_vtk/vtk_image_reader.hpp"
+#include "bsr_io/volume_loader.hpp"
+#include "bsr_io/vtk_image_reader.hpp"
 #include "io_test_support.hpp"
 
 namespace bsr::test {
@@ -117,7 +117,7 @@ glm::dvec3 ras_to_lps(const glm::dvec3& x) { return {-x.x, -x.y, x.z}; }
 
 // Every loaded voxel sits where the standard puts the NIfTI index its value encodes.
 template <typename World>
-void expect_geometry(const vtk::LoadedVolume& v, World&& world) {
+void expect_geometry(const io::LoadedVolume& v, World&& world) {
   const Volume& vol = v.volume;
   double worst = 0.0;
   for (std::int64_t k = 0; k < vol.dims[2]; ++k) {
@@ -142,7 +142,7 @@ TEST_F(Nifti, QformRotationAndNegativeQfacPlaceEveryVoxel) {
   s.quat[0] = 0.1f;
   s.quat[1] = -0.2f;
   s.quat[2] = 0.38268343f;
-  const auto v = vtk::load_volume(write_nifti(dir / "q.nii", s));
+  const auto v = io::load_volume(write_nifti(dir / "q.nii", s));
   EXPECT_EQ(v.format, "nifti");
   EXPECT_EQ(v.space, "RAS (qform)");
   EXPECT_EQ(v.volume.dims[2], 6);
@@ -166,7 +166,7 @@ TEST_F(Nifti, SformWinsOverQformAndCarriesItsOwnScale) {
   s.srow[2][3] = 7;
   for (const char* name : {"s.nii", "s_qfac.nii"}) {
     if (std::string(name) == "s_qfac.nii") s.qfac = -1.0f;  // the sform does not use qfac
-    const auto v = vtk::load_volume(write_nifti(dir / name, s));
+    const auto v = io::load_volume(write_nifti(dir / name, s));
     EXPECT_EQ(v.space, "RAS (sform)");
     // A qfac the sform disagrees with is reported, and the sform is still used whole.
     EXPECT_EQ(v.warnings.size(), s.qfac < 0 ? 1u : 0u) << name;
@@ -178,7 +178,7 @@ TEST_F(Nifti, ShearedSformFallsBackToQformWithAWarning) {
   NiftiSpec s;
   s.sform_code = 1;
   s.srow[0][1] = 0.5f;  // shear: the i and j axes are not perpendicular
-  const auto v = vtk::load_volume(write_nifti(dir / "shear.nii", s));
+  const auto v = io::load_volume(write_nifti(dir / "shear.nii", s));
   EXPECT_EQ(v.space, "RAS (qform)");
   ASSERT_EQ(v.warnings.size(), 1u);
   EXPECT_NE(v.warnings[0].find("sheared"), std::string::npos) << v.warnings[0];
@@ -190,8 +190,8 @@ TEST_F(Nifti, GzipReadsTheSameVoxels) {
   s.quat[2] = 0.5f;
   const std::string raw = write_nifti(dir / "z.nii", s);
   ASSERT_EQ(std::system(("gzip -k -f " + raw).c_str()), 0);
-  const auto a = vtk::load_volume(raw);
-  const auto b = vtk::load_volume(raw + ".gz");
+  const auto a = io::load_volume(raw);
+  const auto b = io::load_volume(raw + ".gz");
   EXPECT_EQ(b.encoding, "gzip");
   EXPECT_TRUE(a.volume.intensity == b.volume.intensity);
   EXPECT_EQ(a.volume.direction, b.volume.direction);
@@ -202,19 +202,19 @@ TEST_F(Nifti, RescaleSlopeAppliedToIntensitiesRefusedForLabels) {
   s.slope = 2.0f;
   s.inter = -5.0f;
   const std::string path = write_nifti(dir / "scaled.nii", s);
-  const auto v = vtk::load_volume(path);
+  const auto v = io::load_volume(path);
   EXPECT_EQ(v.volume.intensity_type, ScalarType::Float32);
   EXPECT_FLOAT_EQ(v.volume.intensity[1], 2.0f * code(1, 0, 0) - 5.0f);
-  vtk::ReadOptions labels;
-  labels.role = vtk::Role::Labels;
-  expect_refused([&](const std::string& p) { vtk::load_volume(p, labels); }, path,
+  io::ReadOptions labels;
+  labels.role = io::Role::Labels;
+  expect_refused([&](const std::string& p) { io::load_volume(p, labels); }, path,
                  "must not be rescaled");
 }
 
 TEST_F(Nifti, BadFilesRefusedWithAClearMessage) {
-  auto read = [](const std::string& p) { vtk::load_volume(p); };
+  auto read = [](const std::string& p) { io::load_volume(p); };
   expect_refused(read, write("empty.nii", ""), "empty file");
-  expect_refused(read, write("text.nii", std::string(400, 'x')), "VTK");
+  expect_refused(read, write("text.nii", std::string(400, 'x')), "sizeof_hdr");
   NiftiSpec s;
   s.drop_bytes = 100;
   expect_refused(read, write_nifti(dir / "short.nii", s), "truncated");
@@ -235,7 +235,7 @@ TEST_F(Nifti, BadFilesRefusedWithAClearMessage) {
   NiftiSpec neg;
   neg.dims[1] = -3;
   neg.header_only = true;
-  expect_refused(read, write_nifti(dir / "neg.nii", neg), "negative");
+  expect_refused(read, write_nifti(dir / "neg.nii", neg), "must be positive");
   NiftiSpec sf;
   sf.sform_code = 1;
   sf.srow[1][1] = std::nanf("");
@@ -250,7 +250,7 @@ TEST_F(Nifti, TruncatedGzipRefused) {
   const std::string gz = raw + ".gz";
   const auto size = fs::file_size(gz);
   fs::resize_file(gz, size / 2);
-  expect_refused([](const std::string& p) { vtk::load_volume(p); }, gz, "VTK");
+  expect_refused([](const std::string& p) { io::load_volume(p); }, gz, "end early");
 }
 
 }  // namespace

@@ -14,7 +14,7 @@
 #include <vtkSmartPointer.h>
 
 #include "bsr/error.hpp"
-#include "bsr_vtk/nrrd_reader.hpp"
+#include "bsr_io/nrrd_reader.hpp"
 #include "io_test_support.hpp"
 
 namespace bsr::test {
@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 TEST(NrrdReader, FrogSegNrrdKeepsNamesColoursAndGeometry) {
   const fs::path seg = kData / "frog" / "frog.seg.nrrd";
   SKIP_WITHOUT(seg);
-  const vtk::LoadedVolume v = vtk::read_nrrd(seg.string());
+  const io::LoadedVolume v = io::read_nrrd(seg.string());
   EXPECT_EQ(v.format, "seg.nrrd");
   EXPECT_EQ(v.encoding, "gzip");
   EXPECT_TRUE(v.is_label_map);
@@ -60,10 +60,10 @@ TEST(NrrdReader, PlainLabelNrrdMatchesTheSegNrrdVoxelForVoxel) {
   const fs::path plain = kData / "frog" / "frog_labels.nrrd";
   SKIP_WITHOUT(seg);
   SKIP_WITHOUT(plain);
-  vtk::ReadOptions labels;
-  labels.role = vtk::Role::Labels;
-  const auto a = vtk::read_nrrd(plain.string(), labels);
-  const auto b = vtk::read_nrrd(seg.string());
+  io::ReadOptions labels;
+  labels.role = io::Role::Labels;
+  const auto a = io::read_nrrd(plain.string(), labels);
+  const auto b = io::read_nrrd(seg.string());
   EXPECT_TRUE(a.segments.empty());
   EXPECT_TRUE(a.volume.labels == b.volume.labels);
   EXPECT_EQ(a.volume.spacing, b.volume.spacing);
@@ -72,10 +72,10 @@ TEST(NrrdReader, PlainLabelNrrdMatchesTheSegNrrdVoxelForVoxel) {
 TEST(NrrdReader, EncodingsEndiannessAndDetachedHeadersGiveOneVolume) {
   const fs::path dir = kData / "nrrd";
   SKIP_WITHOUT(dir / "head_mr_u8_raw.nrrd");
-  const auto raw = vtk::read_nrrd((dir / "head_mr_u8_raw.nrrd").string());
-  const auto detached = vtk::read_nrrd((dir / "head_mr_detached.nhdr").string());
-  const auto be16 = vtk::read_nrrd((dir / "head_mr_s16_bigendian.nrrd").string());
-  const auto gz32 = vtk::read_nrrd((dir / "head_mr_f32_gzip.nrrd").string());
+  const auto raw = io::read_nrrd((dir / "head_mr_u8_raw.nrrd").string());
+  const auto detached = io::read_nrrd((dir / "head_mr_detached.nhdr").string());
+  const auto be16 = io::read_nrrd((dir / "head_mr_s16_bigendian.nrrd").string());
+  const auto gz32 = io::read_nrrd((dir / "head_mr_f32_gzip.nrrd").string());
   EXPECT_TRUE(raw.volume.intensity == detached.volume.intensity);
   EXPECT_EQ(be16.scalar_type, ScalarType::Int16);
   EXPECT_EQ(gz32.scalar_type, ScalarType::Float32);
@@ -103,7 +103,7 @@ TEST(NrrdReader, EncodingsEndiannessAndDetachedHeadersGiveOneVolume) {
 class BadNrrd : public BadFiles {
  protected:
   void expect_refused(const std::string& path, const std::string& needle) {
-    BadFiles::expect_refused([](const std::string& p) { vtk::read_nrrd(p); }, path, needle);
+    BadFiles::expect_refused([](const std::string& p) { io::read_nrrd(p); }, path, needle);
   }
 };
 

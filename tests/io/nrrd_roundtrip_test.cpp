@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "bsr/error.hpp"
-#include "bsr_vtk/nrrd_reader.hpp"
+#include "bsr_io/nrrd_reader.hpp"
 
 namespace bsr::test {
 namespace {
@@ -64,12 +64,12 @@ class NrrdRoundTrip : public ::testing::Test {
     const std::string cmd = "cd '" + dir_.string() + "' && teem-unu " + args + " 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   }
-  static vtk::LoadedVolume read(const std::string& name) {
-    vtk::ReadOptions o;
-    o.role = vtk::Role::Labels;
-    return vtk::read_nrrd((dir_ / name).string(), o);
+  static io::LoadedVolume read(const std::string& name) {
+    io::ReadOptions o;
+    o.role = io::Role::Labels;
+    return io::read_nrrd((dir_ / name).string(), o);
   }
-  void expect_known(const vtk::LoadedVolume& v, const std::string& what) {
+  void expect_known(const io::LoadedVolume& v, const std::string& what) {
     ASSERT_EQ(v.volume.dims[0], kX) << what;
     ASSERT_EQ(v.volume.dims[1], kY) << what;
     ASSERT_EQ(v.volume.dims[2], kZ) << what;
@@ -169,7 +169,7 @@ TEST_F(NrrdRoundTrip, LayeredSegNrrdKeepsOverlappingSegmentsApart) {
       "-orig \"(0,0,0)\" -dirs \"none (1,0,0) (0,1,0) (0,0,1)\" "
       "-kv Segment0_LabelValue:=1 Segment0_Layer:=0 Segment0_Name:=first "
       "Segment1_LabelValue:=1 Segment1_Layer:=1 Segment1_Name:=second -o layers.seg.nrrd");
-  const auto v = vtk::read_nrrd((dir_ / "layers.seg.nrrd").string());
+  const auto v = io::read_nrrd((dir_ / "layers.seg.nrrd").string());
   ASSERT_EQ(v.segments.size(), 2u);
   EXPECT_EQ(v.segments[0].name, "first");
   EXPECT_EQ(v.segments[1].name, "second");

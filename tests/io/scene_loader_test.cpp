@@ -10,8 +10,8 @@
 
 #include "bsr/error.hpp"
 #include "bsr/renderer.hpp"
-#include "bsr_vtk/orientation.hpp"
-#include "bsr_vtk/scene_loader.hpp"
+#include "bsr_io/orientation.hpp"
+#include "bsr_io/scene_loader.hpp"
 #include "io_test_support.hpp"
 
 namespace bsr::test {
@@ -40,9 +40,9 @@ class Scenes : public BadFiles {};
 TEST_F(Scenes, FrogLabelsBecomeNamedSubstances) {
   const fs::path seg = kData / "frog" / "frog.seg.nrrd";
   if (!fs::exists(seg)) GTEST_SKIP() << "no " << seg;
-  vtk::SceneFiles files;
+  io::SceneFiles files;
   files.labels = seg.string();
-  const auto scene = vtk::load_scene(files);
+  const auto scene = io::load_scene(files);
   ASSERT_GE(scene.substances.size(), 15u);
   EXPECT_EQ(scene.substances[0].name, "blood");
   EXPECT_EQ(scene.substances[0].label, 1);
@@ -51,19 +51,19 @@ TEST_F(Scenes, FrogLabelsBecomeNamedSubstances) {
 
 TEST_F(Scenes, PairedFilesOnOneGridAndRefusedOnTwo) {
   const std::string dirs = "(1,0,0) (0,1,0) (0,0,2)";
-  vtk::SceneFiles files;
+  io::SceneFiles files;
   files.labels = write(
       "l.nrrd", nrrd_text(6, "uchar", "LPS", dirs, [](int i, int, int) { return i < 3 ? 1 : 2; }));
   files.intensity = write("i.nrrd", nrrd_text(6, "short", "LPS", dirs, [](int i, int j, int k) {
                             return i + 10 * j + 100 * k;
                           }));
-  const auto scene = vtk::load_scene(files);
+  const auto scene = io::load_scene(files);
   EXPECT_EQ(scene.substances.size(), 2u);
   EXPECT_EQ(scene.volume->intensity[5 + 6 * 2], 25.0f);
   files.intensity = write("other.nrrd", nrrd_text(6, "short", "LPS", "(1,0,0) (0,1,0) (0,0,2.5)",
                                                   [](int, int, int) { return 0; }));
   try {
-    vtk::load_scene(files);
+    io::load_scene(files);
     ADD_FAILURE() << "grids that disagree were paired";
   } catch (const Error& e) {
     const std::string msg = e.what();
@@ -75,7 +75,7 @@ TEST_F(Scenes, PairedFilesOnOneGridAndRefusedOnTwo) {
 
 TEST_F(Scenes, IntensityOnlyByOtsuOrGivenThresholds) {
   // A bright ball (300) in a dim box (50): Otsu separates them, so the ball is one substance.
-  vtk::SceneFiles files;
+  io::SceneFiles files;
   auto ball = [](int i, int j, int k) {
     return (i - 6) * (i - 6) + (j - 6) * (j - 6) + (k - 6) * (k - 6) < 16 ? 300 : 50;
   };
@@ -87,7 +87,7 @@ TEST_F(Scenes, IntensityOnlyByOtsuOrGivenThresholds) {
   }
   files.intensity =
       write("ball.nrrd", nrrd_text(12, "short", "LPS", "(1,0,0) (0,1,0) (0,0,1)", ball));
-  const auto otsu = vtk::load_scene(files);
+  const auto otsu = io::load_scene(files);
   ASSERT_EQ(otsu.thresholds.size(), 1u);
   EXPECT_GT(otsu.thresholds[0], 50.0);
   EXPECT_LE(otsu.thresholds[0], 300.0);
@@ -96,19 +96,19 @@ TEST_F(Scenes, IntensityOnlyByOtsuOrGivenThresholds) {
   EXPECT_TRUE(otsu.volume->has_intensity());
 
   files.thresholds = {10.0, 100.0};
-  const auto two = vtk::load_scene(files);
+  const auto two = io::load_scene(files);
   ASSERT_EQ(two.substances.size(), 2u);
   EXPECT_EQ(two.substances[0].name, "intensity 10 .. 100");
   EXPECT_EQ(two.substances[1].name, "intensity >= 100");
   EXPECT_EQ(two.segments[0].voxels + two.segments[1].voxels, 12u * 12u * 12u);
 
   files.labels = files.intensity;
-  EXPECT_THROW(vtk::load_scene(files), Error);  // thresholds with a label map: refused
-  EXPECT_THROW(vtk::load_scene(vtk::SceneFiles{}), Error);
+  EXPECT_THROW(io::load_scene(files), Error);  // thresholds with a label map: refused
+  EXPECT_THROW(io::load_scene(io::SceneFiles{}), Error);
 }
 
 // Where a marker's pixels lie in an anterior BSR view, relative to the screen centre.
-glm::dvec2 marker_offset(const vtk::LoadedScene& scene) {
+glm::dvec2 marker_offset(const io::LoadedScene& scene) {
   Renderer r(scene.volume, scene.substances);
   r.set_view(View::anterior(64, 64, 0.5));
   const Frame& f = r.render();
@@ -156,9 +156,9 @@ TEST_F(Scenes, PatientLeftIsScreenRightInEverySpaceAndAxisOrder) {
       if (left >= 13 && up >= 13) return 1;  // the marker: left and superior
       return 0;
     };
-    vtk::SceneFiles files;
+    io::SceneFiles files;
     files.labels = write(c.name, nrrd_text(16, "uchar", c.space, c.directions, value));
-    const auto scene = vtk::load_scene(files);
+    const auto scene = io::load_scene(files);
     const glm::dvec2 off = marker_offset(scene);
     EXPECT_GT(off.x, 3.0) << c.name << ": the patient's left is not on the screen's right";
     EXPECT_LT(off.y, -3.0) << c.name << ": superior is not up";
@@ -166,17 +166,17 @@ TEST_F(Scenes, PatientLeftIsScreenRightInEverySpaceAndAxisOrder) {
 }
 
 TEST(Orientation, LettersAndObliquity) {
-  EXPECT_EQ(vtk::axis_letters(glm::dmat3(1.0)), "LPS");
-  EXPECT_EQ(vtk::axis_letters(
-                glm::dmat3(glm::dvec3(-1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, 1))),
-            "RAS");
+  EXPECT_EQ(io::axis_letters(glm::dmat3(1.0)), "LPS");
   EXPECT_EQ(
-      vtk::axis_letters(glm::dmat3(glm::dvec3(0, 0, -1), glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0))),
+      io::axis_letters(glm::dmat3(glm::dvec3(-1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, 1))),
+      "RAS");
+  EXPECT_EQ(
+      io::axis_letters(glm::dmat3(glm::dvec3(0, 0, -1), glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0))),
       "ILP");
-  EXPECT_NEAR(vtk::obliquity_deg(glm::dmat3(1.0)), 0.0, 1e-9);
+  EXPECT_NEAR(io::obliquity_deg(glm::dmat3(1.0)), 0.0, 1e-9);
   const double c = std::cos(0.3), s = std::sin(0.3);
   const glm::dmat3 tilted(glm::dvec3(c, s, 0), glm::dvec3(-s, c, 0), glm::dvec3(0, 0, 1));
-  EXPECT_NEAR(vtk::obliquity_deg(tilted), 0.3 * 180.0 / 3.14159265358979, 1e-9);
+  EXPECT_NEAR(io::obliquity_deg(tilted), 0.3 * 180.0 / 3.14159265358979, 1e-9);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "bsr/error.hpp"
-#include "bsr_vtk/volume_loader.hpp"
+#include "bsr_io/volume_loader.hpp"
 #include "io_test_support.hpp"
 
 namespace bsr::test {
@@ -17,25 +17,25 @@ TEST(VolumeLoader, PairsLabelsWithIntensitiesOfTheSameGridAndRefusesOthers) {
   const fs::path head = kData / "nrrd" / "head_mr_u8_raw.nrrd";
   const fs::path frog = kData / "frog" / "frog.seg.nrrd";
   if (!fs::exists(head) || !fs::exists(frog)) GTEST_SKIP() << "no ../shared/data";
-  vtk::ReadOptions as_labels;
-  as_labels.role = vtk::Role::Labels;
+  io::ReadOptions as_labels;
+  as_labels.role = io::Role::Labels;
   // The head's own bytes as labels, with its float copy as intensities: one grid.
-  const auto labels = vtk::load_volume(head.string(), as_labels);
-  const auto intensity = vtk::load_volume((kData / "nrrd" / "head_mr_f32_gzip.nrrd").string());
-  const Volume paired = vtk::pair_volumes(labels, intensity);
+  const auto labels = io::load_volume(head.string(), as_labels);
+  const auto intensity = io::load_volume((kData / "nrrd" / "head_mr_f32_gzip.nrrd").string());
+  const Volume paired = io::pair_volumes(labels, intensity);
   EXPECT_EQ(paired.labels.size(), paired.intensity.size());
   EXPECT_NO_THROW(paired.validate());
   // The frog's labels on the head's grid: refused, naming both files and both grids.
-  const auto frog_labels = vtk::load_volume(frog.string());
+  const auto frog_labels = io::load_volume(frog.string());
   try {
-    vtk::pair_volumes(frog_labels, intensity);
+    io::pair_volumes(frog_labels, intensity);
     ADD_FAILURE() << "grids that differ were paired";
   } catch (const Error& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("frog.seg.nrrd (500x470x136"), std::string::npos) << msg;
     EXPECT_NE(msg.find("head_mr_f32_gzip.nrrd (48x62x42"), std::string::npos) << msg;
   }
-  EXPECT_THROW(vtk::load_volume("scan.dcm"), Error);
+  EXPECT_THROW(io::load_volume("scan.dcm"), Error);
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "bsr/error.hpp"
-#include "bsr_vtk/nrrd_reader.hpp"
-#include "bsr_vtk/vtk_image_reader.hpp"
+#include "bsr_io/nrrd_reader.hpp"
+#include "bsr_io/vtk_image_reader.hpp"
 #include "io_test_support.hpp"
 
 namespace bsr::test {
@@ -19,11 +19,11 @@ namespace fs = std::filesystem;
 TEST(VtkImageReader, FrogAsLegacyAndXmlMatchesTheNrrdVoxelForVoxel) {
   const fs::path seg = kData / "frog" / "frog.seg.nrrd";
   if (!fs::exists(seg)) GTEST_SKIP() << "no " << seg;
-  const auto reference = vtk::read_nrrd(seg.string());
-  vtk::ReadOptions labels;
-  labels.role = vtk::Role::Labels;
+  const auto reference = io::read_nrrd(seg.string());
+  io::ReadOptions labels;
+  labels.role = io::Role::Labels;
   for (const char* name : {"frog_labels.vtk", "frog_labels.vti"}) {
-    const auto v = vtk::read_vtk_image((kData / "frog" / name).string(), labels);
+    const auto v = io::read_vtk_image((kData / "frog" / name).string(), labels);
     EXPECT_TRUE(v.volume.labels == reference.volume.labels) << name;
     EXPECT_EQ(v.volume.spacing, reference.volume.spacing) << name;
     EXPECT_EQ(v.volume.origin, reference.volume.origin) << name;
@@ -33,7 +33,7 @@ TEST(VtkImageReader, FrogAsLegacyAndXmlMatchesTheNrrdVoxelForVoxel) {
 TEST(VtkImageReader, Version1FileWithAspectRatio) {
   const fs::path file = kData / "iron_protein_legacy.vtk";
   if (!fs::exists(file)) GTEST_SKIP() << "no " << file;
-  const auto v = vtk::read_vtk_image(file.string());
+  const auto v = io::read_vtk_image(file.string());
   EXPECT_EQ(v.volume.dims[0], 68);
   EXPECT_EQ(v.volume.dims[2], 68);
   EXPECT_EQ(v.volume.spacing, glm::dvec3(1.0));  // ASPECT_RATIO 1.0 1.0 1.0
@@ -44,7 +44,7 @@ TEST(VtkImageReader, Version1FileWithAspectRatio) {
 class BadVtk : public BadFiles {
  protected:
   void expect_refused(const std::string& path, const std::string& needle) {
-    BadFiles::expect_refused([](const std::string& p) { vtk::read_vtk_image(p); }, path, needle);
+    BadFiles::expect_refused([](const std::string& p) { io::read_vtk_image(p); }, path, needle);
   }
 };
 

@@ -12,7 +12,7 @@
 
 #include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
-#include "bsr_vtk/scene_loader.hpp"
+#include "bsr_io/scene_loader.hpp"
 #include "bsr_vtk/vtk_view.hpp"
 #include "support/image_compare.hpp"
 
@@ -39,9 +39,9 @@ const Scene* frog_scene() {
   static const std::optional<Scene> s = []() -> std::optional<Scene> {
     const fs::path seg = fs::path(BSR_SHARED_DATA_DIR) / "frog" / "frog.seg.nrrd";
     if (!fs::exists(seg)) return std::nullopt;
-    vtk::SceneFiles files;
+    io::SceneFiles files;
     files.labels = seg.string();
-    vtk::LoadedScene l = vtk::load_scene(files);
+    io::LoadedScene l = io::load_scene(files);
     return Scene{l.volume, l.substances};
   }();
   return s ? &*s : nullptr;

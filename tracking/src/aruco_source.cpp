@@ -1,6 +1,7 @@
 #include "bsr_tracking/aruco_source.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
@@ -32,7 +33,13 @@ ArucoSource::ArucoSource(const ArucoSourceConfig& config)
     } else {
       if (config.video.empty()) throw Error("ArUco: neither a camera nor a video file given");
       name_ = config.video;
-      opened = capture_->open(config.video);
+      // A FIFO, a device or a folder is refused before OpenCV sees it (it would wait on a
+      // FIFO forever), and OpenCV opens exactly the file checked.
+      video_ = io::File::open(config.video, "video");
+      // OpenCV picks its backend by the extension: the link keeps the name's.
+      video_link_ = std::make_unique<io::LinkFolder>();
+      const std::string ext = std::filesystem::path(config.video).extension().string();
+      opened = capture_->open(video_link_->add("video" + ext.substr(0, 16), video_));
     }
   } catch (const cv::Exception& e) {
     cv::utils::logging::setLogLevel(level);

@@ -91,6 +91,14 @@ ArucoTracker::ArucoTracker(ArucoConfig config, CameraIntrinsics intrinsics)
                   std::to_string(t.marker_length_mm) + " mm)");
     }
     if (t.markers_x < 1 || t.markers_y < 1) throw Error(what + ": a board needs 1 x 1 or more");
+    // Every marker of a board is a distinct code of the dictionary, so neither side, nor the
+    // count (in 64 bits: 65536 x 65536 wraps an int to 0), can exceed its size.
+    if (t.markers_x > codes || t.markers_y > codes ||
+        static_cast<long long>(t.markers_x) * t.markers_y > codes) {
+      throw Error(what + ": a board of " + std::to_string(t.markers_x) + " x " +
+                  std::to_string(t.markers_y) + " markers needs more codes than " +
+                  config_.dictionary + " has (" + std::to_string(codes) + ")");
+    }
     if (t.board() && !(std::isfinite(t.separation_mm) && t.separation_mm >= 0.0)) {
       throw Error(what + ": board separation must be finite and not negative");
     }

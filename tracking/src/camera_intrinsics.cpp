@@ -3,8 +3,10 @@
 #include <cmath>
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 
 #include "bsr/error.hpp"
+#include "bsr_io/file_gate.hpp"
 
 namespace bsr::tracking {
 
@@ -27,21 +29,36 @@ void CameraIntrinsics::validate(const std::string& what) const {
   if (width < 0 || height < 0) throw Error(what + ": a negative image size");
 }
 
-CameraIntrinsics read_camera_intrinsics(const std::string& path) {
+namespace {
+
+// OpenCV logs a parse error as an "[ERROR...]" line before it throws; the user gets one line
+// from us instead.
+struct SilentOpenCv {
+  cv::utils::logging::LogLevel before =
+      cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  ~SilentOpenCv() { cv::utils::logging::setLogLevel(before); }
+};
+
+CameraIntrinsics read_intrinsics(const std::string& path) {
+  // Read through the gate (a regular file, at most 16 MiB), then parsed from memory: OpenCV
+  // never opens the name.
+  const std::string text = io::read_text_file(path, "camera intrinsics", io::kMaxDocumentBytes);
+  const SilentOpenCv quiet;
   cv::FileStorage fs;
   try {
-    if (!fs.open(path, cv::FileStorage::READ)) {
-      throw Error(path + ": cannot open camera intrinsics (not an OpenCV YAML or XML file?)");
+    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY)) {
+      throw Error(path + ": cannot read camera intrinsics (not an OpenCV YAML or XML file?)");
     }
   } catch (const cv::Exception& e) {
-    throw Error(path + ": not an OpenCV YAML or XML file (" + e.err + ")");
+    throw Error(path + ": not an OpenCV YAML or XML file (" + io::quote(e.err, 120) + ")");
   }
   cv::Mat k, d;
   try {
     fs["camera_matrix"] >> k;
     fs["distortion_coefficients"] >> d;
   } catch (const cv::Exception& e) {
-    throw Error(path + ": camera_matrix or distortion_coefficients unreadable (" + e.err + ")");
+    throw Error(path + ": camera_matrix or distortion_coefficients unreadable (" +
+                io::quote(e.err, 120) + ")");
   }
   if (k.empty()) throw Error(path + ": no camera_matrix");
   if (k.rows != 3 || k.cols != 3) throw Error(path + ": camera_matrix is not 3x3");
@@ -64,6 +81,12 @@ CameraIntrinsics read_camera_intrinsics(const std::string& path) {
   if (!fs["image_height"].empty()) c.height = static_cast<int>(fs["image_height"]);
   c.validate(path);
   return c;
+}
+
+}  // namespace
+
+CameraIntrinsics read_camera_intrinsics(const std::string& path) {
+  return io::guard_file(path, [&] { return read_intrinsics(path); });
 }
 
 }  // namespace bsr::tracking

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "bsr/error.hpp"
+#include "bsr_io/file_gate.hpp"
 
 namespace bsr::tracking {
 
@@ -37,9 +38,9 @@ double number(const std::string& name, std::size_t line, const std::string& text
   try {
     x = std::stod(text, &used);
   } catch (const std::exception&) {
-    bad(name, line, "'" + text + "' is not a number");
+    bad(name, line, io::quote(text) + " is not a number");
   }
-  if (used != text.size()) bad(name, line, "'" + text + "' is not a number");
+  if (used != text.size()) bad(name, line, io::quote(text) + " is not a number");
   return x;
 }
 
@@ -59,17 +60,20 @@ std::string format_pose_log(const PoseLog& log) {
   return os.str();
 }
 
-PoseLog parse_pose_log(const std::string& text, const std::string& name) {
-  std::istringstream in(text);
+namespace {
+
+// One line after another, from memory or from a file: the parse is the same.
+template <typename NextLine>
+PoseLog parse_lines(const std::string& name, NextLine&& next_line) {
   std::string line;
   std::size_t n = 0;
-  if (!std::getline(in, line)) bad(name, 1, "empty pose log");
+  if (!next_line(line)) bad(name, 1, "empty pose log");
   ++n;
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line != kHeader) bad(name, 1, std::string("the header is not ") + kHeader);
   PoseLog log;
   double previous = -INFINITY;
-  while (std::getline(in, line)) {
+  while (next_line(line)) {
     ++n;
     if (line.empty() || line == "\r") continue;
     const auto f = split(line);
@@ -94,11 +98,31 @@ PoseLog parse_pose_log(const std::string& text, const std::string& name) {
       r.pose = pose_from_parts(tr, q, t);
       if (status == to_string(PoseStatus::Refused)) r.pose.status = PoseStatus::Refused;
     } else {
-      bad(name, n, "unknown status '" + status + "'");
+      bad(name, n, "unknown status " + io::quote(status));
     }
     log.records.push_back(std::move(r));
   }
   return log;
+}
+
+}  // namespace
+
+PoseLog parse_pose_log(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  return parse_lines(name, [&](std::string& line) {
+    if (!std::getline(in, line)) return false;
+    if (line.size() > io::kMaxLineBytes) {
+      throw Error(name + ": a line is longer than " + std::to_string(io::kMaxLineBytes) + " bytes");
+    }
+    return true;
+  });
+}
+
+PoseLog read_pose_log(const std::string& path) {
+  return io::guard_file(path, [&] {
+    io::LineReader in(path, "pose log");
+    return parse_lines(path, [&](std::string& line) { return in.next(line); });
+  });
 }
 
 PoseReplay::PoseReplay(PoseLog log, double stale_after_s)

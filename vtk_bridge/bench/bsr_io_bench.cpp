@@ -7,8 +7,8 @@
 #include <optional>
 
 #include "bsr/renderer.hpp"
-#include "bsr_vtk/scene_loader.hpp"
-#include "bsr_vtk/volume_loader.hpp"
+#include "bsr_io/scene_loader.hpp"
+#include "bsr_io/volume_loader.hpp"
 
 namespace {
 
@@ -19,7 +19,7 @@ void BM_Load(benchmark::State& state, const char* relative) {
     return;
   }
   for (auto _ : state) {
-    const auto v = bsr::vtk::load_volume(path.string());
+    const auto v = bsr::io::load_volume(path.string());
     benchmark::DoNotOptimize(v.volume.labels.data());
   }
   state.SetLabel(relative);
@@ -34,10 +34,10 @@ void BM_FrogPlaneDrag(benchmark::State& state) {
     state.SkipWithError("../shared/data is absent");
     return;
   }
-  static const std::optional<bsr::vtk::LoadedScene> scene = [&] {
-    bsr::vtk::SceneFiles files;
+  static const std::optional<bsr::io::LoadedScene> scene = [&] {
+    bsr::io::SceneFiles files;
     files.labels = path.string();
-    return std::optional<bsr::vtk::LoadedScene>(bsr::vtk::load_scene(files));
+    return std::optional<bsr::io::LoadedScene>(bsr::io::load_scene(files));
   }();
   const int size = static_cast<int>(state.range(0));
   bsr::RendererOptions options;

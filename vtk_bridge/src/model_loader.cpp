@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "bsr/error.hpp"
-#include "internal/vtk_error_trap.hpp"
+#include "bsr_io/vtk_messages.hpp"
 
 namespace bsr::vtk {
 
@@ -14,7 +14,7 @@ vtkSmartPointer<vtkPolyData> load_model(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such model file");
   auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
   reader->SetFileName(path.c_str());
-  detail::VtkErrorTrap trap;
+  io::VtkErrorTrap trap;
   trap.watch(reader);
   reader->Update();
   if (trap.caught()) throw Error(path + ": VTK: " + trap.line());

@@ -39,10 +39,10 @@
 
 #include "bsr/error.hpp"
 #include "bsr/shading.hpp"
+#include "bsr_io/vtk_messages.hpp"
 #include "bsr_vtk/camera_sync.hpp"
 #include "bsr_vtk/frame_image.hpp"
 #include "bsr_vtk/offscreen_window.hpp"
-#include "internal/vtk_error_trap.hpp"
 
 namespace bsr::vtk {
 
@@ -60,7 +60,7 @@ constexpr int kLevels = 16;
 constexpr int kStep = 17;
 
 // Throws the first error a pipeline reported, naming what was running.
-void check(detail::VtkErrorTrap& trap, const char* what) {
+void check(io::VtkErrorTrap& trap, const char* what) {
   if (!trap.caught()) return;
   const std::string line = trap.line();
   trap.clear();
@@ -169,8 +169,8 @@ struct VtkView::Impl {
   vtkSmartPointer<vtkMatrix4x4> matrix;
   vtkSmartPointer<vtkPlane> plane = vtkSmartPointer<vtkPlane>::New();
   vtkSmartPointer<vtkPlane> volume_plane = vtkSmartPointer<vtkPlane>::New();
-  detail::VtkErrorTrap trap;
-  detail::VtkErrorTrap window_trap{true};
+  io::VtkErrorTrap trap;
+  io::VtkErrorTrap window_trap{true};
 
   // Ray cast
   vtkSmartPointer<vtkVolume> prop;

@@ -51,6 +51,7 @@
 #include "aruco_thread.hpp"
 #include "atomic_file.hpp"
 #include "bsr/error.hpp"
+#include "bsr_io/file_gate.hpp"
 #include "bsr_vtk/camera_sync.hpp"
 #include "bsr_vtk/frame_image.hpp"
 #include "bsr_vtk/model_loader.hpp"
@@ -213,14 +214,15 @@ app::Session MainWindow::session() const {
 void MainWindow::apply_session(const app::Session& s) {
   const auto& current = bsr_->substances();
   if (s.substances.size() != current.size()) {
-    throw Error("session has " + std::to_string(s.substances.size()) + " substances, the scene " +
+    throw Error((s.source.empty() ? std::string("session") : s.source) + ": has " +
+                std::to_string(s.substances.size()) + " substances, the scene loaded has " +
                 std::to_string(current.size()));
   }
   for (std::size_t i = 0; i < current.size(); ++i) {
     if (s.substances[i].label != current[i].label) {
-      throw Error("session substance " + std::to_string(i) + " has label " +
-                  std::to_string(s.substances[i].label) + ", the scene's has " +
-                  std::to_string(current[i].label));
+      throw Error((s.source.empty() ? std::string("session") : s.source) + ": substance " +
+                  std::to_string(i) + " has label " + std::to_string(s.substances[i].label) +
+                  ", the scene's has " + std::to_string(current[i].label));
     }
   }
   for (std::size_t i = 0; i < current.size(); ++i) {
@@ -489,7 +491,7 @@ void MainWindow::apply_tracking() {
 }
 
 void MainWindow::start_replay(const std::string& log_path) {
-  start_replay(tracking::parse_pose_log(app::read_file(log_path, "pose log"), log_path));
+  start_replay(tracking::read_pose_log(log_path));
   replay_name_ = "replay " + std::filesystem::path(log_path).filename().string();
   update_tracking_sources();
 }
@@ -517,7 +519,9 @@ void MainWindow::start_aruco(const std::string& config_path) {
   for (const auto& t : config.aruco.targets) {
     tracker_.set_filter(t.prop, config.filter, tracking::OneEuroParameters{1.0, 0.02, 1.0});
   }
-  aruco_ = std::make_unique<ArucoThread>(config, tracker_);
+  // The camera, intrinsics and video are opened here; their faults name the configuration.
+  aruco_ =
+      io::guard_file(config_path, [&] { return std::make_unique<ArucoThread>(config, tracker_); });
   update_tracking_sources();
   start_tracking_timer();
 }
@@ -527,6 +531,11 @@ void MainWindow::start_recording(const std::string& path) {
   const auto folder = std::filesystem::absolute(path).parent_path();
   if (!std::filesystem::is_directory(folder)) {
     throw Error(path + ": cannot record there (no folder " + folder.string() + ")");
+  }
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw Error(path + ": cannot record there (it is a folder or another non-regular file)");
   }
   record_path_ = path;
   tracker_.start_recording();

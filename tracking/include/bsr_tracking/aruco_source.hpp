@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "bsr_io/file_gate.hpp"
 #include "bsr_tracking/aruco_tracker.hpp"
 #include "bsr_tracking/one_euro_filter.hpp"
 
@@ -49,6 +50,8 @@ class ArucoSource {
   const ArucoTracker& tracker() const { return tracker_; }
 
  private:
+  io::File video_;  // the video file, checked by the gate; OpenCV reads it through a link
+  std::unique_ptr<io::LinkFolder> video_link_;
   std::unique_ptr<cv::VideoCapture> capture_;
   ArucoTracker tracker_;
   std::string name_;

@@ -20,7 +20,7 @@ struct MarkerTarget {
   int markers_x = 1, markers_y = 1;  // 1 x 1: a single marker
   double marker_length_mm = 0.0;
   double separation_mm = 0.0;  // between a board's markers
-  bool board() const { return markers_x * markers_y > 1; }
+  bool board() const { return markers_x > 1 || markers_y > 1; }
 };
 
 struct ArucoConfig {

@@ -27,6 +27,9 @@ std::string format_pose_log(const PoseLog& log);
 // Every pose is checked as a live one would be (pose_from_parts): a refused one is kept with
 // status Refused, so a replay shows it refused rather than applying it.
 PoseLog parse_pose_log(const std::string& text, const std::string& name);
+// A pose log file, read a line at a time through the file gate (bsr_io/file_gate.hpp): a
+// regular file, lines of at most 4 KiB, memory with the records, never with a line's claim.
+PoseLog read_pose_log(const std::string& path);
 
 // Replays a log at its own timing: poll(now) returns every record whose time, counted from
 // the first record, is due by `now` seconds after start(). Props with no update for longer

@@ -2,9 +2,9 @@
 #include <string>
 #include <vector>
 
-#include "bsr_vtk/loaded_volume.hpp"
+#include "bsr_io/loaded_volume.hpp"
 
-namespace bsr::vtk {
+namespace bsr::io {
 
 // Names and colours for label values from a file beside a label map: an ITK-SNAP label
 // description file (IDX R G B A VIS MSH "NAME", colours 0..255) or a 3D Slicer colour table
@@ -20,4 +20,4 @@ void apply_colour_table(LoadedVolume& volume, const std::vector<Segment>& table)
 // depends only on N (hues a golden angle apart), so the same file always looks the same.
 void add_default_segments(LoadedVolume& volume);
 
-}  // namespace bsr::vtk
+}  // namespace bsr::io

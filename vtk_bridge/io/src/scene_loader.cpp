@@ -1,4 +1,4 @@
-#include "bsr_vtk/scene_loader.hpp"
+#include "bsr_io/scene_loader.hpp"
 
 #include <cstdio>
 #include <string>
@@ -6,10 +6,11 @@
 
 #include "bsr/error.hpp"
 #include "bsr/threshold.hpp"
-#include "bsr_vtk/colour_table.hpp"
-#include "bsr_vtk/volume_loader.hpp"
+#include "bsr_io/colour_table.hpp"
+#include "bsr_io/file_gate.hpp"
+#include "bsr_io/volume_loader.hpp"
 
-namespace bsr::vtk {
+namespace bsr::io {
 
 namespace {
 
@@ -43,11 +44,12 @@ LoadedVolume label_by_thresholds(const LoadedVolume& intensity,
 
 LoadedScene load_scene(const SceneFiles& files) {
   if (files.labels.empty() && files.intensity.empty()) {
-    throw Error("no volume given: name a label map, an intensity image (--intensity), or both");
+    throw Error("no volume given: name a label map, an intensity image, or both");
   }
   if (!files.labels.empty() && !files.thresholds.empty()) {
-    throw Error(
-        "--threshold makes substances from intensities; it cannot be used with a label map");
+    throw Error(files.labels +
+                ": intensity thresholds make substances of an intensity image; a label map has "
+                "its own");
   }
   LoadedScene scene;
   LoadedVolume labels;
@@ -94,9 +96,9 @@ LoadedScene load_scene(const SceneFiles& files) {
     throw Error((files.labels.empty() ? files.intensity : files.labels) +
                 ": no voxel belongs to any substance (all labels are 0)");
   }
-  volume.validate();
+  guard_file(files.labels.empty() ? files.intensity : files.labels, [&] { volume.validate(); });
   scene.volume = std::make_shared<const Volume>(std::move(volume));
   return scene;
 }
 
-}  // namespace bsr::vtk
+}  // namespace bsr::io

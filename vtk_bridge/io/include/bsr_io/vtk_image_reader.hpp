@@ -1,10 +1,10 @@
 #pragma once
 #include <string>
 
-#include "bsr_vtk/loaded_volume.hpp"
-#include "bsr_vtk/nrrd_reader.hpp"
+#include "bsr_io/loaded_volume.hpp"
+#include "bsr_io/nrrd_reader.hpp"
 
-namespace bsr::vtk {
+namespace bsr::io {
 
 // Reads VTK legacy structured points (.vtk, any version VTK 9.1 reads, COLOR_SCALARS and
 // the old ASPECT_RATIO keyword included), VTK XML image data (.vti) and MetaImage
@@ -16,4 +16,4 @@ namespace bsr::vtk {
 // Throws bsr::Error with one line naming the file and what is wrong.
 LoadedVolume read_vtk_image(const std::string& path, const ReadOptions& options = {});
 
-}  // namespace bsr::vtk
+}  // namespace bsr::io

@@ -1,9 +1,9 @@
-#include "bsr_vtk/orientation.hpp"
+#include "bsr_io/orientation.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace bsr::vtk {
+namespace bsr::io {
 
 char anatomical_letter(const glm::dvec3& d) {
   const glm::dvec3 a = glm::abs(d);
@@ -31,4 +31,4 @@ double obliquity_deg(const glm::dmat3& direction) {
   return worst;
 }
 
-}  // namespace bsr::vtk
+}  // namespace bsr::io

@@ -5,10 +5,10 @@
 
 #include "bsr/substance.hpp"
 #include "bsr/volume.hpp"
-#include "bsr_vtk/loaded_volume.hpp"
-#include "bsr_vtk/nrrd_reader.hpp"
+#include "bsr_io/loaded_volume.hpp"
+#include "bsr_io/nrrd_reader.hpp"
 
-namespace bsr::vtk {
+namespace bsr::io {
 
 // What the user named on the command line or in a session: a label map, an intensity image,
 // or both (on one grid).
@@ -41,4 +41,4 @@ LoadedScene load_scene(const SceneFiles& files);
 LoadedVolume label_by_thresholds(const LoadedVolume& intensity,
                                  const std::vector<double>& thresholds);
 
-}  // namespace bsr::vtk
+}  // namespace bsr::io

@@ -3,7 +3,7 @@
 
 #include <glm/glm.hpp>
 
-namespace bsr::vtk {
+namespace bsr::io {
 
 // The anatomical letter (L, R, P, A, S, I) a world LPS direction points toward most: +x is
 // the patient's left, +y posterior, +z superior.
@@ -17,4 +17,4 @@ std::string axis_letters(const glm::dmat3& direction);
 // most: 0 for an axis-aligned grid.
 double obliquity_deg(const glm::dmat3& direction);
 
-}  // namespace bsr::vtk
+}  // namespace bsr::io

@@ -1,18 +1,16 @@
-#include "bsr_vtk/colour_table.hpp"
+#include "bsr_io/colour_table.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <sstream>
 
+#include "bsr_io/file_gate.hpp"
 #include "internal/reader_support.hpp"
 
-namespace bsr::vtk {
+namespace bsr::io {
 
 namespace {
-
-using detail::fail;
 
 [[noreturn]] void bad_line(const std::string& path, int line, const std::string& what) {
   fail(path, "line " + std::to_string(line) + ": " + what);
@@ -66,42 +64,48 @@ std::vector<std::uint64_t> histogram_of(const LoadedVolume& v) {
 }  // namespace
 
 std::vector<Segment> read_colour_table(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail(path, "cannot open");
-  std::vector<Segment> out;
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    if (text.size() > 4096) bad_line(path, line, "longer than 4096 characters");
-    const auto start = text.find_first_not_of(" \t\r");
-    if (start == std::string::npos || text[start] == '#') continue;
-    Segment s;
-    std::istringstream w(text);
-    long long idx = 0;
-    if (!(w >> idx)) bad_line(path, line, "does not start with a label value");
-    s.label = s.file_label = label_value(path, line, idx);
-    const auto quote = text.find('"');
-    if (quote != std::string::npos) {  // ITK-SNAP: IDX R G B A VIS MSH "NAME"
-      double r, g, b, a;
-      int vis, msh;
-      if (!(w >> r >> g >> b >> a >> vis >> msh)) {
-        bad_line(path, line, "expected IDX R G B A VIS MSH \"NAME\"");
+  return guard_file(path, [&] {
+    // A colour table is read a line at a time through the gate: a FIFO or /dev/zero is refused
+    // at once, a line may hold 4 KiB and the table 16 MiB.
+    LineReader in(path, "colour table");
+    std::vector<Segment> out;
+    std::string text;
+    int line = 0;
+    std::uint64_t bytes = 0;
+    while (in.next(text)) {
+      ++line;
+      bytes += text.size() + 1;
+      if (bytes > kMaxDocumentBytes)
+        fail(path, "is longer than 16 MiB; a colour table is far smaller");
+      const auto start = text.find_first_not_of(" \t\r");
+      if (start == std::string::npos || text[start] == '#') continue;
+      Segment s;
+      std::istringstream w(text);
+      long long idx = 0;
+      if (!(w >> idx)) bad_line(path, line, "does not start with a label value: " + quote(text));
+      s.label = s.file_label = label_value(path, line, idx);
+      const auto quote = text.find('"');
+      if (quote != std::string::npos) {  // ITK-SNAP: IDX R G B A VIS MSH "NAME"
+        double r, g, b, a;
+        int vis, msh;
+        if (!(w >> r >> g >> b >> a >> vis >> msh)) {
+          bad_line(path, line, "expected IDX R G B A VIS MSH \"NAME\"");
+        }
+        const auto end = text.find('"', quote + 1);
+        if (end == std::string::npos) bad_line(path, line, "name has no closing quote");
+        s.name = text.substr(quote + 1, end - quote - 1);
+        s.colour = {channel(path, line, r), channel(path, line, g), channel(path, line, b)};
+      } else {  // 3D Slicer: IDX NAME R G B A
+        double r, g, b, a;
+        if (!(w >> s.name >> r >> g >> b >> a)) bad_line(path, line, "expected IDX NAME R G B A");
+        s.colour = {channel(path, line, r), channel(path, line, g), channel(path, line, b)};
       }
-      const auto end = text.find('"', quote + 1);
-      if (end == std::string::npos) bad_line(path, line, "name has no closing quote");
-      s.name = text.substr(quote + 1, end - quote - 1);
-      s.colour = {channel(path, line, r), channel(path, line, g), channel(path, line, b)};
-    } else {  // 3D Slicer: IDX NAME R G B A
-      double r, g, b, a;
-      if (!(w >> s.name >> r >> g >> b >> a)) bad_line(path, line, "expected IDX NAME R G B A");
-      s.colour = {channel(path, line, r), channel(path, line, g), channel(path, line, b)};
+      if (s.label == 0) continue;  // the background carries no substance
+      out.push_back(s);
     }
-    if (s.label == 0) continue;  // the background carries no substance
-    out.push_back(s);
-  }
-  if (out.empty()) fail(path, "names no label");
-  return out;
+    if (out.empty()) fail(path, "names no label");
+    return out;
+  });
 }
 
 void apply_colour_table(LoadedVolume& volume, const std::vector<Segment>& table) {
@@ -135,4 +139,4 @@ void add_default_segments(LoadedVolume& volume) {
             [](const Segment& a, const Segment& b) { return a.label < b.label; });
 }
 
-}  // namespace bsr::vtk
+}  // namespace bsr::io

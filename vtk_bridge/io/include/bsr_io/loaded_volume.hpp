@@ -7,7 +7,7 @@
 
 #include "bsr/volume.hpp"
 
-namespace bsr::vtk {
+namespace bsr::io {
 
 // A named segment of a label map (3D Slicer's Segment<N>_* keys, or a colour table entry).
 struct Segment {
@@ -36,4 +36,4 @@ struct LoadedVolume {
   std::vector<std::string> warnings;  // problems that did not stop the load, one line each
 };
 
-}  // namespace bsr::vtk
+}  // namespace bsr::io

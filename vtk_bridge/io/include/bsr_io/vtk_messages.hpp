@@ -1,7 +1,12 @@
 #pragma once
 // VTK reports trouble as ErrorEvents and WarningEvents, not exceptions: a failed read or
-// render otherwise looks like success. A trap keeps the first message of the objects it
-// watches, as the one line a user should see.
+// render otherwise looks like success. Two catchers:
+// - VtkErrorTrap keeps the first message of the objects it watches, as the one line a user
+//   should see.
+// - VtkOutputCapture takes, on its thread and while it lives, everything VTK would print
+//   through vtkOutputWindow: the executive's 9-11 line blocks, generic warnings such as
+//   "Error reading binary data!" that no object's event carries, MetaIO's messages routed
+//   there. A reader's failure is then one line; nothing is printed raw.
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkObject.h>
@@ -10,8 +15,9 @@
 #include <cstdio>
 #include <regex>
 #include <string>
+#include <vector>
 
-namespace bsr::vtk::detail {
+namespace bsr::io {
 
 class VtkErrorTrap {
  public:
@@ -42,12 +48,13 @@ class VtkErrorTrap {
   void clear() { message_.clear(); }
   // The message's last line (VTK's start with a location line), without the
   // "vtkSomething (0x55...): " prefix, which says nothing to a user.
-  std::string line() const {
-    std::string line = message_;
-    while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
-    if (const auto p = line.rfind('\n'); p != std::string::npos) line = line.substr(p + 1);
+  std::string line() const { return last_line(message_); }
+
+  static std::string last_line(std::string text) {
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    if (const auto p = text.rfind('\n'); p != std::string::npos) text = text.substr(p + 1);
     static const std::regex object_prefix("^vtk\\w+ \\(0x[0-9a-fA-F]+\\): ");
-    return std::regex_replace(line, object_prefix, "");
+    return std::regex_replace(text, object_prefix, "");
   }
 
  private:
@@ -56,4 +63,25 @@ class VtkErrorTrap {
   vtkSmartPointer<vtkCallbackCommand> command_ = vtkSmartPointer<vtkCallbackCommand>::New();
 };
 
-}  // namespace bsr::vtk::detail
+// While one lives on a thread, VTK's output-window text from that thread is kept here instead
+// of printed. Nests: the innermost capture takes the text. Other threads are unaffected.
+class VtkOutputCapture {
+ public:
+  VtkOutputCapture();
+  ~VtkOutputCapture();
+  VtkOutputCapture(const VtkOutputCapture&) = delete;
+  VtkOutputCapture& operator=(const VtkOutputCapture&) = delete;
+
+  // Errors and warnings (debug and plain text are dropped), in order.
+  const std::vector<std::string>& messages() const { return messages_; }
+  bool any() const { return !messages_.empty(); }
+  // The first message's cause as one line (see VtkErrorTrap::last_line).
+  std::string first_line() const;
+  void add(const char* text);
+
+ private:
+  VtkOutputCapture* outer_;
+  std::vector<std::string> messages_;
+};
+
+}  // namespace bsr::io

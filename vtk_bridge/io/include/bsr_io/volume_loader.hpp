@@ -1,10 +1,10 @@
 #pragma once
 #include <string>
 
-#include "bsr_vtk/loaded_volume.hpp"
-#include "bsr_vtk/nrrd_reader.hpp"
+#include "bsr_io/loaded_volume.hpp"
+#include "bsr_io/nrrd_reader.hpp"
 
-namespace bsr::vtk {
+namespace bsr::io {
 
 // Reads any supported volume file, chosen by its name: .nrrd/.nhdr/.seg.nrrd through Teem,
 // .vtk/.vti/.mha/.mhd/.nii/.nii.gz through VTK. Throws bsr::Error naming the file.
@@ -16,4 +16,4 @@ LoadedVolume load_volume(const std::string& path, const ReadOptions& options = {
 Volume pair_volumes(const LoadedVolume& labels, const LoadedVolume& intensity,
                     double tolerance = 1e-4);
 
-}  // namespace bsr::vtk
+}  // namespace bsr::io

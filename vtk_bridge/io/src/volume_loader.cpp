@@ -1,15 +1,16 @@
-#include "bsr_vtk/volume_loader.hpp"
+#include "bsr_io/volume_loader.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "bsr/error.hpp"
-#include "bsr_vtk/colour_table.hpp"
-#include "bsr_vtk/vtk_image_reader.hpp"
+#include "bsr_io/colour_table.hpp"
+#include "bsr_io/file_gate.hpp"
+#include "bsr_io/vtk_image_reader.hpp"
 #include "internal/reader_support.hpp"
 
-namespace bsr::vtk {
+namespace bsr::io {
 
 namespace {
 
@@ -26,14 +27,27 @@ std::string describe(const Volume& v) {
 }  // namespace
 
 LoadedVolume load_volume(const std::string& path, const ReadOptions& options) {
-  if (ends_with(path, ".nrrd") || ends_with(path, ".nhdr")) return read_nrrd(path, options);
-  if (ends_with(path, ".vtk") || ends_with(path, ".vti") || ends_with(path, ".mha") ||
-      ends_with(path, ".mhd") || ends_with(path, ".nii") || ends_with(path, ".nii.gz")) {
-    return read_vtk_image(path, options);
-  }
-  throw Error(path +
-              ": unknown format; .nrrd, .nhdr, .seg.nrrd, .vtk, .vti, .mha, .mhd, .nii and "
-              ".nii.gz are read");
+  return guard_file(path, [&] {
+    LoadedVolume v;
+    if (ends_with(path, ".nrrd") || ends_with(path, ".nhdr")) {
+      v = read_nrrd(path, options);
+    } else if (ends_with(path, ".vtk") || ends_with(path, ".vti") || ends_with(path, ".mha") ||
+               ends_with(path, ".mhd") || ends_with(path, ".nii") || ends_with(path, ".nii.gz")) {
+      v = read_vtk_image(path, options);
+    } else {
+      fail(path,
+           "unknown format; .nrrd, .nhdr, .seg.nrrd, .vtk, .vti, .mha, .mhd, .nii and .nii.gz are "
+           "read");
+    }
+    // bsr_core keeps each voxel coordinate in 16 bits (bsr/volume.hpp).
+    for (int a = 0; a < 3; ++a) {
+      if (v.volume.dims[a] > 65535) {
+        fail(path, std::string("dimension ") + "xyz"[a] + " is " +
+                       std::to_string(v.volume.dims[a]) + ", at most 65535 are supported");
+      }
+    }
+    return v;
+  });
 }
 
 Volume pair_volumes(const LoadedVolume& labels, const LoadedVolume& intensity, double tolerance) {
@@ -63,4 +77,4 @@ Volume pair_volumes(const LoadedVolume& labels, const LoadedVolume& intensity, d
   return out;
 }
 
-}  // namespace bsr::vtk
+}  // namespace bsr::io

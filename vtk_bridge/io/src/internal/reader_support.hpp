@@ -1,0 +1,21 @@
+#pragma once
+// Helpers shared by the readers.
+#include <string>
+
+#include "bsr_io/file_gate.hpp"
+#include "bsr_io/loaded_volume.hpp"
+
+namespace bsr::io::detail {
+
+// A problem that does not stop the load: kept with the volume for the caller to show (the
+// window's status, the command line's stderr); a library prints nothing.
+inline void warn(LoadedVolume& out, const std::string& what) {
+  out.warnings.push_back(out.path + ": " + what);
+}
+
+inline bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace bsr::io::detail
