@@ -1,6 +1,21 @@
 # bsr-viewer: the command line and the Qt window. The window's classes are a library of their
 # own so that Qt Test drives the same code the application runs.
 find_package(Qt5 REQUIRED COMPONENTS Widgets Concurrent)
+find_package(nlohmann_json REQUIRED)
+
+# The application's documents (sessions, presets, ArUco configurations) and scene options:
+# no Qt and no rendering, so the fuzz targets (tests/fuzz) build them alone.
+add_library(bsr_documents STATIC
+  src/aruco_config.cpp
+  src/scene_options.cpp
+  src/cli_values.cpp
+  src/session.cpp
+  src/preset.cpp
+  src/atomic_file.cpp
+)
+target_include_directories(bsr_documents PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(bsr_documents PUBLIC bsr_io bsr_tracking bsr_core CLI11::CLI11
+                                    nlohmann_json::nlohmann_json PRIVATE bsr_warnings)
 
 add_library(bsr_gui STATIC
   src/gui/main_window.cpp
@@ -9,18 +24,11 @@ add_library(bsr_gui STATIC
   src/gui/controller.cpp
   src/gui/tracking_panel.cpp
   src/gui/aruco_thread.cpp
-  src/aruco_config.cpp
-  src/scene_options.cpp
-  src/cli_values.cpp
-  src/session.cpp
-  src/preset.cpp
-  src/atomic_file.cpp
 )
 set_target_properties(bsr_gui PROPERTIES AUTOMOC ON)
 target_include_directories(bsr_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(bsr_gui PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
-find_package(nlohmann_json REQUIRED)
-target_link_libraries(bsr_gui PUBLIC bsr_vtk_bridge bsr_core CLI11::CLI11 Qt5::Widgets Qt5::Concurrent
+target_link_libraries(bsr_gui PUBLIC bsr_documents bsr_vtk_bridge bsr_core CLI11::CLI11 Qt5::Widgets Qt5::Concurrent
                               nlohmann_json::nlohmann_json
                               ${VTK_LIBRARIES} PRIVATE bsr_warnings)
 vtk_module_autoinit(TARGETS bsr_gui MODULES ${VTK_LIBRARIES})

@@ -1,13 +1,12 @@
 include(GoogleTest)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/bsr_tests.cmake)
 
-# Formatting is part of the suite: every tracked C++ file matches .clang-format.
-find_program(CLANG_FORMAT clang-format)
-if(CLANG_FORMAT)
-  add_test(NAME lint.clang_format
-           COMMAND sh -c "git ls-files '*.cpp' '*.hpp' | xargs ${CLANG_FORMAT} --dry-run --Werror"
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(lint.clang_format PROPERTIES LABELS lint)
-endif()
+# Formatting is part of the suite: every tracked C++ file matches .clang-format. Skipped, not
+# passed, without clang-format or outside a git checkout (a source tarball).
+add_test(NAME lint.clang_format
+         COMMAND sh -c "command -v clang-format >/dev/null && git rev-parse --git-dir >/dev/null 2>&1 || { echo 'skipped: no clang-format or no git checkout'; exit 77; }; git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(lint.clang_format PROPERTIES LABELS lint SKIP_RETURN_CODE 77)
 
 # Layer `core`: bsr_core alone, no display.
 add_executable(bsr_core_tests
@@ -49,15 +48,25 @@ if(BSR_WITH_VTK)
   target_link_libraries(bsr_io_tests PRIVATE bsr_io GTest::gtest nlohmann_json::nlohmann_json
                                              ZLIB::ZLIB BZip2::BZip2 bsr_warnings)
   gtest_discover_tests(bsr_io_tests PROPERTIES LABELS io DISCOVERY_TIMEOUT 120)
+
+  # No uninitialised byte reaches a Volume: the short-data cases under valgrind memcheck, in
+  # a loader without OpenCV (valgrind cannot start bsr-viewer). Not under the sanitizers,
+  # which valgrind cannot run beside.
+  add_executable(bsr_load_harness io/load_harness.cpp)
+  target_link_libraries(bsr_load_harness PRIVATE bsr_io ZLIB::ZLIB bsr_warnings)
+  if(NOT BSR_SANITIZE)
+    bsr_test(NAME io.memcheck_short_data LABELS io NEEDS valgrind TIMEOUT 600
+             COMMAND valgrind --error-exitcode=1 --errors-for-leak-kinds=none --quiet
+                     $<TARGET_FILE:bsr_load_harness> --short-data ${CMAKE_CURRENT_BINARY_DIR}/short_data
+             PASS_REGULAR_EXPRESSION "11 passed, 0 failed")
+  endif()
 endif()
 
 if(BSR_WITH_VTK AND BSR_WITH_APP)
 
-  if(EXISTS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd")
-    add_test(NAME app.info_frog_segments COMMAND bsr-viewer info "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd")
-    set_tests_properties(app.info_frog_segments PROPERTIES LABELS app
-                         PASS_REGULAR_EXPRESSION "segment +15 stomach +colour 0.85 0.60 0.50")
-  endif()
+  bsr_test(NAME app.info_frog_segments LABELS app NEEDS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
+           COMMAND $<TARGET_FILE:bsr-viewer> info "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
+           PASS_REGULAR_EXPRESSION "segment +15 stomach +colour 0.85 0.60 0.50")
   add_test(NAME app.info_rejects_a_non_nrrd COMMAND bsr-viewer info ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt.nrrd)
   set_tests_properties(app.info_rejects_a_non_nrrd PROPERTIES LABELS app
                        PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt.nrrd: cannot open the NRRD: No such file")
@@ -72,20 +81,17 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   set_tests_properties(app.render_rejects_bad_size PROPERTIES LABELS app
                        PASS_REGULAR_EXPRESSION "bsr-viewer: --size: size 0x10 is outside")
 
-  if(EXISTS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd")
-    add_test(NAME app.render_frog_seg_nrrd COMMAND bsr-viewer render "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
-             --size 256x256 --view 30,10 --stats --out ${CMAKE_CURRENT_BINARY_DIR}/render_frog.png)
-    set_tests_properties(app.render_frog_seg_nrrd PROPERTIES LABELS app
-                         PASS_REGULAR_EXPRESSION "wrote .*render_frog.png \\(256x256, BSR\\).*in 2[0-9] substances")
-  endif()
-  if(EXISTS "${BSR_SHARED_DATA_DIR}/nrrd/head_mr_s16_bigendian.nrrd")
-    # Intensity-only input: one substance by Otsu's threshold.
-    add_test(NAME app.render_intensity_only COMMAND bsr-viewer render
-             --intensity "${BSR_SHARED_DATA_DIR}/nrrd/head_mr_s16_bigendian.nrrd" --size 128x128
-             --out ${CMAKE_CURRENT_BINARY_DIR}/render_mr.png)
-    set_tests_properties(app.render_intensity_only PROPERTIES LABELS app
-                         PASS_REGULAR_EXPRESSION "substances by intensity threshold: -?[0-9.]+ \\(Otsu\\)\nwrote")
-  endif()
+  bsr_test(NAME app.render_frog_seg_nrrd LABELS app NEEDS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
+           COMMAND $<TARGET_FILE:bsr-viewer> render "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
+                   --size 256x256 --view 30,10 --stats --out ${CMAKE_CURRENT_BINARY_DIR}/render_frog.png
+           PASS_REGULAR_EXPRESSION "wrote .*render_frog.png \\(256x256, BSR\\).*in 2[0-9] substances")
+  # Intensity-only input: one substance by Otsu's threshold.
+  bsr_test(NAME app.render_intensity_only LABELS app
+           NEEDS "${BSR_SHARED_DATA_DIR}/nrrd/head_mr_s16_bigendian.nrrd"
+           COMMAND $<TARGET_FILE:bsr-viewer> render
+                   --intensity "${BSR_SHARED_DATA_DIR}/nrrd/head_mr_s16_bigendian.nrrd" --size 128x128
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/render_mr.png
+           PASS_REGULAR_EXPRESSION "substances by intensity threshold: -?[0-9.]+ \\(Otsu\\)\nwrote")
   add_test(NAME app.render_rejects_phantom_and_file COMMAND bsr-viewer render --phantom x.nrrd
            --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
   set_tests_properties(app.render_rejects_phantom_and_file PROPERTIES LABELS app
@@ -177,6 +183,11 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
   set_tests_properties(tracking.aruco_names_a_missing_camera_file PROPERTIES LABELS "tracking;app"
                        PASS_REGULAR_EXPRESSION "bsr-viewer: .*no_such_video.avi: cannot open")
+  # A pose log recorded into a folder: refused at once, not lost at the end of the session.
+  add_test(NAME app.record_into_a_folder_is_refused COMMAND bsr-viewer --phantom-dims 90x110x100
+           --spacing 2,2,2 --record ${CMAKE_CURRENT_BINARY_DIR} --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+  set_tests_properties(app.record_into_a_folder_is_refused PROPERTIES LABELS "tracking;app"
+                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*: cannot record there \\(it is a folder")
   add_test(NAME app.gui_screenshot COMMAND bsr-viewer --phantom-dims 90x110x100 --spacing 2,2,2
            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png)
   set_tests_properties(app.gui_screenshot PROPERTIES LABELS "app;render"

@@ -57,6 +57,7 @@ void run_info(const InfoOptions& o) {
   if (!o.colours.empty()) table = io::read_colour_table(o.colours);
   for (const auto& f : o.files) {
     io::LoadedVolume v = io::load_volume(f, ro);
+    for (const auto& w : v.warnings) std::fprintf(stderr, "bsr-viewer: warning: %s\n", w.c_str());
     if (!table.empty() && v.is_label_map) io::apply_colour_table(v, table);
     print(v);
   }

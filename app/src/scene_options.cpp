@@ -62,6 +62,9 @@ AppScene load_app_scene(const std::string& command, const SceneOptions& o) {
     files.colours = o.colours;
     files.thresholds = o.thresholds;
     io::LoadedScene scene = io::load_scene(files);
+    // The readers return their warnings; the application says them.
+    for (const auto& w : scene.warnings)
+      std::fprintf(stderr, "bsr-viewer: warning: %s\n", w.c_str());
     s.volume = scene.volume;
     s.substances = std::move(scene.substances);
     s.what = files.labels.empty() ? files.intensity : files.labels;

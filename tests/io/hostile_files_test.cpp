@@ -209,9 +209,12 @@ TEST_F(Hostile, MetaImageWithMissingOrShortDataIsRefused) {
   refused(write("short.mha", head + "ElementDataFile = LOCAL\n" + std::string(10, '\1')),
           "truncated");
   const std::string z = gzip(std::string(24, '\1'), true);
-  refused(write("shortz.mha", head + "CompressedData = True\nElementDataFile = LOCAL\n" +
-                                  z.substr(0, z.size() / 2)),
+  refused(write("shortz.mha",
+                head + "CompressedData = True\nCompressedDataSize = " + std::to_string(z.size()) +
+                    "\nElementDataFile = LOCAL\n" + z.substr(0, z.size() / 2)),
           "end early");
+  refused(write("nosize.mha", head + "CompressedData = True\nElementDataFile = LOCAL\n" + z),
+          "without CompressedDataSize");
   refused(write("channels.mha", head + "ElementNumberOfChannels = 3\nElementDataFile = LOCAL\n" +
                                     std::string(72, '\1')),
           "3 channels");

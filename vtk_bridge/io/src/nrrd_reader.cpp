@@ -233,7 +233,11 @@ std::string teem_error() {
   if (nl != std::string::npos) msg = msg.substr(nl + 1);
   const auto colon = msg.find(": ");
   if (msg.compare(0, 7, "[nrrd] ") == 0 && colon != std::string::npos) msg = msg.substr(colon + 2);
-  return trim(msg);
+  // Teem quotes the header's values whole; a message carries at most 200 characters of them.
+  msg = trim(msg);
+  if (msg.size() > 200) msg = msg.substr(0, 200) + "...";
+  for (char& c : msg) c = static_cast<unsigned char>(c) < 0x20 ? '?' : c;
+  return msg;
 }
 
 std::string key_value(const Nrrd* n, const std::string& key) {

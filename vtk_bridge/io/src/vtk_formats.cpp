@@ -902,14 +902,16 @@ MetaInfo check_metaimage(const File& file, const ReadOptions& options) {
   }
   if (compressed && info.data_files.size() > 1)
     fail(path, "compressed data in several files are not read");
+  // MetaIO inflates CompressedDataSize bytes and, without it, fails with a message on stderr
+  // and the voxels left uninitialised: the size is required here.
+  const std::string cs = get("compresseddatasize");
+  if (compressed && cs.empty()) fail(path, "CompressedData = True without CompressedDataSize");
+  const long long csize = compressed ? whole(path, cs, "CompressedDataSize") : 0;
+  if (csize < 0) fail(path, "CompressedDataSize " + cs + " is negative");
   if (info.data_files.empty()) {
     if (compressed) {
-      const std::string cs = get("compresseddatasize");
-      const std::uint64_t length =
-          cs.empty()
-              ? UINT64_MAX
-              : static_cast<std::uint64_t>(std::max(0LL, whole(path, cs, "CompressedDataSize")));
-      inflate_file(file, data_start, length, Codec::GzipOrZlib, needed, nullptr, "compressed data");
+      inflate_file(file, data_start, static_cast<std::uint64_t>(csize), Codec::GzipOrZlib, needed,
+                   nullptr, "compressed data");
     } else {
       const std::uint64_t have =
           file.size() -
@@ -922,7 +924,8 @@ MetaInfo check_metaimage(const File& file, const ReadOptions& options) {
     }
   } else if (compressed) {
     const File& f = info.data_files.front().second;
-    inflate_file(f, 0, UINT64_MAX, Codec::GzipOrZlib, needed, nullptr, "compressed data");
+    inflate_file(f, 0, static_cast<std::uint64_t>(csize), Codec::GzipOrZlib, needed, nullptr,
+                 "compressed data");
   } else {
     // Every file holds an equal share; HeaderSize is skipped in each.
     const std::uint64_t share = needed / info.data_files.size();

@@ -3,7 +3,9 @@
 #include <vtkObjectFactory.h>
 #include <vtkOutputWindow.h>
 
+#include <iostream>
 #include <mutex>
+#include <sstream>
 
 namespace bsr::io {
 
@@ -73,6 +75,33 @@ void VtkOutputCapture::add(const char* text) { messages_.emplace_back(text ? tex
 
 std::string VtkOutputCapture::first_line() const {
   return messages_.empty() ? std::string() : VtkErrorTrap::last_line(messages_.front());
+}
+
+struct StderrCapture::Impl {
+  std::unique_lock<std::mutex> lock;
+  std::stringstream text;
+  std::streambuf* before = nullptr;
+};
+
+namespace {
+std::mutex g_stderr_mutex;
+}
+
+StderrCapture::StderrCapture() : impl_(new Impl) {
+  impl_->lock = std::unique_lock<std::mutex>(g_stderr_mutex);
+  impl_->before = std::cerr.rdbuf(impl_->text.rdbuf());
+}
+
+StderrCapture::~StderrCapture() {
+  std::cerr.rdbuf(impl_->before);
+  delete impl_;
+}
+
+std::string StderrCapture::first_line() const {
+  std::string t = impl_->text.str();
+  while (!t.empty() && (t.front() == '\n' || t.front() == ' ')) t.erase(0, 1);
+  if (const auto nl = t.find('\n'); nl != std::string::npos) t.resize(nl);
+  return t;
 }
 
 }  // namespace bsr::io

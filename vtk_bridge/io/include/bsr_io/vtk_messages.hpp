@@ -84,4 +84,22 @@ class VtkOutputCapture {
   std::vector<std::string> messages_;
 };
 
+// While one lives, std::cerr is kept here instead of printed: MetaIO, inside VTK's MetaImage
+// reader, writes its failures ("Uncompress failed", "not read completely") straight to
+// std::cerr and returns as if it had read the data. One at a time, process-wide (std::cerr
+// is one stream): a second waits for the first.
+class StderrCapture {
+ public:
+  StderrCapture();
+  ~StderrCapture();
+  StderrCapture(const StderrCapture&) = delete;
+  StderrCapture& operator=(const StderrCapture&) = delete;
+  // What was written so far, its first line.
+  std::string first_line() const;
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
 }  // namespace bsr::io

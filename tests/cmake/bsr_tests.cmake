@@ -1,0 +1,32 @@
+# How this suite registers a test that needs something the machine may lack: it runs through
+# `sh`, exits 77 when the thing is absent, and CTest reports it as skipped (SKIP_RETURN_CODE),
+# never as passed and never silently missing.
+#
+#   bsr_test(NAME name LABELS l... NEEDS path-or-program... COMMAND cmd args...
+#            [PASS_REGULAR_EXPRESSION re] [TIMEOUT s])
+#
+# NEEDS entries that are absolute paths must exist; others are programs on PATH. GoogleTest
+# suites go through gtest_discover_tests, which marks "[  SKIPPED ]" as skipped itself.
+function(bsr_test)
+  cmake_parse_arguments(T "" "NAME;PASS_REGULAR_EXPRESSION;TIMEOUT" "LABELS;NEEDS;COMMAND" ${ARGN})
+  set(checks "")
+  foreach(need ${T_NEEDS})
+    if(IS_ABSOLUTE "${need}")
+      string(APPEND checks "test -e '${need}' || { echo 'skipped: no ${need}'; exit 77; }; ")
+    else()
+      string(APPEND checks "command -v '${need}' >/dev/null || { echo 'skipped: no ${need}'; exit 77; }; ")
+    endif()
+  endforeach()
+  set(quoted "")
+  foreach(arg ${T_COMMAND})
+    string(APPEND quoted " '${arg}'")
+  endforeach()
+  add_test(NAME ${T_NAME} COMMAND sh -c "${checks}exec${quoted}")
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" SKIP_RETURN_CODE 77)
+  if(T_PASS_REGULAR_EXPRESSION)
+    set_tests_properties(${T_NAME} PROPERTIES PASS_REGULAR_EXPRESSION "${T_PASS_REGULAR_EXPRESSION}")
+  endif()
+  if(T_TIMEOUT)
+    set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT})
+  endif()
+endfunction()
