@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every test: installs what is missing, builds the release and the sanitizer presets, runs
-# the whole CTest suite on the release build and the `core` label under ASan + UBSan.
+# the whole CTest suite on the release build and the `core` and `io` labels under ASan + UBSan.
 # Exits non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")"

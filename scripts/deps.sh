@@ -11,6 +11,7 @@ BSR_DEBIAN_PACKAGES=(
   libvtk9-dev libvtk9-qt-dev qtbase5-dev libqt5opengl5-dev libteem-dev teem-apps
   libopencv-core-dev libopencv-imgproc-dev libopencv-contrib-dev libhidapi-dev
   libx11-dev xvfb xauth
+  zlib1g-dev libbz2-dev valgrind clang
 )
 
 missing=()

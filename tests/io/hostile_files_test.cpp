@@ -56,9 +56,9 @@ std::string gzip(const std::string& data, bool zlib_header = false) {
 
 // `prefix` then `zeros` zero bytes, gzip-compressed a chunk at a time: a bomb made without
 // holding what it inflates to.
-std::string gzip_zeros(const std::string& prefix, std::size_t zeros) {
+std::string gzip_zeros(const std::string& prefix, std::size_t zeros, bool zlib_header = false) {
   z_stream z{};
-  deflateInit2(&z, 9, Z_DEFLATED, 15 + 16, 9, Z_DEFAULT_STRATEGY);
+  deflateInit2(&z, 9, Z_DEFLATED, zlib_header ? 15 : 15 + 16, 9, Z_DEFAULT_STRATEGY);
   std::string out;
   const std::string chunk(1 << 20, '\0');
   std::vector<char> buf(1 << 16);
@@ -288,6 +288,21 @@ TEST_F(Hostile, CompressionBombsWithABrokenTailAreRefusedBeforeAllocating) {
                     broken),
           "end early");
   refused(write("bomb.nii.gz", nz.substr(0, nz.size() - 64)), "end early");
+  // A VTK XML file: one zlib block declared as 256 MiB of voxels, its tail cut off.
+  const std::string block = gzip_zeros("", size, true);
+  const std::string cut = block.substr(0, block.size() - 64);
+  std::string header(4 * 8, '\0');
+  const std::uint64_t h[4] = {1, size, size, cut.size()};
+  std::memcpy(header.data(), h, sizeof h);
+  refused(write("bomb.vti",
+                "<VTKFile type='ImageData' version='1.0' byte_order='LittleEndian' "
+                "header_type='UInt64' compressor='vtkZLibDataCompressor'>\n"
+                "<ImageData WholeExtent='0 1023 0 1023 0 255' Origin='0 0 0' Spacing='1 1 1'>\n"
+                "<Piece Extent='0 1023 0 1023 0 255'><PointData Scalars='s'>\n"
+                "<DataArray type='UInt8' Name='s' format='appended' offset='0'/>\n"
+                "</PointData></Piece></ImageData>\n<AppendedData encoding='raw'>\n_" +
+                    header + cut + "\n</AppendedData></VTKFile>\n"),
+          "end early");
   // Inflation runs in 256 KiB chunks; the buffers a refused read makes stay a few MiB.
   EXPECT_LT(peak_mib() - before, 64.0) << "peak grew from " << before << " MiB";
 }

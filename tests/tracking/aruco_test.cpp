@@ -1,6 +1,7 @@
 // ArUco without a camera: markers drawn by OpenCV, warped into a known camera by a known pose,
 // noise added, then tracked; and every input a camera or a config can get wrong.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <filesystem>
@@ -267,6 +268,18 @@ TEST(Aruco, VideoEndHoldsTheLastPoseMarkedStale) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("missing.avi"), std::string::npos);
   }
+  // A FIFO named as the video is refused at once: OpenCV would wait for a writer forever.
+  const std::string fifo = (dir / "fifo.avi").string();
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  config.video = fifo;
+  try {
+    ArucoSource never(config);
+    ADD_FAILURE() << "a FIFO was opened as a video";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(fifo + ": is a FIFO"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(fifo);
 }
 
 }  // namespace

@@ -2,18 +2,17 @@
 
 #include <vtkXMLPolyDataReader.h>
 
-#include <filesystem>
-
 #include "bsr/error.hpp"
+#include "bsr_io/file_gate.hpp"
 #include "bsr_io/vtk_messages.hpp"
 
 namespace bsr::vtk {
 
 vtkSmartPointer<vtkPolyData> load_model(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such model file");
+  // Through the gate: a regular file, and VTK reads exactly the file checked.
+  const io::File file = io::File::open(path, "model");
   auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
-  reader->SetFileName(path.c_str());
+  reader->SetFileName(file.proc_path().c_str());
   io::VtkErrorTrap trap;
   trap.watch(reader);
   reader->Update();

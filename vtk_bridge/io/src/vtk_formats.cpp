@@ -234,6 +234,8 @@ NiftiInfo check_nifti(const File& file, bool gzip, const ReadOptions& options) {
   }
   info.vox_offset = static_cast<std::uint64_t>(vox_offset);
   info.total_bytes = info.vox_offset + n * static_cast<std::uint64_t>(bytes);
+  // VTK's array and this reader's copy of it as labels or intensities.
+  check_allocation(path, n * static_cast<std::uint64_t>(bytes + 4));
   for (int a = 1; a <= 3; ++a) {
     if (!(std::isfinite(pixdim[a]) && pixdim[a] != 0.0)) {
       fail(path, "pixdim[" + std::to_string(a) + "] is " + std::to_string(pixdim[a]) +
@@ -375,6 +377,7 @@ void check_vtk_legacy(const File& file, const ReadOptions& options) {
   const std::uint64_t start = t.pos;
   if (start >= head.size() && head.size() == 65536) fail(path, "the header is longer than 64 KiB");
   const std::uint64_t values = n * static_cast<std::uint64_t>(components);
+  check_allocation(path, values * std::max<std::uint64_t>(value_bytes, 1) + 4 * n);
   const std::uint64_t left = file.size() > start ? file.size() - start : 0;
   if (binary) {
     const std::uint64_t needed = values * value_bytes;
@@ -870,6 +873,7 @@ MetaInfo check_metaimage(const File& file, const ReadOptions& options) {
   if (header_size < -1) fail(path, "HeaderSize " + std::to_string(header_size) + " is negative");
   if (header_size == -1 && compressed) fail(path, "HeaderSize -1 with compressed data");
   const std::uint64_t needed = n * size;
+  check_allocation(path, needed + 4 * n);
 
   MetaInfo info;
   const auto w = words(get("elementdatafile"));

@@ -18,9 +18,9 @@ thread_local VtkOutputCapture* t_capture = nullptr;
 class CapturingOutputWindow : public vtkOutputWindow {
  public:
   static CapturingOutputWindow* New();
-  vtkTypeMacro(CapturingOutputWindow, vtkOutputWindow);
+  vtkTypeMacro(CapturingOutputWindow, vtkOutputWindow)
 
-  void DisplayErrorText(const char* text) override {
+      void DisplayErrorText(const char* text) override {
     route(text, &vtkOutputWindow::DisplayErrorText);
   }
   void DisplayWarningText(const char* text) override {
