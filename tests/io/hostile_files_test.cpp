@@ -200,6 +200,73 @@ TEST_F(Hostile, MetaImageDataFilesOutsideTheFolderAreRefused) {
           "absolute path");
 }
 
+// Found by fuzz_metaimage: a NUL inside a pattern line made MetaIO read a pattern without a
+// step, and divide by it (SIGFPE inside vtkmetaio::MetaImage::ReadStream).
+TEST_F(Hostile, HeadersWithNulBytesOrPatternsWithoutAStepAreRefused) {
+  const std::string head =
+      "ObjectType = Image\nNDims = 3\nDimSize = 4 3 2\nElementType = MET_UCHAR\n";
+  write("slice001.raw", std::string(24, '\1'));
+  refused(write("nul.mha",
+                head + "ElementDataFile = slice%03d.raw 1  1" + std::string(7, '\0') + "= 1 2\n"),
+          "NUL byte");
+  // "FORMAT MIN MAX" steps by (MAX - MIN) / slices, here 0; an explicit 0 or a negative step.
+  refused(write("nostep.mha", head + "ElementDataFile = slice%03d.raw 1 1\n"),
+          "steps from 1 by 0 ((MAX - MIN) / slices)");
+  refused(write("zero.mha", head + "ElementDataFile = slice%03d.raw 1 1 0\n"), "steps from 1 by 0");
+  refused(write("back.mha", head + "ElementDataFile = slice%03d.raw 2 1 -1\n"), "by -1");
+  refused(write("nul.vtk", std::string("# vtk DataFile Version 3.0\nx\nBINARY\n"
+                                       "DATASET STRUCTURED_POINTS\nDIMENSIONS 4 3 2\n"
+                                       "POINT_DATA 24\nSCALARS l unsigned_char") +
+                               '\0' + " 1\nLOOKUP_TABLE default\n" + std::string(24, '\1')),
+          "NUL byte");
+}
+
+// MetaImage's ways of naming data files, read as MetaIO reads them: what it reads is what was
+// checked, and every slice is filled.
+TEST_F(Hostile, MetaImagePatternsAndListsAreCheckedByMetaIosRules) {
+  const std::string head =
+      "ObjectType = Image\nNDims = 3\nDimSize = 4 3 2\nElementType = MET_UCHAR\n";
+  write("s001.raw", std::string(12, '\1'));
+  write("s002.raw", std::string(12, '\2'));
+  write("s003.raw", std::string(12, '\3'));
+  io::ReadOptions o;
+  o.role = io::Role::Labels;
+  // FORMAT (1..Z), FORMAT MIN (MIN..MIN+Z-1), FORMAT MIN MAX (step (MAX-MIN)/Z = 1 here),
+  // FORMAT MIN MAX STEP, LIST, and the other spellings of LOCAL.
+  const std::vector<std::pair<std::string, int>> good = {
+      {"ElementDataFile = s%03d.raw\n", 1},
+      {"ElementDataFile = s%03d.raw 2\n", 2},
+      {"ElementDataFile = s%03d.raw 1 3\n", 1},
+      {"ElementDataFile = s%03d.raw 1 3 2\n", 1},
+      {"ElementDataFile = LIST\ns002.raw\ns003.raw\n", 2},
+      {"ElementDataFile = local\n" + std::string(12, '\1') + std::string(12, '\2'), 1},
+  };
+  for (std::size_t i = 0; i < good.size(); ++i) {
+    const std::string name = "good" + std::to_string(i) + ".mhd";
+    const auto v = io::load_volume(write(name, head + good[i].first), o);
+    ASSERT_EQ(v.volume.labels.size(), 24u) << name;
+    const int first = good[i].second;
+    const int second = i == 3 ? 3 : first + 1;  // the step of 2 reads s001 and s003
+    EXPECT_EQ(v.volume.labels[0], first) << name;
+    EXPECT_EQ(v.volume.labels[23], second) << name;
+  }
+  // Fewer files than slices: MetaIO would leave the last slice uninitialised.
+  refused(write("one.mhd", head + "ElementDataFile = s%03d.raw 3 3 1\n"), "names 1 files for 2");
+  refused(write("list1.mhd", head + "ElementDataFile = LIST\ns001.raw\n"), "names 1 of the 2");
+  // A last name without its newline is never read by MetaIO.
+  refused(write("list2.mhd", head + "ElementDataFile = LIST\ns001.raw\ns002.raw"),
+          "names 1 of the 2");
+  // Anything that begins with LIST is a list to MetaIO: its names are checked.
+  refused(write("listx.mhd", head + "ElementDataFile = LISTS\ns001.raw\n/etc/passwd\n"),
+          "absolute path");
+  refused(write("empty.mhd", head + "ElementDataFile = LIST\ns001.raw\n\ns002.raw\n"),
+          "empty line");
+  // A % anywhere makes a pattern; the conversion must be in its name.
+  refused(write("pct.mhd", head + "ElementDataFile = s001.raw %d\n"), "exactly one %");
+  // More words: MetaIO would join them into its first word's buffer.
+  refused(write("spaces.mhd", head + "ElementDataFile = my s%03d.raw 1 2 1\n"), "spaces");
+}
+
 // --- Uninitialised or short data -------------------------------------------------------------
 
 TEST_F(Hostile, MetaImageWithMissingOrShortDataIsRefused) {

@@ -32,10 +32,12 @@ std::string lower(std::string s) {
 // A whole number of a header, or a failure naming the field: no std::stoll exceptions, no
 // silent wrap-around.
 long long whole(const std::string& path, const std::string& text, const char* field) {
+  // The whole text must be the number: a NUL inside it would end a C string early (MetaIO
+  // reads its values as C strings), so the end is compared with the text's own length.
   char* end = nullptr;
   errno = 0;
   const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno == ERANGE) {
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
     fail(path, std::string(field) + " " + quote(text) + " is not a whole number");
   }
   return v;
@@ -44,7 +46,7 @@ long long whole(const std::string& path, const std::string& text, const char* fi
 double real(const std::string& path, const std::string& text, const char* field) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) {
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) {
     fail(path, std::string(field) + " " + quote(text) + " is not a finite number");
   }
   return v;
@@ -285,20 +287,27 @@ std::size_t legacy_type_size(const std::string& t) {
 }
 
 // Whitespace-separated words with where each ends, and line ends, as vtkDataReader reads.
+// The header's words and lines. vtkDataReader compares its keywords as C strings, so a NUL
+// in the header would make it read another header than this one: refused where it is met.
 struct Tokens {
   const std::string& text;
+  const std::string& path;
   std::size_t pos = 0;
+  std::string checked(std::string s) const {
+    if (s.find('\0') != std::string::npos) fail(path, "the header holds a NUL byte");
+    return s;
+  }
   std::string next() {
     while (pos < text.size() && std::isspace(static_cast<unsigned char>(text[pos]))) ++pos;
     const std::size_t b = pos;
     while (pos < text.size() && !std::isspace(static_cast<unsigned char>(text[pos]))) ++pos;
-    return text.substr(b, pos - b);
+    return checked(text.substr(b, pos - b));
   }
   std::string line() {
     const auto e = text.find('\n', pos);
     std::string l = text.substr(pos, (e == std::string::npos ? text.size() : e) - pos);
     pos = e == std::string::npos ? text.size() : e + 1;
-    return l;
+    return checked(std::move(l));
   }
 };
 
@@ -308,7 +317,7 @@ void check_vtk_legacy(const File& file, const ReadOptions& options) {
   const std::string& path = file.path();
   std::string head(static_cast<std::size_t>(std::min<std::uint64_t>(file.size(), 65536)), '\0');
   head.resize(file.read_at(0, head.data(), head.size()));
-  Tokens t{head};
+  Tokens t{head, path};
   const std::string first = t.line();
   if (first.rfind("# vtk DataFile Version", 0) != 0) fail(path, "not a VTK legacy file");
   t.line();  // the title
@@ -643,6 +652,7 @@ void check_vti(const File& file, const ReadOptions& options) {
     appended = u + 1;
     xml_end = a;
   }
+  if (s.find('\0') < xml_end) fail(path, "the XML holds a NUL byte");
   std::array<long long, 6> whole_extent{};
   bool have_image = false;
   std::array<long long, 6> piece{};
@@ -758,11 +768,19 @@ std::size_t meta_type_size(const std::string& t) {
 }
 
 // A %d pattern as MetaIO expands it (sprintf), bounded: one conversion, width at most 10.
-std::vector<std::string> meta_pattern(const std::string& path, const std::vector<std::string>& w) {
+// The files a MetaImage pattern names, by MetaIO's own rules (vtkmetaio::MetaImage::ReadStream):
+// "FORMAT" reads slices 1..Z, "FORMAT MIN" slices MIN..MIN+Z-1, "FORMAT MIN MAX" steps by
+// (MAX - MIN) / Z in integer arithmetic, and "FORMAT MIN MAX STEP" by STEP; the count is capped
+// at Z, the slices along the last axis. A step below 1 would make MetaIO divide by zero or never
+// end, fewer files than slices would leave the rest of the volume uninitialised, and with more
+// words MetaIO joins the name's pieces with strncat into a buffer of the first one's size.
+std::vector<std::string> meta_pattern(const std::string& path, const std::vector<std::string>& w,
+                                      long long slices) {
   const std::string& fmt = w[0];
   const auto pct = fmt.find('%');
-  if (fmt.find('%', pct + 1) != std::string::npos)
-    fail(path, "ElementDataFile pattern " + quote(fmt) + " holds more than one %");
+  if (pct == std::string::npos || fmt.find('%', pct + 1) != std::string::npos) {
+    fail(path, "ElementDataFile pattern " + quote(fmt) + " must hold exactly one %");
+  }
   std::size_t j = pct + 1;
   while (j < fmt.size() && std::isdigit(static_cast<unsigned char>(fmt[j]))) ++j;
   if (j >= fmt.size() || fmt[j] != 'd' || j - pct - 1 > 2 ||
@@ -770,23 +788,80 @@ std::vector<std::string> meta_pattern(const std::string& path, const std::vector
     fail(path, "ElementDataFile pattern " + quote(fmt) +
                    " may hold one conversion like %03d, at most 10 digits wide");
   }
-  const long long lo = whole(path, w[1], "ElementDataFile minimum");
-  const long long hi = whole(path, w[2], "ElementDataFile maximum");
-  const long long step = w.size() > 3 ? whole(path, w[3], "ElementDataFile step") : 1;
-  if (step == 0 || (hi - lo) * step < 0 || std::llabs(lo) > 1000000000 ||
-      std::llabs(hi) > 1000000000) {
-    fail(path, "ElementDataFile pattern steps from " + std::to_string(lo) + " by " +
-                   std::to_string(step) + " and never reaches " + std::to_string(hi));
+  if (w.size() > 4) {
+    fail(path, "ElementDataFile pattern " + quote(fmt) +
+                   " has more than 'FORMAT MIN MAX STEP' (a name with spaces is not read)");
   }
-  const long long count = (hi - lo) / step + 1;
-  if (count > 65536)
-    fail(path, "ElementDataFile pattern names " + std::to_string(count) + " files");
+  long long lo = 1, hi = slices, step = 1;
+  if (w.size() >= 2) {
+    lo = whole(path, w[1], "ElementDataFile minimum");
+    hi = lo + slices - 1;
+  }
+  if (w.size() >= 3) {
+    hi = whole(path, w[2], "ElementDataFile maximum");
+    step = (hi - lo) / slices;
+  }
+  if (w.size() >= 4) step = whole(path, w[3], "ElementDataFile step");
+  if (std::llabs(lo) > 1000000000 || std::llabs(hi) > 1000000000 || step > 1000000000) {
+    fail(path, "ElementDataFile pattern numbers beyond +-10^9");
+  }
+  if (step < 1) {
+    fail(path, "ElementDataFile pattern steps from " + std::to_string(lo) + " by " +
+                   std::to_string(step) + (w.size() == 3 ? " ((MAX - MIN) / slices)" : "") +
+                   "; MetaIO needs a step of 1 or more");
+  }
+  const long long count = hi < lo ? 0 : std::min((hi - lo) / step + 1, slices);
+  if (count < slices) {
+    fail(path, "ElementDataFile pattern names " + std::to_string(count) + " files for " +
+                   std::to_string(slices) + " slices");
+  }
   std::vector<std::string> names;
   for (long long i = 0; i < count; ++i) {
     char buf[64];
     std::snprintf(buf, sizeof buf, ("%" + fmt.substr(pct + 1, j - pct)).c_str(),
                   static_cast<int>(lo + i * step));
     names.push_back(fmt.substr(0, pct) + buf + fmt.substr(j + 1));
+  }
+  return names;
+}
+
+// The files a MetaImage LIST names, by MetaIO's rules: "LIST [D]" holds files of D dimensions
+// (default and out-of-range values: NDims - 1), one name per line after the header, as many as
+// the slabs of the axes above D. std::getline splits at '\n' only, MetaIO strips the trailing
+// blanks and unprintable bytes but not the leading ones, and a last name without its '\n' is
+// never read (the loop stops at end of file): such a name does not count here either.
+std::vector<std::string> meta_list(const std::string& path, const std::vector<std::string>& w,
+                                   const std::string& head, std::size_t start,
+                                   const long long (&d)[3]) {
+  long long file_dims = 2;
+  if (w.size() > 1) {
+    const long long v = whole(path, w[1], "ElementDataFile LIST dimension");
+    if (v >= 1 && v <= 3) file_dims = v;
+  }
+  long long files = 1;
+  for (long long a = file_dims; a < 3; ++a) files *= d[a];
+  std::vector<std::string> names;
+  for (std::size_t p = start; p < head.size() && static_cast<long long>(names.size()) < files;) {
+    const auto e = head.find('\n', p);
+    if (e == std::string::npos) break;
+    std::string name = head.substr(p, e - p);
+    p = e + 1;
+    while (name.size() > 1 && (std::isspace(static_cast<unsigned char>(name.back())) ||
+                               !std::isprint(static_cast<unsigned char>(name.back())))) {
+      name.pop_back();
+    }
+    for (const char c : name) {
+      if (!std::isprint(static_cast<unsigned char>(c)))
+        fail(path, "ElementDataFile LIST name " + quote(name) + " holds an unprintable byte");
+    }
+    // An empty line would make MetaIO index its name at -1.
+    if (name.find_first_not_of(" \t") == std::string::npos)
+      fail(path, "ElementDataFile LIST holds an empty line");
+    names.push_back(name);
+  }
+  if (static_cast<long long>(names.size()) < files) {
+    fail(path, "ElementDataFile LIST names " + std::to_string(names.size()) + " of the " +
+                   std::to_string(files) + " files it needs (each name ends with a newline)");
   }
   return names;
 }
@@ -809,6 +884,8 @@ MetaInfo check_metaimage(const File& file, const ReadOptions& options) {
     if (pos < head.size() && head[pos] == '\r') ++pos;
     if (pos < head.size() && head[pos] == '\n') ++pos;
     if (line.size() > 4096) fail(path, "a header line is longer than 4096 characters");
+    // MetaIO reads the header as C strings: a NUL would make it see another header than this.
+    if (line.find('\0') != std::string::npos) fail(path, "a header line holds a NUL byte");
     const auto eq = line.find('=');
     if (eq == std::string::npos) {
       if (line.find_first_not_of(" \t") == std::string::npos) continue;
@@ -879,24 +956,17 @@ MetaInfo check_metaimage(const File& file, const ReadOptions& options) {
   const auto w = words(get("elementdatafile"));
   if (w.empty()) fail(path, "ElementDataFile is empty");
   std::vector<std::string> names;
-  if (w[0] == "LOCAL") {
+  // MetaIO's order: the whole value LOCAL (three spellings), then anything that begins with
+  // LIST, then anything holding a %, else one file name.
+  const std::string value = get("elementdatafile");
+  if (value == "LOCAL" || value == "Local" || value == "local") {
     // The data follow the header in this file.
-  } else if (w[0] == "LIST") {
-    for (std::size_t p = data_start; p < head.size();) {
-      auto e = head.find_first_of("\r\n", p);
-      if (e == std::string::npos) e = head.size();
-      std::string name = head.substr(p, e - p);
-      p = e + 1;
-      name.erase(0, name.find_first_not_of(" \t"));
-      name.erase(name.find_last_not_of(" \t") + 1);
-      if (!name.empty()) names.push_back(name);
-    }
-    if (names.empty()) fail(path, "ElementDataFile LIST names no file");
-  } else if (w[0].find('%') != std::string::npos) {
-    if (w.size() < 3) fail(path, "ElementDataFile pattern is not 'FORMAT MIN MAX [STEP]'");
-    names = meta_pattern(path, w);
+  } else if (value.compare(0, 4, "LIST") == 0) {
+    names = meta_list(path, w, head, data_start, d);
+  } else if (value.find('%') != std::string::npos) {
+    names = meta_pattern(path, w, d[2]);
   } else {
-    names.push_back(get("elementdatafile"));
+    names.push_back(value);
   }
   for (const auto& name : names) check_relative_name(path, name, "data file");
   for (const auto& name : names) {
