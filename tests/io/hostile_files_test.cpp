@@ -259,6 +259,14 @@ TEST_F(Hostile, MetaImagePatternsAndListsAreCheckedByMetaIosRules) {
   // Anything that begins with LIST is a list to MetaIO: its names are checked.
   refused(write("listx.mhd", head + "ElementDataFile = LISTS\ns001.raw\n/etc/passwd\n"),
           "absolute path");
+  // Found by fuzz_metaimage: MetaIO indexed its arrays by a LIST dimension no int holds.
+  refused(write("listbig.mhd", head + "ElementDataFile = LIST 2777777777777\ns001.raw\ns002.raw\n"),
+          "is not 0..3");
+  refused(write("listneg.mhd", head + "ElementDataFile = LIST -1\ns001.raw\ns002.raw\n"),
+          "is not 0..3");
+  // LIST 1: files of one row each, as many as the rows of the volume.
+  refused(write("list1d.mhd", head + "ElementDataFile = LIST 1\ns001.raw\ns002.raw\n"),
+          "names 2 of the 6");
   refused(write("empty.mhd", head + "ElementDataFile = LIST\ns001.raw\n\ns002.raw\n"),
           "empty line");
   // A % anywhere makes a pattern; the conversion must be in its name.

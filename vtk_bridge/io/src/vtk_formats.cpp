@@ -835,7 +835,12 @@ std::vector<std::string> meta_list(const std::string& path, const std::vector<st
                                    const long long (&d)[3]) {
   long long file_dims = 2;
   if (w.size() > 1) {
+    // MetaIO takes (int)atof of it and indexes by it: a negative value, or one no int holds,
+    // would index before its arrays (found by fuzz_metaimage: "LIST 2777777777777").
     const long long v = whole(path, w[1], "ElementDataFile LIST dimension");
+    if (v < 0 || v > 1000000) {
+      fail(path, "ElementDataFile LIST dimension " + quote(w[1]) + " is not 0..3");
+    }
     if (v >= 1 && v <= 3) file_dims = v;
   }
   long long files = 1;
