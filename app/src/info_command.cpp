@@ -40,7 +40,13 @@ void print(const io::LoadedVolume& v) {
     std::printf(" (oblique, up to %.2f degrees off)", o);
   }
   std::printf("\n");
-  std::printf("  data       %s %s, range %g .. %g\n", to_string(v.scalar_type),
+  // Types outside ScalarType (32-bit integers, doubles) are kept as float32 intensities, or
+  // as 16-bit labels.
+  const std::string type = v.scalar_type != ScalarType::None ? std::string(to_string(v.scalar_type))
+                           : v.disk_type.empty()
+                               ? std::string("float32")
+                               : v.disk_type + (v.is_label_map ? "" : " (kept as float32)");
+  std::printf("  data       %s %s, range %g .. %g\n", type.c_str(),
               v.is_label_map ? "labels" : "intensities", v.min_value, v.max_value);
   for (const auto& s : v.segments) {
     std::printf("  segment    %5u %-20s colour %.2f %.2f %.2f  layer %d  %llu voxels\n",

@@ -30,8 +30,7 @@ run_one() {
   cp "$root/tests/fuzz/corpus/$t/"* "corpus/$t/"
   if ./bin/"$t" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 -timeout=20 \
       -artifact_prefix="findings/$t/" "corpus/$t" >"logs/$t.log" 2>&1; then
-    echo "fuzz: $t: no finding in ${seconds} s ($(grep -o 'stat::number_of_executed_units: [0-9]*' "logs/$t.log" | tail -1 || true))"
-    grep -m1 -o '#[0-9]* *DONE.*' "logs/$t.log" || true
+    echo "fuzz: $t: no finding: $(grep -E '^Done [0-9]+ runs' "logs/$t.log" | tail -1 || true)"
   else
     echo "fuzz: $t: FINDING, see build-fuzz/logs/$t.log and build-fuzz/findings/$t/"
     return 1

@@ -189,6 +189,11 @@ TEST_F(Hostile, NrrdDataFilesOutsideTheFolderAreRefusedHoweverSpelled) {
   fs::create_symlink(outside, dir / "link.raw");
   refused(nrrd("link.nhdr", "encoding: raw\ndata file: link.raw\n"), "outside the header's folder");
   fs::remove(outside);
+  // A header that names itself (or a hard link to itself) would have its text read as voxels.
+  refused(nrrd("self.nhdr", "encoding: raw\ndata file: self.nhdr\n"), "is the header itself");
+  const std::string hard = nrrd("hard.nhdr", "encoding: raw\ndata file: twin.raw\n");
+  ASSERT_EQ(::link(hard.c_str(), (dir / "twin.raw").c_str()), 0);
+  refused(hard, "is the header itself");
 }
 
 TEST_F(Hostile, MetaImageDataFilesOutsideTheFolderAreRefused) {
@@ -198,6 +203,8 @@ TEST_F(Hostile, MetaImageDataFilesOutsideTheFolderAreRefused) {
   refused(write("up.mhd", head + "ElementDataFile = ../../etc/passwd\n"), "'..'");
   refused(write("list.mhd", head + "ElementDataFile = LIST\na.raw\n/etc/passwd\n"),
           "absolute path");
+  refused(write("self.mhd", head + "ElementDataFile = self.mhd\n" + std::string(24, '\1')),
+          "is the header itself");
 }
 
 // Found by fuzz_metaimage: a NUL inside a pattern line made MetaIO read a pattern without a

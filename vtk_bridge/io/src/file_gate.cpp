@@ -202,6 +202,20 @@ File open_beside(const std::string& header_path, const std::string& name, const 
                           quote(real.string()) + ", outside the header's folder");
   }
   File f = File::open(real.string(), what);
+  // The file opened is the one checked: its descriptor's own path lies in the folder too (a
+  // link swapped in between the check and the open is caught here).
+  char opened[4096];
+  const ssize_t len = ::readlink(f.proc_path().c_str(), opened, sizeof opened - 1);
+  if (len <= 0 || !starts_with(std::string(opened, static_cast<std::size_t>(len)), root)) {
+    fail(header_path, std::string(what) + " " + quote(name) + " changed while it was opened");
+  }
+  // A header naming itself would have its own text read as voxels.
+  struct stat header {};
+  struct stat data {};
+  if (::stat(header_path.c_str(), &header) == 0 && ::fstat(f.fd(), &data) == 0 &&
+      header.st_dev == data.st_dev && header.st_ino == data.st_ino) {
+    fail(header_path, std::string(what) + " " + quote(name) + " is the header itself");
+  }
   return f;
 }
 

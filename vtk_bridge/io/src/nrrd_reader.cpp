@@ -748,6 +748,7 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
                        (options.role == Role::Auto && (!out.segments.empty() || seg_name));
     out.format = seg_name || !out.segments.empty() ? "seg.nrrd" : "nrrd";
     out.scalar_type = scalar_type_of(h->type);
+    out.disk_type = airEnumStr(nrrdType, h->type);
 
     with_typed_data(h->type, data, [&](const auto* values) {
       const std::size_t total = count * layers;

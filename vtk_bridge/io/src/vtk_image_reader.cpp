@@ -254,6 +254,7 @@ LoadedVolume read_vtk_image(const std::string& path, const ReadOptions& options)
     if (!(std::abs(glm::determinant(v.direction)) > 1e-6))
       fail(path, "direction matrix is singular");
     out.scalar_type = scalar_type_of(scalars->GetDataType());
+    out.disk_type = scalars->GetDataTypeAsString();
     const bool integer =
         scalars->GetDataType() != VTK_FLOAT && scalars->GetDataType() != VTK_DOUBLE;
     out.is_label_map = options.role == Role::Labels;

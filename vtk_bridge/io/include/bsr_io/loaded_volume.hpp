@@ -29,6 +29,7 @@ struct LoadedVolume {
   std::string encoding;                       // raw, gzip, bzip2, ascii, hex
   std::string space;                          // as the file named it ("" when it named none)
   ScalarType scalar_type = ScalarType::None;  // of the data on disk (labels: their type)
+  std::string disk_type;  // the type on disk as its library names it ("uint32", "double")
   bool is_label_map = false;
   Volume volume;  // labels filled for a label map, intensity (and empty labels) otherwise
   double min_value = 0.0, max_value = 0.0;
