@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include "bsr_io/colour_table.hpp"
 #include "bsr_io/nrrd_reader.hpp"
 #include "bsr_io/volume_loader.hpp"
+#include "bsr_io/vtk_messages.hpp"
 #include "io_test_support.hpp"
 
 namespace bsr::test {
@@ -223,6 +225,7 @@ TEST_F(Hostile, HeadersWithNulBytesOrPatternsWithoutAStepAreRefused) {
   refused(write("back.mha", head + "ElementDataFile = slice%03d.raw 2 1 -1\n"), "by -1");
   refused(write("nul.vtk", std::string("# vtk DataFile Version 3.0\nx\nBINARY\n"
                                        "DATASET STRUCTURED_POINTS\nDIMENSIONS 4 3 2\n"
+                                       "SPACING 1 1 1\nORIGIN 0 0 0\n"
                                        "POINT_DATA 24\nSCALARS l unsigned_char") +
                                '\0' + " 1\nLOOKUP_TABLE default\n" + std::string(24, '\1')),
           "NUL byte");
@@ -276,10 +279,49 @@ TEST_F(Hostile, MetaImagePatternsAndListsAreCheckedByMetaIosRules) {
           "names 2 of the 6");
   refused(write("empty.mhd", head + "ElementDataFile = LIST\ns001.raw\n\ns002.raw\n"),
           "empty line");
+  // Found by valgrind over the fuzz corpus: MetaIO reads nothing from a LIST of 3-D files.
+  refused(write("list3.mhd", head + "ElementDataFile = LIST 3\ns001.raw\n"), "LIST 3");
   // A % anywhere makes a pattern; the conversion must be in its name.
   refused(write("pct.mhd", head + "ElementDataFile = s001.raw %d\n"), "exactly one %");
   // More words: MetaIO would join them into its first word's buffer.
   refused(write("spaces.mhd", head + "ElementDataFile = my s%03d.raw 1 2 1\n"), "spaces");
+}
+
+// MetaIO matches its keys case-sensitively and reads the first of two; it says what it
+// found wrong on std::cerr, which becomes the one line.
+TEST_F(Hostile, MetaImageKeysAreTakenAsMetaIoTakesThem) {
+  const std::string z = gzip(std::string(24, '\1'), true);
+  const std::string head = "ObjectType = Image\nNDims = 3\nDimSize = 4 3 2\n";
+  refused(write("case.mha", head +
+                                "ElementType = MET_UCHAR\ncompresseddata = True\n"
+                                "CompressedDataSize = " +
+                                std::to_string(z.size()) + "\nElementDataFile = LOCAL\n" + z),
+          "is not MetaIO's 'CompressedData'");
+  refused(write("twice.mha", head +
+                                 "DimSize = 1\nElementType = MET_UCHAR\n"
+                                 "ElementDataFile = LOCAL\n" +
+                                 std::string(24, '\1')),
+          "'DimSize' is given twice");
+  // Two numbers where MetaIO reads three: it would take "ElementType" for the third.
+  refused(write("two.mha", head +
+                               "ElementSpacing = 1 12\nElementType = MET_UCHAR\n"
+                               "ElementDataFile = LOCAL\n" +
+                               std::string(24, '\1')),
+          "is not three numbers");
+}
+
+// What MetaIO writes on std::cerr while a StderrCapture lives is kept, not printed; the
+// reader turns its first line into the refusal.
+TEST(StderrCapture, KeepsWhatMetaIoPrints) {
+  ::testing::internal::CaptureStderr();
+  std::string first;
+  {
+    io::StderrCapture capture;
+    std::cerr << "\nElementType required and not defined.\nMetaObject: Read: MET_Read Failed\n";
+    first = capture.first_line();
+  }
+  EXPECT_EQ(first, "ElementType required and not defined.");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 }
 
 // --- Uninitialised or short data -------------------------------------------------------------
@@ -311,8 +353,21 @@ TEST_F(Hostile, LegacyVtkBinaryShorterThanItsHeaderIsRefusedInAnyCase) {
   refused(write("lower.vtk", head + "binary\n" + rest + std::string(20, '\1')), "truncated");
   refused(write("ascii.vtk", head + "ASCII\n" + rest + "1 2 3\n"), "truncated");
   refused(write("count.vtk",
-                head + "BINARY\n" + "DATASET STRUCTURED_POINTS\nDIMENSIONS 4 3 2\nPOINT_DATA 25\n"),
+                head + "BINARY\n" +
+                    "DATASET STRUCTURED_POINTS\nDIMENSIONS 4 3 2\nSPACING 1 1 1\nORIGIN 0 0 0\n"
+                    "POINT_DATA 25\n"),
           "POINT_DATA 25");
+  // vtkStructuredPointsReader needs all three of DIMENSIONS, SPACING and ORIGIN.
+  refused(write("nospacing.vtk", head + "BINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 4 3 2\n"
+                                        "ORIGIN 0 0 0\nPOINT_DATA 24\n"),
+          "no SPACING");
+  // ASCII values VTK cannot parse: its warning (logged to stderr by vtkLogger before any
+  // output window sees it) becomes the one line, and nothing is printed raw.
+  for (const char* bad : {"x", "nan", "1e400"}) {
+    refused(write("junk.vtk", head + "ASCII\n" + rest + "1 2 3 " + bad + std::string(40, ' ') +
+                                  " 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24\n"),
+            "junk.vtk");
+  }
 }
 
 // --- Hangs and runaway memory ----------------------------------------------------------------

@@ -331,7 +331,7 @@ void check_vtk_legacy(const File& file, const ReadOptions& options) {
     fail(path, "holds a " + quote(kind) + " data set, not STRUCTURED_POINTS (an image)");
   }
   long long d[3] = {0, 0, 0};
-  bool have_dims = false;
+  bool have_dims = false, have_spacing = false, have_origin = false;
   for (;;) {
     const std::string key = lower(t.next());
     if (key.empty()) fail(path, "the header ends before POINT_DATA");
@@ -340,6 +340,7 @@ void check_vtk_legacy(const File& file, const ReadOptions& options) {
       have_dims = true;
     } else if (key == "spacing" || key == "aspect_ratio" || key == "origin") {
       for (int i = 0; i < 3; ++i) real(path, t.next(), "SPACING/ORIGIN");
+      (key == "origin" ? have_origin : have_spacing) = true;
     } else if (key == "point_data") {
       break;
     } else if (key == "field" || key == "cell_data") {
@@ -348,7 +349,16 @@ void check_vtk_legacy(const File& file, const ReadOptions& options) {
       fail(path, "unknown keyword " + quote(key) + " in the STRUCTURED_POINTS header");
     }
   }
-  if (!have_dims) fail(path, "no DIMENSIONS in the header");
+  // vtkStructuredPointsReader refuses a header without all three ("Not all meta data was
+  // read"): said here in words.
+  for (const auto& [have, key] :
+       {std::pair{have_dims, "DIMENSIONS"}, std::pair{have_spacing, "SPACING"},
+        std::pair{have_origin, "ORIGIN"}}) {
+    if (!have) {
+      fail(path, std::string("no ") + key +
+                     " in the header (VTK's reader needs DIMENSIONS, SPACING and ORIGIN)");
+    }
+  }
   const std::uint64_t n = checked_count(path, d, options);
   const long long points = whole(path, t.next(), "POINT_DATA");
   if (points < 0 || static_cast<std::uint64_t>(points) != n) {
@@ -841,7 +851,11 @@ std::vector<std::string> meta_list(const std::string& path, const std::vector<st
     if (v < 0 || v > 1000000) {
       fail(path, "ElementDataFile LIST dimension " + quote(w[1]) + " is not 0..3");
     }
-    if (v >= 1 && v <= 3) file_dims = v;
+    // "LIST 3" (files as deep as the volume) makes MetaIO read each file's share as
+    // m_SubQuantity[3], past the three it set: no voxel is read and the volume is left
+    // uninitialised (found by valgrind over the fuzz corpus).
+    if (v == 3) fail(path, "ElementDataFile LIST 3 is not read by MetaIO (use LOCAL or a file)");
+    if (v >= 1 && v <= 2) file_dims = v;
   }
   long long files = 1;
   for (long long a = file_dims; a < 3; ++a) files *= d[a];
@@ -902,7 +916,35 @@ MetaInfo check_metaimage(const File& file, const ReadOptions& options) {
     std::string value = line.substr(eq + 1);
     value.erase(0, value.find_first_not_of(" \t"));
     value.erase(value.find_last_not_of(" \t") + 1);
-    fields[lower(key)] = value;
+    // MetaIO matches keys case-sensitively and would not see "compresseddata" (it would read
+    // the compressed bytes as voxels): a known key in another case is refused, and so is a
+    // key given twice (which of the two MetaIO takes is not what this check would take).
+    static const char* const known[] = {"ObjectType",
+                                        "NDims",
+                                        "DimSize",
+                                        "ElementSpacing",
+                                        "ElementSize",
+                                        "Offset",
+                                        "Position",
+                                        "Origin",
+                                        "TransformMatrix",
+                                        "Orientation",
+                                        "Rotation",
+                                        "ElementType",
+                                        "ElementNumberOfChannels",
+                                        "BinaryData",
+                                        "CompressedData",
+                                        "CompressedDataSize",
+                                        "HeaderSize",
+                                        "ElementDataFile"};
+    for (const char* k : known) {
+      if (lower(key) == lower(k) && key != k) {
+        fail(path, "key " + quote(key) + " is not MetaIO's " + quote(k) +
+                       " (MetaIO matches keys in their case)");
+      }
+    }
+    if (!fields.emplace(lower(key), value).second)
+      fail(path, "key " + quote(key) + " is given twice");
     if (lower(key) == "elementdatafile") {
       data_file_seen = true;
       data_start = pos;
@@ -920,8 +962,12 @@ MetaInfo check_metaimage(const File& file, const ReadOptions& options) {
   long long d[3];
   for (int a = 0; a < 3; ++a) d[a] = whole(path, dims[a], "DimSize");
   const std::uint64_t n = checked_count(path, d, options);
+  // MetaIO reads NDims numbers for each of these, from the words that follow, whatever line
+  // they are on: fewer would make it take the next key for a number.
   for (const char* k : {"elementspacing", "elementsize", "offset", "position", "origin"}) {
-    for (const auto& w : words(get(k))) real(path, w, k);
+    const auto w = words(get(k));
+    if (!w.empty() && w.size() != 3) fail(path, std::string(k) + " is not three numbers");
+    for (const auto& x : w) real(path, x, k);
   }
   for (const char* k : {"transformmatrix", "orientation", "rotation"}) {
     const auto w = words(get(k));

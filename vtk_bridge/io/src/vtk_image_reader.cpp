@@ -188,12 +188,22 @@ LoadedVolume read_vtk_image(const std::string& path, const ReadOptions& options)
     VtkOutputCapture capture;
     VtkErrorTrap trap;
     trap.watch(reader, true);
+    const bool metaio = out.format == "metaimage";
     auto guarded = [&](auto&& step) {
+      std::string printed;  // MetaIO's own std::cerr, its first line
       try {
+        // Held only around MetaIO, whose failures go straight to std::cerr: the capture is
+        // process-wide, and nothing else should wait on it.
+        std::optional<StderrCapture> cerr_capture;
+        if (metaio) cerr_capture.emplace();
         step();
+        if (cerr_capture) printed = cerr_capture->first_line();
       } catch (const std::exception& e) {
         fail(path, std::string("VTK could not read it: ") + e.what());
       }
+      // MetaIO says what was wrong ("ElementType required and not defined."); VTK's reader
+      // then only that it could not parse the file.
+      if (!printed.empty()) fail(path, "MetaIO: " + quote(printed));
       if (trap.caught()) {
         const std::string line = trap.line();
         // The one warning that leaves a whole, correctly placed volume: an sform whose

@@ -1,5 +1,6 @@
 #include "bsr_io/vtk_messages.hpp"
 
+#include <vtkLogger.h>
 #include <vtkObjectFactory.h>
 #include <vtkOutputWindow.h>
 
@@ -58,6 +59,11 @@ void install() {
     vtkSmartPointer<vtkOutputWindow> before = vtkOutputWindow::GetInstance();
     auto w = vtkSmartPointer<CapturingOutputWindow>::New();
     w->previous = before;
+    // VTK logs every standard-macro message through vtkLogger to stderr before it reaches
+    // the output window (vtkOutputWindow.cxx), where no capture can see it: the logger is
+    // kept off stderr, and the window before ours prints what no capture takes.
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
+    before->SetDisplayModeToAlwaysStdErr();
     vtkOutputWindow::SetInstance(w);
   });
 }
