@@ -35,7 +35,7 @@ target_link_libraries(bsr_tracking_tests PRIVATE bsr_tracking GTest::gtest bsr_w
 gtest_discover_tests(bsr_tracking_tests PROPERTIES LABELS tracking DISCOVERY_TIMEOUT 60)
 
 if(BSR_WITH_VTK)
-  # Layer `io`: the readers (vtk_bridge/io), on ../shared/data and on bad files they write.
+  # Layer `io`: the readers (vtk_bridge/io), on BSR_SHARED_DATA_DIR and on bad files they write.
   find_package(nlohmann_json REQUIRED)
   add_executable(bsr_io_tests core/test_main.cpp io/nrrd_reader_test.cpp io/nrrd_roundtrip_test.cpp
                                io/vtk_image_reader_test.cpp io/volume_loader_test.cpp

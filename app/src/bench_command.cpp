@@ -36,7 +36,7 @@ using Clock = std::chrono::steady_clock;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// One CSV row: the columns, NaN where a figure does not apply.
+// One CSV row: the columns the README's bench section lists, NaN where a figure does not apply.
 struct Row {
   std::string dataset, method, variant;
   int width = 0, height = 0, threads = 0;

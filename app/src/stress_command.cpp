@@ -35,7 +35,7 @@ constexpr double kPi = 3.14159265358979323846;
 struct Row {
   std::string name;  // case: check
   double measured = 0.0;
-  std::string bound;   // as the issue states it
+  std::string bound;   // as the bound is stated (README, "Stress")
   std::string result;  // PASS, FAIL, SKIP
 };
 

@@ -1,4 +1,4 @@
-// The Renderer: validation, the dirty-stage model of DESIGN.md, and stage timing.
+// The Renderer: validation, the dirty-stage model of docs/ARCHITECTURE.md, and stage timing.
 #include "bsr/renderer.hpp"
 
 #include <omp.h>

@@ -48,7 +48,7 @@ list(LENGTH known n_known)
 if(NOT fails EQUAL n_known)
   message(FATAL_ERROR "stress: ${fails} known failures reported, ${n_known} expected")
 endif()
-# 37 cases when this list was made (seven groups, as the issue numbers them).
+# 37 cases when this list was made (seven groups).
 math(EXPR total "${passes} + ${fails}")
 if(total LESS 37)
   message(FATAL_ERROR "stress: ${total} cases reported, 37 expected; some are missing")

@@ -1,4 +1,5 @@
-// The dirty-stage model of DESIGN.md: each change re-runs only the stages it invalidates.
+// The dirty-stage model of docs/ARCHITECTURE.md ("Dirty stages"): each change re-runs only the
+// stages it invalidates.
 #include <gtest/gtest.h>
 
 #include <cstdio>

@@ -1,4 +1,4 @@
-// NRRD through Teem: the real data in ../shared/data, and bad files refused with one line.
+// NRRD through Teem: the real data in BSR_SHARED_DATA_DIR, and bad files refused with one line.
 #include <gtest/gtest.h>
 #include <unistd.h>
 

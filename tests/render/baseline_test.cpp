@@ -1,7 +1,7 @@
-// Image baselines for every method on the phantom and on the frog (../shared/data), compared by
-// SSIM with the named default threshold (tests/support/image_compare.hpp). A failing test
-// saves its image in the build folder; BSR_UPDATE_BASELINES=1 rewrites the baselines after a
-// reviewed change.
+// Image baselines for every method on the phantom and on the frog (BSR_SHARED_DATA_DIR), compared
+// by SSIM with the named default threshold (tests/support/image_compare.hpp). A failing test saves
+// its image in the build folder; BSR_UPDATE_BASELINES=1 rewrites the baselines after a reviewed
+// change.
 #include <gtest/gtest.h>
 
 #include <cstdlib>

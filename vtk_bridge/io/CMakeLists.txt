@@ -25,7 +25,11 @@ if(BSR_WITH_VTK)
   add_library(bsr_io
     src/nrrd_reader.cpp
     src/vtk_image_reader.cpp
-    src/vtk_formats.cpp
+    src/format_text.cpp
+    src/nifti_check.cpp
+    src/metaimage_check.cpp
+    src/vtk_legacy_check.cpp
+    src/vti_check.cpp
     src/vtk_messages.cpp
     src/volume_loader.cpp
     src/colour_table.cpp

@@ -45,7 +45,7 @@ struct RendererOptions {
 };
 
 // Buffered Surface Rendering. Owns the five cached stages; render() re-runs only those a
-// change invalidated (DESIGN.md's table) and counts and times each in stats().
+// change invalidated (docs/ARCHITECTURE.md, "Dirty stages") and counts and times each in stats().
 class Renderer {
  public:
   Renderer(std::shared_ptr<const Volume> volume, std::vector<Substance> substances,

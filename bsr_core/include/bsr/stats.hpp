@@ -4,7 +4,7 @@
 
 namespace bsr {
 
-// The pipeline stages of the paper's figure 3 and DESIGN.md's table.
+// The pipeline stages of the paper's figure 3 and docs/ARCHITECTURE.md's "Dirty stages" table.
 enum class Stage : std::uint8_t { Surfaces, Projection, Splatting, Shading, Compositing };
 inline constexpr std::size_t kStageCount = 5;
 const char* to_string(Stage stage);

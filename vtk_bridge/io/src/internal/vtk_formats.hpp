@@ -4,6 +4,8 @@
 // misread: NIfTI-1/-2 headers field by field, MetaImage keys and data files (MetaIO), VTK
 // legacy headers (keywords case-insensitive, as vtkDataReader lowercases them), and VTK XML
 // ImageData extents and block headers. Each check fails with one line naming the file.
+// One file per format: nifti_check.cpp, metaimage_check.cpp, vtk_legacy_check.cpp,
+// vti_check.cpp.
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -37,6 +39,14 @@ struct MetaInfo {
   std::vector<std::pair<std::string, File>> data_files;
 };
 MetaInfo check_metaimage(const File& file, const ReadOptions& options);
+
+// Header text, shared by the checks (format_text.cpp). `whole` and `real` take the whole text
+// as the number (a NUL or trailing junk fails), naming `field` in the failure; no std::stoll
+// exceptions, no silent wrap-around.
+std::string lower(std::string s);
+long long whole(const std::string& path, const std::string& text, const char* field);
+double real(const std::string& path, const std::string& text, const char* field);
+std::vector<std::string> words(const std::string& s);
 
 // The number of voxels of positive dimensions d, at most options.max_voxels.
 std::uint64_t checked_count(const std::string& path, const long long d[3],
