@@ -24,6 +24,7 @@ if(BSR_WITH_VTK)
   find_library(TEEM_LIBRARY teem REQUIRED)
   add_library(bsr_io
     src/nrrd_reader.cpp
+    src/nrrd_data.cpp
     src/vtk_image_reader.cpp
     src/format_text.cpp
     src/nifti_check.cpp

@@ -12,11 +12,6 @@
 
 namespace bsr::io::detail {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 // A whole number of a header, or a failure naming the field: no std::stoll exceptions, no
 // silent wrap-around.
 long long whole(const std::string& path, const std::string& text, const char* field) {

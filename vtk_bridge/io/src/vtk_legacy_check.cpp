@@ -13,7 +13,6 @@
 #include <string>
 #include <vector>
 
-
 namespace bsr::io::detail {
 
 // --- VTK legacy ---------------------------------------------------------------------------

@@ -1,5 +1,6 @@
 #pragma once
 // Helpers shared by the readers.
+#include <cctype>
 #include <string>
 
 #include "bsr_io/file_gate.hpp"
@@ -16,6 +17,12 @@ inline void warn(LoadedVolume& out, const std::string& what) {
 inline bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// ASCII lower case (header keywords and field names; never locale-dependent).
+inline std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
 }
 
 }  // namespace bsr::io::detail

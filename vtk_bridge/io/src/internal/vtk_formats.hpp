@@ -13,6 +13,7 @@
 
 #include "bsr_io/file_gate.hpp"
 #include "bsr_io/nrrd_reader.hpp"
+#include "internal/reader_support.hpp"
 
 namespace bsr::io::detail {
 
@@ -43,7 +44,6 @@ MetaInfo check_metaimage(const File& file, const ReadOptions& options);
 // Header text, shared by the checks (format_text.cpp). `whole` and `real` take the whole text
 // as the number (a NUL or trailing junk fails), naming `field` in the failure; no std::stoll
 // exceptions, no silent wrap-around.
-std::string lower(std::string s);
 long long whole(const std::string& path, const std::string& text, const char* field);
 double real(const std::string& path, const std::string& text, const char* field);
 std::vector<std::string> words(const std::string& s);
