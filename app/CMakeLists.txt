@@ -39,7 +39,10 @@ add_executable(bsr-viewer
   src/info_command.cpp
   src/compare_command.cpp
   src/stress_command.cpp
+  src/stress_numeric_cases.cpp
+  src/stress_support.cpp
   src/bench_command.cpp
+  src/truth_errors.cpp
   src/pareto_plot.cpp
   src/vtk_options.cpp
 )
