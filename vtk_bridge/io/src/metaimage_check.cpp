@@ -146,7 +146,8 @@ MetaInfo check_metaimage(const File& file, const ReadOptions& options) {
   const std::string& path = file.path();
   std::string head(static_cast<std::size_t>(std::min<std::uint64_t>(file.size(), 1 << 20)), '\0');
   head.resize(file.read_at(0, head.data(), head.size()));
-  std::map<std::string, std::string> fields;  // keys lower-cased: a superset of MetaIO's matches
+  // Keys lower-cased for lookup; each known key is checked below to be in MetaIO's own case.
+  std::map<std::string, std::string> fields;
   std::size_t pos = 0, data_start = 0;
   std::vector<std::string> list;
   bool data_file_seen = false;
