@@ -14,6 +14,7 @@ add_library(bsr_core
   src/shading_stage.cpp
   src/clip_raster.cpp
   src/compositing_stage.cpp
+  src/cut_stage.cpp
   src/renderer.cpp
   src/phantom.cpp
   src/threshold.cpp

@@ -17,6 +17,7 @@ add_executable(bsr_core_tests
   core/accuracy_test.cpp
   core/dirty_stages_test.cpp
   core/clip_test.cpp
+  core/cut_behind_test.cpp
   core/determinism_test.cpp
   core/many_substances_test.cpp
   core/view_test.cpp

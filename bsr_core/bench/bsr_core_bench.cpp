@@ -119,12 +119,19 @@ void BM_ClipMove(benchmark::State& state) {
   const glm::dvec3 c = r->volume().center_world();
   const double e = r->volume().bounding_radius_mm();
   int i = 0;
+  r->reset_stats();
   for (auto _ : state) {
     const double y = c.y - 20.0 + (++i % 40);  // a coronal plane sweeping through the head
     r->set_clip(bsr::ClipPolygon::from_plane_widget({c.x - e, y, c.z - e}, {c.x + e, y, c.z - e},
                                                     {c.x - e, y, c.z + e}));
     benchmark::DoNotOptimize(r->render().rgba.data());
   }
+  // Stage 4b (what shows behind the cut) and compositing (with the clip's scan conversion).
+  const auto n = static_cast<double>(state.iterations());
+  const bsr::Stats& st = r->stats();
+  state.counters["behind_cut_ms"] = st[bsr::Stage::BehindCut].total_ms / n;
+  state.counters["behind_cut_runs"] = static_cast<double>(st[bsr::Stage::BehindCut].runs) / n;
+  state.counters["composite_ms"] = st[bsr::Stage::Compositing].total_ms / n;
   label(state, which, side);
 }
 

@@ -85,6 +85,9 @@ ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon, cons
   };
   const double w00 = plane_depth(0.0, 0.0);
   const double w_du = plane_depth(1.0, 0.0) - w00, w_dv = plane_depth(0.0, 1.0) - w00;
+  r.w00 = w00;
+  r.w_du = w_du;
+  r.w_dv = w_dv;
   const glm::dvec3 i00 = index_at(0.0, 0.0);
   const glm::dvec3 i_du = index_at(1.0, 0.0) - i00, i_dv = index_at(0.0, 1.0) - i00;
   const std::int64_t nx = volume.dims[0], ny = volume.dims[1], nz = volume.dims[2];

@@ -13,10 +13,6 @@ namespace bsr::detail {
 
 namespace {
 
-// Past this remaining transmittance nothing behind can move an 8-bit channel by half a
-// level, so the pixel is saturated and compositing stops (the paper's FTB stopping rule).
-constexpr float kSaturated = 1.0f / 512.0f;
-
 struct Entry {
   std::uint32_t depth_bits;  // ordered float bits of the depth
   std::uint32_t substance;
@@ -81,6 +77,7 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
     const std::uint64_t* key;
     const float* shade;
     int x0, y0, w, h;
+    const SubstanceBuffer* behind;  // its layer behind the cut, or null
     glm::vec3 alpha_colour;
     float alpha;
     bool permeable;
@@ -96,6 +93,7 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
                  b.y0,
                  b.w,
                  b.h,
+                 in.behind ? (*in.behind)[s] : nullptr,
                  subs[s].opacity * subs[s].colour,
                  subs[s].opacity,
                  subs[s].permeable,
@@ -214,32 +212,6 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
       }
       for (int y = tile_y0; y < tile_y1; ++y) {
         for (int x = tile_x0; x < tile_x1; ++x) {
-          std::size_t count = 0;
-          for (std::size_t li = 0; li < list_size; ++li) {
-            const std::uint32_t s = list[li];
-            const Layer& b = layers[s];
-            const int lx = x - b.x0, ly = y - b.y0;
-            if (static_cast<unsigned>(lx) >= static_cast<unsigned>(b.w) ||
-                static_cast<unsigned>(ly) >= static_cast<unsigned>(b.h)) {
-              continue;
-            }
-            const std::size_t o = static_cast<std::size_t>(ly) * b.w + lx;
-            const std::uint64_t key = b.key[o];
-            if (key == kEmptyKey) continue;
-            entries[count++] = {static_cast<std::uint32_t>(key >> 32), s,
-                                static_cast<std::uint32_t>(key & 0xFFFFFFFFu), b.shade[o]};
-          }
-          // Few substances meet at a pixel: insertion sort, FTB by depth then substance.
-          for (std::size_t i = 1; i < count; ++i) {
-            const Entry e = entries[i];
-            std::size_t j = i;
-            while (j > 0 && before(e, entries[j - 1])) {
-              entries[j] = entries[j - 1];
-              --j;
-            }
-            entries[j] = e;
-          }
-
           // The clip polygon at this pixel: the plane's depth and the voxel it passes through.
           bool in_clip = false;
           std::uint32_t clip_bits = 0;
@@ -262,6 +234,46 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
                 }
               }
             }
+          }
+
+          // Inside the cut a permeable substance's entry comes from its layer behind the cut
+          // where one was built: its nearest voxel at or behind the plane (cut_stage.cpp).
+          std::size_t count = 0;
+          for (std::size_t li = 0; li < list_size; ++li) {
+            const std::uint32_t s = list[li];
+            const Layer& b = layers[s];
+            const int lx = x - b.x0, ly = y - b.y0;
+            if (static_cast<unsigned>(lx) >= static_cast<unsigned>(b.w) ||
+                static_cast<unsigned>(ly) >= static_cast<unsigned>(b.h)) {
+              continue;
+            }
+            std::uint64_t key;
+            float shade;
+            const SubstanceBuffer* l = in_clip && b.permeable ? b.behind : nullptr;
+            if (l != nullptr && static_cast<unsigned>(x - l->x0) < static_cast<unsigned>(l->w) &&
+                static_cast<unsigned>(y - l->y0) < static_cast<unsigned>(l->h)) {
+              const std::size_t o =
+                  static_cast<std::size_t>(y - l->y0) * l->w + static_cast<std::size_t>(x - l->x0);
+              key = l->key[o];
+              shade = l->shade[o];
+            } else {
+              const std::size_t o = static_cast<std::size_t>(ly) * b.w + lx;
+              key = b.key[o];
+              shade = b.shade[o];
+            }
+            if (key == kEmptyKey) continue;
+            entries[count++] = {static_cast<std::uint32_t>(key >> 32), s,
+                                static_cast<std::uint32_t>(key & 0xFFFFFFFFu), shade};
+          }
+          // Few substances meet at a pixel: insertion sort, FTB by depth then substance.
+          for (std::size_t i = 1; i < count; ++i) {
+            const Entry e = entries[i];
+            std::size_t j = i;
+            while (j > 0 && before(e, entries[j - 1])) {
+              entries[j] = entries[j - 1];
+              --j;
+            }
+            entries[j] = e;
           }
 
           // Eqs. 9-10, front to back. Eq. 9 as printed omits alpha; with it a transparent

@@ -10,13 +10,15 @@ namespace bsr::detail {
 
 ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
                                 const FootprintTable& footprint, std::vector<ProjectedVoxel>& out,
-                                std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
-                                int threads) {
-  assert(chunk > 0);
+                                std::vector<std::uint32_t>& chunk_counts,
+                                std::vector<ProjectedRun>& runs, std::size_t chunk, int threads) {
+  assert(chunk > 0 && chunk % kRunLength == 0);
   const std::size_t n = set.size();
   const std::size_t chunks = (n + chunk - 1) / chunk;
   out.resize(n);
   chunk_counts.assign(chunks, 0);
+  const std::size_t runs_per_chunk = chunk / kRunLength;
+  runs.resize(chunks * runs_per_chunk);
   const std::uint8_t visible = vt.visible_faces;
   // A footprint reaching past the screen by less than its half extent still touches it.
   const double lo_u = -footprint.half_width() - 1.0;
@@ -65,7 +67,18 @@ ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
       nfacing += static_cast<std::uint32_t>((set.faces[i] & visible) != 0);
     }
     p.back = (end - begin) - nfacing;
-    // Pass 2: eq. 4 for those, and the screen test.
+    // Pass 2: eq. 4 for those, and the screen test; the bounds of every run of kRunLength
+    // records on the way.
+    ProjectedRun run;
+    ProjectedRun* const run_out = runs.data() + c * runs_per_chunk;
+    const auto close_run = [&]() {
+      run_out[(count - 1) / kRunLength] = run;
+      p.u0 = std::min(p.u0, run.u0);
+      p.u1 = std::max(p.u1, run.u1);
+      p.v0 = std::min(p.v0, run.v0);
+      p.v1 = std::max(p.v1, run.v1);
+      run = ProjectedRun{};
+    };
     for (std::uint32_t k = 0; k < nfacing; ++k) {
       const std::uint32_t i = facing[k];
       const VoxelPos& at = set.pos[i];
@@ -79,12 +92,17 @@ ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
       const double w = a[0][2] * x + a[1][2] * y + a[2][2] * z + b.z;
       const auto fu = static_cast<float>(u);
       const auto fv = static_cast<float>(v);
-      dst[count++] = {fu, fv, static_cast<float>(w), i};
-      p.u0 = std::min(p.u0, fu);
-      p.u1 = std::max(p.u1, fu);
-      p.v0 = std::min(p.v0, fv);
-      p.v1 = std::max(p.v1, fv);
+      const auto fw = static_cast<float>(w);
+      dst[count++] = {fu, fv, fw, i};
+      run.u0 = std::min(run.u0, fu);
+      run.u1 = std::max(run.u1, fu);
+      run.v0 = std::min(run.v0, fv);
+      run.v1 = std::max(run.v1, fv);
+      run.w0 = std::min(run.w0, fw);
+      run.w1 = std::max(run.w1, fw);
+      if (count % kRunLength == 0) close_run();
     }
+    if (count % kRunLength != 0) close_run();
     p.projected = count;
     chunk_counts[c] = count;
     partial[c] = p;

@@ -35,11 +35,21 @@ struct Renderer::Impl {
   struct PerSubstance {
     std::vector<detail::ProjectedVoxel> projected;
     std::vector<std::uint32_t> chunk_counts;
+    std::vector<detail::ProjectedRun> runs;
     detail::ProjectionResult extent;
     std::uint64_t occluded = 0;  // voxels the last splat skipped as hidden
     bool normals_valid = false;
     bool shading_dirty = true;
     std::uint64_t projected_view = 0;  // view_version the buffers belong to; 0: never
+    std::uint64_t shaded = 0;          // counts the shading runs of its buffer
+    // What its layer behind the cut was built for; built is false until the first.
+    struct CutKey {
+      std::uint64_t view = 0, clip = 0, open = 0, shaded = 0;
+      bool operator==(const CutKey&) const = default;
+    };
+    CutKey behind_for;
+    bool behind_built = false;
+    bool behind_needed = false;  // for behind_for: the layer is in use
   };
 
   std::shared_ptr<const Volume> volume;
@@ -49,6 +59,14 @@ struct Renderer::Impl {
   std::vector<PerSubstance> state;
   std::vector<SurfaceSet> surfaces;  // stage 1 output, indexed like substances
   std::vector<SubstanceBuffer> buffers;
+  std::vector<SubstanceBuffer> behind;              // stage 4b, indexed like substances
+  std::vector<const SubstanceBuffer*> behind_used;  // this frame's, for compositing
+  detail::CutOpen cut_open;
+  std::uint64_t cut_open_clip = 0;     // clip_raster_serial it was found for
+  std::uint64_t cut_open_version = 0;  // counts its updates
+  std::vector<std::uint8_t> cut_open_signature, cut_open_signature_scratch;
+  detail::CutNeed cut_need;  // scratch, one substance at a time
+  detail::BehindCutScratch behind_scratch;
   std::vector<std::uint16_t> label_to_substance;
   float intensity_min = 0.0f;
   float intensity_scale = 1.0f;  // normalised = (I - intensity_min) * intensity_scale
@@ -66,6 +84,7 @@ struct Renderer::Impl {
   std::uint64_t clip_version = 1;
   std::uint64_t clip_raster_version = 0;  // (clip_version, view_version) it was built for
   std::uint64_t clip_raster_view = 0;
+  std::uint64_t clip_raster_serial = 0;  // counts the rasterisations
   glm::vec3 background{0.0f};
 
   bool surfaces_done = false;
@@ -75,7 +94,15 @@ struct Renderer::Impl {
 
   void run_surfaces();
   void run_view_stages();
+  void run_behind_cut();
   void run_composite();
+  detail::SplatOptions splat_options() const {
+    detail::SplatOptions o;
+    o.surface = options.footprint == Footprint::Surface;
+    o.margin_px = options.surface_margin_px;
+    o.encoding = options.normal_encoding;
+    return o;
+  }
   void ensure_view_transform();
 };
 
@@ -129,6 +156,8 @@ Renderer::Renderer(std::shared_ptr<const Volume> volume, std::vector<Substance> 
   m.state.resize(m.substances.size());
   m.surfaces.resize(m.substances.size());
   m.buffers.resize(m.substances.size());
+  m.behind.resize(m.substances.size());
+  m.behind_used.assign(m.substances.size(), nullptr);
   const double pixel = std::min({m.volume->spacing.x, m.volume->spacing.y, m.volume->spacing.z});
   m.view = View::anterior(256, 256, pixel);
 }
@@ -259,10 +288,7 @@ void Renderer::Impl::run_view_stages() {
     return na > nb || (na == nb && a.substance < b.substance);
   });
 
-  detail::SplatOptions splat;
-  splat.surface = options.footprint == Footprint::Surface;
-  splat.margin_px = options.surface_margin_px;
-  splat.encoding = options.normal_encoding;
+  const detail::SplatOptions splat = splat_options();
   // Stages 2-4 of one substance back to back, while its records and buffers are in cache.
   const auto pass = [this, &splat](Job& job, int t) {
     const std::size_t s = job.substance;
@@ -270,7 +296,7 @@ void Renderer::Impl::run_view_stages() {
     if (job.project) {
       auto t0 = Clock::now();
       st.extent = detail::project_voxels(surfaces[s], vt, footprint, st.projected, st.chunk_counts,
-                                         kChunk, t);
+                                         st.runs, kChunk, t);
       job.ms[0] = ms_since(t0);
       t0 = Clock::now();
       st.occluded = detail::splat_voxels(surfaces[s], splat, st.projected, st.chunk_counts, kChunk,
@@ -282,6 +308,7 @@ void Renderer::Impl::run_view_stages() {
     detail::shade_buffer(surfaces[s], substances[s], light, vt, facing, buffers[s], t);
     job.ms[2] = ms_since(t0);
     st.shading_dirty = false;
+    ++st.shaded;
   };
   // With enough substances to keep every thread busy, whole substances run in parallel and
   // each pass is single-threaded; otherwise one substance at a time with the passes' own
@@ -324,20 +351,89 @@ void Renderer::Impl::run_view_stages() {
   composite_dirty = true;
 }
 
-void Renderer::Impl::run_composite() {
+// Stage 4b for each visible permeable substance whose front the cut removed where the cut is
+// open; rebuilt when the view, the clip raster, the open pixels or the substance's shading
+// changed (docs/ARCHITECTURE.md, "Dirty stages").
+void Renderer::Impl::run_behind_cut() {
+  std::fill(behind_used.begin(), behind_used.end(), nullptr);
+  if (!clip_raster.active) return;
   const auto t0 = Clock::now();
+  // The open pixels depend on the clip raster and on which substances' cuts saturate.
+  std::vector<std::uint8_t>& signature = cut_open_signature_scratch;
+  signature.resize(substances.size());
+  for (std::size_t s = 0; s < substances.size(); ++s) {
+    const Substance& sub = substances[s];
+    signature[s] = (sub.visible ? 1 : 0) | (sub.permeable ? 2 : 0) |
+                   (1.0f - sub.opacity < detail::kSaturated ? 4 : 0);
+  }
+  if (cut_open_clip != clip_raster_serial || signature != cut_open_signature) {
+    detail::find_cut_open(*volume, clip_raster, substances, label_to_substance, cut_open, threads);
+    cut_open_clip = clip_raster_serial;
+    std::swap(cut_open_signature, signature);
+    ++cut_open_version;
+  }
+  if (!cut_open.any) {
+    stats[Stage::BehindCut].last_ms += ms_since(t0);
+    return;
+  }
+  const detail::SplatOptions splat = splat_options();
+  for (std::size_t s = 0; s < substances.size(); ++s) {
+    const Substance& sub = substances[s];
+    PerSubstance& st = state[s];
+    if (!sub.visible || !sub.permeable || sub.opacity <= 0.0f) continue;
+    if (st.projected_view != view_version) continue;  // never projected for this view
+    const PerSubstance::CutKey key{view_version, clip_raster_serial, cut_open_version, st.shaded};
+    if (!st.behind_built || !(st.behind_for == key)) {
+      detail::find_cut_need(clip_raster, cut_open, buffers[s], vt.width, vt.height, cut_need,
+                            threads);
+      st.behind_needed = cut_need.any();
+      if (st.behind_needed) {
+        detail::BehindCutInputs in;
+        in.set = &surfaces[s];
+        in.substance = &sub;
+        in.light = &light;
+        in.vt = &vt;
+        in.facing = &facing;
+        in.splat = splat;
+        in.projected = &st.projected;
+        in.chunk_counts = &st.chunk_counts;
+        in.runs = &st.runs;
+        in.chunk = kChunk;
+        in.footprint = &footprint;
+        in.clip = &clip_raster;
+        in.need = &cut_need;
+        in.front = &buffers[s];
+        in.scratch = &behind_scratch;
+        detail::build_behind_cut(in, behind[s], threads);
+        ++stats[Stage::BehindCut].runs;
+      }
+      st.behind_for = key;
+      st.behind_built = true;
+    }
+    if (st.behind_needed) behind_used[s] = &behind[s];
+  }
+  stats[Stage::BehindCut].last_ms += ms_since(t0);
+}
+
+void Renderer::Impl::run_composite() {
   if (!clip) {
     clip_raster = detail::ClipRaster{};
   } else if (clip_raster_version != clip_version || clip_raster_view != view_version) {
+    const auto t0 = Clock::now();
     clip_raster = detail::rasterise_clip(*volume, *clip, vt, threads);
     clip_raster_version = clip_version;
     clip_raster_view = view_version;
+    ++clip_raster_serial;
+    stats[Stage::Compositing].last_ms += ms_since(t0);
   }
+  run_behind_cut();
+  const auto t0 = Clock::now();
   detail::CompositeInputs in;
   in.volume = volume.get();
   in.substances = &substances;
   in.surfaces = &surfaces;
   in.buffers = &buffers;
+  in.behind = &behind_used;
   in.label_to_substance = &label_to_substance;
   in.intensity_min = intensity_min;
   in.intensity_scale = intensity_scale;
@@ -432,6 +528,8 @@ const char* to_string(Stage stage) {
       return "splatting";
     case Stage::Shading:
       return "shading";
+    case Stage::BehindCut:
+      return "behind cut";
     case Stage::Compositing:
       return "compositing";
   }

@@ -25,6 +25,11 @@ struct SplatContext {
   std::uint8_t back[3];
   float half_depth, pixel_mm, margin_mm;
   glm::mat3 to_view;
+  // The layer behind the cut (splat_behind_cut only): the plane's depth at buffer pixel
+  // (bx, by) is cut_depth[(by + cut_oy) * cut_stride + bx + cut_ox] (the clip raster, NaN
+  // outside the polygon).
+  const float* cut_depth = nullptr;
+  int cut_stride = 0, cut_ox = 0, cut_oy = 0;
 };
 
 // |n . view direction| below which a voxel's surface plane may trim its footprint.
@@ -41,7 +46,9 @@ inline int floor_to_int(float f) {
 // table's precomputed terms (FootprintTable) and one z-buffer update.
 // Returns how many voxels it skipped as hidden, of those whose centre row (clamped into the
 // buffer) lies in the band, so that the bands' counts add up to each voxel once.
-template <bool Surface>
+// Behind: the layer behind the cut (splat_behind_cut), over the voxels select_behind_cut()
+// kept. Only depths at or behind the plane are stored.
+template <bool Surface, bool Behind>
 std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
   std::uint64_t occluded = 0;
   const int phases = ctx.footprint->phases();
@@ -79,6 +86,9 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
       const int by0 = iv + ext.dy0 - y0, by1 = iv + ext.dy1 - y0;
       if (by1 < band_lo || by0 >= band_hi) continue;
       const int bx0 = iu + ext.dx0 - x0, bx1 = iu + ext.dx1 - x0;
+      if constexpr (Behind) {
+        if (bx1 < 0 || bx0 >= bw) continue;
+      }
       const bool checked = bx0 < 0 || bx1 >= bw || by0 < band_lo || by1 >= band_hi;
       // Most voxels' footprints lie wholly inside the band: they run without per-pixel
       // bounds tests (Checked = false).
@@ -147,7 +157,19 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
         const float plane_base = (delta + nu * fu + nv * fv) * inv_nw;
         const std::uint32_t index = pv.index;
         const float w = pv.w;
+        // The plane's depths under this footprint, addressed like slot_of (Behind only).
+        const float* const cut_origin =
+            Behind ? ctx.cut_depth +
+                         (static_cast<std::int64_t>(iv - y0 + ctx.cut_oy) * ctx.cut_stride +
+                          static_cast<std::int64_t>(iu - x0 + ctx.cut_ox))
+                   : nullptr;
         const auto store = [&](const FootprintTable::Pixel* px, float dw) {
+          if constexpr (Behind) {
+            // In front of the plane (or outside the polygon, NaN): removed by the cut.
+            if (!(w + dw >=
+                  cut_origin[static_cast<std::int64_t>(px->dy) * ctx.cut_stride + px->dx]))
+              return;
+          }
           const std::uint64_t key =
               (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index | px->pad;
           std::uint64_t& slot = slot_of(px);
@@ -212,6 +234,45 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
   return occluded;
 }
 
+// What every band of one substance's splat shares: its records, the footprint and the
+// view's face planes, and the buffer it writes.
+SplatContext make_context(const SurfaceSet& set, const SplatOptions& options,
+                          const NormalDecoder& decoder,
+                          const std::vector<ProjectedVoxel>& projected,
+                          const std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
+                          const ViewTransform& vt, const FootprintTable& footprint,
+                          SubstanceBuffer& buffer) {
+  SplatContext ctx;
+  ctx.projected = projected.data();
+  ctx.chunk_counts = chunk_counts.data();
+  ctx.chunks = chunk_counts.size();
+  ctx.chunk = chunk;
+  ctx.footprint = &footprint;
+  ctx.set = &set;
+  ctx.decode = &decoder;
+  ctx.keys = buffer.key.data();
+  ctx.x0 = buffer.x0;
+  ctx.y0 = buffer.y0;
+  ctx.bw = buffer.w;
+  ctx.bh = buffer.h;
+  for (int k = 0; k < 3; ++k) {
+    if (k < vt.front_plane_count) {
+      ctx.pp[k] = static_cast<float>(vt.front_planes[static_cast<std::size_t>(k)].y);
+      ctx.pq[k] = static_cast<float>(vt.front_planes[static_cast<std::size_t>(k)].z);
+      ctx.back[k] = vt.back_face[static_cast<std::size_t>(k)];
+    } else {
+      // Edge-on faces: the table's terms never win for them, and these add nothing.
+      ctx.pp[k] = ctx.pq[k] = 0.0f;
+      ctx.back[k] = 0;
+    }
+  }
+  ctx.half_depth = static_cast<float>(vt.half_depth_extent_mm);
+  ctx.pixel_mm = static_cast<float>(vt.pixel_mm);
+  ctx.margin_mm = static_cast<float>(options.margin_px * vt.pixel_mm);
+  ctx.to_view = glm::mat3(vt.rotation);
+  return ctx;
+}
+
 }  // namespace
 
 std::uint64_t splat_voxels(const SurfaceSet& set, const SplatOptions& options,
@@ -244,35 +305,9 @@ std::uint64_t splat_voxels(const SurfaceSet& set, const SplatOptions& options,
   buffer.shade.resize(area);
   if (area == 0) return 0;
 
-  SplatContext ctx;
-  ctx.projected = projected.data();
-  ctx.chunk_counts = chunk_counts.data();
-  ctx.chunks = chunk_counts.size();
-  ctx.chunk = chunk;
-  ctx.footprint = &footprint;
-  ctx.set = &set;
   const NormalDecoder decoder(options.encoding);
-  ctx.decode = &decoder;
-  ctx.keys = buffer.key.data();
-  ctx.x0 = x0;
-  ctx.y0 = y0;
-  ctx.bw = buffer.w;
-  ctx.bh = buffer.h;
-  for (int k = 0; k < 3; ++k) {
-    if (k < vt.front_plane_count) {
-      ctx.pp[k] = static_cast<float>(vt.front_planes[static_cast<std::size_t>(k)].y);
-      ctx.pq[k] = static_cast<float>(vt.front_planes[static_cast<std::size_t>(k)].z);
-      ctx.back[k] = vt.back_face[static_cast<std::size_t>(k)];
-    } else {
-      // Edge-on faces: the table's terms never win for them, and these add nothing.
-      ctx.pp[k] = ctx.pq[k] = 0.0f;
-      ctx.back[k] = 0;
-    }
-  }
-  ctx.half_depth = static_cast<float>(vt.half_depth_extent_mm);
-  ctx.pixel_mm = static_cast<float>(vt.pixel_mm);
-  ctx.margin_mm = static_cast<float>(options.margin_px * vt.pixel_mm);
-  ctx.to_view = glm::mat3(vt.rotation);
+  const SplatContext ctx =
+      make_context(set, options, decoder, projected, chunk_counts, chunk, vt, footprint, buffer);
 
   // Each thread owns a band of buffer rows and splats every voxel's footprint rows inside
   // it: no two threads write one pixel, so the z-buffer needs no atomics, and the minimum
@@ -283,7 +318,8 @@ std::uint64_t splat_voxels(const SurfaceSet& set, const SplatOptions& options,
 #pragma omp parallel for num_threads(threads) schedule(static, 1) reduction(+ : occluded)
   for (int band = 0; band < bands; ++band) {
     const int lo = buffer.h * band / bands, hi = buffer.h * (band + 1) / bands;
-    occluded += options.surface ? splat_band<true>(ctx, lo, hi) : splat_band<false>(ctx, lo, hi);
+    occluded += options.surface ? splat_band<true, false>(ctx, lo, hi)
+                                : splat_band<false, false>(ctx, lo, hi);
   }
 
   const std::uint64_t* keys = buffer.key.data();
@@ -312,6 +348,142 @@ std::uint64_t splat_voxels(const SurfaceSet& set, const SplatOptions& options,
     }
   }
   return occluded;
+}
+
+namespace {
+
+// The projected voxels that may win a pixel of the layer behind the cut, in their projection
+// order (nearest slices first, which the occlusion test relies on), laid out in chunks like
+// the projection's. A voxel is dropped when its footprint misses the layer's rectangle, when it
+// lies wholly in front of the plane, or when its footprint meets no block that needs the layer;
+// whole runs are dropped by their bounds first.
+void select_behind_cut(const std::vector<ProjectedVoxel>& projected,
+                       const std::vector<std::uint32_t>& chunk_counts,
+                       const std::vector<ProjectedRun>& runs, std::size_t chunk,
+                       const ViewTransform& vt, const FootprintTable& footprint,
+                       const ClipRaster& clip, const CutNeed& need, BehindCutScratch& scratch,
+                       int threads) {
+  const std::size_t chunks = chunk_counts.size();
+  const std::size_t runs_per_chunk = chunk / kRunLength;
+  std::vector<ProjectedVoxel>& out = scratch.selected;
+  std::vector<std::uint32_t>& out_counts = scratch.selected_counts;
+  // Grown only: the scratch serves substances of every size in turn, and growing it again
+  // after a smaller one value-initialises the difference (measured 0.8 ms a clip move for the
+  // phantom's skin).
+  if (out.size() < projected.size()) out.resize(projected.size());
+  out_counts.assign(chunks, 0);
+  // Every phase's footprint lies within half_width + 1 pixels of its centre (FootprintTable).
+  const float reach_u = static_cast<float>(footprint.half_width()) + 1.0f;
+  const float reach_v = static_cast<float>(footprint.half_height()) + 1.0f;
+  // The needed blocks grown by the footprint's reach, so that one look-up at a voxel's centre
+  // pixel answers whether its footprint meets a needed block.
+  const int bw = need.blocks_x, bh = need.blocks_y;
+  const int grow_x = static_cast<int>(std::ceil(reach_u / kCutBlock));
+  const int grow_y = static_cast<int>(std::ceil(reach_v / kCutBlock));
+  std::vector<std::uint8_t>& grown = scratch.grown;
+  std::vector<std::uint8_t>& rows = scratch.grown_rows;
+  rows.assign(need.blocks.size(), 0);
+  for (int by = 0; by < bh; ++by) {
+    const std::uint8_t* src = need.blocks.data() + static_cast<std::size_t>(by) * bw;
+    std::uint8_t* dst = rows.data() + static_cast<std::size_t>(by) * bw;
+    for (int bx = 0; bx < bw; ++bx) {
+      if (src[bx] == 0) continue;
+      for (int g = std::max(0, bx - grow_x); g <= std::min(bw - 1, bx + grow_x); ++g) dst[g] = 1;
+    }
+  }
+  grown.assign(need.blocks.size(), 0);
+  for (int by = 0; by < bh; ++by) {
+    const std::uint8_t* src = rows.data() + static_cast<std::size_t>(by) * bw;
+    for (int g = std::max(0, by - grow_y); g <= std::min(bh - 1, by + grow_y); ++g) {
+      std::uint8_t* dst = grown.data() + static_cast<std::size_t>(g) * bw;
+      for (int bx = 0; bx < bw; ++bx) dst[bx] |= src[bx];
+    }
+  }
+  const std::uint8_t* const grown_blocks = grown.data();
+  const float half_depth = static_cast<float>(vt.half_depth_extent_mm);
+  // The plane w = w00 + w_du u + w_dv v comes nearer under a footprint than at its centre by
+  // at most |w_du| reach_u + |w_dv| reach_v; a millimetre more covers the floats' rounding.
+  const auto w00 = static_cast<float>(clip.w00), du = static_cast<float>(clip.w_du),
+             dv = static_cast<float>(clip.w_dv);
+  const float slack = std::abs(du) * reach_u + std::abs(dv) * reach_v + 1.0f;
+  const auto lo_u = static_cast<float>(need.x0), hi_u = static_cast<float>(need.x1);
+  const auto lo_v = static_cast<float>(need.y0), hi_v = static_cast<float>(need.y1);
+  const auto block_x = [&](float u) {
+    return std::clamp(floor_to_int(u), 0, vt.width - 1) / kCutBlock;
+  };
+  const auto block_y = [&](float v) {
+    return std::clamp(floor_to_int(v), 0, vt.height - 1) / kCutBlock;
+  };
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const ProjectedVoxel* src = projected.data() + c * chunk;
+    ProjectedVoxel* dst = out.data() + c * chunk;
+    std::uint32_t kept = 0;
+    for (std::uint32_t r0 = 0; r0 < chunk_counts[c]; r0 += kRunLength) {
+      // A run whose bounds miss the layer's rectangle, lie wholly in front of the plane (its
+      // nearest point under the run's box), or meet no needed block is skipped whole.
+      const ProjectedRun& run = runs[c * runs_per_chunk + r0 / kRunLength];
+      if (run.u1 + reach_u < lo_u || run.u0 - reach_u > hi_u || run.v1 + reach_v < lo_v ||
+          run.v0 - reach_v > hi_v) {
+        continue;
+      }
+      const float plane_nearest =
+          w00 + std::min(du * run.u0, du * run.u1) + std::min(dv * run.v0, dv * run.v1) - slack;
+      if (run.w1 + half_depth < plane_nearest) continue;
+      bool run_needed = false;
+      for (int by = block_y(run.v0); by <= block_y(run.v1) && !run_needed; ++by) {
+        for (int bx = block_x(run.u0); bx <= block_x(run.u1); ++bx) {
+          run_needed = run_needed || grown_blocks[static_cast<std::size_t>(by) * bw + bx] != 0;
+        }
+      }
+      if (!run_needed) continue;
+      const std::uint32_t r1 = std::min(chunk_counts[c], r0 + kRunLength);
+      for (std::uint32_t i = r0; i < r1; ++i) {
+        const ProjectedVoxel& pv = src[i];
+        if (pv.w + half_depth < w00 + du * pv.u + dv * pv.v - slack) continue;
+        if (grown_blocks[static_cast<std::size_t>(block_y(pv.v)) * bw + block_x(pv.u)] != 0) {
+          dst[kept++] = pv;
+        }
+      }
+    }
+    out_counts[c] = kept;
+  }
+}
+
+}  // namespace
+
+void splat_behind_cut(const SurfaceSet& set, const SplatOptions& options,
+                      const std::vector<ProjectedVoxel>& projected,
+                      const std::vector<std::uint32_t>& chunk_counts,
+                      const std::vector<ProjectedRun>& runs, std::size_t chunk,
+                      const ViewTransform& vt, const FootprintTable& footprint,
+                      const ClipRaster& clip, const CutNeed& need, SubstanceBuffer& behind,
+                      BehindCutScratch& scratch, int threads) {
+  assert(chunk > 0 && clip.active);
+  // The layer lies inside the clip raster's rectangle (cut_stage.cpp sizes it so).
+  assert(behind.x0 >= clip.x0 && behind.y0 >= clip.y0 && behind.x0 + behind.w <= clip.x0 + clip.w &&
+         behind.y0 + behind.h <= clip.y0 + clip.h);
+  assert(behind.key.size() == static_cast<std::size_t>(behind.w) * behind.h);
+  if (behind.w == 0 || behind.h == 0) return;
+  select_behind_cut(projected, chunk_counts, runs, chunk, vt, footprint, clip, need, scratch,
+                    threads);
+  const NormalDecoder decoder(options.encoding);
+  SplatContext ctx = make_context(set, options, decoder, scratch.selected, scratch.selected_counts,
+                                  chunk, vt, footprint, behind);
+  ctx.cut_depth = clip.depth_mm.data();
+  ctx.cut_stride = clip.w;
+  ctx.cut_ox = behind.x0 - clip.x0;
+  ctx.cut_oy = behind.y0 - clip.y0;
+  const int bands = std::max(1, std::min(threads, behind.h));
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int band = 0; band < bands; ++band) {
+    const int lo = behind.h * band / bands, hi = behind.h * (band + 1) / bands;
+    if (options.surface) {
+      splat_band<true, true>(ctx, lo, hi);
+    } else {
+      splat_band<false, true>(ctx, lo, hi);
+    }
+  }
 }
 
 }  // namespace bsr::detail

@@ -5,12 +5,21 @@
 namespace bsr {
 
 // The pipeline stages of the paper's figure 3 and docs/ARCHITECTURE.md's "Dirty stages" table.
-enum class Stage : std::uint8_t { Surfaces, Projection, Splatting, Shading, Compositing };
-inline constexpr std::size_t kStageCount = 5;
+// BehindCut (4b) is ours: the nearest surface behind the clip plane, where the cut removed a
+// substance's nearest surface (bsr_core/src/cut_stage.cpp).
+enum class Stage : std::uint8_t {
+  Surfaces,
+  Projection,
+  Splatting,
+  Shading,
+  BehindCut,
+  Compositing
+};
+inline constexpr std::size_t kStageCount = 6;
 const char* to_string(Stage stage);
 
 struct StageStats {
-  std::uint64_t runs = 0;  // per substance for stages 1-4, per frame for compositing
+  std::uint64_t runs = 0;  // per substance for stages 1-4b, per frame for compositing
   double last_ms = 0.0;    // wall time of the stage in the last render()
   double total_ms = 0.0;
 };

@@ -22,6 +22,10 @@ namespace bsr::detail {
 
 inline constexpr std::uint16_t kNoSubstanceIndex = 0xFFFF;
 
+// Past this remaining transmittance nothing behind can move an 8-bit channel by half a
+// level, so the pixel is saturated and compositing stops (the paper's FTB stopping rule).
+inline constexpr float kSaturated = 1.0f / 512.0f;
+
 // Stage 1a: V_S of every substance in one pass over the labels. label_to_substance maps
 // each of the 65536 label values to a substance index or kNoSubstanceIndex.
 void determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& label_to_substance,
@@ -39,12 +43,13 @@ struct ProjectionResult {
 };
 
 // Stage 2: eq. 4 for every surface voxel with an open face toward the viewer and a
-// footprint on the screen; chunk c's records are out[c * chunk, c * chunk + counts[c]). The
+// footprint on the screen; chunk c's records are out[c * chunk, c * chunk + counts[c]), and
+// the bounds of its r-th run of kRunLength records are runs[c * (chunk / kRunLength) + r]. The
 // list is walked backwards where that brings the nearer slices first (projection_stage.cpp).
 ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
                                 const FootprintTable& footprint, std::vector<ProjectedVoxel>& out,
-                                std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
-                                int threads);
+                                std::vector<std::uint32_t>& chunk_counts,
+                                std::vector<ProjectedRun>& runs, std::size_t chunk, int threads);
 
 struct SplatOptions {
   bool surface = true;  // Footprint::Surface; false: Footprint::Box
@@ -78,16 +83,94 @@ struct ClipRaster {
   std::vector<float> depth_mm;      // NaN outside the polygon
   std::vector<std::int64_t> voxel;  // nearest voxel to the plane point, -1 outside the grid
   glm::vec3 normal_world{0.0f};     // plane normal facing the viewer
+  // The plane's depth at any screen point (u, v) in pixels, inside the polygon or not:
+  // w = w00 + w_du u + w_dv v (pixel (x, y) has its centre at (x + 0.5, y + 0.5)).
+  double w00 = 0.0, w_du = 0.0, w_dv = 0.0;
 };
 
 ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const ViewTransform& vt,
                           int threads);
+
+// Stage 4b, the layer behind the cut (cut_stage.cpp). Each substance buffer keeps only the
+// substance's nearest voxel per pixel; where the clip removes that voxel (it lies in front of
+// the plane), the substance's nearest voxel behind the plane is what the cut must show, for
+// instance the far wall of a hollow substance seen through its cut. It is found by splatting
+// the substance's projected voxels again, keeping only depths at or behind the plane, and only
+// where the cut removed the substance's front and lets anything behind it show.
+
+// Where the cut is open, per clip raster pixel: inside the polygon, and the plane passes
+// outside the grid, through the background, or through a substance that is hidden, not
+// permeable or not opaque enough to saturate the pixel. Behind an opaque cut nothing shows.
+struct CutOpen {
+  std::vector<std::uint8_t> open;  // like ClipRaster::depth_mm
+  bool any = false;
+};
+void find_cut_open(const Volume& volume, const ClipRaster& clip,
+                   const std::vector<Substance>& substances,
+                   const std::vector<std::uint16_t>& label_to_substance, CutOpen& out, int threads);
+
+// Where one substance needs its layer: the open pixels where its front lies in front of the
+// plane. The screen in blocks of kCutBlock^2 pixels, marked where it needs the layer, and
+// those pixels' bounding rectangle (the layer's extent).
+inline constexpr int kCutBlock = 8;
+struct CutNeed {
+  std::vector<std::uint8_t> blocks;  // blocks_x * blocks_y, row-major
+  int blocks_x = 0, blocks_y = 0;
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // pixels [x0, x1) x [y0, y1); empty: none needed
+  bool any() const { return x1 > x0 && y1 > y0; }
+};
+void find_cut_need(const ClipRaster& clip, const CutOpen& open, const SubstanceBuffer& front,
+                   int width, int height, CutNeed& out, int threads);
+
+// Reused between builds, so that a clip move allocates nothing once warm.
+struct BehindCutScratch {
+  std::vector<ProjectedVoxel> selected;
+  std::vector<std::uint32_t> selected_counts;
+  std::vector<std::uint8_t> grown, grown_rows;  // the needed blocks grown by a footprint
+};
+
+// The substance's layer behind the cut over need's rectangle: each pixel holds the nearest
+// key at or behind the plane. Pixels whose front key already lies behind the plane keep it
+// (and its shade); in the blocks that need it, the projected voxels are splatted again
+// (splat_behind_cut) and the pixels they win shaded by eq. 8.
+struct BehindCutInputs {
+  const SurfaceSet* set = nullptr;
+  const Substance* substance = nullptr;
+  const Light* light = nullptr;
+  const ViewTransform* vt = nullptr;
+  const std::vector<float>* facing = nullptr;  // facing_table() of this view
+  SplatOptions splat;
+  const std::vector<ProjectedVoxel>* projected = nullptr;
+  const std::vector<std::uint32_t>* chunk_counts = nullptr;
+  const std::vector<ProjectedRun>* runs = nullptr;
+  std::size_t chunk = 0;
+  const FootprintTable* footprint = nullptr;
+  const ClipRaster* clip = nullptr;
+  const CutNeed* need = nullptr;
+  const SubstanceBuffer* front = nullptr;
+  BehindCutScratch* scratch = nullptr;
+};
+void build_behind_cut(const BehindCutInputs& in, SubstanceBuffer& behind, int threads);
+
+// The splat of build_behind_cut (splat_stage.cpp): behind's rectangle lies inside the clip
+// raster's and its keys are initialised; stores only depths at or behind the plane, of voxels
+// whose footprint meets a block that needs the layer.
+void splat_behind_cut(const SurfaceSet& set, const SplatOptions& options,
+                      const std::vector<ProjectedVoxel>& projected,
+                      const std::vector<std::uint32_t>& chunk_counts,
+                      const std::vector<ProjectedRun>& runs, std::size_t chunk,
+                      const ViewTransform& vt, const FootprintTable& footprint,
+                      const ClipRaster& clip, const CutNeed& need, SubstanceBuffer& behind,
+                      BehindCutScratch& scratch, int threads);
 
 struct CompositeInputs {
   const Volume* volume = nullptr;
   const std::vector<Substance>* substances = nullptr;
   const std::vector<SurfaceSet>* surfaces = nullptr;
   const std::vector<SubstanceBuffer>* buffers = nullptr;
+  // Per substance its layer behind the cut, or null where none is needed this frame. Outside
+  // the layer's rectangle the front buffer is used, its voxels in front of the plane removed.
+  const std::vector<const SubstanceBuffer*>* behind = nullptr;
   const std::vector<std::uint16_t>* label_to_substance = nullptr;
   // Table 1's center/window work on intensities normalised to [0, 1] by the volume's range:
   // normalised = (I - intensity_min) * intensity_scale.

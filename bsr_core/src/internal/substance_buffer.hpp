@@ -41,4 +41,14 @@ struct ProjectedVoxel {
   std::uint32_t index;  // into the substance's surface list
 };
 
+// The bounds of a run of kRunLength consecutive projection records (the last run of a chunk
+// may be shorter): a run is a few rows of a slice, so it covers a small part of the screen and
+// of the depth, and stage 4b skips most runs whole (cut_stage.cpp).
+inline constexpr std::uint32_t kRunLength = 64;
+struct ProjectedRun {
+  float u0 = std::numeric_limits<float>::max(), u1 = -std::numeric_limits<float>::max();
+  float v0 = std::numeric_limits<float>::max(), v1 = -std::numeric_limits<float>::max();
+  float w0 = std::numeric_limits<float>::max(), w1 = -std::numeric_limits<float>::max();
+};
+
 }  // namespace bsr::detail
