@@ -176,22 +176,38 @@ void extremes(Report& rep, bool quick) {
     const auto shown = static_cast<double>(std::count(seen.begin(), seen.end(), 1));
     rep.add("4000 substances in uint16 labels: substances drawn", shown, "4000", shown == 4000);
   }
-  // Constant intensity: zero gradient everywhere inside.
+  // Constant intensity: zero gradient everywhere inside. surface_stage.cpp falls back to the
+  // substance's mask there, so the normals must be the label-only volume's, and finite.
   {
     const std::int64_t dims[3] = {40, 48, 44};
     phantom::Scene s = head(dims, glm::dvec3(4.0));
     auto v = std::make_shared<Volume>(*s.volume);
     std::fill(v->intensity.begin(), v->intensity.end(), 500.0f);
+    auto labels_only = std::make_shared<Volume>(*s.volume);
+    labels_only->intensity.clear();
+    labels_only->intensity_type = ScalarType::None;
     RendererOptions ro;
     ro.output_normals = true;
     Renderer r(v, s.substances, ro);
-    r.set_view(View::anterior(96, 96, 2.0 * v->bounding_radius_mm() / 96));
+    Renderer l(labels_only, s.substances, ro);
+    const View view = View::anterior(96, 96, 2.0 * v->bounding_radius_mm() / 96);
+    r.set_view(view);
+    l.set_view(view);
     const Frame& f = r.render();
+    const Frame& g = l.render();
     bool ok = frame_finite(f) && covered(f) > 0;
+    std::size_t same_voxel = 0, differ = 0;
     for (std::size_t i = 0; i < f.pixel_count(); ++i) {
-      if (f.substance[i] >= 0) ok = ok && std::isfinite(glm::length(f.normal[i]));
+      if (f.substance[i] < 0) continue;
+      ok = ok && std::isfinite(glm::length(f.normal[i]));
+      if (f.voxel[i] != g.voxel[i]) continue;
+      ++same_voxel;
+      differ += f.normal[i] == g.normal[i] ? 0 : 1;
     }
+    ok = ok && same_voxel > 0;
     rep.add("constant intensity: NaN normals or depths (0/1)", ok ? 0.0 : 1.0, "0", ok);
+    rep.add("constant intensity: normals unlike the label-only volume's (px)",
+            static_cast<double>(differ), "0", same_voxel > 0 && differ == 0);
   }
   // Origin at 1e5 mm: the same frame as at the origin.
   {

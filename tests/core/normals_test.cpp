@@ -88,33 +88,62 @@ TEST(Normals, SixteenBitEncodingsErrors) {
   }
 }
 
-TEST(Normals, ConstantIntensityGivesFiniteNormals) {
+// Where the intensity is flat the gradient is zero, and surface_stage.cpp falls back to the
+// substance's mask: the normals must then be the label-only volume's, bit for bit, and point
+// out of each face of the cube (without the fallback every one would be the same vector).
+TEST(Normals, ConstantIntensityFallsBackToTheMask) {
   Volume v;
   v.dims[0] = v.dims[1] = v.dims[2] = 12;
   v.labels.assign(12 * 12 * 12, 0);
-  v.intensity.assign(v.labels.size(), 100.0f);  // zero gradient everywhere
   for (int k = 3; k < 9; ++k) {
     for (int j = 3; j < 9; ++j) {
       for (int i = 3; i < 9; ++i) v.labels[static_cast<std::size_t>(i + 12 * (j + 12 * k))] = 1;
     }
   }
+  Volume flat = v;
+  flat.intensity.assign(v.labels.size(), 100.0f);  // zero gradient everywhere
+  flat.intensity_type = ScalarType::Float32;
   Substance s;
   s.name = "cube";
   s.label = 1;
   RendererOptions opt;
   opt.output_normals = true;
-  Renderer r(std::make_shared<const Volume>(v), {s}, opt);
-  r.set_view(View::anterior(48, 48, 0.5).orbited(30, 20));
-  const Frame& f = r.render();
-  int covered = 0;
-  for (std::size_t p = 0; p < f.pixel_count(); ++p) {
-    if (f.substance[p] < 0) continue;
-    ++covered;
-    ASSERT_TRUE(std::isfinite(f.normal[p].x) && std::isfinite(f.normal[p].y) &&
-                std::isfinite(f.normal[p].z));
-    ASSERT_NEAR(glm::length(f.normal[p]), 1.0f, 1e-3f);
+  Renderer with_flat(std::make_shared<const Volume>(flat), {s}, opt);
+  Renderer label_only(std::make_shared<const Volume>(v), {s}, opt);
+  ASSERT_EQ(with_flat.surface_voxel_count(0), label_only.surface_voxel_count(0));
+  // Every surface voxel of the cube: its shell, 6^3 - 4^3 voxels.
+  int compared = 0, face_centres = 0;
+  for (int k = 3; k < 9; ++k) {
+    for (int j = 3; j < 9; ++j) {
+      for (int i = 3; i < 9; ++i) {
+        const bool shell = i == 3 || i == 8 || j == 3 || j == 8 || k == 3 || k == 8;
+        if (!shell) continue;
+        const std::int64_t voxel = i + 12 * (j + 12 * k);
+        const glm::vec3 a = with_flat.stored_normal(0, voxel);
+        const glm::vec3 b = label_only.stored_normal(0, voxel);
+        ASSERT_TRUE(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z));
+        EXPECT_EQ(a, b) << "voxel " << i << "," << j << "," << k;
+        ++compared;
+        // The four middle voxels of each face: the face's outward axis.
+        const int on_x = (i == 3 || i == 8) ? 1 : 0, on_y = (j == 3 || j == 8) ? 1 : 0,
+                  on_z = (k == 3 || k == 8) ? 1 : 0;
+        if (on_x + on_y + on_z != 1) continue;
+        const auto mid = [](int c) { return c == 5 || c == 6; };
+        if ((on_x && !(mid(j) && mid(k))) || (on_y && !(mid(i) && mid(k))) ||
+            (on_z && !(mid(i) && mid(j)))) {
+          continue;
+        }
+        const glm::vec3 axis(on_x ? (i == 3 ? -1.0f : 1.0f) : 0.0f,
+                             on_y ? (j == 3 ? -1.0f : 1.0f) : 0.0f,
+                             on_z ? (k == 3 ? -1.0f : 1.0f) : 0.0f);
+        // Octahedral 16-bit codes are good to about 0.5 degree.
+        EXPECT_LT(angle_deg(a, axis), 1.0) << "voxel " << i << "," << j << "," << k;
+        ++face_centres;
+      }
+    }
   }
-  EXPECT_GT(covered, 100);
+  EXPECT_EQ(compared, 6 * 6 * 6 - 4 * 4 * 4);
+  EXPECT_EQ(face_centres, 6 * 4);
 }
 
 TEST(Normals, LabelOnlyVolumesGetSmoothMaskNormals) {
