@@ -1,14 +1,15 @@
 #!/bin/bash
-# In-process A/B timing of bsr_core's new view: REV's library (A) against the working tree's
-# (B), both built into one program and run in alternating rounds, so that a shared machine's
-# drift cancels out of the ratio (separate bench runs minutes apart differ by a third here).
-#   bsr_core/bench/ab.sh REV [rounds=16] [threads=2]
+# In-process A/B timing of bsr_core: REV's library (A) against the working tree's (B), both
+# built into one program and run in alternating rounds, so that a shared machine's drift
+# cancels out of the ratio (separate bench runs minutes apart differ by a third here).
+#   bsr_core/bench/ab.sh REV [rounds=16] [threads=2] [mode=0: new view, 1: recomposite, 2: clip move]
 # Needs only g++ with OpenMP and GLM (scripts/deps.sh installs them). Writes under a temporary
 # directory, removed on exit.
 set -euo pipefail
 rev=${1:?usage: bsr_core/bench/ab.sh REV [rounds] [threads]}
 rounds=${2:-16}
 threads=${3:-2}
+mode=${4:-0}
 root=$(git -C "$(dirname "$0")" rev-parse --show-toplevel)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -30,4 +31,4 @@ build a "$tmp/a"
 build b "$root"
 g++ -std=c++20 -O2 "$root/bsr_core/bench/ab/ab_main.cpp" "${objs[@]}" -fopenmp -o "$tmp/ab"
 echo "A: $rev   B: working tree"
-"$tmp/ab" "$rounds" "$threads"
+"$tmp/ab" "$rounds" "$threads" "$mode"

@@ -1,7 +1,7 @@
-// bsr_core/bench/ab.sh's driver: two variants of bsr_core in one process, their new views
-// timed in alternating rounds, so that both see the same machine (on a shared machine the
-// speed drifts by a third between minutes). Prints the medians and the median of the
-// per-round ratios B/A.
+// bsr_core/bench/ab.sh's driver: two variants of bsr_core in one process, their frames (new
+// views, recomposites or clip moves) timed in alternating rounds, so that both see the same machine
+// (on a shared machine the speed drifts by a third between minutes). Prints the medians and the
+// median of the per-round ratios B/A.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -10,12 +10,12 @@
 
 namespace bsr_a {
 void* ab_make(int threads);
-void ab_run(void* scene, int frames, double* out, std::uint64_t* hash);
+void ab_run(void* scene, int mode, int frames, double* out, std::uint64_t* hash);
 void ab_free(void* scene);
 }  // namespace bsr_a
 namespace bsr_b {
 void* ab_make(int threads);
-void ab_run(void* scene, int frames, double* out, std::uint64_t* hash);
+void ab_run(void* scene, int mode, int frames, double* out, std::uint64_t* hash);
 void ab_free(void* scene);
 }  // namespace bsr_b
 
@@ -31,9 +31,15 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   const int rounds = argc > 1 ? std::atoi(argv[1]) : 16;
   const int threads = argc > 2 ? std::atoi(argv[2]) : 2;
+  const char* modes[3] = {"new view", "recomposite", "clip move"};
+  const int mode = argc > 3 ? std::atoi(argv[3]) : 0;
+  if (mode < 0 || mode > 2) {
+    std::fprintf(stderr, "ab: mode must be 0 (new view), 1 (recomposite) or 2 (clip move)\n");
+    return 2;
+  }
   constexpr int kFrames = 10;
   constexpr int kValues = 5;
-  const char* names[kValues] = {"total", "projection", "splatting", "shading", "compositing"};
+  const char* names[kValues] = {"render()", "projection", "splatting", "shading", "compositing"};
   void* a = bsr_a::ab_make(threads);
   void* b = bsr_b::ab_make(threads);
   std::vector<double> va[kValues], vb[kValues], ratio[kValues];
@@ -43,11 +49,11 @@ int main(int argc, char** argv) {
   for (int r = 0; r < rounds; ++r) {
     double oa[kValues], ob[kValues];
     if (r % 2 == 0) {
-      bsr_a::ab_run(a, kFrames, oa, &ha);
-      bsr_b::ab_run(b, kFrames, ob, &hb);
+      bsr_a::ab_run(a, mode, kFrames, oa, &ha);
+      bsr_b::ab_run(b, mode, kFrames, ob, &hb);
     } else {
-      bsr_b::ab_run(b, kFrames, ob, &hb);
-      bsr_a::ab_run(a, kFrames, oa, &ha);
+      bsr_b::ab_run(b, mode, kFrames, ob, &hb);
+      bsr_a::ab_run(a, mode, kFrames, oa, &ha);
     }
     for (int i = 0; i < kValues; ++i) {
       va[i].push_back(oa[i]);
@@ -55,8 +61,8 @@ int main(int argc, char** argv) {
       ratio[i].push_back(ob[i] / oa[i]);
     }
   }
-  std::printf("new view, 256^3 phantom, 512x512, %d thread(s), %d rounds of %d frames, ms:\n",
-              threads, rounds, kFrames);
+  std::printf("%s, 256^3 phantom, 512x512, %d thread(s), %d rounds of %d frames, ms:\n",
+              modes[mode], threads, rounds, kFrames);
   for (int i = 0; i < kValues; ++i) {
     std::printf("  %-12s A %7.2f  B %7.2f  B/A %.3f\n", names[i], median(va[i]), median(vb[i]),
                 median(ratio[i]));

@@ -1,6 +1,7 @@
 // One side of bsr_core/bench/ab.sh's in-process comparison: compiled once per variant of the
 // library with -Dbsr=bsr_a or -Dbsr=bsr_b, so that both link into one program. Uses only the
 // public API.
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -15,6 +16,7 @@ struct AbScene {
   std::unique_ptr<Renderer> renderer;
   View view;
   double angle = 0.0;
+  int step = 0;
 };
 
 // The new-view benchmark's scene (bsr_core_bench's BM_NewView/0/512): the 256^3 phantom at
@@ -41,25 +43,43 @@ std::uint64_t fold(const std::vector<T>& v, std::uint64_t h) {
   return h;
 }
 
-// Renders `frames` new views, each 1 degree on; out: per frame, the stages' total, then
-// projection, splatting, shading and compositing, in ms. *hash: of every frame's colour,
-// depth, substance and voxel buffers (outside the timed stages), so that the two variants'
-// frames can be compared.
-void ab_run(void* scene, int frames, double* out, std::uint64_t* hash) {
+// Renders `frames` frames of one kind: mode 0 new views, each 1 degree on; 1 recomposites
+// after an opacity change (bsr_core_bench's BM_Recomposite); 2 clip moves, a coronal plane
+// sweeping through the head (BM_ClipMove). out: per frame, the wall time of render(), then
+// projection, splatting, shading and compositing, in ms. *hash: of every frame's colour, depth,
+// substance and voxel buffers (outside the timed calls), so that the two variants' frames can
+// be compared.
+void ab_run(void* scene, int mode, int frames, double* out, std::uint64_t* hash) {
   auto* s = static_cast<AbScene*>(scene);
   s->renderer->reset_stats();
+  double wall = 0.0;
   for (int i = 0; i < frames; ++i) {
-    s->angle += 1.0;
-    s->renderer->set_view(s->view.orbited(s->angle, 0.0));
+    if (mode == 0) {
+      s->angle += 1.0;
+      s->renderer->set_view(s->view.orbited(s->angle, 0.0));
+    } else if (mode == 1) {
+      Substance skin = s->renderer->substances()[0];
+      skin.opacity = (++s->step % 2) ? 0.5f : 0.8f;
+      s->renderer->set_substance(0, skin);
+    } else {
+      const glm::dvec3 c = s->renderer->volume().center_world();
+      const double e = s->renderer->volume().bounding_radius_mm();
+      const double y = c.y - 20.0 + (++s->step % 40);
+      s->renderer->set_clip(ClipPolygon::from_plane_widget(
+          {c.x - e, y, c.z - e}, {c.x + e, y, c.z - e}, {c.x - e, y, c.z + e}));
+    }
+    const auto t0 = std::chrono::steady_clock::now();
     const Frame& f = s->renderer->render();
+    wall +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     *hash = fold(f.voxel, fold(f.substance, fold(f.depth_mm, fold(f.rgba, *hash))));
   }
   const Stats& st = s->renderer->stats();
+  out[0] = wall / frames;
   out[1] = st[Stage::Projection].total_ms / frames;
   out[2] = st[Stage::Splatting].total_ms / frames;
   out[3] = st[Stage::Shading].total_ms / frames;
   out[4] = st[Stage::Compositing].total_ms / frames;
-  out[0] = out[1] + out[2] + out[3] + out[4];
 }
 
 void ab_free(void* scene) { delete static_cast<AbScene*>(scene); }
