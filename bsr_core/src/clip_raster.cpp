@@ -10,11 +10,14 @@
 
 namespace bsr::detail {
 
-ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const ViewTransform& vt,
-                          int threads) {
-  ClipRaster r;
+void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const ViewTransform& vt,
+                    ClipRaster& r, int threads) {
+  // Reset to inactive, keeping the buffers' memory for this raster.
+  r.active = false;
+  r.x0 = r.y0 = r.w = r.h = 0;
+  r.w00 = r.w_du = r.w_dv = 0.0;
   const std::size_t n = polygon.vertices.size();
-  if (n < 3) return r;
+  if (n < 3) return;
   std::vector<glm::dvec3> q(n);  // (u px, v px, w mm)
   for (std::size_t i = 0; i < n; ++i) q[i] = vt.project_world(polygon.vertices[i]);
 
@@ -28,17 +31,17 @@ ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon, cons
     normal += glm::cross(a, b);
   }
   const double len = glm::length(normal);
-  if (!(len > 0.0) || !std::isfinite(len)) return r;  // zero area: clips nothing
+  if (!(len > 0.0) || !std::isfinite(len)) return;  // zero area: clips nothing
   normal /= len;
   // Edge-on to the view: the projection has no interior (and w would be unbounded).
-  if (std::abs(normal.z) < 1e-9) return r;
+  if (std::abs(normal.z) < 1e-9) return;
 
   // Signed area in pixels, for the winding of the edge functions.
   double area2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     area2 += q[i].x * q[(i + 1) % n].y - q[(i + 1) % n].x * q[i].y;
   }
-  if (std::abs(area2) < 1e-12) return r;
+  if (std::abs(area2) < 1e-12) return;
   const double orient = area2 > 0.0 ? 1.0 : -1.0;
 
   double umin = std::numeric_limits<double>::max(), umax = -umin;
@@ -54,7 +57,7 @@ ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon, cons
   const int y0 = std::max(0, static_cast<int>(std::ceil(vmin - 0.5)));
   const int x1 = std::min(vt.width - 1, static_cast<int>(std::floor(umax - 0.5)));
   const int y1 = std::min(vt.height - 1, static_cast<int>(std::floor(vmax - 0.5)));
-  if (x1 < x0 || y1 < y0) return r;
+  if (x1 < x0 || y1 < y0) return;
 
   r.active = true;
   {
@@ -133,7 +136,6 @@ ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon, cons
       }
     }
   }
-  return r;
 }
 
 }  // namespace bsr::detail

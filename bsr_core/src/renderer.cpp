@@ -417,10 +417,10 @@ void Renderer::Impl::run_behind_cut() {
 
 void Renderer::Impl::run_composite() {
   if (!clip) {
-    clip_raster = detail::ClipRaster{};
+    clip_raster.active = false;  // its buffers kept for the next clip
   } else if (clip_raster_version != clip_version || clip_raster_view != view_version) {
     const auto t0 = Clock::now();
-    clip_raster = detail::rasterise_clip(*volume, *clip, vt, threads);
+    detail::rasterise_clip(*volume, *clip, vt, clip_raster, threads);
     clip_raster_version = clip_version;
     clip_raster_view = view_version;
     ++clip_raster_serial;

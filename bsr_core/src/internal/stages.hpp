@@ -88,8 +88,9 @@ struct ClipRaster {
   double w00 = 0.0, w_du = 0.0, w_dv = 0.0;
 };
 
-ClipRaster rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const ViewTransform& vt,
-                          int threads);
+// Into r, reusing its buffers (a clip move allocates nothing once warm).
+void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const ViewTransform& vt,
+                    ClipRaster& r, int threads);
 
 // Stage 4b, the layer behind the cut (cut_stage.cpp). Each substance buffer keeps only the
 // substance's nearest voxel per pixel; where the clip removes that voxel (it lies in front of
