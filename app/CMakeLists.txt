@@ -47,4 +47,5 @@ add_executable(bsr-viewer
   src/vtk_options.cpp
 )
 target_link_libraries(bsr-viewer PRIVATE bsr_gui bsr_tracking bsr_warnings)
+bsr_passive_openmp(bsr-viewer)
 vtk_module_autoinit(TARGETS bsr-viewer MODULES ${VTK_LIBRARIES})

@@ -27,6 +27,11 @@ add_executable(bsr_core_tests
 target_include_directories(bsr_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bsr_core_tests PRIVATE bsr_core GTest::gtest bsr_warnings)
 gtest_discover_tests(bsr_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+if(TARGET bsr_core_bench_launcher)
+  bsr_test(NAME core.openmp_wait_policy LABELS core
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/core/openmp_wait_policy.sh
+                   $<TARGET_FILE:bsr_core_bench_launcher> --benchmark_filter=none)
+endif()
 
 # Layer `tracking`: poses, filters, logs and device reports, no device and no display.
 add_executable(bsr_tracking_tests core/test_main.cpp tracking/tracking_test.cpp tracking/aruco_test.cpp
@@ -64,6 +69,11 @@ if(BSR_WITH_VTK)
 endif()
 
 if(BSR_WITH_VTK AND BSR_WITH_APP)
+
+  # bsr-viewer is its launcher (bsr_passive_openmp): passive OpenMP waits, the user's kept.
+  bsr_test(NAME app.openmp_wait_policy LABELS app
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/core/openmp_wait_policy.sh
+                   $<TARGET_FILE:bsr-viewer_launcher> info --help)
 
   bsr_test(NAME app.info_frog_segments LABELS app NEEDS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
            COMMAND $<TARGET_FILE:bsr-viewer> info "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"

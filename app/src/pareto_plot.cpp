@@ -27,6 +27,7 @@
 
 #include "bsr/error.hpp"
 #include "bsr/frame.hpp"
+#include "bsr/threading.hpp"
 #include "bsr_vtk/frame_image.hpp"
 #include "bsr_vtk/offscreen_window.hpp"
 
@@ -173,6 +174,7 @@ BenchMachine describe_machine() {
     }
   }
   m.threads = std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
+  m.openmp_wait = openmp_wait_policy();
   // The OpenGL the VTK views render with (llvmpipe where there is no GPU).
   auto window = vtk::new_offscreen_window("bench");
   window->SetSize(8, 8);
@@ -196,7 +198,8 @@ std::string bench_report(std::size_t rows, const std::vector<ParetoPoint>& point
   std::snprintf(buf, sizeof buf, "%.0f s", seconds);
   os << "# bsr-viewer bench" << (quick ? " (--quick)" : "") << "\n\n"
      << "Machine: " << machine.cpu << ", " << machine.threads << ", " << machine.memory
-     << "; OpenGL: " << machine.opengl << ". The whole run took " << buf << ".\n\n"
+     << "; OpenGL: " << machine.opengl << "; OpenMP waits: " << machine.openmp_wait
+     << ". The whole run took " << buf << ".\n\n"
      << rows << " rows in `results.csv` (every stage of every variant: load, surface "
      << "determination or extraction, new view, opacity, clip move, colour). Below: the "
      << "new-view figures, medians, per dataset and output size; errors against the "

@@ -32,6 +32,7 @@ void draw_pareto(const std::vector<ParetoPoint>& points, const std::string& data
 // What the report says about where it ran.
 struct BenchMachine {
   std::string cpu, memory, opengl, threads;
+  std::string openmp_wait;  // bsr::openmp_wait_policy()
 };
 BenchMachine describe_machine();
 

@@ -3,12 +3,14 @@
 //   bsr_core_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // Arguments: dataset (0: 256^3 at 1/1/1, 1: 512x512x200 at 0.7/0.7/2.0), output side, threads.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <map>
 #include <memory>
 
 #include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
+#include "bsr/threading.hpp"
 
 namespace {
 
@@ -46,6 +48,19 @@ std::unique_ptr<bsr::Renderer> prepared(const benchmark::State& state) {
   return r;
 }
 
+// Minor page faults of the process so far (getrusage): a steady-state frame that reuses its
+// buffers adds none.
+long minor_faults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
+void report_faults(benchmark::State& state, long before) {
+  state.counters["minor_faults_per_frame"] =
+      static_cast<double>(minor_faults() - before) / static_cast<double>(state.iterations());
+}
+
 void label(benchmark::State& state, int which, int side) {
   state.SetLabel(std::string(dataset_name(which)) + " out " + std::to_string(side) + " threads " +
                  std::to_string(state.range(2)));
@@ -74,11 +89,13 @@ void BM_NewView(benchmark::State& state) {
   const bsr::View view = r.view();
   double angle = 0.0;
   r.reset_stats();
+  const long faults = minor_faults();
   for (auto _ : state) {
     angle += 1.0;  // a 1 degree rotation is a new view: every stage after the first runs
     r.set_view(view.orbited(angle, 0.0));
     benchmark::DoNotOptimize(r.render().rgba.data());
   }
+  report_faults(state, faults);
   const double mvox = static_cast<double>(surface_voxels(r)) / 1e6;
   const auto n = static_cast<double>(state.iterations());
   const bsr::Stats& st = r.stats();
@@ -104,11 +121,13 @@ void BM_Recomposite(benchmark::State& state) {
   const auto r = prepared(state);
   bsr::Substance skin = r->substances()[0];
   int i = 0;
+  const long faults = minor_faults();
   for (auto _ : state) {
     skin.opacity = (++i % 2) ? 0.5f : 0.8f;  // only compositing runs
     r->set_substance(0, skin);
     benchmark::DoNotOptimize(r->render().rgba.data());
   }
+  report_faults(state, faults);
   label(state, which, side);
 }
 
@@ -120,12 +139,14 @@ void BM_ClipMove(benchmark::State& state) {
   const double e = r->volume().bounding_radius_mm();
   int i = 0;
   r->reset_stats();
+  const long faults = minor_faults();
   for (auto _ : state) {
     const double y = c.y - 20.0 + (++i % 40);  // a coronal plane sweeping through the head
     r->set_clip(bsr::ClipPolygon::from_plane_widget({c.x - e, y, c.z - e}, {c.x + e, y, c.z - e},
                                                     {c.x - e, y, c.z + e}));
     benchmark::DoNotOptimize(r->render().rgba.data());
   }
+  report_faults(state, faults);
   // Stage 4b (what shows behind the cut) and compositing (with the clip's scan conversion).
   const auto n = static_cast<double>(state.iterations());
   const bsr::Stats& st = r->stats();
@@ -157,4 +178,12 @@ BENCHMARK(BM_NewView)->Apply(view_args)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Recomposite)->Apply(view_args)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClipMove)->Apply(view_args)->Unit(benchmark::kMillisecond);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  // Run through its launcher, the program waits passively (bsr/threading.hpp).
+  benchmark::AddCustomContext("openmp_wait_policy", bsr::openmp_wait_policy());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
