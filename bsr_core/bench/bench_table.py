@@ -16,8 +16,8 @@ def main(path):
         data = json.load(f)
     rows = [b for b in data["benchmarks"] if b.get("aggregate_name") == "median"]
     print("| benchmark | dataset | output | threads | median ms | ms per M surface voxels | "
-          "projection / splat / shade / composite ms | target |")
-    print("|---|---|---|---|---|---|---|---|")
+          "stages, ms | minor faults per frame | target |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for b in rows:
         name = b["run_name"].split("/")[0]
         label = b.get("label", "")
@@ -29,9 +29,13 @@ def main(path):
         per_mvox = f'{b["ms_per_Mvox"]:.1f}' if "ms_per_Mvox" in b else ""
         stages = ""
         if "splat_ms" in b:
-            stages = " / ".join(f'{b[k]:.1f}' for k in ("project_ms", "splat_ms", "shade_ms", "composite_ms"))
+            stages = "projection / splat / shade / composite " + " / ".join(
+                f'{b[k]:.1f}' for k in ("project_ms", "splat_ms", "shade_ms", "composite_ms"))
+        elif "behind_cut_ms" in b:
+            stages = f'behind the cut {b["behind_cut_ms"]:.1f}, compositing {b["composite_ms"]:.1f}'
+        faults = f'{b["minor_faults_per_frame"]:.1f}' if "minor_faults_per_frame" in b else ""
         print(f"| {name[3:]} | {dataset} | {out} | {threads} | {ms:.1f} | {per_mvox} | {stages} | "
-              f"{TARGETS.get(name, '')} |")
+              f"{faults} | {TARGETS.get(name, '')} |")
 
 
 if __name__ == "__main__":

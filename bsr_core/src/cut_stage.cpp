@@ -61,10 +61,7 @@ void find_cut_need(const ClipRaster& clip, const CutOpen& open, const SubstanceB
   int x0 = width, y0 = height, x1 = 0, y1 = 0;
   const int by0 = ya / kCutBlock, by1 = (yb - 1) / kCutBlock;
   // One block row per iteration: each marks only its own row of blocks.
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(min       \
-                                                                         : x0, y0) \
-    reduction(max                                                                  \
-              : x1, y1)
+#pragma omp parallel for num_threads(threads) reduction(min : x0, y0) reduction(max : x1, y1)
   for (int by = by0; by <= by1; ++by) {
     std::uint8_t* row = out.blocks.data() + static_cast<std::size_t>(by) * out.blocks_x;
     for (int y = std::max(ya, by * kCutBlock); y < std::min(yb, (by + 1) * kCutBlock); ++y) {
@@ -134,7 +131,7 @@ void build_behind_cut(const BehindCutInputs& in, SubstanceBuffer& behind, int th
       const bool kept = fk[x] != kEmptyKey &&
                         !(from_ordered_bits(static_cast<std::uint32_t>(fk[x] >> 32)) < plane[x]);
       bk[x] = kept ? fk[x] : kEmptyKey;
-      bs[x] = fs[x];
+      bs[x] = kept ? fs[x] : 0.0f;  // an empty front pixel's shade was never written
     }
   }
   splat_behind_cut(*in.set, in.splat, *in.projected, *in.chunk_counts, *in.runs, in.chunk, *in.vt,

@@ -157,18 +157,17 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
         const float plane_base = (delta + nu * fu + nv * fv) * inv_nw;
         const std::uint32_t index = pv.index;
         const float w = pv.w;
-        // The plane's depths under this footprint, addressed like slot_of (Behind only).
-        const float* const cut_origin =
-            Behind ? ctx.cut_depth +
-                         (static_cast<std::int64_t>(iv - y0 + ctx.cut_oy) * ctx.cut_stride +
-                          static_cast<std::int64_t>(iu - x0 + ctx.cut_ox))
-                   : nullptr;
+        // The plane's depths under this footprint, indexed like slot_of (Behind only).
+        const std::int64_t cut_origin =
+            static_cast<std::int64_t>(iv - y0 + ctx.cut_oy) * ctx.cut_stride +
+            static_cast<std::int64_t>(iu - x0 + ctx.cut_ox);
         const auto store = [&](const FootprintTable::Pixel* px, float dw) {
           if constexpr (Behind) {
             // In front of the plane (or outside the polygon, NaN): removed by the cut.
-            if (!(w + dw >=
-                  cut_origin[static_cast<std::int64_t>(px->dy) * ctx.cut_stride + px->dx]))
-              return;
+            const float plane =
+                ctx.cut_depth[cut_origin + static_cast<std::int64_t>(px->dy) * ctx.cut_stride +
+                              px->dx];
+            if (!(w + dw >= plane)) return;
           }
           const std::uint64_t key =
               (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index | px->pad;
