@@ -70,8 +70,8 @@ void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const View
   r.w = x1 - x0 + 1;
   r.h = y1 - y0 + 1;
   const std::size_t area = static_cast<std::size_t>(r.w) * r.h;
-  r.depth_mm.assign(area, std::numeric_limits<float>::quiet_NaN());
-  r.voxel.assign(area, -1);
+  assign_buffer(r.depth_mm, area, std::numeric_limits<float>::quiet_NaN());
+  assign_buffer(r.voxel, area, std::int64_t{-1});
 
   // w(u, v) = w0 - (n_u (U - U0) + n_v (V - V0)) / n_w, and the voxel index is affine in
   // (u, v) too: ijk = Minv (unproject(u, v, w(u, v)) - origin). Both are interpolated along

@@ -28,7 +28,7 @@ void find_cut_open(const Volume& volume, const ClipRaster& clip,
     const Substance& sub = substances[s];
     opaque_cut[s] = sub.visible && sub.permeable && 1.0f - sub.opacity < kSaturated ? 1 : 0;
   }
-  out.open.resize(clip.depth_mm.size());
+  resize_buffer(out.open, clip.depth_mm.size());
   const std::uint16_t* labels = volume.labels.data();
   const std::uint16_t* lut = label_to_substance.data();
   const std::int64_t n = static_cast<std::int64_t>(clip.depth_mm.size());
@@ -107,8 +107,8 @@ void build_behind_cut(const BehindCutInputs& in, SubstanceBuffer& behind, int th
   behind.w = std::max(0, need.x1 - need.x0);
   behind.h = std::max(0, need.y1 - need.y0);
   const std::size_t area = static_cast<std::size_t>(behind.w) * behind.h;
-  behind.key.resize(area);
-  behind.shade.resize(area);
+  resize_buffer(behind.key, area);
+  resize_buffer(behind.shade, area);
   if (area == 0) return;
 
   // The front key where it already lies at or behind the plane: the front buffer holds each

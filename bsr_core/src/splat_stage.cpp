@@ -300,8 +300,8 @@ std::uint64_t splat_voxels(const SurfaceSet& set, const SplatOptions& options,
   buffer.w = std::max(0, x1 - x0);
   buffer.h = std::max(0, y1 - y0);
   const std::size_t area = static_cast<std::size_t>(buffer.w) * buffer.h;
-  buffer.key.assign(area, kEmptyKey);
-  buffer.shade.resize(area);
+  assign_buffer(buffer.key, area, kEmptyKey);
+  resize_buffer(buffer.shade, area);
   if (area == 0) return 0;
 
   const NormalDecoder decoder(options.encoding);

@@ -6,6 +6,25 @@
 namespace bsr::detail {
 
 inline constexpr std::uint64_t kEmptyKey = std::numeric_limits<std::uint64_t>::max();
+
+// Resize and assign for buffers whose size drifts from frame to frame (a turning view's
+// substance rectangles, a moving clip polygon's): where v must grow it takes a quarter more
+// than asked, so that it stops reallocating, and faulting in fresh pages, after a few frames
+// (std::vector grows an assign or resize to exactly n).
+template <typename T>
+void reserve_for(std::vector<T>& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 4);
+}
+template <typename T>
+void resize_buffer(std::vector<T>& v, std::size_t n) {
+  reserve_for(v, n);
+  v.resize(n);
+}
+template <typename T>
+void assign_buffer(std::vector<T>& v, std::size_t n, const T& value) {
+  reserve_for(v, n);
+  v.assign(n, value);
+}
 inline constexpr int kTileSize = 32;
 
 // Floats mapped to unsigned integers that sort in the same order (negative values flip all
