@@ -2,47 +2,37 @@
 
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
-#include <vtkCellArray.h>
-#include <vtkCellData.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
-#include <vtkDiscreteFlyingEdges3D.h>
-#include <vtkDiscreteMarchingCubes.h>
-#include <vtkExtractVOI.h>
 #include <vtkFixedPointVolumeRayCastMapper.h>
 #include <vtkFloatArray.h>
 #include <vtkGPUVolumeRayCastMapper.h>
-#include <vtkImageConstantPad.h>
 #include <vtkImageData.h>
+#include <vtkMapper.h>
 #include <vtkMatrix4x4.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPlane.h>
 #include <vtkPointData.h>
-#include <vtkPoints.h>
-#include <vtkPolyData.h>
-#include <vtkPolyDataMapper.h>
-#include <vtkPolyDataNormals.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
-#include <vtkUnsignedCharArray.h>
 #include <vtkUnsignedShortArray.h>
 #include <vtkVolume.h>
 #include <vtkVolumeProperty.h>
-#include <vtkWindowedSincPolyDataFilter.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 
 #include "bsr/error.hpp"
-#include "bsr/shading.hpp"
 #include "bsr_io/vtk_messages.hpp"
 #include "bsr_vtk/camera_sync.hpp"
 #include "bsr_vtk/frame_image.hpp"
 #include "bsr_vtk/offscreen_window.hpp"
+#include "internal/clip_cap.hpp"
+#include "internal/label_surfaces.hpp"
+#include "internal/vtk_checks.hpp"
 
 namespace bsr::vtk {
 
@@ -58,14 +48,6 @@ double ms_since(Clock::time_point t0) {
 // apart, so a rounding error of up to 8 levels never turns one substance into another.
 constexpr int kLevels = 16;
 constexpr int kStep = 17;
-
-// Throws the first error a pipeline reported, naming what was running.
-void check(io::VtkErrorTrap& trap, const char* what) {
-  if (!trap.caught()) return;
-  const std::string line = trap.line();
-  trap.clear();
-  throw Error(std::string(what) + ": VTK: " + line);
-}
 
 vtkSmartPointer<vtkMatrix4x4> grid_matrix(const Volume& v) {
   auto m = vtkSmartPointer<vtkMatrix4x4>::New();
@@ -186,116 +168,15 @@ struct VtkView::Impl {
   glm::dvec3 cap_normal{0.0};
   IntensityNormalisation intensity;
 
-  // Nearest-voxel sampling of the grid at a world point; -1 outside.
-  std::int64_t voxel_at(const glm::dvec3& world) const {
-    const glm::dvec3 ijk = volume->world_to_index(world);
-    std::int64_t idx[3];
-    for (int a = 0; a < 3; ++a) {
-      const double r = std::floor(ijk[a] + 0.5);
-      if (!(r >= 0.0 && r < static_cast<double>(volume->dims[a]))) return -1;
-      idx[a] = static_cast<std::int64_t>(r);
-    }
-    return idx[0] + volume->dims[0] * (idx[1] + volume->dims[1] * idx[2]);
-  }
-
   void update_cap(const glm::dvec3& n, bool usable) {
     if (cap) {
       renderer->RemoveActor(cap);
       cap = nullptr;
     }
     if (!usable) return;
-    const auto& poly = clip->vertices;
-    const glm::dvec3 e1 = glm::normalize(poly[1] - poly[0]);
-    const glm::dvec3 e2 = glm::normalize(glm::cross(n, e1));
-    double s0 = 0.0, s1 = 0.0, t0 = 0.0, t1 = 0.0;
-    std::vector<glm::dvec2> st;
-    for (const auto& p : poly) {
-      const glm::dvec2 q(glm::dot(p - poly[0], e1), glm::dot(p - poly[0], e2));
-      st.push_back(q);
-      s0 = std::min(s0, q.x);
-      s1 = std::max(s1, q.x);
-      t0 = std::min(t0, q.y);
-      t1 = std::max(t1, q.y);
-    }
-    // A quarter voxel per texel: where the nearest voxel changes along the plane the cap is
-    // off by at most an eighth of a voxel (BSR samples at each pixel's own ray). At most
-    // 2048 a side.
-    const double texel = 0.25 * std::min({volume->spacing.x, volume->spacing.y, volume->spacing.z});
-    const int ns = std::clamp(static_cast<int>(std::ceil((s1 - s0) / texel)), 1, 2048);
-    const int nt = std::clamp(static_cast<int>(std::ceil((t1 - t0) / texel)), 1, 2048);
-    const double ds = (s1 - s0) / ns, dt = (t1 - t0) / nt;
-    // Inside the convex polygon: on the same side of every edge.
-    auto inside = [&](const glm::dvec2& q) {
-      double sign = 0.0;
-      for (std::size_t i = 0; i < st.size(); ++i) {
-        const glm::dvec2 a = st[i], b = st[(i + 1) % st.size()];
-        const double c = (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x);
-        if (c == 0.0) continue;
-        if (sign == 0.0) sign = c;
-        if (c * sign < 0.0) return false;
-      }
-      return true;
-    };
-    std::vector<std::int32_t> index_of(65536, -1);
-    for (std::size_t i = 0; i < substances.size(); ++i) {
-      const Substance& sub = substances[i];
-      if (sub.visible && sub.permeable) index_of[sub.label] = static_cast<std::int32_t>(i);
-    }
-    auto points = vtkSmartPointer<vtkPoints>::New();
-    points->SetDataTypeToDouble();
-    auto cells = vtkSmartPointer<vtkCellArray>::New();
-    auto rgb = vtkSmartPointer<vtkUnsignedCharArray>::New();
-    rgb->SetNumberOfComponents(3);
-    for (int b = 0; b <= nt; ++b) {
-      for (int a = 0; a <= ns; ++a) {
-        const glm::dvec3 p = poly[0] + (s0 + a * ds) * e1 + (t0 + b * dt) * e2;
-        points->InsertNextPoint(p.x, p.y, p.z);
-      }
-    }
-    for (int b = 0; b < nt; ++b) {
-      for (int a = 0; a < ns; ++a) {
-        const glm::dvec2 q(s0 + (a + 0.5) * ds, t0 + (b + 0.5) * dt);
-        if (!inside(q)) continue;
-        const std::int64_t v = voxel_at(poly[0] + q.x * e1 + q.y * e2);
-        if (v < 0) continue;
-        const std::int32_t s = index_of[volume->labels[static_cast<std::size_t>(v)]];
-        if (s < 0) continue;
-        double c[3];
-        const Substance& sub = substances[static_cast<std::size_t>(s)];
-        if (options.identity_colours) {
-          identity_colour(static_cast<std::size_t>(s), c);
-        } else if (volume->has_intensity()) {
-          // As BSR paints the cut: the intensity through the substance's center/window.
-          const float g = apply_window(intensity(volume->intensity[static_cast<std::size_t>(v)]),
-                                       sub.center, sub.window);
-          c[0] = c[1] = c[2] = g;
-        } else {
-          c[0] = sub.colour.r;
-          c[1] = sub.colour.g;
-          c[2] = sub.colour.b;
-        }
-        const vtkIdType i0 = static_cast<vtkIdType>(b) * (ns + 1) + a;
-        const vtkIdType quad[4] = {i0, i0 + 1, i0 + ns + 2, i0 + ns + 1};
-        cells->InsertNextCell(4, quad);
-        const unsigned char px[3] = {static_cast<unsigned char>(std::lround(255.0 * c[0])),
-                                     static_cast<unsigned char>(std::lround(255.0 * c[1])),
-                                     static_cast<unsigned char>(std::lround(255.0 * c[2]))};
-        rgb->InsertNextTypedTuple(px);
-      }
-    }
-    if (cells->GetNumberOfCells() == 0) return;
-    auto data = vtkSmartPointer<vtkPolyData>::New();
-    data->SetPoints(points);
-    data->SetPolys(cells);
-    data->GetCellData()->SetScalars(rgb);
-    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-    mapper->SetInputData(data);
-    mapper->SetScalarModeToUseCellData();
-    mapper->SetColorModeToDirectScalars();
-    cap = vtkSmartPointer<vtkActor>::New();
-    cap->SetMapper(mapper);
-    cap->GetProperty()->LightingOff();
-    renderer->AddActor(cap);
+    cap = detail::make_clip_cap(*volume, substances, clip->vertices, n, intensity,
+                                options.identity_colours);
+    if (cap) renderer->AddActor(cap);
   }
 
   bool raycast() const { return options.method != VtkMethod::Surface; }
@@ -417,94 +298,14 @@ struct VtkView::Impl {
   }
 
   void build_surfaces() {
-    const Volume& v = *volume;
     const auto t0 = Clock::now();
-    image = grid_image(v, false);
-    // One pass for every label's bounding box, so each extraction runs on its own box only.
-    struct Box {
-      std::array<std::int64_t, 3> lo{std::numeric_limits<std::int64_t>::max(),
-                                     std::numeric_limits<std::int64_t>::max(),
-                                     std::numeric_limits<std::int64_t>::max()};
-      std::array<std::int64_t, 3> hi{-1, -1, -1};
-    };
-    std::vector<Box> boxes(65536);
-    std::size_t idx = 0;
-    for (std::int64_t k = 0; k < v.dims[2]; ++k) {
-      for (std::int64_t j = 0; j < v.dims[1]; ++j) {
-        for (std::int64_t i = 0; i < v.dims[0]; ++i, ++idx) {
-          Box& b = boxes[v.labels[idx]];
-          const std::int64_t p[3] = {i, j, k};
-          for (int a = 0; a < 3; ++a) {
-            b.lo[a] = std::min(b.lo[a], p[a]);
-            b.hi[a] = std::max(b.hi[a], p[a]);
-          }
-        }
-      }
-    }
-    actors.assign(substances.size(), nullptr);
-    for (std::size_t s = 0; s < substances.size(); ++s) {
-      const Box& b = boxes[substances[s].label];
-      if (b.hi[0] < 0) continue;
-      int extent[6];
-      for (int a = 0; a < 3; ++a) {
-        // One voxel of margin, so the surface closes at the box (and the grid's) faces.
-        const std::size_t lo = 2 * static_cast<std::size_t>(a);
-        extent[lo] = static_cast<int>(std::max<std::int64_t>(0, b.lo[a] - 1));
-        extent[lo + 1] = static_cast<int>(std::min<std::int64_t>(v.dims[a] - 1, b.hi[a] + 1));
-      }
-      auto voi = vtkSmartPointer<vtkExtractVOI>::New();
-      voi->SetInputData(image);
-      voi->SetVOI(extent);
-      // A substance touching the grid's faces must be closed there too (BSR treats outside
-      // the grid as background): pad the box with one layer of background all round.
-      auto pad = vtkSmartPointer<vtkImageConstantPad>::New();
-      pad->SetInputConnection(voi->GetOutputPort());
-      pad->SetConstant(0.0);
-      pad->SetOutputWholeExtent(extent[0] - 1, extent[1] + 1, extent[2] - 1, extent[3] + 1,
-                                extent[4] - 1, extent[5] + 1);
-      vtkSmartPointer<vtkPolyDataAlgorithm> contour;
-      if (options.marching_cubes) {
-        auto mc = vtkSmartPointer<vtkDiscreteMarchingCubes>::New();
-        mc->SetValue(0, substances[s].label);
-        mc->ComputeNormalsOff();
-        mc->SetInputConnection(pad->GetOutputPort());
-        contour = mc;
-      } else {
-        auto fe = vtkSmartPointer<vtkDiscreteFlyingEdges3D>::New();
-        fe->SetValue(0, substances[s].label);
-        fe->ComputeNormalsOff();
-        fe->SetInputConnection(pad->GetOutputPort());
-        contour = fe;
-      }
-      trap.watch(contour);
-      vtkAlgorithmOutput* last = contour->GetOutputPort();
-      vtkSmartPointer<vtkWindowedSincPolyDataFilter> smooth;
-      if (options.smoothing_iterations > 0) {
-        smooth = vtkSmartPointer<vtkWindowedSincPolyDataFilter>::New();
-        smooth->SetInputConnection(last);
-        smooth->SetNumberOfIterations(options.smoothing_iterations);
-        smooth->SetPassBand(0.1);
-        smooth->BoundarySmoothingOff();
-        smooth->NonManifoldSmoothingOn();
-        smooth->NormalizeCoordinatesOn();
-        last = smooth->GetOutputPort();
-      }
-      auto normals = vtkSmartPointer<vtkPolyDataNormals>::New();
-      normals->SetInputConnection(last);
-      normals->SplittingOff();
-      normals->ConsistencyOn();
-      normals->AutoOrientNormalsOff();
-      normals->Update();
-      check(trap, "surface extraction");
-      auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-      mapper->SetInputData(normals->GetOutput());
-      mapper->ScalarVisibilityOff();
-      trap.watch(mapper);
-      auto actor = vtkSmartPointer<vtkActor>::New();
-      actor->SetMapper(mapper);
-      actor->SetUserMatrix(matrix);
-      renderer->AddActor(actor);
-      actors[s] = actor;
+    image = grid_image(*volume, false);
+    actors = detail::extract_label_surfaces(image, *volume, substances, options.marching_cubes,
+                                            options.smoothing_iterations, trap);
+    for (std::size_t s = 0; s < actors.size(); ++s) {
+      if (!actors[s]) continue;
+      actors[s]->SetUserMatrix(matrix);
+      renderer->AddActor(actors[s]);
       update_actor(s);
     }
     preparation_ms = ms_since(t0);
@@ -688,8 +489,8 @@ Frame VtkView::render_offscreen(double* frame_ms) {
   m.window->Render();
   Frame f = read_window(m.window);
   if (frame_ms) *frame_ms = ms_since(t0);
-  check(m.window_trap, to_string(m.options.method));
-  check(m.trap, to_string(m.options.method));
+  detail::check(m.window_trap, to_string(m.options.method));
+  detail::check(m.trap, to_string(m.options.method));
   if (m.options.identity_colours) {
     f.substance.assign(f.pixel_count(), Frame::kNoSubstance);
     for (std::size_t i = 0; i < f.pixel_count(); ++i) {

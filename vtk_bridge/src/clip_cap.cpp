@@ -1,0 +1,135 @@
+// The cut's cap for the VTK views (internal/clip_cap.hpp).
+#include "internal/clip_cap.hpp"
+
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "bsr/shading.hpp"
+#include "bsr_vtk/vtk_view.hpp"
+
+namespace bsr::vtk::detail {
+
+namespace {
+
+// Nearest-voxel sampling of the grid at a world point; -1 outside.
+std::int64_t voxel_at(const Volume& volume, const glm::dvec3& world) {
+  const glm::dvec3 ijk = volume.world_to_index(world);
+  std::int64_t idx[3];
+  for (int a = 0; a < 3; ++a) {
+    const double r = std::floor(ijk[a] + 0.5);
+    if (!(r >= 0.0 && r < static_cast<double>(volume.dims[a]))) return -1;
+    idx[a] = static_cast<std::int64_t>(r);
+  }
+  return idx[0] + volume.dims[0] * (idx[1] + volume.dims[1] * idx[2]);
+}
+
+}  // namespace
+
+vtkSmartPointer<vtkActor> make_clip_cap(const Volume& volume,
+                                        const std::vector<Substance>& substances,
+                                        const std::vector<glm::dvec3>& polygon, const glm::dvec3& n,
+                                        const IntensityNormalisation& intensity,
+                                        bool identity_colours) {
+  const auto& poly = polygon;
+  const glm::dvec3 e1 = glm::normalize(poly[1] - poly[0]);
+  const glm::dvec3 e2 = glm::normalize(glm::cross(n, e1));
+  double s0 = 0.0, s1 = 0.0, t0 = 0.0, t1 = 0.0;
+  std::vector<glm::dvec2> st;
+  for (const auto& p : poly) {
+    const glm::dvec2 q(glm::dot(p - poly[0], e1), glm::dot(p - poly[0], e2));
+    st.push_back(q);
+    s0 = std::min(s0, q.x);
+    s1 = std::max(s1, q.x);
+    t0 = std::min(t0, q.y);
+    t1 = std::max(t1, q.y);
+  }
+  // A quarter voxel per texel: where the nearest voxel changes along the plane the cap is
+  // off by at most an eighth of a voxel (BSR samples at each pixel's own ray). At most
+  // 2048 a side.
+  const double texel = 0.25 * std::min({volume.spacing.x, volume.spacing.y, volume.spacing.z});
+  const int ns = std::clamp(static_cast<int>(std::ceil((s1 - s0) / texel)), 1, 2048);
+  const int nt = std::clamp(static_cast<int>(std::ceil((t1 - t0) / texel)), 1, 2048);
+  const double ds = (s1 - s0) / ns, dt = (t1 - t0) / nt;
+  // Inside the convex polygon: on the same side of every edge.
+  auto inside = [&](const glm::dvec2& q) {
+    double sign = 0.0;
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      const glm::dvec2 a = st[i], b = st[(i + 1) % st.size()];
+      const double c = (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x);
+      if (c == 0.0) continue;
+      if (sign == 0.0) sign = c;
+      if (c * sign < 0.0) return false;
+    }
+    return true;
+  };
+  std::vector<std::int32_t> index_of(65536, -1);
+  for (std::size_t i = 0; i < substances.size(); ++i) {
+    const Substance& sub = substances[i];
+    if (sub.visible && sub.permeable) index_of[sub.label] = static_cast<std::int32_t>(i);
+  }
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  auto rgb = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  rgb->SetNumberOfComponents(3);
+  for (int b = 0; b <= nt; ++b) {
+    for (int a = 0; a <= ns; ++a) {
+      const glm::dvec3 p = poly[0] + (s0 + a * ds) * e1 + (t0 + b * dt) * e2;
+      points->InsertNextPoint(p.x, p.y, p.z);
+    }
+  }
+  for (int b = 0; b < nt; ++b) {
+    for (int a = 0; a < ns; ++a) {
+      const glm::dvec2 q(s0 + (a + 0.5) * ds, t0 + (b + 0.5) * dt);
+      if (!inside(q)) continue;
+      const std::int64_t v = voxel_at(volume, poly[0] + q.x * e1 + q.y * e2);
+      if (v < 0) continue;
+      const std::int32_t s = index_of[volume.labels[static_cast<std::size_t>(v)]];
+      if (s < 0) continue;
+      double c[3];
+      const Substance& sub = substances[static_cast<std::size_t>(s)];
+      if (identity_colours) {
+        VtkView::identity_colour(static_cast<std::size_t>(s), c);
+      } else if (volume.has_intensity()) {
+        // As BSR paints the cut: the intensity through the substance's center/window.
+        const float g = apply_window(intensity(volume.intensity[static_cast<std::size_t>(v)]),
+                                     sub.center, sub.window);
+        c[0] = c[1] = c[2] = g;
+      } else {
+        c[0] = sub.colour.r;
+        c[1] = sub.colour.g;
+        c[2] = sub.colour.b;
+      }
+      const vtkIdType i0 = static_cast<vtkIdType>(b) * (ns + 1) + a;
+      const vtkIdType quad[4] = {i0, i0 + 1, i0 + ns + 2, i0 + ns + 1};
+      cells->InsertNextCell(4, quad);
+      const unsigned char px[3] = {static_cast<unsigned char>(std::lround(255.0 * c[0])),
+                                   static_cast<unsigned char>(std::lround(255.0 * c[1])),
+                                   static_cast<unsigned char>(std::lround(255.0 * c[2]))};
+      rgb->InsertNextTypedTuple(px);
+    }
+  }
+  if (cells->GetNumberOfCells() == 0) return nullptr;
+  auto data = vtkSmartPointer<vtkPolyData>::New();
+  data->SetPoints(points);
+  data->SetPolys(cells);
+  data->GetCellData()->SetScalars(rgb);
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(data);
+  mapper->SetScalarModeToUseCellData();
+  mapper->SetColorModeToDirectScalars();
+  auto cap = vtkSmartPointer<vtkActor>::New();
+  cap->SetMapper(mapper);
+  cap->GetProperty()->LightingOff();
+  return cap;
+}
+
+}  // namespace bsr::vtk::detail
