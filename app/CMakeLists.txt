@@ -19,6 +19,9 @@ target_link_libraries(bsr_documents PUBLIC bsr_io bsr_tracking bsr_core CLI11::C
 
 add_library(bsr_gui STATIC
   src/gui/main_window.cpp
+  src/gui/main_window_documents.cpp
+  src/gui/main_window_menus.cpp
+  src/gui/main_window_tracking.cpp
   src/gui/substance_table.cpp
   src/gui/gui_app.cpp
   src/gui/controller.cpp

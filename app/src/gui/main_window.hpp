@@ -65,6 +65,7 @@ class MainWindow : public QMainWindow {
 
  public:
   enum ViewIndex { kBsr = 0, kRaycast = 1, kSurface = 2, kViewCount = 3 };
+  static constexpr const char* kViewNames[kViewCount] = {"BSR", "VTK ray cast", "VTK surfaces"};
 
   explicit MainWindow(SceneInput input, QWidget* parent = nullptr);
   ~MainWindow() override;

@@ -1,0 +1,256 @@
+// MainWindow: the toolbar and the menus, and what their actions call.
+#include "main_window.hpp"
+
+#include <QVTKOpenGLNativeWidget.h>
+#include <QAction>
+#include <QComboBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSpinBox>
+#include <QStandardItemModel>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QtConcurrent/QtConcurrent>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+namespace bsr::gui {
+
+void MainWindow::build_toolbar() {
+  QToolBar* bar = addToolBar("VTK views");
+  bar->addWidget(new QLabel(" ray cast: "));
+  auto* mapper = new QComboBox;
+  mapper->addItems({"CPU (fixed point)", "GPU"});
+  mapper->setCurrentIndex(raycast_->options().method == vtk::VtkMethod::RaycastGpu ? 1 : 0);
+  bar->addWidget(mapper);
+  auto* blend = new QComboBox;
+  blend->addItems({"labels", "composite", "mip", "average"});
+  if (!input_.volume->has_intensity()) {
+    for (int i = 1; i < 4; ++i) {
+      qobject_cast<QStandardItemModel*>(blend->model())->item(i)->setEnabled(false);
+    }
+  }
+  bar->addWidget(blend);
+  bar->addWidget(new QLabel(" step (voxels) "));
+  auto* step = new QDoubleSpinBox;
+  step->setRange(0.1, 4.0);
+  step->setSingleStep(0.25);
+  step->setValue(raycast_->options().sample_distance_voxels);
+  bar->addWidget(step);
+  auto* interpolation = new QComboBox;
+  interpolation->addItems({"nearest", "linear"});
+  bar->addWidget(interpolation);
+  bar->addSeparator();
+  bar->addWidget(new QLabel(" surfaces: "));
+  auto* algorithm = new QComboBox;
+  algorithm->addItems({"discrete flying edges", "discrete marching cubes"});
+  bar->addWidget(algorithm);
+  bar->addWidget(new QLabel(" smoothing "));
+  auto* smoothing = new QSpinBox;
+  smoothing->setRange(0, 200);
+  smoothing->setSingleStep(10);
+  bar->addWidget(smoothing);
+
+  auto raycast_changed = [this, mapper, blend, step, interpolation] {
+    vtk::VtkViewOptions o = raycast_->options();
+    o.method =
+        mapper->currentIndex() == 1 ? vtk::VtkMethod::RaycastGpu : vtk::VtkMethod::RaycastCpu;
+    o.blend = vtk::parse_blend(blend->currentText().toStdString());
+    o.sample_distance_voxels = step->value();
+    o.linear_interpolation = interpolation->currentIndex() == 1;
+    set_vtk_options(kRaycast, o);
+  };
+  connect(mapper, QOverload<int>::of(&QComboBox::currentIndexChanged), this, raycast_changed);
+  connect(blend, QOverload<int>::of(&QComboBox::currentIndexChanged), this, raycast_changed);
+  connect(step, &QDoubleSpinBox::editingFinished, this, raycast_changed);
+  connect(interpolation, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+          raycast_changed);
+  auto surface_changed = [this, algorithm, smoothing] {
+    vtk::VtkViewOptions o = surface_->options();
+    o.marching_cubes = algorithm->currentIndex() == 1;
+    o.smoothing_iterations = smoothing->value();
+    set_vtk_options(kSurface, o);
+  };
+  connect(algorithm, QOverload<int>::of(&QComboBox::currentIndexChanged), this, surface_changed);
+  connect(smoothing, &QSpinBox::editingFinished, this, surface_changed);
+}
+
+void MainWindow::build_menus() {
+  QMenu* file = menuBar()->addMenu("&File");
+  QAction* open = file->addAction("&Open label map...");
+  open->setShortcut(QKeySequence::Open);
+  connect(open, &QAction::triggered, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(
+        this, "Open a label map", QString(),
+        "Volumes (*.nrrd *.nhdr *.seg.nrrd *.vtk *.vti *.mha *.mhd *.nii *.nii.gz);;All files (*)");
+    if (f.isEmpty()) return;
+    app::SceneOptions o;
+    o.files = {f.toStdString()};
+    emit openRequested(o);
+  });
+  QAction* open_intensity = file->addAction("Open &intensity image (substances by threshold)...");
+  connect(open_intensity, &QAction::triggered, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(
+        this, "Open an intensity image", QString(),
+        "Volumes (*.nrrd *.nhdr *.vtk *.vti *.mha *.mhd *.nii *.nii.gz);;All files (*)");
+    if (f.isEmpty()) return;
+    app::SceneOptions o;
+    o.intensity = f.toStdString();
+    emit openRequested(o);
+  });
+  file->addSeparator();
+  QAction* load = file->addAction("Open &session...");
+  connect(load, &QAction::triggered, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, "Open a session", QString(),
+                                                   "Sessions (*.json);;All files (*)");
+    if (!f.isEmpty()) emit sessionOpenRequested(f);
+  });
+  QAction* save = file->addAction("&Save session...");
+  save->setShortcut(QKeySequence::Save);
+  connect(save, &QAction::triggered, this, [this] {
+    const QString f =
+        QFileDialog::getSaveFileName(this, "Save the session", "session.json", "Sessions (*.json)");
+    if (f.isEmpty()) return;
+    try {
+      app::save_session(session(), f.toStdString());
+      statusBar()->showMessage("saved " + f, 5000);
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, "bsr-viewer", e.what());
+    }
+  });
+  for (int i = 0; i < kViewCount; ++i) {
+    QAction* one = file->addAction(QString("Screenshot of the %1 view...").arg(kViewNames[i]));
+    connect(one, &QAction::triggered, this, [this, i] {
+      const QString f =
+          QFileDialog::getSaveFileName(this, "Save a screenshot", "view.png", "PNG images (*.png)");
+      if (f.isEmpty()) return;
+      try {
+        save_screenshot(f.toStdString(), i);
+        statusBar()->showMessage("saved " + f, 5000);
+      } catch (const std::exception& e) {
+        QMessageBox::warning(this, "bsr-viewer", e.what());
+      }
+    });
+  }
+  QAction* shot = file->addAction("Screens&hot of the views...");
+  connect(shot, &QAction::triggered, this, [this] {
+    const QString f =
+        QFileDialog::getSaveFileName(this, "Save a screenshot", "views.png", "PNG images (*.png)");
+    if (f.isEmpty()) return;
+    try {
+      save_screenshot(f.toStdString());
+      statusBar()->showMessage("saved " + f, 5000);
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, "bsr-viewer", e.what());
+    }
+  });
+  file->addSeparator();
+  QAction* quit = file->addAction("&Quit");
+  quit->setShortcut(QKeySequence::Quit);
+  connect(quit, &QAction::triggered, this, [this] { close(); });
+  QMenu* presets = menuBar()->addMenu("&Presets");
+  const QDir dir(QString(BSR_RESOURCE_DIR) + "/presets");
+  for (const QString& name : dir.entryList({"*.json"}, QDir::Files, QDir::Name)) {
+    const std::string path = dir.filePath(name).toStdString();
+    QString title = name;
+    try {
+      title = QString::fromStdString(app::load_preset(path).name);
+    } catch (const std::exception&) {
+      // listed by its file name; loading it says what is wrong
+    }
+    QAction* a = presets->addAction(title);
+    connect(a, &QAction::triggered, this, [this, path] {
+      try {
+        const std::size_t n = apply_preset(app::load_preset(path));
+        statusBar()->showMessage(QString("preset matched %1 substances").arg(n), 5000);
+      } catch (const std::exception& e) {
+        QMessageBox::warning(this, "bsr-viewer", e.what());
+      }
+    });
+  }
+  presets->addSeparator();
+  QAction* load_preset = presets->addAction("Load preset...");
+  connect(load_preset, &QAction::triggered, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(
+        this, "Load a preset", QString(BSR_RESOURCE_DIR) + "/presets", "Presets (*.json)");
+    if (f.isEmpty()) return;
+    try {
+      const std::size_t n = apply_preset(app::load_preset(f.toStdString()));
+      statusBar()->showMessage(QString("preset matched %1 substances").arg(n), 5000);
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, "bsr-viewer", e.what());
+    }
+  });
+  QAction* save_preset = presets->addAction("Save substances as preset...");
+  connect(save_preset, &QAction::triggered, this, [this] {
+    const QString f =
+        QFileDialog::getSaveFileName(this, "Save a preset", "preset.json", "Presets (*.json)");
+    if (f.isEmpty()) return;
+    try {
+      app::save_preset(app::preset_from(QFileInfo(f).baseName().toStdString(), bsr_->substances()),
+                       f.toStdString());
+      statusBar()->showMessage("saved " + f, 5000);
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, "bsr-viewer", e.what());
+    }
+  });
+  QMenu* view = menuBar()->addMenu("&View");
+  for (int i = 0; i < kViewCount; ++i) {
+    QAction* a = view->addAction(kViewNames[i]);
+    a->setCheckable(true);
+    a->setChecked(true);
+    connect(a, &QAction::toggled, this, [this, i](bool on) { set_view_visible(i, on); });
+  }
+  const char* const prop_names[kPropCount] = {"Stereotactic frame", "Wand"};
+  for (int p = 0; p < kPropCount; ++p) {
+    QAction* a = view->addAction(prop_names[p]);
+    a->setCheckable(true);
+    a->setChecked(p == kWand);
+    connect(a, &QAction::toggled, this, [this, p](bool on) { set_prop_visible(p, on); });
+  }
+  QAction* clip = view->addAction("Clip plane");
+  clip->setCheckable(true);
+  clip->setChecked(true);
+  connect(clip, &QAction::toggled, this, [this](bool on) { set_clip_enabled(on); });
+
+  QMenu* tracking = menuBar()->addMenu("&Tracking");
+  auto guarded = [this](auto&& start) {
+    try {
+      start();
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, "bsr-viewer", e.what());
+    }
+  };
+  connect(tracking->addAction("Drive the props with a SpaceMouse"), &QAction::triggered, this,
+          [this, guarded] { guarded([this] { start_spacemouse(); }); });
+  connect(tracking->addAction("ArUco markers (camera or video)..."), &QAction::triggered, this,
+          [this, guarded] {
+            const QString f = QFileDialog::getOpenFileName(this, "ArUco configuration",
+                                                           QString(BSR_RESOURCE_DIR) + "/tracking",
+                                                           "ArUco configuration (*.json)");
+            if (!f.isEmpty()) guarded([&] { start_aruco(f.toStdString()); });
+          });
+  connect(tracking->addAction("Replay a pose log..."), &QAction::triggered, this, [this, guarded] {
+    const QString f = QFileDialog::getOpenFileName(
+        this, "Pose log", QString(BSR_RESOURCE_DIR) + "/poses", "Pose logs (*.csv)");
+    if (!f.isEmpty()) guarded([&] { start_replay(f.toStdString()); });
+  });
+  QAction* record = tracking->addAction("Record poses...");
+  QAction* stop = tracking->addAction("Stop recording");
+  connect(record, &QAction::triggered, this, [this, guarded] {
+    const QString f =
+        QFileDialog::getSaveFileName(this, "Record poses to", "poses.csv", "Pose logs (*.csv)");
+    if (!f.isEmpty()) guarded([&] { start_recording(f.toStdString()); });
+  });
+  connect(stop, &QAction::triggered, this,
+          [this, guarded] { guarded([this] { stop_recording(); }); });
+}
+
+}  // namespace bsr::gui
