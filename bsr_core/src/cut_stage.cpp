@@ -20,13 +20,9 @@ void find_cut_open(const Volume& volume, const ClipRaster& clip,
     out.open.clear();
     return;
   }
-  // Per substance whether a cut through it saturates the pixel: compositing paints the cut of
-  // a visible permeable substance with its opacity (compositing_stage.cpp, paint_cut), so the
-  // cut alone saturates when 1 - opacity < kSaturated.
   std::vector<std::uint8_t> opaque_cut(substances.size(), 0);
   for (std::size_t s = 0; s < substances.size(); ++s) {
-    const Substance& sub = substances[s];
-    opaque_cut[s] = sub.visible && sub.permeable && 1.0f - sub.opacity < kSaturated ? 1 : 0;
+    opaque_cut[s] = cut_saturates(substances[s]) ? 1 : 0;
   }
   resize_buffer(out.open, clip.depth_mm.size());
   const std::uint16_t* labels = volume.labels.data();

@@ -362,9 +362,7 @@ void Renderer::Impl::run_behind_cut() {
   std::vector<std::uint8_t>& signature = cut_open_signature_scratch;
   signature.resize(substances.size());
   for (std::size_t s = 0; s < substances.size(); ++s) {
-    const Substance& sub = substances[s];
-    signature[s] = (sub.visible ? 1 : 0) | (sub.permeable ? 2 : 0) |
-                   (1.0f - sub.opacity < detail::kSaturated ? 4 : 0);
+    signature[s] = detail::cut_saturates(substances[s]) ? 1 : 0;
   }
   if (cut_open_clip != clip_raster_serial || signature != cut_open_signature) {
     detail::find_cut_open(*volume, clip_raster, substances, label_to_substance, cut_open, threads);

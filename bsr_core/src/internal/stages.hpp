@@ -102,6 +102,12 @@ void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const View
 // Where the cut is open, per clip raster pixel: inside the polygon, and the plane passes
 // outside the grid, through the background, or through a substance that is hidden, not
 // permeable or not opaque enough to saturate the pixel. Behind an opaque cut nothing shows.
+// Whether the cut through a substance alone saturates a pixel: compositing paints the cut of a
+// visible permeable substance with its opacity (compositing_stage.cpp, paint_cut).
+inline bool cut_saturates(const Substance& s) {
+  return s.visible && s.permeable && 1.0f - s.opacity < kSaturated;
+}
+
 struct CutOpen {
   std::vector<std::uint8_t> open;  // like ClipRaster::depth_mm
   bool any = false;
