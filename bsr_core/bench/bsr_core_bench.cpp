@@ -2,6 +2,7 @@
 // recomposite after an opacity change, and clip-polygon move.
 //   bsr_core_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // Arguments: dataset (0: 256^3 at 1/1/1, 1: 512x512x200 at 0.7/0.7/2.0), output side, threads.
+// BM_SurfaceDeterminationLabels: the same surface voxels under 3 and under 365 labels.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -79,6 +80,58 @@ void BM_SurfaceDetermination(benchmark::State& state) {
   }
   state.counters["surface_Mvox"] = static_cast<double>(voxels) / 1e6;
   label(state, which, 0);
+}
+
+// An atlas-like volume: 365 separate balls of radius 12 voxels on an 8x8x6 lattice of 26-
+// voxel cells (1.05 M surface voxels), label-only. Ball b carries label 1 + b % labels, so
+// every label count has exactly the same surface voxels (the balls never touch): what
+// changes is only how many substances they are shared among.
+const std::shared_ptr<const bsr::Volume>& balls_volume(int labels) {
+  static std::map<int, std::shared_ptr<const bsr::Volume>> cache;
+  auto& slot = cache[labels];
+  if (slot) return slot;
+  constexpr int kCell = 26, kRadius = 12, kBalls = 365;
+  constexpr std::int64_t kDims[3] = {8 * kCell, 8 * kCell, 6 * kCell};
+  auto v = std::make_shared<bsr::Volume>();
+  for (int a = 0; a < 3; ++a) v->dims[a] = kDims[a];
+  v->labels.assign(static_cast<std::size_t>(v->voxel_count()), 0);
+  for (int b = 0; b < kBalls; ++b) {
+    const int cx = (b % 8) * kCell + kCell / 2, cy = (b / 8 % 8) * kCell + kCell / 2,
+              cz = (b / 64) * kCell + kCell / 2;
+    const auto label = static_cast<std::uint16_t>(1 + b % labels);
+    for (int z = cz - kRadius; z <= cz + kRadius; ++z) {
+      for (int y = cy - kRadius; y <= cy + kRadius; ++y) {
+        for (int x = cx - kRadius; x <= cx + kRadius; ++x) {
+          const int dx = x - cx, dy = y - cy, dz = z - cz;
+          if (dx * dx + dy * dy + dz * dz > kRadius * kRadius) continue;
+          v->labels[static_cast<std::size_t>(x + kDims[0] * (y + kDims[1] * z))] = label;
+        }
+      }
+    }
+  }
+  slot = std::move(v);
+  return slot;
+}
+
+// Arguments: label count, threads. Stage 1 whole (surface voxels and every normal).
+void BM_SurfaceDeterminationLabels(benchmark::State& state) {
+  const int labels = static_cast<int>(state.range(0));
+  const auto& volume = balls_volume(labels);
+  std::vector<bsr::Substance> subs(static_cast<std::size_t>(labels));
+  for (int i = 0; i < labels; ++i) {
+    subs[static_cast<std::size_t>(i)].name = "ball " + std::to_string(i + 1);
+    subs[static_cast<std::size_t>(i)].label = static_cast<std::uint16_t>(i + 1);
+  }
+  bsr::RendererOptions opt;
+  opt.threads = static_cast<int>(state.range(1));
+  std::size_t voxels = 0;
+  for (auto _ : state) {
+    bsr::Renderer r(volume, subs, opt);
+    voxels = surface_voxels(r);
+    state.SetIterationTime(r.stats()[bsr::Stage::Surfaces].last_ms / 1000.0);
+  }
+  state.counters["surface_Mvox"] = static_cast<double>(voxels) / 1e6;
+  state.SetLabel(std::to_string(labels) + " labels threads " + std::to_string(state.range(1)));
 }
 
 void BM_NewView(benchmark::State& state) {
@@ -174,6 +227,14 @@ BENCHMARK(BM_SurfaceDetermination)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+BENCHMARK(BM_SurfaceDeterminationLabels)
+    ->Args({3, 1})
+    ->Args({3, 2})
+    ->Args({365, 1})
+    ->Args({365, 2})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 BENCHMARK(BM_NewView)->Apply(view_args)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Recomposite)->Apply(view_args)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClipMove)->Apply(view_args)->Unit(benchmark::kMillisecond);

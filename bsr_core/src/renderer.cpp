@@ -249,17 +249,23 @@ void Renderer::Impl::run_surfaces() {
     surfaces_done = true;
     stats[Stage::Surfaces].last_ms += ms_since(t0);
   }
+  std::vector<detail::NormalRequest> requests;
   for (std::size_t s = 0; s < substances.size(); ++s) {
     if (state[s].normals_valid) continue;
-    const auto t0 = Clock::now();
-    detail::compute_normals(*volume, substances[s].label, substances[s].character,
-                            options.normal_encoding, surfaces[s], threads);
+    requests.push_back({substances[s].label, substances[s].character, &surfaces[s]});
+  }
+  if (requests.empty()) return;
+  const auto t0 = Clock::now();
+  detail::compute_normals(*volume, requests.data(), requests.size(), options.normal_encoding,
+                          threads);
+  for (std::size_t s = 0; s < substances.size(); ++s) {
+    if (state[s].normals_valid) continue;
     state[s].normals_valid = true;
     state[s].shading_dirty = true;
-    ++stats[Stage::Surfaces].runs;
-    stats[Stage::Surfaces].last_ms += ms_since(t0);
-    composite_dirty = true;
+    ++stats[Stage::Surfaces].runs;  // one run per substance whose normals were computed
   }
+  stats[Stage::Surfaces].last_ms += ms_since(t0);
+  composite_dirty = true;
 }
 
 void Renderer::Impl::run_view_stages() {

@@ -14,12 +14,20 @@ namespace bsr::detail {
 
 namespace {
 
+// A surface voxel found by the slab pass, before it is sorted into its substance's set.
+struct Found {
+  VoxelPos pos;
+  std::uint16_t substance;
+  std::uint8_t faces;
+};
+
 // One z-slab of the label volume. A voxel belongs to V_S when some voxel of its 26-
 // neighbourhood has another label; voxels on the grid's border count as bordering the
 // outside. The face test comes first because it also yields the open-face mask, and only a
-// voxel with all six faces closed needs the 20 edge and corner neighbours.
+// voxel with all six faces closed needs the 20 edge and corner neighbours. The slab's voxels
+// go to one list whatever their substance, and count[s] counts substance s's.
 void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, std::int64_t z0,
-                      std::int64_t z1, std::vector<SurfaceSet>& out) {
+                      std::int64_t z1, std::vector<Found>& found, std::size_t* count) {
   const std::int64_t nx = vol.dims[0], ny = vol.dims[1], nz = vol.dims[2];
   const std::int64_t sy = nx, sz = nx * ny;
   const std::uint16_t* lab = vol.labels.data();
@@ -59,10 +67,11 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
           }
         }
         if (!surface) continue;
-        SurfaceSet& set = out[s];
-        set.pos.push_back({static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y),
-                           static_cast<std::uint16_t>(z)});
-        set.faces.push_back(open);
+        found.push_back({{static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y),
+                          static_cast<std::uint16_t>(z)},
+                         s,
+                         open});
+        ++count[s];
       }
     }
   }
@@ -70,38 +79,52 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
 
 }  // namespace
 
+// Two parallel passes whatever the substance count: each slab finds its surface voxels into
+// one list, then each slab scatters its list into the substances' sets at offsets from a
+// prefix sum over (substance, slab). Slab order within each set keeps the sets sorted by
+// linear index for any thread count, and nothing is allocated per (slab, substance) pair
+// beyond a counter, so a 365-label atlas costs what a 3-label volume with as many surface
+// voxels does (BM_SurfaceDeterminationLabels).
 void determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& lut,
                         std::vector<SurfaceSet>& out, int threads) {
   assert(lut.size() == 65536);
   const std::size_t nsub = out.size();
-  for (auto& s : out) s.clear();
   const std::int64_t nz = volume.dims[2];
   const int slabs =
       static_cast<int>(std::min<std::int64_t>(nz, std::int64_t{4} * std::max(1, threads)));
-  // Per-slab lists concatenated in slab order keep every list sorted by linear index,
-  // independent of which thread ran which slab.
-  std::vector<std::vector<SurfaceSet>> parts(static_cast<std::size_t>(slabs),
-                                             std::vector<SurfaceSet>(nsub));
+  const auto nslab = static_cast<std::size_t>(slabs);
+  std::vector<std::vector<Found>> found(nslab);
+  // count[slab * nsub + s], then each slab's first index in substance s's set.
+  std::vector<std::size_t> at(nslab * nsub, 0);
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (int s = 0; s < slabs; ++s) {
     const std::int64_t z0 = nz * s / slabs;
     const std::int64_t z1 = nz * (s + 1) / slabs;
-    surfaces_in_slab(volume, lut, z0, z1, parts[static_cast<std::size_t>(s)]);
+    surfaces_in_slab(volume, lut, z0, z1, found[static_cast<std::size_t>(s)],
+                     at.data() + static_cast<std::size_t>(s) * nsub);
+  }
+  for (std::size_t sub = 0; sub < nsub; ++sub) {
+    std::size_t total = 0;
+    for (std::size_t s = 0; s < nslab; ++s) {
+      const std::size_t n = at[s * nsub + sub];
+      at[s * nsub + sub] = total;
+      total += n;
+    }
+    SurfaceSet& dst = out[sub];
+    dst.clear();
+    dst.pos.resize(total);
+    dst.faces.resize(total);
+    dst.normal.resize(total);
+    dst.offset_mm.resize(total);
   }
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
-  for (std::size_t sub = 0; sub < nsub; ++sub) {
-    SurfaceSet& dst = out[sub];
-    std::size_t total = 0;
-    for (const auto& p : parts) total += p[sub].size();
-    dst.pos.reserve(total);
-    dst.faces.reserve(total);
-    for (auto& p : parts) {
-      const SurfaceSet& src = p[sub];
-      dst.pos.insert(dst.pos.end(), src.pos.begin(), src.pos.end());
-      dst.faces.insert(dst.faces.end(), src.faces.begin(), src.faces.end());
+  for (int s = 0; s < slabs; ++s) {
+    std::size_t* cursor = at.data() + static_cast<std::size_t>(s) * nsub;
+    for (const Found& f : found[static_cast<std::size_t>(s)]) {
+      const std::size_t i = cursor[f.substance]++;
+      out[f.substance].pos[i] = f.pos;
+      out[f.substance].faces[i] = f.faces;
     }
-    dst.normal.assign(total, 0);
-    dst.offset_mm.assign(total, 0.0f);
   }
 }
 
@@ -133,92 +156,150 @@ double sample_trilinear(const Volume& v, const glm::dvec3& p) {
 
 }  // namespace
 
-void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter character,
-                     NormalEncoding encoding, SurfaceSet& set, int threads) {
-  const auto n = static_cast<std::int64_t>(set.size());
-  set.normal.resize(set.size());
-  const bool has_intensity = volume.has_intensity();
-  const GradientKernel intensity_kernel =
-      GradientKernel::for_character(character, volume.spacing, 0);
+namespace {
+
+// One request's kernels, bound to the grid: the intensity operator of its surface
+// character, the next wider one for the label mask, and the central difference that orients.
+struct BoundKernels {
+  GradientKernel intensity, label, mask;
+  std::vector<std::int64_t> intensity_linear, label_linear, mask_linear;
+};
+
+BoundKernels bind_kernels(const Volume& volume, SurfaceCharacter character) {
+  BoundKernels k;
+  k.intensity = GradientKernel::for_character(character, volume.spacing, 0);
   // Label-only volumes (and flat intensities) take the gradient of the substance's own mask
   // by the next wider Zucker-Hummel operator: a binary mask's staircase needs the wider
   // support (measured on the phantom: 5.4 degrees mean error, 7.6 with the substance's own).
-  const GradientKernel label_kernel = GradientKernel::for_character(character, volume.spacing, 1);
+  k.label = GradientKernel::for_character(character, volume.spacing, 1);
+  k.mask = GradientKernel::central_difference(volume.spacing);
+  k.intensity_linear = k.intensity.linear_offsets(volume.dims);
+  k.label_linear = k.label.linear_offsets(volume.dims);
+  k.mask_linear = k.mask.linear_offsets(volume.dims);
+  return k;
+}
+
+// The encoded normal and sub-voxel offset of the surface voxel (i, j, k) of the substance
+// with `label`.
+void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::dmat3& to_world,
+                     NormalEncoding encoding, std::uint16_t label, std::int64_t i, std::int64_t j,
+                     std::int64_t k, std::uint16_t& normal_out, float& offset_out) {
+  const bool has_intensity = volume.has_intensity();
+  const float* data = has_intensity ? volume.intensity.data() : nullptr;
+  const std::uint16_t* labels = volume.labels.data();
+  const auto inside = [labels, label](std::int64_t idx) {
+    return labels[idx] == label ? 1.0 : 0.0;
+  };
+  glm::dvec3 g(0.0);
+  if (has_intensity) {
+    g = kern.intensity.apply(
+        volume.dims, i, j, k, [data](std::int64_t idx) { return static_cast<double>(data[idx]); },
+        kern.intensity_linear.data());
+  }
+  // Where the intensity is flat (a constant image, or two substances of equal intensity)
+  // the label mask still has a boundary: fall back to it rather than encode a zero vector.
+  if (!(glm::length(g) > 1e-9)) {
+    g = kern.label.apply(volume.dims, i, j, k, inside, kern.label_linear.data());
+  }
+  // Orient the normal out of the substance: the gradient of its own mask points in.
+  const glm::dvec3 mask_grad =
+      kern.mask.apply(volume.dims, i, j, k, inside, kern.mask_linear.data());
+  const bool oriented = glm::length(mask_grad) > 0.0;
+  if (oriented && glm::dot(g, mask_grad) > 0.0) g = -g;
+  const double glen = glm::length(g);
+  const glm::dvec3 n_grid = glen > 0.0 ? g / glen : glm::dvec3(0, 0, 1);
+  // Sub-voxel surface position from the partial-volume fraction f of the voxel: a box of
+  // width w along the normal straddling a planar boundary is f inside, so the boundary sits
+  // (f - 1/2) w outward from the centre. f comes from the voxel's intensity between the
+  // intensities one and a half widths inside and outside; label-only volumes use the
+  // 3x3x3 mean of the mask (width 3 w). Where contrast or orientation is missing, a quarter
+  // width (the mean for centres uniformly inside the boundary's half-width).
+  const double width = std::abs(n_grid.x) * volume.spacing.x +
+                       std::abs(n_grid.y) * volume.spacing.y +
+                       std::abs(n_grid.z) * volume.spacing.z;
+  double t = 0.25;
+  if (oriented) {
+    if (has_intensity) {
+      const glm::dvec3 step = 1.5 * width * n_grid / volume.spacing;  // index units
+      const glm::dvec3 c(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
+      const double i_in = sample_trilinear(volume, c - step);
+      const double i_out = sample_trilinear(volume, c + step);
+      const double i_c = data[i + volume.dims[0] * (j + volume.dims[1] * k)];
+      if (std::abs(i_in - i_out) > 1e-6 * (std::abs(i_in) + std::abs(i_out) + 1.0)) {
+        t = (i_c - i_out) / (i_in - i_out) - 0.5;
+      }
+    } else {
+      double sum = 0.0;
+      int count = 0;
+      for (int dz = -1; dz <= 1; ++dz) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const std::int64_t x = std::clamp<std::int64_t>(i + dx, 0, volume.dims[0] - 1);
+            const std::int64_t y = std::clamp<std::int64_t>(j + dy, 0, volume.dims[1] - 1);
+            const std::int64_t z = std::clamp<std::int64_t>(k + dz, 0, volume.dims[2] - 1);
+            sum += inside(x + volume.dims[0] * (y + volume.dims[1] * z));
+            ++count;
+          }
+        }
+      }
+      t = 3.0 * (sum / count - 0.5);
+    }
+  }
+  // The centre is inside (labels are by majority), so the surface is not behind it.
+  t = std::clamp(t, 0.0, 0.5);
+  offset_out = static_cast<float>(t * width);
+  normal_out = encode_normal(to_world * n_grid, encoding);
+}
+
+}  // namespace
+
+// One parallel region for every request: the sets are cut into chunks of kNormalChunk
+// voxels, handed out dynamically, so 365 small substances cost one barrier, not 365, and two
+// threads share a single large substance as evenly as many small ones. Each voxel's result
+// depends on nothing but the volume, so the bits do not depend on the thread count.
+void compute_normals(const Volume& volume, const NormalRequest* requests, std::size_t count,
+                     NormalEncoding encoding, int threads) {
+  assert(count == 0 || requests != nullptr);
+  constexpr std::size_t kNormalChunk = 4096;
+  // Kernels per surface character, built once for all the requests that share it.
+  constexpr std::size_t kCharacters = 3;
+  std::vector<BoundKernels> kernels(kCharacters);
+  bool bound[kCharacters] = {false, false, false};
+  struct Chunk {
+    std::size_t request, begin, end;
+  };
+  std::vector<Chunk> chunks;
+  for (std::size_t r = 0; r < count; ++r) {
+    const NormalRequest& q = requests[r];
+    assert(q.set != nullptr);
+    const auto c = static_cast<std::size_t>(q.character);
+    assert(c < kCharacters);
+    if (!bound[c]) {
+      kernels[c] = bind_kernels(volume, q.character);
+      bound[c] = true;
+    }
+    const std::size_t n = q.set->size();
+    q.set->normal.resize(n);
+    q.set->offset_mm.resize(n);
+    for (std::size_t b = 0; b < n; b += kNormalChunk) {
+      chunks.push_back({r, b, std::min(n, b + kNormalChunk)});
+    }
+  }
   // Gradients are per grid axis; in the world they transform with the inverse transpose of
   // the direction matrix (the identity's own transpose when it is orthonormal).
   const glm::dmat3 to_world = glm::transpose(glm::inverse(volume.direction));
-  const float* data = has_intensity ? volume.intensity.data() : nullptr;
-  const std::uint16_t* labels = volume.labels.data();
-  const GradientKernel mask_kernel = GradientKernel::central_difference(volume.spacing);
-  set.offset_mm.resize(set.size());
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::int64_t v = 0; v < n; ++v) {
-    const VoxelPos& at = set.pos[static_cast<std::size_t>(v)];
-    const std::int64_t i = at.x, j = at.y, k = at.z;
-    glm::dvec3 g(0.0);
-    if (has_intensity) {
-      g = intensity_kernel.apply(volume.dims, i, j, k, [data](std::int64_t idx) {
-        return static_cast<double>(data[idx]);
-      });
+  const auto nchunks = static_cast<std::int64_t>(chunks.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+  for (std::int64_t c = 0; c < nchunks; ++c) {
+    const Chunk& ch = chunks[static_cast<std::size_t>(c)];
+    const NormalRequest& q = requests[ch.request];
+    const BoundKernels& kern = kernels[static_cast<std::size_t>(q.character)];
+    SurfaceSet& set = *q.set;
+    for (std::size_t v = ch.begin; v < ch.end; ++v) {
+      const VoxelPos& at = set.pos[v];
+      normal_of_voxel(volume, kern, to_world, encoding, q.label, at.x, at.y, at.z, set.normal[v],
+                      set.offset_mm[v]);
     }
-    // Where the intensity is flat (a constant image, or two substances of equal intensity)
-    // the label mask still has a boundary: fall back to it rather than encode a zero vector.
-    if (!(glm::length(g) > 1e-9)) {
-      g = label_kernel.apply(volume.dims, i, j, k, [labels, label](std::int64_t idx) {
-        return labels[idx] == label ? 1.0 : 0.0;
-      });
-    }
-    // Orient the normal out of the substance: the gradient of its own mask points in.
-    const auto inside = [labels, label](std::int64_t idx) {
-      return labels[idx] == label ? 1.0 : 0.0;
-    };
-    const glm::dvec3 mask_grad = mask_kernel.apply(volume.dims, i, j, k, inside);
-    const bool oriented = glm::length(mask_grad) > 0.0;
-    if (oriented && glm::dot(g, mask_grad) > 0.0) g = -g;
-    const double glen = glm::length(g);
-    const glm::dvec3 n_grid = glen > 0.0 ? g / glen : glm::dvec3(0, 0, 1);
-    // Sub-voxel surface position from the partial-volume fraction f of the voxel: a box of
-    // width w along the normal straddling a planar boundary is f inside, so the boundary sits
-    // (f - 1/2) w outward from the centre. f comes from the voxel's intensity between the
-    // intensities one and a half widths inside and outside; label-only volumes use the
-    // 3x3x3 mean of the mask (width 3 w). Where contrast or orientation is missing, a quarter
-    // width (the mean for centres uniformly inside the boundary's half-width).
-    const double width = std::abs(n_grid.x) * volume.spacing.x +
-                         std::abs(n_grid.y) * volume.spacing.y +
-                         std::abs(n_grid.z) * volume.spacing.z;
-    double t = 0.25;
-    if (oriented) {
-      if (has_intensity) {
-        const glm::dvec3 step = 1.5 * width * n_grid / volume.spacing;  // index units
-        const glm::dvec3 c(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
-        const double i_in = sample_trilinear(volume, c - step);
-        const double i_out = sample_trilinear(volume, c + step);
-        const double i_c = data[i + volume.dims[0] * (j + volume.dims[1] * k)];
-        if (std::abs(i_in - i_out) > 1e-6 * (std::abs(i_in) + std::abs(i_out) + 1.0)) {
-          t = (i_c - i_out) / (i_in - i_out) - 0.5;
-        }
-      } else {
-        double sum = 0.0;
-        int count = 0;
-        for (int dz = -1; dz <= 1; ++dz) {
-          for (int dy = -1; dy <= 1; ++dy) {
-            for (int dx = -1; dx <= 1; ++dx) {
-              const std::int64_t x = std::clamp<std::int64_t>(i + dx, 0, volume.dims[0] - 1);
-              const std::int64_t y = std::clamp<std::int64_t>(j + dy, 0, volume.dims[1] - 1);
-              const std::int64_t z = std::clamp<std::int64_t>(k + dz, 0, volume.dims[2] - 1);
-              sum += inside(x + volume.dims[0] * (y + volume.dims[1] * z));
-              ++count;
-            }
-          }
-        }
-        t = 3.0 * (sum / count - 0.5);
-      }
-    }
-    // The centre is inside (labels are by majority), so the surface is not behind it.
-    t = std::clamp(t, 0.0, 0.5);
-    set.offset_mm[static_cast<std::size_t>(v)] = static_cast<float>(t * width);
-    const glm::dvec3 world = to_world * n_grid;
-    set.normal[static_cast<std::size_t>(v)] = encode_normal(world, encoding);
   }
 }
 

@@ -25,10 +25,23 @@ struct GradientKernel {
   static GradientKernel for_character(SurfaceCharacter character, const glm::dvec3& spacing,
                                       int extra_radius);
 
-  // Interior voxels take the fast path; near the border samples clamp to the grid.
+  // The taps' offsets as linear indices into a grid of `dims` (x fastest), in tap order: the
+  // interior fast path of apply() with them skips three multiplies per tap.
+  std::vector<std::int64_t> linear_offsets(const std::int64_t dims[3]) const {
+    std::vector<std::int64_t> out;
+    out.reserve(taps.size());
+    for (const Tap& t : taps) {
+      out.push_back(t.offset[0] + dims[0] * (t.offset[1] + dims[1] * t.offset[2]));
+    }
+    return out;
+  }
+
+  // Interior voxels take the fast path; near the border samples clamp to the grid. `linear`
+  // is linear_offsets(dims) or null. The sum runs in tap order either way, so both paths
+  // give the same bits.
   template <typename Sample>
   glm::dvec3 apply(const std::int64_t dims[3], std::int64_t i, std::int64_t j, std::int64_t k,
-                   Sample&& sample) const {
+                   Sample&& sample, const std::int64_t* linear = nullptr) const {
     const std::int64_t sx = 1;
     const std::int64_t sy = dims[0];
     const std::int64_t sz = dims[0] * dims[1];
@@ -37,6 +50,12 @@ struct GradientKernel {
                           j + radius < dims[1] && k + radius < dims[2];
     if (interior) {
       const std::int64_t base = i * sx + j * sy + k * sz;
+      if (linear != nullptr) {
+        for (std::size_t t = 0; t < taps.size(); ++t) {
+          g += taps[t].coeff * sample(base + linear[t]);
+        }
+        return g;
+      }
       for (const Tap& t : taps) {
         g += t.coeff * sample(base + t.offset[0] * sx + t.offset[1] * sy + t.offset[2] * sz);
       }

@@ -31,9 +31,15 @@ inline constexpr float kSaturated = 1.0f / 512.0f;
 void determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& label_to_substance,
                         std::vector<SurfaceSet>& out, int threads);
 
-// Stage 1b: normals of one substance's surface voxels by its surface character.
-void compute_normals(const Volume& volume, std::uint16_t label, SurfaceCharacter character,
-                     NormalEncoding encoding, SurfaceSet& set, int threads);
+// Stage 1b: the normals and sub-voxel offsets of the surface voxels of `count` substances
+// (each by its own surface character), in one parallel region.
+struct NormalRequest {
+  std::uint16_t label = 0;
+  SurfaceCharacter character = SurfaceCharacter::Normal;
+  SurfaceSet* set = nullptr;
+};
+void compute_normals(const Volume& volume, const NormalRequest* requests, std::size_t count,
+                     NormalEncoding encoding, int threads);
 
 struct ProjectionResult {
   std::uint64_t projected = 0;
