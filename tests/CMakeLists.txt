@@ -144,6 +144,16 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_quick
             -P ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_quick.cmake)
   set_tests_properties(app.bench_quick PROPERTIES LABELS "app;render" TIMEOUT 600)
+  bsr_test(NAME app.bench_focused LABELS app render NEEDS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer>
+                   "-DDATA=${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_focused
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_focused.cmake
+           TIMEOUT 300)
+  add_test(NAME app.bench_rejects_unknown_method COMMAND bsr-viewer bench --methods bsr,splat
+           --out-dir ${CMAKE_CURRENT_BINARY_DIR}/never)
+  set_tests_properties(app.bench_rejects_unknown_method PROPERTIES LABELS app
+                       PASS_REGULAR_EXPRESSION "bsr-viewer: bench: method 'splat' is not one of bsr, raycast-cpu, raycast-gpu, surface")
   add_test(NAME app.stress
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stress
             -P ${CMAKE_CURRENT_SOURCE_DIR}/app/stress.cmake)

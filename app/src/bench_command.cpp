@@ -211,7 +211,20 @@ struct BenchOptions {
   std::vector<std::string> intensity;
   bool quick = false;
   std::string out_dir;
+  // A focused run: each, when given, replaces the plan's list.
+  std::vector<int> sizes;
+  std::vector<std::string> methods;  // of kMethods
+  std::vector<int> threads;          // BSR's; the VTK mappers keep their own
 };
+
+// The methods a bench run can time, by their row names.
+constexpr const char* kMethods[] = {"bsr", "raycast-cpu", "raycast-gpu", "surface"};
+
+std::string method_list() {
+  std::string out;
+  for (const char* m : kMethods) out += std::string(out.empty() ? "" : ", ") + m;
+  return out;
+}
 
 struct Plan {
   std::vector<glm::dvec3> spacings;
@@ -232,10 +245,61 @@ struct Plan {
   // at every size, VTK runs its default variants (half-voxel steps, nearest; flying edges).
   int sweep_size = 256;
   std::vector<std::string> sweep_datasets;  // names; a --data file is always swept
+  std::vector<std::string> methods;         // of kMethods
+  bool runs_method(const std::string& m) const {
+    return std::find(methods.begin(), methods.end(), m) != methods.end();
+  }
 };
+
+// The options that chose the plan, as typed: the report's title.
+std::string plan_options(const BenchOptions& o) {
+  std::string out = o.quick ? "--quick" : "";
+  const auto add = [&out](const char* flag, const std::string& list) {
+    if (!list.empty()) out += std::string(out.empty() ? "" : " ") + flag + " " + list;
+  };
+  const auto join = [](const auto& items) {
+    std::ostringstream os;
+    for (std::size_t i = 0; i < items.size(); ++i) os << (i ? "," : "") << items[i];
+    return os.str();
+  };
+  add("--sizes", join(o.sizes));
+  add("--methods", join(o.methods));
+  add("--threads", join(o.threads));
+  return out;
+}
+
+// The plan with the focused options' lists in place of its own. The VTK knobs are swept at
+// the first --sizes size when the plan's sweep size is not among them.
+Plan focus(Plan p, const BenchOptions& o) {
+  for (int size : o.sizes) {
+    if (size < 16 || size > 4096) {
+      throw Error("bench: --sizes " + std::to_string(size) + " is outside 16..4096");
+    }
+  }
+  for (int t : o.threads) {
+    if (t < 1 || t > 256)
+      throw Error("bench: --threads " + std::to_string(t) + " is outside 1..256");
+  }
+  for (const std::string& m : o.methods) {
+    if (std::find_if(std::begin(kMethods), std::end(kMethods),
+                     [&](const char* k) { return m == k; }) == std::end(kMethods)) {
+      throw Error("bench: method '" + m + "' is not one of " + method_list());
+    }
+  }
+  if (!o.sizes.empty()) {
+    p.sizes = o.sizes;
+    if (std::find(p.sizes.begin(), p.sizes.end(), p.sweep_size) == p.sizes.end()) {
+      p.sweep_size = p.sizes.front();
+    }
+  }
+  if (!o.threads.empty()) p.threads = o.threads;
+  if (!o.methods.empty()) p.methods = o.methods;
+  return p;
+}
 
 Plan make_plan(bool quick) {
   Plan p;
+  p.methods.assign(std::begin(kMethods), std::end(kMethods));
   if (quick) {
     p.spacings = {glm::dvec3(1, 1, 1), glm::dvec3(1, 1, 2.5)};
     p.noises = {0.0};
@@ -336,7 +400,7 @@ int run_bench(const BenchOptions& o) {
   if (o.intensity.size() > o.data.size()) {
     throw Error("bench: more --intensity files than --data files");
   }
-  const Plan plan = make_plan(o.quick);
+  const Plan plan = focus(make_plan(o.quick), o);
   const fs::path out(o.out_dir);
   std::error_code ec;
   fs::create_directories(out / "images", ec);
@@ -382,6 +446,7 @@ int run_bench(const BenchOptions& o) {
     std::map<int, Frame> reference;  // size -> BSR's shaded frame (ids in the same frame)
     // BSR, every operator, footprint and thread count, at every size.
     for (SurfaceCharacter op : plan.operators) {
+      if (!plan.runs_method("bsr")) break;
       for (Footprint fp : plan.footprints) {
         for (int threads : plan.threads) {
           std::vector<Substance> subs = d.substances;
@@ -477,6 +542,7 @@ int run_bench(const BenchOptions& o) {
     if (sweep) swept.push_back(d.name);
     if (!d.truth) real.push_back(d.name);
     for (const VtkVariant& vv : variants) {
+      if (!plan.runs_method(vv.method)) continue;
       std::vector<const SizedScene*> at;
       for (const SizedScene& ss : scenes) {
         if (vv.default_variant || (sweep && ss.size == plan.sweep_size)) at.push_back(&ss);
@@ -568,7 +634,7 @@ int run_bench(const BenchOptions& o) {
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   write_file_atomically(
       (out / "report.md").string(),
-      bench_report(rows.size(), points, o.quick, describe_machine(), plots, seconds));
+      bench_report(rows.size(), points, plan_options(o), describe_machine(), plots, seconds));
   std::printf("bench: %zu rows to %s, %zu plots, %s/report.md, %s/images/ in %.0f s\n", rows.size(),
               csv_path.c_str(), plots.size(), o.out_dir.c_str(), o.out_dir.c_str(), seconds);
   return 0;
@@ -584,6 +650,12 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--data", opts->data, "A label map to add (repeatable)");
   cmd->add_option("--intensity", opts->intensity, "The intensity image of the --data before it");
   cmd->add_flag("--quick", opts->quick, "A small plan (under 2 minutes here)");
+  cmd->add_option("--sizes", opts->sizes, "Output sides to run, e.g. 256,512 (replaces the plan's)")
+      ->delimiter(',');
+  cmd->add_option("--methods", opts->methods, "Methods to run, of " + method_list())
+      ->delimiter(',');
+  cmd->add_option("--threads", opts->threads, "BSR's thread counts, e.g. 1,2 (VTK keeps its own)")
+      ->delimiter(',');
   cmd->add_option("--out-dir", opts->out_dir, "Folder for results.csv, pareto.png, report.md")
       ->required();
   cmd->callback([opts, &exit_code] { exit_code = run_bench(*opts); });

@@ -189,14 +189,14 @@ BenchMachine describe_machine() {
   return m;
 }
 
-std::string bench_report(std::size_t rows, const std::vector<ParetoPoint>& points, bool quick,
-                         const BenchMachine& machine,
+std::string bench_report(std::size_t rows, const std::vector<ParetoPoint>& points,
+                         const std::string& plan_options, const BenchMachine& machine,
                          const std::vector<std::pair<std::string, std::string>>& plots,
                          double seconds) {
   std::ostringstream os;
   char buf[512];
   std::snprintf(buf, sizeof buf, "%.0f s", seconds);
-  os << "# bsr-viewer bench" << (quick ? " (--quick)" : "") << "\n\n"
+  os << "# bsr-viewer bench" << (plan_options.empty() ? "" : " (" + plan_options + ")") << "\n\n"
      << "Machine: " << machine.cpu << ", " << machine.threads << ", " << machine.memory
      << "; OpenGL: " << machine.opengl << "; OpenMP waits: " << machine.openmp_wait
      << ". The whole run took " << buf << ".\n\n"

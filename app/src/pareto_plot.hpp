@@ -38,9 +38,10 @@ BenchMachine describe_machine();
 
 // The report: the machine; per dataset and size the new-view table sorted by time with errors
 // and front membership, and the ratios of BSR's fastest new view to each VTK method's
-// fastest at that size; `plots` lists (dataset, png file name) of the plots drawn.
-std::string bench_report(std::size_t rows, const std::vector<ParetoPoint>& points, bool quick,
-                         const BenchMachine& machine,
+// fastest at that size; `plan_options` are the options that chose the plan (empty for the
+// full one); `plots` lists (dataset, png file name) of the plots drawn.
+std::string bench_report(std::size_t rows, const std::vector<ParetoPoint>& points,
+                         const std::string& plan_options, const BenchMachine& machine,
                          const std::vector<std::pair<std::string, std::string>>& plots,
                          double seconds);
 
