@@ -228,6 +228,7 @@ std::string method_list() {
 
 struct Plan {
   std::vector<glm::dvec3> spacings;
+  std::vector<glm::dvec3> cortex_spacings;  // the gyrified cortex phantom's, noise-free
   std::vector<double> noises;
   std::vector<int> sizes;
   std::vector<int> threads;
@@ -302,6 +303,7 @@ Plan make_plan(bool quick) {
   p.methods.assign(std::begin(kMethods), std::end(kMethods));
   if (quick) {
     p.spacings = {glm::dvec3(1, 1, 1), glm::dvec3(1, 1, 2.5)};
+    p.cortex_spacings = {glm::dvec3(1, 1, 1)};
     p.noises = {0.0};
     p.sizes = {256};
     p.threads = {2};
@@ -320,6 +322,7 @@ Plan make_plan(bool quick) {
     p.sweep_datasets = {"phantom_1_1_1_noise0", "phantom_1_1_2.5_noise0"};
   } else {
     p.spacings = {glm::dvec3(1, 1, 1), glm::dvec3(1, 1, 2.5), glm::dvec3(1, 1, 5)};
+    p.cortex_spacings = {glm::dvec3(1, 1, 1), glm::dvec3(1, 1, 2.5)};
     p.noises = {0.0, 0.02};
     p.sizes = {256, 512, 1024};
     p.threads = {1, 2};
@@ -369,6 +372,21 @@ std::vector<Dataset> datasets(const BenchOptions& o, const Plan& plan) {
         d.truth = s.phantom;
         out.push_back(std::move(d));
       }
+    }
+    // The gyrified cortex: a folded ribbon where nearly every grey voxel is a surface voxel.
+    for (const glm::dvec3& sp : plan.cortex_spacings) {
+      const std::int64_t side = std::llround(160 * plan.grid_scale);
+      const std::int64_t dims[3] = {
+          side, side, std::max<std::int64_t>(8, std::llround(160 * plan.grid_scale / sp.z))};
+      const auto t0 = Clock::now();
+      phantom::Scene s = phantom::make_cortex_scene(dims, sp / plan.grid_scale);
+      Dataset d;
+      d.load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      d.name = "cortex_" + spacing_name(sp);
+      d.volume = s.volume;
+      d.substances = s.substances;
+      d.truth = s.phantom;
+      out.push_back(std::move(d));
     }
   }
   for (std::size_t i = 0; i < o.data.size(); ++i) {

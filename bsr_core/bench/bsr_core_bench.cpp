@@ -1,7 +1,8 @@
 // Google Benchmark of the BSR stages on the phantom: surface determination, new view,
 // recomposite after an opacity change, and clip-polygon move.
 //   bsr_core_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-// Arguments: dataset (0: 256^3 at 1/1/1, 1: 512x512x200 at 0.7/0.7/2.0), output side, threads.
+// Arguments: dataset (0: the head at 256^3, 1/1/1 mm; 1: the head at 512x512x200, 0.7/0.7/2.0;
+// 2: the gyrified cortex at 160^3, 1/1/1), output side, threads.
 // BM_SurfaceDeterminationLabels: the same surface voxels under 3 and under 365 labels.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -19,13 +20,17 @@ const bsr::phantom::Scene& dataset(int which) {
   static std::map<int, bsr::phantom::Scene> cache;
   auto it = cache.find(which);
   if (it != cache.end()) return it->second;
-  const std::int64_t dims[2][3] = {{256, 256, 256}, {512, 512, 200}};
-  const glm::dvec3 spacing[2] = {glm::dvec3(1.0), glm::dvec3(0.7, 0.7, 2.0)};
-  return cache.emplace(which, bsr::phantom::make_head_scene(dims[which], spacing[which]))
+  const std::int64_t dims[3][3] = {{256, 256, 256}, {512, 512, 200}, {160, 160, 160}};
+  const glm::dvec3 spacing[3] = {glm::dvec3(1.0), glm::dvec3(0.7, 0.7, 2.0), glm::dvec3(1.0)};
+  return cache
+      .emplace(which, which == 2 ? bsr::phantom::make_cortex_scene(dims[which], spacing[which])
+                                 : bsr::phantom::make_head_scene(dims[which], spacing[which]))
       .first->second;
 }
 
-const char* dataset_name(int which) { return which == 0 ? "256^3" : "512x512x200"; }
+const char* dataset_name(int which) {
+  return which == 0 ? "256^3" : which == 1 ? "512x512x200" : "cortex 160^3";
+}
 
 bsr::View fitted_view(const bsr::Volume& v, int side) {
   return bsr::View::anterior(side, side, 2.0 * v.bounding_radius_mm() / side).orbited(30, 20);
@@ -214,6 +219,12 @@ void view_args(benchmark::internal::Benchmark* b) {
     for (int side : {512, 1024}) {
       for (int threads : {1, 2}) b->Args({which, side, threads});
     }
+  }
+  // The cortex at 512, and at 320: there its 160^3 grid has the pixels per voxel of the
+  // 256^3 head at 512 (the fitted view spans the grid's bounding sphere), so that the cost per
+  // million surface voxels compares.
+  for (int side : {320, 512}) {
+    for (int threads : {1, 2}) b->Args({2, side, threads});
   }
 }
 

@@ -1,4 +1,5 @@
-// The analytic head phantom: rasterisation and exact ray casting of nested ellipsoids.
+// The analytic phantoms (the head, the gyrified cortex): rasterisation and exact ray casting
+// of nested ellipsoids, folded or not.
 #include "bsr/phantom.hpp"
 
 #include <omp.h>
@@ -46,6 +47,105 @@ bool Ellipsoid::intersect(const glm::dvec3& o, const glm::dvec3& d, double& t0, 
 
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
+// w(u) of Fold, and its gradient with respect to u in `grad` when given.
+double fold_w(const Fold& f, const glm::dvec3& u, glm::dvec3* grad) {
+  const double kp = f.frequency * kPi;
+  const double sx = std::sin(kp * u.x), sy = std::sin(kp * u.y), sz = std::sin(kp * u.z);
+  if (grad != nullptr) {
+    *grad = kp * glm::dvec3(std::cos(kp * u.x) * sy * sz, sx * std::cos(kp * u.y) * sz,
+                            sx * sy * std::cos(kp * u.z));
+  }
+  return sx * sy * sz;
+}
+
+glm::dvec3 unit_frame(const Ellipsoid& e, const glm::dvec3& x) {
+  return (glm::transpose(e.axes) * (x - e.centre)) / e.radii;
+}
+
+}  // namespace
+
+double Shape::implicit(const glm::dvec3& x) const {
+  if (fold.amplitude == 0.0) return ellipsoid.implicit(x);
+  const glm::dvec3 l = unit_frame(ellipsoid, x);
+  const double e = glm::length(l);
+  if (e == 0.0) return 0.0;
+  return e * (1.0 + fold.amplitude * fold_w(fold, l / e, nullptr));
+}
+
+glm::dvec3 Shape::implicit_gradient(const glm::dvec3& x) const {
+  if (fold.amplitude == 0.0) return ellipsoid.implicit_gradient(x);
+  const glm::dvec3 l = unit_frame(ellipsoid, x);
+  const double e = glm::length(l);
+  if (e == 0.0) return {0, 0, 0};
+  const glm::dvec3 u = l / e;
+  glm::dvec3 gw;
+  const double w = fold_w(fold, u, &gw);
+  const double a = fold.amplitude;
+  // F = e (1 + a w(u)) and du/dl = (I - u u^T) / e, so
+  //   dF/dl = u (1 + a w) + a (grad w - u (u . grad w)),
+  // and with l = diag(1/r) A^T (x - c), dF/dx = A diag(1/r) dF/dl.
+  const glm::dvec3 g_l = u * (1.0 + a * w) + a * (gw - u * glm::dot(u, gw));
+  return ellipsoid.axes * (g_l / ellipsoid.radii);
+}
+
+void Shape::crossings(const glm::dvec3& o, const glm::dvec3& d, std::vector<double>& out) const {
+  double t0 = 0.0, t1 = 0.0;
+  if (fold.amplitude == 0.0) {
+    if (ellipsoid.intersect(o, d, t0, t1)) {
+      out.push_back(t0);
+      out.push_back(t1);
+    }
+    return;
+  }
+  const double a = fold.amplitude;
+  // F >= e (1 - a), so the shape lies inside the ellipsoid scaled by 1 / (1 - a).
+  Ellipsoid bound = ellipsoid;
+  bound.radii /= 1.0 - a;
+  if (!bound.intersect(o, d, t0, t1)) return;
+  // Sphere tracing: |dF/dl| <= 1 + a + a |grad w| with |grad w| <= k pi sqrt(3), and
+  // |dl/dt| <= |d| / min r, so F moves at most L per unit t and cannot reach 1 within
+  // |F - 1| / L of a point. No crossing is stepped over; each found is bisected.
+  const double rmin = std::min({ellipsoid.radii.x, ellipsoid.radii.y, ellipsoid.radii.z});
+  const double lipschitz =
+      (1.0 + a + a * fold.frequency * kPi * std::sqrt(3.0)) / rmin * glm::length(d);
+  const double min_step = 1e-7 * (t1 - t0);
+  double t = t0;
+  double f = implicit(o + t * d) - 1.0;
+  while (t < t1) {
+    const double tn = std::min(t1, t + std::max(std::abs(f) / lipschitz, min_step));
+    const double fn = implicit(o + tn * d) - 1.0;
+    if ((f < 0.0) != (fn < 0.0)) {
+      double lo = t, hi = tn, flo = f;
+      for (int i = 0; i < 64 && hi - lo > 1e-12 * (1.0 + std::abs(hi)); ++i) {
+        const double mid = 0.5 * (lo + hi);
+        const double fm = implicit(o + mid * d) - 1.0;
+        if ((fm < 0.0) == (flo < 0.0)) {
+          lo = mid;
+          flo = fm;
+        } else {
+          hi = mid;
+        }
+      }
+      out.push_back(0.5 * (lo + hi));
+    }
+    t = tn;
+    f = fn;
+  }
+}
+
+glm::dvec3 Shape::half_extent() const {
+  const double grow = fold.amplitude == 0.0 ? 1.0 : 1.0 / (1.0 - fold.amplitude);
+  glm::dvec3 half(0.0);
+  for (int a = 0; a < 3; ++a) {
+    for (int c = 0; c < 3; ++c) half[a] += std::abs(ellipsoid.axes[c][a]) * ellipsoid.radii[c];
+  }
+  return half * grow;
+}
+
+namespace {
+
 Shape shape(const char* name, std::uint16_t label, glm::dvec3 c, glm::dvec3 r, float intensity) {
   Shape s;
   s.substance = name;
@@ -60,6 +160,21 @@ struct Look {
   const char* name;
   glm::vec3 colour;
 };
+
+// One substance per look, labels 1, 2, ... in order; every other property is Substance's
+// default.
+template <std::size_t N>
+std::vector<Substance> substances_of(const Look (&looks)[N]) {
+  std::vector<Substance> out;
+  for (const Look& look : looks) {
+    Substance s;
+    s.name = look.name;
+    s.label = static_cast<std::uint16_t>(out.size() + 1);
+    s.colour = look.colour;
+    out.push_back(s);
+  }
+  return out;
+}
 
 // Colours of the default substances, by label; every other property is Substance's default.
 constexpr Look kLooks[] = {
@@ -87,6 +202,7 @@ Phantom Phantom::head() {
       shape("eyes", 7, {-32, -74, -8}, {12, 12, 12}, 320.0f),
       shape("lesion", 8, {-30, -20, 40}, {10, 10, 10}, 900.0f),
   };
+  p.substances_ = substances_of(kLooks);
   return p;
 }
 
@@ -100,36 +216,51 @@ Phantom Phantom::scaled(double factor) const {
   return p;
 }
 
-Phantom Phantom::head_for_grid(const std::int64_t dims[3], const glm::dvec3& spacing, double fill) {
-  Phantom p = head();
+Phantom Phantom::fitted(const std::int64_t dims[3], const glm::dvec3& spacing, double fill) const {
   glm::dvec3 half(0.0);
-  for (const auto& s : p.shapes_) {
-    half = glm::max(half, glm::abs(s.ellipsoid.centre) + s.ellipsoid.radii);
-  }
+  for (const auto& s : shapes_)
+    half = glm::max(half, glm::abs(s.ellipsoid.centre) + s.half_extent());
   double factor = std::numeric_limits<double>::max();
   for (int a = 0; a < 3; ++a) {
     if (dims[a] <= 0 || !(spacing[a] > 0.0)) throw Error("phantom: grid must be positive");
     factor = std::min(factor, fill * 0.5 * static_cast<double>(dims[a]) * spacing[a] / half[a]);
   }
-  return p.scaled(factor);
+  return scaled(factor);
 }
 
-std::vector<Substance> Phantom::substances() const {
-  std::vector<Substance> out;
-  for (const Look& look : kLooks) {
-    Substance s;
-    s.name = look.name;
-    s.label = static_cast<std::uint16_t>(out.size() + 1);
-    s.colour = look.colour;
-    out.push_back(s);
-  }
-  return out;
+Phantom Phantom::head_for_grid(const std::int64_t dims[3], const glm::dvec3& spacing, double fill) {
+  return head().fitted(dims, spacing, fill);
+}
+
+Phantom Phantom::cortex() {
+  // A sphere of radius 64 mm folded by w with k = 5 (a period of 0.4 of the unit diameter,
+  // about 26 mm of arc: gyri and sulci about 12 mm wide) and a = 0.1 (radius 58-71 mm, so
+  // sulci up to 13 mm deep; walls up to a k pi = 57 degrees from the sphere). The white core
+  // is the same folded sphere scaled by 1 - 3/64: the ribbon is 2.7-3.3 mm along the radius.
+  // T1-like intensities: white matter brighter than grey, background dark.
+  constexpr double kRadius = 64.0, kRibbon = 3.0;
+  const Fold fold{0.1, 5.0};
+  Phantom p;
+  Shape grey = shape("grey_matter", 1, {0, 0, 0}, glm::dvec3(kRadius), 550.0f);
+  grey.fold = fold;
+  Shape white = shape("white_matter", 2, {0, 0, 0}, glm::dvec3(kRadius - kRibbon), 800.0f);
+  white.fold = fold;
+  p.shapes_ = {grey, white};
+  static constexpr Look kCortexLooks[] = {{"grey_matter", {0.85f, 0.62f, 0.58f}},
+                                          {"white_matter", {0.96f, 0.93f, 0.86f}}};
+  p.substances_ = substances_of(kCortexLooks);
+  return p;
+}
+
+Phantom Phantom::cortex_for_grid(const std::int64_t dims[3], const glm::dvec3& spacing,
+                                 double fill) {
+  return cortex().fitted(dims, spacing, fill);
 }
 
 std::uint16_t Phantom::label_at(const glm::dvec3& x) const {
   std::uint16_t label = 0;
   for (const auto& s : shapes_) {
-    if (s.ellipsoid.implicit(x) <= 1.0) label = s.label;
+    if (s.implicit(x) <= 1.0) label = s.label;
   }
   return label;
 }
@@ -137,7 +268,7 @@ std::uint16_t Phantom::label_at(const glm::dvec3& x) const {
 float Phantom::intensity_at(const glm::dvec3& x) const {
   float value = 0.0f;
   for (const auto& s : shapes_) {
-    if (s.ellipsoid.implicit(x) <= 1.0) value = s.intensity;
+    if (s.implicit(x) <= 1.0) value = s.intensity;
   }
   return value;
 }
@@ -174,11 +305,7 @@ Volume Phantom::rasterise(const std::int64_t dims[3], const glm::dvec3& spacing,
   };
   std::vector<Box> boxes;
   for (const auto& s : shapes_) {
-    glm::dvec3 half(0.0);
-    for (int a = 0; a < 3; ++a) {
-      for (int c = 0; c < 3; ++c)
-        half[a] += std::abs(s.ellipsoid.axes[c][a]) * s.ellipsoid.radii[c];
-    }
+    const glm::dvec3 half = s.half_extent();
     boxes.push_back({s.ellipsoid.centre - half - spacing, s.ellipsoid.centre + half + spacing});
   }
   const int threads = options.threads > 0 ? options.threads : std::max(1, omp_get_max_threads());
@@ -199,7 +326,7 @@ Volume Phantom::rasterise(const std::int64_t dims[3], const glm::dvec3& spacing,
               p.z > b.hi.z) {
             continue;
           }
-          const Ellipsoid& e = shapes_[k].ellipsoid;
+          const Shape& e = shapes_[k];
           const double f = e.implicit(p);
           if (f <= 1.0) label = shapes_[k].label;
           double m = f <= 1.0 ? 1.0 : 0.0;
@@ -277,6 +404,7 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
 #pragma omp parallel for schedule(dynamic, 4)
   for (int py = 0; py < view.height; ++py) {
     std::vector<std::pair<double, int>> events;
+    std::vector<double> crossing_t;
     std::vector<double> entry_t(substances.size());
     std::vector<int> entry_shape(substances.size());
     struct Layer {
@@ -291,11 +419,9 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
                                                     (py + 0.5 - cv.y) * view.pixel_mm, 0.0);
       events.clear();
       for (std::size_t k = 0; k < shapes_.size(); ++k) {
-        double t0, t1;
-        if (shapes_[k].ellipsoid.intersect(o, dir, t0, t1)) {
-          events.emplace_back(t0, static_cast<int>(k));
-          events.emplace_back(t1, static_cast<int>(k));
-        }
+        crossing_t.clear();
+        shapes_[k].crossings(o, dir, crossing_t);
+        for (double tk : crossing_t) events.emplace_back(tk, static_cast<int>(k));
       }
       std::sort(events.begin(), events.end());
       std::fill(entry_t.begin(), entry_t.end(), std::numeric_limits<double>::infinity());
@@ -371,8 +497,7 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
         if (!clip_done && l.t >= tc) paint();
         const Substance& s = substances[static_cast<std::size_t>(l.sub)];
         if (in_clip && l.t < tc && s.permeable) continue;
-        glm::dvec3 n =
-            shapes_[static_cast<std::size_t>(l.shape)].ellipsoid.implicit_gradient(o + l.t * dir);
+        glm::dvec3 n = shapes_[static_cast<std::size_t>(l.shape)].implicit_gradient(o + l.t * dir);
         n = glm::normalize(n);
         if (glm::dot(n, dir) > 0.0) n = -n;
         const float f = shade_eq8(s, light, static_cast<float>(-glm::dot(n, dir)), l.t - front);
@@ -394,13 +519,27 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
   return t;
 }
 
-Scene make_head_scene(const std::int64_t dims[3], const glm::dvec3& spacing,
-                      const RasterOptions& options) {
+namespace {
+
+Scene make_scene(Phantom phantom, const std::int64_t dims[3], const glm::dvec3& spacing,
+                 const RasterOptions& options) {
   Scene scene;
-  scene.phantom = Phantom::head_for_grid(dims, spacing);
+  scene.phantom = std::move(phantom);
   scene.volume = std::make_shared<const Volume>(scene.phantom.rasterise(dims, spacing, options));
   scene.substances = scene.phantom.substances();
   return scene;
+}
+
+}  // namespace
+
+Scene make_head_scene(const std::int64_t dims[3], const glm::dvec3& spacing,
+                      const RasterOptions& options) {
+  return make_scene(Phantom::head_for_grid(dims, spacing), dims, spacing, options);
+}
+
+Scene make_cortex_scene(const std::int64_t dims[3], const glm::dvec3& spacing,
+                        const RasterOptions& options) {
+  return make_scene(Phantom::cortex_for_grid(dims, spacing), dims, spacing, options);
 }
 
 }  // namespace bsr::phantom

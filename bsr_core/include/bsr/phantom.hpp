@@ -27,13 +27,33 @@ struct Ellipsoid {
   bool intersect(const glm::dvec3& o, const glm::dvec3& d, double& t0, double& t1) const;
 };
 
+// Folds on an ellipsoid, as gyri and sulci: with l = M (x - c) the point in the ellipsoid's
+// unit frame, e = |l| and u = l / e, the surface is F(x) = e (1 + a w(u)) = 1 with
+//   w(u) = sin(k pi u_x) sin(k pi u_y) sin(k pi u_z)   (|w| <= 1),
+// a star-shaped surface whose radius along u is 1 / (1 + a w(u)) of the ellipsoid's. No
+// folds when the amplitude a is 0.
+struct Fold {
+  double amplitude = 0.0;  // a, in [0, 0.5]
+  double frequency = 0.0;  // k: half-periods of w across the ellipsoid's unit diameter
+};
+
 // One painted region: later shapes overwrite earlier ones (painter's order), so a label is
 // the last shape that contains the point.
 struct Shape {
   std::string substance;
   std::uint16_t label = 0;
   Ellipsoid ellipsoid;
+  Fold fold;
   float intensity = 0.0f;  // MR-like, arbitrary units 0..1000
+
+  // F(x): < 1 inside, 1 on the surface (the ellipsoid's implicit() when unfolded).
+  double implicit(const glm::dvec3& x) const;
+  glm::dvec3 implicit_gradient(const glm::dvec3& x) const;
+  // Every t (of either sign) where the line o + t d crosses the surface, in increasing
+  // order, appended to `out`.
+  void crossings(const glm::dvec3& o, const glm::dvec3& d, std::vector<double>& out) const;
+  // Half the extent of the world box that holds the shape, per axis.
+  glm::dvec3 half_extent() const;
 };
 
 struct RasterOptions {
@@ -70,12 +90,21 @@ class Phantom {
   // The head scaled to fill `fill` of the smallest extent of the grid (spacing * dims).
   static Phantom head_for_grid(const std::int64_t dims[3], const glm::dvec3& spacing,
                                double fill = 0.92);
+  // A gyrified cortex: a folded grey-matter ribbon 3 mm thick along the radius (1.4-3 mm
+  // along the surface normal, thinnest on the steepest sulcal walls) around a white-matter
+  // core folded alike, about 140 x 172 x 128 mm, with gyri about 12 mm wide and sulci up to
+  // 15 mm deep. Real cortex is the hardest case for normals and for speed: nearly every
+  // voxel of a 2-3 voxel ribbon is a surface voxel.
+  static Phantom cortex();
+  // The cortex scaled as head_for_grid scales the head (the ribbon scales with it).
+  static Phantom cortex_for_grid(const std::int64_t dims[3], const glm::dvec3& spacing,
+                                 double fill = 0.92);
 
   Phantom scaled(double factor) const;
   const std::vector<Shape>& shapes() const { return shapes_; }
 
-  // One substance per label, in label order, with default colours.
-  std::vector<Substance> substances() const;
+  // One substance per label, in label order, with the phantom's colours.
+  std::vector<Substance> substances() const { return substances_; }
 
   std::uint16_t label_at(const glm::dvec3& world) const;
   float intensity_at(const glm::dvec3& world) const;  // piecewise constant, no blur
@@ -91,7 +120,11 @@ class Phantom {
               const glm::vec3& background = glm::vec3(0.0f)) const;
 
  private:
+  // Scaled to fill `fill` of the grid's smallest extent.
+  Phantom fitted(const std::int64_t dims[3], const glm::dvec3& spacing, double fill) const;
+
   std::vector<Shape> shapes_;
+  std::vector<Substance> substances_;
 };
 
 // The built-in scene: the head scaled to fill a grid, rasterised, with its substances.
@@ -103,5 +136,8 @@ struct Scene {
 
 Scene make_head_scene(const std::int64_t dims[3], const glm::dvec3& spacing,
                       const RasterOptions& options = {});
+// The same for the gyrified cortex (Phantom::cortex_for_grid).
+Scene make_cortex_scene(const std::int64_t dims[3], const glm::dvec3& spacing,
+                        const RasterOptions& options = {});
 
 }  // namespace bsr::phantom
