@@ -2,7 +2,9 @@
 // noise-free (partial-volume intensities, as a scanner gives them).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <random>
 #include <string>
 
 #include "scene.hpp"
@@ -122,6 +124,48 @@ TEST(Accuracy, Anisotropic_1_1_2_5) {
   report_and_check("spacing 1/1/2.5",
                    measure(make_scene(200, 240, 88, glm::dvec3(1.0, 1.0, 2.5)), kHidden),
                    Bounds{0.02, 0.65, kIssueBounds.normal_mean});
+}
+
+// The folded truth itself: the analytic gradient against central differences, and the
+// sphere-traced crossings against a dense march along the same rays (0.002 mm steps).
+TEST(Accuracy, CortexTruthGradientAndCrossings) {
+  const phantom::Phantom p = phantom::Phantom::cortex();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-75.0, 75.0);
+  double worst = 0.0;
+  for (int i = 0; i < 5000; ++i) {
+    const glm::dvec3 x(u(rng), u(rng), u(rng));
+    for (const phantom::Shape& s : p.shapes()) {
+      glm::dvec3 fd;
+      for (int a = 0; a < 3; ++a) {
+        glm::dvec3 h(0.0);
+        h[a] = 1e-5;
+        fd[a] = (s.implicit(x + h) - s.implicit(x - h)) / 2e-5;
+      }
+      worst = std::max(worst, glm::length(s.implicit_gradient(x) - fd) / glm::length(fd));
+    }
+  }
+  long dense = 0, found = 0;
+  for (int i = 0; i < 40; ++i) {
+    const glm::dvec3 o(u(rng), u(rng), -100.0);
+    const glm::dvec3 d = glm::normalize(glm::dvec3(u(rng) / 200.0, u(rng) / 200.0, 1.0));
+    for (const phantom::Shape& s : p.shapes()) {
+      std::vector<double> c;
+      s.crossings(o, d, c);
+      found += static_cast<long>(c.size());
+      double prev = s.implicit(o) - 1.0;
+      for (double t = 0.002; t < 200.0; t += 0.002) {
+        const double f = s.implicit(o + t * d) - 1.0;
+        dense += (f < 0.0) != (prev < 0.0) ? 1 : 0;
+        prev = f;
+      }
+    }
+  }
+  std::printf("cortex truth: worst relative gradient error %.1e; crossings %ld, dense march %ld\n",
+              worst, found, dense);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(dense, 100);
+  EXPECT_EQ(found, dense);
 }
 
 // The gyrified cortex (phantom::Phantom::cortex): a folded grey ribbon 3 voxels thick along
