@@ -145,14 +145,22 @@ void BM_NewView(benchmark::State& state) {
   const auto renderer = prepared(state);
   bsr::Renderer& r = *renderer;
   const bsr::View view = r.view();
-  double angle = 0.0;
+  int step = 0;
+  const auto turn = [&] {
+    // A 1 degree rotation is a new view (every stage after the first runs), orbiting to and
+    // fro over 40 degrees as a user's drag does.
+    const int k = step++ % 80;
+    r.set_view(view.orbited(k < 40 ? k : 80 - k, 0.0));
+    benchmark::DoNotOptimize(r.render().rgba.data());
+  };
+  // One sweep over the 40 degrees first: the substances' buffers grow to the largest
+  // rectangles of the range (a quarter more), and the steady state after it allocates
+  // nothing. A turn that runs on to new angles faults only where a rectangle outgrows its
+  // headroom: 0.05 faults a frame at 1024x1024 over 10 s, falling.
+  for (int k = 0; k < 80; ++k) turn();
   r.reset_stats();
   const long faults = minor_faults();
-  for (auto _ : state) {
-    angle += 1.0;  // a 1 degree rotation is a new view: every stage after the first runs
-    r.set_view(view.orbited(angle, 0.0));
-    benchmark::DoNotOptimize(r.render().rgba.data());
-  }
+  for (auto _ : state) turn();
   report_faults(state, faults);
   const double mvox = static_cast<double>(surface_voxels(r)) / 1e6;
   const auto n = static_cast<double>(state.iterations());
@@ -196,14 +204,18 @@ void BM_ClipMove(benchmark::State& state) {
   const glm::dvec3 c = r->volume().center_world();
   const double e = r->volume().bounding_radius_mm();
   int i = 0;
-  r->reset_stats();
-  const long faults = minor_faults();
-  for (auto _ : state) {
+  const auto move = [&] {
     const double y = c.y - 20.0 + (++i % 40);  // a coronal plane sweeping through the head
     r->set_clip(bsr::ClipPolygon::from_plane_widget({c.x - e, y, c.z - e}, {c.x + e, y, c.z - e},
                                                     {c.x - e, y, c.z + e}));
     benchmark::DoNotOptimize(r->render().rgba.data());
-  }
+  };
+  // One sweep first: the buffers of the cut (the clip raster, stage 4b's layers) grow to the
+  // sweep's largest; the steady state after it allocates nothing.
+  for (int k = 0; k < 40; ++k) move();
+  r->reset_stats();
+  const long faults = minor_faults();
+  for (auto _ : state) move();
   report_faults(state, faults);
   // Stage 4b (what shows behind the cut) and compositing (with the clip's scan conversion).
   const auto n = static_cast<double>(state.iterations());

@@ -9,11 +9,16 @@ inline constexpr std::uint64_t kEmptyKey = std::numeric_limits<std::uint64_t>::m
 
 // Resize and assign for buffers whose size drifts from frame to frame (a turning view's
 // substance rectangles, a moving clip polygon's): where v must grow it takes a quarter more
-// than asked, so that it stops reallocating, and faulting in fresh pages, after a few frames
-// (std::vector grows an assign or resize to exactly n).
+// than asked, so that it stops reallocating after a few frames (std::vector grows an assign
+// or resize to exactly n), and writes the whole new capacity at once, so that its pages are
+// faulted in then and not one frame at a time as later frames reach into the headroom.
 template <typename T>
 void reserve_for(std::vector<T>& v, std::size_t n) {
-  if (n > v.capacity()) v.reserve(n + n / 4);
+  if (n <= v.capacity()) return;
+  const std::size_t kept = v.size();
+  v.reserve(n + n / 4);
+  v.resize(v.capacity());
+  v.resize(kept);
 }
 template <typename T>
 void resize_buffer(std::vector<T>& v, std::size_t n) {
