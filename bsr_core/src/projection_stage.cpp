@@ -8,17 +8,24 @@
 
 namespace bsr::detail {
 
-ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
-                                const FootprintTable& footprint, std::vector<ProjectedVoxel>& out,
-                                std::vector<std::uint32_t>& chunk_counts,
-                                std::vector<ProjectedRun>& runs, std::size_t chunk, int threads) {
+std::size_t project_begin(const SurfaceSet& set, std::size_t chunk, ProjectionOutput& out) {
   assert(chunk > 0 && chunk % kRunLength == 0);
   const std::size_t n = set.size();
   const std::size_t chunks = (n + chunk - 1) / chunk;
-  out.resize(n);
-  chunk_counts.assign(chunks, 0);
+  out.chunk = chunk;
+  out.projected.resize(n);
+  out.chunk_counts.assign(chunks, 0);
+  out.runs.resize(chunks * (chunk / kRunLength));
+  out.partial.assign(chunks, ProjectionPartial{});
+  return chunks;
+}
+
+void project_chunk(const SurfaceSet& set, const ViewTransform& vt, const FootprintTable& footprint,
+                   std::size_t c, ProjectionOutput& out) {
+  const std::size_t n = set.size();
+  const std::size_t chunk = out.chunk;
+  assert(c < out.chunk_counts.size());
   const std::size_t runs_per_chunk = chunk / kRunLength;
-  runs.resize(chunks * runs_per_chunk);
   const std::uint8_t visible = vt.visible_faces;
   // A footprint reaching past the screen by less than its half extent still touches it.
   const double lo_u = -footprint.half_width() - 1.0;
@@ -36,82 +43,74 @@ ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
   // slower than the better order gains.
   const bool reverse = a[2][2] < 0.0;
 
-  struct Partial {
-    std::uint64_t projected = 0, back = 0, off = 0;
-    float u0 = std::numeric_limits<float>::max(), u1 = -std::numeric_limits<float>::max();
-    float v0 = std::numeric_limits<float>::max(), v1 = -std::numeric_limits<float>::max();
-  };
-  std::vector<Partial> partial(chunks);
-
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    Partial p;
-    // Chunk c holds walking positions [begin, end); position j is voxel j, or n - 1 - j.
-    const std::size_t begin = c * chunk;
-    const std::size_t end = std::min(n, begin + chunk);
-    ProjectedVoxel* dst = out.data() + begin;
-    std::uint32_t count = 0;
-    const std::ptrdiff_t step = reverse ? -1 : 1;
-    const auto first = static_cast<std::ptrdiff_t>(reverse ? n - 1 - begin : begin);
-    // Pass 1, branch-free: the voxels with an open face toward the viewer (the paper's
-    // neighbour determination: a voxel whose open faces all face away is hidden by its own
-    // substance). Along the list the answer flips every few voxels, so as a branch in the
-    // projection loop it was mispredicted often.
-    thread_local std::vector<std::uint32_t> facing;
-    facing.resize(end - begin);
-    std::uint32_t nfacing = 0;
-    for (std::ptrdiff_t pos = first, left = static_cast<std::ptrdiff_t>(end - begin); left > 0;
-         pos += step, --left) {
-      const auto i = static_cast<std::size_t>(pos);
-      facing[nfacing] = static_cast<std::uint32_t>(i);
-      nfacing += static_cast<std::uint32_t>((set.faces[i] & visible) != 0);
-    }
-    p.back = (end - begin) - nfacing;
-    // Pass 2: eq. 4 for those, and the screen test; the bounds of every run of kRunLength
-    // records on the way.
-    ProjectedRun run;
-    ProjectedRun* const run_out = runs.data() + c * runs_per_chunk;
-    const auto close_run = [&]() {
-      run_out[(count - 1) / kRunLength] = run;
-      p.u0 = std::min(p.u0, run.u0);
-      p.u1 = std::max(p.u1, run.u1);
-      p.v0 = std::min(p.v0, run.v0);
-      p.v1 = std::max(p.v1, run.v1);
-      run = ProjectedRun{};
-    };
-    for (std::uint32_t k = 0; k < nfacing; ++k) {
-      const std::uint32_t i = facing[k];
-      const VoxelPos& at = set.pos[i];
-      const double x = at.x, y = at.y, z = at.z;
-      const double u = a[0][0] * x + a[1][0] * y + a[2][0] * z + b.x;
-      const double v = a[0][1] * x + a[1][1] * y + a[2][1] * z + b.y;
-      if (u < lo_u || u > hi_u || v < lo_v || v > hi_v) {
-        ++p.off;
-        continue;
-      }
-      const double w = a[0][2] * x + a[1][2] * y + a[2][2] * z + b.z;
-      const auto fu = static_cast<float>(u);
-      const auto fv = static_cast<float>(v);
-      const auto fw = static_cast<float>(w);
-      dst[count++] = {fu, fv, fw, i};
-      run.u0 = std::min(run.u0, fu);
-      run.u1 = std::max(run.u1, fu);
-      run.v0 = std::min(run.v0, fv);
-      run.v1 = std::max(run.v1, fv);
-      run.w0 = std::min(run.w0, fw);
-      run.w1 = std::max(run.w1, fw);
-      if (count % kRunLength == 0) close_run();
-    }
-    if (count % kRunLength != 0) close_run();
-    p.projected = count;
-    chunk_counts[c] = count;
-    partial[c] = p;
+  ProjectionPartial p;
+  // Chunk c holds walking positions [begin, end); position j is voxel j, or n - 1 - j.
+  const std::size_t begin = c * chunk;
+  const std::size_t end = std::min(n, begin + chunk);
+  ProjectedVoxel* dst = out.projected.data() + begin;
+  std::uint32_t count = 0;
+  const std::ptrdiff_t step = reverse ? -1 : 1;
+  const auto first = static_cast<std::ptrdiff_t>(reverse ? n - 1 - begin : begin);
+  // Pass 1, branch-free: the voxels with an open face toward the viewer (the paper's
+  // neighbour determination: a voxel whose open faces all face away is hidden by its own
+  // substance). Along the list the answer flips every few voxels, so as a branch in the
+  // projection loop it was mispredicted often.
+  thread_local std::vector<std::uint32_t> facing;
+  facing.resize(end - begin);
+  std::uint32_t nfacing = 0;
+  for (std::ptrdiff_t pos = first, left = static_cast<std::ptrdiff_t>(end - begin); left > 0;
+       pos += step, --left) {
+    const auto i = static_cast<std::size_t>(pos);
+    facing[nfacing] = static_cast<std::uint32_t>(i);
+    nfacing += static_cast<std::uint32_t>((set.faces[i] & visible) != 0);
   }
+  p.back = (end - begin) - nfacing;
+  // Pass 2: eq. 4 for those, and the screen test; the bounds of every run of kRunLength
+  // records on the way.
+  ProjectedRun run;
+  ProjectedRun* const run_out = out.runs.data() + c * runs_per_chunk;
+  const auto close_run = [&]() {
+    run_out[(count - 1) / kRunLength] = run;
+    p.u0 = std::min(p.u0, run.u0);
+    p.u1 = std::max(p.u1, run.u1);
+    p.v0 = std::min(p.v0, run.v0);
+    p.v1 = std::max(p.v1, run.v1);
+    run = ProjectedRun{};
+  };
+  for (std::uint32_t k = 0; k < nfacing; ++k) {
+    const std::uint32_t i = facing[k];
+    const VoxelPos& at = set.pos[i];
+    const double x = at.x, y = at.y, z = at.z;
+    const double u = a[0][0] * x + a[1][0] * y + a[2][0] * z + b.x;
+    const double v = a[0][1] * x + a[1][1] * y + a[2][1] * z + b.y;
+    if (u < lo_u || u > hi_u || v < lo_v || v > hi_v) {
+      ++p.off;
+      continue;
+    }
+    const double w = a[0][2] * x + a[1][2] * y + a[2][2] * z + b.z;
+    const auto fu = static_cast<float>(u);
+    const auto fv = static_cast<float>(v);
+    const auto fw = static_cast<float>(w);
+    dst[count++] = {fu, fv, fw, i};
+    run.u0 = std::min(run.u0, fu);
+    run.u1 = std::max(run.u1, fu);
+    run.v0 = std::min(run.v0, fv);
+    run.v1 = std::max(run.v1, fv);
+    run.w0 = std::min(run.w0, fw);
+    run.w1 = std::max(run.w1, fw);
+    if (count % kRunLength == 0) close_run();
+  }
+  if (count % kRunLength != 0) close_run();
+  p.projected = count;
+  out.chunk_counts[c] = count;
+  out.partial[c] = p;
+}
 
+ProjectionResult project_finish(const ProjectionOutput& out) {
   ProjectionResult r;
   r.u_min = r.v_min = std::numeric_limits<float>::max();
   r.u_max = r.v_max = -std::numeric_limits<float>::max();
-  for (const Partial& p : partial) {
+  for (const ProjectionPartial& p : out.partial) {
     r.projected += p.projected;
     r.back_facing += p.back;
     r.off_screen += p.off;

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -29,13 +30,13 @@ double ms_since(Clock::time_point t0) {
 // to amortise scheduling, small enough to balance two to sixteen threads.
 constexpr std::size_t kChunk = 16384;
 
+constexpr std::size_t kShadeBlock = 16384;  // pixels per shading unit
+
 }  // namespace
 
 struct Renderer::Impl {
   struct PerSubstance {
-    std::vector<detail::ProjectedVoxel> projected;
-    std::vector<std::uint32_t> chunk_counts;
-    std::vector<detail::ProjectedRun> runs;
+    detail::ProjectionOutput projection;  // stage 2's records, reused from view to view
     detail::ProjectionResult extent;
     std::uint64_t occluded = 0;  // voxels the last splat skipped as hidden
     bool normals_valid = false;
@@ -268,18 +269,25 @@ void Renderer::Impl::run_surfaces() {
   composite_dirty = true;
 }
 
+// Stages 2, 3 and 4 of every substance to update in one parallel region of tasks: per
+// substance its projection chunks, then its splat's bands, then its shading blocks (each
+// stage waits only for the same substance's previous one, so a thread never idles while
+// another substance has work, and a substance's records and buffers are used while they are
+// in cache). The frame meets one barrier, at the region's end, not one per stage and
+// substance: each barrier waits for any thread a busy machine's scheduler has parked. Every
+// task is deterministic and writes its own records or pixels, so the bits do not depend on
+// the thread count or on which thread ran what.
 void Renderer::Impl::run_view_stages() {
   ensure_view_transform();
   struct Job {
     std::size_t substance;
     bool project;
-    double ms[3];  // projection, splatting, shading
   };
   std::vector<Job> jobs;
   for (std::size_t s = 0; s < substances.size(); ++s) {
     if (!substances[s].visible) continue;  // invisible substances are never projected
     const bool project = state[s].projected_view != view_version;
-    if (project || state[s].shading_dirty) jobs.push_back({s, project, {0, 0, 0}});
+    if (project || state[s].shading_dirty) jobs.push_back({s, project});
   }
   if (jobs.empty()) return;
   if (facing_view != view_version) {
@@ -288,57 +296,99 @@ void Renderer::Impl::run_view_stages() {
     facing_view = view_version;
     stats[Stage::Shading].last_ms += ms_since(t0);
   }
-  // Largest first, so that substances spread over the threads evenly.
+  // Largest first, so that the dynamic schedule ends on small units.
   std::sort(jobs.begin(), jobs.end(), [this](const Job& a, const Job& b) {
     const std::size_t na = surfaces[a.substance].size(), nb = surfaces[b.substance].size();
     return na > nb || (na == nb && a.substance < b.substance);
   });
-
-  const detail::SplatOptions splat = splat_options();
-  // Stages 2-4 of one substance back to back, while its records and buffers are in cache.
-  const auto pass = [this, &splat](Job& job, int t) {
-    const std::size_t s = job.substance;
-    PerSubstance& st = state[s];
-    if (job.project) {
-      auto t0 = Clock::now();
-      st.extent = detail::project_voxels(surfaces[s], vt, footprint, st.projected, st.chunk_counts,
-                                         st.runs, kChunk, t);
-      job.ms[0] = ms_since(t0);
-      t0 = Clock::now();
-      st.occluded = detail::splat_voxels(surfaces[s], splat, st.projected, st.chunk_counts, kChunk,
-                                         st.extent, vt, footprint, buffers[s], t);
-      job.ms[1] = ms_since(t0);
-      st.projected_view = view_version;
-    }
-    const auto t0 = Clock::now();
-    detail::shade_buffer(surfaces[s], substances[s], light, vt, facing, buffers[s], t);
-    job.ms[2] = ms_since(t0);
-    st.shading_dirty = false;
-    ++st.shaded;
+  // Per job, the CPU time of its projection, splatting and shading tasks, and the voxels its
+  // splat skipped.
+  std::vector<std::array<double, 3>> cpu(jobs.size(), {0.0, 0.0, 0.0});
+  std::vector<std::uint64_t> occluded(jobs.size(), 0);
+  const auto timed = [](double& into, auto&& work) {
+    const auto t = Clock::now();
+    work();
+    const double ms = ms_since(t);
+#pragma omp atomic
+    into += ms;
   };
-  // With enough substances to keep every thread busy, whole substances run in parallel and
-  // each pass is single-threaded; otherwise one substance at a time with the passes' own
-  // threads. Both give the same bits: every pass is deterministic for any thread count.
+  const detail::SplatOptions splat = splat_options();
+  // With enough substances to keep every thread busy, each substance is one task that runs
+  // its stages itself (the inner tasks are undeferred): no thread then waits for another
+  // before the region's end. With fewer, a substance's chunks, bands and blocks are tasks
+  // that any thread takes. A band of the splat scans all its substance's records, so rows
+  // are split into bands only then. Measured with bsr_core/bench/ab.sh under two busy
+  // processes: splitting the 8-substance head too made its frame 1.07x slower; splitting the
+  // 2-substance cortex made its frame 0.77x (and 1.12x on a quiet machine).
+  const bool split = jobs.size() < 2 * static_cast<std::size_t>(threads);
+  const int bands = split ? threads : 1;
   const auto wall0 = Clock::now();
-  const bool across = threads > 1 && jobs.size() >= 2 * static_cast<std::size_t>(threads);
-  if (across) {
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
-    for (std::size_t i = 0; i < jobs.size(); ++i) pass(jobs[i], 1);
-  } else {
-    for (Job& job : jobs) pass(job, threads);
+#pragma omp parallel num_threads(threads)
+#pragma omp single
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+#pragma omp task firstprivate(j)
+    {
+      const std::size_t s = jobs[j].substance;
+      // Pointers, not references: a task's implicit firstprivate of a reference copies the
+      // object it refers to.
+      PerSubstance* const st = &state[s];
+      SubstanceBuffer* const buffer = &buffers[s];
+      if (jobs[j].project) {
+        // Stage 2, a task per chunk of records.
+        const std::size_t chunks = detail::project_begin(surfaces[s], kChunk, st->projection);
+#pragma omp taskgroup
+        for (std::size_t c = 0; c < chunks; ++c) {
+#pragma omp task firstprivate(c) if (split)
+          timed(cpu[j][0],
+                [&] { detail::project_chunk(surfaces[s], vt, footprint, c, st->projection); });
+        }
+        st->extent = detail::project_finish(st->projection);
+        // Stage 3, a task per band of buffer rows.
+        const int rows = detail::splat_begin(st->extent, vt, footprint, *buffer);
+        const int nb = std::min(bands, rows);
+        std::uint64_t* skipped = &occluded[j];
+#pragma omp taskgroup
+        for (int b = 0; b < nb; ++b) {
+#pragma omp task firstprivate(b) if (split)
+          timed(cpu[j][1], [&] {
+            const std::uint64_t n =
+                detail::splat_rows(surfaces[s], splat, st->projection, vt, footprint, *buffer,
+                                   rows * b / nb, rows * (b + 1) / nb);
+#pragma omp atomic
+            *skipped += n;
+          });
+        }
+        timed(cpu[j][1], [&] { detail::splat_finish(vt, *buffer); });
+        st->occluded = *skipped;
+        st->projected_view = view_version;
+      }
+      // Stage 4, a task per block of pixels.
+      const std::size_t area = buffer->key.size();
+#pragma omp taskgroup
+      for (std::size_t p = 0; p < area; p += kShadeBlock) {
+#pragma omp task firstprivate(p) if (split)
+        timed(cpu[j][2], [&] {
+          detail::shade_pixels(surfaces[s], substances[s], light, vt, facing, *buffer, p,
+                               std::min(area, p + kShadeBlock));
+        });
+      }
+      st->shading_dirty = false;
+      ++st->shaded;
+    }
   }
   const double wall = ms_since(wall0);
-
-  // Per stage, its share of the wall time (in parallel runs the stages overlap, so each gets
-  // the fraction of the threads' time it took).
-  double cpu[3] = {0, 0, 0};
-  for (const Job& j : jobs) {
-    for (int k = 0; k < 3; ++k) cpu[k] += j.ms[k];
+  // Per stage, its share of the wall time: the stages of different substances overlap, so
+  // each gets the fraction of the threads' time it took.
+  double total[3] = {0, 0, 0};
+  for (const auto& c : cpu) {
+    for (int k = 0; k < 3; ++k) total[k] += c[static_cast<std::size_t>(k)];
   }
-  const double cpu_total = cpu[0] + cpu[1] + cpu[2];
-  const double scale = across && cpu_total > 0.0 ? wall / cpu_total : 1.0;
+  const double cpu_total = total[0] + total[1] + total[2];
   const Stage stage_of[3] = {Stage::Projection, Stage::Splatting, Stage::Shading};
-  for (int k = 0; k < 3; ++k) stats[stage_of[k]].last_ms += cpu[k] * scale;
+  for (int k = 0; k < 3; ++k) {
+    stats[stage_of[k]].last_ms += cpu_total > 0.0 ? wall * total[k] / cpu_total : 0.0;
+  }
+
   bool any_projection = false;
   for (const Job& j : jobs) {
     if (!j.project) continue;
@@ -399,9 +449,9 @@ void Renderer::Impl::run_behind_cut() {
         in.vt = &vt;
         in.facing = &facing;
         in.splat = splat;
-        in.projected = &st.projected;
-        in.chunk_counts = &st.chunk_counts;
-        in.runs = &st.runs;
+        in.projected = &st.projection.projected;
+        in.chunk_counts = &st.projection.chunk_counts;
+        in.runs = &st.projection.runs;
         in.chunk = kChunk;
         in.footprint = &footprint;
         in.clip = &clip_raster;

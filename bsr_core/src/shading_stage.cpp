@@ -22,18 +22,17 @@ void facing_table(const ViewTransform& vt, NormalEncoding encoding, std::vector<
   }
 }
 
-void shade_buffer(const SurfaceSet& set, const Substance& substance, const Light& light,
+void shade_pixels(const SurfaceSet& set, const Substance& substance, const Light& light,
                   const ViewTransform& vt, const std::vector<float>& facing,
-                  SubstanceBuffer& buffer, int threads) {
+                  SubstanceBuffer& buffer, std::size_t begin, std::size_t end) {
   assert(facing.size() == 65536);
-  const auto area = static_cast<std::int64_t>(buffer.key.size());
+  assert(begin <= end && end <= buffer.key.size() && buffer.shade.size() == buffer.key.size());
   const float* const cos_of = facing.data();
   const double front = vt.front_mm;
   const std::uint64_t* keys = buffer.key.data();
   float* shade = buffer.shade.data();
   const std::uint16_t* codes = set.normal.data();
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::int64_t p = 0; p < area; ++p) {
+  for (std::size_t p = begin; p < end; ++p) {
     const std::uint64_t key = keys[p];
     if (key == kEmptyKey) continue;
     const auto index = static_cast<std::uint32_t>(key & 0xFFFFFFFFu);

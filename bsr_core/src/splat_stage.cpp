@@ -274,12 +274,8 @@ SplatContext make_context(const SurfaceSet& set, const SplatOptions& options,
 
 }  // namespace
 
-std::uint64_t splat_voxels(const SurfaceSet& set, const SplatOptions& options,
-                           const std::vector<ProjectedVoxel>& projected,
-                           const std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
-                           const ProjectionResult& extent, const ViewTransform& vt,
-                           const FootprintTable& footprint, SubstanceBuffer& buffer, int threads) {
-  assert(chunk > 0);
+int splat_begin(const ProjectionResult& extent, const ViewTransform& vt,
+                const FootprintTable& footprint, SubstanceBuffer& buffer) {
   buffer.tiles.clear();
   if (extent.u_max < extent.u_min) {
     buffer.x0 = buffer.y0 = buffer.w = buffer.h = 0;
@@ -302,27 +298,30 @@ std::uint64_t splat_voxels(const SurfaceSet& set, const SplatOptions& options,
   const std::size_t area = static_cast<std::size_t>(buffer.w) * buffer.h;
   assign_buffer(buffer.key, area, kEmptyKey);
   resize_buffer(buffer.shade, area);
-  if (area == 0) return 0;
+  return area == 0 ? 0 : buffer.h;
+}
 
+// A band of rows owns its pixels: every voxel's footprint rows inside it are splatted by the
+// band alone, so the z-buffer needs no atomics, and the minimum key (depth, then voxel index)
+// wins whatever the order, so the result does not depend on how the rows are split.
+std::uint64_t splat_rows(const SurfaceSet& set, const SplatOptions& options,
+                         const ProjectionOutput& projection, const ViewTransform& vt,
+                         const FootprintTable& footprint, SubstanceBuffer& buffer, int lo, int hi) {
+  assert(projection.chunk > 0);
+  assert(0 <= lo && lo <= hi && hi <= buffer.h);
   const NormalDecoder decoder(options.encoding);
   const SplatContext ctx =
-      make_context(set, options, decoder, projected, chunk_counts, chunk, vt, footprint, buffer);
+      make_context(set, options, decoder, projection.projected, projection.chunk_counts,
+                   projection.chunk, vt, footprint, buffer);
+  return options.surface ? splat_band<true, false>(ctx, lo, hi)
+                         : splat_band<false, false>(ctx, lo, hi);
+}
 
-  // Each thread owns a band of buffer rows and splats every voxel's footprint rows inside
-  // it: no two threads write one pixel, so the z-buffer needs no atomics, and the minimum
-  // key (depth, then voxel index) wins whatever the order, so the result does not depend on
-  // the thread count.
-  const int bands = std::max(1, std::min(threads, buffer.h));
-  std::uint64_t occluded = 0;
-#pragma omp parallel for num_threads(threads) schedule(static, 1) reduction(+ : occluded)
-  for (int band = 0; band < bands; ++band) {
-    const int lo = buffer.h * band / bands, hi = buffer.h * (band + 1) / bands;
-    occluded += options.surface ? splat_band<true, false>(ctx, lo, hi)
-                                : splat_band<false, false>(ctx, lo, hi);
-  }
-
+void splat_finish(const ViewTransform& vt, SubstanceBuffer& buffer) {
+  buffer.tiles.clear();
+  if (buffer.w <= 0 || buffer.h <= 0) return;
   const std::uint64_t* keys = buffer.key.data();
-  const int bw = buffer.w, bh = buffer.h;
+  const int x0 = buffer.x0, y0 = buffer.y0, bw = buffer.w, bh = buffer.h;
   // Tiles with coverage, so compositing skips substances absent from a tile.
   const int tx0 = x0 / kTileSize, ty0 = y0 / kTileSize;
   const int tx1 = (x0 + bw - 1) / kTileSize, ty1 = (y0 + bh - 1) / kTileSize;
@@ -346,7 +345,6 @@ std::uint64_t splat_voxels(const SurfaceSet& set, const SplatOptions& options,
       if (any) buffer.tiles.push_back(static_cast<std::uint32_t>(ty * tiles_x + tx));
     }
   }
-  return occluded;
 }
 
 namespace {

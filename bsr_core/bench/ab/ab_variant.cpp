@@ -3,7 +3,9 @@
 // public API.
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "bsr/phantom.hpp"
@@ -20,16 +22,21 @@ struct AbScene {
 };
 
 // The new-view benchmark's scene (bsr_core_bench's BM_NewView/0/512): the 256^3 phantom at
-// 1/1/1 mm, 512x512 output, the fitted 30/20 degree view.
+// 1/1/1 mm, 512x512 output, the fitted 30/20 degree view. With BSR_AB_SCENE=cortex, the
+// gyrified cortex at 160^3 and 320x320 (BM_NewView/2/320): two substances.
 void* ab_make(int threads) {
   auto* s = new AbScene;
-  const std::int64_t dims[3] = {256, 256, 256};
-  s->scene = phantom::make_head_scene(dims, glm::dvec3(1.0));
+  const char* which = std::getenv("BSR_AB_SCENE");
+  const bool cortex = which != nullptr && std::string(which) == "cortex";
+  const std::int64_t head_dims[3] = {256, 256, 256}, cortex_dims[3] = {160, 160, 160};
+  s->scene = cortex ? phantom::make_cortex_scene(cortex_dims, glm::dvec3(1.0))
+                    : phantom::make_head_scene(head_dims, glm::dvec3(1.0));
+  const int side = cortex ? 320 : 512;
   RendererOptions options;
   options.threads = threads;
   s->renderer = std::make_unique<Renderer>(s->scene.volume, s->scene.substances, options);
-  s->view =
-      View::anterior(512, 512, 2.0 * s->scene.volume->bounding_radius_mm() / 512).orbited(30, 20);
+  s->view = View::anterior(side, side, 2.0 * s->scene.volume->bounding_radius_mm() / side)
+                .orbited(30, 20);
   s->renderer->set_view(s->view);
   s->renderer->render();
   return s;

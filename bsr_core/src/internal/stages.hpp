@@ -2,7 +2,9 @@
 // The pipeline's stage entry points (one source file each). Each validates its inputs
 // with assertions (the Renderer has validated the user's values) and runs parallel passes
 // with OpenMP; none depends on the thread count for its result.
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -49,13 +51,29 @@ struct ProjectionResult {
 };
 
 // Stage 2: eq. 4 for every surface voxel with an open face toward the viewer and a
-// footprint on the screen; chunk c's records are out[c * chunk, c * chunk + counts[c]), and
-// the bounds of its r-th run of kRunLength records are runs[c * (chunk / kRunLength) + r]. The
-// list is walked backwards where that brings the nearer slices first (projection_stage.cpp).
-ProjectionResult project_voxels(const SurfaceSet& set, const ViewTransform& vt,
-                                const FootprintTable& footprint, std::vector<ProjectedVoxel>& out,
-                                std::vector<std::uint32_t>& chunk_counts,
-                                std::vector<ProjectedRun>& runs, std::size_t chunk, int threads);
+// footprint on the screen. Chunk c's records are projected[c * chunk, c * chunk +
+// chunk_counts[c]), and the bounds of its r-th run of kRunLength records are
+// runs[c * (chunk / kRunLength) + r]. The list is walked backwards where that brings the
+// nearer slices first (projection_stage.cpp).
+struct ProjectionPartial {  // one chunk's share of a ProjectionResult
+  std::uint64_t projected = 0, back = 0, off = 0;
+  float u0 = std::numeric_limits<float>::max(), u1 = -std::numeric_limits<float>::max();
+  float v0 = std::numeric_limits<float>::max(), v1 = -std::numeric_limits<float>::max();
+};
+struct ProjectionOutput {  // one substance's, reused from view to view
+  std::size_t chunk = 0;
+  std::vector<ProjectedVoxel> projected;
+  std::vector<std::uint32_t> chunk_counts;
+  std::vector<ProjectedRun> runs;
+  std::vector<ProjectionPartial> partial;
+};
+// In steps, so that one parallel loop runs the chunks of every substance of a frame
+// (renderer.cpp): project_begin sizes `out` and returns the chunk count; project_chunk
+// projects chunk c (distinct chunks may run at once); project_finish sums the chunks.
+std::size_t project_begin(const SurfaceSet& set, std::size_t chunk, ProjectionOutput& out);
+void project_chunk(const SurfaceSet& set, const ViewTransform& vt, const FootprintTable& footprint,
+                   std::size_t c, ProjectionOutput& out);
+ProjectionResult project_finish(const ProjectionOutput& out);
 
 struct SplatOptions {
   bool surface = true;  // Footprint::Surface; false: Footprint::Box
@@ -63,13 +81,18 @@ struct SplatOptions {
   NormalEncoding encoding = NormalEncoding::Octahedral;
 };
 
-// Stage 3: splat each projected voxel's footprint into the substance's z-buffer. Returns how
-// many voxels it skipped as hidden by nearer voxels already in the buffer.
-std::uint64_t splat_voxels(const SurfaceSet& set, const SplatOptions& options,
-                           const std::vector<ProjectedVoxel>& projected,
-                           const std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
-                           const ProjectionResult& extent, const ViewTransform& vt,
-                           const FootprintTable& footprint, SubstanceBuffer& buffer, int threads);
+// Stage 3: splat each projected voxel's footprint into the substance's z-buffer, in steps
+// as stage 2's: splat_begin sizes and clears the buffer for the projection's extent and
+// returns its row count (0: nothing to splat); splat_rows splats every voxel's footprint
+// rows within buffer rows [lo, hi) (distinct row ranges may run at once) and returns how
+// many voxels it skipped as hidden, of those whose centre row lies in them, so that the
+// ranges' counts add up to each voxel once; splat_finish lists the covered tiles.
+int splat_begin(const ProjectionResult& extent, const ViewTransform& vt,
+                const FootprintTable& footprint, SubstanceBuffer& buffer);
+std::uint64_t splat_rows(const SurfaceSet& set, const SplatOptions& options,
+                         const ProjectionOutput& projection, const ViewTransform& vt,
+                         const FootprintTable& footprint, SubstanceBuffer& buffer, int lo, int hi);
+void splat_finish(const ViewTransform& vt, SubstanceBuffer& buffer);
 
 // Stage 4's view term, G.S = |n . forward| (the normal flipped toward the viewer), for each
 // of the 65536 normal codes: once per view for every substance, so that shading looks it up
@@ -77,10 +100,11 @@ std::uint64_t splat_voxels(const SurfaceSet& set, const SplatOptions& options,
 void facing_table(const ViewTransform& vt, NormalEncoding encoding, std::vector<float>& out,
                   int threads);
 
-// Stage 4: eq. 8 for every covered pixel of one substance; facing from facing_table().
-void shade_buffer(const SurfaceSet& set, const Substance& substance, const Light& light,
+// Stage 4: eq. 8 for the covered pixels [begin, end) of one substance's buffer (in buffer
+// order; distinct ranges may run at once); facing from facing_table().
+void shade_pixels(const SurfaceSet& set, const Substance& substance, const Light& light,
                   const ViewTransform& vt, const std::vector<float>& facing,
-                  SubstanceBuffer& buffer, int threads);
+                  SubstanceBuffer& buffer, std::size_t begin, std::size_t end);
 
 // The clip polygon scan-converted for one view (part of stage 5).
 struct ClipRaster {
