@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <mutex>
 #include <vector>
@@ -45,6 +46,52 @@ GradientKernel GradientKernel::zucker_hummel(int radius, const glm::dvec3& spaci
   return k;
 }
 
+// A Gaussian-weighted least-squares gradient over an ellipsoidal neighbourhood: taps d with
+// q = S d / sigma, |q| <= 2.5, weighted w_d = exp(-|q|^2 / 2) and normalised per axis as
+// zucker_hummel's, so a ramp gives its gradient exactly. Unlike ZH's cube, the support and
+// weights are (near) rotation-invariant, which is what a binary mask's staircase needs:
+// its normals come from the mask's shape over a few voxels, not from the cube's corners.
+// sigma is sigma_voxels times the finest spacing, and at least 0.7 of each axis's own
+// spacing, so a thick-slice axis keeps its nearest neighbours. Measured on the label-only
+// head phantom (1/1/1, 6 views, 256x256): mean normal error 2.26 deg at sigma 1.5 voxels,
+// against 5.00 with the 5x5x5 ZH operator; 1/1/5: 13.1 against 16.4; the gyrified cortex
+// 8.9 against 11.8. A wider reach (3 sigma) gained 0.2 deg for 1.7x the taps.
+GradientKernel GradientKernel::gaussian(double sigma_voxels, const glm::dvec3& spacing) {
+  assert(sigma_voxels > 0.0);
+  constexpr double kReach = 2.5, kAxisFloor = 0.7;
+  GradientKernel k;
+  const double finest = std::min({spacing.x, spacing.y, spacing.z});
+  glm::dvec3 sigma;
+  int rad[3];
+  for (int a = 0; a < 3; ++a) {
+    sigma[a] = std::max(sigma_voxels * finest, kAxisFloor * spacing[a]);
+    rad[a] = std::max(1, static_cast<int>(std::floor(kReach * sigma[a] / spacing[a])));
+  }
+  k.radius = std::max({rad[0], rad[1], rad[2]});
+  glm::dvec3 denom(0.0);
+  std::vector<std::array<int, 3>> offsets;
+  std::vector<double> weights;
+  for (int dz = -rad[2]; dz <= rad[2]; ++dz) {
+    for (int dy = -rad[1]; dy <= rad[1]; ++dy) {
+      for (int dx = -rad[0]; dx <= rad[0]; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const glm::dvec3 q = spacing * glm::dvec3(dx, dy, dz) / sigma;
+        const double r2 = glm::dot(q, q);
+        if (r2 > kReach * kReach) continue;
+        const double w = std::exp(-0.5 * r2);
+        offsets.push_back({dx, dy, dz});
+        weights.push_back(w);
+        denom += w * glm::dvec3(dx * dx, dy * dy, dz * dz) * spacing;
+      }
+    }
+  }
+  for (std::size_t t = 0; t < offsets.size(); ++t) {
+    const auto& o = offsets[t];
+    k.taps.push_back({o, weights[t] * glm::dvec3(o[0], o[1], o[2]) / denom});
+  }
+  return k;
+}
+
 GradientKernel GradientKernel::central_difference(const glm::dvec3& spacing) {
   GradientKernel k;
   k.radius = 1;
@@ -61,15 +108,27 @@ GradientKernel GradientKernel::central_difference(const glm::dvec3& spacing) {
   return k;
 }
 
-GradientKernel GradientKernel::for_character(SurfaceCharacter character, const glm::dvec3& spacing,
-                                             int extra_radius) {
+GradientKernel GradientKernel::for_character(SurfaceCharacter character,
+                                             const glm::dvec3& spacing) {
   switch (character) {
     case SurfaceCharacter::Rough:
-      return extra_radius == 0 ? central_difference(spacing) : zucker_hummel(extra_radius, spacing);
+      return central_difference(spacing);
     case SurfaceCharacter::Normal:
-      return zucker_hummel(1 + extra_radius, spacing);
+      return zucker_hummel(1, spacing);
     case SurfaceCharacter::Smooth:
-      return zucker_hummel(2 + extra_radius, spacing);
+      return zucker_hummel(2, spacing);
+  }
+  throw Error("gradient: unknown surface character");
+}
+
+GradientKernel GradientKernel::for_mask(SurfaceCharacter character, const glm::dvec3& spacing) {
+  switch (character) {
+    case SurfaceCharacter::Rough:
+      return gaussian(1.0, spacing);
+    case SurfaceCharacter::Normal:
+      return gaussian(1.5, spacing);
+    case SurfaceCharacter::Smooth:
+      return gaussian(2.0, spacing);
   }
   throw Error("gradient: unknown surface character");
 }
@@ -79,7 +138,7 @@ GradientKernel GradientKernel::for_character(SurfaceCharacter character, const g
 glm::dvec3 intensity_gradient(const Volume& volume, std::int64_t i, std::int64_t j, std::int64_t k,
                               SurfaceCharacter character) {
   if (!volume.has_intensity()) throw Error("gradient: the volume has no intensities");
-  const auto kernel = detail::GradientKernel::for_character(character, volume.spacing, 0);
+  const auto kernel = detail::GradientKernel::for_character(character, volume.spacing);
   const float* data = volume.intensity.data();
   return kernel.apply(volume.dims, i, j, k,
                       [data](std::int64_t idx) { return static_cast<double>(data[idx]); });

@@ -167,11 +167,11 @@ struct BoundKernels {
 
 BoundKernels bind_kernels(const Volume& volume, SurfaceCharacter character) {
   BoundKernels k;
-  k.intensity = GradientKernel::for_character(character, volume.spacing, 0);
+  k.intensity = GradientKernel::for_character(character, volume.spacing);
   // Label-only volumes (and flat intensities) take the gradient of the substance's own mask
-  // by the next wider Zucker-Hummel operator: a binary mask's staircase needs the wider
-  // support (measured on the phantom: 5.4 degrees mean error, 7.6 with the substance's own).
-  k.label = GradientKernel::for_character(character, volume.spacing, 1);
+  // by a Gaussian operator (GradientKernel::for_mask): a binary mask's staircase needs a
+  // wide, rotation-invariant support (measured on the label-only phantom in gradient.cpp).
+  k.label = GradientKernel::for_mask(character, volume.spacing);
   k.mask = GradientKernel::central_difference(volume.spacing);
   k.intensity_linear = k.intensity.linear_offsets(volume.dims);
   k.label_linear = k.label.linear_offsets(volume.dims);

@@ -21,9 +21,14 @@ struct GradientKernel {
 
   static GradientKernel zucker_hummel(int radius, const glm::dvec3& spacing);
   static GradientKernel central_difference(const glm::dvec3& spacing);
-  // extra_radius widens the support (label-only volumes use +1).
-  static GradientKernel for_character(SurfaceCharacter character, const glm::dvec3& spacing,
-                                      int extra_radius);
+  // A Gaussian-weighted gradient over an ellipsoidal neighbourhood (gradient.cpp), exact on
+  // a ramp; sigma in voxels of the finest spacing.
+  static GradientKernel gaussian(double sigma_voxels, const glm::dvec3& spacing);
+  // The intensity operator of a surface character: central difference, ZH 3x3x3, ZH 5x5x5.
+  static GradientKernel for_character(SurfaceCharacter character, const glm::dvec3& spacing);
+  // The operator for a substance's binary mask (label-only volumes, flat intensities): a
+  // Gaussian gradient of sigma 1, 1.5 and 2 voxels for rough, normal and smooth.
+  static GradientKernel for_mask(SurfaceCharacter character, const glm::dvec3& spacing);
 
   // The taps' offsets as linear indices into a grid of `dims` (x fastest), in tap order: the
   // interior fast path of apply() with them skips three multiplies per tap.
