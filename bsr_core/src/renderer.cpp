@@ -67,6 +67,9 @@ struct Renderer::Impl {
   std::uint64_t cut_open_version = 0;  // counts its updates
   std::vector<std::uint8_t> cut_open_signature, cut_open_signature_scratch;
   detail::CutNeed cut_need;  // scratch, one substance at a time
+  // Scratch of each thread where the substances' layers are built in parallel.
+  std::vector<detail::CutNeed> cut_need_per_thread;
+  std::vector<detail::BehindCutScratch> behind_scratch_per_thread;
   detail::BehindCutScratch behind_scratch;
   std::vector<std::uint16_t> label_to_substance;
   float intensity_min = 0.0f;
@@ -431,40 +434,67 @@ void Renderer::Impl::run_behind_cut() {
     return;
   }
   const detail::SplatOptions splat = splat_options();
+  // The substances whose layer must be found again.
+  std::vector<std::size_t> rebuild;
   for (std::size_t s = 0; s < substances.size(); ++s) {
     const Substance& sub = substances[s];
     PerSubstance& st = state[s];
     if (!sub.visible || !sub.permeable || sub.opacity <= 0.0f) continue;
     if (st.projected_view != view_version) continue;  // never projected for this view
     const PerSubstance::CutKey key{view_version, clip_raster_serial, cut_open_version, st.shaded};
-    if (!st.behind_built || !(st.behind_for == key)) {
-      detail::find_cut_need(clip_raster, cut_open, buffers[s], vt.width, vt.height, cut_need,
-                            threads);
-      st.behind_needed = cut_need.any();
-      if (st.behind_needed) {
-        detail::BehindCutInputs in;
-        in.set = &surfaces[s];
-        in.substance = &sub;
-        in.light = &light;
-        in.vt = &vt;
-        in.facing = &facing;
-        in.splat = splat;
-        in.projected = &st.projection.projected;
-        in.chunk_counts = &st.projection.chunk_counts;
-        in.runs = &st.projection.runs;
-        in.chunk = kChunk;
-        in.footprint = &footprint;
-        in.clip = &clip_raster;
-        in.need = &cut_need;
-        in.front = &buffers[s];
-        in.scratch = &behind_scratch;
-        detail::build_behind_cut(in, behind[s], threads);
-        ++stats[Stage::BehindCut].runs;
-      }
-      st.behind_for = key;
-      st.behind_built = true;
+    if (!st.behind_built || !(st.behind_for == key)) rebuild.push_back(s);
+  }
+  // One substance's layer with `t` threads and its own scratch.
+  const auto build = [&](std::size_t s, detail::CutNeed& need, detail::BehindCutScratch& scratch,
+                         int t) {
+    PerSubstance& st = state[s];
+    detail::find_cut_need(clip_raster, cut_open, buffers[s], vt.width, vt.height, need, t);
+    st.behind_needed = need.any();
+    if (st.behind_needed) {
+      detail::BehindCutInputs in;
+      in.set = &surfaces[s];
+      in.substance = &substances[s];
+      in.light = &light;
+      in.vt = &vt;
+      in.facing = &facing;
+      in.splat = splat;
+      in.projected = &st.projection.projected;
+      in.chunk_counts = &st.projection.chunk_counts;
+      in.runs = &st.projection.runs;
+      in.chunk = kChunk;
+      in.footprint = &footprint;
+      in.clip = &clip_raster;
+      in.need = &need;
+      in.front = &buffers[s];
+      in.scratch = &scratch;
+      detail::build_behind_cut(in, behind[s], t);
     }
-    if (st.behind_needed) behind_used[s] = &behind[s];
+    st.behind_for = {view_version, clip_raster_serial, cut_open_version, st.shaded};
+    st.behind_built = true;
+  };
+  // With enough substances to keep every thread busy (the frog's 25), each substance's layer
+  // is one piece of a single parallel loop, run on one thread with that thread's scratch;
+  // otherwise one substance at a time with every thread (each of its steps a parallel loop).
+  // The layer's bits do not depend on the threads either way.
+  if (threads > 1 && rebuild.size() >= 2 * static_cast<std::size_t>(threads)) {
+    cut_need_per_thread.resize(static_cast<std::size_t>(threads));
+    behind_scratch_per_thread.resize(static_cast<std::size_t>(threads));
+    const auto n = static_cast<std::int64_t>(rebuild.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const auto me = static_cast<std::size_t>(omp_get_thread_num());
+      build(rebuild[static_cast<std::size_t>(i)], cut_need_per_thread[me],
+            behind_scratch_per_thread[me], 1);
+    }
+  } else {
+    for (std::size_t s : rebuild) build(s, cut_need, behind_scratch, threads);
+  }
+  for (std::size_t s : rebuild) stats[Stage::BehindCut].runs += state[s].behind_needed ? 1 : 0;
+  for (std::size_t s = 0; s < substances.size(); ++s) {
+    const Substance& sub = substances[s];
+    if (!sub.visible || !sub.permeable || sub.opacity <= 0.0f) continue;
+    if (state[s].projected_view != view_version) continue;
+    if (state[s].behind_needed) behind_used[s] = &behind[s];
   }
   stats[Stage::BehindCut].last_ms += ms_since(t0);
 }

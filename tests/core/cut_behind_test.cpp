@@ -353,6 +353,58 @@ TEST(BehindTheCutStages, BitIdenticalForAnyThreadCount) {
   }
 }
 
+// The same with the shell cut into octants, each its own substance: eight layers to build,
+// enough that two and three threads build whole substances' layers in one parallel loop
+// (renderer.cpp, run_behind_cut) while one thread builds them in turn.
+TEST(BehindTheCutStages, ManySubstancesBitIdenticalForAnyThreadCount) {
+  auto volume = make_shell(glm::dvec3(1.0), true);
+  const glm::dvec3 centre = 0.5 * glm::dvec3(static_cast<double>(volume->dims[0] - 1),
+                                             static_cast<double>(volume->dims[1] - 1),
+                                             static_cast<double>(volume->dims[2] - 1));
+  std::size_t i = 0;
+  for (std::int64_t z = 0; z < volume->dims[2]; ++z) {
+    for (std::int64_t y = 0; y < volume->dims[1]; ++y) {
+      for (std::int64_t x = 0; x < volume->dims[0]; ++x, ++i) {
+        if (volume->labels[i] == 0) continue;
+        volume->labels[i] = static_cast<std::uint16_t>(
+            1 + (x > centre.x ? 1 : 0) + (y > centre.y ? 2 : 0) + (z > centre.z ? 4 : 0));
+      }
+    }
+  }
+  std::vector<Substance> octants;
+  for (int k = 0; k < 8; ++k) {
+    Substance s = shell_substance();
+    s.name = "octant " + std::to_string(k + 1);
+    s.label = static_cast<std::uint16_t>(k + 1);
+    s.colour = glm::vec3(0.3f + 0.08f * static_cast<float>(k), 0.8f, 0.7f);
+    octants.push_back(s);
+  }
+  std::vector<std::unique_ptr<Renderer>> renderers;
+  for (int t : {1, 2, 3}) {
+    RendererOptions o;
+    o.threads = t;
+    renderers.push_back(std::make_unique<Renderer>(volume, octants, o));
+  }
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < 4; ++k) {
+    const CutView c = cut_view(rng, *volume);
+    std::vector<Frame> frames;
+    for (auto& r : renderers) {
+      r->set_view(c.view);
+      r->set_clip(c.polygon);
+      frames.push_back(r->render());
+    }
+    for (std::size_t j = 1; j < frames.size(); ++j) {
+      EXPECT_TRUE(frames[j].rgba == frames[0].rgba) << "view " << k << ", renderer " << j;
+      EXPECT_TRUE(frames[j].voxel == frames[0].voxel) << "view " << k << ", renderer " << j;
+      EXPECT_EQ(0, std::memcmp(frames[j].depth_mm.data(), frames[0].depth_mm.data(),
+                               frames[0].depth_mm.size() * sizeof(float)));
+    }
+  }
+  // Every octant's front is cut somewhere in four views: most layers were built.
+  EXPECT_GE(renderers[1]->stats()[Stage::BehindCut].runs, 8u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Spacings, BehindTheCut,
                          ::testing::Values(Spacing{"0.5/0.5/0.5", glm::dvec3(0.5), false},
                                            Spacing{"1/1/1", glm::dvec3(1.0), false},

@@ -1,6 +1,6 @@
-// Google Benchmark on the real data in ../shared/data (skipped where absent): loading, and
+// Google Benchmark on the real data in ../shared/data (skipped where absent): loading,
 // dragging the plane widget over the frog with BSR (the viewer issue's 60 frames per second
-// at 512x512).
+// at 512x512), and an opacity change on the frog (recomposite).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -25,20 +25,57 @@ void BM_Load(benchmark::State& state, const char* relative) {
   state.SetLabel(relative);
 }
 
-// A plane drag: the widget moves 1 mm each frame (as a mouse drag does), BSR re-runs its clip
-// and compositing only; items per second is frames per second.
-void BM_FrogPlaneDrag(benchmark::State& state) {
-  const std::filesystem::path path =
-      std::filesystem::path(BSR_SHARED_DATA_DIR) / "frog" / "frog.seg.nrrd";
-  if (!std::filesystem::exists(path)) {
+// The frog (frog.seg.nrrd), loaded once; null where ../shared/data is absent.
+const bsr::io::LoadedScene* frog() {
+  static const std::optional<bsr::io::LoadedScene> scene =
+      []() -> std::optional<bsr::io::LoadedScene> {
+    const std::filesystem::path path =
+        std::filesystem::path(BSR_SHARED_DATA_DIR) / "frog" / "frog.seg.nrrd";
+    if (!std::filesystem::exists(path)) return std::nullopt;
+    bsr::io::SceneFiles files;
+    files.labels = path.string();
+    return bsr::io::load_scene(files);
+  }();
+  return scene ? &*scene : nullptr;
+}
+
+// An opacity change of the frog's first substance, toggled each frame: compositing only.
+void BM_FrogRecomposite(benchmark::State& state) {
+  const bsr::io::LoadedScene* scene = frog();
+  if (scene == nullptr) {
     state.SkipWithError("../shared/data is absent");
     return;
   }
-  static const std::optional<bsr::io::LoadedScene> scene = [&] {
-    bsr::io::SceneFiles files;
-    files.labels = path.string();
-    return std::optional<bsr::io::LoadedScene>(bsr::io::load_scene(files));
-  }();
+  const int size = static_cast<int>(state.range(0));
+  bsr::RendererOptions options;
+  options.threads = static_cast<int>(state.range(1));
+  bsr::Renderer r(scene->volume, scene->substances, options);
+  const bsr::Volume& v = *scene->volume;
+  r.set_view(bsr::View::anterior(size, size, 2.0 * v.bounding_radius_mm() / size).orbited(30, 10));
+  r.render();
+  bsr::Substance first = r.substances()[0];
+  int i = 0;
+  const auto shaded = r.stats()[bsr::Stage::Shading].runs;
+  for (auto _ : state) {
+    first.opacity = (++i % 2) ? 0.5f : 1.0f;
+    r.set_substance(0, first);
+    benchmark::DoNotOptimize(r.render().rgba.data());
+  }
+  if (r.stats()[bsr::Stage::Shading].runs != shaded) {
+    state.SkipWithError("an opacity change re-ran the shading");
+  }
+  state.SetLabel("frog " + std::to_string(size) + "x" + std::to_string(size) + ", " +
+                 std::to_string(options.threads) + " threads");
+}
+
+// A plane drag: the widget moves 1 mm each frame (as a mouse drag does), BSR re-runs its clip,
+// what shows behind it and compositing only; items per second is frames per second.
+void BM_FrogPlaneDrag(benchmark::State& state) {
+  const bsr::io::LoadedScene* scene = frog();
+  if (scene == nullptr) {
+    state.SkipWithError("../shared/data is absent");
+    return;
+  }
   const int size = static_cast<int>(state.range(0));
   bsr::RendererOptions options;
   options.threads = static_cast<int>(state.range(1));
@@ -52,7 +89,12 @@ void BM_FrogPlaneDrag(benchmark::State& state) {
                                                c + glm::dvec3(-h, y, h));
   };
   r.set_clip(plane_at(0.0));
-  r.render();  // stages 1-4 run once, before the drag
+  r.render();                        // stages 1-4 run once, before the drag
+  for (int k = -20; k <= 20; ++k) {  // one sweep: the cut's buffers grow to their largest
+    r.set_clip(plane_at(k));
+    r.render();
+  }
+  r.reset_stats();
   const auto projections = r.stats()[bsr::Stage::Projection].runs;
   double y = 0.0;
   for (auto _ : state) {
@@ -63,6 +105,9 @@ void BM_FrogPlaneDrag(benchmark::State& state) {
   if (r.stats()[bsr::Stage::Projection].runs != projections) {
     state.SkipWithError("a plane move re-ran the projection");
   }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["behind_cut_ms"] = r.stats()[bsr::Stage::BehindCut].total_ms / n;
+  state.counters["composite_ms"] = r.stats()[bsr::Stage::Compositing].total_ms / n;
   state.SetItemsProcessed(state.iterations());
   state.SetLabel("frog " + std::to_string(size) + "x" + std::to_string(size) + ", " +
                  std::to_string(options.threads) + " threads; items/s = frames/s");
@@ -75,6 +120,7 @@ BENCHMARK(BM_FrogPlaneDrag)
     ->Args({512, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(BM_FrogRecomposite)->Args({512, 1})->Args({512, 2})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Load, frog_seg_nrrd, "frog/frog.seg.nrrd")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Load, frog_vti, "frog/frog_labels.vti")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Load, head_mr_f32_gzip, "nrrd/head_mr_f32_gzip.nrrd")
