@@ -1,14 +1,19 @@
 #!/usr/bin/env python3
 """Turns bsr_core_bench's JSON (--benchmark_out) into the README's Markdown table of medians."""
 import json
+import re
 import sys
 
 TARGETS = {
     "BM_SurfaceDetermination": "<= 500 ms (512x512x200)",
-    "BM_NewView": "<= 10 ms per M surface voxels (512 out)",
+    "BM_SurfaceDeterminationLabels": "365 labels <= 1.5x 3; 2 threads >= 1.6x one",
+    "BM_NewView": "<= 5 ms per M surface voxels (512 out)",
     "BM_Recomposite": "<= 3 ms",
     "BM_ClipMove": "<= 4 ms",
 }
+
+# Labels read "DATASET out SIDE threads N" (SIDE 0: no output size); the dataset may hold spaces.
+LABEL = re.compile(r"^(?P<dataset>.*?)(?: out (?P<out>\d+))? threads (?P<threads>\d+)$")
 
 
 def main(path):
@@ -21,10 +26,10 @@ def main(path):
     for b in rows:
         name = b["run_name"].split("/")[0]
         label = b.get("label", "")
-        parts = label.split()
-        dataset = parts[0] if parts else ""
-        out = parts[2] if len(parts) > 2 and parts[2] != "0" else "-"
-        threads = parts[-1] if parts else ""
+        m = LABEL.match(label)
+        dataset = m.group("dataset") if m else label
+        out = m.group("out") if m and m.group("out") not in (None, "0") else "-"
+        threads = m.group("threads") if m else ""
         ms = b["real_time"] if b["time_unit"] == "ms" else b["real_time"] / 1e6
         per_mvox = f'{b["ms_per_Mvox"]:.1f}' if "ms_per_Mvox" in b else ""
         stages = ""

@@ -136,7 +136,8 @@ void BM_SurfaceDeterminationLabels(benchmark::State& state) {
     state.SetIterationTime(r.stats()[bsr::Stage::Surfaces].last_ms / 1000.0);
   }
   state.counters["surface_Mvox"] = static_cast<double>(voxels) / 1e6;
-  state.SetLabel(std::to_string(labels) + " labels threads " + std::to_string(state.range(1)));
+  state.SetLabel(std::to_string(labels) + " labels out 0 threads " +
+                 std::to_string(state.range(1)));
 }
 
 void BM_NewView(benchmark::State& state) {
