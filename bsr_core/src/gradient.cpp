@@ -51,20 +51,25 @@ GradientKernel GradientKernel::zucker_hummel(int radius, const glm::dvec3& spaci
 // zucker_hummel's, so a ramp gives its gradient exactly. Unlike ZH's cube, the support and
 // weights are (near) rotation-invariant, which is what a binary mask's staircase needs:
 // its normals come from the mask's shape over a few voxels, not from the cube's corners.
-// sigma is sigma_voxels times the finest spacing, and at least 0.7 of each axis's own
-// spacing, so a thick-slice axis keeps its nearest neighbours. Measured on the label-only
-// head phantom (1/1/1, 6 views, 256x256): mean normal error 2.26 deg at sigma 1.5 voxels,
-// against 5.00 with the 5x5x5 ZH operator; 1/1/5: 13.1 against 16.4; the gyrified cortex
-// 8.9 against 11.8. A wider reach (3 sigma) gained 0.2 deg for 1.7x the taps.
+// sigma is sigma_voxels times the finest spacing, widened on thick slices to half the
+// coarsest spacing (a thick-slice mask's staircase steps that far in plane, and the operator
+// must span the step to average it), and at least 0.7 of each axis's own spacing, so a
+// thick-slice axis keeps its nearest neighbours. Measured on the label-only head phantom
+// (1/1/1, 6 views, 256x256): mean normal error 2.26 deg at sigma 1.5 voxels, against 5.00
+// with the 5x5x5 ZH operator; the gyrified cortex 8.9 against 11.8. A wider reach (3 sigma)
+// gained 0.2 deg for 1.7x the taps. At 1/1/5 (Normals.LabelOnlyVolumesGetSmoothMaskNormals):
+// 14.21 with ZH, 11.43 at sigma 1.5, 8.61 widened to 2.5 (8.28 at 3.5, for twice the taps).
 GradientKernel GradientKernel::gaussian(double sigma_voxels, const glm::dvec3& spacing) {
   assert(sigma_voxels > 0.0);
   constexpr double kReach = 2.5, kAxisFloor = 0.7;
   GradientKernel k;
   const double finest = std::min({spacing.x, spacing.y, spacing.z});
+  const double coarsest = std::max({spacing.x, spacing.y, spacing.z});
+  const double width = std::max(sigma_voxels * finest, 0.5 * coarsest);
   glm::dvec3 sigma;
   int rad[3];
   for (int a = 0; a < 3; ++a) {
-    sigma[a] = std::max(sigma_voxels * finest, kAxisFloor * spacing[a]);
+    sigma[a] = std::max(width, kAxisFloor * spacing[a]);
     rad[a] = std::max(1, static_cast<int>(std::floor(kReach * sigma[a] / spacing[a])));
   }
   k.radius = std::max({rad[0], rad[1], rad[2]});

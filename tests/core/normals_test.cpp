@@ -180,7 +180,7 @@ TEST(Normals, LabelOnlyVolumesGetSmoothMaskNormals) {
   // The Gaussian mask operator (GradientKernel::for_mask). 1/1/1: the accuracy issue's
   // bound, 3 degrees (5.43 with the 5x5x5 Zucker-Hummel operator it replaced, 2.7 from
   // intensities). 1/1/5: its 6 degrees is not met; held to the figure measured on
-  // 2026-12-17, 11.43 (14.21 with the ZH operator), with margin, so that a regression fails.
+  // 2026-12-17, 8.61 (14.21 with the ZH operator), with margin, so that a regression fails.
   const std::int64_t iso[3] = {96, 112, 104}, thick[3] = {96, 112, 21};
   const double e1 = label_only_normal_error(iso, glm::dvec3(1.0));
   const double e5 = label_only_normal_error(thick, glm::dvec3(1.0, 1.0, 5.0));
@@ -188,7 +188,7 @@ TEST(Normals, LabelOnlyVolumesGetSmoothMaskNormals) {
       "label-only normals (Gaussian mask operator): mean error %.2f deg at 1/1/1, %.2f at 1/1/5\n",
       e1, e5);
   EXPECT_LT(e1, 3.0);
-  EXPECT_LT(e5, 12.0);
+  EXPECT_LT(e5, 9.0);
 }
 
 }  // namespace
