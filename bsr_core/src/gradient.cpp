@@ -14,25 +14,24 @@ namespace bsr {
 
 namespace detail {
 
-// Zucker-Hummel style operators of radius R over the (2R+1)^3 neighbourhood. Each tap d
-// carries the basis d/|d| of ZH, i.e. weight w_d = 1/|S d| on d_k for component k, where S
-// scales by the spacing so distances are physical. Component k is then
-//   g_k = sum_d w_d d_k I(p + d) / (s_k sum_d w_d d_k^2),
-// which on a ramp I = a . (S x) gives exactly a_k: the symmetric sums of w_d d_k and
-// w_d d_k d_j (j != k) vanish. Without the per-axis denominator an anisotropic grid tilts
-// every normal toward the fine axes (about 19 degrees on 1/1/2.5 for 3x3x3).
-GradientKernel GradientKernel::zucker_hummel(int radius, const glm::dvec3& spacing) {
+namespace {
+
+// The operator over the box of half-extents rad with tap weights weight(dx, dy, dz) (0 leaves
+// a tap out), normalised per axis as zucker_hummel's comment derives, so that a ramp gives
+// its gradient exactly.
+template <typename Weight>
+GradientKernel weighted_taps(const int rad[3], const glm::dvec3& spacing, Weight&& weight) {
   GradientKernel k;
-  k.radius = radius;
+  k.radius = std::max({rad[0], rad[1], rad[2]});
   glm::dvec3 denom(0.0);
   std::vector<std::array<int, 3>> offsets;
   std::vector<double> weights;
-  for (int dz = -radius; dz <= radius; ++dz) {
-    for (int dy = -radius; dy <= radius; ++dy) {
-      for (int dx = -radius; dx <= radius; ++dx) {
+  for (int dz = -rad[2]; dz <= rad[2]; ++dz) {
+    for (int dy = -rad[1]; dy <= rad[1]; ++dy) {
+      for (int dx = -rad[0]; dx <= rad[0]; ++dx) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
-        const glm::dvec3 phys = spacing * glm::dvec3(dx, dy, dz);
-        const double w = 1.0 / glm::length(phys);
+        const double w = weight(dx, dy, dz);
+        if (!(w > 0.0)) continue;
         offsets.push_back({dx, dy, dz});
         weights.push_back(w);
         denom += w * glm::dvec3(dx * dx, dy * dy, dz * dz) * spacing;
@@ -44,6 +43,22 @@ GradientKernel GradientKernel::zucker_hummel(int radius, const glm::dvec3& spaci
     k.taps.push_back({o, weights[t] * glm::dvec3(o[0], o[1], o[2]) / denom});
   }
   return k;
+}
+
+}  // namespace
+
+// Zucker-Hummel style operators of radius R over the (2R+1)^3 neighbourhood. Each tap d
+// carries the basis d/|d| of ZH, i.e. weight w_d = 1/|S d| on d_k for component k, where S
+// scales by the spacing so distances are physical. Component k is then
+//   g_k = sum_d w_d d_k I(p + d) / (s_k sum_d w_d d_k^2),
+// which on a ramp I = a . (S x) gives exactly a_k: the symmetric sums of w_d d_k and
+// w_d d_k d_j (j != k) vanish. Without the per-axis denominator an anisotropic grid tilts
+// every normal toward the fine axes (about 19 degrees on 1/1/2.5 for 3x3x3).
+GradientKernel GradientKernel::zucker_hummel(int radius, const glm::dvec3& spacing) {
+  const int rad[3] = {radius, radius, radius};
+  return weighted_taps(rad, spacing, [&spacing](int dx, int dy, int dz) {
+    return 1.0 / glm::length(spacing * glm::dvec3(dx, dy, dz));
+  });
 }
 
 // A Gaussian-weighted least-squares gradient over an ellipsoidal neighbourhood: taps d with
@@ -62,7 +77,6 @@ GradientKernel GradientKernel::zucker_hummel(int radius, const glm::dvec3& spaci
 GradientKernel GradientKernel::gaussian(double sigma_voxels, const glm::dvec3& spacing) {
   assert(sigma_voxels > 0.0);
   constexpr double kReach = 2.5, kAxisFloor = 0.7;
-  GradientKernel k;
   const double finest = std::min({spacing.x, spacing.y, spacing.z});
   const double coarsest = std::max({spacing.x, spacing.y, spacing.z});
   const double width = std::max(sigma_voxels * finest, 0.5 * coarsest);
@@ -72,29 +86,11 @@ GradientKernel GradientKernel::gaussian(double sigma_voxels, const glm::dvec3& s
     sigma[a] = std::max(width, kAxisFloor * spacing[a]);
     rad[a] = std::max(1, static_cast<int>(std::floor(kReach * sigma[a] / spacing[a])));
   }
-  k.radius = std::max({rad[0], rad[1], rad[2]});
-  glm::dvec3 denom(0.0);
-  std::vector<std::array<int, 3>> offsets;
-  std::vector<double> weights;
-  for (int dz = -rad[2]; dz <= rad[2]; ++dz) {
-    for (int dy = -rad[1]; dy <= rad[1]; ++dy) {
-      for (int dx = -rad[0]; dx <= rad[0]; ++dx) {
-        if (dx == 0 && dy == 0 && dz == 0) continue;
-        const glm::dvec3 q = spacing * glm::dvec3(dx, dy, dz) / sigma;
-        const double r2 = glm::dot(q, q);
-        if (r2 > kReach * kReach) continue;
-        const double w = std::exp(-0.5 * r2);
-        offsets.push_back({dx, dy, dz});
-        weights.push_back(w);
-        denom += w * glm::dvec3(dx * dx, dy * dy, dz * dz) * spacing;
-      }
-    }
-  }
-  for (std::size_t t = 0; t < offsets.size(); ++t) {
-    const auto& o = offsets[t];
-    k.taps.push_back({o, weights[t] * glm::dvec3(o[0], o[1], o[2]) / denom});
-  }
-  return k;
+  return weighted_taps(rad, spacing, [&](int dx, int dy, int dz) {
+    const glm::dvec3 q = spacing * glm::dvec3(dx, dy, dz) / sigma;
+    const double r2 = glm::dot(q, q);
+    return r2 > kReach * kReach ? 0.0 : std::exp(-0.5 * r2);
+  });
 }
 
 GradientKernel GradientKernel::central_difference(const glm::dvec3& spacing) {

@@ -326,15 +326,18 @@ TEST(BehindTheCutStages, NonPermeableShellKeepsItsNearWall) {
 }
 
 // The layer behind the cut is bit-identical for any thread count, as every stage is.
-TEST(BehindTheCutStages, BitIdenticalForAnyThreadCount) {
-  const auto volume = make_shell(glm::dvec3(1.0, 1.0, 2.5), true);
+// Renders four seeded cut views of `volume` with 1, 2 and 3 threads and expects the same
+// colour, voxel and depth bits from each; returns the three renderers' stats.
+std::vector<Stats> expect_same_bits_for_any_thread_count(std::shared_ptr<const Volume> volume,
+                                                         const std::vector<Substance>& substances,
+                                                         std::uint64_t seed) {
   std::vector<std::unique_ptr<Renderer>> renderers;
   for (int t : {1, 2, 3}) {
     RendererOptions o;
     o.threads = t;
-    renderers.push_back(std::make_unique<Renderer>(volume, std::vector{shell_substance()}, o));
+    renderers.push_back(std::make_unique<Renderer>(volume, substances, o));
   }
-  std::mt19937_64 rng(3);
+  std::mt19937_64 rng(seed);
   for (int k = 0; k < 4; ++k) {
     const CutView c = cut_view(rng, *volume);
     std::vector<Frame> frames;
@@ -349,8 +352,16 @@ TEST(BehindTheCutStages, BitIdenticalForAnyThreadCount) {
       EXPECT_EQ(0, std::memcmp(frames[i].depth_mm.data(), frames[0].depth_mm.data(),
                                frames[0].depth_mm.size() * sizeof(float)));
     }
-    EXPECT_GE(renderers[0]->stats()[Stage::BehindCut].runs, 1u);
   }
+  std::vector<Stats> stats;
+  for (const auto& r : renderers) stats.push_back(r->stats());
+  return stats;
+}
+
+TEST(BehindTheCutStages, BitIdenticalForAnyThreadCount) {
+  const auto stats = expect_same_bits_for_any_thread_count(
+      make_shell(glm::dvec3(1.0, 1.0, 2.5), true), {shell_substance()}, 3);
+  EXPECT_GE(stats[0][Stage::BehindCut].runs, 1u);
 }
 
 // The same with the shell cut into octants, each its own substance: eight layers to build,
@@ -379,30 +390,9 @@ TEST(BehindTheCutStages, ManySubstancesBitIdenticalForAnyThreadCount) {
     s.colour = glm::vec3(0.3f + 0.08f * static_cast<float>(k), 0.8f, 0.7f);
     octants.push_back(s);
   }
-  std::vector<std::unique_ptr<Renderer>> renderers;
-  for (int t : {1, 2, 3}) {
-    RendererOptions o;
-    o.threads = t;
-    renderers.push_back(std::make_unique<Renderer>(volume, octants, o));
-  }
-  std::mt19937_64 rng(5);
-  for (int k = 0; k < 4; ++k) {
-    const CutView c = cut_view(rng, *volume);
-    std::vector<Frame> frames;
-    for (auto& r : renderers) {
-      r->set_view(c.view);
-      r->set_clip(c.polygon);
-      frames.push_back(r->render());
-    }
-    for (std::size_t j = 1; j < frames.size(); ++j) {
-      EXPECT_TRUE(frames[j].rgba == frames[0].rgba) << "view " << k << ", renderer " << j;
-      EXPECT_TRUE(frames[j].voxel == frames[0].voxel) << "view " << k << ", renderer " << j;
-      EXPECT_EQ(0, std::memcmp(frames[j].depth_mm.data(), frames[0].depth_mm.data(),
-                               frames[0].depth_mm.size() * sizeof(float)));
-    }
-  }
+  const auto stats = expect_same_bits_for_any_thread_count(volume, octants, 5);
   // Every octant's front is cut somewhere in four views: most layers were built.
-  EXPECT_GE(renderers[1]->stats()[Stage::BehindCut].runs, 8u);
+  EXPECT_GE(stats[1][Stage::BehindCut].runs, 8u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Spacings, BehindTheCut,

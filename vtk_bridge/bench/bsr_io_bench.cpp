@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 
 #include "bsr/renderer.hpp"
@@ -39,19 +40,28 @@ const bsr::io::LoadedScene* frog() {
   return scene ? &*scene : nullptr;
 }
 
-// An opacity change of the frog's first substance, toggled each frame: compositing only.
-void BM_FrogRecomposite(benchmark::State& state) {
+// A renderer on the frog with the benchmark's output side (range 0) and threads (range 1),
+// viewed from 30/10 degrees; null, and the benchmark skipped, where the frog is absent.
+std::unique_ptr<bsr::Renderer> frog_renderer(benchmark::State& state) {
   const bsr::io::LoadedScene* scene = frog();
   if (scene == nullptr) {
     state.SkipWithError("../shared/data is absent");
-    return;
+    return nullptr;
   }
   const int size = static_cast<int>(state.range(0));
   bsr::RendererOptions options;
   options.threads = static_cast<int>(state.range(1));
-  bsr::Renderer r(scene->volume, scene->substances, options);
+  auto r = std::make_unique<bsr::Renderer>(scene->volume, scene->substances, options);
   const bsr::Volume& v = *scene->volume;
-  r.set_view(bsr::View::anterior(size, size, 2.0 * v.bounding_radius_mm() / size).orbited(30, 10));
+  r->set_view(bsr::View::anterior(size, size, 2.0 * v.bounding_radius_mm() / size).orbited(30, 10));
+  return r;
+}
+
+// An opacity change of the frog's first substance, toggled each frame: compositing only.
+void BM_FrogRecomposite(benchmark::State& state) {
+  const std::unique_ptr<bsr::Renderer> renderer = frog_renderer(state);
+  if (!renderer) return;
+  bsr::Renderer& r = *renderer;
   r.render();
   bsr::Substance first = r.substances()[0];
   int i = 0;
@@ -64,24 +74,17 @@ void BM_FrogRecomposite(benchmark::State& state) {
   if (r.stats()[bsr::Stage::Shading].runs != shaded) {
     state.SkipWithError("an opacity change re-ran the shading");
   }
-  state.SetLabel("frog " + std::to_string(size) + "x" + std::to_string(size) + ", " +
-                 std::to_string(options.threads) + " threads");
+  state.SetLabel("frog " + std::to_string(state.range(0)) + "x" + std::to_string(state.range(0)) +
+                 ", " + std::to_string(state.range(1)) + " threads");
 }
 
 // A plane drag: the widget moves 1 mm each frame (as a mouse drag does), BSR re-runs its clip,
 // what shows behind it and compositing only; items per second is frames per second.
 void BM_FrogPlaneDrag(benchmark::State& state) {
-  const bsr::io::LoadedScene* scene = frog();
-  if (scene == nullptr) {
-    state.SkipWithError("../shared/data is absent");
-    return;
-  }
-  const int size = static_cast<int>(state.range(0));
-  bsr::RendererOptions options;
-  options.threads = static_cast<int>(state.range(1));
-  bsr::Renderer r(scene->volume, scene->substances, options);
-  const bsr::Volume& v = *scene->volume;
-  r.set_view(bsr::View::anterior(size, size, 2.0 * v.bounding_radius_mm() / size).orbited(30, 10));
+  const std::unique_ptr<bsr::Renderer> renderer = frog_renderer(state);
+  if (!renderer) return;
+  bsr::Renderer& r = *renderer;
+  const bsr::Volume& v = r.volume();
   const glm::dvec3 c = v.center_world();
   const double h = v.bounding_radius_mm();
   auto plane_at = [&](double y) {
@@ -109,8 +112,8 @@ void BM_FrogPlaneDrag(benchmark::State& state) {
   state.counters["behind_cut_ms"] = r.stats()[bsr::Stage::BehindCut].total_ms / n;
   state.counters["composite_ms"] = r.stats()[bsr::Stage::Compositing].total_ms / n;
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel("frog " + std::to_string(size) + "x" + std::to_string(size) + ", " +
-                 std::to_string(options.threads) + " threads; items/s = frames/s");
+  state.SetLabel("frog " + std::to_string(state.range(0)) + "x" + std::to_string(state.range(0)) +
+                 ", " + std::to_string(state.range(1)) + " threads; items/s = frames/s");
 }
 
 }  // namespace
