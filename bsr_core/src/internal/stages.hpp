@@ -67,7 +67,7 @@ struct ProjectionOutput {  // one substance's, reused from view to view
   std::vector<ProjectedRun> runs;
   std::vector<ProjectionPartial> partial;
 };
-// In steps, so that one parallel loop runs the chunks of every substance of a frame
+// In steps, so that one parallel region runs the chunks of every substance of a frame
 // (renderer.cpp): project_begin sizes `out` and returns the chunk count; project_chunk
 // projects chunk c (distinct chunks may run at once); project_finish sums the chunks.
 std::size_t project_begin(const SurfaceSet& set, std::size_t chunk, ProjectionOutput& out);
