@@ -157,7 +157,8 @@ void BM_NewView(benchmark::State& state) {
   // One sweep over the 40 degrees first: the substances' buffers grow to the largest
   // rectangles of the range (a quarter more), and the steady state after it allocates
   // nothing. A turn that runs on to new angles faults only where a rectangle outgrows its
-  // headroom: 0.05 faults a frame at 1024x1024 over 10 s, falling.
+  // headroom (measured once, with a turn that never came back, at about 0.05 faults a frame
+  // at 1024x1024 over 10 s: not a figure this benchmark reproduces).
   for (int k = 0; k < 80; ++k) turn();
   r.reset_stats();
   const long faults = minor_faults();

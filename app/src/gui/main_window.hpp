@@ -5,6 +5,7 @@
 #include <vtkSmartPointer.h>
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -157,6 +158,9 @@ class MainWindow : public QMainWindow {
   void build_views();
   void enable_widgets();
   void build_menus();
+  // Runs what a menu action does; an exception it throws becomes a warning dialog with its
+  // one-line message (the menus' single error path).
+  void run_guarded(const std::function<void()>& action);
   void on_camera_modified();
   void schedule_render();
   void on_plane_moved(int source, bool released);

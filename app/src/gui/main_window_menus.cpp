@@ -23,6 +23,14 @@
 
 namespace bsr::gui {
 
+void MainWindow::run_guarded(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, "bsr-viewer", e.what());
+  }
+}
+
 void MainWindow::build_toolbar() {
   QToolBar* bar = addToolBar("VTK views");
   bar->addWidget(new QLabel(" ray cast: "));
@@ -118,12 +126,10 @@ void MainWindow::build_menus() {
     const QString f =
         QFileDialog::getSaveFileName(this, "Save the session", "session.json", "Sessions (*.json)");
     if (f.isEmpty()) return;
-    try {
+    run_guarded([&] {
       app::save_session(session(), f.toStdString());
       statusBar()->showMessage("saved " + f, 5000);
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, "bsr-viewer", e.what());
-    }
+    });
   });
   for (int i = 0; i < kViewCount; ++i) {
     QAction* one = file->addAction(QString("Screenshot of the %1 view...").arg(kViewNames[i]));
@@ -131,12 +137,10 @@ void MainWindow::build_menus() {
       const QString f =
           QFileDialog::getSaveFileName(this, "Save a screenshot", "view.png", "PNG images (*.png)");
       if (f.isEmpty()) return;
-      try {
+      run_guarded([&] {
         save_screenshot(f.toStdString(), i);
         statusBar()->showMessage("saved " + f, 5000);
-      } catch (const std::exception& e) {
-        QMessageBox::warning(this, "bsr-viewer", e.what());
-      }
+      });
     });
   }
   QAction* shot = file->addAction("Screens&hot of the views...");
@@ -144,12 +148,10 @@ void MainWindow::build_menus() {
     const QString f =
         QFileDialog::getSaveFileName(this, "Save a screenshot", "views.png", "PNG images (*.png)");
     if (f.isEmpty()) return;
-    try {
+    run_guarded([&] {
       save_screenshot(f.toStdString());
       statusBar()->showMessage("saved " + f, 5000);
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, "bsr-viewer", e.what());
-    }
+    });
   });
   file->addSeparator();
   QAction* quit = file->addAction("&Quit");
@@ -167,12 +169,10 @@ void MainWindow::build_menus() {
     }
     QAction* a = presets->addAction(title);
     connect(a, &QAction::triggered, this, [this, path] {
-      try {
+      run_guarded([&] {
         const std::size_t n = apply_preset(app::load_preset(path));
         statusBar()->showMessage(QString("preset matched %1 substances").arg(n), 5000);
-      } catch (const std::exception& e) {
-        QMessageBox::warning(this, "bsr-viewer", e.what());
-      }
+      });
     });
   }
   presets->addSeparator();
@@ -181,25 +181,21 @@ void MainWindow::build_menus() {
     const QString f = QFileDialog::getOpenFileName(
         this, "Load a preset", QString(BSR_RESOURCE_DIR) + "/presets", "Presets (*.json)");
     if (f.isEmpty()) return;
-    try {
+    run_guarded([&] {
       const std::size_t n = apply_preset(app::load_preset(f.toStdString()));
       statusBar()->showMessage(QString("preset matched %1 substances").arg(n), 5000);
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, "bsr-viewer", e.what());
-    }
+    });
   });
   QAction* save_preset = presets->addAction("Save substances as preset...");
   connect(save_preset, &QAction::triggered, this, [this] {
     const QString f =
         QFileDialog::getSaveFileName(this, "Save a preset", "preset.json", "Presets (*.json)");
     if (f.isEmpty()) return;
-    try {
+    run_guarded([&] {
       app::save_preset(app::preset_from(QFileInfo(f).baseName().toStdString(), bsr_->substances()),
                        f.toStdString());
       statusBar()->showMessage("saved " + f, 5000);
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, "bsr-viewer", e.what());
-    }
+    });
   });
   QMenu* view = menuBar()->addMenu("&View");
   for (int i = 0; i < kViewCount; ++i) {
@@ -221,36 +217,28 @@ void MainWindow::build_menus() {
   connect(clip, &QAction::toggled, this, [this](bool on) { set_clip_enabled(on); });
 
   QMenu* tracking = menuBar()->addMenu("&Tracking");
-  auto guarded = [this](auto&& start) {
-    try {
-      start();
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, "bsr-viewer", e.what());
-    }
-  };
   connect(tracking->addAction("Drive the props with a SpaceMouse"), &QAction::triggered, this,
-          [this, guarded] { guarded([this] { start_spacemouse(); }); });
+          [this] { run_guarded([this] { start_spacemouse(); }); });
   connect(tracking->addAction("ArUco markers (camera or video)..."), &QAction::triggered, this,
-          [this, guarded] {
+          [this] {
             const QString f = QFileDialog::getOpenFileName(this, "ArUco configuration",
                                                            QString(BSR_RESOURCE_DIR) + "/tracking",
                                                            "ArUco configuration (*.json)");
-            if (!f.isEmpty()) guarded([&] { start_aruco(f.toStdString()); });
+            if (!f.isEmpty()) run_guarded([&] { start_aruco(f.toStdString()); });
           });
-  connect(tracking->addAction("Replay a pose log..."), &QAction::triggered, this, [this, guarded] {
+  connect(tracking->addAction("Replay a pose log..."), &QAction::triggered, this, [this] {
     const QString f = QFileDialog::getOpenFileName(
         this, "Pose log", QString(BSR_RESOURCE_DIR) + "/poses", "Pose logs (*.csv)");
-    if (!f.isEmpty()) guarded([&] { start_replay(f.toStdString()); });
+    if (!f.isEmpty()) run_guarded([&] { start_replay(f.toStdString()); });
   });
   QAction* record = tracking->addAction("Record poses...");
   QAction* stop = tracking->addAction("Stop recording");
-  connect(record, &QAction::triggered, this, [this, guarded] {
+  connect(record, &QAction::triggered, this, [this] {
     const QString f =
         QFileDialog::getSaveFileName(this, "Record poses to", "poses.csv", "Pose logs (*.csv)");
-    if (!f.isEmpty()) guarded([&] { start_recording(f.toStdString()); });
+    if (!f.isEmpty()) run_guarded([&] { start_recording(f.toStdString()); });
   });
-  connect(stop, &QAction::triggered, this,
-          [this, guarded] { guarded([this] { stop_recording(); }); });
+  connect(stop, &QAction::triggered, this, [this] { run_guarded([this] { stop_recording(); }); });
 }
 
 }  // namespace bsr::gui
