@@ -17,6 +17,14 @@ target_include_directories(bsr_documents PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bsr_documents PUBLIC bsr_io bsr_tracking bsr_core CLI11::CLI11
                                     nlohmann_json::nlohmann_json PRIVATE bsr_warnings)
 
+# The scene model: the one owner of what the window shows (app/src/model). No Qt; it speaks
+# VTK only through the views' options struct.
+add_library(bsr_model STATIC
+  src/model/scene_model.cpp
+)
+target_include_directories(bsr_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(bsr_model PUBLIC bsr_documents bsr_vtk_bridge bsr_core PRIVATE bsr_warnings)
+
 add_library(bsr_gui STATIC
   src/gui/main_window.cpp
   src/gui/main_window_documents.cpp
@@ -31,7 +39,7 @@ add_library(bsr_gui STATIC
 set_target_properties(bsr_gui PROPERTIES AUTOMOC ON)
 target_include_directories(bsr_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(bsr_gui PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
-target_link_libraries(bsr_gui PUBLIC bsr_documents bsr_vtk_bridge bsr_core CLI11::CLI11 Qt5::Widgets Qt5::Concurrent
+target_link_libraries(bsr_gui PUBLIC bsr_model bsr_documents bsr_vtk_bridge bsr_core CLI11::CLI11 Qt5::Widgets Qt5::Concurrent
                               nlohmann_json::nlohmann_json
                               ${VTK_LIBRARIES} PRIVATE bsr_warnings)
 vtk_module_autoinit(TARGETS bsr_gui MODULES ${VTK_LIBRARIES})

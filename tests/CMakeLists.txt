@@ -82,9 +82,12 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   set_tests_properties(app.info_rejects_a_non_nrrd PROPERTIES LABELS app
                        PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt.nrrd: cannot open the NRRD: No such file")
 
+  # What a picture shows, measured against bounds (tests/support/png_check.cpp).
+  add_executable(bsr_png_check support/png_check.cpp)
+  target_link_libraries(bsr_png_check PRIVATE bsr_vtk_bridge bsr_warnings)
   add_test(NAME app.render_phantom_png
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_phantom.png
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/app/render_phantom.cmake)
+            -DCHECK=$<TARGET_FILE:bsr_png_check> -P ${CMAKE_CURRENT_SOURCE_DIR}/app/render_phantom.cmake)
   set_tests_properties(app.render_phantom_png PROPERTIES LABELS app)
   add_test(NAME app.render_rejects_bad_size COMMAND bsr-viewer render --phantom --method bsr --size 0x10
            --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
@@ -133,12 +136,18 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   endif()
 
   # Each VTK method from the command line, and the captioned three-view comparison.
+  # The picture is checked too: the head lit, in colour, in the middle. Measured on the
+  # phantom (2026-12-17): 15-18 % of the pixels lit, 41-63 colours, centroid 0.02 of the
+  # diagonal off centre; the bounds are half and twice the lit fraction, half the colours.
+  set(png_check_head "--lit|0.08,0.40|--colours|20|--centred|0.08")
   foreach(method raycast-cpu raycast-gpu surface)
-    add_test(NAME app.render_phantom_${method} COMMAND bsr-viewer render --phantom --method ${method}
-             --phantom-dims 90x110x100 --spacing 2,2,2 --size 160x160 --view 30,20 --stats
-             --clip=-120,0,-120:120,0,-120:-120,0,120 --out ${CMAKE_CURRENT_BINARY_DIR}/render_${method}.png)
-    set_tests_properties(app.render_phantom_${method} PROPERTIES LABELS "app;render"
-                         PASS_REGULAR_EXPRESSION "wrote .*render_${method}.png \\(160x160, ${method}\\)")
+    add_test(NAME app.render_phantom_${method}
+      COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_${method}.png
+              "-DARGS=$<TARGET_FILE:bsr-viewer>|render|--phantom|--method|${method}|--phantom-dims|90x110x100|--spacing|2,2,2|--size|160x160|--view|30,20|--stats|--clip=-120,0,-120:120,0,-120:-120,0,120|--out|${CMAKE_CURRENT_BINARY_DIR}/render_${method}.png"
+              -DCHECK=$<TARGET_FILE:bsr_png_check> "-DCHECK_ARGS=${png_check_head}"
+              "-DEXPECT=wrote .*render_${method}.png \\(160x160, ${method}\\)"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_and_check_png.cmake)
+    set_tests_properties(app.render_phantom_${method} PROPERTIES LABELS "app;render")
   endforeach()
   add_test(NAME app.bench_quick
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_quick
@@ -169,6 +178,9 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
 endif()
 
 if(BSR_WITH_VTK AND BSR_WITH_APP)
+  # The window's screenshot: three views, each checked as the render pictures are. Measured
+  # (2026-12-17): 20 % lit in each, 179-335 colours, centroids 0.02 off centre.
+  set(png_check_gui "--lit|0.10,0.40|--colours|60|--centred|0.08")
   # Layer `app`: Qt Test drives the window (under xvfb-run in ./test.sh).
   find_package(Qt5 REQUIRED COMPONENTS Test)
   add_executable(bsr_gui_tests gui/main_window_test.cpp)
@@ -187,10 +199,17 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   target_link_libraries(bsr_tracking_gui_tests PRIVATE bsr_gui Qt5::Test bsr_warnings)
   add_test(NAME tracking.gui_bindings COMMAND bsr_tracking_gui_tests)
   set_tests_properties(tracking.gui_bindings PROPERTIES LABELS "tracking;app")
-  add_test(NAME tracking.replay_demo_log COMMAND bsr-viewer --phantom-dims 90x110x100 --spacing 2,2,2
-           --replay ${PROJECT_SOURCE_DIR}/resources/poses/demo.csv --screenshot ${CMAKE_CURRENT_BINARY_DIR}/replay.png)
-  set_tests_properties(tracking.replay_demo_log PROPERTIES LABELS "tracking;app"
-                       PASS_REGULAR_EXPRESSION "wrote .*replay.png")
+  # The screenshot waits for the whole log (10 s); the window says how many poses moved a
+  # prop, and where the log's last plane pose (40 mm posterior of the centre, unrotated) put
+  # the plane. (How many depends on how fast the three views render: 39 of the log's 903 on
+  # llvmpipe, 2026-12-17, where each tick that moves the plane waits for every view.)
+  add_test(NAME tracking.replay_demo_log
+    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/replay.png
+            "-DARGS=$<TARGET_FILE:bsr-viewer>|--phantom-dims|90x110x100|--spacing|2,2,2|--replay|${PROJECT_SOURCE_DIR}/resources/poses/demo.csv|--screenshot|${CMAKE_CURRENT_BINARY_DIR}/replay.png"
+            -DCHECK=$<TARGET_FILE:bsr_png_check> "-DCHECK_ARGS=--panes|3|${png_check_gui}"
+            "-DEXPECT=applied [1-9][0-9]* tracked poses; the plane's centre at -?0.0, 40.0, -?0.0 mm from the volume's.*wrote .*replay.png"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_and_check_png.cmake)
+  set_tests_properties(tracking.replay_demo_log PROPERTIES LABELS "tracking;app" TIMEOUT 120)
   add_test(NAME tracking.replay_rejects_a_bad_log COMMAND bsr-viewer --phantom-dims 90x110x100
            --spacing 2,2,2 --replay ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
   set_tests_properties(tracking.replay_rejects_a_bad_log PROPERTIES LABELS "tracking;app"
@@ -209,10 +228,13 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
            --spacing 2,2,2 --record ${CMAKE_CURRENT_BINARY_DIR} --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
   set_tests_properties(app.record_into_a_folder_is_refused PROPERTIES LABELS "tracking;app"
                        PASS_REGULAR_EXPRESSION "bsr-viewer: .*: cannot record there \\(it is a folder")
-  add_test(NAME app.gui_screenshot COMMAND bsr-viewer --phantom-dims 90x110x100 --spacing 2,2,2
-           --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png)
-  set_tests_properties(app.gui_screenshot PROPERTIES LABELS "app;render"
-                       PASS_REGULAR_EXPRESSION "wrote .*gui_screenshot.png")
+  add_test(NAME app.gui_screenshot
+    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png
+            "-DARGS=$<TARGET_FILE:bsr-viewer>|--phantom-dims|90x110x100|--spacing|2,2,2|--screenshot|${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png"
+            -DCHECK=$<TARGET_FILE:bsr_png_check> "-DCHECK_ARGS=--panes|3|${png_check_gui}"
+            "-DEXPECT=wrote .*gui_screenshot.png"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_and_check_png.cmake)
+  set_tests_properties(app.gui_screenshot PROPERTIES LABELS "app;render")
   # A file that is not JSON: one line naming it, no window left waiting.
   add_test(NAME app.gui_rejects_bad_session COMMAND bsr-viewer --session ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt
            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
@@ -228,7 +250,8 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
 
   # Layer `app`: the application's own code without a window (presets).
   add_executable(bsr_app_tests core/test_main.cpp app/preset_test.cpp app/aruco_config_test.cpp
-                             app/session_calibration_test.cpp app/hostile_documents_test.cpp)
+                             app/session_calibration_test.cpp app/hostile_documents_test.cpp
+                             app/scene_model_test.cpp)
   target_compile_definitions(bsr_app_tests PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
   target_link_libraries(bsr_app_tests PRIVATE bsr_gui GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_app_tests PROPERTIES LABELS app DISCOVERY_TIMEOUT 60)

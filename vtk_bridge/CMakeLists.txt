@@ -14,6 +14,8 @@ add_library(bsr_vtk_bridge
   src/image_metrics.cpp
   src/offscreen_window.cpp
   vtkext/vtkBSRImageActor.cxx
+  vtkext/vtkBSRPlaneWidget.cxx
+  vtkext/vtkBSRInteractorStyle.cxx
 )
 add_library(bsr::vtk_bridge ALIAS bsr_vtk_bridge)
 # OpenCV's core and imgproc for image metrics (Debian ships no CMake package for them alone).

@@ -64,6 +64,15 @@ void save_session(const Session& s, const std::string& path) {
   j["views"] = {{"bsr", s.views_visible[0]},
                 {"raycast", s.views_visible[1]},
                 {"surface", s.views_visible[2]}};
+  if (s.view_options) {
+    const SessionViewOptions& o = *s.view_options;
+    j["view_options"] = {{"raycast_method", o.raycast_method},
+                         {"blend", o.blend},
+                         {"sample_distance_voxels", o.sample_distance_voxels},
+                         {"linear_interpolation", o.linear_interpolation},
+                         {"marching_cubes", o.marching_cubes},
+                         {"smoothing_iterations", o.smoothing_iterations}};
+  }
   json calibration = json::object();
   for (const auto& [prop, m] : s.calibrations) {
     json rows = json::array();
@@ -160,6 +169,24 @@ Session read_session(const std::string& path) {
   const json& views = r.at(j, "views", "session");
   s.views_visible = {r.boolean(views, "bsr", "views"), r.boolean(views, "raycast", "views"),
                      r.boolean(views, "surface", "views")};
+  if (j.contains("view_options")) {
+    const json& vo = r.at(j, "view_options", "session");
+    SessionViewOptions o;
+    o.raycast_method = r.string(vo, "raycast_method", "view_options");
+    o.blend = r.string(vo, "blend", "view_options");
+    o.sample_distance_voxels = r.number(vo, "sample_distance_voxels", "view_options");
+    if (!(o.sample_distance_voxels >= 0.1 && o.sample_distance_voxels <= 4.0)) {
+      throw Error(path + ": view_options.sample_distance_voxels is not within 0.1 .. 4");
+    }
+    o.linear_interpolation = r.boolean(vo, "linear_interpolation", "view_options");
+    o.marching_cubes = r.boolean(vo, "marching_cubes", "view_options");
+    const double smoothing = r.number(vo, "smoothing_iterations", "view_options");
+    if (!(smoothing >= 0 && smoothing <= 200 && smoothing == std::floor(smoothing))) {
+      throw Error(path + ": view_options.smoothing_iterations is not a whole number 0 .. 200");
+    }
+    o.smoothing_iterations = static_cast<int>(smoothing);
+    s.view_options = o;
+  }
   if (j.contains("tracking")) {
     const json& calibration = r.at(r.at(j, "tracking", "session"), "calibration", "tracking");
     if (!calibration.is_object()) throw Error(path + ": tracking.calibration is not an object");

@@ -1,6 +1,7 @@
 #pragma once
 #include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,8 +12,19 @@
 
 namespace bsr::app {
 
+// The VTK views' options as a session stores them: names as the command line spells them
+// (bsr_vtk/vtk_view.hpp parses them; the scene model refuses a name it does not know).
+struct SessionViewOptions {
+  std::string raycast_method = "raycast-cpu";  // or raycast-gpu
+  std::string blend = "labels";                // labels, composite, mip, average
+  double sample_distance_voxels = 0.5;         // 0.1 .. 4, the toolbar's range
+  bool linear_interpolation = false;
+  bool marching_cubes = false;   // the surfaces: discrete marching cubes, not flying edges
+  int smoothing_iterations = 0;  // 0 .. 200
+};
+
 // Everything a user would lose by closing the window: what was opened, every substance's
-// Table 1 properties, the camera, the plane widget, which views show.
+// Table 1 properties, the camera, the plane widget, which views show, the VTK views' options.
 struct Session {
   static constexpr int kVersion = 1;
   SceneOptions scene;  // files (or the phantom and its grid)
@@ -22,6 +34,9 @@ struct Session {
   glm::dvec3 plane_origin{0.0}, plane_point1{1.0, 0.0, 0.0}, plane_point2{0.0, 0.0, 1.0};
   bool clip_enabled = true;
   std::array<bool, 3> views_visible{true, true, true};  // BSR, ray cast, surfaces
+  // Optional in the file: sessions saved before the views' options were kept load without it
+  // (and keep the window's).
+  std::optional<SessionViewOptions> view_options;
   // Per tracked prop, its calibration (prop to marker or device, a rigid transform). Optional
   // in the file: sessions saved before tracking had calibrations load without it.
   std::map<std::string, glm::dmat4> calibrations;

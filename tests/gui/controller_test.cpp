@@ -1,6 +1,7 @@
 // The controller replaces the window only once a load succeeded: a bad file leaves the window
 // as it was (with the reader's one line), a good one replaces it (the progress dialog of the
-// load must not belong to the window it replaces).
+// load must not belong to the window it replaces); a scene with unsaved changes is replaced
+// only once the user saved or discarded them.
 #include <QtTest/QtTest>
 
 #include <fstream>
@@ -40,6 +41,35 @@ class ControllerTest : public QObject {
     QCOMPARE(c.window()->bsr_renderer().volume().dims[0], std::int64_t{50});
     c.window()->render_all();
     QFile::remove(bad);
+  }
+
+  void openingOverUnsavedChangesAsksFirst() {
+    Controller c(vtk::VtkMethod::RaycastCpu, false);
+    app::SceneOptions small;
+    small.phantom = true;
+    small.phantom_dims = "50x60x55";
+    small.spacing = "3,3,3";
+    QCOMPARE(QString::fromStdString(c.open(small, std::nullopt)), QString());
+    MainWindow* first = c.window();
+    int asked = 0;
+    auto answer = MainWindow::UnsavedAnswer::Cancel;
+    first->set_unsaved_prompt([&] {
+      ++asked;
+      return answer;
+    });
+    Substance s = first->model().substances()[1];
+    s.opacity = 0.4f;
+    first->set_substance(1, s);
+    const QString error = QString::fromStdString(c.open(small, std::nullopt));
+    QVERIFY2(error.contains("unsaved changes"), qPrintable(error));
+    QCOMPARE(asked, 1);
+    QVERIFY(c.window() == first);  // kept, with its edit
+    QCOMPARE(c.window()->model().substances()[1].opacity, 0.4f);
+    answer = MainWindow::UnsavedAnswer::Discard;
+    QCOMPARE(QString::fromStdString(c.open(small, std::nullopt)), QString());
+    QCOMPARE(asked, 2);
+    QVERIFY(c.window() != nullptr);
+    QVERIFY(c.window()->model().substances()[1].opacity != 0.4f);
   }
 };
 

@@ -1,16 +1,34 @@
 // Qt Test drives the viewer's window on the phantom, as a user would through its widgets:
 // moving the plane widget recomposites only (no projection), and only inside the polygon's
 // projection; an opacity edit in the substances table recomposites only; several selected
-// rows take one edit; a bad value is refused and leaves the substance as it was.
+// rows take one edit; a bad value is refused and leaves the substance as it was. And the
+// defects a new user met: messages and the pointer readout visible, a session with a farther
+// camera opens with pictures, captions keep the last frame that did work, a drag on the plane
+// turns the camera, a double click edits every selected row, keys that would desynchronise
+// the views do nothing, closing asks about unsaved changes.
+#include <vtkActor.h>
+#include <vtkActorCollection.h>
 #include <vtkCamera.h>
 #include <vtkCommand.h>
 #include <vtkPlaneWidget.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkRendererCollection.h>
 #include <vtkTransform.h>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
+#include <QLabel>
+#include <QLineEdit>
+#include <QRegularExpression>
 #include <QSignalSpy>
+#include <QStatusBar>
 #include <QtTest/QtTest>
+
+#include <map>
+#include <thread>
 
 #include <cmath>
 #include <cstring>
@@ -19,9 +37,11 @@
 
 #include "bsr/error.hpp"
 #include "bsr/phantom.hpp"
+#include "bsr_vtk/frame_image.hpp"
 #include "gui/main_window.hpp"
 #include "gui/substance_table.hpp"
 #include "session.hpp"
+#include "vtkBSRPlaneWidget.h"
 
 namespace bsr::gui {
 
@@ -37,17 +57,66 @@ class MainWindowTest : public QObject {
 
   static std::uint64_t runs(const Stats& s, Stage stage) { return s[stage].runs; }
 
- private slots:
-  void initTestCase() {
+  static SceneInput head_input() {
     const std::int64_t dims[3] = {90, 110, 100};
     phantom::Scene scene = phantom::make_head_scene(dims, glm::dvec3(2.0));
     SceneInput input;
     input.volume = scene.volume;
     input.substances = scene.substances;
     input.title = "phantom";
-    centre_ = scene.volume->center_world();
-    radius_ = scene.volume->bounding_radius_mm();
+    return input;
+  }
+
+  // A left-button drag through the view's interactor, as the mouse gives it (VTK's y is up).
+  static void drag(vtkRenderWindowInteractor* i, int x, int y, int dx, int dy, bool shift) {
+    i->SetEventInformation(x, y, 0, shift ? 1 : 0);
+    i->InvokeEvent(vtkCommand::LeftButtonPressEvent);
+    for (int k = 1; k <= 4; ++k) {
+      i->SetEventInformation(x + dx * k / 4, y + dy * k / 4, 0, shift ? 1 : 0);
+      i->InvokeEvent(vtkCommand::MouseMoveEvent);
+    }
+    i->InvokeEvent(vtkCommand::LeftButtonReleaseEvent);
+  }
+
+  static void key(vtkRenderWindowInteractor* i, char code) {
+    int* size = i->GetRenderWindow()->GetSize();
+    i->SetEventInformation(size[0] / 2, size[1] / 2, 0, 0, code);
+    i->InvokeEvent(vtkCommand::KeyPressEvent);
+    i->InvokeEvent(vtkCommand::CharEvent);
+    i->InvokeEvent(vtkCommand::KeyReleaseEvent);
+  }
+
+  // Where a world point lands in a view, in VTK display pixels.
+  static glm::ivec2 to_display(vtkRenderer* r, const glm::dvec3& p) {
+    r->SetWorldPoint(p.x, p.y, p.z, 1.0);
+    r->WorldToDisplay();
+    double d[3];
+    r->GetDisplayPoint(d);
+    return {static_cast<int>(std::lround(d[0])), static_cast<int>(std::lround(d[1]))};
+  }
+
+  static std::array<double, 3> position(vtkCamera* c) {
+    double p[3];
+    c->GetPosition(p);
+    return {p[0], p[1], p[2]};
+  }
+
+  static std::size_t lit_pixels(const Frame& f) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < f.pixel_count(); ++i) {
+      n += (f.rgba[4 * i] | f.rgba[4 * i + 1] | f.rgba[4 * i + 2]) > 8 ? 1 : 0;
+    }
+    return n;
+  }
+
+ private slots:
+  void initTestCase() {
+    SceneInput input = head_input();
+    centre_ = input.volume->center_world();
+    radius_ = input.volume->bounding_radius_mm();
     window_ = std::make_unique<MainWindow>(std::move(input));
+    // The suite edits the scene; closing it at the end must not wait on a dialog.
+    window_->set_unsaved_prompt([] { return MainWindow::UnsavedAnswer::Discard; });
     window_->resize(1200, 700);
     window_->show();
     QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
@@ -343,6 +412,9 @@ class MainWindowTest : public QObject {
     // The window keeps its old views until the new ones land.
     QVERIFY(window_->vtk_options(MainWindow::kRaycast).method == vtk::VtkMethod::RaycastCpu);
     window_->wait_for_views();
+    // Built on a worker, not on this (the GUI) thread.
+    QVERIFY(window_->last_rebuild_thread() != std::thread::id());
+    QVERIFY(window_->last_rebuild_thread() != std::this_thread::get_id());
     QVERIFY(window_->vtk_options(MainWindow::kRaycast).method == vtk::VtkMethod::RaycastGpu);
     QCOMPARE(window_->vtk_options(MainWindow::kRaycast).sample_distance_voxels, 1.0);
     QCOMPARE(window_->vtk_options(MainWindow::kSurface).smoothing_iterations, 10);
@@ -370,6 +442,235 @@ class MainWindowTest : public QObject {
     for (std::size_t st = 0; st < kStageCount; ++st) {
       QCOMPARE(s1.stages[st].runs, s0.stages[st].runs);
     }
+  }
+
+  void messagesAndThePointerReadoutAreVisible() {
+    // A long tracking status must not take the status bar's room for messages.
+    auto* tracking = window_->findChild<QLabel*>("tracking_status");
+    QVERIFY(tracking != nullptr);
+    tracking->setText(QString("tracking: ") + QString("replay demo.csv, ").repeated(20));
+    table()->edit(1, SubstanceTable::kOpacity, "2.5");  // refused, with the reason
+    QCoreApplication::processEvents();
+    QStatusBar* bar = window_->statusBar();
+    QVERIFY2(bar->currentMessage().contains("opacity"), qPrintable(bar->currentMessage()));
+    QVERIFY(tracking->width() <= 420);
+    // The message is drawn: text pixels in the bar's left third, against its background.
+    const QImage image = bar->grab().toImage();
+    std::map<QRgb, int> histogram;
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = 0; x < image.width() / 3; ++x) ++histogram[image.pixel(x, y)];
+    }
+    QRgb background = 0;
+    int most = 0;
+    for (const auto& [rgb, n] : histogram) {
+      if (n > most) most = n, background = rgb;
+    }
+    int text = 0;
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = 0; x < image.width() / 3; ++x) text += image.pixel(x, y) != background ? 1 : 0;
+    }
+    QVERIFY2(text > 40, qPrintable(QString("%1 text pixels in the message area").arg(text)));
+
+    // The pointer over the head: its own line names substance, voxel, mm and intensity, and a
+    // status message does not replace it.
+    window_->render_all();
+    vtkRenderWindowInteractor* i = window_->render_window(MainWindow::kBsr)->GetInteractor();
+    int* size = window_->render_window(MainWindow::kBsr)->GetSize();
+    i->SetEventInformation(size[0] / 2, size[1] / 2);
+    i->InvokeEvent(vtkCommand::MouseMoveEvent);
+    const QString readout = window_->readout();
+    QVERIFY2(readout.contains("voxel") && readout.contains("mm (LPS)"), qPrintable(readout));
+    table()->edit(1, SubstanceTable::kOpacity, "3");
+    QCOMPARE(window_->readout(), readout);
+    tracking->setText(QString());
+  }
+
+  void aSessionWithAFartherCameraOpensWithPictures() {
+    window_->render_all();
+    app::Session s = window_->session();
+    // Ten times as far along the same line of sight: a parallel view shows the same picture,
+    // but the clipping range of the camera before it holds nothing at that distance.
+    s.camera_position = s.camera_focal_point + 10.0 * (s.camera_position - s.camera_focal_point);
+    s.view_options = app::SessionViewOptions{};
+    s.view_options->marching_cubes = true;
+    s.view_options->sample_distance_voxels = 1.0;
+    MainWindow other(head_input());
+    other.resize(900, 400);
+    other.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&other));
+    other.render_all();
+    other.apply_session(s);
+    other.wait_for_views();
+    other.render_all();
+    for (int v : {MainWindow::kRaycast, MainWindow::kSurface}) {
+      const Frame f = vtk::read_window(other.render_window(v));
+      QVERIFY2(lit_pixels(f) > f.pixel_count() / 20, qPrintable(QString("%1: %2 of %3 pixels lit")
+                                                                    .arg(MainWindow::kViewNames[v])
+                                                                    .arg(lit_pixels(f))
+                                                                    .arg(f.pixel_count())));
+    }
+    // The views' options came back with it.
+    QVERIFY(other.vtk_options(MainWindow::kSurface).marching_cubes);
+    QCOMPARE(other.vtk_options(MainWindow::kRaycast).sample_distance_voxels, 1.0);
+    QVERIFY(!other.model().modified());
+  }
+
+  void captionsKeepTheLastFrameThatDidWork() {
+    window_->set_plane(centre_ + glm::dvec3(-radius_, 7, -radius_),
+                       centre_ + glm::dvec3(radius_, 7, -radius_),
+                       centre_ + glm::dvec3(-radius_, 7, radius_));
+    window_->render_all();
+    const QString stages = window_->stage_line();
+    const QString caption = window_->caption(MainWindow::kBsr);
+    QVERIFY2(stages.contains(QRegularExpression("compositing [1-9][0-9]*x")), qPrintable(stages));
+    // Nothing changed: BSR hands back the frame it holds, and the line still shows the frame
+    // that did the work, not "0x" and "0.0 ms".
+    window_->render_all();
+    QCOMPARE(window_->stage_line(), stages);
+    QCOMPARE(window_->caption(MainWindow::kBsr), caption);
+    QVERIFY2(!caption.contains(" 0.0 ms"), qPrintable(caption));
+  }
+
+  void aDragOnThePlaneTurnsTheCameraUnlessShiftIsHeld() {
+    const double h = 0.4 * radius_;
+    window_->set_plane(centre_ + glm::dvec3(-h, 0, -h), centre_ + glm::dvec3(h, 0, -h),
+                       centre_ + glm::dvec3(-h, 0, h));
+    window_->render_all();
+    vtkRenderWindow* rw = window_->render_window(MainWindow::kBsr);
+    vtkRenderWindowInteractor* i = rw->GetInteractor();
+    vtkRenderer* r = window_->view_renderer(MainWindow::kBsr);
+    const app::PlaneRect plane = window_->model().plane();
+    // At the rectangle's centre, where the widget's arrows stand and a user grabs the head.
+    const glm::ivec2 c = to_display(r, centre_);
+    auto camera0 = position(window_->camera());
+    drag(i, c.x, c.y, 60, 0, false);
+    QVERIFY(window_->model().plane() == plane);
+    QVERIFY(position(window_->camera()) != camera0);
+
+    // Shift-drag on the outline (the middle of its lower edge) moves the plane, not the camera.
+    const glm::ivec2 edge = to_display(r, centre_ + glm::dvec3(0, 0, -h));
+    camera0 = position(window_->camera());
+    drag(i, edge.x, edge.y, 0, 30, true);
+    QVERIFY(!(window_->model().plane() == plane));
+    QVERIFY(position(window_->camera()) == camera0);
+
+    // A corner handle resizes it without Shift.
+    const app::PlaneRect moved = window_->model().plane();
+    const glm::ivec2 corner = to_display(r, moved.point1);
+    auto* pw = static_cast<vtkBSRPlaneWidget*>(window_->plane_widget(MainWindow::kBsr));
+    QVERIFY(pw->Pick(corner.x, corner.y) == vtkBSRPlaneWidget::Target::Handle);
+    drag(i, corner.x, corner.y, 25, 25, false);
+    QVERIFY(!(window_->model().plane() == moved));
+    QVERIFY(position(window_->camera()) == camera0);
+
+    // Locked, even a Shift-drag on the outline leaves the plane alone.
+    window_->set_plane_locked(true);
+    const app::PlaneRect locked = window_->model().plane();
+    const glm::ivec2 e2 =
+        to_display(r, 0.5 * (locked.origin + locked.point1));  // the lower edge again
+    drag(i, e2.x, e2.y, 0, 30, true);
+    QVERIFY(window_->model().plane() == locked);
+    window_->set_plane_locked(false);
+  }
+
+  void aDoubleClickEditsEverySelectedRow() {
+    SubstanceTable* t = table();
+    t->clearSelection();
+    for (int row : {1, 2, 3}) t->item(row, SubstanceTable::kDiffuse)->setSelected(true);
+    t->scrollToItem(t->item(2, SubstanceTable::kDiffuse));
+    const QPoint at = t->visualItemRect(t->item(2, SubstanceTable::kDiffuse)).center();
+    QVERIFY(t->itemAt(at) == t->item(2, SubstanceTable::kDiffuse));
+    // A double click as the window system delivers it: press, release, double click.
+    QTest::mouseClick(t->viewport(), Qt::LeftButton, Qt::NoModifier, at);
+    QTest::mouseDClick(t->viewport(), Qt::LeftButton, Qt::NoModifier, at);
+    QCOMPARE(t->selectedItems().size(), 3);
+    auto* editor = t->viewport()->findChild<QLineEdit*>();
+    QVERIFY2(editor != nullptr, "the double click opened no editor");
+    editor->selectAll();
+    QTest::keyClicks(editor, "0.45");
+    QTest::keyClick(editor, Qt::Key_Return);
+    QCoreApplication::processEvents();  // the delegate commits on a queued call
+    for (std::size_t row : {1u, 2u, 3u}) {
+      QCOMPARE(window_->model().substances()[row].diffuse, 0.45f);
+    }
+    QVERIFY(window_->model().substances()[4].diffuse != 0.45f);
+    t->clearSelection();
+  }
+
+  void keysDoNotDesynchroniseTheViews() {
+    window_->render_all();
+    vtkRenderWindowInteractor* surface =
+        window_->render_window(MainWindow::kSurface)->GetInteractor();
+    auto wireframes = [&] {
+      vtkActorCollection* actors = window_->view_renderer(MainWindow::kSurface)->GetActors();
+      actors->InitTraversal();
+      int n = 0;
+      while (vtkActor* a = actors->GetNextActor()) {
+        n += a->GetProperty()->GetRepresentation() == VTK_WIREFRAME ? 1 : 0;
+      }
+      return n;
+    };
+    const int wireframe = wireframes();  // the plane widget's outline is one
+    // w (wireframe), 3 (stereo) and i (the plane widget) in one view: nothing changes.
+    for (char k : {'w', '3', 'i'}) key(surface, k);
+    QCOMPARE(wireframes(), wireframe);
+    QCOMPARE(window_->render_window(MainWindow::kSurface)->GetStereoRender(), 0);
+    QCOMPARE(window_->plane_widget(MainWindow::kSurface)->GetEnabled(), 1);
+
+    // r fits the volume, not the wand far outside it.
+    auto far = vtkSmartPointer<vtkTransform>::New();
+    far->Translate(centre_.x, centre_.y - 5.0 * radius_, centre_.z);
+    window_->set_prop_transform(MainWindow::kWand, far);
+    window_->set_prop_visible(MainWindow::kWand, true);
+    window_->camera()->SetParallelScale(3.0 * radius_);
+    key(window_->render_window(MainWindow::kRaycast)->GetInteractor(), 'r');
+    const double fitted = window_->camera()->GetParallelScale();
+    QVERIFY2(fitted < 1.5 * radius_,
+             qPrintable(QString("scale %1, volume radius %2").arg(fitted).arg(radius_)));
+    // What fitting every visible prop gives, for comparison: the wand makes the head small.
+    window_->view_renderer(MainWindow::kRaycast)->ResetCamera();
+    QVERIFY(window_->camera()->GetParallelScale() > 2.0 * fitted);
+    window_->fit_camera();
+    window_->set_prop_transform(MainWindow::kWand, vtkSmartPointer<vtkTransform>::New());
+    window_->render_all();
+  }
+
+  void closingAsksAboutUnsavedChanges() {
+    MainWindow other(head_input());
+    other.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&other));
+    int asked = 0;
+    auto answer = MainWindow::UnsavedAnswer::Cancel;
+    other.set_unsaved_prompt([&] {
+      ++asked;
+      return answer;
+    });
+    // Turning the camera is not an edit.
+    other.camera()->Azimuth(20.0);
+    other.render_all();
+    QVERIFY(other.close());
+    QCOMPARE(asked, 0);
+
+    other.show();
+    Substance s = other.model().substances()[1];
+    s.opacity = 0.2f;
+    other.set_substance(1, s);
+    QVERIFY(!other.close());  // Cancel: the window stays
+    QCOMPARE(asked, 1);
+    QVERIFY(other.isVisible());
+    answer = MainWindow::UnsavedAnswer::Discard;
+    QVERIFY(other.close());
+    QCOMPARE(asked, 2);
+
+    // Saved: nothing to ask.
+    other.show();
+    s.opacity = 0.3f;
+    other.set_substance(1, s);
+    const QString path = QDir::temp().filePath("bsr_gui_test_close.json");
+    other.save_session_to(path.toStdString());
+    QVERIFY(other.close());
+    QCOMPARE(asked, 2);
+    QFile::remove(path);
   }
 
   void cleanupTestCase() { window_.reset(); }

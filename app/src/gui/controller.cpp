@@ -34,6 +34,11 @@ Controller::~Controller() = default;
 
 std::string Controller::open(const app::SceneOptions& scene,
                              const std::optional<app::Session>& session) {
+  // Asked before the load, not after it: the user should not wait for a file only to be
+  // told the open scene has unsaved changes.
+  if (window_ && !window_->confirm_discard()) {
+    return "opening " + describe(scene) + " cancelled: the open scene has unsaved changes";
+  }
   // No parent: the window it would belong to may be replaced (and so deleted, with its
   // children) before this stack object goes.
   QProgressDialog progress(QString::fromStdString("Loading " + describe(scene) + " ..."), "Cancel",

@@ -56,16 +56,36 @@ int run_gui(const GuiOptions& o, int argc, char** argv) {
   if (!o.record.empty()) window->start_recording(o.record);
   if (!o.screenshot.empty()) {
     int status = 0;
-    QTimer::singleShot(0, window, [&] {
+    auto shoot = [&] {
       try {
-        controller.window()->save_screenshot(o.screenshot);
+        MainWindow* w = controller.window();
+        if (!o.replay.empty()) {
+          // What the log's last poses did: the plane's centre against the volume's.
+          const app::PlaneRect& p = w->model().plane();
+          const glm::dvec3 d = 0.5 * (p.point1 + p.point2) - w->model().volume().center_world();
+          std::printf(
+              "applied %zu tracked poses; the plane's centre at %.1f, %.1f, %.1f mm "
+              "from the volume's\n",
+              w->poses_applied(), d.x, d.y, d.z);
+        }
+        w->save_screenshot(o.screenshot);
         std::printf("wrote %s\n", o.screenshot.c_str());
       } catch (const std::exception& e) {
         std::fprintf(stderr, "bsr-viewer: %s\n", e.what());
         status = 1;
       }
       qt.exit(status);
+    };
+    // With a replay, the picture is of its end: every pose of the log applied.
+    QTimer poll;
+    poll.setInterval(50);
+    QObject::connect(&poll, &QTimer::timeout, window, [&] {
+      if (o.replay.empty() || controller.window()->replay_finished()) {
+        poll.stop();
+        shoot();
+      }
     });
+    poll.start();
     qt.exec();
     return status;
   }

@@ -4,9 +4,12 @@
 #include "main_window.hpp"
 
 #include <QVTKOpenGLNativeWidget.h>
+#include <QAction>
 #include <QDockWidget>
 #include <QFutureWatcher>
 #include <QLabel>
+#include <QMessageBox>
+#include <QSignalBlocker>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTimer>
@@ -18,9 +21,8 @@
 #include <vtkCamera.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkMath.h>
 #include <vtkOrientationMarkerWidget.h>
-#include <vtkPlaneWidget.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 
@@ -41,6 +43,8 @@
 #include "substance_table.hpp"
 #include "tracking_panel.hpp"
 #include "vtkBSRImageActor.h"
+#include "vtkBSRInteractorStyle.h"
+#include "vtkBSRPlaneWidget.h"
 
 namespace bsr::gui {
 
@@ -100,27 +104,30 @@ void prepare(SceneInput& input) {
   }
 }
 
-MainWindow::MainWindow(SceneInput input, QWidget* parent)
-    : QMainWindow(parent), input_(std::move(input)) {
-  if (!input_.volume) throw Error("viewer: no volume");
-  setWindowTitle(QString("bsr-viewer - ") + QString::fromStdString(input_.title));
-  prepare(input_);
-  normalise_ = input_.volume->intensity_normalisation();
-  bsr_ = input_.bsr;
-  raycast_ = input_.raycast_view;
-  surface_ = input_.surface_view;
+MainWindow::MainWindow(SceneInput input, QWidget* parent) : QMainWindow(parent) {
+  if (!input.volume) throw Error("viewer: no volume");
+  prepare(input);
+  model_ = std::make_unique<app::SceneModel>(input.volume, std::move(input.substances),
+                                             std::move(input.source), std::move(input.title),
+                                             input.raycast);
+  setWindowTitle(QString("bsr-viewer - ") + QString::fromStdString(model_->title()));
+  const Volume& volume = model_->volume();
+  normalise_ = volume.intensity_normalisation();
+  bsr_ = input.bsr;
+  raycast_ = input.raycast_view;
+  surface_ = input.surface_view;
   camera_ = vtkSmartPointer<vtkCamera>::New();
-  vtk::apply_view(camera_, *input_.volume,
-                  View::anterior(512, 512, 2.0 * input_.volume->bounding_radius_mm() / 512.0)
-                      .orbited(30.0, 20.0));
+  vtk::apply_view(
+      camera_, volume,
+      View::anterior(512, 512, 2.0 * volume.bounding_radius_mm() / 512.0).orbited(30.0, 20.0));
   build_views();
   build_props();
   build_menus();
   build_toolbar();
-  // A coronal plane through the centre, larger than the volume: the first cut a user sees.
-  const glm::dvec3 c = input_.volume->center_world();
-  const double r = input_.volume->bounding_radius_mm();
-  set_plane(c + glm::dvec3(-r, 0, -r), c + glm::dvec3(r, 0, -r), c + glm::dvec3(-r, 0, r));
+  model_listener_ = model_->subscribe([this](const app::Change& c) { on_model_changed(c); });
+  pull_camera();
+  // The model's first plane: coronal through the centre, larger than the volume.
+  show_plane(false);
   setAcceptDrops(true);
   resize(1500, 900);
 }
@@ -131,7 +138,7 @@ void MainWindow::build_views() {
   bsr_renderer_ = vtkSmartPointer<vtkRenderer>::New();
   bsr_actor_ = vtkSmartPointer<vtkBSRImageActor>::New();
   double bounds[6];
-  vtk::world_bounds(*input_.volume, bounds);
+  vtk::world_bounds(model_->volume(), bounds);
   bsr_actor_->SetVolumeBounds(bounds);
   bsr_renderer_->AddViewProp(bsr_actor_);
   renderers[kBsr] = bsr_renderer_;
@@ -158,17 +165,24 @@ void MainWindow::build_views() {
     renderers[i]->SetActiveCamera(camera_);
     renderers[i]->SetBackground(0, 0, 0);
     windows_[i]->AddRenderer(renderers[i]);
-    auto style = vtkSmartPointer<vtkInteractorStyleTrackballCamera>::New();
-    windows_[i]->GetInteractor()->SetInteractorStyle(style);
+    styles_[i] = vtkSmartPointer<vtkBSRInteractorStyle>::New();
+    windows_[i]->GetInteractor()->SetInteractorStyle(styles_[i]);
+    auto fit = vtkSmartPointer<vtkCallbackCommand>::New();
+    fit->SetClientData(this);
+    fit->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+      static_cast<MainWindow*>(self)->fit_camera();
+    });
+    styles_[i]->AddObserver(vtkBSRInteractorStyle::FitCameraEvent, fit);
     layout->addWidget(widgets_[i], 1);
     panes_[i] = pane;
     splitter->addWidget(pane);
     splitter->setStretchFactor(i, 1);
 
-    planes_[i] = vtkSmartPointer<vtkPlaneWidget>::New();
+    // The camera has every drag but those aimed at the plane's handles and arrows, or made
+    // with Shift held (vtkBSRPlaneWidget.h).
+    planes_[i] = vtkSmartPointer<vtkBSRPlaneWidget>::New();
     planes_[i]->SetInteractor(windows_[i]->GetInteractor());
     planes_[i]->SetRepresentationToOutline();
-    planes_[i]->SetHandleSize(0.01);
     planes_[i]->PlaceWidget(bounds);
     auto plane_observer = vtkSmartPointer<vtkCallbackCommand>::New();
     plane_observer->SetClientData(this);
@@ -187,6 +201,7 @@ void MainWindow::build_views() {
     markers_[i]->SetOrientationMarker(orientation_cube());
     markers_[i]->SetInteractor(windows_[i]->GetInteractor());
     markers_[i]->SetViewport(0.0, 0.0, 0.18, 0.18);
+    markers_[i]->KeyPressActivationOff();  // its "i" would hide one view's cube alone
   }
   // BSR renders just before its window does, from the camera the window is about to use.
   auto start = vtkSmartPointer<vtkCallbackCommand>::New();
@@ -199,6 +214,13 @@ void MainWindow::build_views() {
   auto* central = new QWidget;
   auto* v = new QVBoxLayout(central);
   v->addWidget(splitter, 1);
+  // What is under the pointer, in a line of its own that is always there (the status bar's
+  // messages come and go, and are for what the window did).
+  readout_label_ = new QLabel("pointer: move over the BSR view");
+  readout_label_->setObjectName("readout");
+  readout_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  readout_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  v->addWidget(readout_label_);
   stages_label_ = new QLabel;
   stages_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   v->addWidget(stages_label_);
@@ -222,20 +244,31 @@ void MainWindow::build_views() {
   slice_dock->setWidget(slice_label_);
   addDockWidget(Qt::RightDockWidgetArea, slice_dock);
 
-  table_ = new SubstanceTable(input_.substances, voxel_counts(*input_.volume, input_.substances));
+  table_ = new SubstanceTable(*model_, voxel_counts(model_->volume(), model_->substances()));
   auto* dock = new QDockWidget("Substances (Table 1)");
   dock->setWidget(table_);
   addDockWidget(Qt::BottomDockWidgetArea, dock);
-  connect(table_, &SubstanceTable::substanceEdited, this,
-          [this](int row, const Substance& s) { set_substance(static_cast<std::size_t>(row), s); });
+  connect(table_, &SubstanceTable::substancesEdited, this,
+          [this](const std::vector<std::size_t>& rows, const std::vector<Substance>& values) {
+            try {
+              model_->set_substances(rows, values);
+            } catch (const Error& e) {
+              table_->refresh_rows(rows);  // the model refused: the rows show what it holds
+              show_message(e.what(), 8000);
+            }
+          });
   connect(table_, &SubstanceTable::editRefused, this,
-          [this](const QString& why) { statusBar()->showMessage(why, 8000); });
+          [this](const QString& why) { show_message(why, 8000); });
 
   // Made now, not when a source starts: a widget added later re-lays the window out, and a
-  // resized view is a new view for BSR. Never wider than the window has room for.
+  // resized view is a new view for BSR. It does not stretch (with stretch it took the whole
+  // bar and left the messages no room) and is never wider than a third of the window; the
+  // whole text is in its tooltip and in the Tracking panel.
   tracking_label_ = new QLabel;
-  tracking_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
-  statusBar()->addPermanentWidget(tracking_label_, 1);
+  tracking_label_->setObjectName("tracking_status");
+  tracking_label_->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Preferred);
+  tracking_label_->setMaximumWidth(420);
+  statusBar()->addPermanentWidget(tracking_label_, 0);
   tracking_panel_ = new TrackingPanel(tracker_);
   auto* tracking_dock = new QDockWidget("Tracking");
   tracking_dock->setObjectName("tracking_dock");
@@ -262,12 +295,16 @@ void MainWindow::set_vtk_options(int view, const vtk::VtkViewOptions& options) {
   if (view != kRaycast && view != kSurface) {
     throw Error("viewer: view " + std::to_string(view) + " is not a VTK view");
   }
+  model_->set_view_options(static_cast<app::ViewId>(view), options);
+}
+
+void MainWindow::rebuild_view(int view, const vtk::VtkViewOptions& options) {
   ++rebuilds_pending_[view];
   // Only the newest request lands: an older rebuild finishing later is dropped.
   const int generation = ++rebuild_generation_[view];
   captions_[view]->setText(QString("%1  (rebuilding ...)").arg(kViewNames[view]));
-  auto volume = input_.volume;
-  auto substances = bsr_->substances();
+  auto volume = model_->shared_volume();
+  auto substances = model_->substances();
   auto* watcher = new QFutureWatcher<std::shared_ptr<vtk::VtkView>>(this);
   connect(watcher, &QFutureWatcher<std::shared_ptr<vtk::VtkView>>::finished, this,
           [this, watcher, view, generation] {
@@ -275,14 +312,16 @@ void MainWindow::set_vtk_options(int view, const vtk::VtkViewOptions& options) {
             try {
               if (generation == rebuild_generation_[view]) swap_view(view, watcher->result());
             } catch (const std::exception& e) {
-              statusBar()->showMessage(e.what(), 8000);
+              show_message(e.what(), 8000);
               update_status();
             }
             watcher->deleteLater();
           });
-  watcher->setFuture(QtConcurrent::run([volume, substances, options] {
-    return std::make_shared<vtk::VtkView>(volume, substances, options);
-  }));
+  watcher->setFuture(
+      QtConcurrent::run([thread = last_rebuild_thread_, volume, substances, options] {
+        *thread = std::this_thread::get_id();
+        return std::make_shared<vtk::VtkView>(volume, substances, options);
+      }));
 }
 
 void MainWindow::wait_for_views() {
@@ -296,8 +335,8 @@ void MainWindow::swap_view(int view, std::shared_ptr<vtk::VtkView> next) {
   windows_[view]->RemoveRenderer(slot->renderer());
   slot = std::move(next);
   // Edits made while it was being built.
-  for (std::size_t i = 0; i < bsr_->substances().size(); ++i) {
-    slot->set_substance(i, bsr_->substances()[i]);
+  for (std::size_t i = 0; i < model_->substances().size(); ++i) {
+    slot->set_substance(i, model_->substances()[i]);
   }
   vtkRenderer* r = slot->renderer();
   r->SetActiveCamera(camera_);
@@ -307,7 +346,7 @@ void MainWindow::swap_view(int view, std::shared_ptr<vtk::VtkView> next) {
     if (prop[static_cast<std::size_t>(view)]) r->AddActor(prop[static_cast<std::size_t>(view)]);
   }
   // The plane widget draws in its window's renderer: re-enabling moves it to the new one.
-  if (widgets_enabled_ && clip_enabled_) {
+  if (widgets_enabled_ && model_->clip_enabled()) {
     planes_[view]->SetCurrentRenderer(r);
     planes_[view]->Off();
     planes_[view]->On();
@@ -316,19 +355,71 @@ void MainWindow::swap_view(int view, std::shared_ptr<vtk::VtkView> next) {
   render_all();
 }
 
-void MainWindow::on_camera_modified() {
-  bsr_dirty_ = true;
-  schedule_render();
-}
+void MainWindow::on_camera_modified() { schedule_render(); }
 
 void MainWindow::schedule_render() {
   if (render_pending_) return;
   render_pending_ = true;
-  // Coalesced: one render of every view per burst of camera changes.
+  // Coalesced: one render of every view per burst of changes. A render_all() that comes
+  // first takes the pending one's place.
   QTimer::singleShot(0, this, [this] {
-    render_pending_ = false;
-    render_all();
+    if (render_pending_) render_all();
   });
+}
+
+void MainWindow::pull_camera() {
+  double p[3], f[3], u[3];
+  camera_->GetPosition(p);
+  camera_->GetFocalPoint(f);
+  camera_->GetViewUp(u);
+  app::CameraState c;
+  c.position = {p[0], p[1], p[2]};
+  c.focal_point = {f[0], f[1], f[2]};
+  c.view_up = {u[0], u[1], u[2]};
+  c.parallel_scale = camera_->GetParallelScale();
+  syncing_camera_ = true;
+  try {
+    model_->set_camera(c);
+  } catch (const Error& e) {
+    show_message(e.what(), 8000);
+  }
+  syncing_camera_ = false;
+}
+
+void MainWindow::push_camera() {
+  if (!model_->camera()) return;
+  const app::CameraState& c = *model_->camera();
+  camera_->SetPosition(c.position.x, c.position.y, c.position.z);
+  camera_->SetFocalPoint(c.focal_point.x, c.focal_point.y, c.focal_point.z);
+  camera_->SetViewUp(c.view_up.x, c.view_up.y, c.view_up.z);
+  camera_->SetParallelScale(c.parallel_scale);
+  // A camera from elsewhere (a session, a standard view) may be farther from the scene than
+  // the one before: without a new clipping range every view is black.
+  reset_clipping_range();
+}
+
+void MainWindow::reset_clipping_range() {
+  // One camera for the three renderers: the range that holds what any of them shows.
+  double all[6] = {VTK_DOUBLE_MAX,  -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX,
+                   -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX,  -VTK_DOUBLE_MAX};
+  for (vtkRenderer* r : {bsr_renderer_.Get(), raycast_->renderer(), surface_->renderer()}) {
+    double b[6];
+    r->ComputeVisiblePropBounds(b);
+    if (!vtkMath::AreBoundsInitialized(b)) continue;
+    for (int a = 0; a < 3; ++a) {
+      all[2 * a] = std::min(all[2 * a], b[2 * a]);
+      all[2 * a + 1] = std::max(all[2 * a + 1], b[2 * a + 1]);
+    }
+  }
+  if (vtkMath::AreBoundsInitialized(all)) bsr_renderer_->ResetCameraClippingRange(all);
+}
+
+void MainWindow::fit_camera() {
+  double bounds[6];
+  vtk::world_bounds(model_->volume(), bounds);
+  bsr_renderer_->ResetCamera(bounds);
+  reset_clipping_range();
+  schedule_render();
 }
 
 void MainWindow::update_bsr_if_needed() {
@@ -336,19 +427,21 @@ void MainWindow::update_bsr_if_needed() {
   int* size = windows_[kBsr]->GetSize();
   if (size[0] <= 0 || size[1] <= 0) return;
   const auto t0 = Clock::now();
-  const View view = vtk::view_from_camera(camera_, *input_.volume, size[0], size[1]);
+  const View view = vtk::view_from_camera(camera_, model_->volume(), size[0], size[1]);
   if (!same_view(view, bsr_->view())) bsr_->set_view(view);
   const Stats before = bsr_->stats();
   frame_ = &bsr_->render();
   const Stats& after = bsr_->stats();
+  // The window also renders for widget hovers and for the VTK views' turns; BSR then hands
+  // back the frame it holds. The caption and the stage line keep the last frame that did
+  // work, not a 0.0 ms render of nothing.
+  if (after.frames == before.frames) return;
   for (std::size_t s = 0; s < kStageCount; ++s) {
     stage_delta_.stages[s].runs = after.stages[s].runs - before.stages[s].runs;
     stage_delta_.stages[s].total_ms = after.stages[s].total_ms - before.stages[s].total_ms;
   }
-  // Only a new frame is uploaded again (the window also renders for widget hovers).
-  if (after.frames != before.frames) bsr_actor_->SetFrame(frame_, camera_->GetDistance());
+  bsr_actor_->SetFrame(frame_, camera_->GetDistance());
   frame_ms_[kBsr] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  bsr_dirty_ = false;
 }
 
 void MainWindow::enable_widgets() {
@@ -360,7 +453,7 @@ void MainWindow::enable_widgets() {
   for (int i = 0; i < kViewCount; ++i) {
     markers_[i]->SetEnabled(1);
     markers_[i]->InteractiveOff();
-    planes_[i]->SetEnabled(clip_enabled_ ? 1 : 0);
+    planes_[i]->SetEnabled(model_->clip_enabled() ? 1 : 0);
   }
   widgets_enabled_ = true;
 }
@@ -373,6 +466,8 @@ void MainWindow::showEvent(QShowEvent* event) {
 }
 
 void MainWindow::render_all() {
+  render_pending_ = false;
+  pull_camera();
   enable_widgets();
   raycast_->follow_camera();
   surface_->follow_camera();
@@ -381,7 +476,6 @@ void MainWindow::render_all() {
   for (int i = 0; i < kViewCount; ++i) {
     if (!view_visible(i)) continue;  // a hidden view does no work at all
     const auto t0 = Clock::now();
-    if (i == kBsr) bsr_dirty_ = true;
     windows_[i]->Render();
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     if (i != kBsr) frame_ms_[i] = ms;
@@ -411,28 +505,31 @@ void MainWindow::update_status() {
 
 void MainWindow::set_plane(const glm::dvec3& origin, const glm::dvec3& point1,
                            const glm::dvec3& point2) {
+  model_->set_plane({origin, point1, point2});
+}
+
+// The model's rectangle onto every plane widget, BSR's clip and the VTK views' clip planes.
+void MainWindow::show_plane(bool dragging) {
+  const app::PlaneRect& p = model_->plane();
   syncing_plane_ = true;
-  for (auto& p : planes_) {
-    p->SetOrigin(origin.x, origin.y, origin.z);
-    p->SetPoint1(point1.x, point1.y, point1.z);
-    p->SetPoint2(point2.x, point2.y, point2.z);
-    p->UpdatePlacement();
+  for (auto& w : planes_) {
+    w->SetOrigin(p.origin.x, p.origin.y, p.origin.z);
+    w->SetPoint1(p.point1.x, p.point1.y, p.point1.z);
+    w->SetPoint2(p.point2.x, p.point2.y, p.point2.z);
+    w->UpdatePlacement();
   }
   syncing_plane_ = false;
-  apply_clip();
+  apply_clip(!dragging);
   update_slice();
 }
 
 void MainWindow::update_slice() {
-  double o[3], p1[3], p2[3];
-  planes_[0]->GetOrigin(o);
-  planes_[0]->GetPoint1(p1);
-  planes_[0]->GetPoint2(p2);
+  const app::PlaneRect& p = model_->plane();
   try {
-    slice_ = vtk::plane_slice(*input_.volume, normalise_, bsr_->substances(), {o[0], o[1], o[2]},
-                              {p1[0], p1[1], p1[2]}, {p2[0], p2[1], p2[2]}, 384);
+    slice_ = vtk::plane_slice(model_->volume(), normalise_, model_->substances(), p.origin,
+                              p.point1, p.point2, 384);
   } catch (const Error& e) {
-    statusBar()->showMessage(e.what(), 5000);
+    show_message(e.what());
     return;
   }
   QImage image(slice_.rgba.data(), slice_.width, slice_.height, slice_.width * 4,
@@ -450,12 +547,12 @@ QString MainWindow::describe_pixel(int x, int y) const {
   const std::int32_t s = f.substance[i];
   const std::int64_t voxel = f.voxel[i];
   if (s < 0 || voxel < 0) return {};
-  const Volume& v = *input_.volume;
+  const Volume& v = model_->volume();
   const std::int64_t vi = voxel % v.dims[0];
   const std::int64_t vj = (voxel / v.dims[0]) % v.dims[1];
   const std::int64_t vk = voxel / (v.dims[0] * v.dims[1]);
   const glm::dvec3 p = v.index_to_world(glm::dvec3(vi, vj, vk));
-  const Substance& sub = bsr_->substances()[static_cast<std::size_t>(s)];
+  const Substance& sub = model_->substances()[static_cast<std::size_t>(s)];
   QString text = QString("%1 (label %2)  voxel %3 %4 %5  at %6, %7, %8 mm (LPS)")
                      .arg(QString::fromStdString(sub.name))
                      .arg(sub.label)
@@ -479,102 +576,162 @@ void MainWindow::on_mouse_move() {
   if (!frame_ || frame_->width != size[0] || frame_->height != size[1])
     return;                                                           // a frame of another size
   const QString text = describe_pixel(pos[0], size[1] - 1 - pos[1]);  // VTK's y is up
-  if (!text.isEmpty()) statusBar()->showMessage(text);
+  readout_label_->setText(text.isEmpty() ? QString("pointer: background") : "pointer: " + text);
+  readout_label_->setToolTip(readout_label_->text());
 }
 
-// While the plane is dragged BSR follows every step (only its clip and compositing run) and
-// the VTK views get the new clip plane without their cap, rendered at most every 150 ms: on
-// llvmpipe a VTK frame takes 100-500 ms and would hold BSR back. On release every view gets
-// the cap and renders.
+QString MainWindow::readout() const { return readout_label_->text(); }
+QString MainWindow::caption(int view) const { return captions_[view]->text(); }
+QString MainWindow::stage_line() const { return stages_label_->text(); }
+vtkRenderWindow* MainWindow::render_window(int view) const { return windows_[view]; }
+vtkRenderer* MainWindow::view_renderer(int view) const {
+  return view == kBsr ? bsr_renderer_.Get() : (view == kRaycast ? raycast_ : surface_)->renderer();
+}
+
+void MainWindow::show_message(const QString& text, int timeout_ms) {
+  statusBar()->showMessage(text, timeout_ms);
+}
+
 void MainWindow::on_plane_moved(int source, bool released) {
   if (syncing_plane_) return;
   double o[3], p1[3], p2[3];
   planes_[source]->GetOrigin(o);
   planes_[source]->GetPoint1(p1);
   planes_[source]->GetPoint2(p2);
-  syncing_plane_ = true;
-  for (auto& p : planes_) {
-    p->SetOrigin(o);
-    p->SetPoint1(p1);
-    p->SetPoint2(p2);
-    p->UpdatePlacement();
+  try {
+    model_->set_plane({{o[0], o[1], o[2]}, {p1[0], p1[1], p1[2]}, {p2[0], p2[1], p2[2]}},
+                      !released);
+  } catch (const Error& e) {
+    show_message(e.what(), 8000);  // e.g. a corner dragged onto another: the widgets go back
+    show_plane(false);
   }
-  syncing_plane_ = false;
-  apply_clip(released);
-  update_slice();
-  if (released) {
-    render_all();
+}
+
+void MainWindow::on_model_changed(const app::Change& change) {
+  if (change.has(app::kSubstancesChanged)) {
+    for (std::size_t i : change.substances) {
+      const Substance& s = model_->substances()[i];
+      bsr_->set_substance(i, s);
+      raycast_->set_substance(i, s);
+      surface_->set_substance(i, s);
+    }
+    table_->refresh_rows(change.substances);
+    update_slice();
+  }
+  if (change.has(app::kViewsChanged)) {
+    for (int i = 0; i < kViewCount; ++i) {
+      const bool on = model_->view_visible(static_cast<app::ViewId>(i));
+      panes_[i]->setVisible(on);
+      if (view_actions_[i]) {
+        const QSignalBlocker block(view_actions_[i]);
+        view_actions_[i]->setChecked(on);
+      }
+    }
+  }
+  if (change.has(app::kClipChanged)) {
+    if (widgets_enabled_) {
+      for (auto& p : planes_) p->SetEnabled(model_->clip_enabled() ? 1 : 0);
+    }
+    if (clip_action_) {
+      const QSignalBlocker block(clip_action_);
+      clip_action_->setChecked(model_->clip_enabled());
+    }
+  }
+  if (change.has(app::kPropsChanged)) {
+    for (int p = 0; p < kPropCount; ++p) {
+      const bool on = model_->prop_visible(static_cast<app::PropId>(p));
+      for (auto& a : props_[static_cast<std::size_t>(p)]) {
+        if (a) a->SetVisibility(on ? 1 : 0);
+      }
+      if (prop_actions_[p]) {
+        const QSignalBlocker block(prop_actions_[p]);
+        prop_actions_[p]->setChecked(on);
+      }
+    }
+  }
+  if (change.has(app::kViewOptionsChanged)) {
+    for (int v : {kRaycast, kSurface}) {
+      if (change.view && static_cast<int>(*change.view) != v) continue;
+      rebuild_view(v, model_->view_options(static_cast<app::ViewId>(v)));
+    }
+    show_view_options();
+  }
+  if (change.has(app::kCameraChanged) && !syncing_camera_) push_camera();
+  if (change.has(app::kPlaneChanged) || change.has(app::kClipChanged) ||
+      change.has(app::kViewsChanged)) {
+    show_plane(change.dragging);
+  }
+  if (change.has(app::kPlaneChanged) && change.dragging) {
+    render_drag_step();
     return;
   }
+  // A camera pulled from VTK is rendered by whoever pulled it.
+  if (change.what == app::kCameraChanged && syncing_camera_) return;
+  schedule_render();
+}
+
+// While the plane is dragged BSR follows every step (only its clip and compositing run) and
+// the VTK views get the new clip plane without their cap, rendered at most every 150 ms: on
+// llvmpipe a VTK frame takes 100-500 ms and would hold BSR back. On release every view gets
+// the cap and renders.
+void MainWindow::render_drag_step() {
   if (view_visible(kBsr)) {
-    const auto t0 = Clock::now();
-    bsr_dirty_ = true;
     windows_[kBsr]->Render();
-    frame_ms_[kBsr] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     update_status();
   }
-  if (!vtk_render_pending_) {
-    vtk_render_pending_ = true;
-    QTimer::singleShot(150, this, [this] {
-      vtk_render_pending_ = false;
-      raycast_->follow_camera();
-      surface_->follow_camera();
-      for (int i : {kRaycast, kSurface}) {
-        if (view_visible(i)) (i == kRaycast ? raycast_ : surface_)->prepare_frame();
-        if (!view_visible(i)) continue;
-        const auto t0 = Clock::now();
-        windows_[i]->Render();
-        frame_ms_[i] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      }
-      update_status();
-    });
-  }
+  if (vtk_render_pending_) return;
+  vtk_render_pending_ = true;
+  QTimer::singleShot(150, this, [this] {
+    vtk_render_pending_ = false;
+    raycast_->follow_camera();
+    surface_->follow_camera();
+    for (int i : {kRaycast, kSurface}) {
+      if (!view_visible(i)) continue;
+      (i == kRaycast ? raycast_ : surface_)->prepare_frame();
+      const auto t0 = Clock::now();
+      windows_[i]->Render();
+      frame_ms_[i] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    }
+    update_status();
+  });
 }
 
 void MainWindow::apply_clip(bool with_caps) {
   std::optional<ClipPolygon> clip;
-  if (clip_enabled_) {
-    double o[3], p1[3], p2[3];
-    planes_[0]->GetOrigin(o);
-    planes_[0]->GetPoint1(p1);
-    planes_[0]->GetPoint2(p2);
-    clip = ClipPolygon::from_plane_widget({o[0], o[1], o[2]}, {p1[0], p1[1], p1[2]},
-                                          {p2[0], p2[1], p2[2]});
+  if (model_->clip_enabled()) {
+    const app::PlaneRect& p = model_->plane();
+    clip = ClipPolygon::from_plane_widget(p.origin, p.point1, p.point2);
   }
   bsr_->set_clip(clip);
+  // A hidden view skips this; it takes the clip when it is shown again.
   if (view_visible(kRaycast)) raycast_->set_clip(clip, with_caps);
   if (view_visible(kSurface)) surface_->set_clip(clip, with_caps);
-  bsr_dirty_ = true;
 }
 
-void MainWindow::set_clip_enabled(bool on) {
-  clip_enabled_ = on;
-  if (widgets_enabled_) {
-    for (auto& p : planes_) p->SetEnabled(on ? 1 : 0);
-  }
-  apply_clip();
-  render_all();
-}
+void MainWindow::set_clip_enabled(bool on) { model_->set_clip_enabled(on); }
 
 void MainWindow::set_substance(std::size_t index, const Substance& substance) {
-  bsr_->set_substance(index, substance);
-  raycast_->set_substance(index, substance);
-  surface_->set_substance(index, substance);
-  bsr_dirty_ = true;
-  update_slice();
-  // Coalesced: an edit applied to many selected rows renders once.
-  schedule_render();
+  model_->set_substance(index, substance);
 }
 
 void MainWindow::set_view_visible(int view, bool visible) {
-  panes_[view]->setVisible(visible);
-  if (visible) {
-    apply_clip();  // a hidden view skipped clip updates
-    render_all();
-  }
+  model_->set_view_visible(static_cast<app::ViewId>(view), visible);
+  // Shown again: it renders now (a hidden view did no work and holds an old frame).
+  if (visible) render_all();
 }
 
-bool MainWindow::view_visible(int view) const { return !panes_[view]->isHidden(); }
+bool MainWindow::view_visible(int view) const {
+  return model_->view_visible(static_cast<app::ViewId>(view));
+}
+
+void MainWindow::set_plane_locked(bool locked) {
+  plane_locked_ = locked;
+  for (auto& p : planes_) p->SetLocked(locked);
+  if (lock_action_) {
+    const QSignalBlocker block(lock_action_);
+    lock_action_->setChecked(locked);
+  }
+}
 
 const Frame& MainWindow::bsr_frame() const {
   static const Frame kNone;

@@ -5,10 +5,12 @@
 #include <vtkSmartPointer.h>
 
 #include <array>
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bsr/clip_polygon.hpp"
@@ -19,17 +21,25 @@
 #include "bsr_tracking/spacemouse_source.hpp"
 #include "bsr_vtk/tracker_bridge.hpp"
 #include "bsr_vtk/vtk_view.hpp"
+#include "model/scene_model.hpp"
 #include "preset.hpp"
 #include "session.hpp"
 
+class QAction;
+class QComboBox;
+class QDoubleSpinBox;
 class QLabel;
+class QSpinBox;
 class QTimer;
 class QVTKOpenGLNativeWidget;
 class vtkBSRImageActor;
+class vtkBSRInteractorStyle;
+class vtkBSRPlaneWidget;
 class vtkCamera;
 class vtkGenericOpenGLRenderWindow;
 class vtkOrientationMarkerWidget;
 class vtkPlaneWidget;
+class vtkRenderWindow;
 class vtkRenderer;
 class vtkActor;
 class vtkTransform;
@@ -58,9 +68,13 @@ struct SceneInput {
 void prepare(SceneInput& input);
 
 // The three views side by side on one camera (BSR, a VTK ray cast, VTK surfaces), each with
-// the same vtkPlaneWidget, over the substances table. BSR is drawn by vtkBSRImageActor with
+// the same plane widget, over the substances table. BSR is drawn by vtkBSRImageActor with
 // its depth, so the plane widget hides behind BSR surfaces as it should. Moving the plane
 // re-runs only BSR's clip and compositing; editing a substance only the stages it dirties.
+//
+// What the window shows is held by one app::SceneModel (model/scene_model.hpp): the table,
+// the menus, the widgets, presets, sessions and tracking change the model, and the window
+// shows what the model's change notices say changed.
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
@@ -70,6 +84,10 @@ class MainWindow : public QMainWindow {
 
   explicit MainWindow(SceneInput input, QWidget* parent = nullptr);
   ~MainWindow() override;
+
+  // The one owner of the scene's state.
+  app::SceneModel& model() { return *model_; }
+  const app::SceneModel& model() const { return *model_; }
 
   // Everything below is what the menus and widgets call, public so tests and --screenshot can
   // drive the window the same way.
@@ -102,6 +120,32 @@ class MainWindow : public QMainWindow {
   // The visible views side by side (or the one view `only`), captioned with their frame
   // times, written atomically.
   void save_screenshot(const std::string& path, int only = -1);
+  // Saves the session (atomically) and marks the model saved. Throws bsr::Error.
+  void save_session_to(const std::string& path);
+  // Closing (or opening something else over) a scene with unsaved changes asks first. The
+  // answer comes from a dialog, or from `prompt` where one is set (tests).
+  enum class UnsavedAnswer { Save, Discard, Cancel };
+  void set_unsaved_prompt(std::function<UnsavedAnswer()> prompt) {
+    unsaved_prompt_ = std::move(prompt);
+  }
+  // True when the scene may go: nothing unsaved, or the user saved or discarded it.
+  bool confirm_discard();
+  // The plane widget takes no mouse press while locked: every drag turns the camera.
+  void set_plane_locked(bool locked);
+  bool plane_locked() const { return plane_locked_; }
+  // Fits the camera to the volume (not to the props), as the r key does.
+  void fit_camera();
+  // The always-visible readout of what is under the pointer in the BSR view.
+  QString readout() const;
+  // What the views' captions and the stage line say, and the views' render windows (tests).
+  QString caption(int view) const;
+  QString stage_line() const;
+  vtkRenderWindow* render_window(int view) const;
+  vtkRenderer* view_renderer(int view) const;  // the view's own, not its orientation cube's
+  // The thread the last VTK view rebuild ran on (it must not be the GUI thread).
+  std::thread::id last_rebuild_thread() const { return last_rebuild_thread_->load(); }
+  // How many tracked poses have moved a prop since the window opened.
+  std::size_t poses_applied() const { return poses_applied_; }
   // The window's state as a session, and back. apply_session throws bsr::Error (naming what
   // differs) if the session's substances are not this scene's.
   // What is under a pixel of the BSR view (x right, y down, in frame pixels): substance name,
@@ -152,6 +196,7 @@ class MainWindow : public QMainWindow {
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
+  void closeEvent(QCloseEvent* event) override;
 
  private:
   void showEvent(QShowEvent* event) override;
@@ -164,23 +209,38 @@ class MainWindow : public QMainWindow {
   void on_camera_modified();
   void schedule_render();
   void on_plane_moved(int source, bool released);
+  void on_model_changed(const app::Change& change);
+  void show_plane(bool dragging);
+  void rebuild_view(int view, const vtk::VtkViewOptions& options);
+  void render_drag_step();
+  // The toolbar's controls set to the model's view options (a loaded session changes them).
+  void show_view_options();
+  // The shared vtkCamera into the model (coalesced, once its burst of changes is over), and
+  // the model's camera onto the vtkCamera with a clipping range that fits the scene.
+  void pull_camera();
+  void push_camera();
+  void reset_clipping_range();
   void update_bsr_if_needed();
   void update_status();
   void apply_clip(bool with_caps = true);
+  void show_message(const QString& text, int timeout_ms = 5000);
 
-  SceneInput input_;
+  std::unique_ptr<app::SceneModel> model_;
+  int model_listener_ = -1;
   std::shared_ptr<bsr::Renderer> bsr_;
   std::shared_ptr<vtk::VtkView> raycast_;
   std::shared_ptr<vtk::VtkView> surface_;
   const Frame* frame_ = nullptr;  // BSR's own frame, valid until its next render
-  bool bsr_dirty_ = true;
   bool render_pending_ = false;
   bool vtk_render_pending_ = false;
   bool syncing_plane_ = false;
-  bool clip_enabled_ = true;
+  bool syncing_camera_ = false;
   bool widgets_enabled_ = false;
+  bool plane_locked_ = false;
+  std::function<UnsavedAnswer()> unsaved_prompt_;
+  // The last frame of each view that did work, and BSR's stages in it: a render that only
+  // redrew the frame held (a widget's hover, a VTK view's turn) does not replace them.
   std::array<double, kViewCount> frame_ms_{};
-  Stats last_stats_{};
   Stats stage_delta_{};
 
   vtkSmartPointer<vtkCamera> camera_;
@@ -190,7 +250,8 @@ class MainWindow : public QMainWindow {
   std::array<QWidget*, kViewCount> panes_{};
   std::array<QLabel*, kViewCount> captions_{};
   std::array<vtkSmartPointer<vtkGenericOpenGLRenderWindow>, kViewCount> windows_;
-  std::array<vtkSmartPointer<vtkPlaneWidget>, kViewCount> planes_;
+  std::array<vtkSmartPointer<vtkBSRPlaneWidget>, kViewCount> planes_;
+  std::array<vtkSmartPointer<vtkBSRInteractorStyle>, kViewCount> styles_;
   std::array<vtkSmartPointer<vtkOrientationMarkerWidget>, kViewCount> markers_;
   void build_toolbar();
   void swap_view(int view, std::shared_ptr<vtk::VtkView> next);
@@ -213,7 +274,22 @@ class MainWindow : public QMainWindow {
   double camera_reference_[3][3] = {};  // position, focal point, view-up before the head moved
   bool have_camera_reference_ = false;
   QLabel* tracking_label_ = nullptr;
+  QLabel* readout_label_ = nullptr;
+  std::array<QAction*, kViewCount> view_actions_{};
+  std::array<QAction*, kPropCount> prop_actions_{};
+  QAction* clip_action_ = nullptr;
+  QAction* lock_action_ = nullptr;
+  QComboBox* mapper_box_ = nullptr;
+  QComboBox* blend_box_ = nullptr;
+  QDoubleSpinBox* step_box_ = nullptr;
+  QComboBox* interpolation_box_ = nullptr;
+  QComboBox* algorithm_box_ = nullptr;
+  QSpinBox* smoothing_box_ = nullptr;
   std::array<int, kViewCount> rebuilds_pending_{};
+  // Shared with the workers: a rebuild may outlive the window it was for.
+  std::shared_ptr<std::atomic<std::thread::id>> last_rebuild_thread_ =
+      std::make_shared<std::atomic<std::thread::id>>();
+  std::size_t poses_applied_ = 0;
   std::array<int, kViewCount> rebuild_generation_{};
   std::array<std::array<vtkSmartPointer<vtkActor>, kViewCount>, kPropCount> props_;
   Frame slice_;

@@ -2,13 +2,16 @@
 #include "main_window.hpp"
 
 #include <QVTKOpenGLNativeWidget.h>
+#include <QCloseEvent>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QFileDialog>
+#include <QMessageBox>
 #include <QtConcurrent/QtConcurrent>
 
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkOrientationMarkerWidget.h>
-#include <vtkPlaneWidget.h>
+#include "vtkBSRPlaneWidget.h"
 
 #include <chrono>
 #include <cstdio>
@@ -42,94 +45,71 @@ void MainWindow::dropEvent(QDropEvent* event) {
 }
 
 std::size_t MainWindow::apply_preset(const app::Preset& preset) {
-  std::vector<Substance> subs = bsr_->substances();
-  const std::size_t matched = app::apply_preset(preset, subs);
-  for (std::size_t i = 0; i < subs.size(); ++i) {
-    bsr_->set_substance(i, subs[i]);
-    raycast_->set_substance(i, subs[i]);
-    surface_->set_substance(i, subs[i]);
-  }
-  table_->set_substances(subs);
-  bsr_dirty_ = true;
-  update_slice();
-  render_all();
-  return matched;
+  return model_->apply_preset(preset);
 }
 
 app::Session MainWindow::session() const {
-  app::Session s;
-  s.scene = input_.source;
-  // Absolute paths, so the session opens from any working folder.
-  for (auto& f : s.scene.files) f = std::filesystem::absolute(f).string();
-  if (!s.scene.intensity.empty()) {
-    s.scene.intensity = std::filesystem::absolute(s.scene.intensity).string();
-  }
-  if (!s.scene.colours.empty())
-    s.scene.colours = std::filesystem::absolute(s.scene.colours).string();
-  s.substances = bsr_->substances();
-  double p[3], f[3], u[3];
-  camera_->GetPosition(p);
-  camera_->GetFocalPoint(f);
-  camera_->GetViewUp(u);
-  s.camera_position = {p[0], p[1], p[2]};
-  s.camera_focal_point = {f[0], f[1], f[2]};
-  s.camera_view_up = {u[0], u[1], u[2]};
-  s.camera_parallel_scale = camera_->GetParallelScale();
-  double o[3], p1[3], p2[3];
-  planes_[0]->GetOrigin(o);
-  planes_[0]->GetPoint1(p1);
-  planes_[0]->GetPoint2(p2);
-  s.plane_origin = {o[0], o[1], o[2]};
-  s.plane_point1 = {p1[0], p1[1], p1[2]};
-  s.plane_point2 = {p2[0], p2[1], p2[2]};
-  s.clip_enabled = clip_enabled_;
-  for (int i = 0; i < kViewCount; ++i)
-    s.views_visible[static_cast<std::size_t>(i)] = view_visible(i);
+  // The camera as it is now, even mid-burst (the model takes it at the next render).
+  const_cast<MainWindow*>(this)->pull_camera();
+  app::Session s = model_->to_session();
   s.calibrations = tracker_.calibrations();
   return s;
 }
 
 void MainWindow::apply_session(const app::Session& s) {
-  const auto& current = bsr_->substances();
-  if (s.substances.size() != current.size()) {
-    throw Error((s.source.empty() ? std::string("session") : s.source) + ": has " +
-                std::to_string(s.substances.size()) + " substances, the scene loaded has " +
-                std::to_string(current.size()));
-  }
-  for (std::size_t i = 0; i < current.size(); ++i) {
-    if (s.substances[i].label != current[i].label) {
-      throw Error((s.source.empty() ? std::string("session") : s.source) + ": substance " +
-                  std::to_string(i) + " has label " + std::to_string(s.substances[i].label) +
-                  ", the scene's has " + std::to_string(current[i].label));
-    }
-  }
-  for (std::size_t i = 0; i < current.size(); ++i) {
-    bsr_->set_substance(i, s.substances[i]);
-    raycast_->set_substance(i, s.substances[i]);
-    surface_->set_substance(i, s.substances[i]);
-  }
-  table_->set_substances(s.substances);
+  // The model checks all of it first and changes nothing if any of it is refused.
+  model_->apply_session(s);
   // The session's calibrations replace the window's: a prop it does not calibrate has none.
   for (const auto& [prop, m] : tracker_.calibrations()) tracker_.clear_calibration(prop);
   for (const auto& [prop, m] : s.calibrations) tracker_.set_calibration(prop, m);
   if (tracking_panel_) tracking_panel_->refresh();
-  camera_->SetPosition(s.camera_position.x, s.camera_position.y, s.camera_position.z);
-  camera_->SetFocalPoint(s.camera_focal_point.x, s.camera_focal_point.y, s.camera_focal_point.z);
-  camera_->SetViewUp(s.camera_view_up.x, s.camera_view_up.y, s.camera_view_up.z);
-  camera_->SetParallelScale(s.camera_parallel_scale);
-  clip_enabled_ = s.clip_enabled;
-  set_plane(s.plane_origin, s.plane_point1, s.plane_point2);
-  for (int i = 0; i < kViewCount; ++i) {
-    panes_[i]->setVisible(s.views_visible[static_cast<std::size_t>(i)]);
-  }
-  if (widgets_enabled_) {
-    for (auto& p : planes_) p->SetEnabled(clip_enabled_ ? 1 : 0);
-  }
-  apply_clip();
   render_all();
 }
 
+void MainWindow::save_session_to(const std::string& path) {
+  app::save_session(session(), path);
+  model_->mark_saved();
+}
+
+bool MainWindow::confirm_discard() {
+  if (!model_->modified()) return true;
+  UnsavedAnswer answer = UnsavedAnswer::Cancel;
+  if (unsaved_prompt_) {
+    answer = unsaved_prompt_();
+  } else {
+    const auto button = QMessageBox::question(
+        this, "bsr-viewer",
+        "The substances, the plane or the views changed since the session was opened or "
+        "saved. Save the session first?",
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    answer = button == QMessageBox::Save      ? UnsavedAnswer::Save
+             : button == QMessageBox::Discard ? UnsavedAnswer::Discard
+                                              : UnsavedAnswer::Cancel;
+  }
+  if (answer == UnsavedAnswer::Discard) return true;
+  if (answer == UnsavedAnswer::Cancel) return false;
+  const QString f =
+      QFileDialog::getSaveFileName(this, "Save the session", "session.json", "Sessions (*.json)");
+  if (f.isEmpty()) return false;  // no file chosen: nothing saved, so nothing may go
+  try {
+    save_session_to(f.toStdString());
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, "bsr-viewer", e.what());
+    return false;
+  }
+  return true;
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (confirm_discard()) {
+    event->accept();
+  } else {
+    event->ignore();
+  }
+}
+
 MainWindow::~MainWindow() {
+  if (model_) model_->unsubscribe(model_listener_);
   aruco_.reset();  // its thread publishes into tracker_: stop it first
   if (!record_path_.empty()) {
     try {

@@ -11,6 +11,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QSignalBlocker>
 #include <QSpinBox>
 #include <QStandardItemModel>
 #include <QStatusBar>
@@ -34,46 +35,55 @@ void MainWindow::run_guarded(const std::function<void()>& action) {
 void MainWindow::build_toolbar() {
   QToolBar* bar = addToolBar("VTK views");
   bar->addWidget(new QLabel(" ray cast: "));
-  auto* mapper = new QComboBox;
+  auto* mapper = mapper_box_ = new QComboBox;
   mapper->addItems({"CPU (fixed point)", "GPU"});
-  mapper->setCurrentIndex(raycast_->options().method == vtk::VtkMethod::RaycastGpu ? 1 : 0);
+  mapper->setToolTip(
+      "The ray cast view's mapper: vtkFixedPointVolumeRayCastMapper (CPU) or "
+      "vtkGPUVolumeRayCastMapper");
   bar->addWidget(mapper);
-  auto* blend = new QComboBox;
+  auto* blend = blend_box_ = new QComboBox;
   blend->addItems({"labels", "composite", "mip", "average"});
-  if (!input_.volume->has_intensity()) {
+  blend->setToolTip(
+      "What the ray cast shows: the label map in the substances' colours, or the "
+      "intensities composited, as a maximum or as an average");
+  if (!model_->volume().has_intensity()) {
     for (int i = 1; i < 4; ++i) {
       qobject_cast<QStandardItemModel*>(blend->model())->item(i)->setEnabled(false);
     }
   }
   bar->addWidget(blend);
   bar->addWidget(new QLabel(" step (voxels) "));
-  auto* step = new QDoubleSpinBox;
+  auto* step = step_box_ = new QDoubleSpinBox;
   step->setRange(0.1, 4.0);
   step->setSingleStep(0.25);
-  step->setValue(raycast_->options().sample_distance_voxels);
+  step->setToolTip("The ray cast's sample distance, in units of the smallest voxel spacing");
   bar->addWidget(step);
-  auto* interpolation = new QComboBox;
+  auto* interpolation = interpolation_box_ = new QComboBox;
   interpolation->addItems({"nearest", "linear"});
+  interpolation->setToolTip("How the ray cast samples between voxels");
   bar->addWidget(interpolation);
   bar->addSeparator();
   bar->addWidget(new QLabel(" surfaces: "));
-  auto* algorithm = new QComboBox;
+  auto* algorithm = algorithm_box_ = new QComboBox;
   algorithm->addItems({"discrete flying edges", "discrete marching cubes"});
+  algorithm->setToolTip("How the surfaces view extracts each substance's surface");
   bar->addWidget(algorithm);
   bar->addWidget(new QLabel(" smoothing "));
-  auto* smoothing = new QSpinBox;
+  auto* smoothing = smoothing_box_ = new QSpinBox;
   smoothing->setRange(0, 200);
   smoothing->setSingleStep(10);
+  smoothing->setToolTip("Windowed-sinc smoothing iterations of the surfaces (0: none)");
   bar->addWidget(smoothing);
+  show_view_options();
 
   auto raycast_changed = [this, mapper, blend, step, interpolation] {
-    vtk::VtkViewOptions o = raycast_->options();
+    vtk::VtkViewOptions o = model_->view_options(app::ViewId::Raycast);
     o.method =
         mapper->currentIndex() == 1 ? vtk::VtkMethod::RaycastGpu : vtk::VtkMethod::RaycastCpu;
     o.blend = vtk::parse_blend(blend->currentText().toStdString());
     o.sample_distance_voxels = step->value();
     o.linear_interpolation = interpolation->currentIndex() == 1;
-    set_vtk_options(kRaycast, o);
+    run_guarded([&] { set_vtk_options(kRaycast, o); });
   };
   connect(mapper, QOverload<int>::of(&QComboBox::currentIndexChanged), this, raycast_changed);
   connect(blend, QOverload<int>::of(&QComboBox::currentIndexChanged), this, raycast_changed);
@@ -81,13 +91,27 @@ void MainWindow::build_toolbar() {
   connect(interpolation, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
           raycast_changed);
   auto surface_changed = [this, algorithm, smoothing] {
-    vtk::VtkViewOptions o = surface_->options();
+    vtk::VtkViewOptions o = model_->view_options(app::ViewId::Surface);
     o.marching_cubes = algorithm->currentIndex() == 1;
     o.smoothing_iterations = smoothing->value();
-    set_vtk_options(kSurface, o);
+    run_guarded([&] { set_vtk_options(kSurface, o); });
   };
   connect(algorithm, QOverload<int>::of(&QComboBox::currentIndexChanged), this, surface_changed);
   connect(smoothing, &QSpinBox::editingFinished, this, surface_changed);
+}
+
+void MainWindow::show_view_options() {
+  if (!mapper_box_) return;
+  const vtk::VtkViewOptions& r = model_->view_options(app::ViewId::Raycast);
+  const vtk::VtkViewOptions& f = model_->view_options(app::ViewId::Surface);
+  const QSignalBlocker b1(mapper_box_), b2(blend_box_), b3(step_box_), b4(interpolation_box_),
+      b5(algorithm_box_), b6(smoothing_box_);
+  mapper_box_->setCurrentIndex(r.method == vtk::VtkMethod::RaycastGpu ? 1 : 0);
+  blend_box_->setCurrentText(vtk::to_string(r.blend));
+  step_box_->setValue(r.sample_distance_voxels);
+  interpolation_box_->setCurrentIndex(r.linear_interpolation ? 1 : 0);
+  algorithm_box_->setCurrentIndex(f.marching_cubes ? 1 : 0);
+  smoothing_box_->setValue(f.smoothing_iterations);
 }
 
 void MainWindow::build_menus() {
@@ -127,8 +151,8 @@ void MainWindow::build_menus() {
         QFileDialog::getSaveFileName(this, "Save the session", "session.json", "Sessions (*.json)");
     if (f.isEmpty()) return;
     run_guarded([&] {
-      app::save_session(session(), f.toStdString());
-      statusBar()->showMessage("saved " + f, 5000);
+      save_session_to(f.toStdString());
+      show_message("saved " + f);
     });
   });
   for (int i = 0; i < kViewCount; ++i) {
@@ -139,7 +163,7 @@ void MainWindow::build_menus() {
       if (f.isEmpty()) return;
       run_guarded([&] {
         save_screenshot(f.toStdString(), i);
-        statusBar()->showMessage("saved " + f, 5000);
+        show_message("saved " + f);
       });
     });
   }
@@ -150,7 +174,7 @@ void MainWindow::build_menus() {
     if (f.isEmpty()) return;
     run_guarded([&] {
       save_screenshot(f.toStdString());
-      statusBar()->showMessage("saved " + f, 5000);
+      show_message("saved " + f);
     });
   });
   file->addSeparator();
@@ -171,7 +195,7 @@ void MainWindow::build_menus() {
     connect(a, &QAction::triggered, this, [this, path] {
       run_guarded([&] {
         const std::size_t n = apply_preset(app::load_preset(path));
-        statusBar()->showMessage(QString("preset matched %1 substances").arg(n), 5000);
+        show_message(QString("preset matched %1 substances").arg(n));
       });
     });
   }
@@ -183,7 +207,7 @@ void MainWindow::build_menus() {
     if (f.isEmpty()) return;
     run_guarded([&] {
       const std::size_t n = apply_preset(app::load_preset(f.toStdString()));
-      statusBar()->showMessage(QString("preset matched %1 substances").arg(n), 5000);
+      show_message(QString("preset matched %1 substances").arg(n));
     });
   });
   QAction* save_preset = presets->addAction("Save substances as preset...");
@@ -192,29 +216,40 @@ void MainWindow::build_menus() {
         QFileDialog::getSaveFileName(this, "Save a preset", "preset.json", "Presets (*.json)");
     if (f.isEmpty()) return;
     run_guarded([&] {
-      app::save_preset(app::preset_from(QFileInfo(f).baseName().toStdString(), bsr_->substances()),
-                       f.toStdString());
-      statusBar()->showMessage("saved " + f, 5000);
+      app::save_preset(
+          app::preset_from(QFileInfo(f).baseName().toStdString(), model_->substances()),
+          f.toStdString());
+      show_message("saved " + f);
     });
   });
   QMenu* view = menuBar()->addMenu("&View");
   for (int i = 0; i < kViewCount; ++i) {
-    QAction* a = view->addAction(kViewNames[i]);
+    QAction* a = view_actions_[i] = view->addAction(kViewNames[i]);
     a->setCheckable(true);
-    a->setChecked(true);
+    a->setChecked(view_visible(i));
     connect(a, &QAction::toggled, this, [this, i](bool on) { set_view_visible(i, on); });
   }
   const char* const prop_names[kPropCount] = {"Stereotactic frame", "Wand"};
   for (int p = 0; p < kPropCount; ++p) {
-    QAction* a = view->addAction(prop_names[p]);
+    QAction* a = prop_actions_[p] = view->addAction(prop_names[p]);
     a->setCheckable(true);
-    a->setChecked(p == kWand);
+    a->setChecked(model_->prop_visible(static_cast<app::PropId>(p)));
     connect(a, &QAction::toggled, this, [this, p](bool on) { set_prop_visible(p, on); });
   }
-  QAction* clip = view->addAction("Clip plane");
+  view->addSeparator();
+  QAction* clip = clip_action_ = view->addAction("Clip plane");
   clip->setCheckable(true);
-  clip->setChecked(true);
+  clip->setChecked(model_->clip_enabled());
   connect(clip, &QAction::toggled, this, [this](bool on) { set_clip_enabled(on); });
+  QAction* lock = lock_action_ = view->addAction("Lock plane");
+  lock->setCheckable(true);
+  lock->setShortcut(QKeySequence("Ctrl+L"));
+  lock->setToolTip(
+      "The plane takes no drags: every drag turns the camera. Unlocked, drag the "
+      "plane's corner handles or its arrows, or Shift-drag anywhere on it");
+  connect(lock, &QAction::toggled, this, [this](bool on) { set_plane_locked(on); });
+  QAction* fit = view->addAction("Fit the volume (r)");
+  connect(fit, &QAction::triggered, this, [this] { fit_camera(); });
 
   QMenu* tracking = menuBar()->addMenu("&Tracking");
   connect(tracking->addAction("Drive the props with a SpaceMouse"), &QAction::triggered, this,

@@ -33,7 +33,7 @@ namespace bsr::gui {
 void MainWindow::build_props() {
   const char* const files[kPropCount] = {"stereotactic_frame.vtp", "wand.vtp"};
   const double colours[kPropCount][3] = {{0.6, 0.65, 0.75}, {0.2, 0.85, 0.3}};
-  const Volume& v = *input_.volume;
+  const Volume& v = model_->volume();
   const glm::dvec3 c = v.center_world();
   const double r = v.bounding_radius_mm();
   // Where the props start until a tracker moves them: the frame's ring below the centre,
@@ -53,7 +53,7 @@ void MainWindow::build_props() {
     try {
       model = vtk::load_model(std::string(BSR_RESOURCE_DIR) + "/models/" + files[p]);
     } catch (const Error& e) {
-      statusBar()->showMessage(e.what(), 8000);  // the viewer works without its props
+      show_message(e.what(), 8000);  // the viewer works without its props
       continue;
     }
     for (int i = 0; i < kViewCount; ++i) {
@@ -64,7 +64,7 @@ void MainWindow::build_props() {
       actor->GetProperty()->SetColor(colours[p][0], colours[p][1], colours[p][2]);
       actor->GetProperty()->SetSpecular(0.3);
       actor->SetUserTransform(poses[p]);
-      actor->SetVisibility(p == kWand ? 1 : 0);
+      actor->SetVisibility(model_->prop_visible(static_cast<app::PropId>(p)) ? 1 : 0);
       vtkRenderer* renderers[kViewCount] = {bsr_renderer_, raycast_->renderer(),
                                             surface_->renderer()};
       renderers[i]->AddActor(actor);
@@ -76,11 +76,12 @@ void MainWindow::build_props() {
 void MainWindow::apply_tracking() {
   const auto updates = tracker_.take();
   if (updates.empty()) return;
-  const Volume& v = *input_.volume;
+  const Volume& v = model_->volume();
   const glm::dvec3 c = v.center_world();
   bool moved_widgets = false;
   for (const auto& u : updates) {
     if (!u.transform) continue;  // stale or lost: the prop holds still
+    ++poses_applied_;
     vtkMatrix4x4* m = u.transform->GetMatrix();
     if (u.prop == "head") {
       // The head turning by R is the camera turning by R^T about the volume's centre.
@@ -182,7 +183,7 @@ void MainWindow::stop_recording() {
   const std::string path = record_path_;
   record_path_.clear();
   app::write_file_atomically(path, tracking::format_pose_log(log));
-  statusBar()->showMessage(
+  show_message(
       QString("recorded %1 poses to %2").arg(log.records.size()).arg(QString::fromStdString(path)),
       8000);
   update_tracking_sources();
@@ -192,10 +193,10 @@ bool MainWindow::calibrate_prop(const std::string& prop) {
   try {
     tracker_.calibrate_to_reference(prop);
   } catch (const Error& e) {
-    statusBar()->showMessage(e.what(), 8000);
+    show_message(e.what(), 8000);
     return false;
   }
-  statusBar()->showMessage(
+  show_message(
       QString("%1 calibrated: its pose now is its reference").arg(QString::fromStdString(prop)),
       8000);
   apply_tracking();
@@ -259,10 +260,7 @@ void MainWindow::tracking_tick() {
 }
 
 void MainWindow::set_prop_visible(int prop, bool visible) {
-  for (auto& a : props_[static_cast<std::size_t>(prop)]) {
-    if (a) a->SetVisibility(visible ? 1 : 0);
-  }
-  render_all();
+  model_->set_prop_visible(static_cast<app::PropId>(prop), visible);
 }
 
 void MainWindow::set_prop_transform(int prop, vtkTransform* transform) {

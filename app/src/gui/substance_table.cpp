@@ -1,7 +1,9 @@
 #include "substance_table.hpp"
 
+#include <QApplication>
 #include <QColor>
 #include <QHeaderView>
+#include <QMouseEvent>
 #include <QStringList>
 
 #include <set>
@@ -31,10 +33,10 @@ bool parse_bool(const QString& t, bool* out) {
 
 }  // namespace
 
-SubstanceTable::SubstanceTable(std::vector<Substance> substances,
-                               std::vector<std::size_t> voxel_counts, QWidget* parent)
-    : QTableWidget(static_cast<int>(substances.size()), kColumnCount, parent),
-      substances_(std::move(substances)) {
+SubstanceTable::SubstanceTable(const app::SceneModel& model, std::vector<std::size_t> voxel_counts,
+                               QWidget* parent)
+    : QTableWidget(static_cast<int>(model.substances().size()), kColumnCount, parent),
+      model_(model) {
   QStringList headers;
   for (const char* h : kHeaders) headers << h;
   setHorizontalHeaderLabels(headers);
@@ -54,7 +56,7 @@ SubstanceTable::SubstanceTable(std::vector<Substance> substances,
 }
 
 void SubstanceTable::fill_row(int row) {
-  const Substance& s = substances_[static_cast<std::size_t>(row)];
+  const Substance& s = model_.substances()[static_cast<std::size_t>(row)];
   auto set = [&](Column c, const QString& text) {
     QTableWidgetItem* it = item(row, c);
     if (!it) {
@@ -143,9 +145,42 @@ bool SubstanceTable::apply(Substance& s, Column column, const QString& text,
   return true;
 }
 
-void SubstanceTable::set_substances(const std::vector<Substance>& substances) {
-  substances_ = substances;
-  for (int r = 0; r < rowCount() && r < static_cast<int>(substances_.size()); ++r) fill_row(r);
+void SubstanceTable::refresh_rows(const std::vector<std::size_t>& rows) {
+  for (std::size_t r : rows) {
+    if (r < static_cast<std::size_t>(rowCount())) fill_row(static_cast<int>(r));
+  }
+}
+
+void SubstanceTable::mousePressEvent(QMouseEvent* event) {
+  // A plain press on a cell of a selection of several collapses the selection to that cell
+  // (QAbstractItemView's rule), and it is the first half of a double click: keep what it
+  // collapsed, for mouseDoubleClickEvent.
+  pressed_selection_ = QItemSelection();
+  const QModelIndex index = indexAt(event->pos());
+  if (event->button() == Qt::LeftButton && event->modifiers() == Qt::NoModifier &&
+      index.isValid() && selectionModel()->isSelected(index) &&
+      selectionModel()->selectedIndexes().size() > 1) {
+    pressed_selection_ = selectionModel()->selection();
+    pressed_at_.start();
+  }
+  QTableWidget::mousePressEvent(event);
+}
+
+void SubstanceTable::mouseDoubleClickEvent(QMouseEvent* event) {
+  const QModelIndex index = indexAt(event->pos());
+  if (event->button() == Qt::LeftButton && index.isValid() && !pressed_selection_.isEmpty() &&
+      pressed_selection_.contains(index) &&
+      pressed_at_.elapsed() <= QApplication::doubleClickInterval()) {
+    // The double click edits the selection the first click collapsed: restore it, make the
+    // clicked cell current without touching the selection, and open its editor.
+    selectionModel()->select(pressed_selection_, QItemSelectionModel::ClearAndSelect);
+    selectionModel()->setCurrentIndex(index, QItemSelectionModel::NoUpdate);
+    pressed_selection_ = QItemSelection();
+    if (index.flags() & Qt::ItemIsEditable) QAbstractItemView::edit(index);
+    event->accept();
+    return;
+  }
+  QTableWidget::mouseDoubleClickEvent(event);
 }
 
 void SubstanceTable::edit(int row, Column column, const QString& text) {
@@ -165,19 +200,24 @@ void SubstanceTable::on_item_changed(QTableWidgetItem* changed) {
       if (it->column() == column) rows.insert(it->row());
     }
   }
+  std::vector<std::size_t> edited;
+  std::vector<Substance> values;
   for (int r : rows) {
-    Substance s = substances_[static_cast<std::size_t>(r)];
+    const auto i = static_cast<std::size_t>(r);
+    Substance s = model_.substances()[i];
     QString reason;
     if (!apply(s, column, text, &reason)) {
       fill_row(r);
-      emit editRefused(QString::fromStdString(substances_[static_cast<std::size_t>(r)].name) +
-                       ": " + reason);
+      emit editRefused(QString::fromStdString(model_.substances()[i].name) + ": " + reason);
       continue;
     }
-    substances_[static_cast<std::size_t>(r)] = s;
-    fill_row(r);
-    emit substanceEdited(r, s);
+    edited.push_back(i);
+    values.push_back(s);
   }
+  // The cell shows what was typed until the model takes it; refresh_rows then shows the
+  // model's value, and a row the model refuses goes back.
+  if (!edited.empty()) emit substancesEdited(edited, values);
+  for (std::size_t i : edited) fill_row(static_cast<int>(i));
 }
 
 }  // namespace bsr::gui

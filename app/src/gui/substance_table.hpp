@@ -1,16 +1,22 @@
 #pragma once
+#include <QElapsedTimer>
+#include <QItemSelection>
 #include <QTableWidget>
 
 #include <vector>
 
 #include "bsr/substance.hpp"
+#include "model/scene_model.hpp"
 
 namespace bsr::gui {
 
 // Every property of the paper's Table 1 per substance, plus name and voxel count, one row
-// each. Editing a cell validates the value and emits substanceEdited for its row, or for
-// every selected row when the edited one is among several selected (many labels are common).
-// A value that does not validate is put back, and the reason is emitted as editRefused.
+// each, as the scene model holds them (the table keeps no copy). Editing a cell validates the
+// value and emits substancesEdited for its row, or for every selected row when the edited one
+// is among several selected (many labels are common); the owner applies the edit to the model,
+// and refresh_rows shows what the model then holds. A value that does not validate is put
+// back, and the reason is emitted as editRefused. A double click on a cell of a selection of
+// several keeps the selection, so the value typed goes to every selected row.
 class SubstanceTable : public QTableWidget {
   Q_OBJECT
 
@@ -32,26 +38,36 @@ class SubstanceTable : public QTableWidget {
     kColumnCount
   };
 
-  SubstanceTable(std::vector<Substance> substances, std::vector<std::size_t> voxel_counts,
+  SubstanceTable(const app::SceneModel& model, std::vector<std::size_t> voxel_counts,
                  QWidget* parent = nullptr);
 
-  const std::vector<Substance>& substances() const { return substances_; }
-  // Replaces every row's values (a loaded session); emits nothing.
-  void set_substances(const std::vector<Substance>& substances);
+  const std::vector<Substance>& substances() const { return model_.substances(); }
+  // Shows the model's values in these rows (after the model changed); emits nothing.
+  void refresh_rows(const std::vector<std::size_t>& rows);
   // Sets one cell's text as a user would, then applies it (tests drive the table this way).
   void edit(int row, Column column, const QString& text);
 
  signals:
-  void substanceEdited(int row, const bsr::Substance& substance);
+  // Rows ascending; values[k] is what rows[k] becomes.
+  void substancesEdited(const std::vector<std::size_t>& rows,
+                        const std::vector<bsr::Substance>& values);
   void editRefused(const QString& reason);
+
+ protected:
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
 
  private:
   void fill_row(int row);
   void on_item_changed(QTableWidgetItem* item);
   bool apply(Substance& s, Column column, const QString& text, QString* reason) const;
 
-  std::vector<Substance> substances_;
+  const app::SceneModel& model_;
   bool filling_ = false;
+  // The selection a plain press on one of its cells collapsed, kept for the double click
+  // that may follow within the platform's double-click interval.
+  QItemSelection pressed_selection_;
+  QElapsedTimer pressed_at_;
 };
 
 }  // namespace bsr::gui

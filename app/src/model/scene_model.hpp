@@ -1,0 +1,168 @@
+#pragma once
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "bsr/substance.hpp"
+#include "bsr/volume.hpp"
+#include "bsr_vtk/vtk_view.hpp"
+#include "preset.hpp"
+#include "scene_options.hpp"
+#include "session.hpp"
+
+namespace bsr::app {
+
+// The views the window shows, in their order on screen.
+enum class ViewId : int { Bsr = 0, Raycast = 1, Surface = 2 };
+inline constexpr int kViewIdCount = 3;
+const char* to_string(ViewId view);
+
+// The props drawn in every view besides the volume.
+enum class PropId : int { Frame = 0, Wand = 1 };
+inline constexpr int kPropIdCount = 2;
+
+// The plane widget's rectangle: origin and the ends of its two edges, world mm (LPS).
+struct PlaneRect {
+  glm::dvec3 origin{0.0}, point1{1.0, 0.0, 0.0}, point2{0.0, 0.0, 1.0};
+  bool operator==(const PlaneRect& o) const {
+    return origin == o.origin && point1 == o.point1 && point2 == o.point2;
+  }
+};
+
+// The shared camera (parallel projection, as BSR's view is).
+struct CameraState {
+  glm::dvec3 position{0.0, -1.0, 0.0}, focal_point{0.0}, view_up{0.0, 0.0, 1.0};
+  double parallel_scale = 1.0;
+  bool operator==(const CameraState& o) const {
+    return position == o.position && focal_point == o.focal_point && view_up == o.view_up &&
+           parallel_scale == o.parallel_scale;
+  }
+};
+
+// What a change notice says changed: a set of these bits, with the substances' indices, the
+// view, and whether a plane move is a drag step (more follow) or its end.
+enum ChangeBit : unsigned {
+  kSubstancesChanged = 1u << 0,
+  kPlaneChanged = 1u << 1,
+  kClipChanged = 1u << 2,
+  kViewsChanged = 1u << 3,
+  kCameraChanged = 1u << 4,
+  kViewOptionsChanged = 1u << 5,
+  kPropsChanged = 1u << 6,
+};
+struct Change {
+  unsigned what = 0;
+  std::vector<std::size_t> substances;  // which, with kSubstancesChanged (ascending)
+  std::optional<ViewId> view;           // which, with kViewOptionsChanged alone
+  bool dragging = false;                // with kPlaneChanged: a step of a drag, not its end
+  bool has(ChangeBit bit) const { return (what & bit) != 0; }
+};
+
+// The one owner of what the window shows: the volume, its substances (Table 1), the plane's
+// rectangle and whether it cuts, which views show, the shared camera, the VTK views' options
+// and the props' visibility and poses. It has no Qt and draws nothing: the views and widgets
+// listen to its change notices and show what it holds, and every edit (table, menus, presets,
+// sessions, tracking) goes through it. After ITK-SNAP's GlobalUIModel.
+//
+// Every setter validates before it changes anything (a refused value throws bsr::Error naming
+// what is wrong and leaves the model as it was), changes nothing and says nothing when the
+// value is the one held, and notifies the listeners once.
+class SceneModel {
+ public:
+  // `source` is what was opened (for sessions), `title` what the window calls it, `raycast`
+  // the ray cast view's mapper.
+  SceneModel(std::shared_ptr<const Volume> volume, std::vector<Substance> substances,
+             SceneOptions source, std::string title,
+             vtk::VtkMethod raycast = vtk::VtkMethod::RaycastCpu);
+
+  const Volume& volume() const { return *volume_; }
+  const std::shared_ptr<const Volume>& shared_volume() const { return volume_; }
+  const std::string& title() const { return title_; }
+  const SceneOptions& source() const { return source_; }
+
+  const std::vector<Substance>& substances() const { return substances_; }
+  void set_substance(std::size_t index, const Substance& substance);
+  // The same edit to several substances, one notice (a table edit on many selected rows).
+  void set_substances(const std::vector<std::size_t>& indices,
+                      const std::vector<Substance>& values);
+  // Applies a preset's rules (preset.hpp); returns how many substances a rule matched.
+  std::size_t apply_preset(const Preset& preset);
+
+  const PlaneRect& plane() const { return plane_; }
+  // Throws for a rectangle that is not finite or spans no area. `dragging`: a step of a drag.
+  void set_plane(const PlaneRect& plane, bool dragging = false);
+  // The default rectangle: coronal through the volume's centre, a bounding radius each way.
+  PlaneRect default_plane() const;
+  bool clip_enabled() const { return clip_enabled_; }
+  void set_clip_enabled(bool on);
+
+  bool view_visible(ViewId view) const { return views_visible_[index(view)]; }
+  void set_view_visible(ViewId view, bool visible);
+
+  // Empty until the window has placed its camera the first time.
+  const std::optional<CameraState>& camera() const { return camera_; }
+  void set_camera(const CameraState& camera);
+
+  // The ray cast's and the surfaces' options (the BSR view has none here).
+  const vtk::VtkViewOptions& view_options(ViewId view) const;
+  void set_view_options(ViewId view, const vtk::VtkViewOptions& options);
+
+  bool prop_visible(PropId prop) const { return props_visible_[index(prop)]; }
+  void set_prop_visible(PropId prop, bool visible);
+  // World mm from the prop's model coordinates.
+  const glm::dmat4& prop_pose(PropId prop) const { return prop_poses_[index(prop)]; }
+  void set_prop_pose(PropId prop, const glm::dmat4& pose);
+
+  // Everything a session keeps but the trackers' calibrations (which the tracking side owns).
+  Session to_session() const;
+  // Checks all of `session` against this scene first (its substances must be this scene's, by
+  // count and label; its view options names VTK knows), then applies all of it: one notice.
+  void apply_session(const Session& session);
+
+  // Whether anything a session keeps changed since the scene opened or was saved. Camera
+  // moves do not count: looking around is not an edit, and closing should not ask about it.
+  bool modified() const { return modified_; }
+  void mark_saved() { modified_ = false; }
+
+  using Listener = std::function<void(const Change&)>;
+  // Listeners are called in the order they subscribed, on the thread that made the change.
+  int subscribe(Listener listener);
+  void unsubscribe(int id);
+
+ private:
+  static std::size_t index(ViewId v) { return static_cast<std::size_t>(v); }
+  static std::size_t index(PropId p) { return static_cast<std::size_t>(p); }
+  void notify(const Change& change);
+
+  std::shared_ptr<const Volume> volume_;
+  std::vector<Substance> substances_;
+  SceneOptions source_;
+  std::string title_;
+  PlaneRect plane_;
+  bool clip_enabled_ = true;
+  std::array<bool, kViewIdCount> views_visible_{true, true, true};
+  std::optional<CameraState> camera_;
+  vtk::VtkViewOptions raycast_options_, surface_options_;
+  std::array<bool, kPropIdCount> props_visible_{false, true};
+  std::array<glm::dmat4, kPropIdCount> prop_poses_{glm::dmat4(1.0), glm::dmat4(1.0)};
+  bool modified_ = false;
+  std::map<int, Listener> listeners_;
+  int next_listener_ = 0;
+};
+
+// The session's names and numbers as VTK view options over `base` (the options it does not
+// keep, e.g. adaptive sampling, stay), and back. Throws bsr::Error naming a name VTK does not
+// know.
+vtk::VtkViewOptions raycast_options_from(const SessionViewOptions& o, vtk::VtkViewOptions base);
+vtk::VtkViewOptions surface_options_from(const SessionViewOptions& o, vtk::VtkViewOptions base);
+SessionViewOptions session_view_options(const vtk::VtkViewOptions& raycast,
+                                        const vtk::VtkViewOptions& surface);
+
+}  // namespace bsr::app

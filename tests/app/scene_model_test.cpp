@@ -1,0 +1,256 @@
+// The scene model (app/src/model/scene_model.hpp): the one owner of the window's state. Each
+// setter validates before it changes anything, says once what changed and nothing when the
+// value is the one held; a session goes out and back whole, the views' options with it; a
+// refused session changes nothing; `modified` is what closing the window asks about.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <limits>
+#include <vector>
+
+#include "bsr/error.hpp"
+#include "bsr/phantom.hpp"
+#include "model/scene_model.hpp"
+#include "preset.hpp"
+#include "session.hpp"
+
+namespace bsr::app {
+namespace {
+
+SceneModel small_head() {
+  const std::int64_t dims[3] = {24, 28, 26};
+  phantom::Scene scene = phantom::make_head_scene(dims, glm::dvec3(4.0));
+  SceneOptions source;
+  source.phantom = true;
+  return SceneModel(scene.volume, scene.substances, source, "phantom");
+}
+
+struct Recorder {
+  std::vector<Change> changes;
+  SceneModel::Listener listener() {
+    return [this](const Change& c) { changes.push_back(c); };
+  }
+};
+
+TEST(SceneModel, ASubstanceEditIsValidatedThenSaidOnce) {
+  SceneModel model = small_head();
+  Recorder r;
+  model.subscribe(r.listener());
+  EXPECT_FALSE(model.modified());
+
+  Substance s = model.substances()[2];
+  s.opacity = 0.4f;
+  model.set_substance(2, s);
+  ASSERT_EQ(r.changes.size(), 1u);
+  EXPECT_TRUE(r.changes[0].has(kSubstancesChanged));
+  EXPECT_EQ(r.changes[0].substances, std::vector<std::size_t>{2});
+  EXPECT_EQ(model.substances()[2].opacity, 0.4f);
+  EXPECT_TRUE(model.modified());
+
+  // The value it holds: no notice.
+  model.set_substance(2, s);
+  EXPECT_EQ(r.changes.size(), 1u);
+
+  // Refused: an opacity above 1, a label that is not this substance's, an index past the end.
+  Substance bad = s;
+  bad.opacity = 2.5f;
+  EXPECT_THROW(model.set_substance(2, bad), Error);
+  Substance relabelled = s;
+  relabelled.label = static_cast<std::uint16_t>(s.label + 100);
+  EXPECT_THROW(model.set_substance(2, relabelled), Error);
+  EXPECT_THROW(model.set_substance(model.substances().size(), s), Error);
+  EXPECT_EQ(model.substances()[2].opacity, 0.4f);
+  EXPECT_EQ(r.changes.size(), 1u);
+
+  // Several at once: one notice naming them in order; one bad value refuses all of them.
+  Substance a = model.substances()[3], b = model.substances()[1];
+  a.ambient = b.ambient = 0.3f;
+  model.set_substances({3, 1}, {a, b});
+  ASSERT_EQ(r.changes.size(), 2u);
+  EXPECT_EQ(r.changes[1].substances, (std::vector<std::size_t>{1, 3}));
+  Substance c = model.substances()[4];
+  c.ambient = 0.2f;
+  EXPECT_THROW(model.set_substances({4, 2}, {c, bad}), Error);
+  EXPECT_NE(model.substances()[4].ambient, 0.2f);
+}
+
+TEST(SceneModel, PlaneClipViewsAndOptionsNotifyWhatChanged) {
+  SceneModel model = small_head();
+  Recorder r;
+  model.subscribe(r.listener());
+  PlaneRect p = model.plane();
+  p.origin.y += 3.0;
+  p.point1.y += 3.0;
+  p.point2.y += 3.0;
+  model.set_plane(p, true);
+  ASSERT_EQ(r.changes.size(), 1u);
+  EXPECT_TRUE(r.changes[0].has(kPlaneChanged));
+  EXPECT_TRUE(r.changes[0].dragging);
+  model.set_plane(p, true);  // the same step again: nothing
+  EXPECT_EQ(r.changes.size(), 1u);
+  model.set_plane(p, false);  // the drag's end, even at the same place: the caps need it
+  ASSERT_EQ(r.changes.size(), 2u);
+  EXPECT_FALSE(r.changes[1].dragging);
+
+  PlaneRect flat = p;
+  flat.point2 = flat.origin + 2.0 * (flat.point1 - flat.origin);
+  EXPECT_THROW(model.set_plane(flat), Error);
+  PlaneRect nan = p;
+  nan.origin.x = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(model.set_plane(nan), Error);
+  EXPECT_TRUE(model.plane() == p);
+
+  model.set_clip_enabled(false);
+  EXPECT_TRUE(r.changes.back().has(kClipChanged));
+  model.set_view_visible(ViewId::Surface, false);
+  EXPECT_TRUE(r.changes.back().has(kViewsChanged));
+  EXPECT_FALSE(model.view_visible(ViewId::Surface));
+
+  vtk::VtkViewOptions o = model.view_options(ViewId::Raycast);
+  o.sample_distance_voxels = 1.5;
+  model.set_view_options(ViewId::Raycast, o);
+  EXPECT_TRUE(r.changes.back().has(kViewOptionsChanged));
+  EXPECT_TRUE(r.changes.back().view == ViewId::Raycast);
+  o.method = vtk::VtkMethod::Surface;  // the ray cast view cannot show surfaces
+  EXPECT_THROW(model.set_view_options(ViewId::Raycast, o), Error);
+  EXPECT_THROW(model.view_options(ViewId::Bsr), Error);
+  EXPECT_EQ(r.changes.size(), 5u);
+}
+
+TEST(SceneModel, TheCameraIsNotAnEditButIsChecked) {
+  SceneModel model = small_head();
+  CameraState c;
+  c.position = {0, -400, 0};
+  c.parallel_scale = 80;
+  model.set_camera(c);
+  EXPECT_FALSE(model.modified());  // looking around is not something to save
+  ASSERT_TRUE(model.camera().has_value());
+  CameraState along = c;
+  along.view_up = {0, 1, 0};  // along the direction of view
+  EXPECT_THROW(model.set_camera(along), Error);
+  CameraState zero = c;
+  zero.parallel_scale = 0.0;
+  EXPECT_THROW(model.set_camera(zero), Error);
+  EXPECT_TRUE(*model.camera() == c);
+}
+
+TEST(SceneModel, ASessionGoesOutAndBackWholeThroughAFile) {
+  SceneModel model = small_head();
+  CameraState cam;
+  cam.position = {10, -300, 20};
+  cam.focal_point = {1, 2, 3};
+  cam.parallel_scale = 55;
+  model.set_camera(cam);
+  Substance s = model.substances()[1];
+  s.colour = {0.1f, 0.2f, 0.3f};
+  s.character = SurfaceCharacter::Smooth;
+  s.permeable = false;
+  model.set_substance(1, s);
+  PlaneRect p = model.plane();
+  p.point1.z += 5.0;
+  model.set_plane(p);
+  model.set_clip_enabled(false);
+  model.set_view_visible(ViewId::Raycast, false);
+  vtk::VtkViewOptions ro = model.view_options(ViewId::Raycast);
+  ro.method = vtk::VtkMethod::RaycastGpu;
+  ro.blend = vtk::Blend::MaximumIntensity;
+  ro.sample_distance_voxels = 0.75;
+  ro.linear_interpolation = true;
+  model.set_view_options(ViewId::Raycast, ro);
+  vtk::VtkViewOptions so = model.view_options(ViewId::Surface);
+  so.marching_cubes = true;
+  so.smoothing_iterations = 20;
+  model.set_view_options(ViewId::Surface, so);
+
+  const auto path = std::filesystem::temp_directory_path() / "bsr_scene_model_session.json";
+  save_session(model.to_session(), path.string());
+  const Session loaded = load_session(path.string());
+  std::filesystem::remove(path);
+
+  SceneModel other = small_head();
+  Recorder r;
+  other.subscribe(r.listener());
+  other.apply_session(loaded);
+  ASSERT_EQ(r.changes.size(), 1u);  // one notice for all of it
+  const Change& c = r.changes[0];
+  EXPECT_TRUE(c.has(kSubstancesChanged) && c.has(kPlaneChanged) && c.has(kClipChanged) &&
+              c.has(kViewsChanged) && c.has(kCameraChanged) && c.has(kViewOptionsChanged));
+  EXPECT_EQ(c.substances, std::vector<std::size_t>{1});
+  EXPECT_FALSE(other.modified());  // what was opened is what is saved
+  EXPECT_TRUE(other.substances()[1].colour == s.colour);
+  EXPECT_TRUE(other.substances()[1].character == SurfaceCharacter::Smooth);
+  EXPECT_FALSE(other.substances()[1].permeable);
+  EXPECT_TRUE(other.plane() == p);
+  EXPECT_FALSE(other.clip_enabled());
+  EXPECT_FALSE(other.view_visible(ViewId::Raycast));
+  EXPECT_TRUE(*other.camera() == cam);
+  const vtk::VtkViewOptions& ro2 = other.view_options(ViewId::Raycast);
+  EXPECT_TRUE(ro2.method == vtk::VtkMethod::RaycastGpu);
+  EXPECT_TRUE(ro2.blend == vtk::Blend::MaximumIntensity);
+  EXPECT_EQ(ro2.sample_distance_voxels, 0.75);
+  EXPECT_TRUE(ro2.linear_interpolation);
+  EXPECT_TRUE(ro2.adaptive_sampling);  // the window's own, not the session's
+  EXPECT_TRUE(other.view_options(ViewId::Surface).marching_cubes);
+  EXPECT_EQ(other.view_options(ViewId::Surface).smoothing_iterations, 20);
+}
+
+TEST(SceneModel, ARefusedSessionChangesNothing) {
+  SceneModel model = small_head();
+  Session s = model.to_session();
+  s.source = "saved.json";
+  s.substances[0].opacity = 0.1f;
+  s.camera_position = {0, -100, 0};
+  s.camera_view_up = {0, 0, 1};
+  s.view_options->raycast_method = "splat";  // a mapper VTK does not have
+  Recorder r;
+  model.subscribe(r.listener());
+  try {
+    model.apply_session(s);
+    ADD_FAILURE() << "a session with an unknown mapper was applied";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("saved.json: method 'splat'"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(r.changes.empty());
+  EXPECT_NE(model.substances()[0].opacity, 0.1f);
+  EXPECT_FALSE(model.camera().has_value());
+
+  // Another scene's substances: refused by count, then by label.
+  Session fewer = model.to_session();
+  fewer.substances.pop_back();
+  EXPECT_THROW(model.apply_session(fewer), Error);
+  Session relabelled = model.to_session();
+  relabelled.substances[1].label = 999;
+  EXPECT_THROW(model.apply_session(relabelled), Error);
+  EXPECT_TRUE(r.changes.empty());
+}
+
+TEST(SceneModel, APresetIsOneNoticeAndMarksTheSceneModified) {
+  SceneModel model = small_head();
+  Recorder r;
+  model.subscribe(r.listener());
+  Preset preset = preset_from("test", model.substances());
+  for (auto& rule : preset.rules) rule.opacity = 0.5f;
+  const std::size_t matched = model.apply_preset(preset);
+  EXPECT_EQ(matched, model.substances().size());
+  ASSERT_EQ(r.changes.size(), 1u);
+  EXPECT_TRUE(model.modified());
+  for (const Substance& s : model.substances()) EXPECT_EQ(s.opacity, 0.5f);
+  model.mark_saved();
+  EXPECT_FALSE(model.modified());
+}
+
+TEST(SceneModel, AListenerMayUnsubscribeWhileCalled) {
+  SceneModel model = small_head();
+  int calls = 0, id = 0;
+  id = model.subscribe([&](const Change&) {
+    ++calls;
+    model.unsubscribe(id);
+  });
+  model.set_clip_enabled(false);
+  model.set_clip_enabled(true);
+  EXPECT_EQ(calls, 1);
+}
+
+}  // namespace
+}  // namespace bsr::app
