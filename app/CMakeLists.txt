@@ -17,10 +17,12 @@ target_include_directories(bsr_documents PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bsr_documents PUBLIC bsr_io bsr_tracking bsr_core CLI11::CLI11
                                     nlohmann_json::nlohmann_json PRIVATE bsr_warnings)
 
-# The scene model: the one owner of what the window shows (app/src/model). No Qt; it speaks
-# VTK only through the views' options struct.
+# The scene model, the one owner of what the window shows, and the tracking controller that
+# drives it from the trackers (app/src/model). No Qt.
 add_library(bsr_model STATIC
   src/model/scene_model.cpp
+  src/model/tracking_controller.cpp
+  src/model/aruco_thread.cpp
 )
 target_include_directories(bsr_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bsr_model PUBLIC bsr_documents bsr_vtk_bridge bsr_core PRIVATE bsr_warnings)
@@ -34,7 +36,6 @@ add_library(bsr_gui STATIC
   src/gui/gui_app.cpp
   src/gui/controller.cpp
   src/gui/tracking_panel.cpp
-  src/gui/aruco_thread.cpp
 )
 set_target_properties(bsr_gui PROPERTIES AUTOMOC ON)
 target_include_directories(bsr_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -60,3 +61,13 @@ add_executable(bsr-viewer
 target_link_libraries(bsr-viewer PRIVATE bsr_gui bsr_tracking bsr_warnings)
 bsr_passive_openmp(bsr-viewer)
 vtk_module_autoinit(TARGETS bsr-viewer MODULES ${VTK_LIBRARIES})
+
+# The window's benchmarks (first picture, BSR during a camera drag): bench/bsr_gui_bench.cpp,
+# run under xvfb-run.
+if(BSR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bsr_gui_bench bench/bsr_gui_bench.cpp)
+  target_compile_definitions(bsr_gui_bench PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}")
+  target_link_libraries(bsr_gui_bench PRIVATE bsr_gui benchmark::benchmark bsr_warnings)
+  vtk_module_autoinit(TARGETS bsr_gui_bench MODULES ${VTK_LIBRARIES})
+endif()

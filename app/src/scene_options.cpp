@@ -65,6 +65,7 @@ AppScene load_app_scene(const std::string& command, const SceneOptions& o) {
     // The readers return their warnings; the application says them.
     for (const auto& w : scene.warnings)
       std::fprintf(stderr, "bsr-viewer: warning: %s\n", w.c_str());
+    s.warnings = scene.warnings;  // the window shows them too
     s.volume = scene.volume;
     s.substances = std::move(scene.substances);
     s.what = files.labels.empty() ? files.intensity : files.labels;

@@ -36,8 +36,9 @@ void add_scene_options(CLI::App* cmd, SceneOptions& o);
 struct AppScene {
   std::shared_ptr<const Volume> volume;
   std::vector<Substance> substances;
-  std::string what;      // "phantom" or the file
-  double load_ms = 0.0;  // rasterising or reading
+  std::string what;                   // "phantom" or the file
+  double load_ms = 0.0;               // rasterising or reading
+  std::vector<std::string> warnings;  // the readers' (also printed on stderr)
   View view;
   std::optional<ClipPolygon> clip;
 };

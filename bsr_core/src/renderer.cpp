@@ -237,8 +237,6 @@ void Renderer::set_background(const glm::vec3& rgb) {
   impl_->composite_dirty = true;
 }
 
-void Renderer::set_threads(int threads) { impl_->threads = resolve_threads(threads); }
-
 void Renderer::Impl::ensure_view_transform() {
   if (vt_version == view_version) return;
   vt = detail::ViewTransform::make(*volume, view);

@@ -377,8 +377,10 @@ TEST(BehindTheCutStages, ManySubstancesBitIdenticalForAnyThreadCount) {
     for (std::int64_t y = 0; y < volume->dims[1]; ++y) {
       for (std::int64_t x = 0; x < volume->dims[0]; ++x, ++i) {
         if (volume->labels[i] == 0) continue;
-        volume->labels[i] = static_cast<std::uint16_t>(
-            1 + (x > centre.x ? 1 : 0) + (y > centre.y ? 2 : 0) + (z > centre.z ? 4 : 0));
+        volume->labels[i] =
+            static_cast<std::uint16_t>(1 + (static_cast<double>(x) > centre.x ? 1 : 0) +
+                                       (static_cast<double>(y) > centre.y ? 2 : 0) +
+                                       (static_cast<double>(z) > centre.z ? 4 : 0));
       }
     }
   }

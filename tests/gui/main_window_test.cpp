@@ -121,7 +121,9 @@ class MainWindowTest : public QObject {
     window_->show();
     QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
     window_->render_all();
-    QVERIFY(window_->bsr_frame().width > 0);
+    QVERIFY(window_->bsr_frame().width > 0);  // BSR's picture does not wait for VTK's views
+    window_->wait_for_views();
+    QVERIFY(window_->vtk_views_ready());
   }
 
   void planeMoveOnlyRecompositesInsideThePolygon() {
@@ -409,9 +411,12 @@ class MainWindowTest : public QObject {
     so.smoothing_iterations = 10;
     so.marching_cubes = true;
     window_->set_vtk_options(MainWindow::kSurface, so);
-    // The window keeps its old views until the new ones land.
+    // The window keeps its old views until the new ones land, and frees them then.
     QVERIFY(window_->vtk_options(MainWindow::kRaycast).method == vtk::VtkMethod::RaycastCpu);
+    const std::weak_ptr<const vtk::VtkView> old_raycast = window_->vtk_view(MainWindow::kRaycast);
+    QVERIFY(!old_raycast.expired());
     window_->wait_for_views();
+    QVERIFY(old_raycast.expired());
     // Built on a worker, not on this (the GUI) thread.
     QVERIFY(window_->last_rebuild_thread() != std::thread::id());
     QVERIFY(window_->last_rebuild_thread() != std::this_thread::get_id());
@@ -483,6 +488,13 @@ class MainWindowTest : public QObject {
     table()->edit(1, SubstanceTable::kOpacity, "3");
     QCOMPARE(window_->readout(), readout);
     tracking->setText(QString());
+
+    // A reader's warnings are shown when the window opens.
+    SceneInput warned = head_input();
+    warned.warnings = {"labels.nii: no sform or qform; the bare pixdim is used"};
+    MainWindow other(std::move(warned));
+    QVERIFY2(other.statusBar()->currentMessage().contains("the bare pixdim is used"),
+             qPrintable(other.statusBar()->currentMessage()));
   }
 
   void aSessionWithAFartherCameraOpensWithPictures() {

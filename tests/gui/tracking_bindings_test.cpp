@@ -216,26 +216,23 @@ class TrackingBindingsTest : public QObject {
     std::ofstream(config) << R"({"video": "plate.avi", "intrinsics": "camera.yml",
                                   "props": [{"prop": "plane", "id": 3, "length_mm": 80}]})";
     window_->start_aruco(config);
-    QTRY_VERIFY_WITH_TIMEOUT(
-        window_->tracker().status().size() > 0 &&
-            [&] {
-              for (const auto& s : window_->tracker().status()) {
-                if (s.prop == "plane" && s.status == tracking::PoseStatus::Stale) return true;
-              }
-              return false;
-            }(),
-        5000);
-    QTest::qWait(50);
     // Uncalibrated, the plate's rectangle is the marker's pose applied about the centre.
     const glm::dvec3 c = window_->bsr_renderer().volume().center_world();
     const double h = window_->bsr_renderer().volume().bounding_radius_mm();
     const glm::dvec3 expected = c + r * glm::dvec3(-h, 0.0, -h) + t;
-    double o[3];
-    window_->plane_widget(MainWindow::kBsr)->GetOrigin(o);
-    const double error = glm::length(glm::dvec3(o[0], o[1], o[2]) - expected);
+    auto error = [&] {
+      double o[3];
+      window_->plane_widget(MainWindow::kBsr)->GetOrigin(o);
+      return glm::length(glm::dvec3(o[0], o[1], o[2]) - expected);
+    };
     // The marker's pose error (a few mm at most, 95th percentile near 1 mm) swung out to the
-    // rectangle's corner h away, so the bound is on angle times h plus the offset.
-    QVERIFY2(error < 3.0 + h * glm::radians(0.5), qPrintable(QString::number(error)));
+    // rectangle's corner h away, so the bound is on angle times h plus the offset. Waited
+    // for, not sampled once: on a busy machine the video's frames come as the thread can
+    // decode them (the plate was stale before the video, from earlier tests' poses, so a
+    // stale status alone says nothing).
+    const double bound = 3.0 + h * glm::radians(0.5);
+    QTRY_VERIFY_WITH_TIMEOUT(error() < bound, 10000);
+    QVERIFY2(error() < bound, qPrintable(QString::number(error())));
   }
 
   void cleanupTestCase() { window_.reset(); }

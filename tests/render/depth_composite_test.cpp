@@ -28,7 +28,7 @@ constexpr int kSize = 160;
 
 struct Scene {
   phantom::Scene scene;
-  Frame frame;
+  std::shared_ptr<Renderer> bsr;
   View view;
 };
 
@@ -39,24 +39,26 @@ const Scene& scene() {
     out.scene = phantom::make_head_scene(dims, glm::dvec3(2.0));
     out.view = View::anterior(kSize, kSize, 2.0 * out.scene.volume->bounding_radius_mm() / kSize)
                    .orbited(25.0, 10.0);
-    Renderer r(out.scene.volume, out.scene.substances);
-    r.set_view(out.view);
-    out.frame = r.render();
+    out.bsr = std::make_shared<Renderer>(out.scene.volume, out.scene.substances);
     return out;
   }();
   return s;
 }
 
-// Renders the BSR frame with a green square facing the camera at view depth w (mm from the
-// plane through the volume's centre), 1.2 bounding radii wide; returns the pixels, top row
-// first, RGB.
-std::vector<std::array<unsigned char, 3>> render_with_square(double w) {
+struct Rendered {
+  std::vector<std::array<unsigned char, 3>> pixels;  // top row first, RGB
+  Frame frame;                                       // the BSR frame the actor drew
+};
+
+// Renders BSR (the actor renders it from the camera) with a green square facing the camera
+// at view depth w (mm from the plane through the volume's centre), 1.2 bounding radii wide.
+Rendered render_with_square(double w) {
   const Scene& s = scene();
   auto renderer = vtkSmartPointer<vtkRenderer>::New();
   renderer->SetBackground(0, 0, 0);
   vtk::apply_view(renderer->GetActiveCamera(), *s.scene.volume, s.view);
   auto bsr_actor = vtkSmartPointer<vtkBSRImageActor>::New();
-  bsr_actor->SetFrame(&s.frame, renderer->GetActiveCamera()->GetDistance());
+  bsr_actor->SetBsrRenderer(s.bsr);
   renderer->AddViewProp(bsr_actor);
 
   const double half = 0.6 * s.scene.volume->bounding_radius_mm();
@@ -82,10 +84,13 @@ std::vector<std::array<unsigned char, 3>> render_with_square(double w) {
   window->AddRenderer(renderer);
   window->Render();
   const Frame f = vtk::read_window(window);
-  std::vector<std::array<unsigned char, 3>> out(f.pixel_count());
+  Rendered out;
+  out.pixels.resize(f.pixel_count());
   for (std::size_t i = 0; i < f.pixel_count(); ++i) {
-    out[i] = {f.rgba[4 * i], f.rgba[4 * i + 1], f.rgba[4 * i + 2]};
+    out.pixels[i] = {f.rgba[4 * i], f.rgba[4 * i + 1], f.rgba[4 * i + 2]};
   }
+  EXPECT_TRUE(bsr_actor->GetFrame() != nullptr);
+  if (bsr_actor->GetFrame()) out.frame = *bsr_actor->GetFrame();
   return out;
 }
 
@@ -93,13 +98,18 @@ bool green(const std::array<unsigned char, 3>& p) { return p[0] == 0 && p[1] == 
 
 TEST(DepthComposite, PolygonBehindABsrSurfaceIsHiddenInFrontIsDrawn) {
   if (!std::getenv("DISPLAY")) GTEST_SKIP() << "needs an X display (xvfb-run)";
-  const Scene& s = scene();
-  const double radius = s.scene.volume->bounding_radius_mm();
+  const double radius = scene().scene.volume->bounding_radius_mm();
   // Through the volume's centre the square is behind most of the head's surface and in front
   // of the top of the skull (seen from above at this elevation): each pixel must follow its
   // own depth. Before the bounding sphere it is in front of everything.
-  const auto middle = render_with_square(0.0);
-  const auto front = render_with_square(-(radius + 5.0));
+  const Rendered middle_render = render_with_square(0.0);
+  const Rendered front_render = render_with_square(-(radius + 5.0));
+  const auto& middle = middle_render.pixels;
+  const auto& front = front_render.pixels;
+  // The actor took its view from the camera apply_view placed: BSR's own view, to the pixel.
+  const Frame& frame = middle_render.frame;
+  ASSERT_EQ(frame.width, kSize);
+  ASSERT_EQ(frame.height, kSize);
   std::size_t behind_bsr = 0, hidden = 0, before_bsr = 0, shown = 0, drawn = 0, square_px = 0;
   std::size_t empty = 0, shows_through = 0;
   for (int y = 0; y < kSize; ++y) {
@@ -112,14 +122,14 @@ TEST(DepthComposite, PolygonBehindABsrSurfaceIsHiddenInFrontIsDrawn) {
       if (!in_square) continue;
       ++square_px;
       drawn += green(front[i]) ? 1 : 0;
-      const float d = s.frame.depth_mm[i];
-      if (s.frame.substance[i] == Frame::kNoSubstance) {
+      const float d = frame.depth_mm[i];
+      if (frame.substance[i] == Frame::kNoSubstance) {
         ++empty;
         shows_through += green(middle[i]) ? 1 : 0;
       } else if (d < -0.5f) {  // BSR surface in front of the square (half a mm from a tie)
         ++behind_bsr;
-        hidden += middle[i][0] == s.frame.rgba[4 * i] && middle[i][1] == s.frame.rgba[4 * i + 1] &&
-                          middle[i][2] == s.frame.rgba[4 * i + 2]
+        hidden += middle[i][0] == frame.rgba[4 * i] && middle[i][1] == frame.rgba[4 * i + 1] &&
+                          middle[i][2] == frame.rgba[4 * i + 2]
                       ? 1
                       : 0;
       } else if (d > 0.5f) {

@@ -85,6 +85,32 @@ TEST(TrackerBridge, CalibrationStepMakesTheHeldPoseTheReference) {
   EXPECT_THROW(b.set_calibration("plane", shear), Error);
 }
 
+TEST(TrackerBridge, ASourceEndingBeforeAFrameTookItsLastPoseStillDeliversIt) {
+  // A video's last frames and its end can all arrive between two frames of a busy window:
+  // the last measured pose must still be applied, then the status change.
+  TrackerBridge b;
+  b.publish("plane", pose({1, 2, 3}, glm::dquat(1, 0, 0, 0), 0.0), "video");
+  b.publish("plane", pose({4, 5, 6}, glm::dquat(1, 0, 0, 0), 0.04), "video");
+  tracking::Pose ended;
+  ended.status = tracking::PoseStatus::Stale;
+  ended.time_s = 0.08;
+  b.publish("plane", ended, "video");
+  const auto updates = b.take();
+  ASSERT_EQ(updates.size(), 2u);
+  ASSERT_TRUE(updates[0].transform);
+  EXPECT_EQ(updates[0].transform->GetMatrix()->GetElement(0, 3), 4.0);
+  EXPECT_EQ(updates[1].status, tracking::PoseStatus::Stale);
+  EXPECT_FALSE(updates[1].transform);
+  EXPECT_TRUE(b.take().empty());
+  // A usable pose after the status change supersedes the held one: one update.
+  b.publish("plane", ended, "video");
+  b.publish("plane", pose({7, 8, 9}, glm::dquat(1, 0, 0, 0), 0.2), "video");
+  const auto again = b.take();
+  ASSERT_EQ(again.size(), 1u);
+  ASSERT_TRUE(again[0].transform);
+  EXPECT_EQ(again[0].transform->GetMatrix()->GetElement(0, 3), 7.0);
+}
+
 TEST(TrackerBridge, SilentPropIsReportedStaleOnceAndRefusedPosesAreCounted) {
   TrackerBridge b;
   EXPECT_THROW(b.set_stale_after(0.0), Error);

@@ -38,6 +38,12 @@ void TrackerBridge::publish(const std::string& prop, const tracking::Pose& pose,
   } else if (const auto f = filters_.find(prop); f != filters_.end()) {
     f->second.reset();
   }
+  if (p.usable()) {
+    s.has_pending_usable = false;  // the pose below supersedes it
+  } else if (s.has_pending && s.pending.usable()) {
+    s.pending_usable = s.pending;
+    s.has_pending_usable = true;
+  }
   s.pending = p;
   s.has_pending = true;
   s.pending_captured_s = std::isfinite(captured_s) ? captured_s : now;
@@ -56,6 +62,12 @@ std::vector<TrackerBridge::Update> TrackerBridge::take() {
     const std::lock_guard<std::mutex> lock(mutex_);
     for (auto& [prop, s] : props_) {
       const auto c = calibration_.find(prop);
+      if (s.has_pending_usable) {
+        s.has_pending_usable = false;
+        taken.push_back({prop, s.pending_usable,
+                         c != calibration_.end() ? c->second : glm::dmat4(1.0),
+                         c != calibration_.end()});
+      }
       if (s.has_pending) {
         s.has_pending = false;
         s.status = s.pending.status;

@@ -13,18 +13,27 @@
 #include <vtkTextureObject.h>
 #include <vtk_glew.h>
 
+#include <chrono>
 #include <cmath>
+#include <exception>
 #include <vector>
+
+#include "bsr_vtk/camera_sync.hpp"
 
 vtkStandardNewMacro(vtkBSRImageActor);
 
 struct vtkBSRImageActor::Internals {
+  std::shared_ptr<bsr::Renderer> Bsr;
   const bsr::Frame* Frame = nullptr;
   double Bounds[6] = {0, 0, 0, 0, 0, 0};
   bool HasBounds = false;
   double CenterDistance = 0.0;
+  Work LastWork;
+  std::uint64_t FramesMade = 0;
+  vtkMTimeType CameraMTime = 0;
   bool Dirty = true;                 // a new frame: colour and depth to upload
   double UsedRange[2] = {0.0, 0.0};  // the clipping range the depth texture was made for
+  double UsedDistance = 0.0;         // and the camera's distance
   std::vector<float> Depth;          // rows bottom-first, as the texture wants them
   std::vector<unsigned char> Colour;
   vtkSmartPointer<vtkTextureObject> ColourTexture;
@@ -35,17 +44,67 @@ struct vtkBSRImageActor::Internals {
 vtkBSRImageActor::vtkBSRImageActor() : Internal(std::make_unique<Internals>()) {}
 vtkBSRImageActor::~vtkBSRImageActor() = default;
 
-void vtkBSRImageActor::SetFrame(const bsr::Frame* frame, double center_distance_mm) {
-  this->Internal->Frame = frame;
-  this->Internal->CenterDistance = center_distance_mm;
-  this->Internal->Dirty = true;
+void vtkBSRImageActor::SetBsrRenderer(std::shared_ptr<bsr::Renderer> renderer) {
+  Internals& m = *this->Internal;
+  m.Bsr = std::move(renderer);
+  m.Frame = nullptr;
+  m.Dirty = true;
+  m.HasBounds = m.Bsr != nullptr;
+  if (m.Bsr) bsr::vtk::world_bounds(m.Bsr->volume(), m.Bounds);
   this->Modified();
 }
 
-void vtkBSRImageActor::SetVolumeBounds(const double bounds[6]) {
-  for (int i = 0; i < 6; ++i) this->Internal->Bounds[i] = bounds[i];
-  this->Internal->HasBounds = true;
-  this->Modified();
+const bsr::Frame* vtkBSRImageActor::GetFrame() const { return this->Internal->Frame; }
+const vtkBSRImageActor::Work& vtkBSRImageActor::GetLastWork() const {
+  return this->Internal->LastWork;
+}
+std::uint64_t vtkBSRImageActor::GetFramesMade() const { return this->Internal->FramesMade; }
+vtkMTimeType vtkBSRImageActor::GetDrawnCameraMTime() const { return this->Internal->CameraMTime; }
+
+namespace {
+
+// Exact comparison: a camera that did not move gives the same view bit for bit, and then
+// BSR must not re-project (moving the plane or an opacity only recomposites).
+bool same_view(const bsr::View& a, const bsr::View& b) {
+  return a.rotation == b.rotation && a.pixel_mm == b.pixel_mm && a.width == b.width &&
+         a.height == b.height && a.pan_px == b.pan_px;
+}
+
+}  // namespace
+
+const bsr::Frame* vtkBSRImageActor::UpdateFrame(vtkViewport* viewport) {
+  Internals& m = *this->Internal;
+  auto* renderer = vtkRenderer::SafeDownCast(viewport);
+  if (!renderer || !m.Bsr) return nullptr;
+  const int* size = renderer->GetSize();
+  if (size[0] <= 0 || size[1] <= 0) return nullptr;
+  vtkCamera* camera = renderer->GetActiveCamera();
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const bsr::View view = bsr::vtk::view_from_camera(camera, m.Bsr->volume(), size[0], size[1]);
+    if (!same_view(view, m.Bsr->view())) m.Bsr->set_view(view);
+    const bsr::Stats before = m.Bsr->stats();
+    m.Frame = &m.Bsr->render();
+    const bsr::Stats& after = m.Bsr->stats();
+    m.CameraMTime = camera->GetMTime();
+    // The depth texture is measured from the camera: a frame BSR kept (the same view) still
+    // needs this camera's distance (a new actor, or a camera moved along its axis).
+    m.CenterDistance = camera->GetDistance();
+    if (after.frames != before.frames) {
+      for (std::size_t s = 0; s < bsr::kStageCount; ++s) {
+        m.LastWork.stages.stages[s].runs = after.stages[s].runs - before.stages[s].runs;
+        m.LastWork.stages.stages[s].total_ms = after.stages[s].total_ms - before.stages[s].total_ms;
+      }
+      m.Dirty = true;
+      ++m.FramesMade;
+      m.LastWork.ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
+  } catch (const std::exception& e) {
+    vtkErrorMacro(<< e.what());
+    return nullptr;
+  }
+  return m.Frame;
 }
 
 double* vtkBSRImageActor::GetBounds() {
@@ -64,7 +123,7 @@ void vtkBSRImageActor::ReleaseGraphicsResources(vtkWindow* window) {
 int vtkBSRImageActor::RenderOpaqueGeometry(vtkViewport* viewport) {
   Internals& m = *this->Internal;
   auto* renderer = vtkRenderer::SafeDownCast(viewport);
-  if (!renderer || !m.Frame || m.Frame->width <= 0 || m.Frame->height <= 0) return 0;
+  if (!this->UpdateFrame(viewport) || m.Frame->width <= 0 || m.Frame->height <= 0) return 0;
   auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
   if (!window) return 0;
   const bsr::Frame& f = *m.Frame;
@@ -77,7 +136,8 @@ int vtkBSRImageActor::RenderOpaqueGeometry(vtkViewport* viewport) {
   const double scale = 1.0 / (range[1] - range[0]);
   // Depth depends on the camera's clipping range too, which a renderer may reset without
   // BSR drawing anew: then only the depth texture is made again.
-  const bool range_changed = range[0] != m.UsedRange[0] || range[1] != m.UsedRange[1];
+  const bool range_changed = range[0] != m.UsedRange[0] || range[1] != m.UsedRange[1] ||
+                             m.CenterDistance != m.UsedDistance;
   if (m.Dirty || range_changed || m.Depth.size() != f.pixel_count()) {
     const bool new_frame = m.Dirty || m.Depth.size() != f.pixel_count();
     m.Depth.resize(f.pixel_count());
@@ -115,6 +175,7 @@ int vtkBSRImageActor::RenderOpaqueGeometry(vtkViewport* viewport) {
     }
     m.UsedRange[0] = range[0];
     m.UsedRange[1] = range[1];
+    m.UsedDistance = m.CenterDistance;
     m.Dirty = false;
   }
 

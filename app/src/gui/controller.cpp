@@ -59,6 +59,7 @@ std::string Controller::open(const app::SceneOptions& scene,
       input.title = loaded.what;
       input.raycast = raycast;
       input.source = scene;
+      input.warnings = loaded.warnings;
       prepare(input);
       l.input = std::move(input);
     } catch (const std::exception& e) {

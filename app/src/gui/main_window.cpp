@@ -30,8 +30,6 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "aruco_config.hpp"
-#include "aruco_thread.hpp"
 #include "atomic_file.hpp"
 #include "bsr/error.hpp"
 #include "bsr_io/file_gate.hpp"
@@ -51,13 +49,6 @@ namespace bsr::gui {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Exact comparison: a camera that did not move gives the same view bit for bit, and then
-// BSR must not re-project (moving the plane or an opacity only recomposites).
-bool same_view(const View& a, const View& b) {
-  return a.rotation == b.rotation && a.pixel_mm == b.pixel_mm && a.width == b.width &&
-         a.height == b.height && a.pan_px == b.pan_px;
-}
 
 // L/R/A/P/S/I on the faces of a cube, in the LPS world every reader converts to: +x is the
 // patient's left, +y posterior, +z superior.
@@ -91,17 +82,6 @@ void prepare(SceneInput& input) {
     // Stage 1 (surface voxels, normals, face masks) runs here rather than at the first frame.
     for (std::size_t i = 0; i < input.substances.size(); ++i) input.bsr->surface_voxel_count(i);
   }
-  if (!input.raycast_view) {
-    vtk::VtkViewOptions ro;
-    ro.method = input.raycast;
-    ro.adaptive_sampling = true;
-    input.raycast_view = std::make_shared<vtk::VtkView>(input.volume, input.substances, ro);
-  }
-  if (!input.surface_view) {
-    vtk::VtkViewOptions so;
-    so.method = vtk::VtkMethod::Surface;
-    input.surface_view = std::make_shared<vtk::VtkView>(input.volume, input.substances, so);
-  }
 }
 
 MainWindow::MainWindow(SceneInput input, QWidget* parent) : QMainWindow(parent) {
@@ -110,12 +90,11 @@ MainWindow::MainWindow(SceneInput input, QWidget* parent) : QMainWindow(parent) 
   model_ = std::make_unique<app::SceneModel>(input.volume, std::move(input.substances),
                                              std::move(input.source), std::move(input.title),
                                              input.raycast);
+  tracking_ = std::make_unique<app::TrackingController>(*model_);
   setWindowTitle(QString("bsr-viewer - ") + QString::fromStdString(model_->title()));
   const Volume& volume = model_->volume();
   normalise_ = volume.intensity_normalisation();
   bsr_ = input.bsr;
-  raycast_ = input.raycast_view;
-  surface_ = input.surface_view;
   camera_ = vtkSmartPointer<vtkCamera>::New();
   vtk::apply_view(
       camera_, volume,
@@ -125,9 +104,29 @@ MainWindow::MainWindow(SceneInput input, QWidget* parent) : QMainWindow(parent) 
   build_menus();
   build_toolbar();
   model_listener_ = model_->subscribe([this](const app::Change& c) { on_model_changed(c); });
+  // The VTK views are built on workers (a surface extraction or a volume mapper's set-up
+  // takes seconds on a real head) and each appears when it is ready; until then its pane
+  // shows an empty renderer on the same camera. BSR's picture does not wait for them.
+  vtk_idle_timer_ = new QTimer(this);
+  vtk_idle_timer_->setSingleShot(true);
+  vtk_idle_timer_->setInterval(kVtkIdleMs);
+  connect(vtk_idle_timer_, &QTimer::timeout, this, [this] { render_vtk_views(); });
+  for (int v : {kRaycast, kSurface}) {
+    std::shared_ptr<vtk::VtkView> given = v == kRaycast ? input.raycast_view : input.surface_view;
+    if (given) {
+      swap_view(v, std::move(given));
+    } else {
+      rebuild_view(v, model_->view_options(static_cast<app::ViewId>(v)));
+    }
+  }
   pull_camera();
   // The model's first plane: coronal through the centre, larger than the volume.
   show_plane(false);
+  if (!input.warnings.empty()) {
+    QStringList lines;
+    for (const std::string& w : input.warnings) lines << QString::fromStdString(w);
+    show_message("warning: " + lines.join("; "), 20000);
+  }
   setAcceptDrops(true);
   resize(1500, 900);
 }
@@ -139,11 +138,22 @@ void MainWindow::build_views() {
   bsr_actor_ = vtkSmartPointer<vtkBSRImageActor>::New();
   double bounds[6];
   vtk::world_bounds(model_->volume(), bounds);
-  bsr_actor_->SetVolumeBounds(bounds);
+  // BSR renders itself from the camera as its window draws (vtkBSRImageActor.h); a view it
+  // refuses is an ErrorEvent, shown in the status bar.
+  bsr_actor_->SetBsrRenderer(bsr_);
+  auto bsr_error = vtkSmartPointer<vtkCallbackCommand>::New();
+  bsr_error->SetClientData(this);
+  bsr_error->SetCallback([](vtkObject*, unsigned long, void* self, void* text) {
+    static_cast<MainWindow*>(self)->show_message(
+        QString("BSR: %1").arg(static_cast<const char*>(text)), 8000);
+  });
+  bsr_actor_->AddObserver(vtkCommand::ErrorEvent, bsr_error);
   bsr_renderer_->AddViewProp(bsr_actor_);
   renderers[kBsr] = bsr_renderer_;
-  renderers[kRaycast] = raycast_->renderer();
-  renderers[kSurface] = surface_->renderer();
+  for (int v : {kRaycast, kSurface}) {
+    placeholders_[v] = vtkSmartPointer<vtkRenderer>::New();
+    renderers[v] = placeholders_[v];
+  }
   auto camera_observer = vtkSmartPointer<vtkCallbackCommand>::New();
   camera_observer->SetClientData(this);
   camera_observer->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
@@ -173,6 +183,21 @@ void MainWindow::build_views() {
       static_cast<MainWindow*>(self)->fit_camera();
     });
     styles_[i]->AddObserver(vtkBSRInteractorStyle::FitCameraEvent, fit);
+    // A camera drag (rotate, pan, zoom, spin) is an interaction: BSR follows every step and
+    // the VTK views wait for a pause or the release (schedule_render).
+    auto interaction = vtkSmartPointer<vtkCallbackCommand>::New();
+    interaction->SetClientData(this);
+    interaction->SetCallback([](vtkObject*, unsigned long event, void* self, void*) {
+      auto* w = static_cast<MainWindow*>(self);
+      if (event == vtkCommand::StartInteractionEvent) {
+        ++w->interactions_;
+      } else if (w->interactions_ > 0) {
+        --w->interactions_;
+        w->schedule_render();  // the release: every view catches up
+      }
+    });
+    styles_[i]->AddObserver(vtkCommand::StartInteractionEvent, interaction);
+    styles_[i]->AddObserver(vtkCommand::EndInteractionEvent, interaction);
     layout->addWidget(widgets_[i], 1);
     panes_[i] = pane;
     splitter->addWidget(pane);
@@ -203,13 +228,14 @@ void MainWindow::build_views() {
     markers_[i]->SetViewport(0.0, 0.0, 0.18, 0.18);
     markers_[i]->KeyPressActivationOff();  // its "i" would hide one view's cube alone
   }
-  // BSR renders just before its window does, from the camera the window is about to use.
-  auto start = vtkSmartPointer<vtkCallbackCommand>::New();
-  start->SetClientData(this);
-  start->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
-    static_cast<MainWindow*>(self)->update_bsr_if_needed();
+  // Whoever rendered the BSR window (the window itself, or an interactor style during a
+  // drag), its figures are taken once it is done.
+  auto end = vtkSmartPointer<vtkCallbackCommand>::New();
+  end->SetClientData(this);
+  end->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+    static_cast<MainWindow*>(self)->take_bsr_work();
   });
-  windows_[kBsr]->AddObserver(vtkCommand::StartEvent, start);
+  windows_[kBsr]->AddObserver(vtkCommand::EndEvent, end);
 
   auto* central = new QWidget;
   auto* v = new QVBoxLayout(central);
@@ -269,7 +295,7 @@ void MainWindow::build_views() {
   tracking_label_->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Preferred);
   tracking_label_->setMaximumWidth(420);
   statusBar()->addPermanentWidget(tracking_label_, 0);
-  tracking_panel_ = new TrackingPanel(tracker_);
+  tracking_panel_ = new TrackingPanel(tracking_->bridge());
   auto* tracking_dock = new QDockWidget("Tracking");
   tracking_dock->setObjectName("tracking_dock");
   tracking_dock->setWidget(tracking_panel_);
@@ -280,15 +306,18 @@ void MainWindow::build_views() {
           [this](const QString& prop) { calibrate_prop(prop.toStdString()); });
   connect(tracking_panel_, &TrackingPanel::clearCalibrationRequested, this,
           [this](const QString& prop) {
-            tracker_.clear_calibration(prop.toStdString());
+            tracking_->bridge().clear_calibration(prop.toStdString());
             tracking_panel_->refresh();
           });
 }
 
 const vtk::VtkViewOptions& MainWindow::vtk_options(int view) const {
-  if (view == kRaycast) return raycast_->options();
-  if (view == kSurface) return surface_->options();
-  throw Error("viewer: view " + std::to_string(view) + " is not a VTK view");
+  if (view != kRaycast && view != kSurface) {
+    throw Error("viewer: view " + std::to_string(view) + " is not a VTK view");
+  }
+  // The view shown; until the first one lands, what it is being built with.
+  return vtk_views_[view] ? vtk_views_[view]->options()
+                          : model_->view_options(static_cast<app::ViewId>(view));
 }
 
 void MainWindow::set_vtk_options(int view, const vtk::VtkViewOptions& options) {
@@ -302,7 +331,9 @@ void MainWindow::rebuild_view(int view, const vtk::VtkViewOptions& options) {
   ++rebuilds_pending_[view];
   // Only the newest request lands: an older rebuild finishing later is dropped.
   const int generation = ++rebuild_generation_[view];
-  captions_[view]->setText(QString("%1  (rebuilding ...)").arg(kViewNames[view]));
+  captions_[view]->setText(QString("%1  (%2 ...)")
+                               .arg(kViewNames[view])
+                               .arg(vtk_views_[view] ? "rebuilding" : "building"));
   auto volume = model_->shared_volume();
   auto substances = model_->substances();
   auto* watcher = new QFutureWatcher<std::shared_ptr<vtk::VtkView>>(this);
@@ -331,8 +362,9 @@ void MainWindow::wait_for_views() {
 }
 
 void MainWindow::swap_view(int view, std::shared_ptr<vtk::VtkView> next) {
-  std::shared_ptr<vtk::VtkView>& slot = view == kRaycast ? raycast_ : surface_;
-  windows_[view]->RemoveRenderer(slot->renderer());
+  std::shared_ptr<vtk::VtkView>& slot = vtk_views_[view];
+  windows_[view]->RemoveRenderer(view_renderer(view));
+  // The view it replaces is freed here: nothing else holds it.
   slot = std::move(next);
   // Edits made while it was being built.
   for (std::size_t i = 0; i < model_->substances().size(); ++i) {
@@ -352,19 +384,60 @@ void MainWindow::swap_view(int view, std::shared_ptr<vtk::VtkView> next) {
     planes_[view]->On();
   }
   apply_clip();
-  render_all();
+  if (isVisible()) render_all();  // (the constructor swaps in views it was given, unshown)
 }
 
-void MainWindow::on_camera_modified() { schedule_render(); }
+void MainWindow::on_camera_modified() { schedule_render(true); }
 
-void MainWindow::schedule_render() {
+// Coalesced: one render per burst of changes; a render_all() that comes first takes the
+// pending one's place. During a drag (a camera interaction, or a plane drag step) only BSR
+// renders, at every step: a VTK frame takes 100-500 ms on llvmpipe and would hold it back. The
+// VTK views render when the drag pauses for kVtkIdleMs, and at its release.
+void MainWindow::schedule_render(bool camera_only) {
+  if (!camera_only) pending_beyond_camera_ = true;
   if (render_pending_) return;
   render_pending_ = true;
-  // Coalesced: one render of every view per burst of changes. A render_all() that comes
-  // first takes the pending one's place.
   QTimer::singleShot(0, this, [this] {
-    if (render_pending_) render_all();
+    if (!render_pending_) return;
+    if (interactions_ > 0 || vtk::TrackerBridge::now_s() < tracking_live_until_) {
+      render_pending_ = false;
+      pull_camera();
+      // A drag in the BSR view: its interactor style rendered the window for this camera
+      // already (measured on the frog at 512x512: rendering it again cost 41 ms a step).
+      const bool current =
+          !pending_beyond_camera_ && camera_->GetMTime() == bsr_actor_->GetDrawnCameraMTime();
+      pending_beyond_camera_ = false;
+      if (!current) render_bsr();
+      vtk_idle_timer_->start();
+    } else {
+      render_all();
+    }
   });
+}
+
+void MainWindow::render_bsr() {
+  if (!view_visible(kBsr)) return;
+  enable_widgets();
+  windows_[kBsr]->Render();
+  update_status();
+}
+
+void MainWindow::render_vtk_views() {
+  vtk_idle_timer_->stop();
+  if (caps_stale_) apply_vtk_clip(true);  // a drag paused or ended: the cut gets its caps
+  for (int v : {kRaycast, kSurface}) {
+    if (!view_visible(v)) continue;  // a hidden view does no work at all
+    if (vtk::VtkView* view = vtk_views_[v].get()) {
+      view->follow_camera();
+      view->prepare_frame();
+    }
+    const auto t0 = Clock::now();
+    windows_[v]->Render();
+    if (vtk_views_[v]) {
+      frame_ms_[v] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    }
+  }
+  update_status();
 }
 
 void MainWindow::pull_camera() {
@@ -402,13 +475,13 @@ void MainWindow::reset_clipping_range() {
   // One camera for the three renderers: the range that holds what any of them shows.
   double all[6] = {VTK_DOUBLE_MAX,  -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX,
                    -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX,  -VTK_DOUBLE_MAX};
-  for (vtkRenderer* r : {bsr_renderer_.Get(), raycast_->renderer(), surface_->renderer()}) {
+  for (vtkRenderer* r : {view_renderer(kBsr), view_renderer(kRaycast), view_renderer(kSurface)}) {
     double b[6];
     r->ComputeVisiblePropBounds(b);
     if (!vtkMath::AreBoundsInitialized(b)) continue;
-    for (int a = 0; a < 3; ++a) {
-      all[2 * a] = std::min(all[2 * a], b[2 * a]);
-      all[2 * a + 1] = std::max(all[2 * a + 1], b[2 * a + 1]);
+    for (std::size_t lo = 0; lo < 6; lo += 2) {
+      all[lo] = std::min(all[lo], b[lo]);
+      all[lo + 1] = std::max(all[lo + 1], b[lo + 1]);
     }
   }
   if (vtkMath::AreBoundsInitialized(all)) bsr_renderer_->ResetCameraClippingRange(all);
@@ -422,26 +495,14 @@ void MainWindow::fit_camera() {
   schedule_render();
 }
 
-void MainWindow::update_bsr_if_needed() {
-  if (!view_visible(kBsr)) return;
-  int* size = windows_[kBsr]->GetSize();
-  if (size[0] <= 0 || size[1] <= 0) return;
-  const auto t0 = Clock::now();
-  const View view = vtk::view_from_camera(camera_, model_->volume(), size[0], size[1]);
-  if (!same_view(view, bsr_->view())) bsr_->set_view(view);
-  const Stats before = bsr_->stats();
-  frame_ = &bsr_->render();
-  const Stats& after = bsr_->stats();
+void MainWindow::take_bsr_work() {
   // The window also renders for widget hovers and for the VTK views' turns; BSR then hands
   // back the frame it holds. The caption and the stage line keep the last frame that did
   // work, not a 0.0 ms render of nothing.
-  if (after.frames == before.frames) return;
-  for (std::size_t s = 0; s < kStageCount; ++s) {
-    stage_delta_.stages[s].runs = after.stages[s].runs - before.stages[s].runs;
-    stage_delta_.stages[s].total_ms = after.stages[s].total_ms - before.stages[s].total_ms;
-  }
-  bsr_actor_->SetFrame(frame_, camera_->GetDistance());
-  frame_ms_[kBsr] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  if (bsr_actor_->GetFramesMade() == bsr_frames_shown_) return;
+  bsr_frames_shown_ = bsr_actor_->GetFramesMade();
+  stage_delta_ = bsr_actor_->GetLastWork().stages;
+  frame_ms_[kBsr] = bsr_actor_->GetLastWork().ms;
 }
 
 void MainWindow::enable_widgets() {
@@ -467,26 +528,18 @@ void MainWindow::showEvent(QShowEvent* event) {
 
 void MainWindow::render_all() {
   render_pending_ = false;
+  pending_beyond_camera_ = false;
   pull_camera();
-  enable_widgets();
-  raycast_->follow_camera();
-  surface_->follow_camera();
-  if (view_visible(kRaycast)) raycast_->prepare_frame();
-  if (view_visible(kSurface)) surface_->prepare_frame();
-  for (int i = 0; i < kViewCount; ++i) {
-    if (!view_visible(i)) continue;  // a hidden view does no work at all
-    const auto t0 = Clock::now();
-    windows_[i]->Render();
-    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    if (i != kBsr) frame_ms_[i] = ms;
-  }
-  update_status();
+  render_bsr();  // first, so its frame is current
+  render_vtk_views();
 }
 
 void MainWindow::update_status() {
   for (int i = 0; i < kViewCount; ++i) {
     QString text = QString("%1  %2 ms").arg(kViewNames[i]).arg(frame_ms_[i], 0, 'f', 1);
-    if (i == kRaycast && raycast_->clip_ignores_permeability()) {
+    if (i != kBsr && !vtk_views_[i]) {
+      text = QString("%1  (building ...)").arg(kViewNames[i]);
+    } else if (i == kRaycast && vtk_views_[i]->clip_ignores_permeability()) {
       text += "  (one volume: the plane cuts non-permeable substances too)";
     }
     captions_[i]->setText(text);
@@ -540,8 +593,9 @@ void MainWindow::update_slice() {
 }
 
 QString MainWindow::describe_pixel(int x, int y) const {
-  if (!frame_) return {};
-  const Frame& f = *frame_;
+  const Frame* frame = bsr_actor_->GetFrame();
+  if (!frame) return {};
+  const Frame& f = *frame;
   if (x < 0 || y < 0 || x >= f.width || y >= f.height) return {};
   const std::size_t i = static_cast<std::size_t>(y) * f.width + x;
   const std::int32_t s = f.substance[i];
@@ -573,7 +627,8 @@ void MainWindow::on_mouse_move() {
   int pos[2];
   windows_[kBsr]->GetInteractor()->GetEventPosition(pos);
   int* size = windows_[kBsr]->GetSize();
-  if (!frame_ || frame_->width != size[0] || frame_->height != size[1])
+  const Frame* frame = bsr_actor_->GetFrame();
+  if (!frame || frame->width != size[0] || frame->height != size[1])
     return;                                                           // a frame of another size
   const QString text = describe_pixel(pos[0], size[1] - 1 - pos[1]);  // VTK's y is up
   readout_label_->setText(text.isEmpty() ? QString("pointer: background") : "pointer: " + text);
@@ -585,7 +640,8 @@ QString MainWindow::caption(int view) const { return captions_[view]->text(); }
 QString MainWindow::stage_line() const { return stages_label_->text(); }
 vtkRenderWindow* MainWindow::render_window(int view) const { return windows_[view]; }
 vtkRenderer* MainWindow::view_renderer(int view) const {
-  return view == kBsr ? bsr_renderer_.Get() : (view == kRaycast ? raycast_ : surface_)->renderer();
+  if (view == kBsr) return bsr_renderer_.Get();
+  return vtk_views_[view] ? vtk_views_[view]->renderer() : placeholders_[view].Get();
 }
 
 void MainWindow::show_message(const QString& text, int timeout_ms) {
@@ -612,8 +668,9 @@ void MainWindow::on_model_changed(const app::Change& change) {
     for (std::size_t i : change.substances) {
       const Substance& s = model_->substances()[i];
       bsr_->set_substance(i, s);
-      raycast_->set_substance(i, s);
-      surface_->set_substance(i, s);
+      for (auto& view : vtk_views_) {
+        if (view) view->set_substance(i, s);
+      }
     }
     table_->refresh_rows(change.substances);
     update_slice();
@@ -637,18 +694,7 @@ void MainWindow::on_model_changed(const app::Change& change) {
       clip_action_->setChecked(model_->clip_enabled());
     }
   }
-  if (change.has(app::kPropsChanged)) {
-    for (int p = 0; p < kPropCount; ++p) {
-      const bool on = model_->prop_visible(static_cast<app::PropId>(p));
-      for (auto& a : props_[static_cast<std::size_t>(p)]) {
-        if (a) a->SetVisibility(on ? 1 : 0);
-      }
-      if (prop_actions_[p]) {
-        const QSignalBlocker block(prop_actions_[p]);
-        prop_actions_[p]->setChecked(on);
-      }
-    }
-  }
+  if (change.has(app::kPropsChanged)) show_props();
   if (change.has(app::kViewOptionsChanged)) {
     for (int v : {kRaycast, kSurface}) {
       if (change.view && static_cast<int>(*change.view) != v) continue;
@@ -670,42 +716,34 @@ void MainWindow::on_model_changed(const app::Change& change) {
   schedule_render();
 }
 
-// While the plane is dragged BSR follows every step (only its clip and compositing run) and
-// the VTK views get the new clip plane without their cap, rendered at most every 150 ms: on
-// llvmpipe a VTK frame takes 100-500 ms and would hold BSR back. On release every view gets
-// the cap and renders.
+// While the plane is dragged BSR follows every step (only its clip and compositing run); the
+// VTK views have the new clip plane, without their cap, and render when the drag pauses
+// (schedule_render). On release every view gets the cap and renders.
 void MainWindow::render_drag_step() {
-  if (view_visible(kBsr)) {
-    windows_[kBsr]->Render();
-    update_status();
-  }
-  if (vtk_render_pending_) return;
-  vtk_render_pending_ = true;
-  QTimer::singleShot(150, this, [this] {
-    vtk_render_pending_ = false;
-    raycast_->follow_camera();
-    surface_->follow_camera();
-    for (int i : {kRaycast, kSurface}) {
-      if (!view_visible(i)) continue;
-      (i == kRaycast ? raycast_ : surface_)->prepare_frame();
-      const auto t0 = Clock::now();
-      windows_[i]->Render();
-      frame_ms_[i] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    }
-    update_status();
-  });
+  render_bsr();
+  vtk_idle_timer_->start();
+}
+
+std::optional<ClipPolygon> MainWindow::model_clip() const {
+  if (!model_->clip_enabled()) return std::nullopt;
+  const app::PlaneRect& p = model_->plane();
+  return ClipPolygon::from_plane_widget(p.origin, p.point1, p.point2);
 }
 
 void MainWindow::apply_clip(bool with_caps) {
-  std::optional<ClipPolygon> clip;
-  if (model_->clip_enabled()) {
-    const app::PlaneRect& p = model_->plane();
-    clip = ClipPolygon::from_plane_widget(p.origin, p.point1, p.point2);
-  }
-  bsr_->set_clip(clip);
+  bsr_->set_clip(model_clip());
+  apply_vtk_clip(with_caps);
+}
+
+void MainWindow::apply_vtk_clip(bool with_caps) {
+  const std::optional<ClipPolygon> clip = model_clip();
   // A hidden view skips this; it takes the clip when it is shown again.
-  if (view_visible(kRaycast)) raycast_->set_clip(clip, with_caps);
-  if (view_visible(kSurface)) surface_->set_clip(clip, with_caps);
+  for (int v : {kRaycast, kSurface}) {
+    if (vtk_views_[v] && view_visible(v)) vtk_views_[v]->set_clip(clip, with_caps);
+  }
+  // A drag step leaves the caps off (building one costs a VTK view more than its frame);
+  // whatever renders the VTK views next builds them (render_vtk_views).
+  caps_stale_ = !with_caps && clip.has_value();
 }
 
 void MainWindow::set_clip_enabled(bool on) { model_->set_clip_enabled(on); }
@@ -735,7 +773,8 @@ void MainWindow::set_plane_locked(bool locked) {
 
 const Frame& MainWindow::bsr_frame() const {
   static const Frame kNone;
-  return frame_ ? *frame_ : kNone;
+  const Frame* frame = bsr_actor_->GetFrame();
+  return frame ? *frame : kNone;
 }
 const Stats& MainWindow::bsr_stats() const { return bsr_->stats(); }
 const bsr::Renderer& MainWindow::bsr_renderer() const { return *bsr_; }

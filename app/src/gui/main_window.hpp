@@ -18,10 +18,10 @@
 #include "bsr/renderer.hpp"
 #include "bsr/stats.hpp"
 #include "bsr_tracking/pose_log.hpp"
-#include "bsr_tracking/spacemouse_source.hpp"
 #include "bsr_vtk/tracker_bridge.hpp"
 #include "bsr_vtk/vtk_view.hpp"
 #include "model/scene_model.hpp"
+#include "model/tracking_controller.hpp"
 #include "preset.hpp"
 #include "session.hpp"
 
@@ -48,7 +48,6 @@ namespace bsr::gui {
 
 class SubstanceTable;
 class TrackingPanel;
-class ArucoThread;
 
 // What the window shows: a volume and its substances, and the VTK ray cast to compare with.
 struct SceneInput {
@@ -56,15 +55,18 @@ struct SceneInput {
   std::vector<Substance> substances;
   std::string title;  // "phantom" or the file
   vtk::VtkMethod raycast = vtk::VtkMethod::RaycastCpu;
-  app::SceneOptions source;  // what was loaded, for sessions
-  // Built off the GUI thread where the caller can (surface determination, surface
-  // extraction); built by the window when absent.
+  app::SceneOptions source;           // what was loaded, for sessions
+  std::vector<std::string> warnings;  // the readers', shown in the status bar when it opens
+  // BSR's renderer, built off the GUI thread where the caller can (surface determination);
+  // built by the window when absent.
   std::shared_ptr<bsr::Renderer> bsr;
+  // VTK views already built (tests); the window builds those absent on workers, after it
+  // opens, and shows each when it is ready.
   std::shared_ptr<vtk::VtkView> raycast_view, surface_view;
 };
 
-// Builds the renderers of `input` that are missing and runs what can run without a window
-// (BSR's stage 1, VTK's surface extraction): call it on a worker thread.
+// Builds BSR's renderer if `input` has none and runs its stage 1 (surface voxels, normals),
+// what a first picture needs: call it on a worker thread.
 void prepare(SceneInput& input);
 
 // The three views side by side on one camera (BSR, a VTK ray cast, VTK surfaces), each with
@@ -104,6 +106,9 @@ class MainWindow : public QMainWindow {
   bool view_visible(int view) const;
   // Renders every visible view now (BSR first, so its frame is current).
   void render_all();
+  // Whether both VTK views have been built (they are built on workers after the window
+  // opens, and each appears when ready; BSR's picture does not wait for them).
+  bool vtk_views_ready() const { return vtk_views_[kRaycast] && vtk_views_[kSurface]; }
   // The frame BSR last rendered, and its stage counters.
   const Frame& bsr_frame() const;
   const Stats& bsr_stats() const;
@@ -118,7 +123,7 @@ class MainWindow : public QMainWindow {
   const vtk::VtkViewOptions& vtk_options(int view) const;
   void wait_for_views();
   // The visible views side by side (or the one view `only`), captioned with their frame
-  // times, written atomically.
+  // times, written atomically, once every VTK view has been built.
   void save_screenshot(const std::string& path, int only = -1);
   // Saves the session (atomically) and marks the model saved. Throws bsr::Error.
   void save_session_to(const std::string& path);
@@ -142,10 +147,13 @@ class MainWindow : public QMainWindow {
   QString stage_line() const;
   vtkRenderWindow* render_window(int view) const;
   vtkRenderer* view_renderer(int view) const;  // the view's own, not its orientation cube's
+  // The VTK view shown in a pane (none until its first build lands), for tests to check that
+  // a replaced view is freed.
+  std::weak_ptr<const vtk::VtkView> vtk_view(int view) const { return vtk_views_[view]; }
   // The thread the last VTK view rebuild ran on (it must not be the GUI thread).
   std::thread::id last_rebuild_thread() const { return last_rebuild_thread_->load(); }
   // How many tracked poses have moved a prop since the window opened.
-  std::size_t poses_applied() const { return poses_applied_; }
+  std::size_t poses_applied() const;
   // The window's state as a session, and back. apply_session throws bsr::Error (naming what
   // differs) if the session's substances are not this scene's.
   // What is under a pixel of the BSR view (x right, y down, in frame pixels): substance name,
@@ -157,7 +165,7 @@ class MainWindow : public QMainWindow {
   // Tracking. Props by name: "head" turns the volume in every view (BSR re-projects: a new
   // view), "plane" carries the plane widget's rectangle (BSR only recomposites), "wand" moves
   // the wand model (BSR does nothing). Poses are relative to the volume's centre, in mm.
-  vtk::TrackerBridge& tracker() { return tracker_; }
+  vtk::TrackerBridge& tracker();
   // Takes what the bridge holds and applies it; called once per frame by the tracking timer
   // while any source runs.
   void apply_tracking();
@@ -206,13 +214,19 @@ class MainWindow : public QMainWindow {
   // Runs what a menu action does; an exception it throws becomes a warning dialog with its
   // one-line message (the menus' single error path).
   void run_guarded(const std::function<void()>& action);
+  // A save dialog, then `save` on the path chosen (guarded), then "saved PATH".
+  void save_with_dialog(const QString& title, const QString& name, const QString& filter,
+                        const std::function<void(const std::string&)>& save);
   void on_camera_modified();
-  void schedule_render();
+  // camera_only: the request is a camera change alone (the BSR window may have drawn it).
+  void schedule_render(bool camera_only = false);
   void on_plane_moved(int source, bool released);
   void on_model_changed(const app::Change& change);
   void show_plane(bool dragging);
   void rebuild_view(int view, const vtk::VtkViewOptions& options);
   void render_drag_step();
+  void render_bsr();
+  void render_vtk_views();
   // The toolbar's controls set to the model's view options (a loaded session changes them).
   void show_view_options();
   // The shared vtkCamera into the model (coalesced, once its burst of changes is over), and
@@ -220,19 +234,30 @@ class MainWindow : public QMainWindow {
   void pull_camera();
   void push_camera();
   void reset_clipping_range();
-  void update_bsr_if_needed();
+  // After the BSR window rendered: its caption's and stage line's figures from the actor's
+  // last render that made a new frame.
+  void take_bsr_work();
   void update_status();
   void apply_clip(bool with_caps = true);
+  void apply_vtk_clip(bool with_caps);
+  std::optional<ClipPolygon> model_clip() const;
   void show_message(const QString& text, int timeout_ms = 5000);
 
   std::unique_ptr<app::SceneModel> model_;
   int model_listener_ = -1;
   std::shared_ptr<bsr::Renderer> bsr_;
-  std::shared_ptr<vtk::VtkView> raycast_;
-  std::shared_ptr<vtk::VtkView> surface_;
-  const Frame* frame_ = nullptr;  // BSR's own frame, valid until its next render
+  // The ray cast's and the surfaces' views (indexed by ViewIndex; none at kBsr), empty until
+  // their first build lands; their panes show the placeholder renderers until then.
+  std::array<std::shared_ptr<vtk::VtkView>, kViewCount> vtk_views_;
+  std::array<vtkSmartPointer<vtkRenderer>, kViewCount> placeholders_;
   bool render_pending_ = false;
-  bool vtk_render_pending_ = false;
+  int interactions_ = 0;  // camera drags under way (the styles' Start/EndInteractionEvent)
+  bool pending_beyond_camera_ = false;
+  bool caps_stale_ = false;  // the VTK views' clip was set by a drag step, without caps
+  // How long a drag must pause before the VTK views render: longer than the gap between
+  // two mouse moves (10-20 ms), short enough to feel like a response.
+  static constexpr int kVtkIdleMs = 250;
+  QTimer* vtk_idle_timer_ = nullptr;
   bool syncing_plane_ = false;
   bool syncing_camera_ = false;
   bool widgets_enabled_ = false;
@@ -242,6 +267,7 @@ class MainWindow : public QMainWindow {
   // redrew the frame held (a widget's hover, a VTK view's turn) does not replace them.
   std::array<double, kViewCount> frame_ms_{};
   Stats stage_delta_{};
+  std::uint64_t bsr_frames_shown_ = 0;  // the actor's frames already taken into the figures
 
   vtkSmartPointer<vtkCamera> camera_;
   vtkSmartPointer<vtkRenderer> bsr_renderer_;
@@ -262,17 +288,13 @@ class MainWindow : public QMainWindow {
   void tracking_tick();
   void start_tracking_timer();
   void update_tracking_sources();
-  vtk::TrackerBridge tracker_;
-  std::unique_ptr<tracking::PoseReplay> replay_;
-  std::string replay_name_;
-  std::unique_ptr<tracking::SpaceMouseSource> spacemouse_;
-  std::unique_ptr<ArucoThread> aruco_;
-  std::string record_path_;
+  void show_props();
+  // The tracking side (model/tracking_controller.hpp); the window only ticks it.
+  std::unique_ptr<app::TrackingController> tracking_;
+  double tracking_live_until_ = 0.0;  // on TrackerBridge::now_s()'s clock
   QTimer* tracking_timer_ = nullptr;
   int tracking_ticks_ = 0;
   TrackingPanel* tracking_panel_ = nullptr;
-  double camera_reference_[3][3] = {};  // position, focal point, view-up before the head moved
-  bool have_camera_reference_ = false;
   QLabel* tracking_label_ = nullptr;
   QLabel* readout_label_ = nullptr;
   std::array<QAction*, kViewCount> view_actions_{};
@@ -289,7 +311,7 @@ class MainWindow : public QMainWindow {
   // Shared with the workers: a rebuild may outlive the window it was for.
   std::shared_ptr<std::atomic<std::thread::id>> last_rebuild_thread_ =
       std::make_shared<std::atomic<std::thread::id>>();
-  std::size_t poses_applied_ = 0;
+
   std::array<int, kViewCount> rebuild_generation_{};
   std::array<std::array<vtkSmartPointer<vtkActor>, kViewCount>, kPropCount> props_;
   Frame slice_;

@@ -17,7 +17,6 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "aruco_thread.hpp"
 #include "bsr/error.hpp"
 #include "bsr_vtk/camera_sync.hpp"
 #include "bsr_vtk/frame_image.hpp"
@@ -52,7 +51,7 @@ app::Session MainWindow::session() const {
   // The camera as it is now, even mid-burst (the model takes it at the next render).
   const_cast<MainWindow*>(this)->pull_camera();
   app::Session s = model_->to_session();
-  s.calibrations = tracker_.calibrations();
+  s.calibrations = tracking_->bridge().calibrations();
   return s;
 }
 
@@ -60,8 +59,7 @@ void MainWindow::apply_session(const app::Session& s) {
   // The model checks all of it first and changes nothing if any of it is refused.
   model_->apply_session(s);
   // The session's calibrations replace the window's: a prop it does not calibrate has none.
-  for (const auto& [prop, m] : tracker_.calibrations()) tracker_.clear_calibration(prop);
-  for (const auto& [prop, m] : s.calibrations) tracker_.set_calibration(prop, m);
+  tracking_->replace_calibrations(s.calibrations);
   if (tracking_panel_) tracking_panel_->refresh();
   render_all();
 }
@@ -110,15 +108,9 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 
 MainWindow::~MainWindow() {
   if (model_) model_->unsubscribe(model_listener_);
-  aruco_.reset();  // its thread publishes into tracker_: stop it first
-  if (!record_path_.empty()) {
-    try {
-      stop_recording();
-    } catch (const std::exception& e) {
-      // A destructor must not throw; the user still has to hear that the log is not there.
-      std::fprintf(stderr, "bsr-viewer: %s\n", e.what());
-    }
-  }
+  // The tracking side goes first: its ArUco thread publishes into its bridge, and a recording
+  // still running is written now.
+  tracking_.reset();
   for (auto& p : planes_) {
     if (p) p->Off();
   }
@@ -128,6 +120,7 @@ MainWindow::~MainWindow() {
 }
 
 void MainWindow::save_screenshot(const std::string& path, int only) {
+  wait_for_views();
   render_all();
   std::vector<Frame> frames;
   std::vector<std::string> captions;

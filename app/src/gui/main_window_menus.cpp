@@ -32,6 +32,16 @@ void MainWindow::run_guarded(const std::function<void()>& action) {
   }
 }
 
+void MainWindow::save_with_dialog(const QString& title, const QString& name, const QString& filter,
+                                  const std::function<void(const std::string&)>& save) {
+  const QString f = QFileDialog::getSaveFileName(this, title, name, filter);
+  if (f.isEmpty()) return;
+  run_guarded([&] {
+    save(f.toStdString());
+    show_message("saved " + f);
+  });
+}
+
 void MainWindow::build_toolbar() {
   QToolBar* bar = addToolBar("VTK views");
   bar->addWidget(new QLabel(" ray cast: "));
@@ -147,35 +157,20 @@ void MainWindow::build_menus() {
   QAction* save = file->addAction("&Save session...");
   save->setShortcut(QKeySequence::Save);
   connect(save, &QAction::triggered, this, [this] {
-    const QString f =
-        QFileDialog::getSaveFileName(this, "Save the session", "session.json", "Sessions (*.json)");
-    if (f.isEmpty()) return;
-    run_guarded([&] {
-      save_session_to(f.toStdString());
-      show_message("saved " + f);
-    });
+    save_with_dialog("Save the session", "session.json", "Sessions (*.json)",
+                     [this](const std::string& path) { save_session_to(path); });
   });
   for (int i = 0; i < kViewCount; ++i) {
     QAction* one = file->addAction(QString("Screenshot of the %1 view...").arg(kViewNames[i]));
     connect(one, &QAction::triggered, this, [this, i] {
-      const QString f =
-          QFileDialog::getSaveFileName(this, "Save a screenshot", "view.png", "PNG images (*.png)");
-      if (f.isEmpty()) return;
-      run_guarded([&] {
-        save_screenshot(f.toStdString(), i);
-        show_message("saved " + f);
-      });
+      save_with_dialog("Save a screenshot", "view.png", "PNG images (*.png)",
+                       [this, i](const std::string& path) { save_screenshot(path, i); });
     });
   }
   QAction* shot = file->addAction("Screens&hot of the views...");
   connect(shot, &QAction::triggered, this, [this] {
-    const QString f =
-        QFileDialog::getSaveFileName(this, "Save a screenshot", "views.png", "PNG images (*.png)");
-    if (f.isEmpty()) return;
-    run_guarded([&] {
-      save_screenshot(f.toStdString());
-      show_message("saved " + f);
-    });
+    save_with_dialog("Save a screenshot", "views.png", "PNG images (*.png)",
+                     [this](const std::string& path) { save_screenshot(path); });
   });
   file->addSeparator();
   QAction* quit = file->addAction("&Quit");
@@ -212,15 +207,13 @@ void MainWindow::build_menus() {
   });
   QAction* save_preset = presets->addAction("Save substances as preset...");
   connect(save_preset, &QAction::triggered, this, [this] {
-    const QString f =
-        QFileDialog::getSaveFileName(this, "Save a preset", "preset.json", "Presets (*.json)");
-    if (f.isEmpty()) return;
-    run_guarded([&] {
-      app::save_preset(
-          app::preset_from(QFileInfo(f).baseName().toStdString(), model_->substances()),
-          f.toStdString());
-      show_message("saved " + f);
-    });
+    save_with_dialog(
+        "Save a preset", "preset.json", "Presets (*.json)", [this](const std::string& path) {
+          app::save_preset(
+              app::preset_from(QFileInfo(QString::fromStdString(path)).baseName().toStdString(),
+                               model_->substances()),
+              path);
+        });
   });
   QMenu* view = menuBar()->addMenu("&View");
   for (int i = 0; i < kViewCount; ++i) {
@@ -233,7 +226,7 @@ void MainWindow::build_menus() {
   for (int p = 0; p < kPropCount; ++p) {
     QAction* a = prop_actions_[p] = view->addAction(prop_names[p]);
     a->setCheckable(true);
-    a->setChecked(model_->prop_visible(static_cast<app::PropId>(p)));
+    a->setChecked(model_->prop_visible(static_cast<app::ShownProp>(p)));
     connect(a, &QAction::toggled, this, [this, p](bool on) { set_prop_visible(p, on); });
   }
   view->addSeparator();

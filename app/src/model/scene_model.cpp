@@ -196,13 +196,13 @@ void SceneModel::set_view_options(ViewId view, const vtk::VtkViewOptions& option
   notify({kViewOptionsChanged, {}, view, false});
 }
 
-void SceneModel::set_prop_visible(PropId prop, bool visible) {
+void SceneModel::set_prop_visible(ShownProp prop, bool visible) {
   if (props_visible_[index(prop)] == visible) return;
   props_visible_[index(prop)] = visible;  // not in a session, so not an unsaved change
   notify({kPropsChanged, {}, std::nullopt, false});
 }
 
-void SceneModel::set_prop_pose(PropId prop, const glm::dmat4& pose) {
+void SceneModel::set_prop_pose(ShownProp prop, const glm::dmat4& pose) {
   for (int c = 0; c < 4; ++c) {
     for (int r = 0; r < 4; ++r) {
       if (!std::isfinite(pose[c][r])) throw Error("scene: a prop pose that is not finite");

@@ -24,9 +24,9 @@ enum class ViewId : int { Bsr = 0, Raycast = 1, Surface = 2 };
 inline constexpr int kViewIdCount = 3;
 const char* to_string(ViewId view);
 
-// The props drawn in every view besides the volume.
-enum class PropId : int { Frame = 0, Wand = 1 };
-inline constexpr int kPropIdCount = 2;
+// The models drawn in every view besides the volume (the stereotactic frame, the wand).
+enum class ShownProp : int { Frame = 0, Wand = 1 };
+inline constexpr int kShownPropCount = 2;
 
 // The plane widget's rectangle: origin and the ends of its two edges, world mm (LPS).
 struct PlaneRect {
@@ -114,11 +114,11 @@ class SceneModel {
   const vtk::VtkViewOptions& view_options(ViewId view) const;
   void set_view_options(ViewId view, const vtk::VtkViewOptions& options);
 
-  bool prop_visible(PropId prop) const { return props_visible_[index(prop)]; }
-  void set_prop_visible(PropId prop, bool visible);
+  bool prop_visible(ShownProp prop) const { return props_visible_[index(prop)]; }
+  void set_prop_visible(ShownProp prop, bool visible);
   // World mm from the prop's model coordinates.
-  const glm::dmat4& prop_pose(PropId prop) const { return prop_poses_[index(prop)]; }
-  void set_prop_pose(PropId prop, const glm::dmat4& pose);
+  const glm::dmat4& prop_pose(ShownProp prop) const { return prop_poses_[index(prop)]; }
+  void set_prop_pose(ShownProp prop, const glm::dmat4& pose);
 
   // Everything a session keeps but the trackers' calibrations (which the tracking side owns).
   Session to_session() const;
@@ -138,7 +138,7 @@ class SceneModel {
 
  private:
   static std::size_t index(ViewId v) { return static_cast<std::size_t>(v); }
-  static std::size_t index(PropId p) { return static_cast<std::size_t>(p); }
+  static std::size_t index(ShownProp p) { return static_cast<std::size_t>(p); }
   void notify(const Change& change);
 
   std::shared_ptr<const Volume> volume_;
@@ -150,8 +150,8 @@ class SceneModel {
   std::array<bool, kViewIdCount> views_visible_{true, true, true};
   std::optional<CameraState> camera_;
   vtk::VtkViewOptions raycast_options_, surface_options_;
-  std::array<bool, kPropIdCount> props_visible_{false, true};
-  std::array<glm::dmat4, kPropIdCount> prop_poses_{glm::dmat4(1.0), glm::dmat4(1.0)};
+  std::array<bool, kShownPropCount> props_visible_{false, true};
+  std::array<glm::dmat4, kShownPropCount> prop_poses_{glm::dmat4(1.0), glm::dmat4(1.0)};
   bool modified_ = false;
   std::map<int, Listener> listeners_;
   int next_listener_ = 0;

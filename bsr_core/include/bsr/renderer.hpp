@@ -67,7 +67,6 @@ class Renderer {
   void set_light(const Light& light);
   void set_clip(std::optional<ClipPolygon> clip);
   void set_background(const glm::vec3& rgb);
-  void set_threads(int threads);
 
   // Runs the dirty stages and returns the frame; the reference stays valid until the next
   // render() or destruction.

@@ -85,6 +85,10 @@ class TrackerBridge {
   struct PropState {
     tracking::Pose pending;
     bool has_pending = false;
+    // A usable pose that a status change (stale, lost) followed before any frame took it:
+    // handed over first, so the prop stops where it was last measured, not short of it.
+    tracking::Pose pending_usable;
+    bool has_pending_usable = false;
     tracking::Pose last_raw;  // the last usable pose as measured, for calibration
     bool has_raw = false;
     std::string source;

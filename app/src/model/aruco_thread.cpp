@@ -1,8 +1,8 @@
-#include "aruco_thread.hpp"
+#include "model/aruco_thread.hpp"
 
 #include <chrono>
 
-namespace bsr::gui {
+namespace bsr::app {
 
 ArucoThread::ArucoThread(const tracking::ArucoSourceConfig& config, vtk::TrackerBridge& bridge)
     : source_(std::make_unique<tracking::ArucoSource>(config)),
@@ -60,4 +60,4 @@ void ArucoThread::run() {
   }
 }
 
-}  // namespace bsr::gui
+}  // namespace bsr::app

@@ -8,7 +8,7 @@
 #include "bsr_tracking/aruco_source.hpp"
 #include "bsr_vtk/tracker_bridge.hpp"
 
-namespace bsr::gui {
+namespace bsr::app {
 
 // An ArUco camera or video read on a thread of its own (a camera's read blocks until its
 // next frame), publishing every prop's pose to the bridge; a video file is paced at its own
@@ -39,4 +39,4 @@ class ArucoThread {
   std::thread thread_;
 };
 
-}  // namespace bsr::gui
+}  // namespace bsr::app

@@ -1,0 +1,194 @@
+// The window's two interactive figures (run under xvfb-run; one QApplication for the run):
+//  - BM_FirstPicture: from the start of a load to BSR's first frame on screen, and to each VTK
+//    view shown. The file is read and BSR's stage 1 runs as the controller runs them (on a
+//    worker); the window then opens and the VTK views are built on workers behind BSR.
+//    Counters: read_s (reading), bsr_s (read to BSR's frame shown), vtk_s (read to both
+//    VTK views shown). The manual time is bsr_s.
+//  - BM_CameraDrag: one step of a left-button rotate drag in the BSR view (512x512 on the
+//    frog) with the ray cast and the surfaces visible beside it, as the interactor delivers it:
+//    a mouse move, then the event loop's turn. Counters: fps (BSR frames a second),
+//    vtk_renders (VTK frames during the drag: the views wait for its pause or release).
+#include <QVTKOpenGLNativeWidget.h>
+#include <QApplication>
+#include <QSplitter>
+#include <QSurfaceFormat>
+
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderWindowInteractor.h>
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+
+#include "gui/main_window.hpp"
+#include "scene_options.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// 0: the built-in phantom (the window's default, 256^3 at 1 mm); 1: the frog.
+bsr::app::SceneOptions scene_options(int which) {
+  bsr::app::SceneOptions o;
+  if (which == 0) {
+    o.phantom = true;
+  } else {
+    o.files = {(std::filesystem::path(BSR_SHARED_DATA_DIR) / "frog" / "frog.seg.nrrd").string()};
+  }
+  return o;
+}
+
+bool available(int which, benchmark::State& state) {
+  if (which == 0 || std::filesystem::exists(scene_options(which).files[0])) return true;
+  state.SkipWithError("no frog.seg.nrrd in BSR_SHARED_DATA_DIR");
+  return false;
+}
+
+bsr::gui::SceneInput load(int which) {
+  bsr::app::AppScene loaded = bsr::app::load_app_scene("bsr_gui_bench", scene_options(which));
+  bsr::gui::SceneInput input;
+  input.volume = loaded.volume;
+  input.substances = std::move(loaded.substances);
+  input.title = loaded.what;
+  input.source = scene_options(which);
+  return input;
+}
+
+void BM_FirstPicture(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  if (!available(which, state)) return;
+  double read_s = 0, bsr_s = 0, vtk_s = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    bsr::gui::SceneInput input = load(which);
+    const auto t_read = Clock::now();
+    bsr::gui::prepare(input);  // BSR's stage 1, on the loading worker in the viewer
+    bsr::gui::MainWindow window(std::move(input));
+    window.set_unsaved_prompt([] { return bsr::gui::MainWindow::UnsavedAnswer::Discard; });
+    window.resize(1500, 900);
+    window.show();
+    while (window.bsr_frame().width == 0) {
+      QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+      window.render_all();
+    }
+    const auto t_bsr = Clock::now();
+    window.wait_for_views();
+    window.render_all();
+    const auto t_vtk = Clock::now();
+    state.SetIterationTime(seconds(t_read, t_bsr));
+    read_s += seconds(t0, t_read);
+    bsr_s += seconds(t_read, t_bsr);
+    vtk_s += seconds(t_read, t_vtk);
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["read_s"] = read_s / n;
+  state.counters["bsr_s"] = bsr_s / n;
+  state.counters["vtk_s"] = vtk_s / n;
+}
+BENCHMARK(BM_FirstPicture)
+    ->ArgName("frog")
+    ->Arg(0)
+    ->Arg(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+
+// Makes the BSR view `w` x `h` pixels: the window and the splitter are sized around it.
+void size_bsr_view(bsr::gui::MainWindow& window, int w, int h) {
+  auto* splitter = window.findChild<QSplitter*>();
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    QCoreApplication::processEvents();
+    const int* size = window.render_window(bsr::gui::MainWindow::kBsr)->GetSize();
+    if (size[0] == w && size[1] == h) return;
+    QList<int> sizes = splitter->sizes();
+    sizes[0] += w - size[0];
+    splitter->setSizes(sizes);
+    window.resize(window.width() + (w - size[0]), window.height() + (h - size[1]));
+  }
+}
+
+void BM_CameraDrag(benchmark::State& state) {
+  if (!available(1, state)) return;
+  const bool vtk_visible = state.range(0) != 0;
+  bsr::gui::SceneInput input = load(1);
+  bsr::gui::prepare(input);
+  bsr::gui::MainWindow window(std::move(input));
+  window.set_unsaved_prompt([] { return bsr::gui::MainWindow::UnsavedAnswer::Discard; });
+  window.resize(1800, 900);
+  window.show();
+  window.wait_for_views();
+  if (!vtk_visible) {
+    window.set_view_visible(bsr::gui::MainWindow::kRaycast, false);
+    window.set_view_visible(bsr::gui::MainWindow::kSurface, false);
+  }
+  size_bsr_view(window, 512, 512);
+  window.render_all();
+  const int* size = window.render_window(bsr::gui::MainWindow::kBsr)->GetSize();
+  int vtk_renders = 0;
+  auto count = vtkSmartPointer<vtkCallbackCommand>::New();
+  count->SetClientData(&vtk_renders);
+  count->SetCallback([](vtkObject*, unsigned long, void* n, void*) { ++*static_cast<int*>(n); });
+  for (int v : {bsr::gui::MainWindow::kRaycast, bsr::gui::MainWindow::kSurface}) {
+    window.render_window(v)->AddObserver(vtkCommand::EndEvent, count);
+  }
+  vtkRenderWindowInteractor* i = window.render_window(bsr::gui::MainWindow::kBsr)->GetInteractor();
+  const int cx = size[0] / 2, cy = size[1] / 2;
+  i->SetEventInformation(cx, cy);
+  i->InvokeEvent(vtkCommand::LeftButtonPressEvent);
+  int step = 0;
+  double move_s = 0, events_s = 0;
+  const std::uint64_t frames0 = window.bsr_stats().frames;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    // To and fro over 40 pixels (a few degrees a step), as a hand does.
+    ++step;
+    const int dx = ((step / 20) % 2 == 0 ? 1 : -1) * 2;
+    i->SetEventInformation(i->GetEventPosition()[0] + dx, cy);
+    i->InvokeEvent(vtkCommand::MouseMoveEvent);
+    const auto t1 = Clock::now();
+    QCoreApplication::processEvents();
+    const auto t2 = Clock::now();
+    move_s += seconds(t0, t1);
+    events_s += seconds(t1, t2);
+    state.SetIterationTime(seconds(t0, t2));
+  }
+  i->InvokeEvent(vtkCommand::LeftButtonReleaseEvent);
+  const auto frames = static_cast<double>(window.bsr_stats().frames - frames0);
+  state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+  state.counters["bsr_frames_per_step"] = frames / static_cast<double>(state.iterations());
+  state.counters["vtk_renders"] = vtk_renders;
+  // Where a step's time goes: the interactor's move (the style turns the camera and renders
+  // the BSR window), and the event loop's turn after it.
+  state.counters["move_ms"] = 1e3 * move_s / static_cast<double>(state.iterations());
+  state.counters["loop_ms"] = 1e3 * events_s / static_cast<double>(state.iterations());
+  state.counters["width"] = size[0];
+  state.counters["height"] = size[1];
+  state.SetLabel(vtk_visible ? "frog, BSR 512x512, VTK views visible"
+                             : "frog, BSR 512x512 alone (for comparison)");
+}
+BENCHMARK(BM_CameraDrag)
+    ->ArgName("vtk_visible")
+    ->Arg(1)
+    ->Arg(0)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
