@@ -70,4 +70,20 @@ void world_bounds(const Volume& volume, double bounds[6]) {
   }
 }
 
+glm::dmat4 to_glm(vtkMatrix4x4* matrix) {
+  glm::dmat4 g(1.0);
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) g[c][r] = matrix->GetElement(r, c);
+  }
+  return g;
+}
+
+vtkSmartPointer<vtkMatrix4x4> to_vtk_matrix(const glm::dmat4& matrix) {
+  auto m = vtkSmartPointer<vtkMatrix4x4>::New();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) m->SetElement(r, c, matrix[c][r]);
+  }
+  return m;
+}
+
 }  // namespace bsr::vtk

@@ -6,6 +6,7 @@
 #include <vtkMatrix4x4.h>
 
 #include "bsr/error.hpp"
+#include "bsr_vtk/camera_sync.hpp"
 
 namespace bsr::vtk {
 
@@ -97,10 +98,7 @@ std::vector<TrackerBridge::Update> TrackerBridge::take() {
     if (t.pose.usable()) {
       glm::dmat4 m = t.pose.matrix();
       if (t.calibrated) m = m * t.calibration;
-      auto vm = vtkSmartPointer<vtkMatrix4x4>::New();
-      for (int r = 0; r < 4; ++r) {
-        for (int c = 0; c < 4; ++c) vm->SetElement(r, c, m[c][r]);
-      }
+      const vtkSmartPointer<vtkMatrix4x4> vm = to_vtk_matrix(m);
       u.transform = vtkSmartPointer<vtkTransform>::New();
       u.transform->SetMatrix(vm);
     }

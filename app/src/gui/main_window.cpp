@@ -377,9 +377,10 @@ void MainWindow::swap_view(int view, std::shared_ptr<vtk::VtkView> next) {
   for (auto& prop : props_) {
     if (prop[static_cast<std::size_t>(view)]) r->AddActor(prop[static_cast<std::size_t>(view)]);
   }
-  // The plane widget draws in its window's renderer: re-enabling moves it to the new one.
+  // The plane widget draws in the renderer it was given: the new one, from now on (also
+  // when the clip is off and the widget is enabled later); re-enabling moves it there.
+  planes_[view]->SetCurrentRenderer(r);
   if (widgets_enabled_ && model_->clip_enabled()) {
-    planes_[view]->SetCurrentRenderer(r);
     planes_[view]->Off();
     planes_[view]->On();
   }
@@ -514,6 +515,8 @@ void MainWindow::enable_widgets() {
   for (int i = 0; i < kViewCount; ++i) {
     markers_[i]->SetEnabled(1);
     markers_[i]->InteractiveOff();
+    // The view's renderer, not whichever the pointer last poked (the orientation cube's).
+    planes_[i]->SetCurrentRenderer(view_renderer(i));
     planes_[i]->SetEnabled(model_->clip_enabled() ? 1 : 0);
   }
   widgets_enabled_ = true;
@@ -698,7 +701,13 @@ void MainWindow::on_model_changed(const app::Change& change) {
   if (change.has(app::kViewOptionsChanged)) {
     for (int v : {kRaycast, kSurface}) {
       if (change.view && static_cast<int>(*change.view) != v) continue;
-      rebuild_view(v, model_->view_options(static_cast<app::ViewId>(v)));
+      const vtk::VtkViewOptions& wanted = model_->view_options(static_cast<app::ViewId>(v));
+      // A session that changes one view's options leaves the other view as it is.
+      if (vtk_views_[v] && rebuilds_pending_[v] == 0 &&
+          app::same_view_options(vtk_views_[v]->options(), wanted)) {
+        continue;
+      }
+      rebuild_view(v, wanted);
     }
     show_view_options();
   }

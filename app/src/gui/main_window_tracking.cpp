@@ -31,18 +31,6 @@
 
 namespace bsr::gui {
 
-namespace {
-
-glm::dmat4 to_glm(vtkMatrix4x4* m) {
-  glm::dmat4 g(1.0);
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) g[c][r] = m->GetElement(r, c);
-  }
-  return g;
-}
-
-}  // namespace
-
 void MainWindow::build_props() {
   const char* const files[kPropCount] = {"stereotactic_frame.vtp", "wand.vtp"};
   const double colours[kPropCount][3] = {{0.6, 0.65, 0.75}, {0.2, 0.85, 0.3}};
@@ -60,8 +48,8 @@ void MainWindow::build_props() {
   // Turn +z (the shaft, away from the tip) onto d: about z x d by the angle between them.
   const glm::dvec3 axis = glm::cross(glm::dvec3(0, 0, 1), d);
   wand->RotateWXYZ(glm::degrees(std::acos(d.z)), axis.x, axis.y, axis.z);
-  model_->set_prop_pose(app::ShownProp::Frame, to_glm(frame->GetMatrix()));
-  model_->set_prop_pose(app::ShownProp::Wand, to_glm(wand->GetMatrix()));
+  model_->set_prop_pose(app::ShownProp::Frame, vtk::to_glm(frame->GetMatrix()));
+  model_->set_prop_pose(app::ShownProp::Wand, vtk::to_glm(wand->GetMatrix()));
   for (int p = 0; p < kPropCount; ++p) {
     vtkSmartPointer<vtkPolyData> model;
     try {
@@ -88,11 +76,7 @@ void MainWindow::build_props() {
 void MainWindow::show_props() {
   for (int p = 0; p < kPropCount; ++p) {
     const auto prop = static_cast<app::ShownProp>(p);
-    const glm::dmat4& pose = model_->prop_pose(prop);
-    auto m = vtkSmartPointer<vtkMatrix4x4>::New();
-    for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 4; ++c) m->SetElement(r, c, pose[c][r]);
-    }
+    const vtkSmartPointer<vtkMatrix4x4> m = vtk::to_vtk_matrix(model_->prop_pose(prop));
     for (auto& a : props_[static_cast<std::size_t>(p)]) {
       if (!a) continue;
       a->SetUserMatrix(m);
@@ -201,7 +185,7 @@ void MainWindow::set_prop_visible(int prop, bool visible) {
 }
 
 void MainWindow::set_prop_transform(int prop, vtkTransform* transform) {
-  model_->set_prop_pose(static_cast<app::ShownProp>(prop), to_glm(transform->GetMatrix()));
+  model_->set_prop_pose(static_cast<app::ShownProp>(prop), vtk::to_glm(transform->GetMatrix()));
 }
 
 }  // namespace bsr::gui

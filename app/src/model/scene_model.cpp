@@ -18,13 +18,17 @@ bool same_substance(const Substance& a, const Substance& b) {
          a.center == b.center && a.window == b.window;
 }
 
-bool same_options(const vtk::VtkViewOptions& a, const vtk::VtkViewOptions& b) {
+}  // namespace
+
+bool same_view_options(const vtk::VtkViewOptions& a, const vtk::VtkViewOptions& b) {
   return a.method == b.method && a.blend == b.blend &&
          a.sample_distance_voxels == b.sample_distance_voxels &&
          a.linear_interpolation == b.linear_interpolation && a.marching_cubes == b.marching_cubes &&
          a.smoothing_iterations == b.smoothing_iterations &&
          a.identity_colours == b.identity_colours && a.adaptive_sampling == b.adaptive_sampling;
 }
+
+namespace {
 
 bool finite(const glm::dvec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
@@ -190,7 +194,7 @@ void SceneModel::set_view_options(ViewId view, const vtk::VtkViewOptions& option
       options.smoothing_iterations < 0) {
     throw Error("scene: a ray step that is not > 0, or negative smoothing");
   }
-  if (same_options(held, options)) return;
+  if (same_view_options(held, options)) return;
   held = options;
   modified_ = true;
   notify({kViewOptionsChanged, {}, view, false});
@@ -280,7 +284,8 @@ void SceneModel::apply_session(const Session& s) {
   if (s.clip_enabled != clip_enabled_) change.what |= kClipChanged;
   if (s.views_visible != views_visible_) change.what |= kViewsChanged;
   if (!camera_ || !(*camera_ == camera)) change.what |= kCameraChanged;
-  if (!same_options(raycast, raycast_options_) || !same_options(surface, surface_options_)) {
+  if (!same_view_options(raycast, raycast_options_) ||
+      !same_view_options(surface, surface_options_)) {
     change.what |= kViewOptionsChanged;
   }
   plane_ = plane;

@@ -157,6 +157,9 @@ class SceneModel {
   int next_listener_ = 0;
 };
 
+// Whether two VTK views would be built alike (every field).
+bool same_view_options(const vtk::VtkViewOptions& a, const vtk::VtkViewOptions& b);
+
 // The session's names and numbers as VTK view options over `base` (the options it does not
 // keep, e.g. adaptive sampling, stay), and back. Throws bsr::Error naming a name VTK does not
 // know.

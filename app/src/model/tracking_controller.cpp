@@ -10,21 +10,10 @@
 #include "atomic_file.hpp"
 #include "bsr/error.hpp"
 #include "bsr_io/file_gate.hpp"
+#include "bsr_vtk/camera_sync.hpp"
 #include "model/aruco_thread.hpp"
 
 namespace bsr::app {
-
-namespace {
-
-glm::dmat4 to_glm(vtkMatrix4x4* m) {
-  glm::dmat4 g(1.0);
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) g[c][r] = m->GetElement(r, c);
-  }
-  return g;
-}
-
-}  // namespace
 
 const char* to_string(PropId prop) {
   switch (prop) {
@@ -149,7 +138,7 @@ std::size_t TrackingController::apply() {
     if (!u.transform) continue;  // stale or lost: the prop holds still
     const std::optional<PropId> prop = parse_prop_id(u.prop);
     if (!prop) continue;  // a log's or a configuration's prop this scene does not have
-    const glm::dmat4 m = to_glm(u.transform->GetMatrix());
+    const glm::dmat4 m = vtk::to_glm(u.transform->GetMatrix());
     switch (*prop) {
       case PropId::Head: {
         // The head turning by R is the camera turning by R^T about the volume's centre.

@@ -1,5 +1,9 @@
 #pragma once
 #include <vtkCamera.h>
+#include <vtkMatrix4x4.h>
+#include <vtkSmartPointer.h>
+
+#include <glm/glm.hpp>
 
 #include "bsr/view.hpp"
 #include "bsr/volume.hpp"
@@ -18,5 +22,9 @@ View view_from_camera(vtkCamera* camera, const Volume& volume, int width, int he
 
 // The axis-aligned world box (xmin, xmax, ymin, ymax, zmin, zmax) around every voxel box.
 void world_bounds(const Volume& volume, double bounds[6]);
+
+// A 4x4 matrix between VTK (row-major elements) and GLM (columns).
+glm::dmat4 to_glm(vtkMatrix4x4* matrix);
+vtkSmartPointer<vtkMatrix4x4> to_vtk_matrix(const glm::dmat4& matrix);
 
 }  // namespace bsr::vtk
