@@ -79,6 +79,8 @@ std::string Controller::open(const app::SceneOptions& scene,
   if (!loaded.input) return fail(loaded.error);
   try {
     auto next = std::make_unique<MainWindow>(std::move(*loaded.input));
+    // Without a user (--screenshot, tests), nothing may wait on a dialog.
+    if (!interactive_) next->set_unsaved_prompt([] { return MainWindow::UnsavedAnswer::Discard; });
     if (session) next->apply_session(*session);
     QObject::connect(next.get(), &MainWindow::openRequested, next.get(),
                      [this](const app::SceneOptions& o) {

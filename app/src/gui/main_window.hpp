@@ -192,7 +192,8 @@ class MainWindow : public QMainWindow {
   // Applies a preset's rules to the substances (each re-runs only what it dirties); returns
   // how many substances a rule matched.
   std::size_t apply_preset(const app::Preset& preset);
-  app::Session session() const;
+  // Not const: it takes the camera as it is now into the model first.
+  app::Session session();
   void apply_session(const app::Session& session);
 
  signals:

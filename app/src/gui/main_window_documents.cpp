@@ -47,9 +47,9 @@ std::size_t MainWindow::apply_preset(const app::Preset& preset) {
   return model_->apply_preset(preset);
 }
 
-app::Session MainWindow::session() const {
+app::Session MainWindow::session() {
   // The camera as it is now, even mid-burst (the model takes it at the next render).
-  const_cast<MainWindow*>(this)->pull_camera();
+  pull_camera();
   app::Session s = model_->to_session();
   s.calibrations = tracking_->bridge().calibrations();
   return s;
