@@ -31,6 +31,7 @@ add_library(bsr_gui STATIC
   src/gui/main_window.cpp
   src/gui/main_window_documents.cpp
   src/gui/main_window_menus.cpp
+  src/gui/main_window_render.cpp
   src/gui/main_window_tracking.cpp
   src/gui/substance_table.cpp
   src/gui/gui_app.cpp
