@@ -27,12 +27,23 @@ add_library(bsr_model STATIC
 target_include_directories(bsr_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bsr_model PUBLIC bsr_documents bsr_vtk_bridge bsr_core PRIVATE bsr_warnings)
 
+# The views and how they render: camera, renderers, plane widgets, props, scheduling
+# (app/src/render). No Qt: the window hosts it through app::ViewHost.
+add_library(bsr_render STATIC
+  src/render/view_set.cpp
+  src/render/view_set_render.cpp
+)
+target_include_directories(bsr_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(bsr_render PUBLIC bsr_model bsr_vtk_bridge bsr_core PRIVATE bsr_warnings)
+
 add_library(bsr_gui STATIC
   src/gui/main_window.cpp
   src/gui/main_window_documents.cpp
   src/gui/main_window_menus.cpp
-  src/gui/main_window_render.cpp
   src/gui/main_window_tracking.cpp
+  src/gui/view_pane.cpp
+  src/gui/slice_panel.cpp
+  src/gui/qt_view_host.cpp
   src/gui/substance_table.cpp
   src/gui/gui_app.cpp
   src/gui/controller.cpp
@@ -41,7 +52,7 @@ add_library(bsr_gui STATIC
 set_target_properties(bsr_gui PROPERTIES AUTOMOC ON)
 target_include_directories(bsr_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(bsr_gui PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
-target_link_libraries(bsr_gui PUBLIC bsr_model bsr_documents bsr_vtk_bridge bsr_core CLI11::CLI11 Qt5::Widgets Qt5::Concurrent
+target_link_libraries(bsr_gui PUBLIC bsr_render bsr_model bsr_documents bsr_vtk_bridge bsr_core CLI11::CLI11 Qt5::Widgets Qt5::Concurrent
                               nlohmann_json::nlohmann_json
                               ${VTK_LIBRARIES} PRIVATE bsr_warnings)
 vtk_module_autoinit(TARGETS bsr_gui MODULES ${VTK_LIBRARIES})

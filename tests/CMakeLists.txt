@@ -255,4 +255,11 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   target_compile_definitions(bsr_app_tests PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
   target_link_libraries(bsr_app_tests PRIVATE bsr_gui GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_app_tests PROPERTIES LABELS app DISCOVERY_TIMEOUT 60)
+
+  # The view set without Qt: offscreen windows, a queue for a host. Linked without Qt.
+  add_executable(bsr_view_set_tests core/test_main.cpp app/view_set_test.cpp)
+  target_compile_definitions(bsr_view_set_tests PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
+  target_link_libraries(bsr_view_set_tests PRIVATE bsr_render GTest::gtest bsr_warnings)
+  vtk_module_autoinit(TARGETS bsr_view_set_tests MODULES ${VTK_LIBRARIES})
+  gtest_discover_tests(bsr_view_set_tests PROPERTIES LABELS "app;vtk" DISCOVERY_TIMEOUT 60)
 endif()

@@ -441,8 +441,8 @@ class MainWindowTest : public QObject {
     const Stats s0 = window_->bsr_stats();
     auto t = vtkSmartPointer<vtkTransform>::New();
     t->Translate(centre_.x, centre_.y - radius_, centre_.z);
-    window_->set_prop_transform(MainWindow::kWand, t);
-    window_->set_prop_visible(MainWindow::kFrame, true);
+    window_->set_prop_transform(bsr::app::ShownProp::Wand, t);
+    window_->set_prop_visible(bsr::app::ShownProp::Frame, true);
     const Stats& s1 = window_->bsr_stats();
     for (std::size_t st = 0; st < kStageCount; ++st) {
       QCOMPARE(s1.stages[st].runs, s0.stages[st].runs);
@@ -516,10 +516,11 @@ class MainWindowTest : public QObject {
     other.render_all();
     for (int v : {MainWindow::kRaycast, MainWindow::kSurface}) {
       const Frame f = vtk::read_window(other.render_window(v));
-      QVERIFY2(lit_pixels(f) > f.pixel_count() / 20, qPrintable(QString("%1: %2 of %3 pixels lit")
-                                                                    .arg(MainWindow::kViewNames[v])
-                                                                    .arg(lit_pixels(f))
-                                                                    .arg(f.pixel_count())));
+      QVERIFY2(lit_pixels(f) > f.pixel_count() / 20,
+               qPrintable(QString("%1: %2 of %3 pixels lit")
+                              .arg(bsr::app::ViewSet::kViewNames[v])
+                              .arg(lit_pixels(f))
+                              .arg(f.pixel_count())));
     }
     // The views' options came back with it.
     QVERIFY(other.vtk_options(MainWindow::kSurface).marching_cubes);
@@ -632,8 +633,8 @@ class MainWindowTest : public QObject {
     // r fits the volume, not the wand far outside it.
     auto far = vtkSmartPointer<vtkTransform>::New();
     far->Translate(centre_.x, centre_.y - 5.0 * radius_, centre_.z);
-    window_->set_prop_transform(MainWindow::kWand, far);
-    window_->set_prop_visible(MainWindow::kWand, true);
+    window_->set_prop_transform(bsr::app::ShownProp::Wand, far);
+    window_->set_prop_visible(bsr::app::ShownProp::Wand, true);
     window_->camera()->SetParallelScale(3.0 * radius_);
     key(window_->render_window(MainWindow::kRaycast)->GetInteractor(), 'r');
     const double fitted = window_->camera()->GetParallelScale();
@@ -643,7 +644,7 @@ class MainWindowTest : public QObject {
     window_->view_renderer(MainWindow::kRaycast)->ResetCamera();
     QVERIFY(window_->camera()->GetParallelScale() > 2.0 * fitted);
     window_->fit_camera();
-    window_->set_prop_transform(MainWindow::kWand, vtkSmartPointer<vtkTransform>::New());
+    window_->set_prop_transform(bsr::app::ShownProp::Wand, vtkSmartPointer<vtkTransform>::New());
     window_->render_all();
   }
 

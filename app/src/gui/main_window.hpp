@@ -2,8 +2,6 @@
 #include <QMainWindow>
 #include <QString>
 
-#include <vtkSmartPointer.h>
-
 #include <array>
 #include <atomic>
 #include <functional>
@@ -23,6 +21,7 @@
 #include "model/scene_model.hpp"
 #include "model/tracking_controller.hpp"
 #include "preset.hpp"
+#include "render/view_set.hpp"
 #include "session.hpp"
 
 class QAction;
@@ -31,23 +30,19 @@ class QDoubleSpinBox;
 class QLabel;
 class QSpinBox;
 class QTimer;
-class QVTKOpenGLNativeWidget;
-class vtkBSRImageActor;
-class vtkBSRInteractorStyle;
-class vtkBSRPlaneWidget;
 class vtkCamera;
-class vtkGenericOpenGLRenderWindow;
-class vtkOrientationMarkerWidget;
 class vtkPlaneWidget;
 class vtkRenderWindow;
 class vtkRenderer;
-class vtkActor;
 class vtkTransform;
 
 namespace bsr::gui {
 
+class QtViewHost;
+class SlicePanel;
 class SubstanceTable;
 class TrackingPanel;
+class ViewPane;
 
 // What the window shows: a volume and its substances, and the VTK ray cast to compare with.
 struct SceneInput {
@@ -70,19 +65,19 @@ struct SceneInput {
 void prepare(SceneInput& input);
 
 // The three views side by side on one camera (BSR, a VTK ray cast, VTK surfaces), each with
-// the same plane widget, over the substances table. BSR is drawn by vtkBSRImageActor with
-// its depth, so the plane widget hides behind BSR surfaces as it should. Moving the plane
-// re-runs only BSR's clip and compositing; editing a substance only the stages it dirties.
+// the same plane widget, over the substances table, with the slice on the plane beside them.
 //
-// What the window shows is held by one app::SceneModel (model/scene_model.hpp): the table,
-// the menus, the widgets, presets, sessions and tracking change the model, and the window
-// shows what the model's change notices say changed.
+// The window does layout and wiring. What it shows is held by one app::SceneModel
+// (model/scene_model.hpp); the views, their camera, widgets and render scheduling are one
+// app::ViewSet (render/view_set.hpp, no Qt) that listens to the model; the table, the slice
+// panel and the menus change the model or follow it. The public members below are what the
+// menus and widgets call, public so tests and --screenshot drive the window the same way.
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
  public:
-  enum ViewIndex { kBsr = 0, kRaycast = 1, kSurface = 2, kViewCount = 3 };
-  static constexpr const char* kViewNames[kViewCount] = {"BSR", "VTK ray cast", "VTK surfaces"};
+  // The views' indices (app::ViewId's values).
+  enum ViewIndex { kBsr = 0, kRaycast = 1, kSurface = 2, kViewCount = app::kViewIdCount };
 
   explicit MainWindow(SceneInput input, QWidget* parent = nullptr);
   ~MainWindow() override;
@@ -99,16 +94,15 @@ class MainWindow : public QMainWindow {
   void set_view_visible(int view, bool visible);
   // The stereotactic frame and the wand (resources/models), polygons in every view; in the
   // BSR view they are depth-composited with BSR's surfaces.
-  enum Prop { kFrame = 0, kWand = 1, kPropCount = 2 };
-  void set_prop_visible(int prop, bool visible);
+  void set_prop_visible(app::ShownProp prop, bool visible);
   // The prop's pose in world mm (the tracking layer drives it; BSR does no work for it).
-  void set_prop_transform(int prop, vtkTransform* transform);
+  void set_prop_transform(app::ShownProp prop, vtkTransform* transform);
   bool view_visible(int view) const;
   // Renders every visible view now (BSR first, so its frame is current).
   void render_all();
   // Whether both VTK views have been built (they are built on workers after the window
   // opens, and each appears when ready; BSR's picture does not wait for them).
-  bool vtk_views_ready() const { return vtk_views_[kRaycast] && vtk_views_[kSurface]; }
+  bool vtk_views_ready() const { return view_set_->vtk_views_ready(); }
   // The frame BSR last rendered, and its stage counters.
   const Frame& bsr_frame() const;
   const Stats& bsr_stats() const;
@@ -137,7 +131,7 @@ class MainWindow : public QMainWindow {
   bool confirm_discard();
   // The plane widget takes no mouse press while locked: every drag turns the camera.
   void set_plane_locked(bool locked);
-  bool plane_locked() const { return plane_locked_; }
+  bool plane_locked() const { return view_set_->plane_locked(); }
   // Fits the camera to the volume (not to the props), as the r key does.
   void fit_camera();
   // The always-visible readout of what is under the pointer in the BSR view.
@@ -149,19 +143,19 @@ class MainWindow : public QMainWindow {
   vtkRenderer* view_renderer(int view) const;  // the view's own, not its orientation cube's
   // The VTK view shown in a pane (none until its first build lands), for tests to check that
   // a replaced view is freed.
-  std::weak_ptr<const vtk::VtkView> vtk_view(int view) const { return vtk_views_[view]; }
+  std::weak_ptr<const vtk::VtkView> vtk_view(int view) const {
+    return view_set_->vtk_view(static_cast<app::ViewId>(view));
+  }
   // The thread the last VTK view rebuild ran on (it must not be the GUI thread).
-  std::thread::id last_rebuild_thread() const { return last_rebuild_thread_->load(); }
+  std::thread::id last_rebuild_thread() const { return view_set_->last_rebuild_thread(); }
   // How many tracked poses have moved a prop since the window opened.
   std::size_t poses_applied() const;
-  // The window's state as a session, and back. apply_session throws bsr::Error (naming what
-  // differs) if the session's substances are not this scene's.
   // What is under a pixel of the BSR view (x right, y down, in frame pixels): substance name,
   // voxel ijk, position in mm (LPS) and intensity, from BSR's voxel-index buffer; empty over
   // the background.
   QString describe_pixel(int x, int y) const;
   // The slice panel's current image: the plane's cut through the intensities, with outlines.
-  const Frame& slice() const { return slice_; }
+  const Frame& slice() const;
   // Tracking. Props by name: "head" turns the volume in every view (BSR re-projects: a new
   // view), "plane" carries the plane widget's rectangle (BSR only recomposites), "wand" moves
   // the wand model (BSR does nothing). Poses are relative to the volume's centre, in mm.
@@ -192,7 +186,9 @@ class MainWindow : public QMainWindow {
   // Applies a preset's rules to the substances (each re-runs only what it dirties); returns
   // how many substances a rule matched.
   std::size_t apply_preset(const app::Preset& preset);
-  // Not const: it takes the camera as it is now into the model first.
+  // The window's state as a session, and back. apply_session throws bsr::Error (naming what
+  // differs) if the session's substances are not this scene's. session() is not const: it
+  // takes the camera as it is now into the model first.
   app::Session session();
   void apply_session(const app::Session& session);
 
@@ -209,97 +205,48 @@ class MainWindow : public QMainWindow {
 
  private:
   void showEvent(QShowEvent* event) override;
-  void build_views();
-  void enable_widgets();
+  void build_views(std::shared_ptr<bsr::Renderer> bsr, app::ViewSet::VtkViews given);
+  void build_docks();
   void build_menus();
+  void build_toolbar();
   // Runs what a menu action does; an exception it throws becomes a warning dialog with its
   // one-line message (the menus' single error path).
   void run_guarded(const std::function<void()>& action);
   // A save dialog, then `save` on the path chosen (guarded), then "saved PATH".
   void save_with_dialog(const QString& title, const QString& name, const QString& filter,
                         const std::function<void(const std::string&)>& save);
-  void on_camera_modified();
-  // camera_only: the request is a camera change alone (the BSR window may have drawn it).
-  void schedule_render(bool camera_only = false);
-  void on_plane_moved(int source, bool released);
+  // The window's own part of a model notice: the table's rows, the panes shown, the actions'
+  // checks, the toolbar's view options (the views follow the model in app::ViewSet).
   void on_model_changed(const app::Change& change);
-  void show_plane(bool dragging);
-  void rebuild_view(int view, const vtk::VtkViewOptions& options);
-  void render_drag_step();
-  void render_bsr();
-  void render_vtk_views();
   // The toolbar's controls set to the model's view options (a loaded session changes them).
   void show_view_options();
-  // The shared vtkCamera into the model (coalesced, once its burst of changes is over), and
-  // the model's camera onto the vtkCamera with a clipping range that fits the scene.
-  void pull_camera();
-  void push_camera();
-  void reset_clipping_range();
-  // After the BSR window rendered: its caption's and stage line's figures from the actor's
-  // last render that made a new frame.
-  void take_bsr_work();
+  // The captions, the stage line and the readout from the view set.
   void update_status();
-  void apply_clip(bool with_caps = true);
-  void apply_vtk_clip(bool with_caps);
-  std::optional<ClipPolygon> model_clip() const;
   void show_message(const QString& text, int timeout_ms = 5000);
 
-  std::unique_ptr<app::SceneModel> model_;
-  int model_listener_ = -1;
-  std::shared_ptr<bsr::Renderer> bsr_;
-  // The ray cast's and the surfaces' views (indexed by ViewIndex; none at kBsr), empty until
-  // their first build lands; their panes show the placeholder renderers until then.
-  std::array<std::shared_ptr<vtk::VtkView>, kViewCount> vtk_views_;
-  std::array<vtkSmartPointer<vtkRenderer>, kViewCount> placeholders_;
-  bool render_pending_ = false;
-  int interactions_ = 0;  // camera drags under way (the styles' Start/EndInteractionEvent)
-  bool pending_beyond_camera_ = false;
-  bool caps_stale_ = false;  // the VTK views' clip was set by a drag step, without caps
-  // How long a drag must pause before the VTK views render: longer than the gap between
-  // two mouse moves (10-20 ms), short enough to feel like a response.
-  static constexpr int kVtkIdleMs = 250;
-  QTimer* vtk_idle_timer_ = nullptr;
-  bool syncing_plane_ = false;
-  bool syncing_camera_ = false;
-  bool widgets_enabled_ = false;
-  bool plane_locked_ = false;
-  std::function<UnsavedAnswer()> unsaved_prompt_;
-  // The last frame of each view that did work, and BSR's stages in it: a render that only
-  // redrew the frame held (a widget's hover, a VTK view's turn) does not replace them.
-  std::array<double, kViewCount> frame_ms_{};
-  Stats stage_delta_{};
-  std::uint64_t bsr_frames_shown_ = 0;  // the actor's frames already taken into the figures
-
-  vtkSmartPointer<vtkCamera> camera_;
-  vtkSmartPointer<vtkRenderer> bsr_renderer_;
-  vtkSmartPointer<vtkBSRImageActor> bsr_actor_;
-  std::array<QVTKOpenGLNativeWidget*, kViewCount> widgets_{};
-  std::array<QWidget*, kViewCount> panes_{};
-  std::array<QLabel*, kViewCount> captions_{};
-  std::array<vtkSmartPointer<vtkGenericOpenGLRenderWindow>, kViewCount> windows_;
-  std::array<vtkSmartPointer<vtkBSRPlaneWidget>, kViewCount> planes_;
-  std::array<vtkSmartPointer<vtkBSRInteractorStyle>, kViewCount> styles_;
-  std::array<vtkSmartPointer<vtkOrientationMarkerWidget>, kViewCount> markers_;
-  void build_toolbar();
-  void swap_view(int view, std::shared_ptr<vtk::VtkView> next);
-  void update_slice();
-  void on_mouse_move();
-
-  void build_props();
   void tracking_tick();
   void start_tracking_timer();
   void update_tracking_sources();
-  void show_props();
+
+  std::unique_ptr<app::SceneModel> model_;
+  int model_listener_ = -1;
+  QtViewHost* host_ = nullptr;  // a child of the window: it outlives view_set_
+  std::unique_ptr<app::ViewSet> view_set_;
+  std::array<ViewPane*, kViewCount> panes_{};
+  std::function<UnsavedAnswer()> unsaved_prompt_;
+
   // The tracking side (model/tracking_controller.hpp); the window only ticks it.
   std::unique_ptr<app::TrackingController> tracking_;
-  double tracking_live_until_ = 0.0;  // on TrackerBridge::now_s()'s clock
   QTimer* tracking_timer_ = nullptr;
   int tracking_ticks_ = 0;
   TrackingPanel* tracking_panel_ = nullptr;
   QLabel* tracking_label_ = nullptr;
   QLabel* readout_label_ = nullptr;
+  QLabel* stages_label_ = nullptr;
+  SlicePanel* slice_panel_ = nullptr;
+  SubstanceTable* table_ = nullptr;
   std::array<QAction*, kViewCount> view_actions_{};
-  std::array<QAction*, kPropCount> prop_actions_{};
+  std::array<QAction*, app::kShownPropCount> prop_actions_{};
   QAction* clip_action_ = nullptr;
   QAction* lock_action_ = nullptr;
   QComboBox* mapper_box_ = nullptr;
@@ -308,18 +255,6 @@ class MainWindow : public QMainWindow {
   QComboBox* interpolation_box_ = nullptr;
   QComboBox* algorithm_box_ = nullptr;
   QSpinBox* smoothing_box_ = nullptr;
-  std::array<int, kViewCount> rebuilds_pending_{};
-  // Shared with the workers: a rebuild may outlive the window it was for.
-  std::shared_ptr<std::atomic<std::thread::id>> last_rebuild_thread_ =
-      std::make_shared<std::atomic<std::thread::id>>();
-
-  std::array<int, kViewCount> rebuild_generation_{};
-  std::array<std::array<vtkSmartPointer<vtkActor>, kViewCount>, kPropCount> props_;
-  Frame slice_;
-  IntensityNormalisation normalise_;
-  QLabel* slice_label_ = nullptr;
-  SubstanceTable* table_ = nullptr;
-  QLabel* stages_label_ = nullptr;
 };
 
 }  // namespace bsr::gui

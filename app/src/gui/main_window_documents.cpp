@@ -1,7 +1,6 @@
 // MainWindow: what it reads and writes: dropped files, presets, sessions, screenshots.
 #include "main_window.hpp"
 
-#include <QVTKOpenGLNativeWidget.h>
 #include <QCloseEvent>
 #include <QDragEnterEvent>
 #include <QDropEvent>
@@ -9,18 +8,13 @@
 #include <QMessageBox>
 #include <QtConcurrent/QtConcurrent>
 
-#include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkOrientationMarkerWidget.h>
-#include "vtkBSRPlaneWidget.h"
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 
 #include "bsr/error.hpp"
-#include "bsr_vtk/camera_sync.hpp"
 #include "bsr_vtk/frame_image.hpp"
-#include "bsr_vtk/side_by_side.hpp"
+#include "slice_panel.hpp"
 #include "substance_table.hpp"
 #include "tracking_panel.hpp"
 
@@ -49,7 +43,7 @@ std::size_t MainWindow::apply_preset(const app::Preset& preset) {
 
 app::Session MainWindow::session() {
   // The camera as it is now, even mid-burst (the model takes it at the next render).
-  pull_camera();
+  view_set_->pull_camera();
   app::Session s = model_->to_session();
   s.calibrations = tracking_->bridge().calibrations();
   return s;
@@ -109,39 +103,19 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 MainWindow::~MainWindow() {
   if (model_) model_->unsubscribe(model_listener_);
   // The tracking side goes first: its ArUco thread publishes into its bridge, and a recording
-  // still running is written now.
+  // still running is written now. Then what listens to the model, while the model is there.
   tracking_.reset();
-  for (auto& p : planes_) {
-    if (p) p->Off();
-  }
-  for (auto& m : markers_) {
-    if (m) m->SetEnabled(0);
-  }
+  delete slice_panel_;
+  view_set_.reset();
 }
 
 void MainWindow::save_screenshot(const std::string& path, int only) {
   wait_for_views();
   render_all();
-  std::vector<Frame> frames;
-  std::vector<std::string> captions;
-  for (int i = 0; i < kViewCount; ++i) {
-    if (!view_visible(i) || (only >= 0 && i != only)) continue;
-    frames.push_back(vtk::read_window(windows_[i]));
-    char caption[96];
-    std::snprintf(caption, sizeof caption, "%s\n%.1f ms", kViewNames[i], frame_ms_[i]);
-    captions.emplace_back(caption);
-  }
-  if (frames.empty()) throw Error("screenshot: no visible view to save");
-  // Views of a splitter may differ in height by a pixel; crop to the smallest.
-  int h = frames[0].height;
-  for (const auto& f : frames) h = std::min(h, f.height);
-  std::vector<const Frame*> ptrs;
-  for (auto& f : frames) {
-    f.rgba.resize(static_cast<std::size_t>(f.width) * h * 4);
-    f.height = h;
-    ptrs.push_back(&f);
-  }
-  vtk::write_png(vtk::side_by_side(ptrs, captions), path);
+  vtk::write_png(
+      view_set_->screenshot(only < 0 ? std::nullopt
+                                     : std::optional<app::ViewId>(static_cast<app::ViewId>(only))),
+      path);
 }
 
 }  // namespace bsr::gui

@@ -161,7 +161,8 @@ void MainWindow::build_menus() {
                      [this](const std::string& path) { save_session_to(path); });
   });
   for (int i = 0; i < kViewCount; ++i) {
-    QAction* one = file->addAction(QString("Screenshot of the %1 view...").arg(kViewNames[i]));
+    QAction* one =
+        file->addAction(QString("Screenshot of the %1 view...").arg(app::ViewSet::kViewNames[i]));
     connect(one, &QAction::triggered, this, [this, i] {
       save_with_dialog("Save a screenshot", "view.png", "PNG images (*.png)",
                        [this, i](const std::string& path) { save_screenshot(path, i); });
@@ -217,17 +218,18 @@ void MainWindow::build_menus() {
   });
   QMenu* view = menuBar()->addMenu("&View");
   for (int i = 0; i < kViewCount; ++i) {
-    QAction* a = view_actions_[i] = view->addAction(kViewNames[i]);
+    QAction* a = view_actions_[i] = view->addAction(app::ViewSet::kViewNames[i]);
     a->setCheckable(true);
     a->setChecked(view_visible(i));
     connect(a, &QAction::toggled, this, [this, i](bool on) { set_view_visible(i, on); });
   }
-  const char* const prop_names[kPropCount] = {"Stereotactic frame", "Wand"};
-  for (int p = 0; p < kPropCount; ++p) {
+  const char* const prop_names[app::kShownPropCount] = {"Stereotactic frame", "Wand"};
+  for (int p = 0; p < app::kShownPropCount; ++p) {
     QAction* a = prop_actions_[p] = view->addAction(prop_names[p]);
     a->setCheckable(true);
     a->setChecked(model_->prop_visible(static_cast<app::ShownProp>(p)));
-    connect(a, &QAction::toggled, this, [this, p](bool on) { set_prop_visible(p, on); });
+    connect(a, &QAction::toggled, this,
+            [this, p](bool on) { set_prop_visible(static_cast<app::ShownProp>(p), on); });
   }
   view->addSeparator();
   QAction* clip = clip_action_ = view->addAction("Clip plane");

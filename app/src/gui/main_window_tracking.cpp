@@ -31,66 +31,8 @@
 
 namespace bsr::gui {
 
-void MainWindow::build_props() {
-  const char* const files[kPropCount] = {"stereotactic_frame.vtp", "wand.vtp"};
-  const double colours[kPropCount][3] = {{0.6, 0.65, 0.75}, {0.2, 0.85, 0.3}};
-  const Volume& v = model_->volume();
-  const glm::dvec3 c = v.center_world();
-  const double r = v.bounding_radius_mm();
-  // Where the props start until a tracker moves them: the frame's ring below the centre,
-  // the wand's tip outside the volume, anterior-left-superior, pointing at the centre.
-  auto frame = vtkSmartPointer<vtkTransform>::New();
-  frame->Translate(c.x, c.y, c.z - 0.3 * r);
-  auto wand = vtkSmartPointer<vtkTransform>::New();
-  const glm::dvec3 d = glm::normalize(glm::dvec3(1.0, -1.0, 1.0));
-  const glm::dvec3 tip = c + 0.9 * r * d;
-  wand->Translate(tip.x, tip.y, tip.z);
-  // Turn +z (the shaft, away from the tip) onto d: about z x d by the angle between them.
-  const glm::dvec3 axis = glm::cross(glm::dvec3(0, 0, 1), d);
-  wand->RotateWXYZ(glm::degrees(std::acos(d.z)), axis.x, axis.y, axis.z);
-  model_->set_prop_pose(app::ShownProp::Frame, vtk::to_glm(frame->GetMatrix()));
-  model_->set_prop_pose(app::ShownProp::Wand, vtk::to_glm(wand->GetMatrix()));
-  for (int p = 0; p < kPropCount; ++p) {
-    vtkSmartPointer<vtkPolyData> model;
-    try {
-      model = vtk::load_model(std::string(BSR_RESOURCE_DIR) + "/models/" + files[p]);
-    } catch (const Error& e) {
-      show_message(e.what(), 8000);  // the viewer works without its props
-      continue;
-    }
-    for (int i = 0; i < kViewCount; ++i) {
-      auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-      mapper->SetInputData(model);
-      auto actor = vtkSmartPointer<vtkActor>::New();
-      actor->SetMapper(mapper);
-      actor->GetProperty()->SetColor(colours[p][0], colours[p][1], colours[p][2]);
-      actor->GetProperty()->SetSpecular(0.3);
-      view_renderer(i)->AddActor(actor);
-      props_[static_cast<std::size_t>(p)][static_cast<std::size_t>(i)] = actor;
-    }
-  }
-  show_props();
-}
-
-// The model's prop visibility and poses onto every view's actors.
-void MainWindow::show_props() {
-  for (int p = 0; p < kPropCount; ++p) {
-    const auto prop = static_cast<app::ShownProp>(p);
-    const vtkSmartPointer<vtkMatrix4x4> m = vtk::to_vtk_matrix(model_->prop_pose(prop));
-    for (auto& a : props_[static_cast<std::size_t>(p)]) {
-      if (!a) continue;
-      a->SetUserMatrix(m);
-      a->SetVisibility(model_->prop_visible(prop) ? 1 : 0);
-    }
-    if (prop_actions_[p]) {
-      const QSignalBlocker block(prop_actions_[p]);
-      prop_actions_[p]->setChecked(model_->prop_visible(prop));
-    }
-  }
-}
-
 void MainWindow::apply_tracking() {
-  if (tracking_->apply() > 0) tracking_live_until_ = vtk::TrackerBridge::now_s() + 0.25;
+  if (tracking_->apply() > 0) view_set_->note_tracked_poses(vtk::TrackerBridge::now_s());
 }
 
 void MainWindow::start_replay(const std::string& log_path) {
@@ -174,18 +116,18 @@ void MainWindow::tracking_tick() {
   const double now = vtk::TrackerBridge::now_s();
   // While poses arrive, the VTK views wait for them to pause, as they do for a mouse drag:
   // BSR follows every pose (schedule_render).
-  if (tracking_->tick(now) > 0) tracking_live_until_ = now + 0.25;
+  if (tracking_->tick(now) > 0) view_set_->note_tracked_poses(now);
   if (tracking_->take_sources_changed()) update_tracking_sources();
   // The panel a few times a second: rates and latencies are read, not watched.
   if (++tracking_ticks_ % 15 == 0 && tracking_panel_) tracking_panel_->refresh();
 }
 
-void MainWindow::set_prop_visible(int prop, bool visible) {
-  model_->set_prop_visible(static_cast<app::ShownProp>(prop), visible);
+void MainWindow::set_prop_visible(app::ShownProp prop, bool visible) {
+  model_->set_prop_visible(prop, visible);
 }
 
-void MainWindow::set_prop_transform(int prop, vtkTransform* transform) {
-  model_->set_prop_pose(static_cast<app::ShownProp>(prop), vtk::to_glm(transform->GetMatrix()));
+void MainWindow::set_prop_transform(app::ShownProp prop, vtkTransform* transform) {
+  model_->set_prop_pose(prop, vtk::to_glm(transform->GetMatrix()));
 }
 
 }  // namespace bsr::gui

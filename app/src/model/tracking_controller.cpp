@@ -204,8 +204,4 @@ bool TrackingController::take_sources_changed() {
   return changed;
 }
 
-bool TrackingController::running() const {
-  return (replay_ && !replay_->finished()) || spacemouse_ || (aruco_ && !aruco_->ended());
-}
-
 }  // namespace bsr::app

@@ -74,7 +74,6 @@ class TrackingController {
   // changed since the last call (a device found or pulled, a video ended, a thread stopped).
   std::vector<std::string> sources() const;
   bool take_sources_changed();
-  bool running() const;
 
  private:
   SceneModel& model_;

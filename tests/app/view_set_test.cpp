@@ -1,0 +1,256 @@
+// The view set (app/src/render/view_set.hpp) without Qt: offscreen windows and a host that is
+// a plain queue, so each test says exactly which view rendered when. This executable links
+// no Qt library, and bsr_render has no Qt include path: the view set cannot use Qt.
+//
+// What it checks: during a camera drag or a plane drag only BSR renders, at every step, and
+// the VTK views render once the idle timer fires and at the release; the VTK views are built
+// on another thread and only the newest build lands, the one it replaces freed; a hidden view
+// does no work; the camera goes into the model at each render.
+#include <gtest/gtest.h>
+
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
+#include <vtkCommand.h>
+#include <vtkInteractorObserver.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderWindowInteractor.h>
+
+#include <deque>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "bsr/phantom.hpp"
+#include "bsr_vtk/offscreen_window.hpp"
+#include "model/scene_model.hpp"
+#include "render/view_set.hpp"
+
+namespace bsr::app {
+namespace {
+
+// Posted tasks and worker continuations run when the test drains them; the idle timer fires
+// when the test says so.
+class QueueHost : public ViewHost {
+ public:
+  ~QueueHost() override { join(); }
+  void post(std::function<void()> task) override { posted_.push_back(std::move(task)); }
+  void start_idle_timer(int ms, std::function<void()> fire) override {
+    idle_ms_ = ms;
+    idle_ = std::move(fire);
+  }
+  void stop_idle_timer() override {
+    idle_ms_ = -1;
+    idle_ = nullptr;
+  }
+  void run_on_worker(std::function<std::function<void()>()> work) override {
+    workers_.emplace_back([this, work = std::move(work)] {
+      std::function<void()> then = work();
+      const std::lock_guard<std::mutex> lock(mutex_);
+      done_.push_back(std::move(then));
+    });
+  }
+  void message(const std::string& text, int) override { messages.push_back(text); }
+  void status_changed() override { ++status_changes; }
+  bool shown() const override { return true; }
+
+  // Runs what is posted, and what finished workers hand back, until nothing is left.
+  void drain() {
+    for (;;) {
+      join();
+      std::vector<std::function<void()>> done;
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        done.swap(done_);
+      }
+      if (done.empty() && posted_.empty()) return;
+      for (auto& then : done) then();
+      while (!posted_.empty()) {
+        std::function<void()> task = std::move(posted_.front());
+        posted_.pop_front();
+        task();
+      }
+    }
+  }
+  // The idle timer's wait is over.
+  bool fire_idle() {
+    if (!idle_) return false;
+    std::function<void()> fire = std::move(idle_);
+    stop_idle_timer();
+    fire();
+    return true;
+  }
+  int idle_ms() const { return idle_ms_; }
+
+  std::vector<std::string> messages;
+  int status_changes = 0;
+
+ private:
+  void join() {
+    for (auto& t : workers_) t.join();
+    workers_.clear();
+  }
+  std::deque<std::function<void()>> posted_;
+  std::function<void()> idle_;
+  int idle_ms_ = -1;
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::vector<std::function<void()>> done_;
+};
+
+// Counts a window's renders.
+struct RenderCount {
+  int n = 0;
+  vtkSmartPointer<vtkCallbackCommand> command() {
+    auto c = vtkSmartPointer<vtkCallbackCommand>::New();
+    c->SetClientData(this);
+    c->SetCallback(
+        [](vtkObject*, unsigned long, void* self, void*) { ++static_cast<RenderCount*>(self)->n; });
+    return c;
+  }
+};
+
+struct Fixture {
+  Fixture() {
+    const std::int64_t dims[3] = {40, 44, 42};
+    phantom::Scene scene = phantom::make_head_scene(dims, glm::dvec3(3.0));
+    SceneOptions source;
+    source.phantom = true;
+    model = std::make_unique<SceneModel>(scene.volume, scene.substances, source, "phantom");
+    auto bsr = std::make_shared<bsr::Renderer>(scene.volume, scene.substances);
+    ViewSet::Windows windows;
+    for (auto& w : windows) {
+      w = vtk::new_offscreen_window("view_set_test");
+      w->SetSize(160, 160);
+      auto interactor = vtkSmartPointer<vtkRenderWindowInteractor>::New();
+      interactor->SetRenderWindow(w);
+    }
+    views = std::make_unique<ViewSet>(*model, bsr, windows, host, ViewSet::VtkViews{},
+                                      BSR_RESOURCE_DIR);
+    for (std::size_t i = 0; i < counts.size(); ++i) {
+      windows[i]->AddObserver(vtkCommand::EndEvent, counts[i].command());
+    }
+  }
+  // Both VTK views built and every view rendered once; the counts start from zero.
+  void settle() {
+    host.drain();
+    ASSERT_TRUE(views->vtk_views_ready());
+    views->render_all();
+    host.drain();
+    for (auto& c : counts) c.n = 0;
+  }
+  int renders(ViewId v) const { return counts[static_cast<std::size_t>(v)].n; }
+  void interaction(unsigned long event) {
+    views->render_window(ViewId::Bsr)->GetInteractor()->GetInteractorStyle()->InvokeEvent(event);
+  }
+
+  QueueHost host;
+  std::unique_ptr<SceneModel> model;
+  std::array<RenderCount, ViewSet::kViewCount> counts;
+  std::unique_ptr<ViewSet> views;
+};
+
+TEST(ViewSet, TheVtkViewsAreBuiltOnAnotherThreadAndAppearWhenReady) {
+  Fixture f;
+  // Before the builds land: the panes say so, and BSR renders alone.
+  EXPECT_FALSE(f.views->vtk_views_ready());
+  EXPECT_NE(f.views->caption(ViewId::Raycast).find("building"), std::string::npos);
+  f.views->render_all();
+  EXPECT_EQ(f.renders(ViewId::Bsr), 1);
+  EXPECT_GT(f.views->bsr_frame().width, 0);
+  f.host.drain();
+  ASSERT_TRUE(f.views->vtk_views_ready());
+  EXPECT_NE(f.views->last_rebuild_thread(), std::thread::id());
+  EXPECT_NE(f.views->last_rebuild_thread(), std::this_thread::get_id());
+  EXPECT_EQ(f.views->caption(ViewId::Raycast).find("building"), std::string::npos);
+  EXPECT_TRUE(f.host.messages.empty()) << f.host.messages.front();
+}
+
+TEST(ViewSet, DuringACameraDragOnlyBsrRendersUntilItPausesOrEnds) {
+  Fixture f;
+  f.settle();
+  f.interaction(vtkCommand::StartInteractionEvent);
+  for (int step = 1; step <= 3; ++step) {
+    f.views->camera()->Azimuth(4.0);
+    f.host.drain();
+    EXPECT_EQ(f.renders(ViewId::Bsr), step);
+    EXPECT_EQ(f.renders(ViewId::Raycast), 0);
+    EXPECT_EQ(f.renders(ViewId::Surface), 0);
+    EXPECT_EQ(f.host.idle_ms(), 250);  // the VTK views wait for a pause
+  }
+  // The model has the camera BSR drew.
+  double p[3];
+  f.views->camera()->GetPosition(p);
+  ASSERT_TRUE(f.model->camera().has_value());
+  EXPECT_EQ(f.model->camera()->position, glm::dvec3(p[0], p[1], p[2]));
+  // A pause: the VTK views catch up, BSR does not render again.
+  ASSERT_TRUE(f.host.fire_idle());
+  EXPECT_EQ(f.renders(ViewId::Raycast), 1);
+  EXPECT_EQ(f.renders(ViewId::Surface), 1);
+  EXPECT_EQ(f.renders(ViewId::Bsr), 3);
+  // The release: every view renders.
+  f.interaction(vtkCommand::EndInteractionEvent);
+  f.host.drain();
+  EXPECT_EQ(f.renders(ViewId::Bsr), 4);
+  EXPECT_EQ(f.renders(ViewId::Raycast), 2);
+  EXPECT_EQ(f.renders(ViewId::Surface), 2);
+}
+
+TEST(ViewSet, APlaneDragStepRecompositesBsrAloneAndTheReleaseRendersAll) {
+  Fixture f;
+  f.settle();
+  const Stats before = f.views->bsr_renderer().stats();
+  PlaneRect rect = f.model->plane();
+  for (int step = 1; step <= 3; ++step) {
+    rect.origin.y += 2.0;
+    rect.point1.y += 2.0;
+    rect.point2.y += 2.0;
+    f.model->set_plane(rect, /*dragging=*/true);
+    EXPECT_EQ(f.renders(ViewId::Bsr), step);  // at once, not posted
+    f.host.drain();
+    EXPECT_EQ(f.renders(ViewId::Bsr), step);
+    EXPECT_EQ(f.renders(ViewId::Raycast), 0);
+  }
+  // A plane move is no new view: BSR's projection did not run again.
+  const Stats after = f.views->bsr_renderer().stats();
+  EXPECT_EQ(after.stages[static_cast<std::size_t>(Stage::Projection)].runs,
+            before.stages[static_cast<std::size_t>(Stage::Projection)].runs);
+  EXPECT_EQ(after.stages[static_cast<std::size_t>(Stage::Compositing)].runs,
+            before.stages[static_cast<std::size_t>(Stage::Compositing)].runs + 3);
+  f.model->set_plane(rect, /*dragging=*/false);
+  f.host.drain();
+  EXPECT_EQ(f.renders(ViewId::Raycast), 1);
+  EXPECT_EQ(f.renders(ViewId::Surface), 1);
+}
+
+TEST(ViewSet, OnlyTheNewestRebuildLandsAndTheViewItReplacesIsFreed) {
+  Fixture f;
+  f.settle();
+  const std::weak_ptr<const vtk::VtkView> first = f.views->vtk_view(ViewId::Surface);
+  vtk::VtkViewOptions a = f.model->view_options(ViewId::Surface);
+  a.smoothing_iterations = 5;
+  vtk::VtkViewOptions b = a;
+  b.smoothing_iterations = 9;
+  f.model->set_view_options(ViewId::Surface, a);
+  f.model->set_view_options(ViewId::Surface, b);
+  EXPECT_TRUE(f.views->rebuilds_pending());
+  EXPECT_NE(f.views->caption(ViewId::Surface).find("rebuilding"), std::string::npos);
+  f.host.drain();
+  EXPECT_FALSE(f.views->rebuilds_pending());
+  EXPECT_EQ(f.views->vtk_options(ViewId::Surface).smoothing_iterations, 9);
+  EXPECT_TRUE(first.expired());
+  EXPECT_EQ(f.views->caption(ViewId::Surface).find("rebuilding"), std::string::npos);
+}
+
+TEST(ViewSet, AHiddenViewDoesNoWork) {
+  Fixture f;
+  f.settle();
+  f.model->set_view_visible(ViewId::Raycast, false);
+  f.host.drain();
+  f.views->render_all();
+  EXPECT_EQ(f.renders(ViewId::Raycast), 0);
+  EXPECT_GE(f.renders(ViewId::Surface), 1);
+  EXPECT_GE(f.renders(ViewId::Bsr), 1);
+}
+
+}  // namespace
+}  // namespace bsr::app
