@@ -34,7 +34,7 @@ add_library(bsr_render STATIC
   src/render/view_set_render.cpp
 )
 target_include_directories(bsr_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(bsr_render PUBLIC bsr_model bsr_vtk_bridge bsr_core PRIVATE bsr_warnings)
+target_link_libraries(bsr_render PUBLIC bsr_model bsr_vtk_bridge BSR::vtkBSRExt bsr_core PRIVATE bsr_warnings)
 
 add_library(bsr_gui STATIC
   src/gui/main_window.cpp

@@ -121,7 +121,7 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   target_include_directories(bsr_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(bsr_render_tests PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}"
                              BSR_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
-  target_link_libraries(bsr_render_tests PRIVATE bsr_vtk_bridge GTest::gtest bsr_warnings)
+  target_link_libraries(bsr_render_tests PRIVATE bsr_vtk_bridge BSR::vtkBSRExt GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
   # The window test again under an X server of its own: in the shared one another test's

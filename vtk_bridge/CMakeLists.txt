@@ -13,9 +13,6 @@ add_library(bsr_vtk_bridge
   src/tracker_bridge.cpp
   src/image_metrics.cpp
   src/offscreen_window.cpp
-  vtkext/vtkBSRImageActor.cxx
-  vtkext/vtkBSRPlaneWidget.cxx
-  vtkext/vtkBSRInteractorStyle.cxx
 )
 add_library(bsr::vtk_bridge ALIAS bsr_vtk_bridge)
 # OpenCV's core and imgproc for image metrics (Debian ships no CMake package for them alone).
@@ -26,13 +23,27 @@ find_library(OPENCV_IMGPROC_LIBRARY opencv_imgproc REQUIRED)
 # Xlib, to hold one X display connection for the process (bsr_vtk/offscreen_window.hpp).
 find_package(X11 REQUIRED)
 
-# VTK subclasses live in vtkext/, named as VTK names its classes.
-target_include_directories(bsr_vtk_bridge PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                                 $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/vtkext>)
+target_include_directories(bsr_vtk_bridge PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(bsr_vtk_bridge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core bsr_io bsr_tracking ${VTK_LIBRARIES} PRIVATE ${OPENCV_CORE_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} X11::X11 bsr_warnings)
 target_include_directories(bsr_vtk_bridge SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 vtk_module_autoinit(TARGETS bsr_vtk_bridge MODULES ${VTK_LIBRARIES})
+
+# The VTK subclasses (vtkext/), named as VTK names its classes, are a VTK module of their own,
+# BSR::vtkBSRExt, which links this library. (Nothing is installed; vtk_module_build still wants
+# relative install destinations, which GNUInstallDirs gives.)
+include(GNUInstallDirs)
+vtk_module_scan(
+  MODULE_FILES     "${CMAKE_CURRENT_SOURCE_DIR}/vtkext/vtk.module"
+  PROVIDES_MODULES bsr_vtk_modules
+  WANT_BY_DEFAULT  ON
+  ENABLE_TESTS     OFF)
+vtk_module_build(
+  MODULES         ${bsr_vtk_modules}
+  INSTALL_HEADERS OFF
+  PACKAGE         bsr_vtkext
+  HEADERS_COMPONENT vtkext
+  TARGETS_COMPONENT vtkext)
 
 if(BSR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -17,11 +17,12 @@
 #include "bsr/frame.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr/stats.hpp"
+#include "bsrVtkExtModule.h"  // BSRVTKEXT_EXPORT
 
 class vtkWindow;
 class vtkViewport;
 
-class vtkBSRImageActor : public vtkProp {
+class BSRVTKEXT_EXPORT vtkBSRImageActor : public vtkProp {
  public:
   static vtkBSRImageActor* New();
   vtkTypeMacro(vtkBSRImageActor, vtkProp)

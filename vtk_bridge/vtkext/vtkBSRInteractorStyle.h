@@ -9,7 +9,9 @@
 #include <vtkCommand.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 
-class vtkBSRInteractorStyle : public vtkInteractorStyleTrackballCamera {
+#include "bsrVtkExtModule.h"  // BSRVTKEXT_EXPORT
+
+class BSRVTKEXT_EXPORT vtkBSRInteractorStyle : public vtkInteractorStyleTrackballCamera {
  public:
   static vtkBSRInteractorStyle* New();
   vtkTypeMacro(vtkBSRInteractorStyle, vtkInteractorStyleTrackballCamera)

@@ -13,7 +13,9 @@
 // The "i" key no longer toggles it in one view alone.
 #include <vtkPlaneWidget.h>
 
-class vtkBSRPlaneWidget : public vtkPlaneWidget {
+#include "bsrVtkExtModule.h"  // BSRVTKEXT_EXPORT
+
+class BSRVTKEXT_EXPORT vtkBSRPlaneWidget : public vtkPlaneWidget {
  public:
   static vtkBSRPlaneWidget* New();
   vtkTypeMacro(vtkBSRPlaneWidget, vtkPlaneWidget)
