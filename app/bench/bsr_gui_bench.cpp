@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "bsr/phantom.hpp"
 #include "gui/main_window.hpp"
 #include "scene_options.hpp"
 
@@ -35,7 +36,11 @@ double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-// 0: the built-in phantom (the window's default, 256^3 at 1 mm); 1: the frog.
+// 0: the built-in phantom (the window's default, 256^3 at 1 mm); 1: the frog; 2: a brain-sized
+// volume, the gyrified cortex phantom (bsr/phantom.hpp: a folded grey-matter ribbon over white
+// matter, nearly every ribbon voxel a surface voxel) on a 142x178x142 grid at 1 mm with a
+// partial-volume intensity standing in for the T1, the size of a segmented MR head.
+constexpr int kBrainSized = 2;
 bsr::app::SceneOptions scene_options(int which) {
   bsr::app::SceneOptions o;
   if (which == 0) {
@@ -47,12 +52,22 @@ bsr::app::SceneOptions scene_options(int which) {
 }
 
 bool available(int which, benchmark::State& state) {
-  if (which == 0 || std::filesystem::exists(scene_options(which).files[0])) return true;
+  if (which != 1 || std::filesystem::exists(scene_options(which).files[0])) return true;
   state.SkipWithError("no frog.seg.nrrd in BSR_SHARED_DATA_DIR");
   return false;
 }
 
 bsr::gui::SceneInput load(int which) {
+  if (which == kBrainSized) {
+    const std::int64_t dims[3] = {142, 178, 142};
+    bsr::phantom::Scene scene = bsr::phantom::make_cortex_scene(dims, glm::dvec3(1.0));
+    bsr::gui::SceneInput input;
+    input.volume = scene.volume;
+    input.substances = std::move(scene.substances);
+    input.title = "cortex phantom 142x178x142";
+    input.source.phantom = true;
+    return input;
+  }
   bsr::app::AppScene loaded = bsr::app::load_app_scene("bsr_gui_bench", scene_options(which));
   bsr::gui::SceneInput input;
   input.volume = loaded.volume;
@@ -94,9 +109,10 @@ void BM_FirstPicture(benchmark::State& state) {
   state.counters["vtk_s"] = vtk_s / n;
 }
 BENCHMARK(BM_FirstPicture)
-    ->ArgName("frog")
+    ->ArgName("scene")
     ->Arg(0)
     ->Arg(1)
+    ->Arg(kBrainSized)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);
