@@ -252,5 +252,29 @@ TEST(SceneModel, AListenerMayUnsubscribeWhileCalled) {
   EXPECT_EQ(calls, 1);
 }
 
+// A standard view looks at the centre along its axis, with an up orthogonal to the view, and
+// keeps the zoom of the camera before it.
+TEST(SceneModel, AStandardViewLooksAlongItsAxisAndKeepsTheZoom) {
+  SceneModel model = small_head();
+  const glm::dvec3 c = model.volume().center_world();
+  EXPECT_EQ(model.standard_camera(StandardView::Anterior).parallel_scale,
+            model.volume().bounding_radius_mm());  // no camera yet: the volume fitted
+  CameraState zoomed = model.standard_camera(StandardView::Left);
+  zoomed.parallel_scale = 17.0;
+  model.set_camera(zoomed);
+  const glm::dvec3 sides[kStandardViewCount] = {{0, -1, 0}, {0, 1, 0}, {1, 0, 0},
+                                                {-1, 0, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int v = 0; v < kStandardViewCount; ++v) {
+    const CameraState cam = model.standard_camera(static_cast<StandardView>(v));
+    SCOPED_TRACE(to_string(static_cast<StandardView>(v)));
+    EXPECT_EQ(cam.focal_point, c);
+    const glm::dvec3 d = glm::normalize(cam.position - cam.focal_point);
+    EXPECT_NEAR(glm::length(d - sides[v]), 0.0, 1e-12);
+    EXPECT_NEAR(glm::dot(d, cam.view_up), 0.0, 1e-12);
+    EXPECT_EQ(cam.parallel_scale, 17.0);
+  }
+  EXPECT_STREQ(to_string(StandardView::Superior), "S");
+}
+
 }  // namespace
 }  // namespace bsr::app

@@ -17,6 +17,7 @@
 
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -239,6 +240,57 @@ TEST(ViewSet, OnlyTheNewestRebuildLandsAndTheViewItReplacesIsFreed) {
   EXPECT_EQ(f.views->vtk_options(ViewId::Surface).smoothing_iterations, 9);
   EXPECT_TRUE(first.expired());
   EXPECT_EQ(f.views->caption(ViewId::Surface).find("rebuilding"), std::string::npos);
+}
+
+// The world position (mm, LPS) of what BSR shows at a pixel (x right, y down), or nothing.
+std::optional<glm::dvec3> hit(const Fixture& f, double fx, double fy) {
+  const Frame& frame = f.views->bsr_frame();
+  const int x = static_cast<int>(fx * frame.width), y = static_cast<int>(fy * frame.height);
+  const std::int64_t voxel = frame.voxel[static_cast<std::size_t>(y) * frame.width + x];
+  if (voxel < 0) return std::nullopt;
+  const Volume& v = f.model->volume();
+  const std::int64_t i = voxel % v.dims[0], j = (voxel / v.dims[0]) % v.dims[1],
+                     k = voxel / (v.dims[0] * v.dims[1]);
+  return v.index_to_world(glm::dvec3(i, j, k));
+}
+
+// Each standard view shows the side it names, nearest the camera at the centre, with the
+// screen oriented as a radiologist expects: superior up and the patient's right on the
+// viewer's left from the front; from above and below, anterior up.
+TEST(ViewSet, EachStandardViewShowsItsSideTheRightWayUp) {
+  Fixture f;
+  f.settle();
+  f.model->set_clip_enabled(false);  // the default plane cuts the front half away
+  const glm::dvec3 c = f.model->volume().center_world();
+  struct Expect {
+    StandardView view;
+    glm::dvec3 towards;   // where the centre pixel's surface lies from the centre
+    glm::dvec3 screen_x;  // world direction of the screen's +x (right)
+    glm::dvec3 screen_up;
+  };
+  const Expect cases[] = {
+      {StandardView::Anterior, {0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+      {StandardView::Posterior, {0, 1, 0}, {-1, 0, 0}, {0, 0, 1}},
+      {StandardView::Left, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}},
+      {StandardView::Right, {-1, 0, 0}, {0, -1, 0}, {0, 0, 1}},
+      // From above with anterior up, the patient's right is on the viewer's right.
+      {StandardView::Superior, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}},
+      {StandardView::Inferior, {0, 0, -1}, {1, 0, 0}, {0, -1, 0}},
+  };
+  for (const Expect& e : cases) {
+    SCOPED_TRACE(to_string(e.view));
+    f.model->set_camera(f.model->standard_camera(e.view));
+    f.host.drain();
+    const auto centre = hit(f, 0.5, 0.5);
+    ASSERT_TRUE(centre.has_value());
+    EXPECT_GT(glm::dot(*centre - c, e.towards), 0.0);
+    // Left of centre against right of it, above against below (y down in the frame).
+    const auto left = hit(f, 0.4, 0.5), right = hit(f, 0.6, 0.5);
+    const auto above = hit(f, 0.5, 0.4), below = hit(f, 0.5, 0.6);
+    ASSERT_TRUE(left && right && above && below);
+    EXPECT_GT(glm::dot(*right - *left, e.screen_x), 0.0);
+    EXPECT_GT(glm::dot(*above - *below, e.screen_up), 0.0);
+  }
 }
 
 TEST(ViewSet, AHiddenViewDoesNoWork) {

@@ -17,6 +17,7 @@
 #include <vtkRenderer.h>
 #include <vtkRendererCollection.h>
 #include <vtkTransform.h>
+#include <QAction>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -684,6 +685,44 @@ class MainWindowTest : public QObject {
     QVERIFY(other.close());
     QCOMPARE(asked, 2);
     QFile::remove(path);
+  }
+
+  // The toolbar's A..I buttons turn every view to that side (one camera), the views render
+  // it, and Reset plane brings the plane back; every Table 1 column explains itself.
+  void standardViewsAndResetsFromTheToolbar() {
+    auto* anterior = window_->findChild<QAction*>("view_A");
+    auto* superior = window_->findChild<QAction*>("view_S");
+    auto* reset = window_->findChild<QAction*>("reset_plane");
+    QVERIFY(anterior && superior && reset);
+    anterior->trigger();
+    window_->render_all();
+    double d[3], up[3];
+    window_->camera()->GetDirectionOfProjection(d);
+    window_->camera()->GetViewUp(up);
+    QVERIFY2(std::abs(d[1] - 1.0) < 1e-9, "from the front: looking along +y (posterior)");
+    QVERIFY(std::abs(up[2] - 1.0) < 1e-9);
+    QVERIFY(lit_pixels(window_->bsr_frame()) > window_->bsr_frame().pixel_count() / 20);
+    for (int v : {MainWindow::kRaycast, MainWindow::kSurface}) {
+      const Frame f = vtk::read_window(window_->render_window(v));
+      QVERIFY2(lit_pixels(f) > f.pixel_count() / 20, bsr::app::ViewSet::kViewNames[v]);
+    }
+    superior->trigger();
+    window_->render_all();
+    window_->camera()->GetDirectionOfProjection(d);
+    QVERIFY(std::abs(d[2] + 1.0) < 1e-9);  // from above, looking down
+
+    window_->set_plane(centre_ + glm::dvec3(-5, 3, -5), centre_ + glm::dvec3(5, 3, -5),
+                       centre_ + glm::dvec3(-5, 3, 5));
+    QVERIFY(!(window_->model().plane() == window_->model().default_plane()));
+    reset->trigger();
+    QVERIFY(window_->model().plane() == window_->model().default_plane());
+
+    auto* table = window_->findChild<SubstanceTable*>();
+    QVERIFY(table);
+    for (int c = 0; c < table->columnCount(); ++c) {
+      QVERIFY2(!table->horizontalHeaderItem(c)->toolTip().isEmpty(),
+               qPrintable(table->horizontalHeaderItem(c)->text()));
+    }
   }
 
   void cleanupTestCase() { window_.reset(); }

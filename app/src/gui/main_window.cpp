@@ -250,6 +250,10 @@ void MainWindow::wait_for_views() {
 
 void MainWindow::render_all() { view_set_->render_all(); }
 void MainWindow::fit_camera() { view_set_->fit_camera(); }
+void MainWindow::show_standard_view(app::StandardView view) {
+  model_->set_camera(model_->standard_camera(view));
+}
+void MainWindow::reset_plane() { model_->set_plane(model_->default_plane()); }
 QString MainWindow::describe_pixel(int x, int y) const {
   return QString::fromStdString(view_set_->describe_pixel(x, y));
 }

@@ -134,6 +134,10 @@ class MainWindow : public QMainWindow {
   bool plane_locked() const { return view_set_->plane_locked(); }
   // Fits the camera to the volume (not to the props), as the r key does.
   void fit_camera();
+  // The head seen from one side (A, P, L, R, S, I: app::SceneModel::standard_camera), and the
+  // plane back to its first place (coronal through the centre).
+  void show_standard_view(app::StandardView view);
+  void reset_plane();
   // The always-visible readout of what is under the pointer in the BSR view.
   QString readout() const;
   // What the views' captions and the stage line say, and the views' render windows (tests).

@@ -43,6 +43,27 @@ void MainWindow::save_with_dialog(const QString& title, const QString& name, con
 }
 
 void MainWindow::build_toolbar() {
+  // The standard views, as 3D Slicer's 3D view offers them, and the resets.
+  QToolBar* views = addToolBar("Standard views");
+  views->setObjectName("standard_views");
+  const char* const sides[app::kStandardViewCount] = {"anterior", "posterior", "left",
+                                                      "right",    "superior",  "inferior"};
+  for (int v = 0; v < app::kStandardViewCount; ++v) {
+    const auto view = static_cast<app::StandardView>(v);
+    QAction* a = views->addAction(app::to_string(view));
+    a->setObjectName(QString("view_") + app::to_string(view));
+    a->setToolTip(
+        QString("Look at the head from the patient's %1 side (the zoom kept)").arg(sides[v]));
+    connect(a, &QAction::triggered, this, [this, view] { show_standard_view(view); });
+  }
+  QAction* fit = views->addAction("Fit");
+  fit->setToolTip("Fit the camera to the volume, not to the props (the r key)");
+  connect(fit, &QAction::triggered, this, [this] { fit_camera(); });
+  QAction* reset = views->addAction("Reset plane");
+  reset->setObjectName("reset_plane");
+  reset->setToolTip("The plane back to coronal through the volume's centre");
+  connect(reset, &QAction::triggered, this, [this] { reset_plane(); });
+
   QToolBar* bar = addToolBar("VTK views");
   bar->addWidget(new QLabel(" ray cast: "));
   auto* mapper = mapper_box_ = new QComboBox;

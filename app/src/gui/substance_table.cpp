@@ -18,6 +18,27 @@ const char* const kHeaders[SubstanceTable::kColumnCount] = {
     "name", "voxels", "colour", "surface", "visible", "permeable", "opacity",
     "Ia",   "kd",     "ks",     "n",       "center",  "window"};
 
+// What each column means (the paper's Table 1, in its words where it has them), shown as the
+// header's tooltip.
+const char* const kHeaderTips[SubstanceTable::kColumnCount] = {
+    "The substance's name (from the file's segment names, or a colour table)",
+    "How many voxels carry the substance's label",
+    "Colour, red, green and blue (#rrggbb): the substance's RGB vector",
+    "Surface character: rough, normal or smooth, the gradient estimator used for its normals",
+    "Visibility: whether the substance is drawn at all (yes or no)",
+    "Permeability: whether the clip plane cuts through the substance (yes) or leaves it whole "
+    "(no)",
+    "Opacity, alpha, 0 to 1: 0 a transparent substance, 1 fully opaque",
+    "Ambient lighting, Ia, 0 to 1: constant light intensity added to the light reflected off "
+    "the surface",
+    "Diffuse reflectivity, kd, 0 to 1: the degree that the substance is a perfect diffuser of "
+    "incident light",
+    "Specular reflectivity, ks, 0 to 1: the degree that the substance is mirror-like",
+    "Specular exponent, n: the higher, the smaller and sharper the highlight",
+    "Center, 0 to 1: the image intensity mapped to the display's middle intensity, where the "
+    "cut shows the original intensities",
+    "Window, 0 to 1: the width of image intensities mapped to the display's intensity gamut"};
+
 QString colour_text(const glm::vec3& c) {
   return QColor::fromRgbF(c.r, c.g, c.b).name();  // #rrggbb
 }
@@ -40,6 +61,7 @@ SubstanceTable::SubstanceTable(const app::SceneModel& model, std::vector<std::si
   QStringList headers;
   for (const char* h : kHeaders) headers << h;
   setHorizontalHeaderLabels(headers);
+  for (int c = 0; c < kColumnCount; ++c) horizontalHeaderItem(c)->setToolTip(kHeaderTips[c]);
   setSelectionBehavior(QAbstractItemView::SelectItems);
   setSelectionMode(QAbstractItemView::ExtendedSelection);
   filling_ = true;

@@ -90,6 +90,47 @@ SceneModel::SceneModel(std::shared_ptr<const Volume> volume, std::vector<Substan
   surface_options_.method = vtk::VtkMethod::Surface;
 }
 
+const char* to_string(StandardView view) {
+  static constexpr const char* kNames[kStandardViewCount] = {"A", "P", "L", "R", "S", "I"};
+  return kNames[static_cast<int>(view)];
+}
+
+CameraState SceneModel::standard_camera(StandardView view) const {
+  // LPS: +x is the patient's left, +y posterior, +z superior. `side` is where the camera is,
+  // seen from the volume's centre.
+  glm::dvec3 side{0.0}, up{0.0, 0.0, 1.0};
+  switch (view) {
+    case StandardView::Anterior:
+      side = {0, -1, 0};
+      break;
+    case StandardView::Posterior:
+      side = {0, 1, 0};
+      break;
+    case StandardView::Left:
+      side = {1, 0, 0};
+      break;
+    case StandardView::Right:
+      side = {-1, 0, 0};
+      break;
+    case StandardView::Superior:
+      side = {0, 0, 1}, up = {0, -1, 0};
+      break;
+    case StandardView::Inferior:
+      side = {0, 0, -1}, up = {0, -1, 0};
+      break;
+  }
+  const glm::dvec3 c = volume_->center_world();
+  const double r = volume_->bounding_radius_mm();
+  CameraState out;
+  out.focal_point = c;
+  // Parallel projection: the distance only has to put the camera outside the volume (the
+  // views reset their clipping range to the scene).
+  out.position = c + 2.0 * r * side;
+  out.view_up = up;
+  out.parallel_scale = camera_ ? camera_->parallel_scale : r;
+  return out;
+}
+
 PlaneRect SceneModel::default_plane() const {
   const glm::dvec3 c = volume_->center_world();
   const double r = volume_->bounding_radius_mm();

@@ -46,6 +46,13 @@ struct CameraState {
   }
 };
 
+// The six standard views of radiology: the head seen from the patient's anterior, posterior,
+// left, right, superior or inferior side.
+enum class StandardView : int { Anterior, Posterior, Left, Right, Superior, Inferior };
+inline constexpr int kStandardViewCount = 6;
+// "A", "P", "L", "R", "S", "I".
+const char* to_string(StandardView view);
+
 // What a change notice says changed: a set of these bits, with the substances' indices, the
 // view, and whether a plane move is a drag step (more follow) or its end.
 enum ChangeBit : unsigned {
@@ -109,6 +116,10 @@ class SceneModel {
   // Empty until the window has placed its camera the first time.
   const std::optional<CameraState>& camera() const { return camera_; }
   void set_camera(const CameraState& camera);
+  // The camera of a standard view: looking at the volume's centre from that side, superior up
+  // on screen for the four sides and anterior up from above and below (as 3D Slicer's view
+  // buttons), the zoom (parallel scale) kept, or the volume fitted when there is no camera.
+  CameraState standard_camera(StandardView view) const;
 
   // The ray cast's and the surfaces' options (the BSR view has none here).
   const vtk::VtkViewOptions& view_options(ViewId view) const;
