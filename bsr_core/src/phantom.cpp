@@ -10,7 +10,7 @@
 #include <random>
 
 #include "bsr/error.hpp"
-#include "bsr/shading.hpp"
+#include "bsr/shading.hpp"  // apply_window (the cut's center/window)
 
 namespace bsr::phantom {
 
@@ -500,9 +500,9 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
         glm::dvec3 n = shapes_[static_cast<std::size_t>(l.shape)].implicit_gradient(o + l.t * dir);
         n = glm::normalize(n);
         if (glm::dot(n, dir) > 0.0) n = -n;
-        const float f = shade_eq8(s, light, static_cast<float>(-glm::dot(n, dir)), l.t - front);
+        const double f = reference_eq8(s, light, -glm::dot(n, dir), l.t - front);
         const double a = s.opacity * (1.0 - op);
-        c += a * static_cast<double>(f) * glm::dvec3(s.colour);
+        c += a * f * glm::dvec3(s.colour);
         op += a;
         if (!have_front) {
           have_front = true;
@@ -517,6 +517,22 @@ Truth Phantom::trace(const Volume& grid, const std::vector<Substance>& substance
     }
   }
   return t;
+}
+
+double reference_eq8(const Substance& s, const Light& light, double cos_theta,
+                     double depth_from_front_mm) {
+  const double theta = std::acos(std::clamp(cos_theta, 0.0, 1.0));  // G toward the viewer
+  const double cos_mu = std::cos(2.0 * theta);                      // eq. 7
+  const double specular =
+      cos_mu > 0.0 ? std::pow(cos_mu, static_cast<double>(s.specular_exponent)) : 0.0;
+  double incident = static_cast<double>(light.intensity);  // I_i / (K + q.k), times K
+  if (light.attenuation) {
+    incident *=
+        light.attenuation_k_mm / (light.attenuation_k_mm + std::max(0.0, depth_from_front_mm));
+  }
+  return static_cast<double>(s.ambient) +
+         incident * (static_cast<double>(s.diffuse) * std::cos(theta) +
+                     static_cast<double>(s.specular) * specular);
 }
 
 namespace {

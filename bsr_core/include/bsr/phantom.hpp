@@ -127,6 +127,14 @@ class Phantom {
   std::vector<Substance> substances_;
 };
 
+// Eq. 8 written again for the truth, apart from the renderer's shade_eq8 (bsr/shading.hpp) so
+// that an error there shows against the truth: in double precision, the specular term through
+// mu = 2 theta itself (eq. 7: cos mu = cos(2 acos(G.S))) and std::pow, the same conventions
+// (G flipped toward the viewer; a reflection past 90 degrees from the line of sight, cos mu < 0,
+// reflects nothing; I_i scaled by K so that the volume's front receives I_i).
+double reference_eq8(const Substance& s, const Light& light, double cos_theta,
+                     double depth_from_front_mm);
+
 // The built-in scene: the head scaled to fill a grid, rasterised, with its substances.
 struct Scene {
   Phantom phantom;
