@@ -23,6 +23,7 @@
 #include <QFileInfo>
 #include <QLabel>
 #include <QLineEdit>
+#include <QPushButton>
 #include <QRegularExpression>
 #include <QSignalSpy>
 #include <QStatusBar>
@@ -722,6 +723,32 @@ class MainWindowTest : public QObject {
     for (int c = 0; c < table->columnCount(); ++c) {
       QVERIFY2(!table->horizontalHeaderItem(c)->toolTip().isEmpty(),
                qPrintable(table->horizontalHeaderItem(c)->text()));
+    }
+  }
+
+  // Hide all leaves BSR's frame empty and Show all brings every substance back, one edit
+  // each; each row's volume in ml is its voxels times the voxel's volume.
+  void showAllHideAllAndTheVolumeInMillilitres() {
+    auto* hide = window_->findChild<QPushButton*>("hide_all");
+    auto* show = window_->findChild<QPushButton*>("show_all");
+    QVERIFY(hide && show);
+    QTest::mouseClick(hide, Qt::LeftButton);
+    window_->render_all();
+    for (const Substance& s : window_->model().substances()) QVERIFY(!s.visible);
+    QCOMPARE(lit_pixels(window_->bsr_frame()), std::size_t{0});
+    QTest::mouseClick(show, Qt::LeftButton);
+    window_->render_all();
+    for (const Substance& s : window_->model().substances()) QVERIFY(s.visible);
+    QVERIFY(lit_pixels(window_->bsr_frame()) > window_->bsr_frame().pixel_count() / 20);
+
+    auto* t = table();
+    const glm::dvec3 sp = window_->model().volume().spacing;
+    for (int r = 0; r < t->rowCount(); ++r) {
+      const double voxels = t->item(r, SubstanceTable::kVoxels)->text().toDouble();
+      const double ml = t->item(r, SubstanceTable::kMillilitres)->text().toDouble();
+      QVERIFY(voxels > 0);
+      QVERIFY2(std::abs(ml - voxels * sp.x * sp.y * sp.z / 1000.0) <= 0.005,
+               qPrintable(t->item(r, SubstanceTable::kName)->text()));
     }
   }
 

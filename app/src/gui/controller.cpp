@@ -90,9 +90,17 @@ std::string Controller::open(const app::SceneOptions& scene,
                      [this](const QString& path) {
                        QTimer::singleShot(0, [this, path] { open_session(path.toStdString()); });
                      });
-    if (window_) next->resize(window_->size());
+    // A user's first window opens maximised (the views get most of the screen); a window
+    // that replaces another takes its place and size. Without a user the size is fixed, so
+    // screenshots are alike on every machine.
+    const bool maximised = window_ ? window_->isMaximized() : interactive_;
+    if (window_ && !maximised) next->resize(window_->size());
     window_ = std::move(next);
-    window_->show();
+    if (maximised) {
+      window_->showMaximized();
+    } else {
+      window_->show();
+    }
     window_->render_all();
   } catch (const std::exception& e) {
     return fail(e.what());

@@ -8,7 +8,9 @@
 #include <QCoreApplication>
 #include <QDockWidget>
 #include <QEventLoop>
+#include <QHBoxLayout>
 #include <QLabel>
+#include <QPushButton>
 #include <QSignalBlocker>
 #include <QSplitter>
 #include <QStatusBar>
@@ -111,8 +113,25 @@ void MainWindow::build_docks() {
   addDockWidget(Qt::RightDockWidgetArea, slice_dock);
 
   table_ = new SubstanceTable(*model_, voxel_counts(model_->volume(), model_->substances()));
+  auto* substances = new QWidget;
+  auto* column = new QVBoxLayout(substances);
+  column->setContentsMargins(0, 0, 0, 0);
+  auto* buttons = new QHBoxLayout;
+  auto* show_all = new QPushButton("Show all");
+  show_all->setObjectName("show_all");
+  show_all->setToolTip("Make every substance visible");
+  auto* hide_all = new QPushButton("Hide all");
+  hide_all->setObjectName("hide_all");
+  hide_all->setToolTip("Hide every substance (then show the ones wanted in the visible column)");
+  connect(show_all, &QPushButton::clicked, this, [this] { set_all_visible(true); });
+  connect(hide_all, &QPushButton::clicked, this, [this] { set_all_visible(false); });
+  buttons->addWidget(show_all);
+  buttons->addWidget(hide_all);
+  buttons->addStretch(1);
+  column->addLayout(buttons);
+  column->addWidget(table_, 1);
   auto* dock = new QDockWidget("Substances (Table 1)");
-  dock->setWidget(table_);
+  dock->setWidget(substances);
   addDockWidget(Qt::BottomDockWidgetArea, dock);
   connect(table_, &SubstanceTable::substancesEdited, this,
           [this](const std::vector<std::size_t>& rows, const std::vector<Substance>& values) {
@@ -212,6 +231,17 @@ void MainWindow::set_plane(const glm::dvec3& origin, const glm::dvec3& point1,
 void MainWindow::set_clip_enabled(bool on) { model_->set_clip_enabled(on); }
 void MainWindow::set_substance(std::size_t index, const Substance& substance) {
   model_->set_substance(index, substance);
+}
+
+void MainWindow::set_all_visible(bool visible) {
+  std::vector<std::size_t> rows;
+  std::vector<Substance> values;
+  for (std::size_t i = 0; i < model_->substances().size(); ++i) {
+    rows.push_back(i);
+    values.push_back(model_->substances()[i]);
+    values.back().visible = visible;
+  }
+  model_->set_substances(rows, values);
 }
 
 void MainWindow::set_view_visible(int view, bool visible) {

@@ -91,6 +91,8 @@ class MainWindow : public QMainWindow {
   void set_plane(const glm::dvec3& origin, const glm::dvec3& point1, const glm::dvec3& point2);
   void set_clip_enabled(bool on);
   void set_substance(std::size_t index, const Substance& substance);
+  // Every substance shown, or every one hidden (one edit, one notice).
+  void set_all_visible(bool visible);
   void set_view_visible(int view, bool visible);
   // The stereotactic frame and the wand (resources/models), polygons in every view; in the
   // BSR view they are depth-composited with BSR's surfaces.

@@ -15,14 +15,15 @@ namespace bsr::gui {
 namespace {
 
 const char* const kHeaders[SubstanceTable::kColumnCount] = {
-    "name", "voxels", "colour", "surface", "visible", "permeable", "opacity",
-    "Ia",   "kd",     "ks",     "n",       "center",  "window"};
+    "name",    "voxels", "ml", "colour", "surface", "visible", "permeable",
+    "opacity", "Ia",     "kd", "ks",     "n",       "center",  "window"};
 
 // What each column means (the paper's Table 1, in its words where it has them), shown as the
 // header's tooltip.
 const char* const kHeaderTips[SubstanceTable::kColumnCount] = {
     "The substance's name (from the file's segment names, or a colour table)",
     "How many voxels carry the substance's label",
+    "The substance's volume in millilitres: its voxels times the voxel's volume",
     "Colour, red, green and blue (#rrggbb): the substance's RGB vector",
     "Surface character: rough, normal or smooth, the gradient estimator used for its normals",
     "Visibility: whether the substance is drawn at all (yes or no)",
@@ -65,12 +66,20 @@ SubstanceTable::SubstanceTable(const app::SceneModel& model, std::vector<std::si
   setSelectionBehavior(QAbstractItemView::SelectItems);
   setSelectionMode(QAbstractItemView::ExtendedSelection);
   filling_ = true;
+  const glm::dvec3& sp = model.volume().spacing;
+  const double voxel_ml = sp.x * sp.y * sp.z / 1000.0;  // mm^3 to ml
   for (int r = 0; r < rowCount(); ++r) {
     fill_row(r);
     auto* voxels = new QTableWidgetItem(
         r < static_cast<int>(voxel_counts.size()) ? QString::number(voxel_counts[r]) : "");
     voxels->setFlags(voxels->flags() & ~Qt::ItemIsEditable);
     setItem(r, kVoxels, voxels);
+    auto* ml = new QTableWidgetItem(
+        r < static_cast<int>(voxel_counts.size())
+            ? QString::number(static_cast<double>(voxel_counts[r]) * voxel_ml, 'f', 2)
+            : "");
+    ml->setFlags(ml->flags() & ~Qt::ItemIsEditable);
+    setItem(r, kMillilitres, ml);
   }
   filling_ = false;
   horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
@@ -213,7 +222,7 @@ void SubstanceTable::on_item_changed(QTableWidgetItem* changed) {
   if (filling_ || !changed) return;
   const int row = changed->row();
   const auto column = static_cast<Column>(changed->column());
-  if (column == kVoxels) return;
+  if (column == kVoxels || column == kMillilitres) return;
   const QString text = changed->text();
   // The edited row, and every other selected row in the same column with it.
   std::set<int> rows = {row};

@@ -10,7 +10,7 @@
 
 namespace bsr::gui {
 
-// Every property of the paper's Table 1 per substance, plus name and voxel count, one row
+// Every property of the paper's Table 1 per substance, plus name, voxel count and volume, one row
 // each, as the scene model holds them (the table keeps no copy). Editing a cell validates the
 // value and emits substancesEdited for its row, or for every selected row when the edited one
 // is among several selected (many labels are common); the owner applies the edit to the model,
@@ -24,6 +24,7 @@ class SubstanceTable : public QTableWidget {
   enum Column {
     kName,
     kVoxels,
+    kMillilitres,
     kColour,
     kCharacter,
     kVisible,
