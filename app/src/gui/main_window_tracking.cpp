@@ -1,32 +1,14 @@
-// MainWindow: the props (head, plane, wand) and the tracking sources that move them: replay,
-// SpaceMouse, ArUco, recording, calibration.
+// MainWindow: the tracking sources that move the props (head, plane, wand): replay, SpaceMouse,
+// ArUco, recording, calibration; the props themselves are drawn by the view set.
 #include "main_window.hpp"
 
-#include <QVTKOpenGLNativeWidget.h>
-#include <QAction>
 #include <QLabel>
-#include <QSignalBlocker>
-#include <QStatusBar>
 #include <QTimer>
-#include <QtConcurrent/QtConcurrent>
 
-#include <vtkActor.h>
-#include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkMatrix4x4.h>
-#include <vtkPolyDataMapper.h>
-#include <vtkProperty.h>
-#include <vtkRenderer.h>
 #include <vtkTransform.h>
 
-#include <chrono>
-#include <cstdio>
-#include <filesystem>
-
-#include "aruco_config.hpp"
-#include "atomic_file.hpp"
 #include "bsr/error.hpp"
 #include "bsr_vtk/camera_sync.hpp"
-#include "bsr_vtk/model_loader.hpp"
 #include "tracking_panel.hpp"
 
 namespace bsr::gui {
