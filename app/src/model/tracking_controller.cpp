@@ -131,8 +131,7 @@ std::size_t TrackingController::tick(double now_s) {
 std::size_t TrackingController::apply() {
   const auto updates = bridge_.take();
   if (updates.empty()) return 0;
-  const Volume& v = model_.volume();
-  const glm::dvec3 c = v.center_world();
+  const glm::dvec3 c = model_.volume().center_world();
   std::size_t applied = 0;
   for (const auto& u : updates) {
     if (!u.transform) continue;  // stale or lost: the prop holds still
@@ -154,13 +153,14 @@ std::size_t TrackingController::apply() {
         break;
       }
       case PropId::Plane: {
-        // The plate's reference pose is the coronal rectangle through the centre, a bounding
-        // radius each way; a step of its motion is a drag step (BSR only recomposites).
-        const double h = v.bounding_radius_mm();
-        auto place = [&](double x, double z) {
-          return c + glm::dvec3(m * glm::dvec4(x, 0.0, z, 1.0));
+        // The plate's reference pose is the model's first plane (SceneModel::default_plane),
+        // moved about the volume's centre; a step of its motion is a drag step (BSR only
+        // recomposites).
+        const PlaneRect ref = model_.default_plane();
+        auto place = [&](const glm::dvec3& p) {
+          return c + glm::dvec3(m * glm::dvec4(p - c, 1.0));
         };
-        model_.set_plane({place(-h, -h), place(h, -h), place(-h, h)}, true);
+        model_.set_plane({place(ref.origin), place(ref.point1), place(ref.point2)}, true);
         break;
       }
       case PropId::Wand: {

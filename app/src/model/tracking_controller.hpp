@@ -19,7 +19,6 @@ class ArucoThread;
 
 // The props a tracker moves.
 enum class PropId : int { Head = 0, Plane = 1, Wand = 2 };
-inline constexpr int kPropIdCount = 3;
 // The props' names in pose logs, ArUco configurations and the bridge: "head", "plane", "wand".
 const char* to_string(PropId prop);
 std::optional<PropId> parse_prop_id(const std::string& name);
