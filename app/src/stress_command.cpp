@@ -118,7 +118,7 @@ void anisotropy_and_zoom(Report& rep, bool quick) {
     std::snprintf(name, sizeof name, "anisotropy z/x %.1f, zoom 1-8x", ratio);
     rep.add(std::string(name) + ": hole pixels", static_cast<double>(holes), "0", holes == 0);
     const double mean = app::mean(errors), p95 = percentile(errors, 0.95);
-    rep.add(std::string(name) + ": normal error mean, deg (ZH 3x3x3)", mean, "< 3", mean < 3.0);
+    rep.add(std::string(name) + ": normal error mean, deg", mean, "< 3", mean < 3.0);
     rep.add(std::string(name) + ": normal error 95th, deg", p95, "< 7", p95 < 7.0);
   }
 }

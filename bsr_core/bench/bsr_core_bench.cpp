@@ -2,7 +2,8 @@
 // recomposite after an opacity change, and clip-polygon move.
 //   bsr_core_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // Arguments: dataset (0: the head at 256^3, 1/1/1 mm; 1: the head at 512x512x200, 0.7/0.7/2.0;
-// 2: the gyrified cortex at 160^3, 1/1/1), output side, threads.
+// 2: the gyrified cortex at 160^3, 1/1/1; 3, surface determination only: the head at
+// 512x512x40, 0.7/0.7/5.0, thick slices whose normals take the ramp fit), output side, threads.
 // BM_SurfaceDeterminationLabels: the same surface voxels under 3 and under 365 labels.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -20,8 +21,10 @@ const bsr::phantom::Scene& dataset(int which) {
   static std::map<int, bsr::phantom::Scene> cache;
   auto it = cache.find(which);
   if (it != cache.end()) return it->second;
-  const std::int64_t dims[3][3] = {{256, 256, 256}, {512, 512, 200}, {160, 160, 160}};
-  const glm::dvec3 spacing[3] = {glm::dvec3(1.0), glm::dvec3(0.7, 0.7, 2.0), glm::dvec3(1.0)};
+  const std::int64_t dims[4][3] = {
+      {256, 256, 256}, {512, 512, 200}, {160, 160, 160}, {512, 512, 40}};
+  const glm::dvec3 spacing[4] = {glm::dvec3(1.0), glm::dvec3(0.7, 0.7, 2.0), glm::dvec3(1.0),
+                                 glm::dvec3(0.7, 0.7, 5.0)};
   return cache
       .emplace(which, which == 2 ? bsr::phantom::make_cortex_scene(dims[which], spacing[which])
                                  : bsr::phantom::make_head_scene(dims[which], spacing[which]))
@@ -29,7 +32,10 @@ const bsr::phantom::Scene& dataset(int which) {
 }
 
 const char* dataset_name(int which) {
-  return which == 0 ? "256^3" : which == 1 ? "512x512x200" : "cortex 160^3";
+  return which == 0   ? "256^3"
+         : which == 1 ? "512x512x200"
+         : which == 2 ? "cortex 160^3"
+                      : "512x512x40 at 5 mm";
 }
 
 bsr::View fitted_view(const bsr::Volume& v, int side) {
@@ -249,6 +255,8 @@ BENCHMARK(BM_SurfaceDetermination)
     ->Args({0, 0, 2})
     ->Args({1, 0, 1})
     ->Args({1, 0, 2})
+    ->Args({3, 0, 1})
+    ->Args({3, 0, 2})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);

@@ -109,6 +109,28 @@ GradientKernel GradientKernel::central_difference(const glm::dvec3& spacing) {
   return k;
 }
 
+RampFit RampFit::for_spacing(const glm::dvec3& spacing) {
+  RampFit f;
+  const double coarsest = std::max({spacing.x, spacing.y, spacing.z});
+  for (int a = 0; a < 3; ++a) {
+    // Half the coarsest spacing, and one voxel more along the finer axes: measured on the
+    // stress suite's anisotropy case (50 views of the head phantom), the extra voxel took the
+    // 95th percentile at z/x 5 from 15.3 to 13.2 degrees and at z/x 8 from 8.6 to 6.6; two
+    // more gave 10.5 and 6.9, for 1.5x the taps.
+    const double finer = spacing[a] < coarsest ? 1.0 : 0.0;
+    f.radius[a] =
+        std::max(1, static_cast<int>(std::ceil(0.5 * coarsest / spacing[a] + finer - 1e-9)));
+  }
+  for (int dz = -f.radius[2]; dz <= f.radius[2]; ++dz) {
+    for (int dy = -f.radius[1]; dy <= f.radius[1]; ++dy) {
+      for (int dx = -f.radius[0]; dx <= f.radius[0]; ++dx) {
+        f.taps.push_back({{dx, dy, dz}, spacing * glm::dvec3(dx, dy, dz)});
+      }
+    }
+  }
+  return f;
+}
+
 GradientKernel GradientKernel::for_character(SurfaceCharacter character,
                                              const glm::dvec3& spacing) {
   switch (character) {

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <omp.h>
@@ -159,32 +160,64 @@ double sample_trilinear(const Volume& v, const glm::dvec3& p) {
 
 namespace {
 
+// Grids whose coarsest spacing is more than this many times the finest refine the
+// intensity gradient by the ramp fit (gradient_kernel.hpp, RampFit). Below it the stencil
+// alone meets the stress suite's bounds (at z/x 2.5 ZH 3x3x3 has 1.9 degrees mean error on
+// exact planes), and the fit's cost (a few hundred multiply-adds per tap and iteration
+// against ZH's three per tap) buys little; at z/x 5 the stencil alone misses them.
+constexpr double kThickSliceRatio = 3.0;
+
 // One request's kernels, bound to the grid: the intensity operator of its surface
-// character, the next wider one for the label mask, and the central difference that orients.
+// character, the next wider one for the label mask, the central difference that orients (and
+// ZH 3x3x3 of the mask where it vanishes), and
+// on thick slices the ramp fit that refines the intensity gradient.
 struct BoundKernels {
-  GradientKernel intensity, label, mask;
-  std::vector<std::int64_t> intensity_linear, label_linear, mask_linear;
+  GradientKernel intensity, label, mask, diagonal;
+  std::vector<std::int64_t> intensity_linear, label_linear, mask_linear, diagonal_linear;
+  bool thick_slices = false;
+  RampFit ramp;
 };
 
 BoundKernels bind_kernels(const Volume& volume, SurfaceCharacter character) {
   BoundKernels k;
+  const glm::dvec3& h = volume.spacing;
+  k.thick_slices = volume.has_intensity() &&
+                   std::max({h.x, h.y, h.z}) > kThickSliceRatio * std::min({h.x, h.y, h.z});
+  if (k.thick_slices) k.ramp = RampFit::for_spacing(h);
   k.intensity = GradientKernel::for_character(character, volume.spacing);
   // Label-only volumes (and flat intensities) take the gradient of the substance's own mask
   // by a Gaussian operator (GradientKernel::for_mask): a binary mask's staircase needs a
   // wide, rotation-invariant support (measured on the label-only phantom in gradient.cpp).
   k.label = GradientKernel::for_mask(character, volume.spacing);
   k.mask = GradientKernel::central_difference(volume.spacing);
+  // A surface voxel whose outside neighbours are all diagonal has no central difference:
+  // ZH 3x3x3 of the mask, which sees all 26, orients its normal (without it the normal kept
+  // the intensity gradient's sign, inward where the substance is the brighter side:
+  // Normals.ThickSlicesFollowABoxSampledPlane).
+  k.diagonal = GradientKernel::zucker_hummel(1, volume.spacing);
+  k.diagonal_linear = k.diagonal.linear_offsets(volume.dims);
   k.intensity_linear = k.intensity.linear_offsets(volume.dims);
   k.label_linear = k.label.linear_offsets(volume.dims);
   k.mask_linear = k.mask.linear_offsets(volume.dims);
   return k;
 }
 
+// The intensity 1.5 widths either side of index position c along the unit grid direction n
+// (width: the voxel box's extent along n, so both lie past a planar boundary's ramp).
+std::pair<double, double> across_boundary(const Volume& volume, const glm::dvec3& c,
+                                          const glm::dvec3& n) {
+  const double width = std::abs(n.x) * volume.spacing.x + std::abs(n.y) * volume.spacing.y +
+                       std::abs(n.z) * volume.spacing.z;
+  const glm::dvec3 step = 1.5 * width * n / volume.spacing;  // index units
+  return {sample_trilinear(volume, c - step), sample_trilinear(volume, c + step)};
+}
+
 // The encoded normal and sub-voxel offset of the surface voxel (i, j, k) of the substance
-// with `label`.
+// with `label`. scratch: kern.ramp.taps.size() values.
 void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::dmat3& to_world,
                      NormalEncoding encoding, std::uint16_t label, std::int64_t i, std::int64_t j,
-                     std::int64_t k, std::uint16_t& normal_out, float& offset_out) {
+                     std::int64_t k, double* scratch, std::uint16_t& normal_out,
+                     float& offset_out) {
   const bool has_intensity = volume.has_intensity();
   const float* data = has_intensity ? volume.intensity.data() : nullptr;
   const std::uint16_t* labels = volume.labels.data();
@@ -192,23 +225,51 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
     return labels[idx] == label ? 1.0 : 0.0;
   };
   glm::dvec3 g(0.0);
+  glm::dvec3 g_place(0.0);
   if (has_intensity) {
     g = kern.intensity.apply(
         volume.dims, i, j, k, [data](std::int64_t idx) { return static_cast<double>(data[idx]); },
         kern.intensity_linear.data());
+    g_place = g;
+    const double glen0 = glm::length(g);
+    if (kern.thick_slices && glen0 > 1e-9) {
+      // The plateaus either side of the ramp, from the stencil's direction.
+      const glm::dvec3 c(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
+      const auto [below, above] = across_boundary(volume, c, g / glen0);
+      const double lo = std::min(below, above), hi = std::max(below, above);
+      if (hi - lo > 1e-6 * (std::abs(lo) + std::abs(hi) + 1.0)) {
+        g = kern.ramp.apply(
+            volume.dims, i, j, k,
+            [data](std::int64_t idx) { return static_cast<double>(data[idx]); }, lo, hi, g,
+            scratch);
+      }
+    }
   }
   // Where the intensity is flat (a constant image, or two substances of equal intensity)
   // the label mask still has a boundary: fall back to it rather than encode a zero vector.
   if (!(glm::length(g) > 1e-9)) {
     g = kern.label.apply(volume.dims, i, j, k, inside, kern.label_linear.data());
   }
-  // Orient the normal out of the substance: the gradient of its own mask points in.
+  // The sub-voxel position below comes from the stencil's direction, the shading normal from
+  // the fit's. On a layer thinner than the fit's reach (a 4 mm shell in 5 mm slices) the fit
+  // sees both its faces, and positions along its direction put the shell's far wall, seen
+  // through a cut, at the wall's depth on 99.48 % of the pixels (BehindTheCut, 1/1/5 with
+  // intensity; 99.79 % with the stencil alone, 99.82 % with this split).
+  if (!(glm::length(g_place) > 1e-9)) g_place = g;
+  // Orient the normal out of the substance: the gradient of its own mask points in (where its
+  // central difference vanishes, the diagonal neighbours' ZH 3x3x3 does).
   const glm::dvec3 mask_grad =
       kern.mask.apply(volume.dims, i, j, k, inside, kern.mask_linear.data());
   const bool oriented = glm::length(mask_grad) > 0.0;
-  if (oriented && glm::dot(g, mask_grad) > 0.0) g = -g;
+  const glm::dvec3 toward =
+      oriented ? mask_grad
+               : kern.diagonal.apply(volume.dims, i, j, k, inside, kern.diagonal_linear.data());
+  if (glm::dot(g, toward) > 0.0) g = -g;
+  if (glm::dot(g_place, toward) > 0.0) g_place = -g_place;
   const double glen = glm::length(g);
-  const glm::dvec3 n_grid = glen > 0.0 ? g / glen : glm::dvec3(0, 0, 1);
+  const glm::dvec3 n_shade = glen > 0.0 ? g / glen : glm::dvec3(0, 0, 1);
+  const double plen = glm::length(g_place);
+  const glm::dvec3 n_grid = plen > 0.0 ? g_place / plen : glm::dvec3(0, 0, 1);
   // Sub-voxel surface position from the partial-volume fraction f of the voxel: a box of
   // width w along the normal straddling a planar boundary is f inside, so the boundary sits
   // (f - 1/2) w outward from the centre. f comes from the voxel's intensity between the
@@ -221,10 +282,8 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   double t = 0.25;
   if (oriented) {
     if (has_intensity) {
-      const glm::dvec3 step = 1.5 * width * n_grid / volume.spacing;  // index units
       const glm::dvec3 c(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
-      const double i_in = sample_trilinear(volume, c - step);
-      const double i_out = sample_trilinear(volume, c + step);
+      const auto [i_in, i_out] = across_boundary(volume, c, n_grid);
       const double i_c = data[i + volume.dims[0] * (j + volume.dims[1] * k)];
       if (std::abs(i_in - i_out) > 1e-6 * (std::abs(i_in) + std::abs(i_out) + 1.0)) {
         t = (i_c - i_out) / (i_in - i_out) - 0.5;
@@ -249,7 +308,7 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   // The centre is inside (labels are by majority), so the surface is not behind it.
   t = std::clamp(t, 0.0, 0.5);
   offset_out = static_cast<float>(t * width);
-  normal_out = encode_normal(to_world * n_grid, encoding);
+  normal_out = encode_normal(to_world * n_shade, encoding);
 }
 
 }  // namespace
@@ -296,10 +355,11 @@ void compute_normals(const Volume& volume, const NormalRequest* requests, std::s
     const NormalRequest& q = requests[ch.request];
     const BoundKernels& kern = kernels[static_cast<std::size_t>(q.character)];
     SurfaceSet& set = *q.set;
+    std::vector<double> scratch(kern.ramp.taps.size());
     for (std::size_t v = ch.begin; v < ch.end; ++v) {
       const VoxelPos& at = set.pos[v];
-      normal_of_voxel(volume, kern, to_world, encoding, q.label, at.x, at.y, at.z, set.normal[v],
-                      set.offset_mm[v]);
+      normal_of_voxel(volume, kern, to_world, encoding, q.label, at.x, at.y, at.z, scratch.data(),
+                      set.normal[v], set.offset_mm[v]);
     }
   }
 }

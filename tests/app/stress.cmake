@@ -1,11 +1,12 @@
 # `bsr-viewer stress` in CTest. The command exits non-zero on any FAIL, and two of its cases
-# fail by measurement on this project's own phantom: the ZH 3x3x3 normal-error bound (mean
-# under 3, 95th under 7 degrees) at z/x spacing 5 and 8, where a 3x3x3 gradient of data
-# sampled 5-8 mm apart along z cannot resolve a surface's tilt: stress's own "grid floor"
-# lines measure the operator on exactly box-sampled planes there, already above the bound
-# (README, Stress). The bound is not loosened: those four lines are listed here as known failures, this
-# test fails on any other FAIL, on a known failure that starts to pass (take it off the list),
-# on a missing case, and on an exit status that disagrees with the lines.
+# fail by measurement on this project's own phantom: the normal-error bound (mean under 3,
+# 95th under 7 degrees) at z/x spacing 5, where the intensity normals come from the ramp fit
+# (bsr_core/src/internal/gradient_kernel.hpp): 3.2 / 13.6 degrees, against 4.8 / 18.3 with ZH
+# 3x3x3 alone. The tail comes from close-ups of the top of the head, where the skin's voxels
+# in the top slices get normals in the slice plane against a truth that points up, with
+# either operator (README, Stress). The bound is not loosened: those two lines are listed here as known
+# failures, this test fails on any other FAIL, on a known failure that starts to pass (take it
+# off the list), on a missing case, and on an exit status that disagrees with the lines.
 file(REMOVE_RECURSE "${OUT}")
 execute_process(COMMAND "${EXE}" stress --out-dir "${OUT}" RESULT_VARIABLE rc
                 OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -14,10 +15,8 @@ if(NOT EXISTS "${OUT}/stress.csv")
   message(FATAL_ERROR "stress wrote no stress.csv (${rc}): ${err}")
 endif()
 set(known
-    "anisotropy z/x 5.0, zoom 1-8x: normal error mean, deg (ZH 3x3x3)"
-    "anisotropy z/x 5.0, zoom 1-8x: normal error 95th, deg"
-    "anisotropy z/x 8.0, zoom 1-8x: normal error mean, deg (ZH 3x3x3)"
-    "anisotropy z/x 8.0, zoom 1-8x: normal error 95th, deg")
+    "anisotropy z/x 5.0, zoom 1-8x: normal error mean, deg"
+    "anisotropy z/x 5.0, zoom 1-8x: normal error 95th, deg")
 # A CMake list splits at ';': make the case names' semicolons commas first.
 string(REPLACE ";" "," lines "${out}")
 string(REPLACE "\n" ";" lines "${lines}")

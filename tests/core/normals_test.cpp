@@ -1,6 +1,7 @@
 // Stage 1 normals: exact operators on a ramp, the two 16-bit encodings, degenerate input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <random>
 
@@ -149,6 +150,93 @@ TEST(Normals, ConstantIntensityFallsBackToTheMask) {
   }
   EXPECT_EQ(compared, 14 * 14 * 14 - 12 * 12 * 12);
   EXPECT_EQ(face_centres, 6 * 4);
+}
+
+// Thick slices (1/1/5 and 1/1/8 mm): on a planar boundary box-sampled as a partial-volume
+// image (each voxel the fraction of its box inside, 6^3 sub-samples), every surface voxel away
+// from the grid's border gets the plane's normal within the stress suite's bounds (mean under
+// 3 degrees, 95th percentile under 7). A 3x3x3 stencil alone cannot: its z difference spans
+// two slices across a ramp narrower than that (ZH 3x3x3 measured 4.6 / 8.9 degrees at z/x 5
+// and 7.3 / 15.1 at z/x 8 on such planes); the ramp fit of surface_stage.cpp can.
+TEST(Normals, ThickSlicesFollowABoxSampledPlane) {
+  constexpr int kNx = 23, kNz = 9, kSub = 6, kPlanes = 24;
+  for (const double ratio : {5.0, 8.0}) {
+    const glm::dvec3 spacing(1.0, 1.0, ratio);
+    std::mt19937_64 rng(static_cast<std::uint64_t>(ratio * 10));
+    std::normal_distribution<double> g(0.0, 1.0);
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    std::vector<double> errors;
+    for (int p = 0; p < kPlanes; ++p) {
+      const glm::dvec3 n = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+      Volume v;
+      v.dims[0] = v.dims[1] = kNx;
+      v.dims[2] = kNz;
+      v.spacing = spacing;
+      const auto count = static_cast<std::size_t>(kNx * kNx * kNz);
+      v.labels.assign(count, 0);
+      v.intensity.assign(count, 0.0f);
+      v.intensity_type = ScalarType::Float32;
+      const glm::dvec3 centre = v.index_to_world(glm::dvec3(kNx / 2, kNx / 2, kNz / 2));
+      // Through the centre voxel's box: offset within its half-extent along n.
+      const double d = u(rng) * glm::dot(glm::abs(n), spacing);
+      for (int k = 0; k < kNz; ++k) {
+        for (int j = 0; j < kNx; ++j) {
+          for (int i = 0; i < kNx; ++i) {
+            int inside = 0;
+            for (int c = 0; c < kSub; ++c) {
+              for (int b = 0; b < kSub; ++b) {
+                for (int a = 0; a < kSub; ++a) {
+                  const glm::dvec3 idx(i + (a + 0.5) / kSub - 0.5, j + (b + 0.5) / kSub - 0.5,
+                                       k + (c + 0.5) / kSub - 0.5);
+                  inside += glm::dot(n, v.index_to_world(idx) - centre) < d ? 1 : 0;
+                }
+              }
+            }
+            const std::size_t at = static_cast<std::size_t>(i + kNx * (j + kNx * k));
+            const double f = static_cast<double>(inside) / (kSub * kSub * kSub);
+            v.intensity[at] = static_cast<float>(f);
+            v.labels[at] = f >= 0.5 ? 1 : 0;
+          }
+        }
+      }
+      Substance s;
+      s.name = "half-space";
+      s.label = 1;
+      const auto vol = std::make_shared<const Volume>(v);
+      Renderer r(vol, {s});
+      const auto label = [&](int i, int j, int k) {
+        return v.labels[static_cast<std::size_t>(i + kNx * (j + kNx * k))];
+      };
+      // Surface voxels (a 26-neighbour outside) at least 5 voxels in plane and 2 slices from
+      // the border, beyond the fit's reach at z/x 8.
+      for (int k = 2; k < kNz - 2; ++k) {
+        for (int j = 5; j < kNx - 5; ++j) {
+          for (int i = 5; i < kNx - 5; ++i) {
+            if (label(i, j, k) != 1) continue;
+            bool surface = false;
+            for (int c = -1; c <= 1; ++c) {
+              for (int b = -1; b <= 1; ++b) {
+                for (int a = -1; a <= 1; ++a) surface = surface || label(i + a, j + b, k + c) == 0;
+              }
+            }
+            if (!surface) continue;
+            const glm::vec3 got = r.stored_normal(0, i + kNx * (j + kNx * k));
+            errors.push_back(angle_deg(got, glm::vec3(n)));
+          }
+        }
+      }
+    }
+    ASSERT_GT(errors.size(), 500u);
+    std::sort(errors.begin(), errors.end());
+    double sum = 0.0;
+    for (const double e : errors) sum += e;
+    const double mean = sum / static_cast<double>(errors.size());
+    const double p95 = errors[errors.size() * 95 / 100];
+    std::printf("z/x %.0f: %zu surface voxels, normal error mean %.2f, 95th %.2f deg\n", ratio,
+                errors.size(), mean, p95);
+    EXPECT_LT(mean, 3.0) << "z/x " << ratio;
+    EXPECT_LT(p95, 7.0) << "z/x " << ratio;
+  }
 }
 
 // The mean angle between BSR's and the truth's normals where both show the same substance,
