@@ -109,22 +109,37 @@ GradientKernel GradientKernel::central_difference(const glm::dvec3& spacing) {
   return k;
 }
 
-RampFit RampFit::for_spacing(const glm::dvec3& spacing) {
+RampFit RampFit::for_spacing(const glm::dvec3& spacing, const std::int64_t dims[3]) {
   RampFit f;
   const double coarsest = std::max({spacing.x, spacing.y, spacing.z});
+  // Per axis kSamples offsets spread evenly over [-r, r]: the fit needs the reach more than
+  // every voxel within it. Measured on Normals.ThickSlicesFollowABoxSampledPlane and
+  // BM_SurfaceDetermination/3 (512x512x40 at 0.7/0.7/5, 2 threads, 2026-12-21): 5 per axis
+  // 0.45 / 1.13 degrees at z/x 5 and 0.57 / 1.80 at z/x 8 in 0.66-0.76 s; 7 per axis 0.43 /
+  // 1.04 and 0.53 / 1.80 in 1.05 s; 9 (every voxel at 1/1/5) 0.42 / 0.89 and 0.48 / 1.33 in
+  // 1.66 s; ZH 3x3x3 alone 84 ms.
+  constexpr int kSamples = 5;
+  std::vector<int> along[3];
   for (int a = 0; a < 3; ++a) {
     // Half the coarsest spacing, and one voxel more along the finer axes: measured on the
     // stress suite's anisotropy case (50 views of the head phantom), the extra voxel took the
-    // 95th percentile at z/x 5 from 15.3 to 13.2 degrees and at z/x 8 from 8.6 to 6.6; two
-    // more gave 10.5 and 6.9, for 1.5x the taps.
+    // 95th percentile at z/x 5 from 15.3 to 13.2 degrees and at z/x 8 from 8.6 to 6.6.
     const double finer = spacing[a] < coarsest ? 1.0 : 0.0;
-    f.radius[a] =
+    const int r =
         std::max(1, static_cast<int>(std::ceil(0.5 * coarsest / spacing[a] + finer - 1e-9)));
+    f.radius[a] = r;
+    for (int step = 0; step < kSamples; ++step) {
+      const double t = -1.0 + 2.0 * step / (kSamples - 1);
+      const int o = static_cast<int>(std::lround(t * r));
+      if (along[a].empty() || along[a].back() != o) along[a].push_back(o);
+    }
   }
-  for (int dz = -f.radius[2]; dz <= f.radius[2]; ++dz) {
-    for (int dy = -f.radius[1]; dy <= f.radius[1]; ++dy) {
-      for (int dx = -f.radius[0]; dx <= f.radius[0]; ++dx) {
+  for (const int dz : along[2]) {
+    for (const int dy : along[1]) {
+      for (const int dx : along[0]) {
+        if (dx == 0 && dy == 0 && dz == 0) f.centre = f.taps.size();
         f.taps.push_back({{dx, dy, dz}, spacing * glm::dvec3(dx, dy, dz)});
+        f.linear.push_back(dx + dims[0] * (dy + dims[1] * dz));
       }
     }
   }

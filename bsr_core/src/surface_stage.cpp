@@ -183,7 +183,7 @@ BoundKernels bind_kernels(const Volume& volume, SurfaceCharacter character) {
   const glm::dvec3& h = volume.spacing;
   k.thick_slices = volume.has_intensity() &&
                    std::max({h.x, h.y, h.z}) > kThickSliceRatio * std::min({h.x, h.y, h.z});
-  if (k.thick_slices) k.ramp = RampFit::for_spacing(h);
+  if (k.thick_slices) k.ramp = RampFit::for_spacing(h, volume.dims);
   k.intensity = GradientKernel::for_character(character, volume.spacing);
   // Label-only volumes (and flat intensities) take the gradient of the substance's own mask
   // by a Gaussian operator (GradientKernel::for_mask): a binary mask's staircase needs a
@@ -213,7 +213,7 @@ std::pair<double, double> across_boundary(const Volume& volume, const glm::dvec3
 }
 
 // The encoded normal and sub-voxel offset of the surface voxel (i, j, k) of the substance
-// with `label`. scratch: kern.ramp.taps.size() values.
+// with `label`. scratch: 4 kern.ramp.taps.size() values.
 void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::dmat3& to_world,
                      NormalEncoding encoding, std::uint16_t label, std::int64_t i, std::int64_t j,
                      std::int64_t k, double* scratch, std::uint16_t& normal_out,
@@ -252,9 +252,10 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   }
   // The sub-voxel position below comes from the stencil's direction, the shading normal from
   // the fit's. On a layer thinner than the fit's reach (a 4 mm shell in 5 mm slices) the fit
-  // sees both its faces, and positions along its direction put the shell's far wall, seen
-  // through a cut, at the wall's depth on 99.48 % of the pixels (BehindTheCut, 1/1/5 with
-  // intensity; 99.79 % with the stencil alone, 99.82 % with this split).
+  // sees both its faces: positions along its direction put the shell's far wall, seen through
+  // a cut, at the wall's depth on 99.48 % of the pixels (BehindTheCut, 1/1/5 with intensity,
+  // measured with a denser fit), against 99.79 % with the stencil alone and 99.69 % with this
+  // split (mean depth error 0.90, 0.81 mm).
   if (!(glm::length(g_place) > 1e-9)) g_place = g;
   // Orient the normal out of the substance: the gradient of its own mask points in (where its
   // central difference vanishes, the diagonal neighbours' ZH 3x3x3 does).
@@ -355,7 +356,7 @@ void compute_normals(const Volume& volume, const NormalRequest* requests, std::s
     const NormalRequest& q = requests[ch.request];
     const BoundKernels& kern = kernels[static_cast<std::size_t>(q.character)];
     SurfaceSet& set = *q.set;
-    std::vector<double> scratch(kern.ramp.taps.size());
+    std::vector<double> scratch(4 * kern.ramp.taps.size());
     for (std::size_t v = ch.begin; v < ch.end; ++v) {
       const VoxelPos& at = set.pos[v];
       normal_of_voxel(volume, kern, to_world, encoding, q.label, at.x, at.y, at.z, scratch.data(),

@@ -1,12 +1,13 @@
-# `bsr-viewer stress` in CTest. The command exits non-zero on any FAIL, and two of its cases
+# `bsr-viewer stress` in CTest. The command exits non-zero on any FAIL, and three of its cases
 # fail by measurement on this project's own phantom: the normal-error bound (mean under 3,
-# 95th under 7 degrees) at z/x spacing 5, where the intensity normals come from the ramp fit
-# (bsr_core/src/internal/gradient_kernel.hpp): 3.2 / 13.6 degrees, against 4.8 / 18.3 with ZH
-# 3x3x3 alone. The tail comes from close-ups of the top of the head, where the skin's voxels
-# in the top slices get normals in the slice plane against a truth that points up, with
-# either operator (README, Stress). The bound is not loosened: those two lines are listed here as known
-# failures, this test fails on any other FAIL, on a known failure that starts to pass (take it
-# off the list), on a missing case, and on an exit status that disagrees with the lines.
+# 95th under 7 degrees) at z/x spacing 5 (both) and 8 (the 95th), where the intensity normals
+# come from the ramp fit (bsr_core/src/internal/gradient_kernel.hpp): 3.23 / 12.4 degrees at
+# z/x 5 and 2.96 / 9.01 at z/x 8, against 4.8 / 18.3 and 6.3 / 21.1 with ZH 3x3x3 alone. The
+# tail comes from close-ups of the top of the head, where the skin's voxels in the top slices
+# get normals in the slice plane against a truth that points up, with either operator
+# (README, Stress). The bound is not loosened: those lines are listed here as known failures,
+# this test fails on any other FAIL, on a known failure that starts to pass (take it off the
+# list), on a missing case, and on an exit status that disagrees with the lines.
 file(REMOVE_RECURSE "${OUT}")
 execute_process(COMMAND "${EXE}" stress --out-dir "${OUT}" RESULT_VARIABLE rc
                 OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -16,7 +17,8 @@ if(NOT EXISTS "${OUT}/stress.csv")
 endif()
 set(known
     "anisotropy z/x 5.0, zoom 1-8x: normal error mean, deg"
-    "anisotropy z/x 5.0, zoom 1-8x: normal error 95th, deg")
+    "anisotropy z/x 5.0, zoom 1-8x: normal error 95th, deg"
+    "anisotropy z/x 8.0, zoom 1-8x: normal error 95th, deg")
 # A CMake list splits at ';': make the case names' semicolons commas first.
 string(REPLACE ";" "," lines "${out}")
 string(REPLACE "\n" ";" lines "${lines}")

@@ -156,8 +156,9 @@ TEST(Normals, ConstantIntensityFallsBackToTheMask) {
 // image (each voxel the fraction of its box inside, 6^3 sub-samples), every surface voxel away
 // from the grid's border gets the plane's normal within the stress suite's bounds (mean under
 // 3 degrees, 95th percentile under 7). A 3x3x3 stencil alone cannot: its z difference spans
-// two slices across a ramp narrower than that (ZH 3x3x3 measured 4.6 / 8.9 degrees at z/x 5
-// and 7.3 / 15.1 at z/x 8 on such planes); the ramp fit of surface_stage.cpp can.
+// two slices across a ramp narrower than that (ZH 3x3x3 alone: 7.7 / 18.5 degrees at z/x 5
+// and 12.2 / 25.8 at z/x 8 here, measured with the fit switched off); the ramp fit of
+// surface_stage.cpp can.
 TEST(Normals, ThickSlicesFollowABoxSampledPlane) {
   constexpr int kNx = 23, kNz = 9, kSub = 6, kPlanes = 24;
   for (const double ratio : {5.0, 8.0}) {

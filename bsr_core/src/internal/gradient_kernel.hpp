@@ -95,59 +95,91 @@ struct GradientKernel {
 // adds the residual lo - (a + g . q) only when it is not, and likewise at hi. Each
 // iteration solves the 4x4 normal equations of the samples that count; the set changes
 // from the stencil's estimate to the ramp's, and it stops when the set (so the solution)
-// no longer changes. On exact box-sampled planes (the stress suite's grid floor, 600 random
-// planes) it measured mean / 95th-percentile error 0.31 / 0.99 degrees at z/x 5 with 7x7x3
-// taps (ZH 3x3x3: 4.55 / 8.86) and 0.45 / 2.88 at z/x 8 with 9x9x3 (ZH: 7.25 / 15.08).
+// no longer changes. On box-sampled planes (Normals.ThickSlicesFollowABoxSampledPlane, every
+// surface voxel away from the border) it errs by 0.45 / 1.13 degrees (mean / 95th
+// percentile) at z/x 5 and 0.57 / 1.80 at z/x 8, against 7.7 / 18.5 and 12.2 / 25.8 for ZH
+// 3x3x3 alone.
 //
 // The neighbourhood reaches half the coarsest spacing along every axis, and one voxel more
-// along the finer ones (RampFit::for_spacing): 9x9x3 at 1/1/5, 11x11x3 at 1/1/8.
+// along the finer ones, with at most five samples per axis (RampFit::for_spacing): 4 mm in
+// plane at 1/1/5, 5 mm at 1/1/8, one slice either way.
 struct RampFit {
   struct Tap {
     std::array<int, 3> offset;
     glm::dvec3 q;  // the tap's offset in mm along the grid axes
   };
-  std::vector<Tap> taps;  // the centre included
+  std::vector<Tap> taps;             // the centre included, at taps[centre]
+  std::vector<std::int64_t> linear;  // the taps' offsets as linear indices of the grid
+  std::size_t centre = 0;
   int radius[3] = {1, 1, 1};
   static constexpr int kMaxIterations = 8;
 
-  static RampFit for_spacing(const glm::dvec3& spacing);
+  static RampFit for_spacing(const glm::dvec3& spacing, const std::int64_t dims[3]);
 
   // The fitted gradient (per mm, grid axes) at voxel (i, j, k), from the stencil's estimate
   // g0 and the plateaus lo < hi; the last solution when the samples leave the fit singular.
-  // Samples outside the grid clamp to it. `values` is scratch of taps.size().
+  // Samples outside the grid clamp to it. `scratch` holds 4 taps.size() values.
   template <typename Sample>
   glm::dvec3 apply(const std::int64_t dims[3], std::int64_t i, std::int64_t j, std::int64_t k,
                    Sample&& sample, double lo, double hi, const glm::dvec3& g0,
-                   double* values) const {
+                   double* scratch) const {
     assert(lo < hi);
     const std::int64_t sy = dims[0], sz = dims[0] * dims[1];
     const std::size_t n = taps.size();
+    const bool interior = i >= radius[0] && j >= radius[1] && k >= radius[2] &&
+                          i + radius[0] < dims[0] && j + radius[1] < dims[1] &&
+                          k + radius[2] < dims[2];
+    const std::int64_t base = i + j * sy + k * sz;
+    // The samples inside the ramp always count: their sums are taken once. Those on a plateau
+    // (clamped to it) count only where the model leaves the plateau, so each iteration looks
+    // at them alone.
+    Sums fixed;
+    double* const plateau = scratch;  // per plateau sample: its q (3 values) and its value
+    std::size_t plateaus = 0;
+    double centre_value = 0.0;
     for (std::size_t t = 0; t < n; ++t) {
-      const auto& o = taps[t].offset;
-      const std::int64_t x = std::clamp<std::int64_t>(i + o[0], 0, dims[0] - 1);
-      const std::int64_t y = std::clamp<std::int64_t>(j + o[1], 0, dims[1] - 1);
-      const std::int64_t z = std::clamp<std::int64_t>(k + o[2], 0, dims[2] - 1);
-      values[t] = std::clamp(sample(x + y * sy + z * sz), lo, hi);
+      double v;
+      if (interior) {
+        v = sample(base + linear[t]);
+      } else {
+        const auto& o = taps[t].offset;
+        const std::int64_t x = std::clamp<std::int64_t>(i + o[0], 0, dims[0] - 1);
+        const std::int64_t y = std::clamp<std::int64_t>(j + o[1], 0, dims[1] - 1);
+        const std::int64_t z = std::clamp<std::int64_t>(k + o[2], 0, dims[2] - 1);
+        v = sample(x + y * sy + z * sz);
+      }
+      v = std::clamp(v, lo, hi);
+      if (t == centre) centre_value = v;
+      if (v <= lo || v >= hi) {
+        double* const out = plateau + 4 * plateaus;
+        out[0] = taps[t].q.x;
+        out[1] = taps[t].q.y;
+        out[2] = taps[t].q.z;
+        out[3] = v;
+        ++plateaus;
+        continue;
+      }
+      fixed.add(taps[t].q, v);
     }
-    double a = values[n / 2];  // the centre tap (taps are listed in raster order)
+    double a = centre_value;
     glm::dvec3 g = g0;
     for (int it = 0; it < kMaxIterations; ++it) {
-      // The normal equations M x = r of x = (a, g), over the samples that count.
-      double m[4][4] = {}, r[4] = {};
-      for (std::size_t t = 0; t < n; ++t) {
-        const glm::dvec3& q = taps[t].q;
-        const double v = values[t];
-        const double pred = a + glm::dot(g, q);
+      // The normal equations M x = r of x = (a, g), over the samples that count (sums of
+      // scalars, so that they stay in registers).
+      Sums sums = fixed;
+      for (std::size_t p = 0; p < plateaus; ++p) {
+        const double* const at = plateau + 4 * p;
+        const glm::dvec3 q(at[0], at[1], at[2]);
+        const double v = at[3];
+        const double pred = a + g.x * q.x + g.y * q.y + g.z * q.z;
         if ((v <= lo && pred <= lo) || (v >= hi && pred >= hi)) continue;
-        const double f[4] = {1.0, q.x, q.y, q.z};
-        for (int u = 0; u < 4; ++u) {
-          r[u] += f[u] * v;
-          for (int w = u; w < 4; ++w) m[u][w] += f[u] * f[w];
-        }
+        sums.add(q, v);
       }
-      for (int u = 0; u < 4; ++u) {
-        for (int w = 0; w < u; ++w) m[u][w] = m[w][u];
-      }
+      double m[4][4] = {{sums.n, sums.x, sums.y, sums.z},
+                        {sums.x, sums.xx, sums.xy, sums.xz},
+                        {sums.y, sums.xy, sums.yy, sums.yz},
+                        {sums.z, sums.xz, sums.yz, sums.zz}};
+      double r[4] = {sums.v, sums.vx, sums.vy, sums.vz};
       double x[4];
       if (!solve4(m, r, x)) break;  // keep the last solution
       const glm::dvec3 next(x[1], x[2], x[3]);
@@ -159,6 +191,27 @@ struct RampFit {
   }
 
  private:
+  // The sums of the normal equations of a + g . q = v over the samples added.
+  struct Sums {
+    double n = 0, x = 0, y = 0, z = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+    double v = 0, vx = 0, vy = 0, vz = 0;
+    void add(const glm::dvec3& q, double s) {
+      n += 1.0;
+      x += q.x;
+      y += q.y;
+      z += q.z;
+      xx += q.x * q.x;
+      xy += q.x * q.y;
+      xz += q.x * q.z;
+      yy += q.y * q.y;
+      yz += q.y * q.z;
+      zz += q.z * q.z;
+      v += s;
+      vx += s * q.x;
+      vy += s * q.y;
+      vz += s * q.z;
+    }
+  };
   // Gaussian elimination with partial pivoting; false when m is (near) singular.
   static bool solve4(double m[4][4], double r[4], double x[4]) {
     for (int c = 0; c < 4; ++c) {
