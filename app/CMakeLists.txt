@@ -3,7 +3,8 @@
 find_package(Qt5 REQUIRED COMPONENTS Widgets Concurrent)
 find_package(nlohmann_json REQUIRED)
 
-# The application's documents (sessions, presets, ArUco configurations) and scene options:
+# The application's documents (sessions, presets, ArUco configurations, the recent files) and
+# scene options:
 # no Qt and no rendering, so the fuzz targets (tests/fuzz) build them alone.
 add_library(bsr_documents STATIC
   src/aruco_config.cpp
@@ -12,6 +13,7 @@ add_library(bsr_documents STATIC
   src/session.cpp
   src/preset.cpp
   src/atomic_file.cpp
+  src/recent_files.cpp
 )
 target_include_directories(bsr_documents PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bsr_documents PUBLIC bsr_io bsr_tracking bsr_core CLI11::CLI11

@@ -251,7 +251,7 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   # Layer `app`: the application's own code without a window (presets).
   add_executable(bsr_app_tests core/test_main.cpp app/preset_test.cpp app/aruco_config_test.cpp
                              app/session_calibration_test.cpp app/hostile_documents_test.cpp
-                             app/scene_model_test.cpp)
+                             app/scene_model_test.cpp app/recent_files_test.cpp)
   target_compile_definitions(bsr_app_tests PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
   target_link_libraries(bsr_app_tests PRIVATE bsr_gui GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_app_tests PROPERTIES LABELS app DISCOVERY_TIMEOUT 60)

@@ -14,6 +14,7 @@
 #include "bsr_tracking/camera_intrinsics.hpp"
 #include "bsr_tracking/pose_log.hpp"
 #include "preset.hpp"
+#include "recent_files.hpp"
 #include "session.hpp"
 
 namespace bsr::app {
@@ -88,6 +89,40 @@ TEST_F(HostileDocuments, FifosAndDevicesAreRefusedAtOnce) {
   refused(config, zero, "a character device");
   refused(pose_log, zero, "a character device");
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+}
+
+// The recent files list is read at every start: whatever is at its path, the window opens,
+// and the fault is one line naming the list (the controller shows it and starts empty).
+TEST_F(HostileDocuments, RecentFilesListsAreRefusedByName) {
+  const auto recent = [](const std::string& path) {
+    RecentFiles r(path);
+    try {
+      r.load();
+    } catch (...) {
+      EXPECT_TRUE(r.entries().empty()) << path << ": a refused list keeps no entry";
+      throw;
+    }
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  refused(recent, fifo("r.json"), "a FIFO");
+  fs::create_symlink("/dev/zero", dir / "zero.json");
+  refused(recent, (dir / "zero.json").string(), "a character device");
+  refused(recent, write("cut.json", R"({"bsr_viewer_recent": 1, "recent": [{"labels": "a)"),
+          "recent files list");
+  refused(recent, write("other.json", R"({"bsr_viewer_session": 1})"),
+          "not a bsr-viewer recent files list");
+  refused(recent, write("v2.json", R"({"bsr_viewer_recent": 2, "recent": []})"), "version");
+  refused(recent, write("list.json", R"({"bsr_viewer_recent": 1, "recent": {}})"),
+          "recent is not a list");
+  refused(recent, write("num.json", R"({"bsr_viewer_recent": 1, "recent": [{"labels": 7}]})"),
+          "recent[0].labels is not a string");
+  refused(recent, write("empty.json", R"({"bsr_viewer_recent": 1, "recent": [{"session": ""}]})"),
+          "recent[0].session is empty");
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  // A missing list is an empty one, not a fault.
+  RecentFiles none((dir / "missing" / "recent.json").string());
+  EXPECT_NO_THROW(none.load());
+  EXPECT_TRUE(none.entries().empty());
 }
 
 TEST_F(HostileDocuments, DeepNestingIsRefusedWhileParsing) {

@@ -752,6 +752,47 @@ class MainWindowTest : public QObject {
     }
   }
 
+  // File > Open label map with intensity image asks for both files at once (one scene: the
+  // substances from the labels, the normals and the cut from the intensities), and the recent
+  // menu's entries ask for a scene or a session as they were opened.
+  void openingAPairAndTheRecentMenu() {
+    std::vector<app::SceneOptions> scenes;
+    std::vector<QString> sessions;
+    const auto a = QObject::connect(window_.get(), &MainWindow::openRequested, window_.get(),
+                                    [&](const app::SceneOptions& o) { scenes.push_back(o); });
+    const auto b = QObject::connect(window_.get(), &MainWindow::sessionOpenRequested, window_.get(),
+                                    [&](const QString& p) { sessions.push_back(p); });
+    QVERIFY(window_->findChild<QAction*>("open_pair") != nullptr);
+    window_->request_open_pair("/data/seg.nrrd", "/data/t1.nii.gz");
+    QCOMPARE(static_cast<int>(scenes.size()), 1);
+    QCOMPARE(static_cast<int>(scenes[0].files.size()), 1);
+    QCOMPARE(QString::fromStdString(scenes[0].files[0]), QString("/data/seg.nrrd"));
+    QCOMPARE(QString::fromStdString(scenes[0].intensity), QString("/data/t1.nii.gz"));
+    QVERIFY(!scenes[0].phantom);
+
+    app::RecentEntry pair;
+    pair.labels = "/data/seg.nrrd";
+    pair.intensity = "/data/t1.nii.gz";
+    app::RecentEntry plan;
+    plan.session = "/data/plan.json";
+    window_->set_recent({pair, plan});
+    auto* first = window_->findChild<QAction*>("recent_0");
+    auto* second = window_->findChild<QAction*>("recent_1");
+    QVERIFY(first && second && window_->findChild<QAction*>("recent_clear"));
+    QVERIFY2(first->text().contains("seg.nrrd + t1.nii.gz"), qPrintable(first->text()));
+    QVERIFY2(second->text().contains("plan.json (session)"), qPrintable(second->text()));
+    first->trigger();
+    second->trigger();
+    QCOMPARE(static_cast<int>(scenes.size()), 2);
+    QCOMPARE(QString::fromStdString(scenes[1].intensity), QString("/data/t1.nii.gz"));
+    QCOMPARE(static_cast<int>(sessions.size()), 1);
+    QCOMPARE(sessions[0], QString("/data/plan.json"));
+    window_->set_recent({});
+    QVERIFY(window_->findChild<QAction*>("recent_0") == nullptr);
+    QObject::disconnect(a);
+    QObject::disconnect(b);
+  }
+
   void cleanupTestCase() { window_.reset(); }
 };
 

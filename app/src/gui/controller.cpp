@@ -27,13 +27,31 @@ std::string describe(const app::SceneOptions& o) {
 
 }  // namespace
 
-Controller::Controller(vtk::VtkMethod raycast, bool interactive)
-    : raycast_(raycast), interactive_(interactive) {}
+Controller::Controller(vtk::VtkMethod raycast, bool interactive, const std::string& recent_path)
+    : raycast_(raycast), interactive_(interactive), recent_(recent_path) {
+  try {
+    recent_.load();
+  } catch (const std::exception& e) {
+    recent_load_error_ = e.what();
+    std::fprintf(stderr, "bsr-viewer: %s\n", e.what());
+  }
+}
 
 Controller::~Controller() = default;
 
+void Controller::recent_fault(const std::string& error, bool printed) {
+  if (!printed) std::fprintf(stderr, "bsr-viewer: %s\n", error.c_str());
+  if (window_) window_->show_message(QString::fromStdString("recent files: " + error), 10000);
+}
+
 std::string Controller::open(const app::SceneOptions& scene,
                              const std::optional<app::Session>& session) {
+  return open_as(scene, session, app::recent_entry_for(scene));
+}
+
+std::string Controller::open_as(const app::SceneOptions& scene,
+                                const std::optional<app::Session>& session,
+                                const std::vector<app::RecentEntry>& remember) {
   // Asked before the load, not after it: the user should not wait for a file only to be
   // told the open scene has unsaved changes.
   if (window_ && !window_->confirm_discard()) {
@@ -90,6 +108,14 @@ std::string Controller::open(const app::SceneOptions& scene,
                      [this](const QString& path) {
                        QTimer::singleShot(0, [this, path] { open_session(path.toStdString()); });
                      });
+    QObject::connect(next.get(), &MainWindow::recentClearRequested, next.get(), [this] {
+      try {
+        recent_.clear();
+      } catch (const std::exception& e) {
+        recent_fault(e.what());
+      }
+      if (window_) window_->set_recent(recent_.entries());
+    });
     // A user's first window opens maximised (the views get most of the screen); a window
     // that replaces another takes its place and size. Without a user the size is fixed, so
     // screenshots are alike on every machine.
@@ -105,6 +131,18 @@ std::string Controller::open(const app::SceneOptions& scene,
   } catch (const std::exception& e) {
     return fail(e.what());
   }
+  if (!recent_load_error_.empty()) {
+    recent_fault(recent_load_error_ + " (the list starts empty)", true);
+    recent_load_error_.clear();
+  }
+  for (const app::RecentEntry& e : remember) {
+    try {
+      recent_.add(e);
+    } catch (const std::exception& err) {
+      recent_fault(err.what());
+    }
+  }
+  window_->set_recent(recent_.entries());
   return {};
 }
 
@@ -115,7 +153,7 @@ std::string Controller::open_session(const std::string& path) {
   } catch (const std::exception& e) {
     return fail(e.what());
   }
-  return open(s.scene, s);
+  return open_as(s.scene, s, {app::recent_session(path)});
 }
 
 std::string Controller::fail(const std::string& error) {

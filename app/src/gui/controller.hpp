@@ -4,6 +4,7 @@
 #include <string>
 
 #include "bsr_vtk/vtk_view.hpp"
+#include "recent_files.hpp"
 #include "scene_options.hpp"
 #include "session.hpp"
 
@@ -16,7 +17,9 @@ class MainWindow;
 class Controller {
  public:
   // interactive: errors also go to a message box (not for --screenshot runs and tests).
-  Controller(vtk::VtkMethod raycast, bool interactive);
+  // recent_path: the recent files list (app/src/recent_files.hpp) to read and keep; empty, the
+  // list lives in memory only.
+  Controller(vtk::VtkMethod raycast, bool interactive, const std::string& recent_path = {});
   ~Controller();
   Controller(const Controller&) = delete;
   Controller& operator=(const Controller&) = delete;
@@ -28,12 +31,22 @@ class Controller {
   // success.
   std::string open(const app::SceneOptions& scene, const std::optional<app::Session>& session);
   std::string open_session(const std::string& path);
+  const app::RecentFiles& recent() const { return recent_; }
 
  private:
+  // open() and open_session(): on success the window replaced, and `remember` (the scene's
+  // files or the session) put first in the recent list.
+  std::string open_as(const app::SceneOptions& scene, const std::optional<app::Session>& session,
+                      const std::vector<app::RecentEntry>& remember);
   std::string fail(const std::string& error);
+  // A fault of the recent list (unreadable, unwritable) is not the document's: it goes to the
+  // status bar and stderr (printed: already on stderr), and the open goes on.
+  void recent_fault(const std::string& error, bool printed = false);
 
   vtk::VtkMethod raycast_;
   bool interactive_;
+  app::RecentFiles recent_;
+  std::string recent_load_error_;  // shown once, in the first window
   std::unique_ptr<MainWindow> window_;
 };
 

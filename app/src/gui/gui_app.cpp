@@ -2,6 +2,7 @@
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <QApplication>
+#include <QStandardPaths>
 #include <QSurfaceFormat>
 #include <QTimer>
 
@@ -45,7 +46,13 @@ int run_gui(const GuiOptions& o, int argc, char** argv) {
   if (raycast == vtk::VtkMethod::Surface) {
     throw Error("--raycast must be raycast-cpu or raycast-gpu");
   }
-  Controller controller(raycast, o.screenshot.empty());
+  // A user's recent files, kept where the desktop keeps configuration (~/.config on Linux);
+  // a --screenshot run has no user and keeps none.
+  const bool interactive = o.screenshot.empty();
+  const QString config = QStandardPaths::writableLocation(QStandardPaths::GenericConfigLocation);
+  const std::string recent_path =
+      interactive && !config.isEmpty() ? (config + "/bsr-viewer/recent.json").toStdString() : "";
+  Controller controller(raycast, interactive, recent_path);
   const std::string error =
       o.session.empty() ? controller.open(scene, std::nullopt) : controller.open_session(o.session);
   if (!error.empty()) return 1;

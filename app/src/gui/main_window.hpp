@@ -21,11 +21,13 @@
 #include "model/scene_model.hpp"
 #include "model/tracking_controller.hpp"
 #include "preset.hpp"
+#include "recent_files.hpp"
 #include "render/view_set.hpp"
 #include "session.hpp"
 
 class QAction;
 class QComboBox;
+class QMenu;
 class QDoubleSpinBox;
 class QLabel;
 class QSpinBox;
@@ -198,11 +200,23 @@ class MainWindow : public QMainWindow {
   app::Session session();
   void apply_session(const app::Session& session);
 
+  // File > Open recent: one action per entry (objectName recent_0, recent_1, ...), newest
+  // first, each asking to open its scene or session; empty, the menu says so and is disabled.
+  void set_recent(const std::vector<app::RecentEntry>& entries);
+  QMenu* recent_menu() const { return recent_menu_; }
+  // A message in the status bar for timeout_ms (the controller's too: the recent list's
+  // faults).
+  void show_message(const QString& text, int timeout_ms = 5000);
+  // File > Open label map with intensity image: the two files chosen, asks for the pair.
+  void request_open_pair(const QString& labels, const QString& intensity);
+
  signals:
   // File > Open, drag and drop: the controller loads off the GUI thread and replaces this
   // window only once the load succeeded.
   void openRequested(const bsr::app::SceneOptions& scene);
   void sessionOpenRequested(const QString& path);
+  // File > Open recent > Clear list.
+  void recentClearRequested();
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -228,7 +242,6 @@ class MainWindow : public QMainWindow {
   void show_view_options();
   // The captions, the stage line and the readout from the view set.
   void update_status();
-  void show_message(const QString& text, int timeout_ms = 5000);
 
   void tracking_tick();
   void start_tracking_timer();
@@ -253,6 +266,7 @@ class MainWindow : public QMainWindow {
   SubstanceTable* table_ = nullptr;
   std::array<QAction*, kViewCount> view_actions_{};
   std::array<QAction*, app::kShownPropCount> prop_actions_{};
+  QMenu* recent_menu_ = nullptr;
   QAction* clip_action_ = nullptr;
   QAction* lock_action_ = nullptr;
   QComboBox* mapper_box_ = nullptr;

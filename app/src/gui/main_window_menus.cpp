@@ -9,6 +9,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
+#include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QSignalBlocker>
@@ -145,6 +146,43 @@ void MainWindow::show_view_options() {
   smoothing_box_->setValue(f.smoothing_iterations);
 }
 
+void MainWindow::request_open_pair(const QString& labels, const QString& intensity) {
+  app::SceneOptions o;
+  o.files = {labels.toStdString()};
+  o.intensity = intensity.toStdString();
+  emit openRequested(o);
+}
+
+void MainWindow::set_recent(const std::vector<app::RecentEntry>& entries) {
+  recent_menu_->clear();
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const app::RecentEntry& e = entries[i];
+    QAction* a =
+        recent_menu_->addAction(QString("&%1 %2")
+                                    .arg(i + 1 < 10 ? QString::number(i + 1) : QString("0"))
+                                    .arg(QString::fromStdString(e.label())));
+    a->setObjectName(QString("recent_%1").arg(i));
+    a->setToolTip(QString::fromStdString(
+        e.session.empty() ? e.labels + (e.intensity.empty() ? "" : "\n" + e.intensity)
+                          : e.session));
+    connect(a, &QAction::triggered, this, [this, e] {
+      if (!e.session.empty()) {
+        emit sessionOpenRequested(QString::fromStdString(e.session));
+      } else {
+        emit openRequested(e.scene());
+      }
+    });
+  }
+  if (entries.empty()) {
+    recent_menu_->addAction("(nothing opened yet)")->setEnabled(false);
+  } else {
+    recent_menu_->addSeparator();
+    QAction* clear = recent_menu_->addAction("Clear list");
+    clear->setObjectName("recent_clear");
+    connect(clear, &QAction::triggered, this, [this] { emit recentClearRequested(); });
+  }
+}
+
 void MainWindow::build_menus() {
   QMenu* file = menuBar()->addMenu("&File");
   QAction* open = file->addAction("&Open label map...");
@@ -158,6 +196,22 @@ void MainWindow::build_menus() {
     o.files = {f.toStdString()};
     emit openRequested(o);
   });
+  QAction* open_pair = file->addAction("Open label map &with intensity image...");
+  open_pair->setObjectName("open_pair");
+  open_pair->setToolTip(
+      "A label map, then the intensity image on its grid: the substances from the labels, "
+      "their normals and the cut's grey values from the intensities");
+  connect(open_pair, &QAction::triggered, this, [this] {
+    const QString volumes =
+        "Volumes (*.nrrd *.nhdr *.seg.nrrd *.vtk *.vti *.mha *.mhd *.nii *.nii.gz);;All files (*)";
+    const QString labels =
+        QFileDialog::getOpenFileName(this, "Open a label map", QString(), volumes);
+    if (labels.isEmpty()) return;
+    const QString intensity = QFileDialog::getOpenFileName(
+        this, "Open its intensity image", QFileInfo(labels).absolutePath(), volumes);
+    if (intensity.isEmpty()) return;
+    request_open_pair(labels, intensity);
+  });
   QAction* open_intensity = file->addAction("Open &intensity image (substances by threshold)...");
   connect(open_intensity, &QAction::triggered, this, [this] {
     const QString f = QFileDialog::getOpenFileName(
@@ -168,6 +222,9 @@ void MainWindow::build_menus() {
     o.intensity = f.toStdString();
     emit openRequested(o);
   });
+  recent_menu_ = file->addMenu("Open &recent");
+  recent_menu_->setObjectName("recent");
+  set_recent({});
   file->addSeparator();
   QAction* load = file->addAction("Open &session...");
   connect(load, &QAction::triggered, this, [this] {

@@ -1,0 +1,101 @@
+// File > Open recent's list (app/src/recent_files.hpp): newest first, no duplicates, at most
+// ten, kept across runs in a file written atomically, files only (the phantom is not one).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "recent_files.hpp"
+
+namespace bsr::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Recent : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() /
+          ("bsr_recent_" + std::to_string(::getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  static RecentEntry scene(const std::string& labels, const std::string& intensity = {}) {
+    SceneOptions o;
+    o.files = {labels};
+    o.intensity = intensity;
+    const auto e = recent_entry_for(o);
+    EXPECT_EQ(e.size(), 1u);
+    return e.at(0);
+  }
+  fs::path dir;
+};
+
+TEST_F(Recent, NewestFirstWithoutDuplicatesAndAtMostTen) {
+  RecentFiles r((dir / "recent.json").string());
+  for (int i = 0; i < 12; ++i) r.add(scene("/data/scan" + std::to_string(i) + ".nrrd"));
+  ASSERT_EQ(r.entries().size(), RecentFiles::kMax);
+  EXPECT_EQ(r.entries().front().labels, "/data/scan11.nrrd");
+  EXPECT_EQ(r.entries().back().labels, "/data/scan2.nrrd");
+  // Opened again: moved up, not listed twice.
+  r.add(scene("/data/scan5.nrrd"));
+  ASSERT_EQ(r.entries().size(), RecentFiles::kMax);
+  EXPECT_EQ(r.entries().front().labels, "/data/scan5.nrrd");
+  EXPECT_EQ(std::count(r.entries().begin(), r.entries().end(), scene("/data/scan5.nrrd")), 1);
+  // The same labels with an intensity image is another entry.
+  r.add(scene("/data/scan5.nrrd", "/data/t1.nii.gz"));
+  EXPECT_EQ(r.entries()[0].label(), "scan5.nrrd + t1.nii.gz");
+  EXPECT_EQ(r.entries()[1].label(), "scan5.nrrd");
+}
+
+TEST_F(Recent, KeptAcrossRunsInItsFile) {
+  const std::string path = (dir / "config" / "bsr-viewer" / "recent.json").string();
+  {
+    RecentFiles r(path);
+    r.load();
+    r.add(scene("/data/a.seg.nrrd"));
+    r.add(recent_session("/data/plan.json"));
+    r.add(scene("/data/b.nrrd", "/data/b_t1.nrrd"));
+  }
+  RecentFiles again(path);
+  again.load();
+  ASSERT_EQ(again.entries().size(), 3u);
+  EXPECT_EQ(again.entries()[0], scene("/data/b.nrrd", "/data/b_t1.nrrd"));
+  EXPECT_EQ(again.entries()[1].session, "/data/plan.json");
+  EXPECT_EQ(again.entries()[1].label(), "plan.json (session)");
+  EXPECT_EQ(again.entries()[2].scene().files.at(0), "/data/a.seg.nrrd");
+  // Written by rename: no temporary file is left beside it.
+  std::size_t files = 0;
+  for (const auto& f : fs::directory_iterator(fs::path(path).parent_path())) {
+    (void)f;
+    ++files;
+  }
+  EXPECT_EQ(files, 1u);
+  again.clear();
+  RecentFiles cleared(path);
+  cleared.load();
+  EXPECT_TRUE(cleared.entries().empty());
+}
+
+TEST_F(Recent, FilesOnlyAndTheirPathsMadeAbsolute) {
+  SceneOptions phantom;
+  phantom.phantom = true;
+  EXPECT_TRUE(recent_entry_for(phantom).empty());
+  const fs::path here = fs::current_path();
+  const RecentEntry e = scene("scan.nrrd", "sub/t1.nrrd");
+  EXPECT_EQ(e.labels, (here / "scan.nrrd").string());
+  EXPECT_EQ(e.intensity, (here / "sub" / "t1.nrrd").string());
+  EXPECT_EQ(recent_session("s.json").session, (here / "s.json").string());
+  // Without a path the list is kept in memory only: nothing is written anywhere.
+  RecentFiles memory("");
+  memory.load();
+  memory.add(e);
+  EXPECT_EQ(memory.entries().size(), 1u);
+}
+
+}  // namespace
+}  // namespace bsr::app
