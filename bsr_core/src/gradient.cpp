@@ -123,7 +123,8 @@ RampFit RampFit::for_spacing(const glm::dvec3& spacing, const std::int64_t dims[
   for (int a = 0; a < 3; ++a) {
     // Half the coarsest spacing, and one voxel more along the finer axes: measured on the
     // stress suite's anisotropy case (50 views of the head phantom), the extra voxel took the
-    // 95th percentile at z/x 5 from 15.3 to 13.2 degrees and at z/x 8 from 8.6 to 6.6.
+    // 95th percentile at z/x 5 from 15.3 to 13.2 degrees and at z/x 8 from 8.6 to 6.6 (every
+    // voxel sampled, as the fit was first built).
     const double finer = spacing[a] < coarsest ? 1.0 : 0.0;
     const int r =
         std::max(1, static_cast<int>(std::ceil(0.5 * coarsest / spacing[a] + finer - 1e-9)));

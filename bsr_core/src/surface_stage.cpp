@@ -163,14 +163,15 @@ namespace {
 // Grids whose coarsest spacing is more than this many times the finest refine the
 // intensity gradient by the ramp fit (gradient_kernel.hpp, RampFit). Below it the stencil
 // alone meets the stress suite's bounds (at z/x 2.5 ZH 3x3x3 has 1.9 degrees mean error on
-// exact planes), and the fit's cost (a few hundred multiply-adds per tap and iteration
-// against ZH's three per tap) buys little; at z/x 5 the stencil alone misses them.
+// exact planes), and the fit's cost would buy little: 75 samples and up to eight 4x4 solves
+// a voxel, 0.64-0.76 s against 84 ms for ZH alone on a 512x512x40 head on two threads
+// (BM_SurfaceDetermination/3). At z/x 5 the stencil alone misses them.
 constexpr double kThickSliceRatio = 3.0;
 
 // One request's kernels, bound to the grid: the intensity operator of its surface
 // character, the next wider one for the label mask, the central difference that orients (and
-// ZH 3x3x3 of the mask where it vanishes), and
-// on thick slices the ramp fit that refines the intensity gradient.
+// ZH 3x3x3 of the mask where it vanishes), and on thick slices the ramp fit that refines the
+// intensity gradient.
 struct BoundKernels {
   GradientKernel intensity, label, mask, diagonal;
   std::vector<std::int64_t> intensity_linear, label_linear, mask_linear, diagonal_linear;
