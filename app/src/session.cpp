@@ -73,6 +73,9 @@ void save_session(const Session& s, const std::string& path) {
                          {"marching_cubes", o.marching_cubes},
                          {"smoothing_iterations", o.smoothing_iterations}};
   }
+  if (s.window_level) {
+    j["window_level"] = {{"window", s.window_level->window}, {"level", s.window_level->level}};
+  }
   json calibration = json::object();
   for (const auto& [prop, m] : s.calibrations) {
     json rows = json::array();
@@ -169,6 +172,14 @@ Session read_session(const std::string& path) {
   const json& views = r.at(j, "views", "session");
   s.views_visible = {r.boolean(views, "bsr", "views"), r.boolean(views, "raycast", "views"),
                      r.boolean(views, "surface", "views")};
+  if (j.contains("window_level")) {
+    const json& wl = r.at(j, "window_level", "session");
+    WindowLevel w;
+    w.window = r.number(wl, "window", "window_level");
+    w.level = r.number(wl, "level", "window_level");
+    if (!(w.window > 0.0)) throw Error(path + ": window_level.window must be > 0");
+    s.window_level = w;
+  }
   if (j.contains("view_options")) {
     const json& vo = r.at(j, "view_options", "session");
     SessionViewOptions o;

@@ -23,6 +23,14 @@ struct SessionViewOptions {
   int smoothing_iterations = 0;  // 0 .. 200
 };
 
+// The slices' grey mapping, in the image's own units: level - window / 2 is black, level +
+// window / 2 white (window > 0, both finite).
+struct WindowLevel {
+  double window = 1.0;
+  double level = 0.5;
+  bool operator==(const WindowLevel& o) const { return window == o.window && level == o.level; }
+};
+
 // Everything a user would lose by closing the window: what was opened, every substance's
 // Table 1 properties, the camera, the plane widget, which views show, the VTK views' options.
 struct Session {
@@ -37,6 +45,9 @@ struct Session {
   // Optional in the file: sessions saved before the views' options were kept load without it
   // (and keep the window's).
   std::optional<SessionViewOptions> view_options;
+  // Optional in the file: sessions saved before the slices had a window/level load without it
+  // (and keep the window's).
+  std::optional<WindowLevel> window_level;
   // Per tracked prop, its calibration (prop to marker or device, a rigid transform). Optional
   // in the file: sessions saved before tracking had calibrations load without it.
   std::map<std::string, glm::dmat4> calibrations;

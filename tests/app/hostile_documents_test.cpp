@@ -163,6 +163,18 @@ TEST_F(HostileDocuments, DegenerateCamerasAndPlanesAreRefusedByName) {
           write("cam.json", replace(t, "\"position\": [\n      0.0,\n      -500.0,",
                                     "\"position\": [\n      0.0,\n      0.0,")),
           "camera.position is its focal_point");
+  // The slices' window/level, optional: a window that is no window, or not a number.
+  const auto with_window = [&](const std::string& wl) {
+    return replace(t, "\"views\":", "\"window_level\": " + wl + ",\n  \"views\":");
+  };
+  refused(session, write("wl0.json", with_window(R"({"window": 0, "level": 40})")),
+          "window_level.window must be > 0");
+  refused(session, write("wls.json", with_window(R"({"window": "wide", "level": 40})")),
+          "window_level.window is not a number");
+  refused(session, write("wll.json", with_window(R"({"window": 80})")), "has no");
+  EXPECT_TRUE(
+      load_session(write("wl.json", with_window(R"({"window": 80, "level": 40})"))).window_level ==
+      (WindowLevel{80.0, 40.0}));
 }
 
 TEST_F(HostileDocuments, ArucoBoardsCannotOverflow) {

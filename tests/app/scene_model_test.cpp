@@ -4,6 +4,7 @@
 // refused session changes nothing; `modified` is what closing the window asks about.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
 #include <vector>
@@ -161,6 +162,7 @@ TEST(SceneModel, ASessionGoesOutAndBackWholeThroughAFile) {
   so.marching_cubes = true;
   so.smoothing_iterations = 20;
   model.set_view_options(ViewId::Surface, so);
+  model.set_window_level({0.25, 0.6});
 
   const auto path = std::filesystem::temp_directory_path() / "bsr_scene_model_session.json";
   save_session(model.to_session(), path.string());
@@ -174,7 +176,9 @@ TEST(SceneModel, ASessionGoesOutAndBackWholeThroughAFile) {
   ASSERT_EQ(r.changes.size(), 1u);  // one notice for all of it
   const Change& c = r.changes[0];
   EXPECT_TRUE(c.has(kSubstancesChanged) && c.has(kPlaneChanged) && c.has(kClipChanged) &&
-              c.has(kViewsChanged) && c.has(kCameraChanged) && c.has(kViewOptionsChanged));
+              c.has(kViewsChanged) && c.has(kCameraChanged) && c.has(kViewOptionsChanged) &&
+              c.has(kWindowLevelChanged));
+  EXPECT_TRUE(other.window_level() == (WindowLevel{0.25, 0.6}));
   EXPECT_EQ(c.substances, std::vector<std::size_t>{1});
   EXPECT_FALSE(other.modified());  // what was opened is what is saved
   EXPECT_TRUE(other.substances()[1].colour == s.colour);
@@ -192,6 +196,46 @@ TEST(SceneModel, ASessionGoesOutAndBackWholeThroughAFile) {
   EXPECT_TRUE(ro2.adaptive_sampling);  // the window's own, not the session's
   EXPECT_TRUE(other.view_options(ViewId::Surface).marching_cubes);
   EXPECT_EQ(other.view_options(ViewId::Surface).smoothing_iterations, 20);
+}
+
+// The slices' window/level opens as the intensities' full range, is refused when it is not a
+// window, says once that it changed, and counts as an edit.
+TEST(SceneModel, TheWindowLevelStartsAsTheFullRangeAndIsChecked) {
+  SceneModel model = small_head();
+  const auto [lo, hi] =
+      std::minmax_element(model.volume().intensity.begin(), model.volume().intensity.end());
+  const WindowLevel full = model.window_level();
+  EXPECT_TRUE(full == model.full_range());
+  EXPECT_NEAR(full.window, *hi - *lo, 1e-6 * (*hi - *lo));
+  EXPECT_NEAR(full.level, 0.5 * (*hi + *lo), 1e-6 * (*hi - *lo));
+  Recorder r;
+  model.subscribe(r.listener());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const WindowLevel bad :
+       {WindowLevel{0.0, 0.5}, WindowLevel{-1.0, 0.5}, WindowLevel{nan, 0.5}, WindowLevel{1.0, nan},
+        WindowLevel{std::numeric_limits<double>::infinity(), 0.5}}) {
+    EXPECT_THROW(model.set_window_level(bad), Error);
+  }
+  EXPECT_TRUE(model.window_level() == full);
+  EXPECT_TRUE(r.changes.empty());
+  EXPECT_FALSE(model.modified());
+  model.set_window_level({100.0, 50.0});
+  model.set_window_level({100.0, 50.0});  // the one held: nothing said
+  ASSERT_EQ(r.changes.size(), 1u);
+  EXPECT_EQ(r.changes[0].what, static_cast<unsigned>(kWindowLevelChanged));
+  EXPECT_TRUE(model.modified());
+  // A session saved before the slices had a window/level keeps the window's.
+  CameraState cam;
+  cam.position = {10, -300, 20};
+  cam.focal_point = {1, 2, 3};
+  cam.parallel_scale = 55;
+  model.set_camera(cam);
+  Session old = model.to_session();
+  old.window_level.reset();
+  model.apply_session(old);
+  EXPECT_TRUE(model.window_level() == (WindowLevel{100.0, 50.0}));
+  old.window_level = WindowLevel{-2.0, 0.0};
+  EXPECT_THROW(model.apply_session(old), Error);
 }
 
 TEST(SceneModel, ARefusedSessionChangesNothing) {

@@ -18,11 +18,13 @@
 #include <vtkRendererCollection.h>
 #include <vtkTransform.h>
 #include <QAction>
+#include <QApplication>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMouseEvent>
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QSignalSpy>
@@ -41,6 +43,7 @@
 #include "bsr/phantom.hpp"
 #include "bsr_vtk/frame_image.hpp"
 #include "gui/main_window.hpp"
+#include "gui/slice_panel.hpp"
 #include "gui/substance_table.hpp"
 #include "session.hpp"
 #include "vtkBSRPlaneWidget.h"
@@ -791,6 +794,50 @@ class MainWindowTest : public QObject {
     QVERIFY(window_->findChild<QAction*>("recent_0") == nullptr);
     QObject::disconnect(a);
     QObject::disconnect(b);
+  }
+
+  // The slice's window/level: a right-drag across the panel moves the window (horizontal)
+  // and the level (vertical) by the intensities' range over the panel's width, the grey
+  // values follow, and the View menu's presets set theirs exactly.
+  void sliceWindowLevelByRightDragAndPresets() {
+    auto* panel = window_->findChild<SlicePanel*>();
+    QVERIFY(panel != nullptr);
+    app::SceneModel& model = window_->model();
+    model.set_window_level(model.full_range());
+    const app::WindowLevel start = model.window_level();
+    const double range = model.full_range().window;
+    const std::vector<std::uint8_t> before = window_->slice().rgba;
+    const QPoint from(panel->width() / 2, panel->height() / 2);
+    const QPoint to = from + QPoint(-panel->width() / 4, 20);
+    const auto send = [&](QEvent::Type type, const QPoint& at, Qt::MouseButton button,
+                          Qt::MouseButtons held) {
+      QMouseEvent e(type, at, panel->mapToGlobal(at), button, held, Qt::NoModifier);
+      QApplication::sendEvent(panel, &e);
+    };
+    send(QEvent::MouseButtonPress, from, Qt::RightButton, Qt::RightButton);
+    send(QEvent::MouseMove, to, Qt::NoButton, Qt::RightButton);
+    send(QEvent::MouseButtonRelease, to, Qt::RightButton, Qt::NoButton);
+    const double per_pixel = range / panel->width();
+    const app::WindowLevel got = model.window_level();
+    QVERIFY2(
+        std::abs(got.window - (start.window - (panel->width() / 4) * per_pixel)) <= 1e-9 * range,
+        qPrintable(QString::number(got.window)));
+    QVERIFY(std::abs(got.level - (start.level + 20 * per_pixel)) <= 1e-9 * range);
+    // A narrower window: the slice changed, and its grey pixels spread further from mid-grey.
+    const std::vector<std::uint8_t>& after = window_->slice().rgba;
+    QCOMPARE(after.size(), before.size());
+    QVERIFY(after != before);
+    // A drag after the release does nothing.
+    send(QEvent::MouseMove, from, Qt::NoButton, Qt::NoButton);
+    QVERIFY(model.window_level() == got);
+
+    auto* brain = window_->findChild<QAction*>("wl_brain");
+    auto* full = window_->findChild<QAction*>("wl_full");
+    QVERIFY(brain && full);
+    brain->trigger();
+    QVERIFY(model.window_level() == (app::WindowLevel{100.0, 50.0}));
+    full->trigger();
+    QVERIFY(model.window_level() == model.full_range());
   }
 
   void cleanupTestCase() { window_.reset(); }

@@ -323,6 +323,25 @@ void MainWindow::build_menus() {
   connect(lock, &QAction::toggled, this, [this](bool on) { set_plane_locked(on); });
   QAction* fit = view->addAction("Fit the volume (r)");
   connect(fit, &QAction::triggered, this, [this] { fit_camera(); });
+  // The slice's window/level: the full range, and the CT presets (right-drag on the slice
+  // sets any other).
+  QMenu* wl = view->addMenu("Slice &window/level");
+  wl->setObjectName("window_level");
+  wl->setEnabled(model_->volume().has_intensity());
+  QAction* full = wl->addAction("Full range");
+  full->setObjectName("wl_full");
+  connect(full, &QAction::triggered, this,
+          [this] { run_guarded([this] { model_->set_window_level(model_->full_range()); }); });
+  for (const app::WindowLevelPreset& p : app::kCtWindowLevelPresets) {
+    QAction* a = wl->addAction(QString("%1: W %2, L %3")
+                                   .arg(p.name)
+                                   .arg(p.value.window, 0, 'g', 6)
+                                   .arg(p.value.level, 0, 'g', 6));
+    a->setObjectName(QString("wl_") + QString(p.name).section(' ', 0, 0).toLower());
+    const app::WindowLevel value = p.value;
+    connect(a, &QAction::triggered, this,
+            [this, value] { run_guarded([this, value] { model_->set_window_level(value); }); });
+  }
 
   QMenu* tracking = menuBar()->addMenu("&Tracking");
   connect(tracking->addAction("Drive the props with a SpaceMouse"), &QAction::triggered, this,

@@ -1,6 +1,8 @@
 #pragma once
 // The slice on the plane: the plane's cut through the original intensities (or the labels'
-// colours without them), with the substances' outlines, following the scene model.
+// colours without them), with the substances' outlines, following the scene model. A
+// right-drag sets the model's window/level as in 3D Slicer and ITK-SNAP (horizontal: window,
+// vertical: level), and the slice shows the values in its corner.
 #include <QLabel>
 
 #include "bsr/frame.hpp"
@@ -25,6 +27,9 @@ class SlicePanel : public QLabel {
 
  protected:
   void resizeEvent(QResizeEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
 
  private:
   void update_slice();
@@ -32,8 +37,11 @@ class SlicePanel : public QLabel {
 
   app::SceneModel& model_;
   int listener_ = -1;
-  IntensityNormalisation normalise_;
   Frame slice_;
+  // A right-drag: where it started, and the window/level then.
+  bool adjusting_ = false;
+  QPoint drag_from_;
+  app::WindowLevel drag_start_;
 };
 
 }  // namespace bsr::gui

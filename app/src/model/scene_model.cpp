@@ -88,6 +88,21 @@ SceneModel::SceneModel(std::shared_ptr<const Volume> volume, std::vector<Substan
   // The window's ray cast coarsens its sampling while the user interacts (vtk_view.hpp).
   raycast_options_.adaptive_sampling = true;
   surface_options_.method = vtk::VtkMethod::Surface;
+  // The intensities' range: what intensity_normalisation() maps onto black to white.
+  const IntensityNormalisation n = volume_->intensity_normalisation();
+  full_range_.window = 1.0 / static_cast<double>(n.scale);
+  full_range_.level = static_cast<double>(n.min) + 0.5 * full_range_.window;
+  window_level_ = full_range_;
+}
+
+void SceneModel::set_window_level(const WindowLevel& w) {
+  if (!(w.window > 0.0) || !std::isfinite(w.window) || !std::isfinite(w.level)) {
+    throw Error("scene: a window/level needs a finite window > 0 and a finite level");
+  }
+  if (w == window_level_) return;
+  window_level_ = w;
+  modified_ = true;
+  notify({kWindowLevelChanged, {}, std::nullopt, false});
 }
 
 const char* to_string(StandardView view) {
@@ -282,6 +297,7 @@ Session SceneModel::to_session() const {
   s.clip_enabled = clip_enabled_;
   s.views_visible = views_visible_;
   s.view_options = session_view_options(raycast_options_, surface_options_);
+  s.window_level = window_level_;
   return s;
 }
 
@@ -313,6 +329,11 @@ void SceneModel::apply_session(const Session& s) {
   } catch (const Error& e) {
     throw Error(where + ": " + e.what());
   }
+  const WindowLevel window_level = s.window_level.value_or(window_level_);
+  if (!(window_level.window > 0.0) || !std::isfinite(window_level.window) ||
+      !std::isfinite(window_level.level)) {
+    throw Error(where + ": a window/level needs a finite window > 0 and a finite level");
+  }
   // Everything checked: nothing below throws, so a refused session changes nothing.
   Change change;
   for (std::size_t i = 0; i < substances_.size(); ++i) {
@@ -329,7 +350,9 @@ void SceneModel::apply_session(const Session& s) {
       !same_view_options(surface, surface_options_)) {
     change.what |= kViewOptionsChanged;
   }
+  if (!(window_level == window_level_)) change.what |= kWindowLevelChanged;
   plane_ = plane;
+  window_level_ = window_level;
   clip_enabled_ = s.clip_enabled;
   views_visible_ = s.views_visible;
   camera_ = camera;

@@ -63,6 +63,19 @@ enum ChangeBit : unsigned {
   kCameraChanged = 1u << 4,
   kViewOptionsChanged = 1u << 5,
   kPropsChanged = 1u << 6,
+  kWindowLevelChanged = 1u << 7,
+};
+
+// The slices' window/level presets, in the image's units (Hounsfield units for CT).
+struct WindowLevelPreset {
+  const char* name;
+  WindowLevel value;
+};
+inline constexpr WindowLevelPreset kCtWindowLevelPresets[] = {
+    {"Brain (CT)", {100.0, 50.0}},
+    {"Soft tissue (CT)", {350.0, 40.0}},
+    {"Bone (CT)", {1000.0, 400.0}},
+    {"Lung (CT)", {1400.0, -500.0}},
 };
 struct Change {
   unsigned what = 0;
@@ -125,6 +138,13 @@ class SceneModel {
   const vtk::VtkViewOptions& view_options(ViewId view) const;
   void set_view_options(ViewId view, const vtk::VtkViewOptions& options);
 
+  // The slices' window/level (session.hpp). It opens as the intensities' full range, which
+  // full_range() gives back (label-only volumes: 1 and 0.5).
+  const WindowLevel& window_level() const { return window_level_; }
+  const WindowLevel& full_range() const { return full_range_; }
+  // Throws for a window that is not > 0 or a value that is not finite.
+  void set_window_level(const WindowLevel& window_level);
+
   bool prop_visible(ShownProp prop) const { return props_visible_[index(prop)]; }
   void set_prop_visible(ShownProp prop, bool visible);
   // World mm from the prop's model coordinates.
@@ -161,6 +181,7 @@ class SceneModel {
   std::array<bool, kViewIdCount> views_visible_{true, true, true};
   std::optional<CameraState> camera_;
   vtk::VtkViewOptions raycast_options_, surface_options_;
+  WindowLevel full_range_, window_level_;
   std::array<bool, kShownPropCount> props_visible_{false, true};
   std::array<glm::dmat4, kShownPropCount> prop_poses_{glm::dmat4(1.0), glm::dmat4(1.0)};
   bool modified_ = false;
