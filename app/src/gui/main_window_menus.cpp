@@ -157,10 +157,10 @@ void MainWindow::set_recent(const std::vector<app::RecentEntry>& entries) {
   recent_menu_->clear();
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const app::RecentEntry& e = entries[i];
-    QAction* a =
-        recent_menu_->addAction(QString("&%1 %2")
-                                    .arg(i + 1 < 10 ? QString::number(i + 1) : QString("0"))
-                                    .arg(QString::fromStdString(e.label())));
+    // One arg() for both, so a "%1" in a file name is not substituted; "&" shown as itself.
+    QAction* a = recent_menu_->addAction(
+        QString("&%1 %2").arg(i + 1 < 10 ? QString::number(i + 1) : QString("0"),
+                              QString::fromStdString(e.label()).replace("&", "&&")));
     a->setObjectName(QString("recent_%1").arg(i));
     a->setToolTip(QString::fromStdString(
         e.session.empty() ? e.labels + (e.intensity.empty() ? "" : "\n" + e.intensity)
