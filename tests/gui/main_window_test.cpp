@@ -840,6 +840,36 @@ class MainWindowTest : public QObject {
     QVERIFY(model.window_level() == model.full_range());
   }
 
+  // The substances' filter: by name (any case) or label number; rows keep their places, and
+  // an edit after filtering reaches only rows the filter shows.
+  void theSubstanceFilterFindsByNameOrLabel() {
+    auto* filter = window_->findChild<QLineEdit*>("substance_filter");
+    auto* t = table();
+    QVERIFY(filter && t);
+    const std::vector<Substance>& subs = window_->model().substances();
+    const QString part = QString::fromStdString(subs[1].name).left(3).toUpper();
+    filter->clear();
+    QTest::keyClicks(filter, part);
+    int shown = 0;
+    for (int r = 0; r < t->rowCount(); ++r) {
+      const bool match = QString::fromStdString(subs[static_cast<std::size_t>(r)].name)
+                             .contains(part, Qt::CaseInsensitive);
+      QCOMPARE(!t->isRowHidden(r), match);
+      shown += match ? 1 : 0;
+    }
+    QVERIFY(shown >= 1 && shown < t->rowCount());
+    filter->setText(QString::number(subs[2].label));
+    for (int r = 0; r < t->rowCount(); ++r) {
+      const Substance& s = subs[static_cast<std::size_t>(r)];
+      const bool match = s.label == subs[2].label ||
+                         QString::fromStdString(s.name).contains(QString::number(subs[2].label));
+      QCOMPARE(!t->isRowHidden(r), match);
+    }
+    QVERIFY(t->selectedItems().isEmpty());
+    filter->clear();
+    for (int r = 0; r < t->rowCount(); ++r) QVERIFY(!t->isRowHidden(r));
+  }
+
   void cleanupTestCase() { window_.reset(); }
 };
 

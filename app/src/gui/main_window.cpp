@@ -10,6 +10,7 @@
 #include <QEventLoop>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QSignalBlocker>
 #include <QSplitter>
@@ -127,7 +128,14 @@ void MainWindow::build_docks() {
   connect(hide_all, &QPushButton::clicked, this, [this] { set_all_visible(false); });
   buttons->addWidget(show_all);
   buttons->addWidget(hide_all);
-  buttons->addStretch(1);
+  // An atlas has hundreds of labels: the filter finds one by name or label number.
+  auto* filter = new QLineEdit;
+  filter->setObjectName("substance_filter");
+  filter->setPlaceholderText("Filter: name or label");
+  filter->setClearButtonEnabled(true);
+  filter->setToolTip("Show only the substances whose name contains this, or whose label it is");
+  connect(filter, &QLineEdit::textChanged, table_, &SubstanceTable::set_filter);
+  buttons->addWidget(filter, 1);
   column->addLayout(buttons);
   column->addWidget(table_, 1);
   auto* dock = new QDockWidget("Substances (Table 1)");

@@ -176,6 +176,21 @@ bool SubstanceTable::apply(Substance& s, Column column, const QString& text,
   return true;
 }
 
+void SubstanceTable::set_filter(const QString& text) {
+  filter_ = text.trimmed();
+  clearSelection();
+  bool is_number = false;
+  const uint label = filter_.toUInt(&is_number);
+  const std::vector<Substance>& subs = model_.substances();
+  for (int r = 0; r < rowCount(); ++r) {
+    const Substance& s = subs[static_cast<std::size_t>(r)];
+    const bool shown = filter_.isEmpty() ||
+                       QString::fromStdString(s.name).contains(filter_, Qt::CaseInsensitive) ||
+                       (is_number && s.label == label);
+    setRowHidden(r, !shown);
+  }
+}
+
 void SubstanceTable::refresh_rows(const std::vector<std::size_t>& rows) {
   for (std::size_t r : rows) {
     if (r < static_cast<std::size_t>(rowCount())) fill_row(static_cast<int>(r));

@@ -47,6 +47,10 @@ class SubstanceTable : public QTableWidget {
   void refresh_rows(const std::vector<std::size_t>& rows);
   // Sets one cell's text as a user would, then applies it (tests drive the table this way).
   void edit(int row, Column column, const QString& text);
+  // Shows only the rows whose name contains `text` (any case) or whose label is the number
+  // `text`; empty shows all. Rows keep their places (row r is substance r), and the selection
+  // is cleared, so an edit never reaches a row the filter hides.
+  void set_filter(const QString& text);
 
  signals:
   // Rows ascending; values[k] is what rows[k] becomes.
@@ -64,6 +68,7 @@ class SubstanceTable : public QTableWidget {
   bool apply(Substance& s, Column column, const QString& text, QString* reason) const;
 
   const app::SceneModel& model_;
+  QString filter_;
   bool filling_ = false;
   // The selection a plain press on one of its cells collapsed, kept for the double click
   // that may follow within the platform's double-click interval.
