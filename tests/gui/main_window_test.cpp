@@ -870,6 +870,58 @@ class MainWindowTest : public QObject {
     for (int r = 0; r < t->rowCount(); ++r) QVERIFY(!t->isRowHidden(r));
   }
 
+  // Edit > Undo and Redo: a table edit, Hide all and a preset each come back as they were,
+  // and go again; a refused edit is not recorded; a loaded session clears the history.
+  void undoAndRedoTheSubstancesEdits() {
+    auto* undo = window_->findChild<QAction*>("undo");
+    auto* redo = window_->findChild<QAction*>("redo");
+    QVERIFY(undo && redo);
+    app::SceneModel& model = window_->model();
+    const std::vector<Substance> start = model.substances();
+    auto* t = table();
+    t->edit(1, SubstanceTable::kOpacity, "0.25");
+    QCOMPARE(model.substances()[1].opacity, 0.25f);
+    QVERIFY(undo->isEnabled());
+    const QString recorded = undo->text();
+    t->edit(1, SubstanceTable::kOpacity, "7");  // refused: nothing recorded
+    QCOMPARE(undo->text(), recorded);
+    undo->trigger();
+    QCOMPARE(model.substances()[1].opacity, start[1].opacity);
+    QCOMPARE(t->item(1, SubstanceTable::kOpacity)->text().toFloat(), start[1].opacity);
+    QVERIFY(redo->isEnabled());
+    redo->trigger();
+    QCOMPARE(model.substances()[1].opacity, 0.25f);
+
+    QTest::mouseClick(window_->findChild<QPushButton*>("hide_all"), Qt::LeftButton);
+    for (const Substance& s : model.substances()) QVERIFY(!s.visible);
+    undo->trigger();
+    for (std::size_t i = 0; i < start.size(); ++i) {
+      QCOMPARE(model.substances()[i].visible, start[i].visible);
+    }
+    undo->trigger();  // the opacity edit too
+    QCOMPARE(model.substances()[1].opacity, start[1].opacity);
+    QVERIFY(!undo->isEnabled());
+
+    app::Preset p;
+    p.name = "test";
+    app::PresetRule rule;
+    rule.match = {""};  // matches every name
+    rule.opacity = 0.5f;
+    p.rules.push_back(rule);
+    QVERIFY(window_->apply_preset(p) > 0);
+    for (const Substance& s : model.substances()) QCOMPARE(s.opacity, 0.5f);
+    undo->trigger();
+    for (std::size_t i = 0; i < start.size(); ++i) {
+      QCOMPARE(model.substances()[i].opacity, start[i].opacity);
+    }
+    redo->trigger();
+    window_->apply_session(window_->session());
+    QVERIFY(!undo->isEnabled() && !redo->isEnabled());
+    undo->trigger();  // disabled: nothing happens
+    for (const Substance& s : model.substances()) QCOMPARE(s.opacity, 0.5f);
+    for (std::size_t i = 0; i < start.size(); ++i) window_->set_substance(i, start[i]);
+  }
+
   void cleanupTestCase() { window_.reset(); }
 };
 

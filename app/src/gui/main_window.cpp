@@ -15,6 +15,7 @@
 #include <QSignalBlocker>
 #include <QSplitter>
 #include <QStatusBar>
+#include <QUndoStack>
 #include <QVBoxLayout>
 
 #include "bsr/error.hpp"
@@ -55,6 +56,7 @@ MainWindow::MainWindow(SceneInput input, QWidget* parent) : QMainWindow(parent) 
                                              input.raycast);
   tracking_ = std::make_unique<app::TrackingController>(*model_);
   setWindowTitle(QString("bsr-viewer - ") + QString::fromStdString(model_->title()));
+  undo_ = new QUndoStack(this);
   build_views(input.bsr, {nullptr, std::move(input.raycast_view), std::move(input.surface_view)});
   build_docks();
   build_menus();
@@ -144,7 +146,10 @@ void MainWindow::build_docks() {
   connect(table_, &SubstanceTable::substancesEdited, this,
           [this](const std::vector<std::size_t>& rows, const std::vector<Substance>& values) {
             try {
-              model_->set_substances(rows, values);
+              edit_substances(rows.size() == 1
+                                  ? "the edit of one substance"
+                                  : QString("the edit of %1 substances").arg(rows.size()),
+                              [&] { model_->set_substances(rows, values); });
             } catch (const Error& e) {
               table_->refresh_rows(rows);  // the model refused: the rows show what it holds
               show_message(e.what(), 8000);
@@ -238,7 +243,7 @@ void MainWindow::set_plane(const glm::dvec3& origin, const glm::dvec3& point1,
 }
 void MainWindow::set_clip_enabled(bool on) { model_->set_clip_enabled(on); }
 void MainWindow::set_substance(std::size_t index, const Substance& substance) {
-  model_->set_substance(index, substance);
+  edit_substances("the edit of one substance", [&] { model_->set_substance(index, substance); });
 }
 
 void MainWindow::set_all_visible(bool visible) {
@@ -249,7 +254,56 @@ void MainWindow::set_all_visible(bool visible) {
     values.push_back(model_->substances()[i]);
     values.back().visible = visible;
   }
-  model_->set_substances(rows, values);
+  edit_substances(visible ? "Show all" : "Hide all", [&] { model_->set_substances(rows, values); });
+}
+
+namespace {
+
+// One recorded edit of the substances: undo puts the rows back as they were, redo as the edit
+// left them. The edit itself ran before the command was pushed (so a refused one is never
+// recorded), hence the first redo, which QUndoStack::push calls, does nothing.
+class SubstanceEdit : public QUndoCommand {
+ public:
+  SubstanceEdit(app::SceneModel& model, const QString& text, std::vector<std::size_t> rows,
+                std::vector<Substance> before, std::vector<Substance> after)
+      : QUndoCommand(text),
+        model_(model),
+        rows_(std::move(rows)),
+        before_(std::move(before)),
+        after_(std::move(after)) {}
+  void undo() override { model_.set_substances(rows_, before_); }
+  void redo() override {
+    if (pushed_) {
+      pushed_ = false;
+      return;
+    }
+    model_.set_substances(rows_, after_);
+  }
+
+ private:
+  app::SceneModel& model_;
+  std::vector<std::size_t> rows_;
+  std::vector<Substance> before_, after_;
+  bool pushed_ = true;
+};
+
+}  // namespace
+
+void MainWindow::edit_substances(const QString& what, const std::function<void()>& change) {
+  const std::vector<Substance> before = model_->substances();
+  change();
+  const std::vector<Substance>& after = model_->substances();
+  std::vector<std::size_t> rows;
+  std::vector<Substance> old_values, new_values;
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    if (app::same_substance(before[i], after[i])) continue;
+    rows.push_back(i);
+    old_values.push_back(before[i]);
+    new_values.push_back(after[i]);
+  }
+  if (rows.empty()) return;
+  undo_->push(new SubstanceEdit(*model_, what, std::move(rows), std::move(old_values),
+                                std::move(new_values)));
 }
 
 void MainWindow::set_view_visible(int view, bool visible) {

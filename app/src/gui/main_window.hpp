@@ -28,6 +28,7 @@
 class QAction;
 class QComboBox;
 class QMenu;
+class QUndoStack;
 class QDoubleSpinBox;
 class QLabel;
 class QSpinBox;
@@ -232,6 +233,10 @@ class MainWindow : public QMainWindow {
   // Runs what a menu action does; an exception it throws becomes a warning dialog with its
   // one-line message (the menus' single error path).
   void run_guarded(const std::function<void()>& action);
+  // Runs `change`, one edit of the substances through the model, and records it for Edit >
+  // Undo (the rows it changed, before and after). A change that throws records nothing and
+  // the exception goes on to the caller.
+  void edit_substances(const QString& what, const std::function<void()>& change);
   // A save dialog, then `save` on the path chosen (guarded), then "saved PATH".
   void save_with_dialog(const QString& title, const QString& name, const QString& filter,
                         const std::function<void(const std::string&)>& save);
@@ -267,6 +272,9 @@ class MainWindow : public QMainWindow {
   std::array<QAction*, kViewCount> view_actions_{};
   std::array<QAction*, app::kShownPropCount> prop_actions_{};
   QMenu* recent_menu_ = nullptr;
+  // Edit > Undo / Redo of the substances' edits (table, Show all / Hide all, presets); a
+  // loaded session clears it.
+  QUndoStack* undo_ = nullptr;
   QAction* clip_action_ = nullptr;
   QAction* lock_action_ = nullptr;
   QComboBox* mapper_box_ = nullptr;

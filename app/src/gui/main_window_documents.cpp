@@ -6,6 +6,7 @@
 #include <QDropEvent>
 #include <QFileDialog>
 #include <QMessageBox>
+#include <QUndoStack>
 #include <QtConcurrent/QtConcurrent>
 
 #include <chrono>
@@ -38,7 +39,10 @@ void MainWindow::dropEvent(QDropEvent* event) {
 }
 
 std::size_t MainWindow::apply_preset(const app::Preset& preset) {
-  return model_->apply_preset(preset);
+  std::size_t matched = 0;
+  edit_substances(QString::fromStdString("the preset " + preset.name),
+                  [&] { matched = model_->apply_preset(preset); });
+  return matched;
 }
 
 app::Session MainWindow::session() {
@@ -52,6 +56,7 @@ app::Session MainWindow::session() {
 void MainWindow::apply_session(const app::Session& s) {
   // The model checks all of it first and changes nothing if any of it is refused.
   model_->apply_session(s);
+  undo_->clear();  // the edits before it are not this session's to undo
   // The session's calibrations replace the window's: a prop it does not calibrate has none.
   tracking_->replace_calibrations(s.calibrations);
   if (tracking_panel_) tracking_panel_->refresh();

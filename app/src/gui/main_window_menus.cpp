@@ -17,6 +17,7 @@
 #include <QStandardItemModel>
 #include <QStatusBar>
 #include <QToolBar>
+#include <QUndoStack>
 #include <QtConcurrent/QtConcurrent>
 
 #include <chrono>
@@ -255,6 +256,16 @@ void MainWindow::build_menus() {
   QAction* quit = file->addAction("&Quit");
   quit->setShortcut(QKeySequence::Quit);
   connect(quit, &QAction::triggered, this, [this] { close(); });
+  QMenu* edit = menuBar()->addMenu("&Edit");
+  QAction* undo = undo_->createUndoAction(this, "&Undo");
+  undo->setObjectName("undo");
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = undo_->createRedoAction(this, "&Redo");
+  redo->setObjectName("redo");
+  redo->setShortcut(QKeySequence::Redo);
+  edit->addAction(undo);
+  edit->addAction(redo);
+
   QMenu* presets = menuBar()->addMenu("&Presets");
   const QDir dir(QString(BSR_RESOURCE_DIR) + "/presets");
   for (const QString& name : dir.entryList({"*.json"}, QDir::Files, QDir::Name)) {

@@ -8,8 +8,6 @@
 
 namespace bsr::app {
 
-namespace {
-
 bool same_substance(const Substance& a, const Substance& b) {
   return a.name == b.name && a.label == b.label && a.colour == b.colour &&
          a.character == b.character && a.visible == b.visible && a.permeable == b.permeable &&
@@ -17,8 +15,6 @@ bool same_substance(const Substance& a, const Substance& b) {
          a.specular == b.specular && a.specular_exponent == b.specular_exponent &&
          a.center == b.center && a.window == b.window;
 }
-
-}  // namespace
 
 bool same_view_options(const vtk::VtkViewOptions& a, const vtk::VtkViewOptions& b) {
   return a.method == b.method && a.blend == b.blend &&

@@ -189,6 +189,10 @@ class SceneModel {
   int next_listener_ = 0;
 };
 
+// Whether two substances are alike in every field (what the model compares to say nothing
+// when an edit changes nothing).
+bool same_substance(const Substance& a, const Substance& b);
+
 // Whether two VTK views would be built alike (every field).
 bool same_view_options(const vtk::VtkViewOptions& a, const vtk::VtkViewOptions& b);
 
