@@ -876,6 +876,9 @@ class MainWindowTest : public QObject {
     auto* undo = window_->findChild<QAction*>("undo");
     auto* redo = window_->findChild<QAction*>("redo");
     QVERIFY(undo && redo);
+    // A fresh history: the tests before this one edited the same window.
+    window_->apply_session(window_->session());
+    QVERIFY(!undo->isEnabled());
     app::SceneModel& model = window_->model();
     const std::vector<Substance> start = model.substances();
     auto* t = table();
@@ -920,6 +923,34 @@ class MainWindowTest : public QObject {
     undo->trigger();  // disabled: nothing happens
     for (const Substance& s : model.substances()) QCOMPARE(s.opacity, 0.5f);
     for (std::size_t i = 0; i < start.size(); ++i) window_->set_substance(i, start[i]);
+  }
+
+  // The visible and permeable columns are check boxes: a click toggles the substance, the
+  // text follows, and typing still works.
+  void visibilityAndPermeabilityAreCheckBoxes() {
+    auto* t = table();
+    app::SceneModel& model = window_->model();
+    Substance s = model.substances()[2];
+    s.visible = true;
+    s.permeable = true;
+    window_->set_substance(2, s);
+    QTableWidgetItem* visible = t->item(2, SubstanceTable::kVisible);
+    QTableWidgetItem* permeable = t->item(2, SubstanceTable::kPermeable);
+    QVERIFY(visible->flags() & Qt::ItemIsUserCheckable);
+    QCOMPARE(visible->checkState(), Qt::Checked);
+    t->clearSelection();
+    visible->setCheckState(Qt::Unchecked);  // what a click on the box does
+    QVERIFY(!model.substances()[2].visible);
+    QCOMPARE(t->item(2, SubstanceTable::kVisible)->text(), QString("no"));
+    permeable->setCheckState(Qt::Unchecked);
+    QVERIFY(!model.substances()[2].permeable);
+    QVERIFY(!model.substances()[2].visible);  // the other column untouched
+    t->edit(2, SubstanceTable::kVisible, "yes");
+    QVERIFY(model.substances()[2].visible);
+    QCOMPARE(t->item(2, SubstanceTable::kVisible)->checkState(), Qt::Checked);
+    s.permeable = true;
+    window_->set_substance(2, s);
+    QCOMPARE(t->item(2, SubstanceTable::kPermeable)->checkState(), Qt::Checked);
   }
 
   void cleanupTestCase() { window_.reset(); }

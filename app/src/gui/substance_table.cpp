@@ -104,6 +104,12 @@ void SubstanceTable::fill_row(int row) {
   set(kCharacter, to_string(s.character));
   set(kVisible, s.visible ? "yes" : "no");
   set(kPermeable, s.permeable ? "yes" : "no");
+  // Visible and permeable are check boxes too (a click toggles; typing yes or no still works).
+  for (const Column c : {kVisible, kPermeable}) {
+    QTableWidgetItem* it = item(row, c);
+    it->setFlags(it->flags() | Qt::ItemIsUserCheckable);
+    it->setCheckState((c == kVisible ? s.visible : s.permeable) ? Qt::Checked : Qt::Unchecked);
+  }
   set(kOpacity, number(s.opacity));
   set(kAmbient, number(s.ambient));
   set(kDiffuse, number(s.diffuse));
@@ -238,7 +244,15 @@ void SubstanceTable::on_item_changed(QTableWidgetItem* changed) {
   const int row = changed->row();
   const auto column = static_cast<Column>(changed->column());
   if (column == kVoxels || column == kMillilitres) return;
-  const QString text = changed->text();
+  QString text = changed->text();
+  if (column == kVisible || column == kPermeable) {
+    // A check box that no longer shows the model's value was clicked; otherwise the text was
+    // typed.
+    const Substance& now = model_.substances()[static_cast<std::size_t>(row)];
+    const bool held = column == kVisible ? now.visible : now.permeable;
+    const bool checked = changed->checkState() == Qt::Checked;
+    if (checked != held) text = checked ? "yes" : "no";
+  }
   // The edited row, and every other selected row in the same column with it.
   std::set<int> rows = {row};
   if (changed->isSelected()) {
