@@ -226,38 +226,15 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
     return labels[idx] == label ? 1.0 : 0.0;
   };
   glm::dvec3 g(0.0);
-  glm::dvec3 g_place(0.0);
   if (has_intensity) {
     g = kern.intensity.apply(
         volume.dims, i, j, k, [data](std::int64_t idx) { return static_cast<double>(data[idx]); },
         kern.intensity_linear.data());
-    g_place = g;
-    const double glen0 = glm::length(g);
-    if (kern.thick_slices && glen0 > 1e-9) {
-      // The plateaus either side of the ramp, from the stencil's direction.
-      const glm::dvec3 c(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
-      const auto [below, above] = across_boundary(volume, c, g / glen0);
-      const double lo = std::min(below, above), hi = std::max(below, above);
-      if (hi - lo > 1e-6 * (std::abs(lo) + std::abs(hi) + 1.0)) {
-        g = kern.ramp.apply(
-            volume.dims, i, j, k,
-            [data](std::int64_t idx) { return static_cast<double>(data[idx]); }, lo, hi, g,
-            scratch);
-      }
-    }
   }
   // Where the intensity is flat (a constant image, or two substances of equal intensity)
   // the label mask still has a boundary: fall back to it rather than encode a zero vector.
-  if (!(glm::length(g) > 1e-9)) {
-    g = kern.label.apply(volume.dims, i, j, k, inside, kern.label_linear.data());
-  }
-  // The sub-voxel position below comes from the stencil's direction, the shading normal from
-  // the fit's. On a layer thinner than the fit's reach (a 4 mm shell in 5 mm slices) the fit
-  // sees both its faces: positions along its direction put the shell's far wall, seen through
-  // a cut, at the wall's depth on 99.48 % of the pixels (BehindTheCut, 1/1/5 with intensity,
-  // measured with a denser fit), against 99.79 % with the stencil alone and 99.69 % with this
-  // split (mean depth error 0.90, 0.81 mm).
-  if (!(glm::length(g_place) > 1e-9)) g_place = g;
+  const bool from_intensity = glm::length(g) > 1e-9;
+  if (!from_intensity) g = kern.label.apply(volume.dims, i, j, k, inside, kern.label_linear.data());
   // Orient the normal out of the substance: the gradient of its own mask points in (where its
   // central difference vanishes, the diagonal neighbours' ZH 3x3x3 does).
   const glm::dvec3 mask_grad =
@@ -266,12 +243,32 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   const glm::dvec3 toward =
       oriented ? mask_grad
                : kern.diagonal.apply(volume.dims, i, j, k, inside, kern.diagonal_linear.data());
-  if (glm::dot(g, toward) > 0.0) g = -g;
-  if (glm::dot(g_place, toward) > 0.0) g_place = -g_place;
+  const double flip = glm::dot(g, toward) > 0.0 ? -1.0 : 1.0;
   const double glen = glm::length(g);
-  const glm::dvec3 n_shade = glen > 0.0 ? g / glen : glm::dvec3(0, 0, 1);
-  const double plen = glm::length(g_place);
-  const glm::dvec3 n_grid = plen > 0.0 ? g_place / plen : glm::dvec3(0, 0, 1);
+  const glm::dvec3 n_grid = glen > 0.0 ? flip * g / glen : glm::dvec3(0, 0, 1);
+  // The intensities 1.5 widths inside and outside along it: the sub-voxel position's ends
+  // below, and the ramp fit's plateaus.
+  const glm::dvec3 c(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
+  const bool fit = kern.thick_slices && from_intensity;
+  const auto [i_in, i_out] = has_intensity && (oriented || fit)
+                                 ? across_boundary(volume, c, n_grid)
+                                 : std::pair<double, double>(0.0, 0.0);
+  // The shading normal: on thick slices the ramp fit's (from the stencil's gradient as it
+  // came, before orienting), the stencil's elsewhere. The sub-voxel position stays with the
+  // stencil's direction: on a layer thinner than the fit's reach (a 4 mm shell in 5 mm slices)
+  // the fit sees both its faces, and positions along its direction put the shell's far wall,
+  // seen through a cut, at the wall's depth on 99.48 % of the pixels (BehindTheCut, 1/1/5
+  // with intensity, measured with a denser fit), against 99.79 % with the stencil alone and
+  // 99.70 % with this split (mean depth error 0.90, 0.81 mm).
+  glm::dvec3 n_shade = n_grid;
+  const double lo = std::min(i_in, i_out), hi = std::max(i_in, i_out);
+  if (fit && hi - lo > 1e-6 * (std::abs(lo) + std::abs(hi) + 1.0)) {
+    const glm::dvec3 fitted = kern.ramp.apply(
+        volume.dims, i, j, k, [data](std::int64_t idx) { return static_cast<double>(data[idx]); },
+        lo, hi, g, scratch);
+    const double flen = glm::length(fitted);
+    if (flen > 1e-9) n_shade = (glm::dot(fitted, toward) > 0.0 ? -fitted : fitted) / flen;
+  }
   // Sub-voxel surface position from the partial-volume fraction f of the voxel: a box of
   // width w along the normal straddling a planar boundary is f inside, so the boundary sits
   // (f - 1/2) w outward from the centre. f comes from the voxel's intensity between the
@@ -284,8 +281,6 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   double t = 0.25;
   if (oriented) {
     if (has_intensity) {
-      const glm::dvec3 c(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
-      const auto [i_in, i_out] = across_boundary(volume, c, n_grid);
       const double i_c = data[i + volume.dims[0] * (j + volume.dims[1] * k)];
       if (std::abs(i_in - i_out) > 1e-6 * (std::abs(i_in) + std::abs(i_out) + 1.0)) {
         t = (i_c - i_out) / (i_in - i_out) - 0.5;

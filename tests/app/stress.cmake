@@ -1,7 +1,7 @@
 # `bsr-viewer stress` in CTest. The command exits non-zero on any FAIL, and three of its cases
 # fail by measurement on this project's own phantom: the normal-error bound (mean under 3,
 # 95th under 7 degrees) at z/x spacing 5 (both) and 8 (the 95th), where the intensity normals
-# come from the ramp fit (bsr_core/src/internal/gradient_kernel.hpp): 3.23 / 12.4 degrees at
+# come from the ramp fit (bsr_core/src/internal/gradient_kernel.hpp): 3.20 / 12.4 degrees at
 # z/x 5 and 2.96 / 9.01 at z/x 8, against 4.8 / 18.3 and 6.3 / 21.1 with ZH 3x3x3 alone. The
 # tail comes from close-ups of the top of the head, where the skin's voxels in the top slices
 # get normals in the slice plane against a truth that points up, with either operator
