@@ -49,6 +49,7 @@ if(BSR_WITH_VTK)
                                io/scene_loader_test.cpp io/hostile_files_test.cpp
                                io/file_gate_test.cpp)
   target_compile_definitions(bsr_io_tests PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}")
+  target_include_directories(bsr_io_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   find_package(ZLIB REQUIRED)
   find_package(BZip2 REQUIRED)
   target_link_libraries(bsr_io_tests PRIVATE bsr_io GTest::gtest nlohmann_json::nlohmann_json
@@ -253,6 +254,7 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
                              app/session_calibration_test.cpp app/hostile_documents_test.cpp
                              app/scene_model_test.cpp app/recent_files_test.cpp)
   target_compile_definitions(bsr_app_tests PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
+  target_include_directories(bsr_app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(bsr_app_tests PRIVATE bsr_gui GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_app_tests PROPERTIES LABELS app DISCOVERY_TIMEOUT 60)
 

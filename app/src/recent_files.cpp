@@ -39,12 +39,12 @@ SceneOptions RecentEntry::scene() const {
   return o;
 }
 
-std::vector<RecentEntry> recent_entry_for(const SceneOptions& scene) {
-  if (scene.phantom || scene.files.empty()) return {};
+std::optional<RecentEntry> recent_entry_for(const SceneOptions& scene) {
+  if (scene.phantom || scene.files.empty()) return std::nullopt;
   RecentEntry e;
   e.labels = absolute(scene.files[0]);
   e.intensity = absolute(scene.intensity);
-  return {e};
+  return e;
 }
 
 RecentEntry recent_session(const std::string& path) {

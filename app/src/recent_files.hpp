@@ -3,6 +3,7 @@
 // scene (a label map, with its intensity image where one was paired with it) or a session,
 // newest first, at most kMax, kept in a JSON file written atomically. No Qt: the window
 // builds its menu from entries() and the controller adds what opened.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,9 +23,9 @@ struct RecentEntry {
   }
 };
 
-// An entry for what a window opened: nothing for the phantom, which is not a file. Paths are
+// An entry for what a window opened: none for the phantom, which is not a file. Paths are
 // made absolute, so the entry still opens after the working folder changes.
-std::vector<RecentEntry> recent_entry_for(const SceneOptions& scene);
+std::optional<RecentEntry> recent_entry_for(const SceneOptions& scene);
 RecentEntry recent_session(const std::string& path);
 
 class RecentFiles {

@@ -1,5 +1,6 @@
 #pragma once
 #include <array>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -29,6 +30,7 @@ struct WindowLevel {
   double window = 1.0;
   double level = 0.5;
   bool operator==(const WindowLevel& o) const { return window == o.window && level == o.level; }
+  bool valid() const { return window > 0.0 && std::isfinite(window) && std::isfinite(level); }
 };
 
 // Everything a user would lose by closing the window: what was opened, every substance's

@@ -16,25 +16,15 @@
 #include "preset.hpp"
 #include "recent_files.hpp"
 #include "session.hpp"
+#include "support/temp_dir_test.hpp"
 
 namespace bsr::app {
 namespace {
 
 namespace fs = std::filesystem;
 
-class HostileDocuments : public ::testing::Test {
+class HostileDocuments : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("bsr_hostile_docs_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) {
-    std::ofstream(dir / name, std::ios::binary) << text;
-    return (dir / name).string();
-  }
   std::string fifo(const std::string& name) {
     const auto p = (dir / name).string();
     EXPECT_EQ(::mkfifo(p.c_str(), 0600), 0);
@@ -66,7 +56,6 @@ class HostileDocuments : public ::testing::Test {
     std::ifstream in(p);
     return {std::istreambuf_iterator<char>(in), {}};
   }
-  fs::path dir;
 };
 
 const auto session = [](const std::string& p) { load_session(p); };

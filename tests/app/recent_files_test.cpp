@@ -1,38 +1,29 @@
 // File > Open recent's list (app/src/recent_files.hpp): newest first, no duplicates, at most
 // ten, kept across runs in a file written atomically, files only (the phantom is not one).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "recent_files.hpp"
+#include "support/temp_dir_test.hpp"
 
 namespace bsr::app {
 namespace {
 
 namespace fs = std::filesystem;
 
-class Recent : public ::testing::Test {
+class Recent : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("bsr_recent_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
   static RecentEntry scene(const std::string& labels, const std::string& intensity = {}) {
     SceneOptions o;
     o.files = {labels};
     o.intensity = intensity;
     const auto e = recent_entry_for(o);
-    EXPECT_EQ(e.size(), 1u);
-    return e.at(0);
+    EXPECT_TRUE(e.has_value());
+    return e.value_or(RecentEntry{});
   }
-  fs::path dir;
 };
 
 TEST_F(Recent, NewestFirstWithoutDuplicatesAndAtMostTen) {
@@ -84,7 +75,7 @@ TEST_F(Recent, KeptAcrossRunsInItsFile) {
 TEST_F(Recent, FilesOnlyAndTheirPathsMadeAbsolute) {
   SceneOptions phantom;
   phantom.phantom = true;
-  EXPECT_TRUE(recent_entry_for(phantom).empty());
+  EXPECT_FALSE(recent_entry_for(phantom).has_value());
   const fs::path here = fs::current_path();
   const RecentEntry e = scene("scan.nrrd", "sub/t1.nrrd");
   EXPECT_EQ(e.labels, (here / "scan.nrrd").string());

@@ -1,6 +1,7 @@
 #pragma once
 // Shared by the reader tests: the real data folder, and a fixture that writes bad files into
-// a private temporary folder and expects a reader to refuse them with one clear line.
+// a private temporary folder (support/temp_dir_test.hpp) and expects a reader to refuse them
+// with one clear line.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -9,26 +10,14 @@
 #include <string>
 
 #include "bsr/error.hpp"
+#include "support/temp_dir_test.hpp"
 
 namespace bsr::test {
 
 inline const std::filesystem::path kData = BSR_SHARED_DATA_DIR;
 
-class BadFiles : public ::testing::Test {
+class BadFiles : public TempDirTest {
  protected:
-  void SetUp() override {
-    dir = std::filesystem::temp_directory_path() /
-          ("bsr_bad_files_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    std::ofstream(dir / name, std::ios::binary) << text;
-    return (dir / name).string();
-  }
-
   // The reader throws bsr::Error whose one line names the file and contains `needle`.
   template <typename Reader>
   void expect_refused(Reader&& read, const std::string& path, const std::string& needle) {
@@ -42,8 +31,6 @@ class BadFiles : public ::testing::Test {
       EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
     }
   }
-
-  std::filesystem::path dir;
 };
 
 }  // namespace bsr::test

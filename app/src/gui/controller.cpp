@@ -51,7 +51,7 @@ std::string Controller::open(const app::SceneOptions& scene,
 
 std::string Controller::open_as(const app::SceneOptions& scene,
                                 const std::optional<app::Session>& session,
-                                const std::vector<app::RecentEntry>& remember) {
+                                const std::optional<app::RecentEntry>& remember) {
   // Asked before the load, not after it: the user should not wait for a file only to be
   // told the open scene has unsaved changes.
   if (window_ && !window_->confirm_discard()) {
@@ -135,9 +135,9 @@ std::string Controller::open_as(const app::SceneOptions& scene,
     recent_fault(recent_load_error_ + " (the list starts empty)", true);
     recent_load_error_.clear();
   }
-  for (const app::RecentEntry& e : remember) {
+  if (remember) {
     try {
-      recent_.add(e);
+      recent_.add(*remember);
     } catch (const std::exception& err) {
       recent_fault(err.what());
     }
@@ -153,7 +153,7 @@ std::string Controller::open_session(const std::string& path) {
   } catch (const std::exception& e) {
     return fail(e.what());
   }
-  return open_as(s.scene, s, {app::recent_session(path)});
+  return open_as(s.scene, s, app::recent_session(path));
 }
 
 std::string Controller::fail(const std::string& error) {

@@ -37,7 +37,7 @@ class Controller {
   // open() and open_session(): on success the window replaced, and `remember` (the scene's
   // files or the session) put first in the recent list.
   std::string open_as(const app::SceneOptions& scene, const std::optional<app::Session>& session,
-                      const std::vector<app::RecentEntry>& remember);
+                      const std::optional<app::RecentEntry>& remember);
   std::string fail(const std::string& error);
   // A fault of the recent list (unreadable, unwritable) is not the document's: it goes to the
   // status bar and stderr (printed: already on stderr), and the open goes on.

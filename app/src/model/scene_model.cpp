@@ -92,9 +92,7 @@ SceneModel::SceneModel(std::shared_ptr<const Volume> volume, std::vector<Substan
 }
 
 void SceneModel::set_window_level(const WindowLevel& w) {
-  if (!(w.window > 0.0) || !std::isfinite(w.window) || !std::isfinite(w.level)) {
-    throw Error("scene: a window/level needs a finite window > 0 and a finite level");
-  }
+  if (!w.valid()) throw Error("scene: a window/level needs a finite window > 0 and a finite level");
   if (w == window_level_) return;
   window_level_ = w;
   modified_ = true;
@@ -326,8 +324,7 @@ void SceneModel::apply_session(const Session& s) {
     throw Error(where + ": " + e.what());
   }
   const WindowLevel window_level = s.window_level.value_or(window_level_);
-  if (!(window_level.window > 0.0) || !std::isfinite(window_level.window) ||
-      !std::isfinite(window_level.level)) {
+  if (!window_level.valid()) {
     throw Error(where + ": a window/level needs a finite window > 0 and a finite level");
   }
   // Everything checked: nothing below throws, so a refused session changes nothing.
