@@ -2,8 +2,12 @@
 // replay, SpaceMouse reports and rate control (through synthesized report bytes).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <iterator>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "bsr/error.hpp"
@@ -155,7 +159,7 @@ TEST(SpaceMouse, IdsModelsAndBothReportLayouts) {
   EXPECT_FALSE(is_spacemouse_id(0x046d, 0xc62a));
   EXPECT_FALSE(is_spacemouse_id(0x046d, 0xc52b));
   const SpaceMouseModel* old = find_spacemouse_model(0x046d, 0xc626);
-  const SpaceMouseModel* modern = find_spacemouse_model(0x256f, 0xc635);
+  const SpaceMouseModel* modern = find_spacemouse_model(0x256f, 0xc652);
   ASSERT_TRUE(old && modern);
   SpaceMouseState s;
   // Old layout: report 1 translation, 2 rotation, 3 buttons (7, 7 and 3 bytes).
@@ -191,8 +195,89 @@ TEST(SpaceMouse, IdsModelsAndBothReportLayouts) {
   EXPECT_EQ(n.axes, before.axes);
 }
 
+// Every model's row against pyspacemouse's devices.toml, written out here on its own: the
+// report ("channel") and first byte of each axis (little-endian int16), in its order x y z,
+// then the rotations about x, y and z. Its rows differ only in layout.
+struct PublishedModel {
+  std::uint16_t vendor;
+  std::uint16_t product;
+  std::array<std::pair<std::uint8_t, std::size_t>, 6> at;  // report id, first byte
+};
+constexpr std::array<std::pair<std::uint8_t, std::size_t>, 6> kTwoReports{
+    {{1, 1}, {1, 3}, {1, 5}, {2, 1}, {2, 3}, {2, 5}}};
+constexpr std::array<std::pair<std::uint8_t, std::size_t>, 6> kOneReport{
+    {{1, 1}, {1, 3}, {1, 5}, {1, 7}, {1, 9}, {1, 11}}};
+const PublishedModel kPublished[] = {
+    {0x046d, 0xc625, kTwoReports},
+    {0x046d, 0xc626, kTwoReports},
+    {0x046d, 0xc627, kTwoReports},
+    {0x046d, 0xc629, kTwoReports},
+    {0x046d, 0xc62b, kTwoReports},
+    {0x256f, 0xc62e, kOneReport},
+    {0x256f, 0xc632, kOneReport},
+    {0x256f, 0xc633, kOneReport},
+    {0x256f, 0xc635, kTwoReports},
+    {0x256f, 0xc638, kOneReport},
+    {0x256f, 0xc63a, kOneReport},
+    {0x256f, 0xc641, kTwoReports},
+    {0x256f, 0xc652, kOneReport},
+    // In spacenavd's device list only; the SpaceNavigator's layout.
+    {0x046d, 0xc628, kTwoReports}};
+
+TEST(SpaceMouse, EveryModelsRowFollowsItsPublishedLayoutAndTheZUpFrame) {
+  // The HID frame (+x right, +y toward the user, +z down) to the viewer's (+y away, +z up) is
+  // the half turn about x. A translation maps by it; an angular velocity, a pseudovector,
+  // maps by det(R) R, the same for a rotation.
+  const glm::dmat3 half_turn(1, 0, 0, 0, -1, 0, 0, 0, -1);
+  ASSERT_EQ(known_spacemouse_models().size(), std::size(kPublished));
+  for (const PublishedModel& pub : kPublished) {
+    const SpaceMouseModel* model = find_spacemouse_model(pub.vendor, pub.product);
+    ASSERT_TRUE(model) << std::hex << pub.vendor << ":" << pub.product;
+    EXPECT_NE(std::string(model->source), "") << model->name;
+    const bool single = pub.at[3].first == 1;
+    EXPECT_EQ(model->single_report, single) << model->name;
+    for (std::size_t hid_axis = 0; hid_axis < 6; ++hid_axis) {
+      // Both of the layout's reports, the axis deflected by 200 of 350, the rest at rest.
+      std::vector<std::vector<std::uint8_t>> reports;
+      for (std::uint8_t id = 1; id <= (single ? 1 : 2); ++id) {
+        std::vector<std::uint8_t> r(single ? 13 : 7, 0);
+        r[0] = id;
+        if (pub.at[hid_axis].first == id) {
+          const auto u = static_cast<std::uint16_t>(std::int16_t{200});
+          r[pub.at[hid_axis].second] = static_cast<std::uint8_t>(u & 0xff);
+          r[pub.at[hid_axis].second + 1] = static_cast<std::uint8_t>(u >> 8);
+        }
+        reports.push_back(r);
+      }
+      SpaceMouseIntegrator m(*model);
+      for (const auto& r : reports)
+        ASSERT_TRUE(m.on_report(r.data(), r.size(), 0.0)) << model->name;
+      glm::dvec3 e(0.0);
+      e[static_cast<int>(hid_axis % 3)] = 1.0;
+      const glm::dvec3 expected = half_turn * e;  // det(half_turn) = 1
+      const std::array<double, 6> v = m.velocity();
+      const glm::dvec3 got =
+          hid_axis < 3 ? glm::dvec3(v[0], v[1], v[2]) : glm::dvec3(v[3], v[4], v[5]);
+      const glm::dvec3 other =
+          hid_axis < 3 ? glm::dvec3(v[3], v[4], v[5]) : glm::dvec3(v[0], v[1], v[2]);
+      EXPECT_GT(glm::dot(got, expected), 0.0) << model->name << " axis " << hid_axis;
+      EXPECT_NEAR(glm::length(got - glm::dot(got, expected) * expected), 0.0, 1e-12)
+          << model->name << " axis " << hid_axis;
+      EXPECT_EQ(other, glm::dvec3(0.0)) << model->name << " axis " << hid_axis;
+    }
+  }
+  // A device the table does not list takes its vendor's usual layout, in the same frame.
+  const SpaceMouseModel newer = unlisted_spacemouse_model(0x256f, 0xc6ff);
+  const SpaceMouseModel older = unlisted_spacemouse_model(0x046d, 0xc603);
+  EXPECT_TRUE(newer.single_report);
+  EXPECT_FALSE(older.single_report);
+  const SpaceMouseModel* navigator = find_spacemouse_model(0x046d, 0xc626);
+  EXPECT_EQ(newer.sign, navigator->sign);
+  EXPECT_EQ(older.axis, navigator->axis);
+}
+
 TEST(SpaceMouse, RateControlDeadZoneTimeoutAndUnplug) {
-  const SpaceMouseModel* modern = find_spacemouse_model(0x256f, 0xc635);
+  const SpaceMouseModel* modern = find_spacemouse_model(0x256f, 0xc652);
   ASSERT_TRUE(modern);
   SpaceMouseIntegrator m(*modern);
   // Inside the dead zone: the prop stays put.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 namespace bsr::tracking {
 
@@ -9,21 +10,46 @@ namespace {
 
 constexpr int kRange = 350;
 
-// Models by id. The older ones (0x046d products) send reports 1-3; the newer 0x256f ones a
-// single 13-byte report 1. No device was at hand to record each model's axis directions, so
-// every model passes its axes through unchanged (identity signs and order); a model's row is
-// where its measured signs go, pinned by a test with its recorded bytes.
+// The device's HID frame, the same on every model (USB HID Usage Tables, Generic Desktop X, Y,
+// Z, Rx, Ry, Rz; pyspacemouse's `AxisConvention.HID`): +x right, +y toward the user, +z down,
+// rotations right-handed about those axes. The viewer's frame is the Z-up one
+// (pyspacemouse's `AxisConvention.Z_UP`): +x right, +y away from the user, +z up, which is the
+// device frame turned 180 degrees about x, so translations and rotations alike become
+// (x, -y, -z). Taken as LPS, it is the anterior view's screen: the cap pushed right moves the
+// prop to the patient's left, which is screen-right in View > A.
+constexpr std::array<int, 6> kZUp{1, -1, -1, 1, -1, -1};
+constexpr std::array<int, 6> kInOrder{0, 1, 2, 3, 4, 5};
+constexpr bool kSplit = false;  // reports 1 (tx ty tz) and 2 (rx ry rz), 7 bytes each
+constexpr bool kSingle = true;  // one 13-byte report 1, tx ty tz rx ry rz
+
+// Each model's report layout and axis order, pinned from the published per-model tables:
+// pyspacemouse's `devices.toml` (github JakubAndrysek/PySpaceMouse), which gives every axis's
+// report ("channel"), byte pair and sign, and spacenavd's device list (github
+// FreeSpacenav/spacenavd, `src/dev.c`). In pyspacemouse's table every model reads the six axes
+// from the same bytes of its layout, in the order tx ty tz rx ry rz, with the same signs, and
+// spacenavd applies one axis map and one set of inversions to every device (`src/cfgfile.c`:
+// `def_axmap`, `def_axinv`); so the models differ in layout only, and share kZUp. Each row
+// names its source; tests/tracking/tracking_test.cpp checks each row against reports built
+// from pyspacemouse's byte positions.
+constexpr const char* kPy = "pyspacemouse devices.toml";
+constexpr const char* kSpnav =
+    "spacenavd src/dev.c (not in pyspacemouse: the SpaceNavigator's layout)";
+
 constexpr SpaceMouseModel kModels[] = {
-    {0x046d, 0xc626, "SpaceNavigator", false, {1, 1, 1, 1, 1, 1}, {0, 1, 2, 3, 4, 5}},
-    {0x046d, 0xc628, "SpaceNavigator for Notebooks", false, {1, 1, 1, 1, 1, 1}, {0, 1, 2, 3, 4, 5}},
-    {0x046d, 0xc627, "SpaceExplorer", false, {1, 1, 1, 1, 1, 1}, {0, 1, 2, 3, 4, 5}},
-    {0x256f, 0xc635, "SpaceMouse Compact", true, {1, 1, 1, 1, 1, 1}, {0, 1, 2, 3, 4, 5}},
-    {0x256f,
-     0xc652,
-     "SpaceMouse Wireless (receiver)",
-     true,
-     {1, 1, 1, 1, 1, 1},
-     {0, 1, 2, 3, 4, 5}},
+    {0x046d, 0xc625, "SpacePilot", kSplit, kZUp, kInOrder, kPy},
+    {0x046d, 0xc626, "SpaceNavigator", kSplit, kZUp, kInOrder, kPy},
+    {0x046d, 0xc627, "SpaceExplorer", kSplit, kZUp, kInOrder, kPy},
+    {0x046d, 0xc628, "SpaceNavigator for Notebooks", kSplit, kZUp, kInOrder, kSpnav},
+    {0x046d, 0xc629, "SpacePilot Pro", kSplit, kZUp, kInOrder, kPy},
+    {0x046d, 0xc62b, "SpaceMouse Pro", kSplit, kZUp, kInOrder, kPy},
+    {0x256f, 0xc62e, "SpaceMouse Wireless", kSingle, kZUp, kInOrder, kPy},
+    {0x256f, 0xc632, "SpaceMouse Pro Wireless", kSingle, kZUp, kInOrder, kPy},
+    {0x256f, 0xc633, "SpaceMouse Enterprise", kSingle, kZUp, kInOrder, kPy},
+    {0x256f, 0xc635, "SpaceMouse Compact", kSplit, kZUp, kInOrder, kPy},
+    {0x256f, 0xc638, "SpaceMouse Pro Wireless (Bluetooth)", kSingle, kZUp, kInOrder, kPy},
+    {0x256f, 0xc63a, "SpaceMouse Wireless (2nd generation)", kSingle, kZUp, kInOrder, kPy},
+    {0x256f, 0xc641, "SpaceMouse (USB)", kSplit, kZUp, kInOrder, kPy},
+    {0x256f, 0xc652, "3Dconnexion Universal Receiver", kSingle, kZUp, kInOrder, kPy},
 };
 
 int le16(const std::uint8_t* p) {
@@ -44,6 +70,15 @@ const SpaceMouseModel* find_spacemouse_model(std::uint16_t vendor, std::uint16_t
     if (m.vendor == vendor && m.product == product) return &m;
   }
   return nullptr;
+}
+
+std::span<const SpaceMouseModel> known_spacemouse_models() { return kModels; }
+
+SpaceMouseModel unlisted_spacemouse_model(std::uint16_t vendor, std::uint16_t product) {
+  // Layout by vendor: in pyspacemouse's table most 0x256f models send the single report and
+  // every 0x046d model the split ones. The frame is the same on every model.
+  return SpaceMouseModel{vendor, product,  "3Dconnexion device", vendor == 0x256f,
+                         kZUp,   kInOrder, "layout by vendor"};
 }
 
 bool apply_report(const SpaceMouseModel& model, const std::uint8_t* data, std::size_t size,

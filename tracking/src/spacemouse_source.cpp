@@ -30,9 +30,7 @@ void SpaceMouseSource::try_connect(double now_s) {
     if (const SpaceMouseModel* known = find_spacemouse_model(info.vendor, info.product)) {
       model_ = *known;
     } else {
-      // An unlisted model: its layout by vendor (0x256f devices send the single report).
-      model_ =
-          SpaceMouseModel{info.vendor, info.product, "3Dconnexion device", info.vendor == 0x256f};
+      model_ = unlisted_spacemouse_model(info.vendor, info.product);
     }
     // A re-plugged device carries on from where its prop was left, not from the origin.
     std::optional<Pose> held;

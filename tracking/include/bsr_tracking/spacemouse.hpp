@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -11,19 +12,27 @@
 namespace bsr::tracking {
 
 // A 3Dconnexion device as this layer knows it: its USB ids, which report layout it sends,
-// and the signs and order that turn its axes into the driven prop's. Signs differ between
-// models, so they are pinned per model in this table (and by tests with recorded bytes).
+// and the order and signs that turn its axes (the HID frame: +x right, +y toward the user,
+// +z down) into the viewer's (+x right, +y away from the user, +z up, rotations right-handed;
+// taken as LPS, the anterior view's screen). The table in spacemouse.cpp pins them per model
+// from the published tables it names in `source`.
 struct SpaceMouseModel {
   std::uint16_t vendor = 0;
   std::uint16_t product = 0;
   const char* name = "";
-  bool single_report = false;  // newer devices: one 13-byte report 1, translation then rotation
-  std::array<int, 6> sign{1, 1, 1, 1, 1, 1};
+  bool single_report = false;  // one 13-byte report 1 (tx ty tz rx ry rz), not reports 1 and 2
+  std::array<int, 6> sign{1, 1, 1, 1, 1, 1};  // applied after `axis`
   std::array<int, 6> axis{0, 1, 2, 3, 4, 5};  // which device axis feeds each viewer axis
+  const char* source = "";                    // where the row's layout, order and signs are from
 };
 
-// The models known by id; nullptr for any other device (it is not opened).
+// The model with these ids, or nullptr.
 const SpaceMouseModel* find_spacemouse_model(std::uint16_t vendor, std::uint16_t product);
+// Every model in the table.
+std::span<const SpaceMouseModel> known_spacemouse_models();
+// A device is_spacemouse_id accepts but the table does not list: the viewer's frame, and the
+// layout its vendor's listed models mostly send.
+SpaceMouseModel unlisted_spacemouse_model(std::uint16_t vendor, std::uint16_t product);
 // True for the ids this layer enumerates: vendor 0x256f (any), or 0x046d with product
 // 0xc603-0xc629 or 0xc62b.
 bool is_spacemouse_id(std::uint16_t vendor, std::uint16_t product);
