@@ -22,6 +22,7 @@
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
+#include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMouseEvent>
@@ -31,13 +32,17 @@
 #include <QStatusBar>
 #include <QtTest/QtTest>
 
+#include <algorithm>
 #include <map>
+#include <numeric>
 #include <thread>
 
 #include <cmath>
 #include <cstring>
 #include <memory>
 #include <set>
+
+#include <glm/gtc/epsilon.hpp>
 
 #include "bsr/error.hpp"
 #include "bsr/phantom.hpp"
@@ -951,6 +956,95 @@ class MainWindowTest : public QObject {
     s.permeable = true;
     window_->set_substance(2, s);
     QCOMPARE(t->item(2, SubstanceTable::kPermeable)->checkState(), Qt::Checked);
+  }
+
+  // The label list sorts by a header click (again: reversed), on screen only, so an edit
+  // still reaches its substance; the colour cell's double click picks a colour, for every
+  // selected row, undoably.
+  void theSubstanceListSortsAndPicksColours() {
+    auto* t = table();
+    app::SceneModel& model = window_->model();
+    const std::vector<Substance> start = model.substances();
+    QHeaderView* h = t->horizontalHeader();
+    auto click_header = [&](int column) {
+      const QPoint at(h->sectionViewportPosition(column) + h->sectionSize(column) / 2,
+                      h->height() / 2);
+      QTest::mouseClick(h->viewport(), Qt::LeftButton, {}, at);
+    };
+    auto names = [&] {
+      QStringList out;
+      for (int r : t->rows_on_screen()) out << t->item(r, SubstanceTable::kName)->text();
+      return out;
+    };
+    std::vector<int> file_order(static_cast<std::size_t>(t->rowCount()));
+    std::iota(file_order.begin(), file_order.end(), 0);
+    t->scrollToTop();
+    click_header(SubstanceTable::kName);
+    QStringList sorted = names();
+    QCOMPARE(sorted.size(), t->rowCount());
+    for (int i = 1; i < sorted.size(); ++i) {
+      QVERIFY2(QString::localeAwareCompare(sorted[i - 1], sorted[i]) <= 0, qPrintable(sorted[i]));
+    }
+    QCOMPARE(h->sortIndicatorSection(), int(SubstanceTable::kName));
+    click_header(SubstanceTable::kName);  // again: descending
+    QCOMPARE(h->sortIndicatorOrder(), Qt::DescendingOrder);
+    QStringList reversed = names();
+    std::reverse(reversed.begin(), reversed.end());
+    QCOMPARE(reversed, sorted);
+    t->sort_by(SubstanceTable::kVoxels, Qt::DescendingOrder);
+    const std::vector<int> by_size = t->rows_on_screen();
+    for (std::size_t i = 1; i < by_size.size(); ++i) {
+      QVERIFY(t->item(by_size[i - 1], SubstanceTable::kVoxels)->text().toLongLong() >=
+              t->item(by_size[i], SubstanceTable::kVoxels)->text().toLongLong());
+    }
+    QVERIFY(by_size != file_order);  // the head phantom's sizes are not in label order
+    // Sorted, row r is still substance r: the top row's edit reaches its own substance.
+    const int top = by_size.front();
+    t->edit(top, SubstanceTable::kOpacity, "0.375");
+    QCOMPARE(model.substances()[static_cast<std::size_t>(top)].opacity, 0.375f);
+    QCOMPARE(t->item(top, SubstanceTable::kLabel)->text(),
+             QString::number(model.substances()[static_cast<std::size_t>(top)].label));
+    // The filter and the order together: only the matching rows, still in order.
+    window_->findChild<QLineEdit*>("substance_filter")
+        ->setText(QString::number(start[static_cast<std::size_t>(top)].label));
+    QVERIFY(!t->rows_on_screen().empty());
+    QCOMPARE(t->rows_on_screen().front(), top);
+    window_->findChild<QLineEdit*>("substance_filter")->clear();
+    t->sort_by(SubstanceTable::kLabel, Qt::AscendingOrder);  // back to the file's order
+    QCOMPARE(t->rows_on_screen(), file_order);
+
+    // The colour picker, answered without a dialog: cancelled, then a colour.
+    QColor answer;  // invalid: the user cancelled
+    int asked = 0;
+    t->set_colour_chooser([&](const QColor&) {
+      ++asked;
+      return answer;
+    });
+    QTableWidgetItem* cell = t->item(1, SubstanceTable::kColour);
+    t->clearSelection();
+    t->scrollToItem(cell);
+    QTest::mouseDClick(t->viewport(), Qt::LeftButton, {}, t->visualItemRect(cell).center());
+    QCOMPARE(asked, 1);
+    QCOMPARE(model.substances()[1].colour, start[1].colour);
+    answer = QColor("#204060");
+    QTest::mouseDClick(t->viewport(), Qt::LeftButton, {}, t->visualItemRect(cell).center());
+    QCOMPARE(asked, 2);
+    const glm::vec3 picked(0x20 / 255.0f, 0x40 / 255.0f, 0x60 / 255.0f);
+    QVERIFY(glm::all(glm::epsilonEqual(model.substances()[1].colour, picked, 1e-6f)));
+    QCOMPARE(t->item(1, SubstanceTable::kColour)->text(), QString("#204060"));
+    // Several selected: the colour goes to each.
+    answer = QColor("#a0c0e0");
+    for (int row : {2, 3, 4}) t->item(row, SubstanceTable::kColour)->setSelected(true);
+    t->choose_colour(3);
+    for (std::size_t i : {2u, 3u, 4u}) {
+      QCOMPARE(t->item(static_cast<int>(i), SubstanceTable::kColour)->text(), QString("#a0c0e0"));
+    }
+    QCOMPARE(model.substances()[5].colour, start[5].colour);
+    window_->findChild<QAction*>("undo")->trigger();
+    for (std::size_t i : {2u, 3u, 4u}) QCOMPARE(model.substances()[i].colour, start[i].colour);
+    t->set_colour_chooser({});
+    t->clearSelection();
+    for (std::size_t i = 0; i < start.size(); ++i) window_->set_substance(i, start[i]);
   }
 
   void cleanupTestCase() { window_.reset(); }

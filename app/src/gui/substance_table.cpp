@@ -2,10 +2,12 @@
 
 #include <QApplication>
 #include <QColor>
+#include <QColorDialog>
 #include <QHeaderView>
 #include <QMouseEvent>
 #include <QStringList>
 
+#include <algorithm>
 #include <set>
 
 #include "bsr/error.hpp"
@@ -15,16 +17,18 @@ namespace bsr::gui {
 namespace {
 
 const char* const kHeaders[SubstanceTable::kColumnCount] = {
-    "name",    "voxels", "ml", "colour", "surface", "visible", "permeable",
-    "opacity", "Ia",     "kd", "ks",     "n",       "center",  "window"};
+    "name",    "label", "voxels", "ml", "colour", "surface", "visible", "permeable",
+    "opacity", "Ia",    "kd",     "ks", "n",      "center",  "window"};
 
 // What each column means (the paper's Table 1, in its words where it has them), shown as the
 // header's tooltip.
 const char* const kHeaderTips[SubstanceTable::kColumnCount] = {
     "The substance's name (from the file's segment names, or a colour table)",
+    "The label value its voxels carry in the label map",
     "How many voxels carry the substance's label",
     "The substance's volume in millilitres: its voxels times the voxel's volume",
-    "Colour, red, green and blue (#rrggbb): the substance's RGB vector",
+    "Colour, red, green and blue (#rrggbb): the substance's RGB vector. Double-click to pick "
+    "one",
     "Surface character: rough, normal or smooth, the gradient estimator used for its normals",
     "Visibility: whether the substance is drawn at all (yes or no)",
     "Permeability: whether the clip plane cuts through the substance (yes) or leaves it whole "
@@ -74,6 +78,10 @@ SubstanceTable::SubstanceTable(const app::SceneModel& model, std::vector<std::si
         r < static_cast<int>(voxel_counts.size()) ? QString::number(voxel_counts[r]) : "");
     voxels->setFlags(voxels->flags() & ~Qt::ItemIsEditable);
     setItem(r, kVoxels, voxels);
+    auto* label = new QTableWidgetItem(
+        QString::number(model.substances()[static_cast<std::size_t>(r)].label));
+    label->setFlags(label->flags() & ~Qt::ItemIsEditable);
+    setItem(r, kLabel, label);
     auto* ml = new QTableWidgetItem(
         r < static_cast<int>(voxel_counts.size())
             ? QString::number(static_cast<double>(voxel_counts[r]) * voxel_ml, 'f', 2)
@@ -83,7 +91,79 @@ SubstanceTable::SubstanceTable(const app::SceneModel& model, std::vector<std::si
   }
   filling_ = false;
   horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  horizontalHeader()->setSortIndicatorShown(true);
+  horizontalHeader()->setSortIndicator(-1, Qt::AscendingOrder);  // file order: none shown
+  horizontalHeader()->setSectionsClickable(true);
+  // A click flips the header's indicator (ascending first, then reversed), then says which
+  // section it was.
+  connect(horizontalHeader(), &QHeaderView::sectionClicked, this, [this](int c) {
+    sort_by(static_cast<Column>(c), horizontalHeader()->sortIndicatorOrder());
+  });
   connect(this, &QTableWidget::itemChanged, this, &SubstanceTable::on_item_changed);
+}
+
+void SubstanceTable::sort_by(Column column, Qt::SortOrder order) {
+  // Rows are reordered on screen only (the vertical header's visual order): row r stays
+  // substance r, so edits, the filter and the model's notices keep their rows.
+  const std::vector<Substance>& subs = model_.substances();
+  std::vector<int> rows(static_cast<std::size_t>(rowCount()));
+  for (int r = 0; r < rowCount(); ++r) rows[static_cast<std::size_t>(r)] = r;
+  auto numeric = [&](int r, double* out) {
+    bool ok = false;
+    *out = item(r, column)->text().toDouble(&ok);
+    return ok;
+  };
+  auto less = [&](int a, int b) {
+    double x = 0.0;
+    double y = 0.0;
+    if (column == kVisible || column == kPermeable) {
+      const bool p = column == kVisible ? subs[static_cast<std::size_t>(a)].visible
+                                        : subs[static_cast<std::size_t>(a)].permeable;
+      const bool q = column == kVisible ? subs[static_cast<std::size_t>(b)].visible
+                                        : subs[static_cast<std::size_t>(b)].permeable;
+      if (p != q) return !p;  // no before yes
+    } else if (column == kColour) {
+      const QColor p = item(a, kColour)->background().color();
+      const QColor q = item(b, kColour)->background().color();
+      if (p.hueF() != q.hueF()) return p.hueF() < q.hueF();  // by hue: like colours together
+    } else if (column != kName && column != kCharacter && numeric(a, &x) && numeric(b, &y)) {
+      if (x != y) return x < y;
+    } else {
+      const int c = QString::localeAwareCompare(item(a, column)->text(), item(b, column)->text());
+      if (c != 0) return c < 0;
+    }
+    return subs[static_cast<std::size_t>(a)].label <
+           subs[static_cast<std::size_t>(b)].label;  // ties by label, so an order is one order
+  };
+  std::stable_sort(rows.begin(), rows.end(), [&](int a, int b) {
+    return order == Qt::AscendingOrder ? less(a, b) : less(b, a);
+  });
+  QHeaderView* v = verticalHeader();
+  for (int at = 0; at < static_cast<int>(rows.size()); ++at) {
+    v->moveSection(v->visualIndex(rows[static_cast<std::size_t>(at)]), at);
+  }
+  horizontalHeader()->setSortIndicator(column, order);
+}
+
+std::vector<int> SubstanceTable::rows_on_screen() const {
+  std::vector<int> out;
+  for (int at = 0; at < rowCount(); ++at) {
+    const int r = verticalHeader()->logicalIndex(at);
+    if (!isRowHidden(r)) out.push_back(r);
+  }
+  return out;
+}
+
+void SubstanceTable::choose_colour(int row) {
+  if (row < 0 || row >= rowCount()) return;
+  const Substance& s = model_.substances()[static_cast<std::size_t>(row)];
+  const QColor now = QColor::fromRgbF(s.colour.r, s.colour.g, s.colour.b);
+  const QColor picked =
+      colour_chooser_
+          ? colour_chooser_(now)
+          : QColorDialog::getColor(now, this, "Colour of " + QString::fromStdString(s.name));
+  if (!picked.isValid() || picked == now) return;  // cancelled, or the same colour
+  edit(row, kColour, picked.name());
 }
 
 void SubstanceTable::fill_row(int row) {
@@ -228,7 +308,17 @@ void SubstanceTable::mouseDoubleClickEvent(QMouseEvent* event) {
     selectionModel()->select(pressed_selection_, QItemSelectionModel::ClearAndSelect);
     selectionModel()->setCurrentIndex(index, QItemSelectionModel::NoUpdate);
     pressed_selection_ = QItemSelection();
-    if (index.flags() & Qt::ItemIsEditable) QAbstractItemView::edit(index);
+    if (index.column() == kColour) {
+      choose_colour(index.row());
+    } else if (index.flags() & Qt::ItemIsEditable) {
+      QAbstractItemView::edit(index);
+    }
+    event->accept();
+    return;
+  }
+  if (event->button() == Qt::LeftButton && index.isValid() && index.column() == kColour) {
+    // The colour cell opens a colour picker (typing #rrggbb or a name still works).
+    choose_colour(index.row());
     event->accept();
     return;
   }
@@ -243,7 +333,7 @@ void SubstanceTable::on_item_changed(QTableWidgetItem* changed) {
   if (filling_ || !changed) return;
   const int row = changed->row();
   const auto column = static_cast<Column>(changed->column());
-  if (column == kVoxels || column == kMillilitres) return;
+  if (column == kLabel || column == kVoxels || column == kMillilitres) return;
   QString text = changed->text();
   if (column == kVisible || column == kPermeable) {
     // A check box that no longer shows the model's value was clicked; otherwise the text was

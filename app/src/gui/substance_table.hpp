@@ -1,8 +1,11 @@
 #pragma once
+#include <QColor>
 #include <QElapsedTimer>
 #include <QItemSelection>
 #include <QTableWidget>
 
+#include <functional>
+#include <utility>
 #include <vector>
 
 #include "bsr/substance.hpp"
@@ -10,9 +13,9 @@
 
 namespace bsr::gui {
 
-// Every property of the paper's Table 1 per substance, plus name, voxel count and volume, one row
-// each, as the scene model holds them (the table keeps no copy). Editing a cell validates the
-// value and emits substancesEdited for its row, or for every selected row when the edited one
+// Every property of the paper's Table 1 per substance, plus name, label, voxel count and volume,
+// one row each, as the scene model holds them (the table keeps no copy). Editing a cell validates
+// the value and emits substancesEdited for its row, or for every selected row when the edited one
 // is among several selected (many labels are common); the owner applies the edit to the model,
 // and refresh_rows shows what the model then holds. A value that does not validate is put
 // back, and the reason is emitted as editRefused. A double click on a cell of a selection of
@@ -23,6 +26,7 @@ class SubstanceTable : public QTableWidget {
  public:
   enum Column {
     kName,
+    kLabel,
     kVoxels,
     kMillilitres,
     kColour,
@@ -51,6 +55,19 @@ class SubstanceTable : public QTableWidget {
   // `text`; empty shows all. Rows keep their places (row r is substance r), and the selection
   // is cleared, so an edit never reaches a row the filter hides.
   void set_filter(const QString& text);
+  // Orders the rows on screen by a column (a header click does it, a second click reverses);
+  // ties go by label. Only the view's order changes: row r is still substance r.
+  void sort_by(Column column, Qt::SortOrder order);
+  // The rows shown, top to bottom.
+  std::vector<int> rows_on_screen() const;
+  // Opens a colour picker on the row's colour (a double click on its colour cell does it); the
+  // colour picked is an edit of the colour cell, so it goes to every selected row with it.
+  void choose_colour(int row);
+  // What choose_colour asks for the colour (tests answer without a dialog); an invalid
+  // colour is a cancel. Default: QColorDialog.
+  void set_colour_chooser(std::function<QColor(const QColor&)> chooser) {
+    colour_chooser_ = std::move(chooser);
+  }
 
  signals:
   // Rows ascending; values[k] is what rows[k] becomes.
@@ -70,6 +87,7 @@ class SubstanceTable : public QTableWidget {
   const app::SceneModel& model_;
   QString filter_;
   bool filling_ = false;
+  std::function<QColor(const QColor&)> colour_chooser_;
   // The selection a plain press on one of its cells collapsed, kept for the double click
   // that may follow within the platform's double-click interval.
   QItemSelection pressed_selection_;
