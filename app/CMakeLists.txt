@@ -23,6 +23,7 @@ target_link_libraries(bsr_documents PUBLIC bsr_io bsr_tracking bsr_core CLI11::C
 # drives it from the trackers (app/src/model). No Qt.
 add_library(bsr_model STATIC
   src/model/scene_model.cpp
+  src/model/ortho_slices.cpp
   src/model/tracking_controller.cpp
   src/model/aruco_thread.cpp
 )

@@ -184,8 +184,11 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   set(png_check_gui "--lit|0.10,0.40|--colours|60|--centred|0.08")
   # Layer `app`: Qt Test drives the window (under xvfb-run in ./test.sh).
   find_package(Qt5 REQUIRED COMPONENTS Test)
-  add_executable(bsr_gui_tests gui/main_window_test.cpp)
+  add_executable(bsr_gui_tests gui/main_window_test.cpp support/image_compare.cpp)
   set_target_properties(bsr_gui_tests PROPERTIES AUTOMOC ON)
+  target_include_directories(bsr_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(bsr_gui_tests PRIVATE
+                             BSR_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
   target_link_libraries(bsr_gui_tests PRIVATE bsr_gui Qt5::Test bsr_warnings)
   add_test(NAME app.gui_main_window COMMAND bsr_gui_tests)
   set_tests_properties(app.gui_main_window PROPERTIES LABELS "app;vtk")
@@ -252,7 +255,8 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   # Layer `app`: the application's own code without a window (presets).
   add_executable(bsr_app_tests core/test_main.cpp app/preset_test.cpp app/aruco_config_test.cpp
                              app/session_calibration_test.cpp app/hostile_documents_test.cpp
-                             app/scene_model_test.cpp app/recent_files_test.cpp)
+                             app/scene_model_test.cpp app/recent_files_test.cpp
+                             app/ortho_slices_test.cpp)
   target_compile_definitions(bsr_app_tests PRIVATE BSR_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
   target_include_directories(bsr_app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(bsr_app_tests PRIVATE bsr_gui GTest::gtest bsr_warnings)

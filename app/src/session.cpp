@@ -76,6 +76,8 @@ void save_session(const Session& s, const std::string& path) {
   if (s.window_level) {
     j["window_level"] = {{"window", s.window_level->window}, {"level", s.window_level->level}};
   }
+  if (s.layout) j["layout"] = *s.layout;
+  if (s.crosshair) j["crosshair"] = vec(*s.crosshair);
   json calibration = json::object();
   for (const auto& [prop, m] : s.calibrations) {
     json rows = json::array();
@@ -180,6 +182,13 @@ Session read_session(const std::string& path) {
     if (!(w.window > 0.0)) throw Error(path + ": window_level.window must be > 0");
     s.window_level = w;
   }
+  if (j.contains("layout")) {
+    s.layout = r.string(j, "layout", "session");
+    if (*s.layout != "comparison" && *s.layout != "four-up") {
+      throw Error(path + ": layout '" + *s.layout + "' is not comparison or four-up");
+    }
+  }
+  if (j.contains("crosshair")) s.crosshair = r.vec3(j, "crosshair", "session");
   if (j.contains("view_options")) {
     const json& vo = r.at(j, "view_options", "session");
     SessionViewOptions o;

@@ -50,6 +50,10 @@ struct Session {
   // Optional in the file: sessions saved before the slices had a window/level load without it
   // (and keep the window's).
   std::optional<WindowLevel> window_level;
+  // Optional in the file (sessions saved before the slice views load without them): the
+  // layout ("comparison" or "four-up") and the point the slices cross at, world mm.
+  std::optional<std::string> layout;
+  std::optional<glm::dvec3> crosshair;
   // Per tracked prop, its calibration (prop to marker or device, a rigid transform). Optional
   // in the file: sessions saved before tracking had calibrations load without it.
   std::map<std::string, glm::dmat4> calibrations;

@@ -164,6 +164,17 @@ TEST_F(HostileDocuments, DegenerateCamerasAndPlanesAreRefusedByName) {
   EXPECT_TRUE(
       load_session(write("wl.json", with_window(R"({"window": 80, "level": 40})"))).window_level ==
       (WindowLevel{80.0, 40.0}));
+  // The layout and the crosshair, optional: a layout that is none, a crosshair not a point.
+  const auto with = [&](const std::string& key, const std::string& value) {
+    return replace(t, "\"views\":", "\"" + key + "\": " + value + ",\n  \"views\":");
+  };
+  refused(session, write("layout.json", with("layout", R"("three-up")")),
+          "layout 'three-up' is not comparison or four-up");
+  refused(session, write("layout2.json", with("layout", "2")), "layout");
+  refused(session, write("cross.json", with("crosshair", "[1, 2]")),
+          "session.crosshair is not three numbers");
+  refused(session, write("cross2.json", with("crosshair", R"([1, "x", 3])")),
+          "session.crosshair is not three finite numbers");
 }
 
 TEST_F(HostileDocuments, ArucoBoardsCannotOverflow) {

@@ -8,8 +8,10 @@
 // the views do nothing, closing asks about unsaved changes.
 #include <vtkActor.h>
 #include <vtkActorCollection.h>
+#include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCommand.h>
+#include <vtkNew.h>
 #include <vtkPlaneWidget.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
@@ -30,6 +32,7 @@
 #include <QRegularExpression>
 #include <QSignalSpy>
 #include <QStatusBar>
+#include <QWheelEvent>
 #include <QtTest/QtTest>
 
 #include <algorithm>
@@ -50,7 +53,9 @@
 #include "gui/main_window.hpp"
 #include "gui/slice_panel.hpp"
 #include "gui/substance_table.hpp"
+#include "model/ortho_slices.hpp"
 #include "session.hpp"
+#include "support/image_compare.hpp"
 #include "vtkBSRPlaneWidget.h"
 
 namespace bsr::gui {
@@ -61,6 +66,7 @@ class MainWindowTest : public QObject {
  private:
   std::unique_ptr<MainWindow> window_;
   glm::dvec3 centre_{0.0};
+  std::vector<Substance> first_substances_;  // as the window opened
   double radius_ = 0.0;
 
   SubstanceTable* table() { return window_->findChild<SubstanceTable*>(); }
@@ -123,6 +129,7 @@ class MainWindowTest : public QObject {
   void initTestCase() {
     SceneInput input = head_input();
     centre_ = input.volume->center_world();
+    first_substances_ = input.substances;
     radius_ = input.volume->bounding_radius_mm();
     window_ = std::make_unique<MainWindow>(std::move(input));
     // The suite edits the scene; closing it at the end must not wait on a dialog.
@@ -805,7 +812,7 @@ class MainWindowTest : public QObject {
   // and the level (vertical) by the intensities' range over the panel's width, the grey
   // values follow, and the View menu's presets set theirs exactly.
   void sliceWindowLevelByRightDragAndPresets() {
-    auto* panel = window_->findChild<SlicePanel*>();
+    auto* panel = window_->findChild<SlicePanel*>("slice_plane");
     QVERIFY(panel != nullptr);
     app::SceneModel& model = window_->model();
     model.set_window_level(model.full_range());
@@ -1045,6 +1052,151 @@ class MainWindowTest : public QObject {
     t->set_colour_chooser({});
     t->clearSelection();
     for (std::size_t i = 0; i < start.size(); ++i) window_->set_substance(i, start[i]);
+  }
+
+  // View > Layout > Four-up: the three orthogonal slices and BSR, the VTK views off screen
+  // and idle. A click in a slice moves the crosshair (the other two slices follow, its own
+  // image stays), the wheel steps a slice through the grid, the pointer is described, and a
+  // click on a surface in the 3D view moves all three. Each slice matches its baseline.
+  void fourUpSlicesShareTheCrosshair() {
+    app::SceneModel& model = window_->model();
+    auto* four_up = window_->findChild<QAction*>("layout_four_up");
+    auto* comparison = window_->findChild<QAction*>("layout_comparison");
+    QVERIFY(four_up && comparison && comparison->isChecked());
+    model.set_crosshair(model.volume().center_world());
+    four_up->trigger();
+    QCOMPARE(model.layout(), app::Layout::FourUp);
+    QVERIFY(four_up->isChecked() && !comparison->isChecked());
+    QApplication::processEvents();
+    SlicePanel* axial = window_->slice_view(app::SliceAxis::Axial);
+    SlicePanel* coronal = window_->slice_view(app::SliceAxis::Coronal);
+    SlicePanel* sagittal = window_->slice_view(app::SliceAxis::Sagittal);
+    for (SlicePanel* p : {axial, coronal, sagittal}) {
+      QVERIFY(p->isVisible());
+      QVERIFY(p->width() > 100 && p->height() > 100);
+    }
+    // The VTK views render nothing while they are off screen.
+    int vtk_renders = 0;
+    vtkNew<vtkCallbackCommand> count;
+    count->SetClientData(&vtk_renders);
+    count->SetCallback([](vtkObject*, unsigned long, void* n, void*) { ++*static_cast<int*>(n); });
+    for (int v : {MainWindow::kRaycast, MainWindow::kSurface}) {
+      window_->render_window(v)->AddObserver(vtkCommand::EndEvent, count);
+    }
+    window_->render_all();
+    QCOMPARE(vtk_renders, 0);
+
+    // Baselines of the three slices through the volume's centre (the 3D quadrant is BSR's
+    // frame, whose baselines are tests/baselines/phantom_bsr.png and frog_bsr.png), of the
+    // substances as the window opened (the tests before this one edit them).
+    std::vector<std::size_t> all(first_substances_.size());
+    std::iota(all.begin(), all.end(), 0);
+    model.set_substances(all, first_substances_);
+    model.set_window_level(model.full_range());
+    const char* const names[] = {"fourup_axial", "fourup_coronal", "fourup_sagittal"};
+    for (int a = 0; a < app::kSliceAxisCount; ++a) {
+      const test::BaselineResult r =
+          test::compare_with_baseline(window_->slice_view(static_cast<app::SliceAxis>(a))->slice(),
+                                      names[a], QDir::currentPath().toStdString());
+      QVERIFY2(r.passed, r.message.c_str());
+    }
+
+    // A click in the axial slice: x and y move there, z stays; the coronal and sagittal
+    // slices move with it, the axial image is the one it was.
+    const glm::dvec3 start = model.crosshair();
+    const glm::dvec3 target = start + glm::dvec3(24.0, -30.0, 0.0);
+    const std::vector<std::uint8_t> axial_before = axial->slice().rgba;
+    const std::vector<std::uint8_t> coronal_before = coronal->slice().rgba;
+    const app::PlaneRect sagittal_before = sagittal->rect();
+    const QPoint at = axial->position_of(target);
+    QTest::mouseClick(axial, Qt::LeftButton, {}, at);
+    const QRect shown = axial->pixmap(Qt::ReturnByValue).rect();
+    const double mm_per_px =
+        glm::length(axial->rect().point1 - axial->rect().origin) / std::max(1, shown.width());
+    const glm::dvec3 got = model.crosshair();
+    QVERIFY2(std::abs(got.x - target.x) <= mm_per_px && std::abs(got.y - target.y) <= mm_per_px,
+             qPrintable(QString("%1 %2").arg(got.x).arg(got.y)));
+    QCOMPARE(got.z, start.z);
+    QVERIFY(axial->slice().rgba == axial_before);
+    QVERIFY(coronal->slice().rgba != coronal_before);
+    QCOMPARE(coronal->rect().origin.y, got.y);
+    QVERIFY(!(sagittal->rect() == sagittal_before));
+    QCOMPARE(sagittal->rect().origin.x, got.x);
+
+    // The wheel: one notch is one of the grid's slices (2 mm here), up toward superior.
+    const double step = app::slice_step_mm(model.volume(), app::SliceAxis::Axial);
+    QCOMPARE(step, 2.0);
+    QWheelEvent wheel(QPointF(at), QPointF(axial->mapToGlobal(at)), QPoint(), QPoint(0, 120),
+                      Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(axial, &wheel);
+    QCOMPARE(model.crosshair().z, start.z + step);
+    QCOMPARE(axial->rect().origin.z, start.z + step);
+
+    // The pointer over a slice: the readout names what is under it.
+    QMouseEvent hover(QEvent::MouseMove, at, axial->mapToGlobal(at), Qt::NoButton, Qt::NoButton,
+                      Qt::NoModifier);
+    QApplication::sendEvent(axial, &hover);
+    QVERIFY2(window_->readout().contains("mm (LPS)"), qPrintable(window_->readout()));
+    QCOMPARE(window_->readout(), "pointer: " + axial->describe(at));
+
+    // A click (no drag) on a surface in the BSR view: the crosshair goes to that voxel.
+    window_->render_all();
+    const Frame& f = window_->bsr_frame();
+    int px = -1, py = -1;
+    for (int y = f.height / 2; y < f.height && px < 0; ++y) {
+      for (int x = f.width / 2; x < f.width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * f.width + x;
+        if (f.substance[i] >= 0 && f.voxel[i] >= 0) {
+          px = x;
+          py = y;
+          break;
+        }
+      }
+    }
+    QVERIFY(px >= 0);
+    const std::int64_t voxel = f.voxel[static_cast<std::size_t>(py) * f.width + px];
+    const Volume& vol = model.volume();
+    const glm::dvec3 expected =
+        vol.index_to_world(glm::dvec3(static_cast<double>(voxel % vol.dims[0]),
+                                      static_cast<double>((voxel / vol.dims[0]) % vol.dims[1]),
+                                      static_cast<double>(voxel / (vol.dims[0] * vol.dims[1]))));
+    vtkRenderWindowInteractor* i = window_->render_window(MainWindow::kBsr)->GetInteractor();
+    i->SetEventInformation(px, f.height - 1 - py, 0, 0);
+    i->InvokeEvent(vtkCommand::LeftButtonPressEvent);
+    i->InvokeEvent(vtkCommand::LeftButtonReleaseEvent);
+    QVERIFY2(
+        model.crosshair() == expected,
+        qPrintable(QString("crosshair %1 %2 %3, the voxel at %4 %5 %6 (frame %7x%8, window %9x%10)")
+                       .arg(model.crosshair().x)
+                       .arg(model.crosshair().y)
+                       .arg(model.crosshair().z)
+                       .arg(expected.x)
+                       .arg(expected.y)
+                       .arg(expected.z)
+                       .arg(f.width)
+                       .arg(f.height)
+                       .arg(window_->render_window(MainWindow::kBsr)->GetSize()[0])
+                       .arg(window_->render_window(MainWindow::kBsr)->GetSize()[1])));
+    QCOMPARE(axial->rect().origin.z, expected.z);
+    QCOMPARE(coronal->rect().origin.y, expected.y);
+    QCOMPARE(sagittal->rect().origin.x, expected.x);
+
+    // The four-up screenshot is the views' area as it is on screen.
+    const QString shot = QDir::temp().filePath("bsr_fourup.png");
+    QFile::remove(shot);
+    window_->save_screenshot(shot.toStdString());
+    const Frame png = vtk::read_png(shot.toStdString());
+    QVERIFY(png.width > 2 * axial->width() && png.height > 2 * axial->height() - 10);
+    QFile::remove(shot);
+
+    for (int v : {MainWindow::kRaycast, MainWindow::kSurface}) {
+      window_->render_window(v)->RemoveObserver(count);
+    }
+    comparison->trigger();
+    QCOMPARE(model.layout(), app::Layout::Comparison);
+    QVERIFY(!axial->isVisible());
+    window_->render_all();
+    window_->wait_for_views();
   }
 
   void cleanupTestCase() { window_.reset(); }

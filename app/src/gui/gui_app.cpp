@@ -33,6 +33,10 @@ void add_gui_options(CLI::App& app, GuiOptions& o) {
   app.add_option("--record", o.record,
                  "Record every tracked pose to this pose log (CSV), written when the window "
                  "closes");
+  app.add_option("--layout", o.layout,
+                 "comparison (BSR, ray cast and surfaces side by side) or four-up (the axial, "
+                 "sagittal and coronal slices and BSR)")
+      ->check(CLI::IsMember({"comparison", "four-up"}));
   app.add_option("--screenshot", o.screenshot,
                  "Open the window, render once, save the visible views to this PNG, exit");
 }
@@ -57,6 +61,7 @@ int run_gui(const GuiOptions& o, int argc, char** argv) {
       o.session.empty() ? controller.open(scene, std::nullopt) : controller.open_session(o.session);
   if (!error.empty()) return 1;
   MainWindow* window = controller.window();
+  if (!o.layout.empty()) window->set_layout(*app::parse_layout(o.layout));
   if (!o.replay.empty()) window->start_replay(o.replay);
   if (o.spacemouse) window->start_spacemouse();
   if (!o.aruco.empty()) window->start_aruco(o.aruco);

@@ -19,6 +19,7 @@ struct GuiOptions {
   std::string aruco;        // an ArUco configuration (camera or video, markers per prop)
   std::string record;       // record every pose to this log, written when the window closes
   std::string screenshot;   // render once, save all views there, exit
+  std::string layout;       // comparison or four-up; empty: the session's, or comparison
 };
 
 void add_gui_options(CLI::App& app, GuiOptions& o);

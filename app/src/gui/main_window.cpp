@@ -8,12 +8,12 @@
 #include <QCoreApplication>
 #include <QDockWidget>
 #include <QEventLoop>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSignalBlocker>
-#include <QSplitter>
 #include <QStatusBar>
 #include <QUndoStack>
 #include <QVBoxLayout>
@@ -73,14 +73,25 @@ MainWindow::MainWindow(SceneInput input, QWidget* parent) : QMainWindow(parent) 
 }
 
 void MainWindow::build_views(std::shared_ptr<bsr::Renderer> bsr, app::ViewSet::VtkViews given) {
-  auto* splitter = new QSplitter(Qt::Horizontal);
+  // One area holds every view, the three methods' panes and the three orthogonal slices; the
+  // layout (arrange_views) only places and shows them, so no render window is ever reparented.
+  views_area_ = new QWidget;
+  views_grid_ = new QGridLayout(views_area_);
+  views_grid_->setContentsMargins(0, 0, 0, 0);
+  views_grid_->setSpacing(3);
   app::ViewSet::Windows windows;
   for (int i = 0; i < kViewCount; ++i) {
-    panes_[i] = new ViewPane(app::ViewSet::kViewNames[i]);
+    panes_[i] = new ViewPane(app::ViewSet::kViewNames[i], views_area_);
     windows[static_cast<std::size_t>(i)] = panes_[i]->window();
-    splitter->addWidget(panes_[i]);
-    splitter->setStretchFactor(i, 1);
   }
+  for (int a = 0; a < app::kSliceAxisCount; ++a) {
+    slices_[a] = new SlicePanel(*model_, static_cast<app::SliceAxis>(a), views_area_);
+    slices_[a]->hide();
+    connect(slices_[a], &SlicePanel::failed, this,
+            [this](const QString& why) { show_message(why); });
+    connect(slices_[a], &SlicePanel::pointed, this, &MainWindow::show_readout);
+  }
+  arrange_views();
   host_ = new QtViewHost(
       this,
       [this](const std::string& text, int ms) { show_message(QString::fromStdString(text), ms); },
@@ -93,7 +104,7 @@ void MainWindow::build_views(std::shared_ptr<bsr::Renderer> bsr, app::ViewSet::V
 
   auto* central = new QWidget;
   auto* v = new QVBoxLayout(central);
-  v->addWidget(splitter, 1);
+  v->addWidget(views_area_, 1);
   // What is under the pointer, in a line of its own that is always there (the status bar's
   // messages come and go, and are for what the window did).
   readout_label_ = new QLabel;
@@ -109,6 +120,7 @@ void MainWindow::build_views(std::shared_ptr<bsr::Renderer> bsr, app::ViewSet::V
 
 void MainWindow::build_docks() {
   slice_panel_ = new SlicePanel(*model_);
+  connect(slice_panel_, &SlicePanel::pointed, this, &MainWindow::show_readout);
   connect(slice_panel_, &SlicePanel::failed, this,
           [this](const QString& why) { show_message(why); });
   auto* slice_dock = new QDockWidget("Slice on the plane");
@@ -183,19 +195,70 @@ void MainWindow::build_docks() {
           });
 }
 
-void MainWindow::showEvent(QShowEvent* event) {
-  QMainWindow::showEvent(event);
-  auto* splitter = static_cast<QSplitter*>(panes_[0]->parentWidget());
-  const int w = splitter->width() / kViewCount;
-  splitter->setSizes({w, w, w});
+void MainWindow::showEvent(QShowEvent* event) { QMainWindow::showEvent(event); }
+
+void MainWindow::arrange_views() {
+  for (QWidget* w : panes_) views_grid_->removeWidget(w);
+  for (QWidget* w : slices_) views_grid_->removeWidget(w);
+  for (int k = 0; k < 3; ++k) {
+    views_grid_->setRowStretch(k, 0);
+    views_grid_->setColumnStretch(k, 0);
+  }
+  const bool four_up = model_->layout() == app::Layout::FourUp;
+  // Every pane's visibility first: a widget shown before it is placed would show at (0, 0).
+  for (int i = 0; i < kViewCount; ++i) {
+    panes_[i]->setVisible(model_->view_shown(static_cast<app::ViewId>(i)));
+  }
+  if (four_up) {
+    // As ITK-SNAP: axial and sagittal above, coronal and the 3D view below.
+    views_grid_->addWidget(slices_[static_cast<int>(app::SliceAxis::Axial)], 0, 0);
+    views_grid_->addWidget(slices_[static_cast<int>(app::SliceAxis::Sagittal)], 0, 1);
+    views_grid_->addWidget(slices_[static_cast<int>(app::SliceAxis::Coronal)], 1, 0);
+    views_grid_->addWidget(panes_[kBsr], 1, 1);
+    for (int k = 0; k < 2; ++k) {
+      views_grid_->setRowStretch(k, 1);
+      views_grid_->setColumnStretch(k, 1);
+    }
+  } else {
+    // The methods side by side, in their order, each visible one an equal share.
+    int column = 0;
+    for (int i = 0; i < kViewCount; ++i) {
+      if (!panes_[i]->isVisibleTo(views_area_)) continue;
+      views_grid_->addWidget(panes_[i], 0, column);
+      views_grid_->setColumnStretch(column++, 1);
+    }
+    views_grid_->setRowStretch(0, 1);
+  }
+  for (SlicePanel* s : slices_) s->setVisible(four_up);
+}
+
+void MainWindow::set_layout(app::Layout layout) { model_->set_layout(layout); }
+
+SlicePanel* MainWindow::slice_view(app::SliceAxis axis) const {
+  return slices_[static_cast<int>(axis)];
+}
+
+void MainWindow::show_readout(const QString& text) {
+  readout_text_ = text.isEmpty() ? QString("pointer: off the slice") : "pointer: " + text;
+  if (readout_label_->text() != readout_text_) {
+    readout_label_->setText(readout_text_);
+    readout_label_->setToolTip(readout_text_);
+  }
 }
 
 void MainWindow::on_model_changed(const app::Change& change) {
   if (change.has(app::kSubstancesChanged)) table_->refresh_rows(change.substances);
+  if (change.has(app::kViewsChanged) || change.has(app::kLayoutChanged)) arrange_views();
+  if (change.has(app::kLayoutChanged)) {
+    for (QAction* a : layout_actions_) {
+      if (!a) continue;
+      const QSignalBlocker block(a);
+      a->setChecked(a->data().toInt() == static_cast<int>(model_->layout()));
+    }
+  }
   if (change.has(app::kViewsChanged)) {
     for (int i = 0; i < kViewCount; ++i) {
       const bool on = model_->view_visible(static_cast<app::ViewId>(i));
-      panes_[i]->setVisible(on);
       if (view_actions_[i]) {
         const QSignalBlocker block(view_actions_[i]);
         view_actions_[i]->setChecked(on);
@@ -226,10 +289,16 @@ void MainWindow::update_status() {
     stages_label_->setText(stages);
     stages_label_->setToolTip(stages);
   }
+  // The readout says what the pointer was over last: the BSR view (a new readout from the
+  // view set) or a slice (show_readout).
   const QString readout = QString::fromStdString(view_set_->readout());
-  if (readout_label_ && readout_label_->text() != readout) {
-    readout_label_->setText(readout);
-    readout_label_->setToolTip(readout);
+  if (readout != last_view_readout_) {
+    last_view_readout_ = readout;
+    readout_text_ = readout;
+  }
+  if (readout_label_ && readout_label_->text() != readout_text_) {
+    readout_label_->setText(readout_text_);
+    readout_label_->setToolTip(readout_text_);
   }
 }
 

@@ -18,6 +18,7 @@
 #include "bsr_tracking/pose_log.hpp"
 #include "bsr_vtk/tracker_bridge.hpp"
 #include "bsr_vtk/vtk_view.hpp"
+#include "model/ortho_slices.hpp"
 #include "model/scene_model.hpp"
 #include "model/tracking_controller.hpp"
 #include "preset.hpp"
@@ -27,6 +28,7 @@
 
 class QAction;
 class QComboBox;
+class QGridLayout;
 class QMenu;
 class QUndoStack;
 class QDoubleSpinBox;
@@ -143,8 +145,13 @@ class MainWindow : public QMainWindow {
   // plane back to its first place (coronal through the centre).
   void show_standard_view(app::StandardView view);
   void reset_plane();
-  // The always-visible readout of what is under the pointer in the BSR view.
+  // The always-visible readout of what is under the pointer, in the BSR view or a slice.
   QString readout() const;
+  // View > Layout: the methods side by side, or four-up (the axial, sagittal and coronal
+  // slices through the crosshair, and BSR). The model holds it (and sessions keep it).
+  void set_layout(app::Layout layout);
+  // The orthogonal slice views (shown in four-up).
+  SlicePanel* slice_view(app::SliceAxis axis) const;
   // What the views' captions and the stage line say, and the views' render windows (tests).
   QString caption(int view) const;
   QString stage_line() const;
@@ -226,6 +233,9 @@ class MainWindow : public QMainWindow {
 
  private:
   void showEvent(QShowEvent* event) override;
+  // Places and shows the panes and slices for the model's layout and visible views.
+  void arrange_views();
+  void show_readout(const QString& text);
   void build_views(std::shared_ptr<bsr::Renderer> bsr, app::ViewSet::VtkViews given);
   void build_docks();
   void build_menus();
@@ -257,6 +267,12 @@ class MainWindow : public QMainWindow {
   QtViewHost* host_ = nullptr;  // a child of the window: it outlives view_set_
   std::unique_ptr<app::ViewSet> view_set_;
   std::array<ViewPane*, kViewCount> panes_{};
+  QWidget* views_area_ = nullptr;
+  QGridLayout* views_grid_ = nullptr;
+  std::array<SlicePanel*, app::kSliceAxisCount> slices_{};
+  std::array<QAction*, 2> layout_actions_{};  // View > Layout: comparison, four-up
+  QString readout_text_;                      // what the readout line shows
+  QString last_view_readout_;                 // the view set's readout when it was last taken
   std::function<UnsavedAnswer()> unsaved_prompt_;
 
   // The tracking side (model/tracking_controller.hpp); the window only ticks it.

@@ -5,12 +5,14 @@
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
+#include <QImage>
 #include <QMessageBox>
 #include <QUndoStack>
 #include <QtConcurrent/QtConcurrent>
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "bsr/error.hpp"
@@ -111,12 +113,31 @@ MainWindow::~MainWindow() {
   // still running is written now. Then what listens to the model, while the model is there.
   tracking_.reset();
   delete slice_panel_;
+  for (SlicePanel*& s : slices_) {
+    delete s;
+    s = nullptr;
+  }
   view_set_.reset();
 }
 
 void MainWindow::save_screenshot(const std::string& path, int only) {
   wait_for_views();
   render_all();
+  if (only < 0 && model_->layout() == app::Layout::FourUp) {
+    // The four-up layout as it is on screen: the slices with their overlays, and BSR (Qt
+    // grabs a render window's last frame with the widgets around it).
+    const QImage shot = views_area_->grab().toImage().convertToFormat(QImage::Format_RGBA8888);
+    Frame f;
+    f.width = shot.width();
+    f.height = shot.height();
+    f.rgba.resize(f.pixel_count() * 4);
+    for (int y = 0; y < f.height; ++y) {
+      std::memcpy(f.rgba.data() + static_cast<std::size_t>(y) * f.width * 4, shot.constScanLine(y),
+                  static_cast<std::size_t>(f.width) * 4);
+    }
+    vtk::write_png(f, path);
+    return;
+  }
   vtk::write_png(
       view_set_->screenshot(only < 0 ? std::nullopt
                                      : std::optional<app::ViewId>(static_cast<app::ViewId>(only))),

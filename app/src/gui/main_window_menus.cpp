@@ -3,6 +3,7 @@
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <QAction>
+#include <QActionGroup>
 #include <QComboBox>
 #include <QDir>
 #include <QDoubleSpinBox>
@@ -306,6 +307,36 @@ void MainWindow::build_menus() {
         });
   });
   QMenu* view = menuBar()->addMenu("&View");
+  // The layouts, one checked: the methods compared, or the slices read (as 3D Slicer's).
+  QMenu* layouts = view->addMenu("Layout");
+  auto* layout_group = new QActionGroup(this);
+  const struct {
+    const char* name;
+    const char* object;
+    const char* keys;
+    const char* tip;
+    app::Layout layout;
+  } kLayouts[] = {
+      {"Comparison", "layout_comparison", "Ctrl+1",
+       "BSR, the VTK ray cast and the VTK surfaces side by side, on one camera and one cut",
+       app::Layout::Comparison},
+      {"Four-up", "layout_four_up", "Ctrl+2",
+       "The axial, sagittal and coronal slices through the crosshair, and BSR's 3D view: a "
+       "click in a slice or on a surface in 3D moves the crosshair, the wheel steps a slice",
+       app::Layout::FourUp}};
+  for (std::size_t k = 0; k < std::size(kLayouts); ++k) {
+    QAction* a = layout_actions_[k] = layouts->addAction(kLayouts[k].name);
+    a->setObjectName(kLayouts[k].object);
+    a->setShortcut(QKeySequence(kLayouts[k].keys));
+    a->setToolTip(kLayouts[k].tip);
+    a->setStatusTip(kLayouts[k].tip);
+    a->setCheckable(true);
+    a->setData(static_cast<int>(kLayouts[k].layout));
+    a->setChecked(model_->layout() == kLayouts[k].layout);
+    layout_group->addAction(a);
+    const app::Layout l = kLayouts[k].layout;
+    connect(a, &QAction::triggered, this, [this, l] { set_layout(l); });
+  }
   for (int i = 0; i < kViewCount; ++i) {
     QAction* a = view_actions_[i] = view->addAction(app::ViewSet::kViewNames[i]);
     a->setCheckable(true);

@@ -1,5 +1,7 @@
 #include "model/scene_model.hpp"
 
+#include "model/ortho_slices.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -89,6 +91,7 @@ SceneModel::SceneModel(std::shared_ptr<const Volume> volume, std::vector<Substan
   full_range_.window = 1.0 / static_cast<double>(n.scale);
   full_range_.level = static_cast<double>(n.min) + 0.5 * full_range_.window;
   window_level_ = full_range_;
+  crosshair_ = volume_->center_world();
 }
 
 void SceneModel::set_window_level(const WindowLevel& w) {
@@ -210,6 +213,31 @@ void SceneModel::set_clip_enabled(bool on) {
   notify({kClipChanged, {}, std::nullopt, false});
 }
 
+const char* to_string(Layout layout) { return layout == Layout::FourUp ? "four-up" : "comparison"; }
+
+std::optional<Layout> parse_layout(const std::string& name) {
+  if (name == "comparison") return Layout::Comparison;
+  if (name == "four-up") return Layout::FourUp;
+  return std::nullopt;
+}
+
+void SceneModel::set_layout(Layout layout) {
+  if (layout == layout_) return;
+  layout_ = layout;
+  modified_ = true;
+  notify({kLayoutChanged, {}, std::nullopt, false});
+}
+
+void SceneModel::set_crosshair(const glm::dvec3& point) {
+  if (!std::isfinite(point.x) || !std::isfinite(point.y) || !std::isfinite(point.z)) {
+    throw Error("scene: the crosshair must be a finite point");
+  }
+  const glm::dvec3 p = clamp_to_box(world_box(*volume_), point);
+  if (p == crosshair_) return;
+  crosshair_ = p;
+  notify({kCrosshairChanged, {}, std::nullopt, false});
+}
+
 void SceneModel::set_view_visible(ViewId view, bool visible) {
   if (views_visible_[index(view)] == visible) return;
   views_visible_[index(view)] = visible;
@@ -292,6 +320,8 @@ Session SceneModel::to_session() const {
   s.views_visible = views_visible_;
   s.view_options = session_view_options(raycast_options_, surface_options_);
   s.window_level = window_level_;
+  s.layout = to_string(layout_);
+  s.crosshair = crosshair_;
   return s;
 }
 
@@ -327,6 +357,20 @@ void SceneModel::apply_session(const Session& s) {
   if (!window_level.valid()) {
     throw Error(where + ": a window/level needs a finite window > 0 and a finite level");
   }
+  Layout layout = layout_;
+  if (s.layout) {
+    const std::optional<Layout> named = parse_layout(*s.layout);
+    if (!named) throw Error(where + ": layout '" + *s.layout + "' is not comparison or four-up");
+    layout = *named;
+  }
+  glm::dvec3 crosshair = crosshair_;
+  if (s.crosshair) {
+    const glm::dvec3& c = *s.crosshair;
+    if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) {
+      throw Error(where + ": the crosshair must be a finite point");
+    }
+    crosshair = clamp_to_box(world_box(*volume_), c);
+  }
   // Everything checked: nothing below throws, so a refused session changes nothing.
   Change change;
   for (std::size_t i = 0; i < substances_.size(); ++i) {
@@ -344,6 +388,10 @@ void SceneModel::apply_session(const Session& s) {
     change.what |= kViewOptionsChanged;
   }
   if (!(window_level == window_level_)) change.what |= kWindowLevelChanged;
+  if (layout != layout_) change.what |= kLayoutChanged;
+  if (crosshair != crosshair_) change.what |= kCrosshairChanged;
+  layout_ = layout;
+  crosshair_ = crosshair;
   plane_ = plane;
   window_level_ = window_level;
   clip_enabled_ = s.clip_enabled;

@@ -24,6 +24,13 @@ enum class ViewId : int { Bsr = 0, Raycast = 1, Surface = 2 };
 inline constexpr int kViewIdCount = 3;
 const char* to_string(ViewId view);
 
+// How the window lays its views out: the comparison (BSR, the ray cast and the surfaces side
+// by side) or four-up (the axial, sagittal and coronal slices through the crosshair, and BSR).
+enum class Layout : int { Comparison = 0, FourUp = 1 };
+// "comparison", "four-up"; parse_layout gives nullopt for any other name.
+const char* to_string(Layout layout);
+std::optional<Layout> parse_layout(const std::string& name);
+
 // The models drawn in every view besides the volume (the stereotactic frame, the wand).
 enum class ShownProp : int { Frame = 0, Wand = 1 };
 inline constexpr int kShownPropCount = 2;
@@ -64,6 +71,8 @@ enum ChangeBit : unsigned {
   kViewOptionsChanged = 1u << 5,
   kPropsChanged = 1u << 6,
   kWindowLevelChanged = 1u << 7,
+  kLayoutChanged = 1u << 8,
+  kCrosshairChanged = 1u << 9,
 };
 
 // The slices' window/level presets, in the image's units (Hounsfield units for CT).
@@ -125,6 +134,19 @@ class SceneModel {
 
   bool view_visible(ViewId view) const { return views_visible_[index(view)]; }
   void set_view_visible(ViewId view, bool visible);
+  Layout layout() const { return layout_; }
+  void set_layout(Layout layout);
+  // Whether a view is on screen: visible, and in the layout (four-up shows BSR alone of the
+  // three, so the VTK views do no work there).
+  bool view_shown(ViewId view) const {
+    return view_visible(view) && (layout_ == Layout::Comparison || view == ViewId::Bsr);
+  }
+
+  // The point the slices cross at, world mm (LPS); it opens at the volume's centre. A point
+  // outside the volume's world box (ortho_slices.hpp) is moved onto it; a non-finite one
+  // throws. Moving it is looking around, not an edit (modified() does not change).
+  const glm::dvec3& crosshair() const { return crosshair_; }
+  void set_crosshair(const glm::dvec3& point);
 
   // Empty until the window has placed its camera the first time.
   const std::optional<CameraState>& camera() const { return camera_; }
@@ -179,6 +201,8 @@ class SceneModel {
   PlaneRect plane_;
   bool clip_enabled_ = true;
   std::array<bool, kViewIdCount> views_visible_{true, true, true};
+  Layout layout_ = Layout::Comparison;
+  glm::dvec3 crosshair_{0.0};
   std::optional<CameraState> camera_;
   vtk::VtkViewOptions raycast_options_, surface_options_;
   WindowLevel full_range_, window_level_;

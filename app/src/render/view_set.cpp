@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "bsr/error.hpp"
 #include "bsr_vtk/camera_sync.hpp"
@@ -181,6 +182,16 @@ void ViewSet::build_views() {
   // Pointing at the BSR view says what is there.
   windows_[index(ViewId::Bsr)]->GetInteractor()->AddObserver(vtkCommand::MouseMoveEvent,
                                                              call<&ViewSet::on_mouse_move>(this));
+  // A click on a surface in the BSR view (press and release in one place, no drag) moves the
+  // slices' crosshair to the voxel there. Passive observers: they hear every press and
+  // release, also those a style or a widget takes for itself (GrabFocus), and take nothing.
+  vtkRenderWindowInteractor* bsr_interactor = windows_[index(ViewId::Bsr)]->GetInteractor();
+  for (const auto& [event, observer] :
+       {std::pair{vtkCommand::LeftButtonPressEvent, call<&ViewSet::on_left_press>(this)},
+        std::pair{vtkCommand::LeftButtonReleaseEvent, call<&ViewSet::on_left_release>(this)}}) {
+    observer->PassiveObserverOn();
+    bsr_interactor->AddObserver(event, observer);
+  }
 }
 
 void ViewSet::enable_widgets() {
@@ -308,9 +319,12 @@ void ViewSet::on_model_changed(const Change& change) {
     }
   }
   if (change.has(kCameraChanged) && !syncing_camera_) push_camera();
-  if (change.has(kPlaneChanged) || change.has(kClipChanged) || change.has(kViewsChanged)) {
+  if (change.has(kPlaneChanged) || change.has(kClipChanged) || change.has(kViewsChanged) ||
+      change.has(kLayoutChanged)) {
     show_plane(change.dragging);
   }
+  // The crosshair is the slices' (the window's); the views draw nothing of it.
+  if (change.what == kCrosshairChanged) return;
   if (change.has(kPlaneChanged) && change.dragging) {
     render_drag_step();
     return;
@@ -347,22 +361,54 @@ void ViewSet::set_plane_locked(bool locked) {
   for (auto& p : planes_) p->SetLocked(locked);
 }
 
-std::string ViewSet::describe_pixel(int x, int y) const {
+std::optional<ViewSet::Pick> ViewSet::pick(int x, int y) const {
   const Frame* frame = bsr_actor_->GetFrame();
-  if (!frame) return {};
+  if (!frame) return std::nullopt;
   const Frame& f = *frame;
-  if (x < 0 || y < 0 || x >= f.width || y >= f.height) return {};
+  if (x < 0 || y < 0 || x >= f.width || y >= f.height) return std::nullopt;
   const std::size_t i =
       static_cast<std::size_t>(y) * static_cast<std::size_t>(f.width) + static_cast<std::size_t>(x);
-  const std::int32_t s = f.substance[i];
+  if (f.substance[i] < 0 || f.voxel[i] < 0) return std::nullopt;
+  const Volume& v = model_.volume();
   const std::int64_t voxel = f.voxel[i];
-  if (s < 0 || voxel < 0) return {};
+  const glm::dvec3 ijk(static_cast<double>(voxel % v.dims[0]),
+                       static_cast<double>((voxel / v.dims[0]) % v.dims[1]),
+                       static_cast<double>(voxel / (v.dims[0] * v.dims[1])));
+  return Pick{static_cast<std::size_t>(f.substance[i]), voxel, v.index_to_world(ijk)};
+}
+
+std::optional<ViewSet::Pick> ViewSet::pick_at_event() const {
+  vtkRenderWindow* w = windows_[index(ViewId::Bsr)];
+  int pos[2];
+  w->GetInteractor()->GetEventPosition(pos);
+  const int* size = w->GetSize();
+  const Frame* frame = bsr_actor_->GetFrame();
+  if (!frame || frame->width != size[0] || frame->height != size[1]) return std::nullopt;
+  return pick(pos[0], size[1] - 1 - pos[1]);  // VTK's y is up
+}
+
+void ViewSet::on_left_press() {
+  windows_[index(ViewId::Bsr)]->GetInteractor()->GetEventPosition(press_at_.data());
+}
+
+void ViewSet::on_left_release() {
+  std::array<int, 2> at{};
+  windows_[index(ViewId::Bsr)]->GetInteractor()->GetEventPosition(at.data());
+  if (std::abs(at[0] - press_at_[0]) > 2 || std::abs(at[1] - press_at_[1]) > 2) return;  // a drag
+  if (const std::optional<Pick> p = pick_at_event()) model_.set_crosshair(p->world);
+}
+
+std::string ViewSet::describe_pixel(int x, int y) const {
+  const std::optional<Pick> picked = pick(x, y);
+  if (!picked) return {};
+  const std::size_t s = picked->substance;
+  const std::int64_t voxel = picked->voxel;
   const Volume& v = model_.volume();
   const std::int64_t vi = voxel % v.dims[0];
   const std::int64_t vj = (voxel / v.dims[0]) % v.dims[1];
   const std::int64_t vk = voxel / (v.dims[0] * v.dims[1]);
   const glm::dvec3 p = v.index_to_world(glm::dvec3(vi, vj, vk));
-  const Substance& sub = model_.substances()[static_cast<std::size_t>(s)];
+  const Substance& sub = model_.substances()[s];
   char where[160];
   std::snprintf(where, sizeof where,
                 " (label %u)  voxel %lld %lld %lld  at %.1f, %.1f, %.1f mm (LPS)",

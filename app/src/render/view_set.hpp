@@ -113,6 +113,15 @@ class ViewSet {
   // voxel ijk, position in mm (LPS) and intensity, from BSR's voxel-index buffer; empty over
   // the background.
   std::string describe_pixel(int x, int y) const;
+  // The surface voxel under a pixel of the BSR view (x right, y down), from its voxel-index
+  // buffer: substance index, voxel index, voxel centre in world mm; nullopt over the
+  // background. A click there (no drag) moves the model's crosshair to it.
+  struct Pick {
+    std::size_t substance = 0;
+    std::int64_t voxel = 0;
+    glm::dvec3 world{0.0};
+  };
+  std::optional<Pick> pick(int x, int y) const;
   // The pointer readout: what is under the pointer in the BSR view.
   const std::string& readout() const { return readout_; }
 
@@ -131,6 +140,9 @@ class ViewSet {
   void on_model_changed(const Change& change);
   void on_plane_moved(std::size_t source, bool released);
   void on_mouse_move();
+  void on_left_press();
+  void on_left_release();
+  std::optional<Pick> pick_at_event() const;
   void show_plane(bool dragging);
   void apply_clip(bool with_caps = true);
   void apply_vtk_clip(bool with_caps);
@@ -146,7 +158,8 @@ class ViewSet {
   // After the BSR window rendered: the caption's and stage line's figures from the actor's
   // last render that made a new frame.
   void take_bsr_work();
-  bool visible(std::size_t view) const { return model_.view_visible(static_cast<ViewId>(view)); }
+  // On screen: visible, and in the model's layout (a view off screen does no work at all).
+  bool visible(std::size_t view) const { return model_.view_shown(static_cast<ViewId>(view)); }
 
   SceneModel& model_;
   ViewHost& host_;
@@ -186,6 +199,7 @@ class ViewSet {
   Stats stage_delta_{};
   std::uint64_t bsr_frames_shown_ = 0;  // the actor's frames already taken into the figures
   std::string readout_ = "pointer: move over the BSR view";
+  std::array<int, 2> press_at_{-1000, -1000};  // the BSR view's last left press
 
   std::array<int, kViewCount> rebuilds_pending_{};
   std::array<int, kViewCount> rebuild_generation_{};
