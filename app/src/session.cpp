@@ -78,6 +78,7 @@ void save_session(const Session& s, const std::string& path) {
   }
   if (s.layout) j["layout"] = *s.layout;
   if (s.crosshair) j["crosshair"] = vec(*s.crosshair);
+  if (s.slice_fill) j["slice_fill"] = *s.slice_fill;
   json calibration = json::object();
   for (const auto& [prop, m] : s.calibrations) {
     json rows = json::array();
@@ -189,6 +190,11 @@ Session read_session(const std::string& path) {
     }
   }
   if (j.contains("crosshair")) s.crosshair = r.vec3(j, "crosshair", "session");
+  if (j.contains("slice_fill")) {
+    const double fill = r.number(j, "slice_fill", "session");
+    if (!(fill >= 0.0 && fill <= 1.0)) throw Error(path + ": slice_fill is not within 0 .. 1");
+    s.slice_fill = static_cast<float>(fill);
+  }
   if (j.contains("view_options")) {
     const json& vo = r.at(j, "view_options", "session");
     SessionViewOptions o;

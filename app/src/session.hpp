@@ -54,6 +54,8 @@ struct Session {
   // layout ("comparison" or "four-up") and the point the slices cross at, world mm.
   std::optional<std::string> layout;
   std::optional<glm::dvec3> crosshair;
+  // Optional: how opaque the labels lie over the slices (0..1).
+  std::optional<float> slice_fill;
   // Per tracked prop, its calibration (prop to marker or device, a rigid transform). Optional
   // in the file: sessions saved before tracking had calibrations load without it.
   std::map<std::string, glm::dmat4> calibrations;

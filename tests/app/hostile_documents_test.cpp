@@ -175,6 +175,8 @@ TEST_F(HostileDocuments, DegenerateCamerasAndPlanesAreRefusedByName) {
           "session.crosshair is not three numbers");
   refused(session, write("cross2.json", with("crosshair", R"([1, "x", 3])")),
           "session.crosshair is not three finite numbers");
+  refused(session, write("fill.json", with("slice_fill", "1.5")),
+          "slice_fill is not within 0 .. 1");
 }
 
 TEST_F(HostileDocuments, ArucoBoardsCannotOverflow) {

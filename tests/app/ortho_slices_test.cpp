@@ -80,7 +80,7 @@ TEST(OrthoSlices, AnObliqueGridIsResliced) {
   const WorldBox b = world_box(v);
   for (int c = 0; c < 8; ++c) {
     glm::dvec3 ijk;
-    for (int a = 0; a < 3; ++a) ijk[a] = (c >> a) & 1 ? v.dims[a] - 0.5 : -0.5;
+    for (int a = 0; a < 3; ++a) ijk[a] = (c >> a) & 1 ? static_cast<double>(v.dims[a]) - 0.5 : -0.5;
     const glm::dvec3 p = v.index_to_world(ijk);
     for (int k = 0; k < 3; ++k) {
       EXPECT_GE(p[k], b.lo[k] - 1e-9);
@@ -166,6 +166,9 @@ TEST(SceneModel, FourUpShowsBsrAloneOfTheMethodsAndSessionsKeepIt) {
   model.set_camera(cam);
   const glm::dvec3 point = model.volume().center_world() + glm::dvec3(4.0, -8.0, 12.0);
   model.set_crosshair(point);
+  model.set_slice_fill(0.4f);
+  EXPECT_THROW(model.set_slice_fill(-0.1f), Error);
+  EXPECT_THROW(model.set_slice_fill(std::numeric_limits<float>::quiet_NaN()), Error);
   const Session s = model.to_session();
   ASSERT_TRUE(s.layout && s.crosshair);
   EXPECT_EQ(*s.layout, "four-up");
@@ -178,6 +181,7 @@ TEST(SceneModel, FourUpShowsBsrAloneOfTheMethodsAndSessionsKeepIt) {
   other.apply_session(back);
   EXPECT_EQ(other.layout(), Layout::FourUp);
   EXPECT_EQ(other.crosshair(), point);
+  EXPECT_EQ(other.slice_fill(), 0.4f);
   // Saved before the layouts: the window's stays. A name that is no layout: refused whole.
   Session old = s;
   old.layout.reset();

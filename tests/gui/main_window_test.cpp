@@ -31,6 +31,7 @@
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QSignalSpy>
+#include <QSlider>
 #include <QStatusBar>
 #include <QWheelEvent>
 #include <QtTest/QtTest>
@@ -1197,6 +1198,45 @@ class MainWindowTest : public QObject {
     QVERIFY(!axial->isVisible());
     window_->render_all();
     window_->wait_for_views();
+  }
+
+  // The toolbar's label fill lays each visible substance's colour over the slices at that
+  // opacity: the background stays, and at 100 the inside of a substance is its colour.
+  void theLabelFillLaysTheColoursOverTheSlices() {
+    app::SceneModel& model = window_->model();
+    auto* fill = window_->findChild<QSlider*>("slice_fill");
+    QVERIFY(fill);
+    fill->setValue(0);
+    QCOMPARE(model.slice_fill(), 0.0f);
+    const Frame before = window_->slice();
+    fill->setValue(100);
+    QCOMPARE(model.slice_fill(), 1.0f);
+    const Frame& after = window_->slice();
+    QCOMPARE(after.rgba.size(), before.rgba.size());
+    std::size_t changed = 0, coloured = 0;
+    for (std::size_t i = 0; i < after.pixel_count(); ++i) {
+      const bool differs = std::memcmp(&after.rgba[4 * i], &before.rgba[4 * i], 3) != 0;
+      const std::int32_t s = after.substance[i];
+      if (s < 0) {
+        QVERIFY(!differs);  // the background is the intensities'
+        continue;
+      }
+      changed += differs ? 1 : 0;
+      const glm::vec3 c = model.substances()[static_cast<std::size_t>(s)].colour;
+      bool is_colour = true;
+      for (int k = 0; k < 3; ++k) {
+        is_colour = is_colour && std::abs(after.rgba[4 * i + k] - std::lround(255.0f * c[k])) <= 1;
+      }
+      coloured += is_colour ? 1 : 0;
+    }
+    QVERIFY(changed > after.pixel_count() / 10);
+    // Every substance pixel is its colour at full fill (the outlines were already).
+    std::size_t inside = 0;
+    for (std::size_t i = 0; i < after.pixel_count(); ++i) inside += after.substance[i] >= 0;
+    QCOMPARE(coloured, inside);
+    QVERIFY_EXCEPTION_THROWN(model.set_slice_fill(1.5f), Error);
+    fill->setValue(0);
+    QVERIFY(window_->slice().rgba == before.rgba);
   }
 
   void cleanupTestCase() { window_.reset(); }

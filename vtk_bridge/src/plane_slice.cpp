@@ -44,8 +44,10 @@ bool trilinear(const Volume& v, const glm::dvec3& ijk, float* out) {
 
 Frame plane_slice(const Volume& volume, const IntensityNormalisation& normalise,
                   const std::vector<Substance>& substances, const glm::dvec3& origin,
-                  const glm::dvec3& point1, const glm::dvec3& point2, int max_side) {
+                  const glm::dvec3& point1, const glm::dvec3& point2, int max_side,
+                  float label_fill) {
   volume.validate();
+  if (!(label_fill >= 0.0f && label_fill <= 1.0f)) throw Error("slice: label fill must be 0..1");
   const glm::dvec3 e1 = point1 - origin, e2 = point2 - origin;
   const double l1 = glm::length(e1), l2 = glm::length(e2);
   if (!(l1 > 0.0 && l2 > 0.0 && std::isfinite(l1) && std::isfinite(l2))) {
@@ -92,8 +94,9 @@ Frame plane_slice(const Volume& volume, const IntensityNormalisation& normalise,
       const std::size_t i = static_cast<std::size_t>(y) * f.width + x;
       const std::int32_t s = f.substance[i];
       glm::vec3 c(grey[i]);
-      if (!volume.has_intensity() && s >= 0 && substances[static_cast<std::size_t>(s)].visible) {
-        c = 0.45f * substances[static_cast<std::size_t>(s)].colour;
+      if (s >= 0 && substances[static_cast<std::size_t>(s)].visible) {
+        const glm::vec3& colour = substances[static_cast<std::size_t>(s)].colour;
+        c = volume.has_intensity() ? (1.0f - label_fill) * c + label_fill * colour : 0.45f * colour;
       }
       // An outline pixel: its substance differs from a neighbour's (4-neighbourhood).
       if (s >= 0 && substances[static_cast<std::size_t>(s)].visible) {

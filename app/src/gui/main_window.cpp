@@ -14,9 +14,12 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSignalBlocker>
+#include <QSlider>
 #include <QStatusBar>
 #include <QUndoStack>
 #include <QVBoxLayout>
+
+#include <cmath>
 
 #include "bsr/error.hpp"
 #include "qt_view_host.hpp"
@@ -277,6 +280,10 @@ void MainWindow::on_model_changed(const app::Change& change) {
     }
   }
   if (change.has(app::kViewOptionsChanged)) show_view_options();
+  if (change.has(app::kSliceFillChanged) && slice_fill_) {
+    const QSignalBlocker block(slice_fill_);
+    slice_fill_->setValue(static_cast<int>(std::lround(100.0f * model_->slice_fill())));
+  }
 }
 
 void MainWindow::update_status() {

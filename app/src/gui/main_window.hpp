@@ -33,6 +33,7 @@ class QMenu;
 class QUndoStack;
 class QDoubleSpinBox;
 class QLabel;
+class QSlider;
 class QSpinBox;
 class QTimer;
 class vtkCamera;
@@ -299,6 +300,7 @@ class MainWindow : public QMainWindow {
   QComboBox* interpolation_box_ = nullptr;
   QComboBox* algorithm_box_ = nullptr;
   QSpinBox* smoothing_box_ = nullptr;
+  QSlider* slice_fill_ = nullptr;
 };
 
 }  // namespace bsr::gui

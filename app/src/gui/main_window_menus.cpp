@@ -14,6 +14,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QSignalBlocker>
+#include <QSlider>
 #include <QSpinBox>
 #include <QStandardItemModel>
 #include <QStatusBar>
@@ -22,6 +23,7 @@
 #include <QtConcurrent/QtConcurrent>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -66,6 +68,22 @@ void MainWindow::build_toolbar() {
   reset->setObjectName("reset_plane");
   reset->setToolTip("The plane back to coronal through the volume's centre");
   connect(reset, &QAction::triggered, this, [this] { reset_plane(); });
+
+  // The slices: how opaque the labels lie over the intensities (outlines only at 0).
+  QToolBar* slices = addToolBar("Slices");
+  slices->setObjectName("slices_toolbar");
+  slices->addWidget(new QLabel(" label fill: "));
+  auto* fill = slice_fill_ = new QSlider(Qt::Horizontal);
+  fill->setObjectName("slice_fill");
+  fill->setRange(0, 100);
+  fill->setMaximumWidth(120);
+  fill->setValue(static_cast<int>(std::lround(100.0f * model_->slice_fill())));
+  fill->setToolTip(
+      "How opaque each substance's colour lies over the slices' intensities, inside its "
+      "outline: 0 (left) outlines only, 100 the colours alone");
+  connect(fill, &QSlider::valueChanged, this,
+          [this](int v) { run_guarded([&] { model_->set_slice_fill(static_cast<float>(v) / 100.0f); }); });
+  slices->addWidget(fill);
 
   QToolBar* bar = addToolBar("VTK views");
   bar->addWidget(new QLabel(" ray cast: "));

@@ -43,7 +43,8 @@ app::PlaneRect SlicePanel::wanted_rect() const {
 }
 
 void SlicePanel::on_model_changed(const app::Change& c) {
-  const bool content = c.has(app::kSubstancesChanged) || c.has(app::kWindowLevelChanged);
+  const bool content = c.has(app::kSubstancesChanged) || c.has(app::kWindowLevelChanged) ||
+                       c.has(app::kSliceFillChanged);
   const bool moved = !(wanted_rect() == rect_);
   if (content || moved) {
     update_slice();
@@ -67,7 +68,7 @@ void SlicePanel::update_slice() {
   grey.scale = static_cast<float>(1.0 / wl.window);
   try {
     slice_ = vtk::plane_slice(model_.volume(), grey, model_.substances(), r.origin, r.point1,
-                              r.point2, kSliceSide);
+                              r.point2, kSliceSide, model_.slice_fill());
   } catch (const Error& e) {
     emit failed(e.what());
     return;
@@ -177,10 +178,15 @@ void SlicePanel::show_slice() {
                    QString("%1 mm").arg(*bar, 0, 'g', 3));
   }
   if (v.has_intensity()) {
+    // Top left, a line lower where the top edge's letter would be under it.
     const app::WindowLevel& wl = model_.window_level();
-    paint.setPen(Qt::yellow);  // bottom left: the top edge's middle has its letter
-    paint.drawText(QRect(6, h - 22, w - 12, 18), Qt::AlignLeft | Qt::AlignBottom,
-                   QString("W %1  L %2").arg(wl.window, 0, 'g', 4).arg(wl.level, 0, 'g', 4));
+    const QString text = QString("W %1  L %2").arg(wl.window, 0, 'g', 4).arg(wl.level, 0, 'g', 4);
+    const QFontMetrics metrics(paint.font());
+    const int letter_left =
+        (w - metrics.horizontalAdvance(QString::fromStdString(letters_.top))) / 2;
+    const int y = 6 + metrics.horizontalAdvance(text) + 6 > letter_left ? 6 + metrics.height() : 4;
+    paint.setPen(Qt::yellow);
+    paint.drawText(QRect(6, y, w - 12, metrics.height()), Qt::AlignLeft | Qt::AlignTop, text);
   }
   paint.end();
   setPixmap(shown);

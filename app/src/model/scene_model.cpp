@@ -102,6 +102,14 @@ void SceneModel::set_window_level(const WindowLevel& w) {
   notify({kWindowLevelChanged, {}, std::nullopt, false});
 }
 
+void SceneModel::set_slice_fill(float fill) {
+  if (!(fill >= 0.0f && fill <= 1.0f)) throw Error("scene: the slices' label fill must be 0..1");
+  if (fill == slice_fill_) return;
+  slice_fill_ = fill;
+  modified_ = true;
+  notify({kSliceFillChanged, {}, std::nullopt, false});
+}
+
 const char* to_string(StandardView view) {
   static constexpr const char* kNames[kStandardViewCount] = {"A", "P", "L", "R", "S", "I"};
   return kNames[static_cast<int>(view)];
@@ -321,6 +329,7 @@ Session SceneModel::to_session() const {
   s.view_options = session_view_options(raycast_options_, surface_options_);
   s.window_level = window_level_;
   s.layout = to_string(layout_);
+  s.slice_fill = slice_fill_;
   s.crosshair = crosshair_;
   return s;
 }
@@ -363,6 +372,10 @@ void SceneModel::apply_session(const Session& s) {
     if (!named) throw Error(where + ": layout '" + *s.layout + "' is not comparison or four-up");
     layout = *named;
   }
+  const float slice_fill = s.slice_fill.value_or(slice_fill_);
+  if (!(slice_fill >= 0.0f && slice_fill <= 1.0f)) {
+    throw Error(where + ": the slices' label fill must be 0..1");
+  }
   glm::dvec3 crosshair = crosshair_;
   if (s.crosshair) {
     const glm::dvec3& c = *s.crosshair;
@@ -390,6 +403,8 @@ void SceneModel::apply_session(const Session& s) {
   if (!(window_level == window_level_)) change.what |= kWindowLevelChanged;
   if (layout != layout_) change.what |= kLayoutChanged;
   if (crosshair != crosshair_) change.what |= kCrosshairChanged;
+  if (slice_fill != slice_fill_) change.what |= kSliceFillChanged;
+  slice_fill_ = slice_fill;
   layout_ = layout;
   crosshair_ = crosshair;
   plane_ = plane;

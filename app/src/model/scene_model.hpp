@@ -73,6 +73,7 @@ enum ChangeBit : unsigned {
   kWindowLevelChanged = 1u << 7,
   kLayoutChanged = 1u << 8,
   kCrosshairChanged = 1u << 9,
+  kSliceFillChanged = 1u << 10,
 };
 
 // The slices' window/level presets, in the image's units (Hounsfield units for CT).
@@ -166,6 +167,10 @@ class SceneModel {
   const WindowLevel& full_range() const { return full_range_; }
   // Throws for a window that is not > 0 or a value that is not finite.
   void set_window_level(const WindowLevel& window_level);
+  // How opaque the substances' colours lie over the slices' intensities, 0 (outlines only,
+  // the default) to 1. Throws outside 0..1.
+  float slice_fill() const { return slice_fill_; }
+  void set_slice_fill(float fill);
 
   bool prop_visible(ShownProp prop) const { return props_visible_[index(prop)]; }
   void set_prop_visible(ShownProp prop, bool visible);
@@ -206,6 +211,7 @@ class SceneModel {
   std::optional<CameraState> camera_;
   vtk::VtkViewOptions raycast_options_, surface_options_;
   WindowLevel full_range_, window_level_;
+  float slice_fill_ = 0.0f;
   std::array<bool, kShownPropCount> props_visible_{false, true};
   std::array<glm::dmat4, kShownPropCount> prop_poses_{glm::dmat4(1.0), glm::dmat4(1.0)};
   bool modified_ = false;

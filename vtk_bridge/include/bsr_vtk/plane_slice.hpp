@@ -16,9 +16,12 @@ namespace bsr::vtk {
 // longer side at most max_side pixels. Rows top-first: point2's edge at the top, origin at
 // the bottom left. Frame::substance holds the substance under each pixel. `normalise` is the
 // volume's intensity_normalisation(), passed in because a slice follows every plane move and
-// the range is a pass over the whole volume.
+// the range is a pass over the whole volume. `label_fill` (0..1) lays each visible
+// substance's colour over the intensities at that opacity, inside its outline (0: outlines
+// only); label-only volumes are filled regardless.
 Frame plane_slice(const Volume& volume, const IntensityNormalisation& normalise,
                   const std::vector<Substance>& substances, const glm::dvec3& origin,
-                  const glm::dvec3& point1, const glm::dvec3& point2, int max_side = 512);
+                  const glm::dvec3& point1, const glm::dvec3& point2, int max_side = 512,
+                  float label_fill = 0.0f);
 
 }  // namespace bsr::vtk
