@@ -81,8 +81,9 @@ void MainWindow::build_toolbar() {
   fill->setToolTip(
       "How opaque each substance's colour lies over the slices' intensities, inside its "
       "outline: 0 (left) outlines only, 100 the colours alone");
-  connect(fill, &QSlider::valueChanged, this,
-          [this](int v) { run_guarded([&] { model_->set_slice_fill(static_cast<float>(v) / 100.0f); }); });
+  connect(fill, &QSlider::valueChanged, this, [this](int v) {
+    run_guarded([&] { model_->set_slice_fill(static_cast<float>(v) / 100.0f); });
+  });
   slices->addWidget(fill);
 
   QToolBar* bar = addToolBar("VTK views");
