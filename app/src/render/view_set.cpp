@@ -371,9 +371,11 @@ std::optional<ViewSet::Pick> ViewSet::pick(int x, int y) const {
   if (f.substance[i] < 0 || f.voxel[i] < 0) return std::nullopt;
   const Volume& v = model_.volume();
   const std::int64_t voxel = f.voxel[i];
-  const glm::dvec3 ijk(static_cast<double>(voxel % v.dims[0]),
-                       static_cast<double>((voxel / v.dims[0]) % v.dims[1]),
-                       static_cast<double>(voxel / (v.dims[0] * v.dims[1])));
+  // The linear index's digits, x fastest (integer division on purpose).
+  const std::int64_t vi = voxel % v.dims[0];
+  const std::int64_t vj = (voxel / v.dims[0]) % v.dims[1];
+  const std::int64_t vk = voxel / (v.dims[0] * v.dims[1]);
+  const glm::dvec3 ijk(static_cast<double>(vi), static_cast<double>(vj), static_cast<double>(vk));
   return Pick{static_cast<std::size_t>(f.substance[i]), voxel, v.index_to_world(ijk)};
 }
 
