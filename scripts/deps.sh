@@ -8,7 +8,7 @@ BSR_DEBIAN_PACKAGES=(
   libglm-dev libomp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
-  libvtk9-dev libvtk9-qt-dev qtbase5-dev libqt5opengl5-dev libteem-dev teem-apps
+  libvtk9-dev libvtk9-qt-dev qtbase5-dev libqt5opengl5-dev libteem-dev teem-apps libgdcm-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-contrib-dev libhidapi-dev
   libx11-dev xvfb xauth
   zlib1g-dev libbz2-dev valgrind clang

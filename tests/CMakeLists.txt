@@ -47,12 +47,15 @@ if(BSR_WITH_VTK)
                                io/vtk_image_reader_test.cpp io/volume_loader_test.cpp
                                io/colour_table_test.cpp io/nifti_reader_test.cpp
                                io/scene_loader_test.cpp io/hostile_files_test.cpp
-                               io/file_gate_test.cpp)
+                               io/file_gate_test.cpp io/dicom_reader_test.cpp
+                               support/dicom_series_writer.cpp)
   target_compile_definitions(bsr_io_tests PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}")
   target_include_directories(bsr_io_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   find_package(ZLIB REQUIRED)
   find_package(BZip2 REQUIRED)
-  target_link_libraries(bsr_io_tests PRIVATE bsr_io GTest::gtest nlohmann_json::nlohmann_json
+  find_package(GDCM REQUIRED)  # the tests write their DICOM series with GDCM's writer
+  target_include_directories(bsr_io_tests SYSTEM PRIVATE ${GDCM_INCLUDE_DIRS})
+  target_link_libraries(bsr_io_tests PRIVATE bsr_io gdcmMSFF GTest::gtest nlohmann_json::nlohmann_json
                                              ZLIB::ZLIB BZip2::BZip2 bsr_warnings)
   gtest_discover_tests(bsr_io_tests PROPERTIES LABELS io DISCOVERY_TIMEOUT 120)
 
@@ -184,12 +187,15 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   set(png_check_gui "--lit|0.10,0.40|--colours|60|--centred|0.08")
   # Layer `app`: Qt Test drives the window (under xvfb-run in ./test.sh).
   find_package(Qt5 REQUIRED COMPONENTS Test)
-  add_executable(bsr_gui_tests gui/main_window_test.cpp support/image_compare.cpp)
+  add_executable(bsr_gui_tests gui/main_window_test.cpp support/image_compare.cpp
+                               support/dicom_series_writer.cpp)
   set_target_properties(bsr_gui_tests PROPERTIES AUTOMOC ON)
   target_include_directories(bsr_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(bsr_gui_tests PRIVATE
                              BSR_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
-  target_link_libraries(bsr_gui_tests PRIVATE bsr_gui Qt5::Test bsr_warnings)
+  find_package(GDCM REQUIRED)
+  target_include_directories(bsr_gui_tests SYSTEM PRIVATE ${GDCM_INCLUDE_DIRS})
+  target_link_libraries(bsr_gui_tests PRIVATE bsr_gui gdcmMSFF Qt5::Test bsr_warnings)
   add_test(NAME app.gui_main_window COMMAND bsr_gui_tests)
   set_tests_properties(app.gui_main_window PROPERTIES LABELS "app;vtk")
   add_executable(bsr_controller_tests gui/controller_test.cpp)

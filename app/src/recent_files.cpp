@@ -36,6 +36,7 @@ SceneOptions RecentEntry::scene() const {
   SceneOptions o;
   if (!labels.empty()) o.files = {labels};
   o.intensity = intensity;
+  o.dicom_series = dicom_series;
   return o;
 }
 
@@ -44,6 +45,7 @@ std::optional<RecentEntry> recent_entry_for(const SceneOptions& scene) {
   RecentEntry e;
   e.labels = absolute(scene.files[0]);
   e.intensity = absolute(scene.intensity);
+  e.dicom_series = scene.dicom_series;
   return e;
 }
 
@@ -82,6 +84,9 @@ void RecentFiles::load() {
       e.labels = r.string(list[i], "labels", where);
       e.intensity = r.string(list[i], "intensity", where);
       if (e.labels.empty()) throw Error(path_ + ": " + where + ".labels is empty");
+      if (list[i].contains("dicom_series")) {
+        e.dicom_series = r.string(list[i], "dicom_series", where);
+      }
     }
     if (std::find(read.begin(), read.end(), e) == read.end()) read.push_back(std::move(e));
   }
@@ -107,7 +112,9 @@ void RecentFiles::save() const {
     if (!e.session.empty()) {
       list.push_back({{"session", e.session}});
     } else {
-      list.push_back({{"labels", e.labels}, {"intensity", e.intensity}});
+      json entry = {{"labels", e.labels}, {"intensity", e.intensity}};
+      if (!e.dicom_series.empty()) entry["dicom_series"] = e.dicom_series;
+      list.push_back(entry);
     }
   }
   const json j = {{"bsr_viewer_recent", kVersion}, {"recent", list}};

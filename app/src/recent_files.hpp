@@ -14,12 +14,14 @@ namespace bsr::app {
 struct RecentEntry {
   std::string session;            // a session file; or empty, and then:
   std::string labels, intensity;  // the scene's files (intensity may be empty)
+  std::string dicom_series;       // where the intensity is a DICOM folder: which series
   // What the menu shows: the file names (no folders), "labels + intensity" for a pair.
   std::string label() const;
   // The scene to open (the session's is read from its file).
   SceneOptions scene() const;
   bool operator==(const RecentEntry& o) const {
-    return session == o.session && labels == o.labels && intensity == o.intensity;
+    return session == o.session && labels == o.labels && intensity == o.intensity &&
+           dicom_series == o.dicom_series;
   }
 };
 

@@ -15,7 +15,11 @@ void add_scene_options(CLI::App* cmd, SceneOptions& o) {
   cmd->add_flag("--phantom", o.phantom, "Render the built-in analytic head phantom");
   cmd->add_option("labels", o.files, "Label map (.nrrd, .seg.nrrd, .vtk, .vti, .mha, .nii)");
   cmd->add_option("--intensity", o.intensity,
-                  "Intensity image on the label map's grid, or alone (substances by threshold)");
+                  "Intensity image on the label map's grid, or alone (substances by threshold); "
+                  "a folder is read as a DICOM series");
+  cmd->add_option("--dicom-series", o.dicom_series,
+                  "Which DICOM series of the --intensity folder (its SeriesInstanceUID), where "
+                  "it holds several");
   cmd->add_option("--colours", o.colours, "ITK-SNAP or 3D Slicer colour table for the labels");
   cmd->add_option("--threshold", o.thresholds,
                   "Intensity-only input: ascending thresholds, each starts a substance "
@@ -59,6 +63,7 @@ AppScene load_app_scene(const std::string& command, const SceneOptions& o) {
     io::SceneFiles files;
     if (!o.files.empty()) files.labels = o.files[0];
     files.intensity = o.intensity;
+    files.options.dicom_series = o.dicom_series;
     files.colours = o.colours;
     files.thresholds = o.thresholds;
     io::LoadedScene scene = io::load_scene(files);

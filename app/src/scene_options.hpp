@@ -18,7 +18,8 @@ namespace bsr::app {
 struct SceneOptions {
   bool phantom = false;
   std::vector<std::string> files;  // the label map (one)
-  std::string intensity;
+  std::string intensity;           // a file, or a folder read as a DICOM series
+  std::string dicom_series;        // which series of that folder (its SeriesInstanceUID)
   std::string colours;
   std::vector<double> thresholds;
   std::string phantom_dims = "180x220x200";

@@ -30,6 +30,7 @@ void save_session(const Session& s, const std::string& path) {
   scene["phantom"] = s.scene.phantom;
   scene["labels"] = s.scene.files.empty() ? "" : s.scene.files[0];
   scene["intensity"] = s.scene.intensity;
+  if (!s.scene.dicom_series.empty()) scene["dicom_series"] = s.scene.dicom_series;
   scene["colours"] = s.scene.colours;
   scene["thresholds"] = s.scene.thresholds;
   scene["phantom_dims"] = s.scene.phantom_dims;
@@ -106,6 +107,9 @@ Session read_session(const std::string& path) {
   const std::string labels = r.string(scene, "labels", "scene");
   if (!labels.empty()) s.scene.files = {labels};
   s.scene.intensity = r.string(scene, "intensity", "scene");
+  if (scene.contains("dicom_series")) {
+    s.scene.dicom_series = r.string(scene, "dicom_series", "scene");
+  }
   s.scene.colours = r.string(scene, "colours", "scene");
   const json& th = r.at(scene, "thresholds", "scene");
   if (!th.is_array()) throw Error(path + ": scene.thresholds is not a list");

@@ -169,14 +169,16 @@ TEST(SceneModel, FourUpShowsBsrAloneOfTheMethodsAndSessionsKeepIt) {
   model.set_slice_fill(0.4f);
   EXPECT_THROW(model.set_slice_fill(-0.1f), Error);
   EXPECT_THROW(model.set_slice_fill(std::numeric_limits<float>::quiet_NaN()), Error);
-  const Session s = model.to_session();
+  Session s = model.to_session();
   ASSERT_TRUE(s.layout && s.crosshair);
+  s.scene.dicom_series = "1.2.840.9";  // kept beside the files it picks from
   EXPECT_EQ(*s.layout, "four-up");
   const std::string path =
       (std::filesystem::temp_directory_path() / "bsr_layout_session.json").string();
   save_session(s, path);
   const Session back = load_session(path);
   std::filesystem::remove(path);
+  EXPECT_EQ(back.scene.dicom_series, "1.2.840.9");
   SceneModel other = small_head();
   other.apply_session(back);
   EXPECT_EQ(other.layout(), Layout::FourUp);

@@ -51,14 +51,22 @@ TEST_F(Recent, KeptAcrossRunsInItsFile) {
     r.add(scene("/data/a.seg.nrrd"));
     r.add(recent_session("/data/plan.json"));
     r.add(scene("/data/b.nrrd", "/data/b_t1.nrrd"));
+    // A DICOM folder as the intensity image keeps which of its series.
+    SceneOptions dicom;
+    dicom.files = {"/data/c.seg.nrrd"};
+    dicom.intensity = "/data/ct_folder";
+    dicom.dicom_series = "1.2.3.4";
+    r.add(*recent_entry_for(dicom));
   }
   RecentFiles again(path);
   again.load();
-  ASSERT_EQ(again.entries().size(), 3u);
-  EXPECT_EQ(again.entries()[0], scene("/data/b.nrrd", "/data/b_t1.nrrd"));
-  EXPECT_EQ(again.entries()[1].session, "/data/plan.json");
-  EXPECT_EQ(again.entries()[1].label(), "plan.json (session)");
-  EXPECT_EQ(again.entries()[2].scene().files.at(0), "/data/a.seg.nrrd");
+  ASSERT_EQ(again.entries().size(), 4u);
+  EXPECT_EQ(again.entries()[0].scene().dicom_series, "1.2.3.4");
+  EXPECT_EQ(again.entries()[0].scene().intensity, "/data/ct_folder");
+  EXPECT_EQ(again.entries()[1], scene("/data/b.nrrd", "/data/b_t1.nrrd"));
+  EXPECT_EQ(again.entries()[2].session, "/data/plan.json");
+  EXPECT_EQ(again.entries()[2].label(), "plan.json (session)");
+  EXPECT_EQ(again.entries()[3].scene().files.at(0), "/data/a.seg.nrrd");
   // Written by rename: no temporary file is left beside it.
   std::size_t files = 0;
   for (const auto& f : fs::directory_iterator(fs::path(path).parent_path())) {

@@ -27,12 +27,14 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMessageBox>
 #include <QMouseEvent>
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QStatusBar>
+#include <QTimer>
 #include <QWheelEvent>
 #include <QtTest/QtTest>
 
@@ -56,6 +58,7 @@
 #include "gui/substance_table.hpp"
 #include "model/ortho_slices.hpp"
 #include "session.hpp"
+#include "support/dicom_series_writer.hpp"
 #include "support/image_compare.hpp"
 #include "vtkBSRPlaneWidget.h"
 
@@ -1237,6 +1240,65 @@ class MainWindowTest : public QObject {
     QVERIFY_EXCEPTION_THROWN(model.set_slice_fill(1.5f), Error);
     fill->setValue(0);
     QVERIFY(window_->slice().rgba == before.rgba);
+  }
+
+  // File > Open DICOM series: a folder of two series (written by GDCM's writer) offers both,
+  // and the one chosen is asked for as the intensity image with the label map given;
+  // cancelling asks for nothing; a folder without a series says why in a warning.
+  void openADicomSeriesChoosesAmongSeveral() {
+    const QString folder = QDir::temp().filePath("bsr_gui_dicom");
+    QDir(folder).removeRecursively();
+    QVERIFY(QDir().mkpath(folder));
+    Volume v;
+    v.dims[0] = 6;
+    v.dims[1] = 5;
+    v.dims[2] = 4;
+    v.spacing = {1.0, 1.0, 2.0};
+    v.intensity.assign(static_cast<std::size_t>(v.voxel_count()), 100.0f);
+    for (const char* uid : {"1.2.3.7", "1.2.3.8"}) {
+      test::DicomSeriesSpec spec;
+      spec.series_uid = uid;
+      spec.description = std::string("series ") + uid;
+      spec.names.clear();
+      for (int k = 0; k < 4; ++k) spec.names.push_back(std::string(uid) + "_" + std::to_string(k));
+      test::write_dicom_series(v, folder.toStdString(), spec);
+    }
+    std::vector<app::SceneOptions> asked;
+    const auto c = QObject::connect(window_.get(), &MainWindow::openRequested, window_.get(),
+                                    [&](const app::SceneOptions& o) { asked.push_back(o); });
+    QStringList offered;
+    window_->set_series_chooser([&](const QStringList& items) {
+      offered = items;
+      return 1;
+    });
+    window_->request_open_dicom(folder, "labels.seg.nrrd");
+    QCOMPARE(offered.size(), 2);
+    QVERIFY(offered[0].contains("series 1.2.3.7") && offered[0].contains("CT, 4 files, 6x5"));
+    QCOMPARE(asked.size(), std::size_t{1});
+    const app::SceneOptions scene = asked.front();
+    asked.clear();
+    QCOMPARE(QString::fromStdString(scene.intensity), folder);
+    QCOMPARE(scene.dicom_series, std::string("1.2.3.8"));
+    QCOMPARE(scene.files, std::vector<std::string>{"labels.seg.nrrd"});
+    window_->set_series_chooser([](const QStringList&) { return -1; });  // cancelled
+    window_->request_open_dicom(folder, "");
+    QVERIFY(asked.empty());
+    // No series: a warning dialog naming why, and nothing asked for.
+    QDir(folder).removeRecursively();
+    QVERIFY(QDir().mkpath(folder));
+    QString warned;
+    QTimer::singleShot(0, [&] {
+      if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+        warned = box->text();
+        box->close();
+      }
+    });
+    window_->request_open_dicom(folder, "");
+    QVERIFY2(warned.contains("holds no DICOM image series"), qPrintable(warned));
+    QVERIFY(asked.empty());
+    QObject::disconnect(c);
+    window_->set_series_chooser({});
+    QDir(folder).removeRecursively();
   }
 
   void cleanupTestCase() { window_.reset(); }

@@ -1,6 +1,7 @@
 #pragma once
 #include <QMainWindow>
 #include <QString>
+#include <QStringList>
 
 #include <array>
 #include <atomic>
@@ -218,6 +219,15 @@ class MainWindow : public QMainWindow {
   void show_message(const QString& text, int timeout_ms = 5000);
   // File > Open label map with intensity image: the two files chosen, asks for the pair.
   void request_open_pair(const QString& labels, const QString& intensity);
+  // File > Open DICOM series: the folder's series listed (one chosen where there are
+  // several), then asks for it as the intensity image, with `labels` (empty: substances by
+  // threshold). A folder that holds none is a warning dialog naming why.
+  void request_open_dicom(const QString& folder, const QString& labels);
+  // Which of several series to open (tests answer without a dialog); -1 cancels. Default:
+  // a QInputDialog.
+  void set_series_chooser(std::function<int(const QStringList&)> chooser) {
+    series_chooser_ = std::move(chooser);
+  }
 
  signals:
   // File > Open, drag and drop: the controller loads off the GUI thread and replaces this
@@ -275,6 +285,7 @@ class MainWindow : public QMainWindow {
   QString readout_text_;                      // what the readout line shows
   QString last_view_readout_;                 // the view set's readout when it was last taken
   std::function<UnsavedAnswer()> unsaved_prompt_;
+  std::function<int(const QStringList&)> series_chooser_;
 
   // The tracking side (model/tracking_controller.hpp); the window only ticks it.
   std::unique_ptr<app::TrackingController> tracking_;

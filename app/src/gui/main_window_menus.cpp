@@ -4,11 +4,13 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <QAction>
 #include <QActionGroup>
+#include <QApplication>
 #include <QComboBox>
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QInputDialog>
 #include <QLabel>
 #include <QMenu>
 #include <QMenuBar>
@@ -26,6 +28,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+
+#include "bsr_io/dicom_reader.hpp"
 
 namespace bsr::gui {
 
@@ -174,6 +178,46 @@ void MainWindow::request_open_pair(const QString& labels, const QString& intensi
   emit openRequested(o);
 }
 
+void MainWindow::request_open_dicom(const QString& folder, const QString& labels) {
+  run_guarded([&] {
+    std::vector<io::DicomSeries> series;
+    {
+      QApplication::setOverrideCursor(Qt::WaitCursor);  // its headers are read
+      struct Restore {
+        ~Restore() { QApplication::restoreOverrideCursor(); }
+      } restore;
+      series = io::list_dicom_series(folder.toStdString());
+    }
+    std::size_t chosen = 0;
+    if (series.size() > 1) {
+      QStringList items;
+      for (const io::DicomSeries& s : series) {
+        items << QString("%1 (%2, %3 files, %4x%5)  %6")
+                     .arg(QString::fromStdString(s.description.empty() ? "no description"
+                                                                       : s.description),
+                          QString::fromStdString(s.modality.empty() ? "?" : s.modality))
+                     .arg(s.files)
+                     .arg(s.columns)
+                     .arg(s.rows)
+                     .arg(QString::fromStdString(s.uid));
+      }
+      const int pick = series_chooser_ ? series_chooser_(items) : [&] {
+        bool ok = false;
+        const QString item = QInputDialog::getItem(
+            this, "DICOM series", "The folder holds several series; open:", items, 0, false, &ok);
+        return ok ? static_cast<int>(items.indexOf(item)) : -1;
+      }();
+      if (pick < 0 || pick >= static_cast<int>(series.size())) return;  // cancelled
+      chosen = static_cast<std::size_t>(pick);
+    }
+    app::SceneOptions o;
+    if (!labels.isEmpty()) o.files = {labels.toStdString()};
+    o.intensity = folder.toStdString();
+    o.dicom_series = series[chosen].uid;
+    emit openRequested(o);
+  });
+}
+
 void MainWindow::set_recent(const std::vector<app::RecentEntry>& entries) {
   recent_menu_->clear();
   for (std::size_t i = 0; i < entries.size(); ++i) {
@@ -242,6 +286,19 @@ void MainWindow::build_menus() {
     app::SceneOptions o;
     o.intensity = f.toStdString();
     emit openRequested(o);
+  });
+  QAction* open_dicom = file->addAction("Open &DICOM series...");
+  open_dicom->setObjectName("open_dicom");
+  open_dicom->setToolTip(
+      "A folder of DICOM files as the intensity image (the series chosen where it holds "
+      "several), then its label map, or Cancel for substances by threshold");
+  connect(open_dicom, &QAction::triggered, this, [this] {
+    const QString folder = QFileDialog::getExistingDirectory(this, "Open a folder of DICOM files");
+    if (folder.isEmpty()) return;
+    const QString labels = QFileDialog::getOpenFileName(
+        this, "Its label map (Cancel: substances by threshold)", folder,
+        "Volumes (*.nrrd *.nhdr *.seg.nrrd *.vtk *.vti *.mha *.mhd *.nii *.nii.gz);;All files (*)");
+    request_open_dicom(folder, labels);
   });
   recent_menu_ = file->addMenu("Open &recent");
   recent_menu_->setObjectName("recent");

@@ -6,6 +6,7 @@
 
 #include "bsr/error.hpp"
 #include "bsr_io/colour_table.hpp"
+#include "bsr_io/dicom_reader.hpp"
 #include "bsr_io/file_gate.hpp"
 #include "bsr_io/vtk_image_reader.hpp"
 #include "internal/reader_support.hpp"
@@ -29,7 +30,9 @@ std::string describe(const Volume& v) {
 LoadedVolume load_volume(const std::string& path, const ReadOptions& options) {
   return guard_file(path, [&] {
     LoadedVolume v;
-    if (ends_with(path, ".nrrd") || ends_with(path, ".nhdr")) {
+    if (is_folder(path)) {
+      v = read_dicom_series(path, options.dicom_series, options);
+    } else if (ends_with(path, ".nrrd") || ends_with(path, ".nhdr")) {
       v = read_nrrd(path, options);
     } else if (ends_with(path, ".vtk") || ends_with(path, ".vti") || ends_with(path, ".mha") ||
                ends_with(path, ".mhd") || ends_with(path, ".nii") || ends_with(path, ".nii.gz")) {
@@ -37,7 +40,7 @@ LoadedVolume load_volume(const std::string& path, const ReadOptions& options) {
     } else {
       fail(path,
            "unknown format; .nrrd, .nhdr, .seg.nrrd, .vtk, .vti, .mha, .mhd, .nii and .nii.gz are "
-           "read");
+           "read, and a folder as a DICOM series");
     }
     // bsr_core keeps each voxel coordinate in 16 bits (bsr/volume.hpp).
     for (int a = 0; a < 3; ++a) {

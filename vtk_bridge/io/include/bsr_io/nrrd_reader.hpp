@@ -15,6 +15,8 @@ struct ReadOptions {
   Role role = Role::Auto;
   // Voxel count above which a file is refused before anything is allocated.
   std::uint64_t max_voxels = kMaxVoxels;
+  // A folder read as a DICOM series: which (its SeriesInstanceUID; empty: the only one).
+  std::string dicom_series;
 };
 
 // Reads a NRRD (.nrrd, or .nhdr with detached data): the header through Teem, without its

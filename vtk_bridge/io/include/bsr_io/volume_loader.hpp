@@ -7,7 +7,8 @@
 namespace bsr::io {
 
 // Reads any supported volume file, chosen by its name: .nrrd/.nhdr/.seg.nrrd through Teem,
-// .vtk/.vti/.mha/.mhd/.nii/.nii.gz through VTK. Throws bsr::Error naming the file.
+// .vtk/.vti/.mha/.mhd/.nii/.nii.gz through VTK, a folder as a DICOM series through GDCM
+// (bsr_io/dicom_reader.hpp; options.dicom_series picks one). Throws bsr::Error naming the file.
 LoadedVolume load_volume(const std::string& path, const ReadOptions& options = {});
 
 // One bsr::Volume from a label map and an intensity image of the same grid: dims equal,
