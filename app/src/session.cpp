@@ -80,6 +80,14 @@ void save_session(const Session& s, const std::string& path) {
   if (s.layout) j["layout"] = *s.layout;
   if (s.crosshair) j["crosshair"] = vec(*s.crosshair);
   if (s.slice_fill) j["slice_fill"] = *s.slice_fill;
+  if (!s.rulers.empty() || !s.fiducials.empty()) {
+    json rulers = json::array();
+    for (const auto& [a, b] : s.rulers) rulers.push_back({{"a", vec(a)}, {"b", vec(b)}});
+    json fiducials = json::array();
+    for (const auto& [name, at] : s.fiducials)
+      fiducials.push_back({{"name", name}, {"at", vec(at)}});
+    j["measurements"] = {{"rulers", rulers}, {"fiducials", fiducials}};
+  }
   json calibration = json::object();
   for (const auto& [prop, m] : s.calibrations) {
     json rows = json::array();
@@ -194,6 +202,26 @@ Session read_session(const std::string& path) {
     }
   }
   if (j.contains("crosshair")) s.crosshair = r.vec3(j, "crosshair", "session");
+  if (j.contains("measurements")) {
+    const json& m = r.at(j, "measurements", "session");
+    const json& rulers = r.at(m, "rulers", "measurements");
+    const json& fiducials = r.at(m, "fiducials", "measurements");
+    if (!rulers.is_array() || !fiducials.is_array()) {
+      throw Error(path + ": measurements.rulers and .fiducials must be lists");
+    }
+    if (rulers.size() > 10000 || fiducials.size() > 10000) {
+      throw Error(path + ": more than 10000 rulers or fiducials");
+    }
+    for (std::size_t i = 0; i < rulers.size(); ++i) {
+      const std::string where = "rulers[" + std::to_string(i) + "]";
+      s.rulers.emplace_back(r.vec3(rulers[i], "a", where), r.vec3(rulers[i], "b", where));
+    }
+    for (std::size_t i = 0; i < fiducials.size(); ++i) {
+      const std::string where = "fiducials[" + std::to_string(i) + "]";
+      s.fiducials.emplace_back(r.string(fiducials[i], "name", where),
+                               r.vec3(fiducials[i], "at", where));
+    }
+  }
   if (j.contains("slice_fill")) {
     const double fill = r.number(j, "slice_fill", "session");
     if (!(fill >= 0.0 && fill <= 1.0)) throw Error(path + ": slice_fill is not within 0 .. 1");

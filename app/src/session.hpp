@@ -4,6 +4,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -56,6 +57,9 @@ struct Session {
   std::optional<glm::dvec3> crosshair;
   // Optional: how opaque the labels lie over the slices (0..1).
   std::optional<float> slice_fill;
+  // Optional: rulers (their two ends) and named fiducial points, world mm.
+  std::vector<std::pair<glm::dvec3, glm::dvec3>> rulers;
+  std::vector<std::pair<std::string, glm::dvec3>> fiducials;
   // Per tracked prop, its calibration (prop to marker or device, a rigid transform). Optional
   // in the file: sessions saved before tracking had calibrations load without it.
   std::map<std::string, glm::dmat4> calibrations;

@@ -322,3 +322,63 @@ TEST(SceneModel, AStandardViewLooksAlongItsAxisAndKeepsTheZoom) {
 
 }  // namespace
 }  // namespace bsr::app
+
+namespace bsr::app {
+namespace {
+
+// Rulers and fiducials: checked before they are kept, fiducials named F-1, F-2, ... where no
+// name is given, each add and removal one notice and an edit, and a session carries them out
+// and back (a bad one in a session refuses the whole session).
+TEST(SceneModel, RulersAndFiducialsAreCheckedNamedAndKept) {
+  SceneModel model = small_head();
+  Recorder r;
+  model.subscribe(r.listener());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(model.add_ruler({{0, 0, 0}, {0, 0, 0}}), Error);  // no length
+  EXPECT_THROW(model.add_ruler({{0, 0, 0}, {nan, 0, 0}}), Error);
+  EXPECT_THROW(model.add_fiducial({0, nan, 0}), Error);
+  EXPECT_THROW(model.add_fiducial({0, 0, 0}, std::string(65, 'x')), Error);
+  EXPECT_TRUE(r.changes.empty());
+  EXPECT_FALSE(model.modified());
+  model.add_ruler({{0, 0, 0}, {3, 4, 0}});
+  EXPECT_EQ(model.rulers()[0].length_mm(), 5.0);
+  EXPECT_EQ(model.add_fiducial({1, 2, 3}), "F-1");
+  EXPECT_EQ(model.add_fiducial({4, 5, 6}, "entry point"), "entry point");
+  EXPECT_EQ(model.add_fiducial({7, 8, 9}), "F-2");
+  model.remove_fiducial(0);
+  EXPECT_EQ(model.add_fiducial({1, 1, 1}), "F-1");  // the free number again
+  ASSERT_EQ(r.changes.size(), 6u);
+  for (const Change& c : r.changes) EXPECT_EQ(c.what, static_cast<unsigned>(kMeasurementsChanged));
+  EXPECT_TRUE(model.modified());
+  EXPECT_THROW(model.remove_ruler(1), Error);
+  EXPECT_THROW(model.remove_fiducial(3), Error);
+  // Out and back through a file.
+  CameraState cam;
+  cam.position = {10, -300, 20};
+  cam.focal_point = {1, 2, 3};
+  cam.parallel_scale = 55;
+  model.set_camera(cam);
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "bsr_measurements_session.json").string();
+  save_session(model.to_session(), path);
+  Session back = load_session(path);
+  std::filesystem::remove(path);
+  SceneModel other = small_head();
+  other.apply_session(back);
+  EXPECT_EQ(other.rulers(), model.rulers());
+  EXPECT_EQ(other.fiducials(), model.fiducials());
+  back.fiducials.emplace_back("", glm::dvec3(0.0));  // no name: refused, nothing applied
+  back.plane_origin += glm::dvec3(1.0);
+  other.clear_measurements();
+  EXPECT_THROW(other.apply_session(back), Error);
+  EXPECT_TRUE(other.rulers().empty());
+  EXPECT_FALSE(other.plane().origin == back.plane_origin);
+  // The pointer's mode is not kept and is not an edit.
+  SceneModel fresh = small_head();
+  fresh.set_pointer_mode(PointerMode::Ruler);
+  EXPECT_EQ(fresh.pointer_mode(), PointerMode::Ruler);
+  EXPECT_FALSE(fresh.modified());
+}
+
+}  // namespace
+}  // namespace bsr::app

@@ -27,6 +27,7 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
+#include <QListWidget>
 #include <QMessageBox>
 #include <QMouseEvent>
 #include <QPushButton>
@@ -1299,6 +1300,110 @@ class MainWindowTest : public QObject {
     QObject::disconnect(c);
     window_->set_series_chooser({});
     QDir(folder).removeRecursively();
+  }
+
+  // The Ruler and Fiducial pointer modes: a drag in a slice lays a ruler of the length
+  // dragged, a click places a fiducial, two clicks on surfaces in the 3D view lay a ruler
+  // between their voxels; the Measurements dock lists them and deletes them; sessions keep them.
+  void rulersAndFiducialsInTheSlicesAndIn3d() {
+    app::SceneModel& model = window_->model();
+    model.clear_measurements();
+    model.set_layout(app::Layout::FourUp);
+    QApplication::processEvents();
+    SlicePanel* axial = window_->slice_view(app::SliceAxis::Axial);
+    auto* ruler_mode = window_->findChild<QAction*>("pointer_ruler");
+    auto* fiducial_mode = window_->findChild<QAction*>("pointer_fiducial");
+    auto* crosshair_mode = window_->findChild<QAction*>("pointer_crosshair");
+    QVERIFY(ruler_mode && fiducial_mode && crosshair_mode && crosshair_mode->isChecked());
+    ruler_mode->trigger();
+    QCOMPARE(model.pointer_mode(), app::PointerMode::Ruler);
+    const glm::dvec3 c = model.crosshair();
+    const glm::dvec3 p1 = c + glm::dvec3(-20.0, 10.0, 0.0);
+    const glm::dvec3 p2 = c + glm::dvec3(25.0, -14.0, 0.0);
+    const glm::dvec3 before = model.crosshair();
+    QTest::mousePress(axial, Qt::LeftButton, {}, axial->position_of(p1));
+    QMouseEvent move(QEvent::MouseMove, axial->position_of(p2),
+                     axial->mapToGlobal(axial->position_of(p2)), Qt::NoButton, Qt::LeftButton,
+                     Qt::NoModifier);
+    QApplication::sendEvent(axial, &move);
+    QTest::mouseRelease(axial, Qt::LeftButton, {}, axial->position_of(p2));
+    QCOMPARE(model.rulers().size(), std::size_t{1});
+    QVERIFY(model.crosshair() == before);  // the crosshair stays in Ruler mode
+    const QRect shown = axial->pixmap(Qt::ReturnByValue).rect();
+    const double px = glm::length(axial->rect().point1 - axial->rect().origin) / shown.width();
+    QVERIFY2(std::abs(model.rulers()[0].length_mm() - glm::length(p2 - p1)) <= 2.0 * px,
+             qPrintable(QString::number(model.rulers()[0].length_mm())));
+    auto* list = window_->findChild<QListWidget*>("measurements");
+    QVERIFY(list);
+    QCOMPARE(list->count(), 1);
+    QVERIFY(list->item(0)->text().startsWith(
+        QString("Ruler 1: %1 mm").arg(model.rulers()[0].length_mm(), 0, 'f', 1)));
+    // A fiducial in the slice.
+    fiducial_mode->trigger();
+    QTest::mouseClick(axial, Qt::LeftButton, {}, axial->position_of(p1));
+    QCOMPARE(model.fiducials().size(), std::size_t{1});
+    QCOMPARE(model.fiducials()[0].name, std::string("F-1"));
+    QVERIFY(glm::length(model.fiducials()[0].at - p1) <= 2.0 * px);
+    QCOMPARE(list->count(), 2);
+    // In 3D: a fiducial on the surface voxel clicked, then a ruler between two surfaces.
+    window_->render_all();
+    const Frame& f = window_->bsr_frame();
+    std::vector<std::pair<int, int>> hits;
+    for (int y = f.height / 3; y < f.height && hits.size() < 2; y += f.height / 6) {
+      for (int x = f.width / 3; x < f.width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * f.width + x;
+        if (f.substance[i] >= 0 && f.voxel[i] >= 0) {
+          hits.emplace_back(x, y);
+          break;
+        }
+      }
+    }
+    QCOMPARE(hits.size(), std::size_t{2});
+    vtkRenderWindowInteractor* i = window_->render_window(MainWindow::kBsr)->GetInteractor();
+    const auto click = [&](int x, int y) {
+      i->SetEventInformation(x, f.height - 1 - y, 0, 0);
+      i->InvokeEvent(vtkCommand::LeftButtonPressEvent);
+      i->InvokeEvent(vtkCommand::LeftButtonReleaseEvent);
+    };
+    const auto voxel_at = [&](int x, int y) {
+      const std::int64_t voxel = f.voxel[static_cast<std::size_t>(y) * f.width + x];
+      const Volume& vol = model.volume();
+      return vol.index_to_world(
+          glm::dvec3(static_cast<double>(voxel % vol.dims[0]),
+                     static_cast<double>((voxel / vol.dims[0]) % vol.dims[1]),
+                     static_cast<double>(voxel / (vol.dims[0] * vol.dims[1]))));
+    };
+    const glm::dvec3 a = voxel_at(hits[0].first, hits[0].second);
+    const glm::dvec3 b = voxel_at(hits[1].first, hits[1].second);
+    click(hits[0].first, hits[0].second);
+    QCOMPARE(model.fiducials().size(), std::size_t{2});
+    QVERIFY(model.fiducials()[1].at == a);
+    ruler_mode->trigger();
+    click(hits[0].first, hits[0].second);
+    QCOMPARE(model.rulers().size(), std::size_t{1});  // waiting for the second end
+    click(hits[1].first, hits[1].second);
+    QCOMPARE(model.rulers().size(), std::size_t{2});
+    QVERIFY(model.rulers()[1] == (app::Ruler{a, b}));
+    QCOMPARE(list->count(), 4);
+    // Sessions keep them; Delete removes the selected rows; Clear all the rest.
+    const app::Session s = window_->session();
+    QCOMPARE(s.rulers.size(), std::size_t{2});
+    QCOMPARE(s.fiducials.size(), std::size_t{2});
+    list->item(0)->setSelected(true);  // ruler 1
+    list->item(3)->setSelected(true);  // the second fiducial
+    QTest::mouseClick(window_->findChild<QPushButton*>("measurement_delete"), Qt::LeftButton);
+    QCOMPARE(model.rulers().size(), std::size_t{1});
+    QVERIFY(model.rulers()[0] == (app::Ruler{a, b}));
+    QCOMPARE(model.fiducials().size(), std::size_t{1});
+    QCOMPARE(model.fiducials()[0].name, std::string("F-1"));
+    window_->apply_session(s);
+    QCOMPARE(model.rulers().size(), std::size_t{2});
+    QTest::mouseClick(window_->findChild<QPushButton*>("measurement_clear"), Qt::LeftButton);
+    QVERIFY(model.rulers().empty() && model.fiducials().empty());
+    QCOMPARE(list->count(), 0);
+    crosshair_mode->trigger();
+    model.set_layout(app::Layout::Comparison);
+    window_->wait_for_views();
   }
 
   void cleanupTestCase() { window_.reset(); }

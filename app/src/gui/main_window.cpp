@@ -12,6 +12,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QListWidget>
 #include <QPushButton>
 #include <QSignalBlocker>
 #include <QSlider>
@@ -19,6 +20,7 @@
 #include <QUndoStack>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
 #include "bsr/error.hpp"
@@ -189,6 +191,51 @@ void MainWindow::build_docks() {
   addDockWidget(Qt::BottomDockWidgetArea, tracking_dock);
   tabifyDockWidget(dock, tracking_dock);
   dock->raise();
+  // The rulers and fiducials, listed, each deletable.
+  auto* measures = new QWidget;
+  auto* measures_column = new QVBoxLayout(measures);
+  measures_column->setContentsMargins(0, 0, 0, 0);
+  measurements_ = new QListWidget;
+  measurements_->setObjectName("measurements");
+  measurements_->setSelectionMode(QAbstractItemView::ExtendedSelection);
+  measurements_->setToolTip(
+      "Rulers (length in mm, ends in LPS mm) and fiducials; the toolbar's Ruler and Fiducial "
+      "modes add them");
+  measures_column->addWidget(measurements_, 1);
+  auto* measure_buttons = new QHBoxLayout;
+  auto* remove = new QPushButton("Delete");
+  remove->setObjectName("measurement_delete");
+  remove->setToolTip("Delete the selected rulers and fiducials");
+  auto* clear = new QPushButton("Clear all");
+  clear->setObjectName("measurement_clear");
+  measure_buttons->addWidget(remove);
+  measure_buttons->addWidget(clear);
+  measure_buttons->addStretch(1);
+  measures_column->addLayout(measure_buttons);
+  connect(remove, &QPushButton::clicked, this, [this] {
+    // Rows are rulers then fiducials; delete from the last so the indices hold.
+    std::vector<int> rows;
+    for (const QListWidgetItem* it : measurements_->selectedItems())
+      rows.push_back(measurements_->row(it));
+    std::sort(rows.rbegin(), rows.rend());
+    const int rulers = static_cast<int>(model_->rulers().size());
+    for (int r : rows) {
+      if (r < rulers) {
+        model_->remove_ruler(static_cast<std::size_t>(r));
+      } else {
+        model_->remove_fiducial(static_cast<std::size_t>(r - rulers));
+      }
+    }
+  });
+  connect(clear, &QPushButton::clicked, this, [this] { model_->clear_measurements(); });
+  auto* measures_dock = new QDockWidget("Measurements");
+  measures_dock->setObjectName("measurements_dock");
+  measures_dock->setWidget(measures);
+  addDockWidget(Qt::BottomDockWidgetArea, measures_dock);
+  tabifyDockWidget(dock, measures_dock);
+  dock->raise();
+  show_measurements();
+
   connect(tracking_panel_, &TrackingPanel::calibrateRequested, this,
           [this](const QString& prop) { calibrate_prop(prop.toStdString()); });
   connect(tracking_panel_, &TrackingPanel::clearCalibrationRequested, this,
@@ -241,6 +288,24 @@ SlicePanel* MainWindow::slice_view(app::SliceAxis axis) const {
   return slices_[static_cast<int>(axis)];
 }
 
+void MainWindow::show_measurements() {
+  measurements_->clear();
+  const auto mm = [](const glm::dvec3& p) {
+    return QString("%1, %2, %3").arg(p.x, 0, 'f', 1).arg(p.y, 0, 'f', 1).arg(p.z, 0, 'f', 1);
+  };
+  int n = 0;
+  for (const app::Ruler& r : model_->rulers()) {
+    measurements_->addItem(QString("Ruler %1: %2 mm  (%3 to %4 mm, LPS)")
+                               .arg(++n)
+                               .arg(r.length_mm(), 0, 'f', 1)
+                               .arg(mm(r.a), mm(r.b)));
+  }
+  for (const app::Fiducial& f : model_->fiducials()) {
+    measurements_->addItem(
+        QString("%1: %2 mm (LPS)").arg(QString::fromStdString(f.name), mm(f.at)));
+  }
+}
+
 void MainWindow::show_readout(const QString& text) {
   readout_text_ = text.isEmpty() ? QString("pointer: off the slice") : "pointer: " + text;
   if (readout_label_->text() != readout_text_) {
@@ -252,6 +317,15 @@ void MainWindow::show_readout(const QString& text) {
 void MainWindow::on_model_changed(const app::Change& change) {
   if (change.has(app::kSubstancesChanged)) table_->refresh_rows(change.substances);
   if (change.has(app::kViewsChanged) || change.has(app::kLayoutChanged)) arrange_views();
+  if (change.has(app::kMeasurementsChanged)) show_measurements();
+  if (change.has(app::kPointerModeChanged)) {
+    for (std::size_t k = 0; k < pointer_actions_.size(); ++k) {
+      if (!pointer_actions_[k]) continue;
+      const QSignalBlocker block(pointer_actions_[k]);
+      pointer_actions_[k]->setChecked(static_cast<int>(k) ==
+                                      static_cast<int>(model_->pointer_mode()));
+    }
+  }
   if (change.has(app::kLayoutChanged)) {
     for (QAction* a : layout_actions_) {
       if (!a) continue;

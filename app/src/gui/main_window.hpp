@@ -30,6 +30,7 @@
 class QAction;
 class QComboBox;
 class QGridLayout;
+class QListWidget;
 class QMenu;
 class QUndoStack;
 class QDoubleSpinBox;
@@ -247,6 +248,8 @@ class MainWindow : public QMainWindow {
   // Places and shows the panes and slices for the model's layout and visible views.
   void arrange_views();
   void show_readout(const QString& text);
+  // The Measurements dock's rows from the model: the rulers, then the fiducials.
+  void show_measurements();
   void build_views(std::shared_ptr<bsr::Renderer> bsr, app::ViewSet::VtkViews given);
   void build_docks();
   void build_menus();
@@ -281,9 +284,11 @@ class MainWindow : public QMainWindow {
   QWidget* views_area_ = nullptr;
   QGridLayout* views_grid_ = nullptr;
   std::array<SlicePanel*, app::kSliceAxisCount> slices_{};
-  std::array<QAction*, 2> layout_actions_{};  // View > Layout: comparison, four-up
-  QString readout_text_;                      // what the readout line shows
-  QString last_view_readout_;                 // the view set's readout when it was last taken
+  std::array<QAction*, 2> layout_actions_{};   // View > Layout: comparison, four-up
+  std::array<QAction*, 3> pointer_actions_{};  // crosshair, ruler, fiducial
+  QListWidget* measurements_ = nullptr;        // the Measurements dock's list
+  QString readout_text_;                       // what the readout line shows
+  QString last_view_readout_;                  // the view set's readout when it was last taken
   std::function<UnsavedAnswer()> unsaved_prompt_;
   std::function<int(const QStringList&)> series_chooser_;
 

@@ -73,6 +73,36 @@ void MainWindow::build_toolbar() {
   reset->setToolTip("The plane back to coronal through the volume's centre");
   connect(reset, &QAction::triggered, this, [this] { reset_plane(); });
 
+  // What a left click does in the slices and on surfaces in the 3D view.
+  QToolBar* pointer = addToolBar("Pointer");
+  pointer->setObjectName("pointer_toolbar");
+  auto* pointer_group = new QActionGroup(this);
+  const struct {
+    const char* name;
+    const char* object;
+    const char* tip;
+    app::PointerMode mode;
+  } kModes[] = {{"Crosshair", "pointer_crosshair",
+                 "A click or drag in a slice, or a click on a surface in 3D, moves the crosshair",
+                 app::PointerMode::Crosshair},
+                {"Ruler", "pointer_ruler",
+                 "Measure in mm: drag in a slice, or click two points on surfaces in the 3D view "
+                 "(the rulers are listed in Measurements and kept in sessions)",
+                 app::PointerMode::Ruler},
+                {"Fiducial", "pointer_fiducial",
+                 "Place a named point: click in a slice or on a surface in the 3D view",
+                 app::PointerMode::Fiducial}};
+  for (std::size_t k = 0; k < std::size(kModes); ++k) {
+    QAction* a = pointer_actions_[k] = pointer->addAction(kModes[k].name);
+    a->setObjectName(kModes[k].object);
+    a->setToolTip(kModes[k].tip);
+    a->setCheckable(true);
+    a->setChecked(model_->pointer_mode() == kModes[k].mode);
+    pointer_group->addAction(a);
+    const app::PointerMode m = kModes[k].mode;
+    connect(a, &QAction::triggered, this, [this, m] { model_->set_pointer_mode(m); });
+  }
+
   // The slices: how opaque the labels lie over the intensities (outlines only at 0).
   QToolBar* slices = addToolBar("Slices");
   slices->setObjectName("slices_toolbar");

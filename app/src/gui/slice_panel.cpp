@@ -48,8 +48,8 @@ void SlicePanel::on_model_changed(const app::Change& c) {
   const bool moved = !(wanted_rect() == rect_);
   if (content || moved) {
     update_slice();
-  } else if (c.has(app::kCrosshairChanged)) {
-    show_slice();  // the same image, the crosshair elsewhere on it
+  } else if (c.has(app::kCrosshairChanged) || c.has(app::kMeasurementsChanged)) {
+    show_slice();  // the same image, the overlay changed
   }
 }
 
@@ -150,6 +150,7 @@ void SlicePanel::show_slice() {
     paint.drawLine(x, 0, x, h - 1);
     paint.drawLine(0, y, w - 1, y);
   }
+  draw_measurements(paint, w, h);
   // The patient-side letters at the edges' middles.
   QFont bold = paint.font();
   bold.setBold(true);
@@ -192,6 +193,44 @@ void SlicePanel::show_slice() {
   setPixmap(shown);
 }
 
+double SlicePanel::on_slice_mm() const {
+  const Volume& v = model_.volume();
+  const double half_voxel = 0.5 * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
+  return axis_ ? std::max(half_voxel, 0.5 * app::slice_step_mm(v, *axis_)) : half_voxel;
+}
+
+void SlicePanel::draw_measurements(QPainter& paint, int w, int h) const {
+  const double near = on_slice_mm();
+  // Image pixels of a world point, and whether it lies on this slice.
+  const auto place = [&](const glm::dvec3& p, QPointF* at) {
+    const glm::dvec3 c = app::rect_coordinates(rect_, p);
+    *at = QPointF(c.x * w, (1.0 - c.y) * h);
+    return std::abs(c.z) <= near;
+  };
+  const QColor ruler_colour(240, 240, 60);
+  const auto draw_ruler = [&](const glm::dvec3& a, const glm::dvec3& b) {
+    QPointF pa, pb;
+    if (!place(a, &pa) || !place(b, &pb)) return;
+    paint.setPen(QPen(ruler_colour, 2));
+    paint.drawLine(pa, pb);
+    paint.drawEllipse(pa, 2.5, 2.5);
+    paint.drawEllipse(pb, 2.5, 2.5);
+    paint.drawText(0.5 * (pa + pb) + QPointF(6, -6),
+                   QString("%1 mm").arg(glm::length(b - a), 0, 'f', 1));
+  };
+  for (const app::Ruler& r : model_.rulers()) draw_ruler(r.a, r.b);
+  if (ruler_from_ && glm::length(ruler_to_ - *ruler_from_) > 0.0)
+    draw_ruler(*ruler_from_, ruler_to_);
+  paint.setPen(QPen(QColor(255, 90, 220), 2));
+  for (const app::Fiducial& f : model_.fiducials()) {
+    QPointF at;
+    if (!place(f.at, &at)) continue;
+    paint.drawLine(at - QPointF(5, 0), at + QPointF(5, 0));
+    paint.drawLine(at - QPointF(0, 5), at + QPointF(0, 5));
+    paint.drawText(at + QPointF(6, -6), QString::fromStdString(f.name));
+  }
+}
+
 void SlicePanel::move_crosshair(const QPoint& position) {
   if (const std::optional<glm::dvec3> w = world_at(position)) model_.set_crosshair(*w);
 }
@@ -204,8 +243,20 @@ void SlicePanel::step(int n) {
 
 void SlicePanel::mousePressEvent(QMouseEvent* event) {
   if (event->button() == Qt::LeftButton) {
-    pointing_ = true;
-    move_crosshair(event->pos());
+    const std::optional<glm::dvec3> at = world_at(event->pos());
+    switch (model_.pointer_mode()) {
+      case app::PointerMode::Ruler:
+        ruler_from_ = at;  // none off the image
+        if (at) ruler_to_ = *at;
+        break;
+      case app::PointerMode::Fiducial:
+        if (at) model_.add_fiducial(*at);
+        break;
+      case app::PointerMode::Crosshair:
+        pointing_ = true;
+        move_crosshair(event->pos());
+        break;
+    }
     event->accept();
     return;
   }
@@ -221,6 +272,14 @@ void SlicePanel::mousePressEvent(QMouseEvent* event) {
 
 void SlicePanel::mouseMoveEvent(QMouseEvent* event) {
   emit pointed(describe(event->pos()));
+  if (ruler_from_) {
+    if (const std::optional<glm::dvec3> at = world_at(event->pos())) {
+      ruler_to_ = *at;
+      show_slice();
+    }
+    event->accept();
+    return;
+  }
   if (pointing_) {
     move_crosshair(event->pos());
     event->accept();
@@ -243,6 +302,18 @@ void SlicePanel::mouseMoveEvent(QMouseEvent* event) {
 }
 
 void SlicePanel::mouseReleaseEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton && ruler_from_) {
+    const glm::dvec3 from = *ruler_from_;
+    ruler_from_.reset();
+    if (const std::optional<glm::dvec3> at = world_at(event->pos())) ruler_to_ = *at;
+    if (glm::length(ruler_to_ - from) > 0.0) {
+      model_.add_ruler({from, ruler_to_});  // shows it
+    } else {
+      show_slice();
+    }
+    event->accept();
+    return;
+  }
   if (event->button() == Qt::LeftButton && pointing_) {
     pointing_ = false;
     event->accept();

@@ -6,8 +6,12 @@
 // mm and the window/level. As in 3D Slicer and ITK-SNAP: a left click or drag moves the
 // crosshair (the other slices follow), the wheel steps an orthogonal slice through the grid's
 // slices, a right-drag sets the window/level (horizontal: window, vertical: level), and the
-// pointer's position is described (substance, voxel, mm, intensity) for the readout.
+// pointer's position is described (substance, voxel, mm, intensity) for the readout. In the
+// model's Ruler mode a left drag lays a ruler, in Fiducial mode a click places a point; the
+// rulers and fiducials that lie on the slice are drawn with their lengths and names.
 #include <QLabel>
+
+class QPainter;
 
 #include <optional>
 
@@ -67,6 +71,9 @@ class SlicePanel : public QLabel {
   // Where the image lies in the panel (scaled to fit, centred).
   QRect image_rect() const;
   void move_crosshair(const QPoint& position);
+  // How far off the slice a ruler's end or a fiducial may lie and still be drawn on it.
+  double on_slice_mm() const;
+  void draw_measurements(QPainter& paint, int w, int h) const;
 
   app::SceneModel& model_;
   std::optional<app::SliceAxis> axis_;
@@ -79,6 +86,9 @@ class SlicePanel : public QLabel {
   // then.
   bool pointing_ = false;
   bool adjusting_ = false;
+  // A ruler being drawn (Ruler mode): its first end, and where the pointer is now.
+  std::optional<glm::dvec3> ruler_from_;
+  glm::dvec3 ruler_to_{0.0};
   QPoint drag_from_;
   app::WindowLevel drag_start_;
 };

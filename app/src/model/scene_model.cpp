@@ -246,6 +246,77 @@ void SceneModel::set_crosshair(const glm::dvec3& point) {
   notify({kCrosshairChanged, {}, std::nullopt, false});
 }
 
+namespace {
+
+bool finite_point(const glm::dvec3& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+void check_ruler(const Ruler& r) {
+  if (!finite_point(r.a) || !finite_point(r.b)) throw Error("scene: a ruler's ends must be finite");
+  if (!(r.length_mm() > 0.0)) throw Error("scene: a ruler needs two different ends");
+}
+
+void check_fiducial(const Fiducial& f) {
+  if (!finite_point(f.at)) throw Error("scene: a fiducial must be a finite point");
+  if (f.name.empty() || f.name.size() > 64) {
+    throw Error("scene: a fiducial's name must be 1 to 64 characters");
+  }
+}
+
+}  // namespace
+
+void SceneModel::add_ruler(const Ruler& ruler) {
+  check_ruler(ruler);
+  rulers_.push_back(ruler);
+  modified_ = true;
+  notify({kMeasurementsChanged, {}, std::nullopt, false});
+}
+
+std::string SceneModel::add_fiducial(const glm::dvec3& at, const std::string& name) {
+  Fiducial f{name, at};
+  for (int n = 1; f.name.empty(); ++n) {
+    const std::string candidate = "F-" + std::to_string(n);
+    if (std::none_of(fiducials_.begin(), fiducials_.end(),
+                     [&](const Fiducial& o) { return o.name == candidate; })) {
+      f.name = candidate;
+    }
+  }
+  check_fiducial(f);
+  fiducials_.push_back(f);
+  modified_ = true;
+  notify({kMeasurementsChanged, {}, std::nullopt, false});
+  return f.name;
+}
+
+void SceneModel::remove_ruler(std::size_t index) {
+  if (index >= rulers_.size()) throw Error("scene: no ruler " + std::to_string(index + 1));
+  rulers_.erase(rulers_.begin() + static_cast<std::ptrdiff_t>(index));
+  modified_ = true;
+  notify({kMeasurementsChanged, {}, std::nullopt, false});
+}
+
+void SceneModel::remove_fiducial(std::size_t index) {
+  if (index >= fiducials_.size()) throw Error("scene: no fiducial " + std::to_string(index + 1));
+  fiducials_.erase(fiducials_.begin() + static_cast<std::ptrdiff_t>(index));
+  modified_ = true;
+  notify({kMeasurementsChanged, {}, std::nullopt, false});
+}
+
+void SceneModel::clear_measurements() {
+  if (rulers_.empty() && fiducials_.empty()) return;
+  rulers_.clear();
+  fiducials_.clear();
+  modified_ = true;
+  notify({kMeasurementsChanged, {}, std::nullopt, false});
+}
+
+void SceneModel::set_pointer_mode(PointerMode mode) {
+  if (mode == pointer_mode_) return;
+  pointer_mode_ = mode;
+  notify({kPointerModeChanged, {}, std::nullopt, false});
+}
+
 void SceneModel::set_view_visible(ViewId view, bool visible) {
   if (views_visible_[index(view)] == visible) return;
   views_visible_[index(view)] = visible;
@@ -330,6 +401,9 @@ Session SceneModel::to_session() const {
   s.window_level = window_level_;
   s.layout = to_string(layout_);
   s.slice_fill = slice_fill_;
+  s.rulers.reserve(rulers_.size());
+  for (const Ruler& r : rulers_) s.rulers.push_back({r.a, r.b});
+  for (const Fiducial& f : fiducials_) s.fiducials.push_back({f.name, f.at});
   s.crosshair = crosshair_;
   return s;
 }
@@ -372,6 +446,20 @@ void SceneModel::apply_session(const Session& s) {
     if (!named) throw Error(where + ": layout '" + *s.layout + "' is not comparison or four-up");
     layout = *named;
   }
+  std::vector<Ruler> rulers;
+  std::vector<Fiducial> fiducials;
+  try {
+    for (const auto& [a, b] : s.rulers) {
+      rulers.push_back({a, b});
+      check_ruler(rulers.back());
+    }
+    for (const auto& [name, at] : s.fiducials) {
+      fiducials.push_back({name, at});
+      check_fiducial(fiducials.back());
+    }
+  } catch (const Error& e) {
+    throw Error(where + ": " + e.what());
+  }
   const float slice_fill = s.slice_fill.value_or(slice_fill_);
   if (!(slice_fill >= 0.0f && slice_fill <= 1.0f)) {
     throw Error(where + ": the slices' label fill must be 0..1");
@@ -404,6 +492,9 @@ void SceneModel::apply_session(const Session& s) {
   if (layout != layout_) change.what |= kLayoutChanged;
   if (crosshair != crosshair_) change.what |= kCrosshairChanged;
   if (slice_fill != slice_fill_) change.what |= kSliceFillChanged;
+  if (rulers != rulers_ || fiducials != fiducials_) change.what |= kMeasurementsChanged;
+  rulers_ = std::move(rulers);
+  fiducials_ = std::move(fiducials);
   slice_fill_ = slice_fill;
   layout_ = layout;
   crosshair_ = crosshair;

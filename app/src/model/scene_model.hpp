@@ -74,7 +74,26 @@ enum ChangeBit : unsigned {
   kLayoutChanged = 1u << 8,
   kCrosshairChanged = 1u << 9,
   kSliceFillChanged = 1u << 10,
+  kMeasurementsChanged = 1u << 11,
+  kPointerModeChanged = 1u << 12,
 };
+
+// A ruler between two points and a named point, world mm (LPS), placed on the slices or on a
+// surface in the 3D view.
+struct Ruler {
+  glm::dvec3 a{0.0}, b{0.0};
+  double length_mm() const { return glm::length(b - a); }
+  bool operator==(const Ruler& o) const { return a == o.a && b == o.b; }
+};
+struct Fiducial {
+  std::string name;
+  glm::dvec3 at{0.0};
+  bool operator==(const Fiducial& o) const { return name == o.name && at == o.at; }
+};
+
+// What a left click or drag in a slice or on a surface does: move the crosshair (the
+// default), lay a ruler (a drag in a slice; two clicks on surfaces in 3D), or place a fiducial.
+enum class PointerMode : int { Crosshair = 0, Ruler = 1, Fiducial = 2 };
 
 // The slices' window/level presets, in the image's units (Hounsfield units for CT).
 struct WindowLevelPreset {
@@ -149,6 +168,21 @@ class SceneModel {
   const glm::dvec3& crosshair() const { return crosshair_; }
   void set_crosshair(const glm::dvec3& point);
 
+  // Rulers and fiducials (sessions keep them). A point that is not finite, a ruler of no
+  // length, or a fiducial name empty or over 64 characters throws. add_fiducial names it
+  // "F-N" (the next free number) when `name` is empty, and returns the name given.
+  const std::vector<Ruler>& rulers() const { return rulers_; }
+  const std::vector<Fiducial>& fiducials() const { return fiducials_; }
+  void add_ruler(const Ruler& ruler);
+  std::string add_fiducial(const glm::dvec3& at, const std::string& name = {});
+  // Removes the ruler or fiducial at `index` (out of range throws); clear removes all.
+  void remove_ruler(std::size_t index);
+  void remove_fiducial(std::size_t index);
+  void clear_measurements();
+  // The pointer's mode (not kept in sessions, not an edit).
+  PointerMode pointer_mode() const { return pointer_mode_; }
+  void set_pointer_mode(PointerMode mode);
+
   // Empty until the window has placed its camera the first time.
   const std::optional<CameraState>& camera() const { return camera_; }
   void set_camera(const CameraState& camera);
@@ -208,6 +242,9 @@ class SceneModel {
   std::array<bool, kViewIdCount> views_visible_{true, true, true};
   Layout layout_ = Layout::Comparison;
   glm::dvec3 crosshair_{0.0};
+  std::vector<Ruler> rulers_;
+  std::vector<Fiducial> fiducials_;
+  PointerMode pointer_mode_ = PointerMode::Crosshair;
   std::optional<CameraState> camera_;
   vtk::VtkViewOptions raycast_options_, surface_options_;
   WindowLevel full_range_, window_level_;

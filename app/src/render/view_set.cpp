@@ -5,18 +5,24 @@
 
 #include <vtkActor.h>
 #include <vtkAnnotatedCubeActor.h>
+#include <vtkAppendPolyData.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
+#include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkMatrix4x4.h>
 #include <vtkOrientationMarkerWidget.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
+#include <vtkSphereSource.h>
 #include <vtkTransform.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -77,6 +83,7 @@ ViewSet::ViewSet(SceneModel& model, std::shared_ptr<bsr::Renderer> bsr, Windows 
       View::anterior(512, 512, 2.0 * volume.bounding_radius_mm() / 512.0).orbited(30.0, 20.0));
   build_views();
   build_props();
+  build_measurements();
   model_listener_ = model_.subscribe([this](const Change& c) { on_model_changed(c); });
   for (ViewId v : {ViewId::Raycast, ViewId::Surface}) {
     if (given[index(v)]) {
@@ -305,6 +312,8 @@ void ViewSet::on_model_changed(const Change& change) {
     for (auto& p : planes_) p->SetEnabled(model_.clip_enabled() ? 1 : 0);
   }
   if (change.has(kPropsChanged)) show_props();
+  if (change.has(kMeasurementsChanged)) show_measurements();
+  if (change.has(kPointerModeChanged)) ruler_pending_.reset();
   if (change.has(kViewOptionsChanged)) {
     for (ViewId v : {ViewId::Raycast, ViewId::Surface}) {
       if (change.view && *change.view != v) continue;
@@ -323,8 +332,9 @@ void ViewSet::on_model_changed(const Change& change) {
       change.has(kLayoutChanged)) {
     show_plane(change.dragging);
   }
-  // The crosshair is the slices' (the window's); the views draw nothing of it.
-  if (change.what == kCrosshairChanged) return;
+  // The crosshair and the pointer's mode are the slices' and the pointer's; the views draw
+  // nothing of them.
+  if ((change.what & ~(kCrosshairChanged | kPointerModeChanged)) == 0) return;
   if (change.has(kPlaneChanged) && change.dragging) {
     render_drag_step();
     return;
@@ -397,7 +407,83 @@ void ViewSet::on_left_release() {
   std::array<int, 2> at{};
   windows_[index(ViewId::Bsr)]->GetInteractor()->GetEventPosition(at.data());
   if (std::abs(at[0] - press_at_[0]) > 2 || std::abs(at[1] - press_at_[1]) > 2) return;  // a drag
-  if (const std::optional<Pick> p = pick_at_event()) model_.set_crosshair(p->world);
+  const std::optional<Pick> p = pick_at_event();
+  if (!p) return;  // the background
+  switch (model_.pointer_mode()) {
+    case PointerMode::Crosshair:
+      model_.set_crosshair(p->world);
+      break;
+    case PointerMode::Fiducial:
+      model_.add_fiducial(p->world);
+      break;
+    case PointerMode::Ruler:
+      // Two clicks on surfaces: the first end, then the second (a second click on the same
+      // voxel keeps waiting for another).
+      if (!ruler_pending_) {
+        ruler_pending_ = p->world;
+      } else if (p->world != *ruler_pending_) {
+        const Ruler r{*ruler_pending_, p->world};
+        ruler_pending_.reset();
+        model_.add_ruler(r);
+      }
+      break;
+  }
+}
+
+void ViewSet::build_measurements() {
+  ruler_lines_ = vtkSmartPointer<vtkPolyData>::New();
+  fiducial_spheres_ = vtkSmartPointer<vtkPolyData>::New();
+  const double colours[2][3] = {{0.95, 0.95, 0.25}, {1.0, 0.35, 0.86}};
+  vtkPolyData* data[2] = {ruler_lines_, fiducial_spheres_};
+  for (std::size_t m = 0; m < 2; ++m) {
+    for (std::size_t i = 0; i < kViewCount; ++i) {
+      auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+      mapper->SetInputData(data[m]);
+      auto actor = vtkSmartPointer<vtkActor>::New();
+      actor->SetMapper(mapper);
+      actor->GetProperty()->SetColor(colours[m][0], colours[m][1], colours[m][2]);
+      actor->GetProperty()->SetLineWidth(3.0f);
+      actor->GetProperty()->LightingOff();  // marks, not surfaces: one flat colour
+      actor->PickableOff();
+      view_renderer(static_cast<ViewId>(i))->AddActor(actor);
+      measurement_actors_[m][i] = actor;
+    }
+  }
+  show_measurements();
+}
+
+void ViewSet::show_measurements() {
+  // Rulers: one line each.
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  for (const Ruler& r : model_.rulers()) {
+    const vtkIdType a = points->InsertNextPoint(r.a.x, r.a.y, r.a.z);
+    const vtkIdType b = points->InsertNextPoint(r.b.x, r.b.y, r.b.z);
+    const vtkIdType ends[2] = {a, b};
+    lines->InsertNextCell(2, ends);
+  }
+  ruler_lines_->SetPoints(points);
+  ruler_lines_->SetLines(lines);
+  ruler_lines_->Modified();
+  // Fiducials: a sphere each, twice the largest voxel spacing across.
+  const Volume& v = model_.volume();
+  const double radius = std::max({v.spacing.x, v.spacing.y, v.spacing.z});
+  auto append = vtkSmartPointer<vtkAppendPolyData>::New();
+  for (const Fiducial& f : model_.fiducials()) {
+    auto sphere = vtkSmartPointer<vtkSphereSource>::New();
+    sphere->SetCenter(f.at.x, f.at.y, f.at.z);
+    sphere->SetRadius(radius);
+    sphere->SetThetaResolution(12);
+    sphere->SetPhiResolution(8);
+    append->AddInputConnection(sphere->GetOutputPort());
+  }
+  if (model_.fiducials().empty()) {
+    fiducial_spheres_->Initialize();
+  } else {
+    append->Update();
+    fiducial_spheres_->DeepCopy(append->GetOutput());
+  }
+  fiducial_spheres_->Modified();
 }
 
 std::string ViewSet::describe_pixel(int x, int y) const {

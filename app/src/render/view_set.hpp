@@ -29,6 +29,7 @@ class vtkBSRPlaneWidget;
 class vtkCamera;
 class vtkOrientationMarkerWidget;
 class vtkPlaneWidget;
+class vtkPolyData;
 class vtkRenderer;
 
 namespace bsr::app {
@@ -122,6 +123,8 @@ class ViewSet {
     glm::dvec3 world{0.0};
   };
   std::optional<Pick> pick(int x, int y) const;
+  // The first end of a ruler laid in the BSR view (Ruler mode), until its second click.
+  const std::optional<glm::dvec3>& ruler_pending() const { return ruler_pending_; }
   // The pointer readout: what is under the pointer in the BSR view.
   const std::string& readout() const { return readout_; }
 
@@ -137,6 +140,9 @@ class ViewSet {
   void build_views();
   void build_props();
   void show_props();
+  // The rulers (lines) and fiducials (spheres) in every view, from the model.
+  void build_measurements();
+  void show_measurements();
   void on_model_changed(const Change& change);
   void on_plane_moved(std::size_t source, bool released);
   void on_mouse_move();
@@ -182,6 +188,10 @@ class ViewSet {
   std::array<vtkSmartPointer<vtkBSRInteractorStyle>, kViewCount> styles_;
   std::array<vtkSmartPointer<vtkOrientationMarkerWidget>, kViewCount> markers_;
   std::array<std::array<vtkSmartPointer<vtkActor>, kViewCount>, kShownPropCount> props_;
+  // The rulers' and the fiducials' actors, one per view each (their polydata shared).
+  std::array<std::array<vtkSmartPointer<vtkActor>, kViewCount>, 2> measurement_actors_;
+  vtkSmartPointer<vtkPolyData> ruler_lines_, fiducial_spheres_;
+  std::optional<glm::dvec3> ruler_pending_;  // a 3D ruler's first end, until its second click
 
   bool render_pending_ = false;
   bool pending_beyond_camera_ = false;

@@ -88,6 +88,7 @@ void ViewSet::swap_view(ViewId view, std::shared_ptr<vtk::VtkView> next) {
   for (auto& prop : props_) {
     if (prop[i]) r->AddActor(prop[i]);
   }
+  for (auto& m : measurement_actors_) r->AddActor(m[i]);
   // The plane widget draws in the renderer it was given: the new one, from now on (also
   // when the clip is off and the widget is enabled later); re-enabling moves it there.
   planes_[i]->SetCurrentRenderer(r);
