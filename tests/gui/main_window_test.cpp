@@ -1375,15 +1375,21 @@ class MainWindowTest : public QObject {
     };
     const glm::dvec3 a = voxel_at(hits[0].first, hits[0].second);
     const glm::dvec3 b = voxel_at(hits[1].first, hits[1].second);
+    // The surface point under the pixel, from BSR's depth: within the clicked voxel's reach
+    // (its half diagonal, 2 mm voxels here), and not its centre.
+    const double reach = std::sqrt(3.0);
     click(hits[0].first, hits[0].second);
     QCOMPARE(model.fiducials().size(), std::size_t{2});
-    QVERIFY(model.fiducials()[1].at == a);
+    const glm::dvec3 on_a = model.fiducials()[1].at;
+    QVERIFY2(glm::length(on_a - a) <= reach, qPrintable(QString::number(glm::length(on_a - a))));
+    QVERIFY(on_a != a);
     ruler_mode->trigger();
     click(hits[0].first, hits[0].second);
     QCOMPARE(model.rulers().size(), std::size_t{1});  // waiting for the second end
     click(hits[1].first, hits[1].second);
     QCOMPARE(model.rulers().size(), std::size_t{2});
-    QVERIFY(model.rulers()[1] == (app::Ruler{a, b}));
+    QVERIFY(model.rulers()[1].a == on_a);
+    QVERIFY(glm::length(model.rulers()[1].b - b) <= reach);
     QCOMPARE(list->count(), 4);
     // Sessions keep them; Delete removes the selected rows; Clear all the rest.
     const app::Session s = window_->session();
@@ -1393,7 +1399,7 @@ class MainWindowTest : public QObject {
     list->item(3)->setSelected(true);  // the second fiducial
     QTest::mouseClick(window_->findChild<QPushButton*>("measurement_delete"), Qt::LeftButton);
     QCOMPARE(model.rulers().size(), std::size_t{1});
-    QVERIFY(model.rulers()[0] == (app::Ruler{a, b}));
+    QVERIFY(model.rulers()[0].a == on_a);
     QCOMPARE(model.fiducials().size(), std::size_t{1});
     QCOMPARE(model.fiducials()[0].name, std::string("F-1"));
     window_->apply_session(s);

@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include "bsr/error.hpp"
 #include "bsr_vtk/camera_sync.hpp"
@@ -386,7 +387,20 @@ std::optional<ViewSet::Pick> ViewSet::pick(int x, int y) const {
   const std::int64_t vj = (voxel / v.dims[0]) % v.dims[1];
   const std::int64_t vk = voxel / (v.dims[0] * v.dims[1]);
   const glm::dvec3 ijk(static_cast<double>(vi), static_cast<double>(vj), static_cast<double>(vk));
-  return Pick{static_cast<std::size_t>(f.substance[i]), voxel, v.index_to_world(ijk)};
+  Pick out{static_cast<std::size_t>(f.substance[i]), voxel, v.index_to_world(ijk),
+           v.index_to_world(ijk)};
+  // The surface point: eqs. 1-4 inverted for the pixel's centre at BSR's depth, x = c +
+  // R^T ((q - c_V) r_V, depth) (the view the frame was made with; pixel centres at + 0.5).
+  const View& view = bsr_->view();
+  const float depth = f.depth_mm.size() == f.pixel_count() ? f.depth_mm[i]
+                                                           : std::numeric_limits<float>::infinity();
+  if (view.width == f.width && view.height == f.height && std::isfinite(depth)) {
+    const glm::dvec2 cv = glm::dvec2(0.5 * view.width, 0.5 * view.height) + view.pan_px;
+    out.surface = v.center_world() + glm::transpose(view.rotation) *
+                                         glm::dvec3((x + 0.5 - cv.x) * view.pixel_mm,
+                                                    (y + 0.5 - cv.y) * view.pixel_mm, depth);
+  }
+  return out;
 }
 
 std::optional<ViewSet::Pick> ViewSet::pick_at_event() const {
@@ -414,15 +428,15 @@ void ViewSet::on_left_release() {
       model_.set_crosshair(p->world);
       break;
     case PointerMode::Fiducial:
-      model_.add_fiducial(p->world);
+      model_.add_fiducial(p->surface);
       break;
     case PointerMode::Ruler:
       // Two clicks on surfaces: the first end, then the second (a second click on the same
       // voxel keeps waiting for another).
       if (!ruler_pending_) {
-        ruler_pending_ = p->world;
-      } else if (p->world != *ruler_pending_) {
-        const Ruler r{*ruler_pending_, p->world};
+        ruler_pending_ = p->surface;
+      } else if (p->surface != *ruler_pending_) {
+        const Ruler r{*ruler_pending_, p->surface};
         ruler_pending_.reset();
         model_.add_ruler(r);
       }

@@ -115,12 +115,15 @@ class ViewSet {
   // the background.
   std::string describe_pixel(int x, int y) const;
   // The surface voxel under a pixel of the BSR view (x right, y down), from its voxel-index
-  // buffer: substance index, voxel index, voxel centre in world mm; nullopt over the
-  // background. A click there (no drag) moves the model's crosshair to it.
+  // buffer: substance index, voxel index, voxel centre in world mm, and the surface point
+  // itself from BSR's depth (the pixel's ray at its depth); nullopt over the background. A
+  // click there (no drag) moves the model's crosshair to the voxel, or puts a ruler's end or
+  // a fiducial on the surface point.
   struct Pick {
     std::size_t substance = 0;
     std::int64_t voxel = 0;
     glm::dvec3 world{0.0};
+    glm::dvec3 surface{0.0};
   };
   std::optional<Pick> pick(int x, int y) const;
   // The first end of a ruler laid in the BSR view (Ruler mode), until its second click.
