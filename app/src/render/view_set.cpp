@@ -392,8 +392,8 @@ std::optional<ViewSet::Pick> ViewSet::pick(int x, int y) const {
   // The surface point: eqs. 1-4 inverted for the pixel's centre at BSR's depth, x = c +
   // R^T ((q - c_V) r_V, depth) (the view the frame was made with; pixel centres at + 0.5).
   const View& view = bsr_->view();
-  const float depth = f.depth_mm.size() == f.pixel_count() ? f.depth_mm[i]
-                                                           : std::numeric_limits<float>::infinity();
+  const float depth =
+      f.depth_mm.size() == f.pixel_count() ? f.depth_mm[i] : std::numeric_limits<float>::infinity();
   if (view.width == f.width && view.height == f.height && std::isfinite(depth)) {
     const glm::dvec2 cv = glm::dvec2(0.5 * view.width, 0.5 * view.height) + view.pan_px;
     out.surface = v.center_world() + glm::transpose(view.rotation) *
