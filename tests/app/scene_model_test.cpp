@@ -11,6 +11,7 @@
 
 #include "bsr/error.hpp"
 #include "bsr/phantom.hpp"
+#include "model/ortho_slices.hpp"
 #include "model/scene_model.hpp"
 #include "preset.hpp"
 #include "session.hpp"
@@ -325,6 +326,81 @@ TEST(SceneModel, AStandardViewLooksAlongItsAxisAndKeepsTheZoom) {
 
 namespace bsr::app {
 namespace {
+
+TEST(SceneModel, TheCrosshairStaysInTheVolumeAndIsNotAnEdit) {
+  SceneModel model = small_head();
+  std::vector<Change> changes;
+  model.subscribe([&](const Change& c) { changes.push_back(c); });
+  EXPECT_EQ(model.crosshair(), model.volume().center_world());
+  const WorldBox b = world_box(model.volume());
+  model.set_crosshair(b.lo + glm::dvec3(5.0));
+  ASSERT_EQ(changes.size(), 1u);
+  EXPECT_EQ(changes[0].what, static_cast<unsigned>(kCrosshairChanged));
+  EXPECT_FALSE(model.modified());  // looking around, as the camera
+  model.set_crosshair(b.lo + glm::dvec3(5.0));
+  EXPECT_EQ(changes.size(), 1u);                             // the one held
+  model.set_crosshair(b.hi + glm::dvec3(100.0, -0.0, 1e9));  // outside: onto the box
+  EXPECT_EQ(model.crosshair(), glm::dvec3(b.hi.x, b.hi.y, b.hi.z));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(model.set_crosshair({nan, 0.0, 0.0}), Error);
+  EXPECT_THROW(model.set_crosshair({0.0, std::numeric_limits<double>::infinity(), 0.0}), Error);
+  EXPECT_EQ(model.crosshair(), glm::dvec3(b.hi.x, b.hi.y, b.hi.z));
+}
+
+TEST(SceneModel, FourUpShowsBsrAloneOfTheMethodsAndSessionsKeepIt) {
+  SceneModel model = small_head();
+  std::vector<Change> changes;
+  model.subscribe([&](const Change& c) { changes.push_back(c); });
+  EXPECT_EQ(model.layout(), Layout::Comparison);
+  for (ViewId v : {ViewId::Bsr, ViewId::Raycast, ViewId::Surface}) EXPECT_TRUE(model.view_shown(v));
+  model.set_layout(Layout::FourUp);
+  ASSERT_EQ(changes.size(), 1u);
+  EXPECT_EQ(changes[0].what, static_cast<unsigned>(kLayoutChanged));
+  EXPECT_TRUE(model.modified());
+  EXPECT_TRUE(model.view_shown(ViewId::Bsr));
+  EXPECT_FALSE(model.view_shown(ViewId::Raycast));
+  EXPECT_FALSE(model.view_shown(ViewId::Surface));
+  EXPECT_TRUE(model.view_visible(ViewId::Raycast));  // still on for the comparison
+  // Out and back: the layout and the crosshair with the rest.
+  CameraState cam;
+  cam.position = {10, -300, 20};
+  cam.focal_point = {1, 2, 3};
+  cam.parallel_scale = 55;
+  model.set_camera(cam);
+  const glm::dvec3 point = model.volume().center_world() + glm::dvec3(4.0, -8.0, 12.0);
+  model.set_crosshair(point);
+  model.set_slice_fill(0.4f);
+  EXPECT_THROW(model.set_slice_fill(-0.1f), Error);
+  EXPECT_THROW(model.set_slice_fill(std::numeric_limits<float>::quiet_NaN()), Error);
+  Session s = model.to_session();
+  ASSERT_TRUE(s.layout && s.crosshair);
+  s.scene.dicom_series = "1.2.840.9";  // kept beside the files it picks from
+  EXPECT_EQ(*s.layout, "four-up");
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "bsr_layout_session.json").string();
+  save_session(s, path);
+  const Session back = load_session(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(back.scene.dicom_series, "1.2.840.9");
+  SceneModel other = small_head();
+  other.apply_session(back);
+  EXPECT_EQ(other.layout(), Layout::FourUp);
+  EXPECT_EQ(other.crosshair(), point);
+  EXPECT_EQ(other.slice_fill(), 0.4f);
+  // Saved before the layouts: the window's stays. A name that is no layout: refused whole.
+  Session old = s;
+  old.layout.reset();
+  old.crosshair.reset();
+  other.set_layout(Layout::Comparison);
+  other.apply_session(old);
+  EXPECT_EQ(other.layout(), Layout::Comparison);
+  Session bad = s;
+  bad.layout = "three-up";
+  bad.plane_origin += glm::dvec3(1.0);
+  EXPECT_THROW(other.apply_session(bad), Error);
+  EXPECT_EQ(other.layout(), Layout::Comparison);
+  EXPECT_FALSE(other.plane().origin == bad.plane_origin);
+}
 
 // Rulers and fiducials: checked before they are kept, fiducials named F-1, F-2, ... where no
 // name is given, each add and removal one notice and an edit, and a session carries them out

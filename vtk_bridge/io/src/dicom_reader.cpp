@@ -24,6 +24,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <streambuf>
 
@@ -281,6 +282,46 @@ std::int64_t pixel_bytes_present(const std::string& bytes, std::uint64_t header_
   return static_cast<std::int64_t>(std::min<std::uint64_t>(declared, there));
 }
 
+// Stored values to intensities, value = stored x slope + intercept, the range kept: n values
+// of one integer type from raw bytes (memcpy: the buffer need not be aligned).
+template <typename T>
+void widen(const char* src, std::uint64_t n, double slope, double intercept, float* dst, double* lo,
+           double* hi) {
+  for (std::uint64_t i = 0; i < n; ++i) {
+    T x;
+    std::memcpy(&x, src + i * sizeof(T), sizeof(T));
+    const double value = static_cast<double>(x) * slope + intercept;
+    dst[i] = static_cast<float>(value);
+    *lo = std::min(*lo, value);
+    *hi = std::max(*hi, value);
+  }
+}
+
+struct StoredType {
+  int bytes;
+  void (*widen)(const char*, std::uint64_t, double, double, float*, double*, double*);
+};
+
+// The integer types read; nullopt for any other (floating point, 64-bit, packed 12-bit).
+std::optional<StoredType> stored_type(gdcm::PixelFormat::ScalarType type) {
+  switch (type) {
+    case gdcm::PixelFormat::UINT8:
+      return StoredType{1, &widen<std::uint8_t>};
+    case gdcm::PixelFormat::INT8:
+      return StoredType{1, &widen<std::int8_t>};
+    case gdcm::PixelFormat::UINT16:
+      return StoredType{2, &widen<std::uint16_t>};
+    case gdcm::PixelFormat::INT16:
+      return StoredType{2, &widen<std::int16_t>};
+    case gdcm::PixelFormat::UINT32:
+      return StoredType{4, &widen<std::uint32_t>};
+    case gdcm::PixelFormat::INT32:
+      return StoredType{4, &widen<std::int32_t>};
+    default:
+      return std::nullopt;
+  }
+}
+
 std::string mm(double x) {
   std::ostringstream os;
   os.precision(4);
@@ -472,35 +513,21 @@ LoadedVolume read_dicom_series(const std::string& folder, const std::string& ser
                      "x" + std::to_string(first.rows));
     }
     if (pf.GetSamplesPerPixel() != 1) fail(path, "is not a monochrome image");
-    const gdcm::PixelFormat::ScalarType type = pf.GetScalarType();
-    int bytes_per = 0;
-    switch (type) {
-      case gdcm::PixelFormat::UINT8:
-      case gdcm::PixelFormat::INT8:
-        bytes_per = 1;
-        break;
-      case gdcm::PixelFormat::UINT16:
-      case gdcm::PixelFormat::INT16:
-        bytes_per = 2;
-        break;
-      case gdcm::PixelFormat::UINT32:
-      case gdcm::PixelFormat::INT32:
-        bytes_per = 4;
-        break;
-      default:
-        fail(path, std::string("pixels of type ") + pf.GetScalarTypeAsString() +
-                       "; 8, 16 or 32-bit integers are read");
+    const std::optional<StoredType> stored = stored_type(pf.GetScalarType());
+    if (!stored) {
+      fail(path, std::string("pixels of type ") + pf.GetScalarTypeAsString() +
+                     "; 8, 16 or 32-bit integers are read");
     }
-    const std::uint64_t length = per_slice * static_cast<std::uint64_t>(bytes_per);
+    const std::uint64_t length = per_slice * static_cast<std::uint64_t>(stored->bytes);
     if (length > kMaxSliceBytes) fail(path, "a slice of more than 256 MiB");
     if (image.GetBufferLength() != length)
       fail(path, "its pixel data is not rows x columns x bits");
     // Stored uncompressed, the file must hold every byte the image needs: GDCM takes what a
     // cut file has and makes up the rest.
     if (!image.GetTransferSyntax().IsEncapsulated()) {
-      const std::int64_t present = pixel_bytes_present(bytes, slices[k].header_end);
-      if (present >= 0 && static_cast<std::uint64_t>(present) < length) {
-        fail(path, "its pixel data ends early (" + std::to_string(present) + " of " +
+      const std::int64_t in_file = pixel_bytes_present(bytes, slices[k].header_end);
+      if (in_file >= 0 && static_cast<std::uint64_t>(in_file) < length) {
+        fail(path, "its pixel data ends early (" + std::to_string(in_file) + " of " +
                        std::to_string(length) + " bytes)");
       }
     }
@@ -515,37 +542,7 @@ LoadedVolume read_dicom_series(const std::string& folder, const std::string& ser
         integer_valued && slope == std::floor(slope) && intercept == std::floor(intercept);
     v.intensity.resize((k + 1) * per_slice);
     float* dst = v.intensity.data() + k * per_slice;
-    const auto put = [&](auto tag) {
-      using T = decltype(tag);
-      for (std::uint64_t i = 0; i < per_slice; ++i) {
-        T x;
-        std::memcpy(&x, pixels.data() + i * sizeof(T), sizeof(T));
-        const double value = static_cast<double>(x) * slope + intercept;
-        dst[i] = static_cast<float>(value);
-        out.min_value = std::min(out.min_value, value);
-        out.max_value = std::max(out.max_value, value);
-      }
-    };
-    switch (type) {
-      case gdcm::PixelFormat::UINT8:
-        put(std::uint8_t{});
-        break;
-      case gdcm::PixelFormat::INT8:
-        put(std::int8_t{});
-        break;
-      case gdcm::PixelFormat::UINT16:
-        put(std::uint16_t{});
-        break;
-      case gdcm::PixelFormat::INT16:
-        put(std::int16_t{});
-        break;
-      case gdcm::PixelFormat::UINT32:
-        put(std::uint32_t{});
-        break;
-      default:
-        put(std::int32_t{});
-        break;
-    }
+    stored->widen(pixels.data(), per_slice, slope, intercept, dst, &out.min_value, &out.max_value);
     if (k == 0) {
       out.disk_type = pf.GetScalarTypeAsString();
       out.encoding =
