@@ -304,5 +304,37 @@ TEST(ViewSet, AHiddenViewDoesNoWork) {
   EXPECT_GE(f.renders(ViewId::Bsr), 1);
 }
 
+// What only the slices or the pointer show renders no view: the crosshair, the slices'
+// window/level and label fill, the pointer's mode. A ruler is drawn in every view.
+TEST(ViewSet, SliceStateRendersNoViewAndARulerRendersThem) {
+  Fixture f;
+  f.settle();
+  f.model->set_crosshair(f.model->volume().center_world() + glm::dvec3(3.0));
+  f.model->set_window_level({100.0, 50.0});
+  f.model->set_slice_fill(0.5f);
+  f.model->set_pointer_mode(PointerMode::Ruler);
+  f.host.drain();
+  for (ViewId v : {ViewId::Bsr, ViewId::Raycast, ViewId::Surface}) EXPECT_EQ(f.renders(v), 0);
+  const glm::dvec3 c = f.model->volume().center_world();
+  f.model->add_ruler({c, c + glm::dvec3(20.0, 0.0, 0.0)});
+  f.host.drain();
+  for (ViewId v : {ViewId::Bsr, ViewId::Raycast, ViewId::Surface}) EXPECT_EQ(f.renders(v), 1);
+}
+
+// In four-up only BSR of the three methods is on screen: the VTK views render nothing.
+TEST(ViewSet, FourUpRendersTheVtkViewsNot) {
+  Fixture f;
+  f.settle();
+  f.model->set_layout(Layout::FourUp);
+  f.host.drain();
+  f.views->render_all();
+  EXPECT_EQ(f.renders(ViewId::Raycast), 0);
+  EXPECT_EQ(f.renders(ViewId::Surface), 0);
+  EXPECT_GE(f.renders(ViewId::Bsr), 1);
+  f.model->set_layout(Layout::Comparison);
+  f.host.drain();
+  EXPECT_GE(f.renders(ViewId::Raycast), 1);
+}
+
 }  // namespace
 }  // namespace bsr::app

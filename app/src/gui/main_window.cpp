@@ -208,6 +208,7 @@ void MainWindow::build_docks() {
   remove->setToolTip("Delete the selected rulers and fiducials");
   auto* clear = new QPushButton("Clear all");
   clear->setObjectName("measurement_clear");
+  clear->setToolTip("Delete every ruler and fiducial");
   measure_buttons->addWidget(remove);
   measure_buttons->addWidget(clear);
   measure_buttons->addStretch(1);
@@ -244,8 +245,6 @@ void MainWindow::build_docks() {
             tracking_panel_->refresh();
           });
 }
-
-void MainWindow::showEvent(QShowEvent* event) { QMainWindow::showEvent(event); }
 
 void MainWindow::arrange_views() {
   for (QWidget* w : panes_) views_grid_->removeWidget(w);

@@ -244,7 +244,6 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* event) override;
 
  private:
-  void showEvent(QShowEvent* event) override;
   // Places and shows the panes and slices for the model's layout and visible views.
   void arrange_views();
   void show_readout(const QString& text);

@@ -333,9 +333,11 @@ void ViewSet::on_model_changed(const Change& change) {
       change.has(kLayoutChanged)) {
     show_plane(change.dragging);
   }
-  // The crosshair and the pointer's mode are the slices' and the pointer's; the views draw
-  // nothing of them.
-  if ((change.what & ~(kCrosshairChanged | kPointerModeChanged)) == 0) return;
+  // The crosshair, the slices' window/level and label fill and the pointer's mode are the
+  // slices' and the pointer's: the views draw nothing of them, and render nothing for them.
+  constexpr unsigned kNotDrawn =
+      kCrosshairChanged | kWindowLevelChanged | kSliceFillChanged | kPointerModeChanged;
+  if ((change.what & ~kNotDrawn) == 0) return;
   if (change.has(kPlaneChanged) && change.dragging) {
     render_drag_step();
     return;
