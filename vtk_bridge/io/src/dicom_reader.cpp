@@ -204,7 +204,7 @@ fs::path real_folder_of(const std::string& folder) {
   quiet_gdcm();
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) fail(folder, "is not a folder");
-  const fs::path real = fs::canonical(folder, ec);
+  fs::path real = fs::canonical(folder, ec);
   if (ec) fail(folder, "cannot be resolved: " + ec.message());
   return real;
 }
