@@ -423,9 +423,14 @@ TEST(SceneModel, RulersAndFiducialsAreCheckedNamedAndKept) {
   EXPECT_EQ(model.add_fiducial({7, 8, 9}), "F-2");
   model.remove_fiducial(0);
   EXPECT_EQ(model.add_fiducial({1, 1, 1}), "F-1");  // the free number again
-  ASSERT_EQ(r.changes.size(), 6u);
+  ASSERT_EQ(r.changes.size(), 6u);                  // (the rename below is the seventh)
   for (const Change& c : r.changes) EXPECT_EQ(c.what, static_cast<unsigned>(kMeasurementsChanged));
   EXPECT_TRUE(model.modified());
+  model.rename_fiducial(1, "target");
+  EXPECT_EQ(model.fiducials()[1].name, "target");
+  EXPECT_THROW(model.rename_fiducial(1, ""), Error);
+  EXPECT_THROW(model.rename_fiducial(9, "x"), Error);
+  EXPECT_EQ(model.fiducials()[1].name, "target");
   EXPECT_THROW(model.remove_ruler(1), Error);
   EXPECT_THROW(model.remove_fiducial(3), Error);
   // Out and back through a file.

@@ -1391,6 +1391,15 @@ class MainWindowTest : public QObject {
     QVERIFY(model.rulers()[1].a == on_a);
     QVERIFY(glm::length(model.rulers()[1].b - b) <= reach);
     QCOMPARE(list->count(), 4);
+    // A fiducial's row is its name: edited there, the model's is renamed; an empty name is
+    // refused and the row shows the name held.
+    list->item(2)->setText("entry point");
+    QApplication::processEvents();
+    QCOMPARE(model.fiducials()[0].name, std::string("entry point"));
+    list->item(2)->setText("  ");
+    QApplication::processEvents();
+    QCOMPARE(model.fiducials()[0].name, std::string("entry point"));
+    QCOMPARE(list->item(2)->text(), QString("entry point"));
     // Sessions keep them; Delete removes the selected rows; Clear all the rest.
     const app::Session s = window_->session();
     QCOMPARE(s.rulers.size(), std::size_t{2});
@@ -1401,7 +1410,7 @@ class MainWindowTest : public QObject {
     QCOMPARE(model.rulers().size(), std::size_t{1});
     QVERIFY(model.rulers()[0].a == on_a);
     QCOMPARE(model.fiducials().size(), std::size_t{1});
-    QCOMPARE(model.fiducials()[0].name, std::string("F-1"));
+    QCOMPARE(model.fiducials()[0].name, std::string("entry point"));
     window_->apply_session(s);
     QCOMPARE(model.rulers().size(), std::size_t{2});
     QTest::mouseClick(window_->findChild<QPushButton*>("measurement_clear"), Qt::LeftButton);

@@ -229,6 +229,25 @@ void MainWindow::build_docks() {
     }
   });
   connect(clear, &QPushButton::clicked, this, [this] { model_->clear_measurements(); });
+  connect(measurements_, &QListWidget::itemChanged, this, [this](QListWidgetItem* item) {
+    const int f = measurements_->row(item) - static_cast<int>(model_->rulers().size());
+    if (f < 0 || f >= static_cast<int>(model_->fiducials().size())) return;
+    const std::string name = item->text().trimmed().toStdString();
+    if (name == model_->fiducials()[static_cast<std::size_t>(f)].name) return;
+    // Applied once the edit is done: renaming rebuilds the list, and the item being edited
+    // must not go while it is still telling of its change.
+    QMetaObject::invokeMethod(
+        this,
+        [this, f, name] {
+          try {
+            model_->rename_fiducial(static_cast<std::size_t>(f), name);
+          } catch (const Error& e) {
+            show_message(e.what(), 8000);
+            show_measurements();  // back to the name held
+          }
+        },
+        Qt::QueuedConnection);
+  });
   auto* measures_dock = new QDockWidget("Measurements");
   measures_dock->setObjectName("measurements_dock");
   measures_dock->setWidget(measures);
@@ -288,6 +307,7 @@ SlicePanel* MainWindow::slice_view(app::SliceAxis axis) const {
 }
 
 void MainWindow::show_measurements() {
+  const QSignalBlocker block(measurements_);  // filling is not an edit
   measurements_->clear();
   const auto mm = [](const glm::dvec3& p) {
     return QString("%1, %2, %3").arg(p.x, 0, 'f', 1).arg(p.y, 0, 'f', 1).arg(p.z, 0, 'f', 1);
@@ -300,8 +320,12 @@ void MainWindow::show_measurements() {
                                .arg(mm(r.a), mm(r.b)));
   }
   for (const app::Fiducial& f : model_->fiducials()) {
-    measurements_->addItem(
-        QString("%1: %2 mm (LPS)").arg(QString::fromStdString(f.name), mm(f.at)));
+    // A fiducial's row is its name, to edit (a double click); its place is in the tooltip.
+    auto* item = new QListWidgetItem(QString::fromStdString(f.name));
+    item->setFlags(item->flags() | Qt::ItemIsEditable);
+    item->setToolTip(QString("%1 at %2 mm (LPS); double-click to rename")
+                         .arg(QString::fromStdString(f.name), mm(f.at)));
+    measurements_->addItem(item);
   }
 }
 

@@ -303,6 +303,17 @@ void SceneModel::remove_fiducial(std::size_t index) {
   notify({kMeasurementsChanged, {}, std::nullopt, false});
 }
 
+void SceneModel::rename_fiducial(std::size_t index, const std::string& name) {
+  if (index >= fiducials_.size()) throw Error("scene: no fiducial " + std::to_string(index + 1));
+  Fiducial f = fiducials_[index];
+  f.name = name;
+  check_fiducial(f);
+  if (f == fiducials_[index]) return;
+  fiducials_[index] = f;
+  modified_ = true;
+  notify({kMeasurementsChanged, {}, std::nullopt, false});
+}
+
 void SceneModel::clear_measurements() {
   if (rulers_.empty() && fiducials_.empty()) return;
   rulers_.clear();

@@ -178,6 +178,8 @@ class SceneModel {
   // Removes the ruler or fiducial at `index` (out of range throws); clear removes all.
   void remove_ruler(std::size_t index);
   void remove_fiducial(std::size_t index);
+  // Names a fiducial (1 to 64 characters; out of range or a bad name throws).
+  void rename_fiducial(std::size_t index, const std::string& name);
   void clear_measurements();
   // The pointer's mode (not kept in sessions, not an edit).
   PointerMode pointer_mode() const { return pointer_mode_; }
