@@ -11,8 +11,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -174,7 +176,20 @@ TEST_F(Dicom, ACutFileAndAHugeClaimAreRefusedBeforeTheirMemory) {
   // Cut: the last slice's pixel data ends early.
   const fs::path last = dir / "slice_5.dcm";
   fs::resize_file(last, fs::file_size(last) - 100);
-  expect_refused(dir.string(), "", "slice_5.dcm: its pixel data ends early (140 of 240 bytes)");
+  expect_refused(dir.string(), "",
+                 "slice_5.dcm: element (7fe0,0010) claims 240 bytes, 140 are left");
+  // Cut inside the pixel data element's own header (its tag and VR, no length).
+  {
+    std::ifstream in(last, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    in.close();
+    const auto tag = bytes.rfind(std::string("\xe0\x7f\x10\x00", 4));
+    ASSERT_NE(tag, std::string::npos);
+    fs::resize_file(last, tag + 6);
+  }
+  // Refused, not skipped: a series without it would show as whole. (GDCM 3.0 asserts on it.)
+  expect_refused(dir.string(), "", "slice_5.dcm: an element's header is cut");
+  EXPECT_THROW(list_dicom_series(dir.string()), Error);
   fs::remove(last);
   // Rows and Columns claimed 65535 each (the bytes of their explicit-VR elements patched),
   // the files holding 240 bytes of pixels: refused from the header, fast.
@@ -206,6 +221,57 @@ TEST_F(Dicom, ACutFileAndAHugeClaimAreRefusedBeforeTheirMemory) {
         << e.what();
   }
 }
+
+// A slice cut at every byte, and slices with bytes overwritten at random: each read ends in
+// a bsr::Error or a volume, never in GDCM's asserts or a crash.
+class DicomEncodings : public Dicom, public ::testing::WithParamInterface<bool> {};
+
+TEST_P(DicomEncodings, CutOrCorruptedAtAnyByteIsAnErrorNotACrash) {
+  Volume v = oblique_grid();
+  v.dims[2] = 2;
+  v.intensity.resize(static_cast<std::size_t>(v.voxel_count()));
+  test::DicomSeriesSpec s = spec("1.2.3.9");
+  s.implicit_vr = GetParam();
+  test::write_dicom_series(v, dir.string(), s);
+  const fs::path victim = dir / "slice_1.dcm";
+  std::ifstream in(victim, std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), {});
+  in.close();
+  const auto attempt = [&](const std::string& bytes) {
+    std::ofstream(victim, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+      read_dicom_series(dir.string(), "");
+      return true;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+      return false;
+    }
+  };
+  std::size_t refused = 0;
+  for (std::size_t cut = 0; cut < good.size(); ++cut)
+    refused += attempt(good.substr(0, cut)) ? 0 : 1;
+  EXPECT_EQ(refused, good.size());  // every cut file is refused
+  // 400 trials here; BSR_DICOM_TRIALS (and BSR_DICOM_SEED) run more, to look for another
+  // assert in GDCM.
+  const char* trials_env = std::getenv("BSR_DICOM_TRIALS");
+  const char* seed_env = std::getenv("BSR_DICOM_SEED");
+  const int trials = trials_env ? std::atoi(trials_env) : 400;
+  std::mt19937 rng(seed_env ? static_cast<unsigned>(std::atoi(seed_env)) : 7u);
+  for (int trial = 0; trial < trials; ++trial) {
+    std::string bad = good;
+    for (int k = 0; k < 4; ++k) {
+      bad[std::uniform_int_distribution<std::size_t>(132, bad.size() - 1)(rng)] =
+          static_cast<char>(std::uniform_int_distribution<int>(0, 255)(rng));
+    }
+    attempt(bad);
+  }
+  EXPECT_TRUE(attempt(good));
+}
+
+INSTANTIATE_TEST_SUITE_P(ExplicitAndImplicitVr, DicomEncodings, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& p) {
+                           return p.param ? std::string("implicit") : std::string("explicit");
+                         });
 
 TEST_F(Dicom, FoldersWithoutASeriesSayWhy) {
   expect_refused(dir.string(), "", "holds no DICOM image series");

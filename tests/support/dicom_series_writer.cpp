@@ -27,7 +27,8 @@ void write_dicom_series(const Volume& v, const std::string& folder, const DicomS
     image.SetDimension(1, rows);
     image.SetPixelFormat(gdcm::PixelFormat::INT16);
     image.SetPhotometricInterpretation(gdcm::PhotometricInterpretation::MONOCHROME2);
-    image.SetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+    image.SetTransferSyntax(spec.implicit_vr ? gdcm::TransferSyntax::ImplicitVRLittleEndian
+                                             : gdcm::TransferSyntax::ExplicitVRLittleEndian);
     const glm::dvec3 p = v.index_to_world(glm::dvec3(0.0, 0.0, static_cast<double>(k)));
     const double origin[3] = {p.x, p.y, p.z};
     image.SetOrigin(origin);

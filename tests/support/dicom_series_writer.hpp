@@ -14,6 +14,7 @@ struct DicomSeriesSpec {
   std::string series_uid;
   std::string description = "test series";
   double slope = 1.0, intercept = 0.0;  // value = stored * slope + intercept
+  bool implicit_vr = false;             // implicit VR little endian, not explicit
   // The files' names by slice (slice k is written to names[k]); empty: "slice_K.dcm".
   std::vector<std::string> names;
 };

@@ -6,8 +6,10 @@
 // bounded and checked against memory before anything of that size is allocated.
 #include "bsr_io/dicom_reader.hpp"
 
-#include <gdcmAttribute.h>
 #include <gdcmDataSet.h>
+#include <gdcmDict.h>
+#include <gdcmDicts.h>
+#include <gdcmGlobal.h>
 #include <gdcmImage.h>
 #include <gdcmImageReader.h>
 #include <gdcmPixelFormat.h>
@@ -20,9 +22,11 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -73,8 +77,12 @@ struct Header {
   std::string name;  // in the folder
   std::string uid, description, modality;
   int rows = 0, columns = 0, frames = 1, bits_allocated = 0;
+  // The image pixel module as the header states it (checked before GDCM decodes the image:
+  // GDCM asserts on some values, e.g. more than 4 samples per pixel).
+  int samples = 0, bits_stored = 0, high_bit = 0, representation = 0;
+  std::string photometric;
+  std::string recognition;  // (0008,0010), retired
   std::uint64_t file_bytes = 0;
-  std::uint64_t header_end = 0;  // where GDCM stopped, at the pixel data
   bool has_position = false, has_orientation = false, has_spacing = false;
   glm::dvec3 position{0.0};
   std::array<double, 6> orientation{};
@@ -113,15 +121,20 @@ bool numbers_of(const std::string& s, std::size_t n, double* out) {
   return at > s.size();  // no more values
 }
 
-// Rows and Columns (US); 0 when absent. GDCM's Attribute decodes them in the file's byte
-// order.
+// An unsigned short (US: Rows, Columns, Bits...) from its raw bytes, little endian (the only
+// byte order read: check_structure refuses the retired big-endian syntax); 0 when absent, of
+// another VR or of another length. (gdcm::Attribute asserts on an element of the wrong VR.)
 template <std::uint16_t Group, std::uint16_t Element>
 int unsigned_short_of(const gdcm::DataSet& ds) {
   const gdcm::Tag t(Group, Element);
-  if (!ds.FindDataElement(t) || ds.GetDataElement(t).IsEmpty()) return 0;
-  gdcm::Attribute<Group, Element> at{};
-  at.SetFromDataSet(ds);
-  return static_cast<int>(at.GetValue());
+  if (!ds.FindDataElement(t)) return 0;
+  const gdcm::DataElement& de = ds.GetDataElement(t);
+  const gdcm::VR vr = de.GetVR();
+  if (vr != gdcm::VR::US && vr != gdcm::VR::INVALID && vr != gdcm::VR::UN) return 0;
+  const gdcm::ByteValue* bv = de.GetByteValue();
+  if (de.IsEmpty() || !bv || bv->GetLength() != 2) return 0;
+  const auto* p = reinterpret_cast<const unsigned char*>(bv->GetPointer());
+  return p[0] | (p[1] << 8);
 }
 
 // The folder's entries as the gate opens them: a regular file whose real path (links
@@ -158,6 +171,265 @@ bool is_part10(const std::string& bytes) {
   return bytes.size() >= 132 && bytes.compare(128, 4, "DICM") == 0;
 }
 
+// DICOM's element structure (PS3.5 section 7), walked before GDCM parses a byte: GDCM 3.0
+// asserts (aborts the process) on some cut or malformed element headers, so every element
+// header must lie whole in the file, every defined length inside its container, every
+// undefined length end at its delimiter, nested at most kMaxNesting deep. The meta group is
+// explicit VR little endian; the data set as its transfer syntax says (implicit or explicit
+// VR, little or big endian); a deflated data set is refused (it cannot be walked unread).
+class ElementWalker {
+ public:
+  ElementWalker(const std::string& bytes, bool explicit_vr, bool big_endian)
+      : b_(bytes), explicit_(explicit_vr), big_(big_endian) {}
+
+  // Walks the elements in [at, end); nullopt on success, else what is wrong. With
+  // stop_at_pixels, stops at the top level's pixel data once its element header is whole.
+  std::optional<std::string> data_set(std::size_t at, std::size_t end, int depth,
+                                      bool stop_at_pixels, std::size_t* stopped = nullptr) {
+    if (depth > kMaxNesting) return "sequences nested deeper than " + std::to_string(kMaxNesting);
+    while (at < end) {
+      Element e;
+      if (const auto bad = element(at, end, &e)) return bad;
+      if (stop_at_pixels && depth == 0 && e.group == 0x7fe0 && e.element == 0x0010) {
+        if (stopped) *stopped = at;
+        return std::nullopt;
+      }
+      if (e.undefined) {
+        if (const auto bad = undefined_value(e, end, depth, &at)) return bad;
+      } else {
+        if (e.length > end - e.value) {
+          return "element " + tag_text(e) + " claims " + std::to_string(e.length) + " bytes, " +
+                 std::to_string(end - e.value) + " are left";
+        }
+        if (e.sequence && e.length > 0) {
+          if (const auto bad = items(e.value, e.value + e.length, depth + 1)) return bad;
+        }
+        at = e.value + e.length;
+      }
+    }
+    return std::nullopt;
+  }
+
+  // The meta group's end and its transfer syntax UID (explicit VR little endian elements of
+  // group 0002 from byte 132).
+  static std::optional<std::string> meta(const std::string& bytes, std::size_t* data_start,
+                                         std::string* syntax) {
+    ElementWalker w(bytes, true, false);
+    // It opens with its group length, (0002,0000) UL, which says where it ends.
+    Element first;
+    if (const auto bad = w.element(132, bytes.size(), &first)) return bad;
+    if (first.group != 0x0002 || first.element != 0x0000 || first.length != 4 ||
+        first.value + 4 > bytes.size()) {
+      return "the meta information does not open with its group length";
+    }
+    const std::uint64_t meta_end = first.value + 4 + std::uint64_t{w.u32(first.value)};
+    if (meta_end > bytes.size()) return "the meta information runs past the file's end";
+    std::size_t at = first.value + 4;
+    while (at < meta_end) {
+      Element e;
+      if (const auto bad = w.element(at, static_cast<std::size_t>(meta_end), &e)) return bad;
+      if (e.group != 0x0002 || e.undefined || e.length > meta_end - e.value) {
+        return "meta element " + tag_text(e) + " runs past the meta information's end";
+      }
+      if (e.element == 0x0010) syntax->assign(bytes, e.value, e.length);
+      at = e.value + e.length;
+    }
+    while (!syntax->empty() && (syntax->back() == '\0' || syntax->back() == ' ')) {
+      syntax->pop_back();
+    }
+    *data_start = at;
+    return std::nullopt;
+  }
+
+ private:
+  static constexpr int kMaxNesting = 16;
+  struct Element {
+    std::uint16_t group = 0, element = 0;
+    std::size_t value = 0;
+    std::uint64_t length = 0;
+    bool undefined = false, sequence = false, pixels = false;
+  };
+
+  static std::string tag_text(const Element& e) {
+    char t[16];
+    std::snprintf(t, sizeof t, "(%04x,%04x)", e.group, e.element);
+    return t;
+  }
+  std::uint16_t u16(std::size_t at) const {
+    const auto* p = reinterpret_cast<const unsigned char*>(b_.data() + at);
+    return static_cast<std::uint16_t>(big_ ? (p[0] << 8) | p[1] : p[0] | (p[1] << 8));
+  }
+  std::uint32_t u32(std::size_t at) const {
+    const auto* p = reinterpret_cast<const unsigned char*>(b_.data() + at);
+    return big_ ? (std::uint32_t{p[0]} << 24) | (p[1] << 16) | (p[2] << 8) | p[3]
+                : p[0] | (p[1] << 8) | (p[2] << 16) | (std::uint32_t{p[3]} << 24);
+  }
+
+  // One element's header at `at` (its tag, VR and length), whole inside [at, end).
+  std::optional<std::string> element(std::size_t at, std::size_t end, Element* e) const {
+    if (end - at < 8) return "an element's header is cut at byte " + std::to_string(at);
+    e->group = u16(at);
+    e->element = u16(at + 2);
+    std::size_t header = 8;
+    if (e->group == 0xfffe) {  // items and delimiters: a 4-byte length in every syntax
+      e->length = u32(at + 4);
+    } else if (explicit_) {
+      const std::string vr = b_.substr(at + 4, 2);
+      // PS3.5 table 6.2-1's value representations; GDCM asserts on any other.
+      static const char* const kVrs[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FL", "FD",
+                                         "IS", "LO", "LT", "OB", "OD", "OF", "OL", "OV", "OW",
+                                         "PN", "SH", "SL", "SQ", "SS", "ST", "SV", "TM", "UC",
+                                         "UI", "UL", "UN", "UR", "US", "UT", "UV"};
+      if (std::none_of(std::begin(kVrs), std::end(kVrs), [&](const char* v) { return vr == v; })) {
+        char t[16];
+        std::snprintf(t, sizeof t, "(%04x,%04x)", e->group, e->element);
+        return std::string("element ") + t + " has no valid value representation (" + quote(vr) +
+               ")";
+      }
+      // GDCM's own rule (gdcm::Attribute asserts otherwise): a public element's VR must be
+      // compatible with its dictionary's.
+      const gdcm::Tag tag(e->group, e->element);
+      if (!tag.IsPrivate()) {
+        const gdcm::VR dict = gdcm::Global::GetInstance().GetDicts().GetDictEntry(tag).GetVR();
+        const gdcm::VR file_vr(gdcm::VR::GetVRType(vr.c_str()));
+        if (dict != gdcm::VR::INVALID && dict != gdcm::VR::UN && !dict.Compatible(file_vr)) {
+          char t[16];
+          std::snprintf(t, sizeof t, "(%04x,%04x)", e->group, e->element);
+          return std::string("element ") + t + " is " + vr + ", the dictionary's " +
+                 gdcm::VR::GetVRString(dict);
+        }
+      }
+      static const char* const kLong[] = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ",
+                                          "SV", "UC", "UN", "UR", "UT", "UV"};
+      const bool long_form =
+          std::any_of(std::begin(kLong), std::end(kLong), [&](const char* v) { return vr == v; });
+      if (long_form) {
+        if (end - at < 12) return "an element's header is cut at byte " + std::to_string(at);
+        e->length = u32(at + 8);
+        header = 12;
+      } else {
+        e->length = u16(at + 6);
+      }
+      e->sequence = vr == "SQ";
+    } else {
+      e->length = u32(at + 4);
+    }
+    e->value = at + header;
+    e->undefined = e->length == 0xffffffffu;
+    e->pixels = e->group == 0x7fe0 && e->element == 0x0010;
+    // An undefined length in implicit VR is a sequence's (or encapsulated pixels').
+    if (e->undefined && !e->pixels) e->sequence = true;
+    // Implicit VR does not say which values are sequences: one that opens with an item is.
+    if (!explicit_ && !e->undefined && e->length >= 8 && e->value + 4 <= end &&
+        u16(e->value) == 0xfffe && u16(e->value + 2) == 0xe000) {
+      e->sequence = true;
+    }
+    return std::nullopt;
+  }
+
+  // Items of a defined-length sequence in [at, end), each a data set of its own.
+  std::optional<std::string> items(std::size_t at, std::size_t end, int depth) {
+    while (at < end) {
+      Element item;
+      if (const auto bad = element(at, end, &item)) return bad;
+      if (item.group != 0xfffe || item.element != 0xe000) return "a sequence holds a non-item";
+      if (item.undefined) {
+        if (const auto bad = item_until_delimiter(item.value, end, depth, &at)) return bad;
+      } else {
+        if (item.length > end - item.value) return "an item runs past its sequence";
+        if (const auto bad = data_set(item.value, item.value + item.length, depth, false)) {
+          return bad;
+        }
+        at = item.value + item.length;
+      }
+    }
+    return std::nullopt;
+  }
+
+  // An undefined-length item's data set, to its item delimiter (FFFE,E00D).
+  std::optional<std::string> item_until_delimiter(std::size_t at, std::size_t end, int depth,
+                                                  std::size_t* next) {
+    while (at < end) {
+      if (end - at >= 8 && u16(at) == 0xfffe && u16(at + 2) == 0xe00d) {
+        *next = at + 8;
+        return std::nullopt;
+      }
+      Element e;
+      if (const auto bad = element(at, end, &e)) return bad;
+      if (e.undefined) {
+        if (const auto bad = undefined_value(e, end, depth, &at)) return bad;
+      } else {
+        if (e.length > end - e.value) return "an element runs past the file's end";
+        if (e.sequence && e.length > 0) {
+          if (const auto bad = items(e.value, e.value + e.length, depth + 1)) return bad;
+        }
+        at = e.value + e.length;
+      }
+    }
+    return "an item has no delimiter before the file's end";
+  }
+
+  // An undefined-length value (a sequence, or encapsulated pixel data): items to the sequence
+  // delimiter (FFFE,E0DD).
+  std::optional<std::string> undefined_value(const Element& e, std::size_t end, int depth,
+                                             std::size_t* next) {
+    std::size_t at = e.value;
+    while (at < end) {
+      Element item;
+      if (const auto bad = element(at, end, &item)) return bad;
+      if (item.group == 0xfffe && item.element == 0xe0dd) {
+        *next = item.value;
+        return std::nullopt;
+      }
+      if (item.group != 0xfffe || item.element != 0xe000) {
+        return "element " + tag_text(e) + " holds a non-item";
+      }
+      if (item.undefined) {
+        if (e.pixels) return "a pixel data fragment of undefined length";
+        if (const auto bad = item_until_delimiter(item.value, end, depth + 1, &at)) return bad;
+      } else {
+        if (item.length > end - item.value) return "an item runs past the file's end";
+        if (!e.pixels) {  // fragments are bytes; a sequence's items are data sets
+          if (const auto bad = data_set(item.value, item.value + item.length, depth + 1, false)) {
+            return bad;
+          }
+        }
+        at = item.value + item.length;
+      }
+    }
+    return "element " + tag_text(e) + " has no sequence delimiter before the file's end";
+  }
+
+  const std::string& b_;
+  bool explicit_, big_;
+};
+
+// Walks a Part 10 file's elements (ElementWalker); fails naming the file and the fault. With
+// header_only, the walk ends at the pixel data, whose element header must be whole; returns
+// false where the bytes end before it (a prefix too short: read more).
+bool check_structure(const std::string& bytes, const std::string& path, bool header_only) {
+  std::size_t data_start = 0;
+  std::string syntax;
+  if (const auto bad = ElementWalker::meta(bytes, &data_start, &syntax)) fail(path, *bad);
+  if (syntax.empty()) fail(path, "its meta information names no transfer syntax");
+  if (syntax == "1.2.840.10008.1.2.1.99") fail(path, "a deflated data set is not read");
+  if (syntax == "1.2.840.10008.1.2.2") {
+    fail(path, "explicit VR big endian (a syntax retired in 2004) is not read");
+  }
+  const bool implicit = syntax == "1.2.840.10008.1.2";
+  ElementWalker walker(bytes, !implicit, false);
+  std::size_t stopped = std::string::npos;
+  const auto bad = walker.data_set(data_start, bytes.size(), 0, true, &stopped);
+  // Header only: the pixel data's element header reached. Otherwise perhaps only the prefix
+  // ended: the caller reads the whole file and walks it all.
+  if (header_only) return !bad && stopped != std::string::npos;
+  if (bad) fail(path, *bad);
+  if (stopped == std::string::npos) fail(path, "holds no pixel data");
+  // The whole file: the pixel data and anything after it walked too.
+  if (const auto rest = walker.data_set(stopped, bytes.size(), 0, false)) fail(path, *rest);
+  return true;
+}
+
 // Parses a header (everything before the pixel data). False: GDCM could not.
 bool parse_header(const std::string& bytes, const std::string& name, Header* h) {
   MemoryBuf buf(bytes);
@@ -165,9 +437,6 @@ bool parse_header(const std::string& bytes, const std::string& name, Header* h) 
   gdcm::Reader reader;
   reader.SetStream(in);
   if (!reader.ReadUpToTag(kPixelData, {kPixelData})) return false;
-  in.clear();
-  const std::streamoff end = in.tellg();
-  h->header_end = end > 0 ? static_cast<std::uint64_t>(end) : 0;
   const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
   h->name = name;
   h->uid = text_of(ds, 0x0020, 0x000e);
@@ -176,6 +445,12 @@ bool parse_header(const std::string& bytes, const std::string& name, Header* h) 
   h->rows = unsigned_short_of<0x0028, 0x0010>(ds);
   h->columns = unsigned_short_of<0x0028, 0x0011>(ds);
   h->bits_allocated = unsigned_short_of<0x0028, 0x0100>(ds);
+  h->samples = unsigned_short_of<0x0028, 0x0002>(ds);
+  h->bits_stored = unsigned_short_of<0x0028, 0x0101>(ds);
+  h->high_bit = unsigned_short_of<0x0028, 0x0102>(ds);
+  h->representation = unsigned_short_of<0x0028, 0x0103>(ds);
+  h->photometric = text_of(ds, 0x0028, 0x0004);
+  h->recognition = text_of(ds, 0x0008, 0x0010);
   const std::string frames = text_of(ds, 0x0028, 0x0008);
   if (!frames.empty()) h->frames = std::atoi(frames.c_str());
   double v[6];
@@ -227,29 +502,25 @@ std::vector<Header> scan(const std::string& folder, std::vector<std::string>* sk
     const std::string name = e.filename().string();
     std::string bytes;
     Header h;
-    bool parsed = false;
     try {
-      // The header from the file's first MiB; the whole file where it is longer than that.
       bytes = read_entry(real, e, kHeaderPrefix, &h.file_bytes);
-      if (is_part10(bytes)) {
-        parsed = parse_header(bytes, name, &h);
-        if (!parsed && bytes.size() == kHeaderPrefix) {
-          bytes = read_entry(real, e);
-          parsed = parse_header(bytes, name, &h);
-        }
-      }
     } catch (const Error& err) {
-      if (skipped) skipped->push_back(err.what());
+      if (skipped) skipped->push_back(err.what());  // not a regular file in the folder
       continue;
     }
     if (!is_part10(bytes)) {
       if (skipped) skipped->push_back(e.string() + ": not a DICOM file (no \"DICM\" at byte 128)");
       continue;
     }
-    if (!parsed) {
-      if (skipped) skipped->push_back(e.string() + ": GDCM cannot parse its header");
-      continue;
+    // A DICOM file that cannot be read is refused, not skipped: it may be a slice of the
+    // series, and a series without it would show as whole. Its elements are walked before
+    // GDCM parses any (GDCM asserts on some cut headers); a prefix that ends before the
+    // pixel data is read whole.
+    if (!check_structure(bytes, e.string(), true)) {
+      if (bytes.size() < h.file_bytes) bytes = read_entry(real, e);
+      check_structure(bytes, e.string(), false);  // fails, naming why
     }
+    if (!parse_header(bytes, name, &h)) fail(e.string(), "GDCM cannot parse its header");
     if (h.rows == 0 || h.columns == 0) {
       if (skipped) skipped->push_back(e.string() + ": holds no image (no rows and columns)");
       continue;
@@ -261,25 +532,6 @@ std::vector<Header> scan(const std::string& folder, std::vector<std::string>* sk
     out.push_back(std::move(h));
   }
   return out;
-}
-
-// The bytes of an uncompressed pixel data element present in the file: its tag found where
-// the header ended, then (explicit VR: "OB" or "OW", two reserved bytes) the 4-byte length
-// and the value. -1 where it is not found or its length is undefined (encapsulated).
-std::int64_t pixel_bytes_present(const std::string& bytes, std::uint64_t header_end) {
-  const std::string tag("\xe0\x7f\x10\x00", 4);
-  const std::size_t from = header_end > 16 ? static_cast<std::size_t>(header_end - 16) : 0;
-  const std::size_t at = bytes.find(tag, std::min(from, bytes.size()));
-  if (at == std::string::npos || at > header_end + 16) return -1;
-  const bool explicit_vr =
-      bytes.compare(at + 4, 2, "OW") == 0 || bytes.compare(at + 4, 2, "OB") == 0;
-  const std::size_t length_at = at + (explicit_vr ? 8 : 4);
-  if (length_at + 4 > bytes.size()) return 0;
-  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + length_at);
-  const std::uint32_t declared = p[0] | (p[1] << 8) | (p[2] << 16) | (std::uint32_t{p[3]} << 24);
-  if (declared == 0xffffffffu) return -1;
-  const std::uint64_t there = bytes.size() - (length_at + 4);
-  return static_cast<std::int64_t>(std::min<std::uint64_t>(declared, there));
 }
 
 // Stored values to intensities, value = stored x slope + intercept, the range kept: n values
@@ -498,6 +750,28 @@ LoadedVolume read_dicom_series(const std::string& folder, const std::string& ser
     const std::string path = where(slices[k]);
     const std::string bytes = read_entry(real, fs::path(folder) / slices[k].name);
     if (!is_part10(bytes)) fail(path, "changed while the series was read");
+    check_structure(bytes, path, false);  // every element whole, before GDCM reads it
+    const Header& sh = slices[k];
+    // ACR-NEMA's retired RecognitionCode: GDCM asserts on any value but its three.
+    if (!sh.recognition.empty() && sh.recognition.rfind("ACR-NEMA", 0) != 0 &&
+        sh.recognition.rfind("ACRNEMA", 0) != 0 && sh.recognition.rfind("MIPS 2.0", 0) != 0) {
+      fail(path, "its RecognitionCode " + quote(sh.recognition) + " is not ACR-NEMA's");
+    }
+    if (sh.samples != 1 || (sh.photometric != "MONOCHROME1" && sh.photometric != "MONOCHROME2")) {
+      fail(path, "is not a monochrome image (SamplesPerPixel " + std::to_string(sh.samples) +
+                     ", PhotometricInterpretation " + quote(sh.photometric) + ")");
+    }
+    if ((sh.bits_allocated != 8 && sh.bits_allocated != 16 && sh.bits_allocated != 32) ||
+        sh.bits_stored < 1 || sh.bits_stored > sh.bits_allocated ||
+        sh.high_bit != sh.bits_stored - 1 || sh.representation > 1 ||
+        // Fewer bits stored than allocated only in 16 (12 of 16): GDCM's overlay clean-up
+        // asserts on any other.
+        (sh.bits_stored != sh.bits_allocated && sh.bits_allocated != 16)) {
+      fail(path, "its BitsAllocated " + std::to_string(sh.bits_allocated) + ", BitsStored " +
+                     std::to_string(sh.bits_stored) + ", HighBit " + std::to_string(sh.high_bit) +
+                     " and PixelRepresentation " + std::to_string(sh.representation) +
+                     " are not an 8, 16 or 32-bit integer image");
+    }
     MemoryBuf buf(bytes);
     std::istream in(&buf);
     gdcm::ImageReader reader;
@@ -522,15 +796,6 @@ LoadedVolume read_dicom_series(const std::string& folder, const std::string& ser
     if (length > kMaxSliceBytes) fail(path, "a slice of more than 256 MiB");
     if (image.GetBufferLength() != length)
       fail(path, "its pixel data is not rows x columns x bits");
-    // Stored uncompressed, the file must hold every byte the image needs: GDCM takes what a
-    // cut file has and makes up the rest.
-    if (!image.GetTransferSyntax().IsEncapsulated()) {
-      const std::int64_t in_file = pixel_bytes_present(bytes, slices[k].header_end);
-      if (in_file >= 0 && static_cast<std::uint64_t>(in_file) < length) {
-        fail(path, "its pixel data ends early (" + std::to_string(in_file) + " of " +
-                       std::to_string(length) + " bytes)");
-      }
-    }
     std::vector<char> pixels(length);
     if (!image.GetBuffer(pixels.data())) fail(path, "its pixel data cannot be decoded");
     const double slope = image.GetSlope();
