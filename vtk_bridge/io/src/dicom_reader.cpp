@@ -189,20 +189,20 @@ class ElementWalker {
     if (depth > kMaxNesting) return "sequences nested deeper than " + std::to_string(kMaxNesting);
     while (at < end) {
       Element e;
-      if (const auto bad = element(at, end, &e)) return bad;
+      if (auto bad = element(at, end, &e)) return bad;
       if (stop_at_pixels && depth == 0 && e.group == 0x7fe0 && e.element == 0x0010) {
         if (stopped) *stopped = at;
         return std::nullopt;
       }
       if (e.undefined) {
-        if (const auto bad = undefined_value(e, end, depth, &at)) return bad;
+        if (auto bad = undefined_value(e, end, depth, &at)) return bad;
       } else {
         if (e.length > end - e.value) {
           return "element " + tag_text(e) + " claims " + std::to_string(e.length) + " bytes, " +
                  std::to_string(end - e.value) + " are left";
         }
         if (e.sequence && e.length > 0) {
-          if (const auto bad = items(e.value, e.value + e.length, depth + 1)) return bad;
+          if (auto bad = items(e.value, e.value + e.length, depth + 1)) return bad;
         }
         at = e.value + e.length;
       }
@@ -217,7 +217,7 @@ class ElementWalker {
     ElementWalker w(bytes, true, false);
     // It opens with its group length, (0002,0000) UL, which says where it ends.
     Element first;
-    if (const auto bad = w.element(132, bytes.size(), &first)) return bad;
+    if (auto bad = w.element(132, bytes.size(), &first)) return bad;
     if (first.group != 0x0002 || first.element != 0x0000 || first.length != 4 ||
         first.value + 4 > bytes.size()) {
       return "the meta information does not open with its group length";
@@ -227,7 +227,7 @@ class ElementWalker {
     std::size_t at = first.value + 4;
     while (at < meta_end) {
       Element e;
-      if (const auto bad = w.element(at, static_cast<std::size_t>(meta_end), &e)) return bad;
+      if (auto bad = w.element(at, static_cast<std::size_t>(meta_end), &e)) return bad;
       if (e.group != 0x0002 || e.undefined || e.length > meta_end - e.value) {
         return "meta element " + tag_text(e) + " runs past the meta information's end";
       }
@@ -271,9 +271,9 @@ class ElementWalker {
     e->group = u16(at);
     e->element = u16(at + 2);
     std::size_t header = 8;
-    if (e->group == 0xfffe) {  // items and delimiters: a 4-byte length in every syntax
-      e->length = u32(at + 4);
-    } else if (explicit_) {
+    // Items and delimiters (group FFFE) have a 4-byte length in every syntax, as every
+    // element has in implicit VR; explicit VR elements name their VR first.
+    if (e->group != 0xfffe && explicit_) {
       const std::string vr = b_.substr(at + 4, 2);
       // PS3.5 table 6.2-1's value representations; GDCM asserts on any other.
       static const char* const kVrs[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FL", "FD",
@@ -331,13 +331,13 @@ class ElementWalker {
   std::optional<std::string> items(std::size_t at, std::size_t end, int depth) {
     while (at < end) {
       Element item;
-      if (const auto bad = element(at, end, &item)) return bad;
+      if (auto bad = element(at, end, &item)) return bad;
       if (item.group != 0xfffe || item.element != 0xe000) return "a sequence holds a non-item";
       if (item.undefined) {
-        if (const auto bad = item_until_delimiter(item.value, end, depth, &at)) return bad;
+        if (auto bad = item_until_delimiter(item.value, end, depth, &at)) return bad;
       } else {
         if (item.length > end - item.value) return "an item runs past its sequence";
-        if (const auto bad = data_set(item.value, item.value + item.length, depth, false)) {
+        if (auto bad = data_set(item.value, item.value + item.length, depth, false)) {
           return bad;
         }
         at = item.value + item.length;
@@ -355,13 +355,13 @@ class ElementWalker {
         return std::nullopt;
       }
       Element e;
-      if (const auto bad = element(at, end, &e)) return bad;
+      if (auto bad = element(at, end, &e)) return bad;
       if (e.undefined) {
-        if (const auto bad = undefined_value(e, end, depth, &at)) return bad;
+        if (auto bad = undefined_value(e, end, depth, &at)) return bad;
       } else {
         if (e.length > end - e.value) return "an element runs past the file's end";
         if (e.sequence && e.length > 0) {
-          if (const auto bad = items(e.value, e.value + e.length, depth + 1)) return bad;
+          if (auto bad = items(e.value, e.value + e.length, depth + 1)) return bad;
         }
         at = e.value + e.length;
       }
@@ -376,7 +376,7 @@ class ElementWalker {
     std::size_t at = e.value;
     while (at < end) {
       Element item;
-      if (const auto bad = element(at, end, &item)) return bad;
+      if (auto bad = element(at, end, &item)) return bad;
       if (item.group == 0xfffe && item.element == 0xe0dd) {
         *next = item.value;
         return std::nullopt;
@@ -386,11 +386,11 @@ class ElementWalker {
       }
       if (item.undefined) {
         if (e.pixels) return "a pixel data fragment of undefined length";
-        if (const auto bad = item_until_delimiter(item.value, end, depth + 1, &at)) return bad;
+        if (auto bad = item_until_delimiter(item.value, end, depth + 1, &at)) return bad;
       } else {
         if (item.length > end - item.value) return "an item runs past the file's end";
         if (!e.pixels) {  // fragments are bytes; a sequence's items are data sets
-          if (const auto bad = data_set(item.value, item.value + item.length, depth + 1, false)) {
+          if (auto bad = data_set(item.value, item.value + item.length, depth + 1, false)) {
             return bad;
           }
         }
@@ -410,7 +410,7 @@ class ElementWalker {
 bool check_structure(const std::string& bytes, const std::string& path, bool header_only) {
   std::size_t data_start = 0;
   std::string syntax;
-  if (const auto bad = ElementWalker::meta(bytes, &data_start, &syntax)) fail(path, *bad);
+  if (auto bad = ElementWalker::meta(bytes, &data_start, &syntax)) fail(path, *bad);
   if (syntax.empty()) fail(path, "its meta information names no transfer syntax");
   if (syntax == "1.2.840.10008.1.2.1.99") fail(path, "a deflated data set is not read");
   if (syntax == "1.2.840.10008.1.2.2") {
@@ -426,7 +426,7 @@ bool check_structure(const std::string& bytes, const std::string& path, bool hea
   if (bad) fail(path, *bad);
   if (stopped == std::string::npos) fail(path, "holds no pixel data");
   // The whole file: the pixel data and anything after it walked too.
-  if (const auto rest = walker.data_set(stopped, bytes.size(), 0, false)) fail(path, *rest);
+  if (auto rest = walker.data_set(stopped, bytes.size(), 0, false)) fail(path, *rest);
   return true;
 }
 
