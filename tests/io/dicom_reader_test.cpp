@@ -273,6 +273,27 @@ INSTANTIATE_TEST_SUITE_P(ExplicitAndImplicitVr, DicomEncodings, ::testing::Bool(
                            return p.param ? std::string("implicit") : std::string("explicit");
                          });
 
+// Sequences nested 100,000 deep (undefined lengths, never closed) before the pixel data: the
+// walk stops at its bound, no stack is exhausted.
+TEST_F(Dicom, DeeplyNestedSequencesAreRefusedAtTheirBound) {
+  Volume v = oblique_grid();
+  test::write_dicom_series(v, dir.string(), spec("1.2.3.10"));
+  const fs::path victim = dir / "slice_3.dcm";
+  std::ifstream in(victim, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  in.close();
+  const auto pixels = bytes.rfind(std::string("\xe0\x7f\x10\x00", 4));
+  ASSERT_NE(pixels, std::string::npos);
+  // (0008,1140) SQ of undefined length, opening an item of undefined length, again and again.
+  const std::string level = std::string("\x08\x00\x40\x11SQ\x00\x00\xff\xff\xff\xff", 12) +
+                            std::string("\xfe\xff\x00\xe0\xff\xff\xff\xff", 8);
+  std::string deep;
+  for (int k = 0; k < 100000; ++k) deep += level;
+  bytes.insert(pixels, deep);
+  std::ofstream(victim, std::ios::binary | std::ios::trunc) << bytes;
+  expect_refused(dir.string(), "", "slice_3.dcm: sequences nested deeper than 16");
+}
+
 TEST_F(Dicom, FoldersWithoutASeriesSayWhy) {
   expect_refused(dir.string(), "", "holds no DICOM image series");
   write("readme.txt", "hello");

@@ -194,18 +194,7 @@ class ElementWalker {
         if (stopped) *stopped = at;
         return std::nullopt;
       }
-      if (e.undefined) {
-        if (auto bad = undefined_value(e, end, depth, &at)) return bad;
-      } else {
-        if (e.length > end - e.value) {
-          return "element " + tag_text(e) + " claims " + std::to_string(e.length) + " bytes, " +
-                 std::to_string(end - e.value) + " are left";
-        }
-        if (e.sequence && e.length > 0) {
-          if (auto bad = items(e.value, e.value + e.length, depth + 1)) return bad;
-        }
-        at = e.value + e.length;
-      }
+      if (auto bad = value_of(e, end, depth, &at)) return bad;
     }
     return std::nullopt;
   }
@@ -356,17 +345,26 @@ class ElementWalker {
       }
       Element e;
       if (auto bad = element(at, end, &e)) return bad;
-      if (e.undefined) {
-        if (auto bad = undefined_value(e, end, depth, &at)) return bad;
-      } else {
-        if (e.length > end - e.value) return "an element runs past the file's end";
-        if (e.sequence && e.length > 0) {
-          if (auto bad = items(e.value, e.value + e.length, depth + 1)) return bad;
-        }
-        at = e.value + e.length;
-      }
+      if (auto bad = value_of(e, end, depth, &at)) return bad;
     }
     return "an item has no delimiter before the file's end";
+  }
+
+  // An element's value, whatever it holds (bytes, a sequence of a defined or an undefined
+  // length, encapsulated pixels), inside [e.value, end); *next is the byte after it.
+  std::optional<std::string> value_of(const Element& e, std::size_t end, int depth,
+                                      std::size_t* next) {
+    if (depth > kMaxNesting) return "sequences nested deeper than " + std::to_string(kMaxNesting);
+    if (e.undefined) return undefined_value(e, end, depth, next);
+    if (e.length > end - e.value) {
+      return "element " + tag_text(e) + " claims " + std::to_string(e.length) + " bytes, " +
+             std::to_string(end - e.value) + " are left";
+    }
+    if (e.sequence && e.length > 0) {
+      if (auto bad = items(e.value, e.value + e.length, depth + 1)) return bad;
+    }
+    *next = e.value + e.length;
+    return std::nullopt;
   }
 
   // An undefined-length value (a sequence, or encapsulated pixel data): items to the sequence
