@@ -39,6 +39,7 @@ if(BSR_WITH_VTK)
     src/orientation.cpp
     src/scene_loader.cpp
     src/dicom_reader.cpp
+    src/dicom_structure.cpp
   )
   add_library(bsr::io ALIAS bsr_io)
   target_include_directories(bsr_io PRIVATE ${TEEM_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
