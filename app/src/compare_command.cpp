@@ -37,10 +37,10 @@ struct Timing {
   double new_view_ms = 0.0;
 };
 
-std::string caption(const char* name, const Timing& t) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%s\nnew view %.1f ms\nfirst frame %.0f ms", name, t.new_view_ms,
-                t.first_ms);
+std::string caption(const std::string& name, const Timing& t) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s\nnew view %.1f ms\nfirst frame %.0f ms", name.c_str(),
+                t.new_view_ms, t.first_ms);
   return buf;
 }
 
@@ -68,6 +68,7 @@ void run_compare(const CompareOptions& o) {
 
   Frame frames[2];
   Timing tv[2];
+  std::string notes[2];  // what a view cannot show as asked, as the window's captions say it
   const vtk::VtkMethod methods[2] = {raycast, vtk::VtkMethod::Surface};
   for (int i = 0; i < 2; ++i) {
     t0 = Clock::now();
@@ -78,12 +79,13 @@ void run_compare(const CompareOptions& o) {
     tv[i].first_ms = ms(t0, Clock::now());
     view.set_view(s.view);
     frames[i] = view.render_offscreen(&tv[i].new_view_ms);
+    if (view.clip_ignores_polygon()) notes[i] = " (cuts the whole plane)";
   }
-  const std::string names[3] = {"BSR", vtk::to_string(methods[0]), "surface (discrete FE)"};
-  const Frame strip =
-      vtk::side_by_side({&bsr_frame, &frames[0], &frames[1]},
-                        {caption(names[0].c_str(), tb), caption(names[1].c_str(), tv[0]),
-                         caption(names[2].c_str(), tv[1])});
+  const std::string names[3] = {"BSR", vtk::to_string(methods[0]) + notes[0],
+                                "surface (discrete FE)" + notes[1]};
+  const Frame strip = vtk::side_by_side(
+      {&bsr_frame, &frames[0], &frames[1]},
+      {caption(names[0], tb), caption(names[1], tv[0]), caption(names[2], tv[1])});
   vtk::write_png(strip, o.out);
   std::printf("wrote %s (%s, %dx%d per view)\n", o.out.c_str(), s.what.c_str(), s.view.width,
               s.view.height);

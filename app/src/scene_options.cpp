@@ -30,6 +30,10 @@ void add_scene_options(CLI::App* cmd, SceneOptions& o) {
       ->capture_default_str();
   cmd->add_option("--zoom", o.zoom, "Zoom; 1 fits the volume")->capture_default_str();
   cmd->add_option("--clip", o.clip, "Clip polygon OX,OY,OZ:P1X,P1Y,P1Z:P2X,P2Y,P2Z (mm)");
+  cmd->add_option("--cut", o.cut,
+                  "How far --clip cuts: whole-plane (every view, a half-space) or polygon (the "
+                  "paper's tool: only inside the polygon's projection)")
+      ->capture_default_str();
   cmd->add_option("--phantom-dims", o.phantom_dims, "Phantom grid NXxNYxNZ")->capture_default_str();
   cmd->add_option("--spacing", o.spacing, "Phantom voxel spacing X,Y,Z (mm)")
       ->capture_default_str();
@@ -45,6 +49,8 @@ AppScene load_app_scene(const std::string& command, const SceneOptions& o) {
   if (!(o.zoom > 0.0) || o.zoom > 1000.0) {
     throw Error(command + ": --zoom " + std::to_string(o.zoom) + " must be in (0, 1000]");
   }
+  const std::optional<ClipExtent> extent = parse_clip_extent(o.cut);
+  if (!extent) throw Error(command + ": --cut '" + o.cut + "' is not whole-plane or polygon");
   const auto size = parse_size("--size", o.size);
   const auto angles = parse_view("--view", o.view);
   AppScene s;
@@ -88,6 +94,7 @@ AppScene load_app_scene(const std::string& command, const SceneOptions& o) {
   if (!o.clip.empty()) {
     const auto c = parse_clip("--clip", o.clip);
     s.clip = ClipPolygon::from_plane_widget(c[0], c[1], c[2]);
+    s.clip->extent = *extent;
   }
   return s;
 }

@@ -30,6 +30,7 @@ struct SceneOptions {
   std::string view = "0,0";
   double zoom = 1.0;
   std::string clip;
+  std::string cut = "whole-plane";  // how far --clip cuts: "whole-plane" or "polygon"
 };
 
 void add_scene_options(CLI::App* cmd, SceneOptions& o);

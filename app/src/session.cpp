@@ -61,7 +61,8 @@ void save_session(const Session& s, const std::string& path) {
   j["plane"] = {{"origin", vec(s.plane_origin)},
                 {"point1", vec(s.plane_point1)},
                 {"point2", vec(s.plane_point2)},
-                {"enabled", s.clip_enabled}};
+                {"enabled", s.clip_enabled},
+                {"extent", to_string(s.cut_extent)}};
   j["views"] = {{"bsr", s.views_visible[0]},
                 {"raycast", s.views_visible[1]},
                 {"surface", s.views_visible[2]}};
@@ -177,6 +178,12 @@ Session read_session(const std::string& path) {
   s.plane_point1 = r.vec3(plane, "point1", "plane");
   s.plane_point2 = r.vec3(plane, "point2", "plane");
   s.clip_enabled = r.boolean(plane, "enabled", "plane");
+  if (plane.contains("extent")) {
+    const std::string extent = r.string(plane, "extent", "plane");
+    const std::optional<ClipExtent> e = parse_clip_extent(extent);
+    if (!e) throw Error(path + ": plane.extent '" + extent + "' is not whole-plane or polygon");
+    s.cut_extent = *e;
+  }
   // A plane widget's rectangle: two edges from the origin that span an area.
   const glm::dvec3 e1 = s.plane_point1 - s.plane_origin, e2 = s.plane_point2 - s.plane_origin;
   if (!(glm::length(glm::cross(e1, e2)) >

@@ -44,6 +44,9 @@ struct Session {
   double camera_parallel_scale = 1.0;
   glm::dvec3 plane_origin{0.0}, plane_point1{1.0, 0.0, 0.0}, plane_point2{0.0, 0.0, 1.0};
   bool clip_enabled = true;
+  // Optional in the file ("extent" in "plane"): sessions saved before it was chosen cut the
+  // whole plane, as the VTK views always did.
+  ClipExtent cut_extent = ClipExtent::WholePlane;
   std::array<bool, 3> views_visible{true, true, true};  // BSR, ray cast, surfaces
   // Optional in the file: sessions saved before the views' options were kept load without it
   // (and keep the window's).

@@ -205,7 +205,10 @@ void BM_Recomposite(benchmark::State& state) {
   label(state, which, side);
 }
 
-void BM_ClipMove(benchmark::State& state) {
+// The plane's rectangle covers the head (a bounding radius each way), cutting inside its own
+// projection (the paper's polygon) or the whole plane (the viewer's default, which rasterises
+// the grid's projection instead: BM_ClipMoveWholePlane).
+void clip_move(benchmark::State& state, bsr::ClipExtent extent) {
   const int which = static_cast<int>(state.range(0));
   const int side = static_cast<int>(state.range(1));
   const auto r = prepared(state);
@@ -214,8 +217,10 @@ void BM_ClipMove(benchmark::State& state) {
   int i = 0;
   const auto move = [&] {
     const double y = c.y - 20.0 + (++i % 40);  // a coronal plane sweeping through the head
-    r->set_clip(bsr::ClipPolygon::from_plane_widget({c.x - e, y, c.z - e}, {c.x + e, y, c.z - e},
-                                                    {c.x - e, y, c.z + e}));
+    bsr::ClipPolygon clip = bsr::ClipPolygon::from_plane_widget(
+        {c.x - e, y, c.z - e}, {c.x + e, y, c.z - e}, {c.x - e, y, c.z + e});
+    clip.extent = extent;
+    r->set_clip(clip);
     benchmark::DoNotOptimize(r->render().rgba.data());
   };
   // One sweep first: the buffers of the cut (the clip raster, stage 4b's layers) grow to the
@@ -232,6 +237,11 @@ void BM_ClipMove(benchmark::State& state) {
   state.counters["behind_cut_runs"] = static_cast<double>(st[bsr::Stage::BehindCut].runs) / n;
   state.counters["composite_ms"] = st[bsr::Stage::Compositing].total_ms / n;
   label(state, which, side);
+}
+
+void BM_ClipMove(benchmark::State& state) { clip_move(state, bsr::ClipExtent::Polygon); }
+void BM_ClipMoveWholePlane(benchmark::State& state) {
+  clip_move(state, bsr::ClipExtent::WholePlane);
 }
 
 void view_args(benchmark::internal::Benchmark* b) {
@@ -271,6 +281,7 @@ BENCHMARK(BM_SurfaceDeterminationLabels)
 BENCHMARK(BM_NewView)->Apply(view_args)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Recomposite)->Apply(view_args)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClipMove)->Apply(view_args)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClipMoveWholePlane)->Apply(view_args)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);

@@ -7,6 +7,16 @@
 
 namespace bsr {
 
+const char* to_string(ClipExtent extent) {
+  return extent == ClipExtent::WholePlane ? "whole-plane" : "polygon";
+}
+
+std::optional<ClipExtent> parse_clip_extent(const std::string& text) {
+  if (text == "whole-plane") return ClipExtent::WholePlane;
+  if (text == "polygon") return ClipExtent::Polygon;
+  return std::nullopt;
+}
+
 ClipPolygon ClipPolygon::from_plane_widget(const glm::dvec3& origin, const glm::dvec3& point1,
                                            const glm::dvec3& point2) {
   ClipPolygon p;

@@ -1,6 +1,9 @@
 // The clip polygon's scan conversion (part of stage 5): the paper's two clip buffers, the
 // plane's depth and the object-space voxel under each interior pixel, found by transforming
-// the vertices with eq. 4 and interpolating across the projected polygon.
+// the vertices with eq. 4 and interpolating across the projected polygon. A whole-plane cut
+// (ClipExtent::WholePlane) fills the grid's projection instead: a voxel at pixel (u, v) and
+// depth w is cut where w < w_plane(u, v), which over the whole screen is exactly the half-space
+// in front of the plane, also when the plane is seen nearly edge-on.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,6 +12,80 @@
 #include "internal/stages.hpp"
 
 namespace bsr::detail {
+
+namespace {
+
+// The grid's box projected: its voxels' extent, index -0.5 to n - 0.5 on each axis (the same
+// box the voxel test in rasterise_clip uses), as (u px, v px, w mm) corners.
+std::vector<glm::dvec3> grid_projection(const Volume& volume, const ViewTransform& vt) {
+  std::vector<glm::dvec3> box;
+  box.reserve(8);
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 ijk((c & 1) ? static_cast<double>(volume.dims[0]) - 0.5 : -0.5,
+                         (c & 2) ? static_cast<double>(volume.dims[1]) - 0.5 : -0.5,
+                         (c & 4) ? static_cast<double>(volume.dims[2]) - 0.5 : -0.5);
+    box.push_back(vt.project_world(volume.index_to_world(ijk)));
+  }
+  return box;
+}
+
+// The screen pixels whose centres (x + 0.5, y + 0.5) lie in the points' bounding box:
+// [x0, x1] x [y0, y1], inclusive.
+struct PixelBox {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+  bool empty() const { return x1 < x0 || y1 < y0; }
+};
+PixelBox pixel_box(const std::vector<glm::dvec3>& points, const ViewTransform& vt) {
+  double umin = std::numeric_limits<double>::max(), umax = -umin;
+  double vmin = umin, vmax = -umin;
+  for (const auto& p : points) {
+    umin = std::min(umin, p.x);
+    umax = std::max(umax, p.x);
+    vmin = std::min(vmin, p.y);
+    vmax = std::max(vmax, p.y);
+  }
+  PixelBox b;
+  b.x0 = std::max(0, static_cast<int>(std::ceil(umin - 0.5)));
+  b.y0 = std::max(0, static_cast<int>(std::ceil(vmin - 0.5)));
+  b.x1 = std::min(vt.width - 1, static_cast<int>(std::floor(umax - 0.5)));
+  b.y1 = std::min(vt.height - 1, static_cast<int>(std::floor(vmax - 0.5)));
+  return b;
+}
+
+// A whole-plane cut seen edge-on: the plane is a line on the screen, n_u U + n_v V = c (view
+// mm), and every ray beside it lies wholly on one side. Where the side is the one the normal
+// points away from, the column is cut to infinite depth (everything permeable goes, and no cut
+// surface is painted: voxel -1); the other side is left outside the raster (NaN).
+void rasterise_edge_on(const Volume& volume, const std::vector<glm::dvec3>& q,
+                       const glm::dvec3& normal, const ViewTransform& vt, ClipRaster& r) {
+  const PixelBox px = pixel_box(grid_projection(volume, vt), vt);
+  if (px.empty()) return;
+  r.active = true;
+  r.normal_world = glm::vec3(glm::normalize(glm::transpose(vt.rotation) * normal));
+  r.x0 = px.x0;
+  r.y0 = px.y0;
+  r.w = px.x1 - px.x0 + 1;
+  r.h = px.y1 - px.y0 + 1;
+  // Behind the cut nothing is left to find: stage 4b's test against w never passes.
+  r.w00 = std::numeric_limits<double>::infinity();
+  r.w_du = r.w_dv = 0.0;
+  const std::size_t area = static_cast<std::size_t>(r.w) * r.h;
+  assign_buffer(r.depth_mm, area, std::numeric_limits<float>::quiet_NaN());
+  assign_buffer(r.voxel, area, std::int64_t{-1});
+  const double cu = q[0].x * vt.pixel_mm, cv = q[0].y * vt.pixel_mm;
+  for (int y = px.y0; y <= px.y1; ++y) {
+    for (int x = px.x0; x <= px.x1; ++x) {
+      const double side =
+          normal.x * ((x + 0.5) * vt.pixel_mm - cu) + normal.y * ((y + 0.5) * vt.pixel_mm - cv);
+      if (side < 0.0) {
+        r.depth_mm[static_cast<std::size_t>(y - px.y0) * r.w + (x - px.x0)] =
+            std::numeric_limits<float>::infinity();
+      }
+    }
+  }
+}
+
+}  // namespace
 
 void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const ViewTransform& vt,
                     ClipRaster& r, int threads) {
@@ -33,31 +110,27 @@ void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const View
   const double len = glm::length(normal);
   if (!(len > 0.0) || !std::isfinite(len)) return;  // zero area: clips nothing
   normal /= len;
-  // Edge-on to the view: the projection has no interior (and w would be unbounded).
-  if (std::abs(normal.z) < 1e-9) return;
+  const bool whole_plane = polygon.extent == ClipExtent::WholePlane;
+  // Edge-on to the view: a polygon's projection has no interior (and w would be unbounded);
+  // the whole plane removes one side (ClipPolygon::kEdgeOnCosine).
+  if (std::abs(normal.z) < ClipPolygon::kEdgeOnCosine) {
+    if (whole_plane) rasterise_edge_on(volume, q, normal, vt, r);
+    return;
+  }
 
   // Signed area in pixels, for the winding of the edge functions.
   double area2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     area2 += q[i].x * q[(i + 1) % n].y - q[(i + 1) % n].x * q[i].y;
   }
-  if (std::abs(area2) < 1e-12) return;
+  if (!whole_plane && std::abs(area2) < 1e-12) return;
   const double orient = area2 > 0.0 ? 1.0 : -1.0;
 
-  double umin = std::numeric_limits<double>::max(), umax = -umin;
-  double vmin = umin, vmax = -umin;
-  for (const auto& p : q) {
-    umin = std::min(umin, p.x);
-    umax = std::max(umax, p.x);
-    vmin = std::min(vmin, p.y);
-    vmax = std::max(vmax, p.y);
-  }
-  // Pixel (x, y) has its centre at (x + 0.5, y + 0.5).
-  const int x0 = std::max(0, static_cast<int>(std::ceil(umin - 0.5)));
-  const int y0 = std::max(0, static_cast<int>(std::ceil(vmin - 0.5)));
-  const int x1 = std::min(vt.width - 1, static_cast<int>(std::floor(umax - 0.5)));
-  const int y1 = std::min(vt.height - 1, static_cast<int>(std::floor(vmax - 0.5)));
-  if (x1 < x0 || y1 < y0) return;
+  // The raster's extent: the polygon's projection, or for a whole-plane cut the grid's, the
+  // only pixels where the plane can remove or show anything.
+  const PixelBox px = pixel_box(whole_plane ? grid_projection(volume, vt) : q, vt);
+  if (px.empty()) return;
+  const int x0 = px.x0, y0 = px.y0, x1 = px.x1, y1 = px.y1;
 
   r.active = true;
   {
@@ -101,7 +174,7 @@ void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const View
     const double pv = y + 0.5;
     // The row's interior: each edge function e(pu) = a + b pu must have the polygon's sign.
     double lo = x0 + 0.5, hi = x1 + 0.5;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < (whole_plane ? 0 : n); ++i) {
       const glm::dvec3& a = q[i];
       const glm::dvec3& b = q[(i + 1) % n];
       const double slope = -(b.y - a.y) * orient;

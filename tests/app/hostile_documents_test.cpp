@@ -177,6 +177,17 @@ TEST_F(HostileDocuments, DegenerateCamerasAndPlanesAreRefusedByName) {
           "session.crosshair is not three finite numbers");
   refused(session, write("fill.json", with("slice_fill", "1.5")),
           "slice_fill is not within 0 .. 1");
+  // How far the plane cuts, optional: a name that is none, or not a name; a session without
+  // it (saved before it was chosen) cuts the whole plane.
+  const std::string extent = R"("extent": "whole-plane")";
+  ASSERT_NE(t.find(extent), std::string::npos);
+  refused(session, write("extent.json", replace(t, extent, R"("extent": "half")")),
+          "plane.extent 'half' is not whole-plane or polygon");
+  refused(session, write("extent2.json", replace(t, extent, R"("extent": 1)")), "extent");
+  EXPECT_TRUE(load_session(write("extent3.json", replace(t, extent, R"("extent": "polygon")")))
+                  .cut_extent == ClipExtent::Polygon);
+  EXPECT_TRUE(load_session(write("extent4.json", replace(t, extent + ",", ""))).cut_extent ==
+              ClipExtent::WholePlane);
 }
 
 TEST_F(HostileDocuments, ArucoBoardsCannotOverflow) {

@@ -104,6 +104,13 @@ TEST(SceneModel, PlaneClipViewsAndOptionsNotifyWhatChanged) {
 
   model.set_clip_enabled(false);
   EXPECT_TRUE(r.changes.back().has(kClipChanged));
+  // The cut's extent opens as the whole plane; a change is one clip notice, a repeat none.
+  EXPECT_TRUE(model.cut_extent() == ClipExtent::WholePlane);
+  const std::size_t before = r.changes.size();
+  model.set_cut_extent(ClipExtent::Polygon);
+  model.set_cut_extent(ClipExtent::Polygon);
+  ASSERT_EQ(r.changes.size(), before + 1);
+  EXPECT_TRUE(r.changes.back().what == kClipChanged);
   model.set_view_visible(ViewId::Surface, false);
   EXPECT_TRUE(r.changes.back().has(kViewsChanged));
   EXPECT_FALSE(model.view_visible(ViewId::Surface));
@@ -116,7 +123,7 @@ TEST(SceneModel, PlaneClipViewsAndOptionsNotifyWhatChanged) {
   o.method = vtk::VtkMethod::Surface;  // the ray cast view cannot show surfaces
   EXPECT_THROW(model.set_view_options(ViewId::Raycast, o), Error);
   EXPECT_THROW(model.view_options(ViewId::Bsr), Error);
-  EXPECT_EQ(r.changes.size(), 5u);
+  EXPECT_EQ(r.changes.size(), 6u);  // plane, drag end, clip, cut extent, views, options
 }
 
 TEST(SceneModel, TheCameraIsNotAnEditButIsChecked) {
@@ -152,6 +159,7 @@ TEST(SceneModel, ASessionGoesOutAndBackWholeThroughAFile) {
   p.point1.z += 5.0;
   model.set_plane(p);
   model.set_clip_enabled(false);
+  model.set_cut_extent(ClipExtent::Polygon);
   model.set_view_visible(ViewId::Raycast, false);
   vtk::VtkViewOptions ro = model.view_options(ViewId::Raycast);
   ro.method = vtk::VtkMethod::RaycastGpu;
@@ -187,6 +195,7 @@ TEST(SceneModel, ASessionGoesOutAndBackWholeThroughAFile) {
   EXPECT_FALSE(other.substances()[1].permeable);
   EXPECT_TRUE(other.plane() == p);
   EXPECT_FALSE(other.clip_enabled());
+  EXPECT_TRUE(other.cut_extent() == ClipExtent::Polygon);
   EXPECT_FALSE(other.view_visible(ViewId::Raycast));
   EXPECT_TRUE(*other.camera() == cam);
   const vtk::VtkViewOptions& ro2 = other.view_options(ViewId::Raycast);

@@ -193,6 +193,118 @@ TEST_F(Clip, EdgeOnOutsideAndDegeneratePolygonsAreWellDefined) {
   }
 }
 
+// The largest distance in front of the plane (toward the viewer, or along n as given where
+// toward_viewer is false) of a voxel centre that the frame shows, over the pixels of permeable
+// substances; and how many such pixels lie more than margin_mm in front.
+struct FrontOfPlane {
+  double max_mm = -1e300;
+  long pixels = 0;
+};
+FrontOfPlane front_of_plane(const Frame& f, const Volume& vol, const std::vector<Substance>& subs,
+                            const glm::dvec3& p0, glm::dvec3 n, const View& v, double margin_mm,
+                            bool toward_viewer = true) {
+  if (toward_viewer && glm::dot(n, v.forward()) > 0.0) n = -n;
+  FrontOfPlane out;
+  for (std::size_t p = 0; p < f.pixel_count(); ++p) {
+    if (f.voxel[p] < 0 || f.substance[p] < 0 || !subs[f.substance[p]].permeable) continue;
+    const auto i = static_cast<std::size_t>(f.voxel[p]);
+    const glm::dvec3 ijk(static_cast<double>(i % vol.dims[0]),
+                         static_cast<double>((i / vol.dims[0]) % vol.dims[1]),
+                         static_cast<double>(i / (vol.dims[0] * vol.dims[1])));
+    const double d = glm::dot(vol.index_to_world(ijk) - p0, n);
+    out.max_mm = std::max(out.max_mm, d);
+    out.pixels += d > margin_mm ? 1 : 0;
+  }
+  return out;
+}
+
+// A whole-plane cut removes the half-space in front of its plane however small its polygon,
+// like a VTK clipping plane, and also seen almost edge-on, where the polygon's projection is a
+// sliver; the paper's polygon cut leaves what lies outside the polygon's projection.
+TEST_F(Clip, AWholePlaneCutRemovesTheHalfSpaceInFrontOfItsPlane) {
+  const glm::dvec3 c = vol().center_world();
+  // A 10 mm square through the centre, far smaller than the head's cross-section.
+  const ClipPolygon small =
+      ClipPolygon::from_plane_widget(c, c + glm::dvec3(10, 0, 0), c + glm::dvec3(0, 0, 10));
+  ClipPolygon whole = small;
+  whole.extent = ClipExtent::WholePlane;
+  const glm::dvec3 n(0, 1, 0);
+  // A shown voxel centre lies at most half a voxel's diagonal in front of the plane: the cut
+  // is decided per pixel at the voxel's splatted depth, not at its centre.
+  const double margin = 0.5 * std::sqrt(3.0) + 1e-3;
+  for (const View& v : {view, View::anterior(200, 200, 0.9).orbited(89.5, 10),
+                        View::anterior(200, 200, 0.9).orbited(-91.0, -20)}) {
+    renderer->set_view(v);
+    renderer->set_clip(small);
+    const FrontOfPlane poly = front_of_plane(renderer->render(), vol(), subs, c, n, v, margin);
+    renderer->set_clip(whole);
+    const FrontOfPlane half = front_of_plane(renderer->render(), vol(), subs, c, n, v, margin);
+    std::printf(
+        "[ whole plane ] orbit view: polygon cut shows %ld px in front of the plane, "
+        "whole plane %ld (largest %.2f mm, bound %.2f)\n",
+        poly.pixels, half.pixels, half.max_mm, margin);
+    EXPECT_GT(poly.pixels, 1000);
+    EXPECT_EQ(half.pixels, 0);
+    EXPECT_GT(half.max_mm, -margin);  // the cut surface itself is shown
+  }
+  // The same plane and the same whole-plane cut from a polygon far outside the grid. The
+  // plane lies 0.3 mm off the voxel layers' boundaries, so that no voxel ties with it: two
+  // polygons place one plane up to rounding.
+  const glm::dvec3 off(0.0, 0.3, 0.0);
+  for (auto& p : whole.vertices) p += off;
+  renderer->set_view(view);
+  renderer->set_clip(whole);
+  const Frame near_polygon = renderer->render();
+  ClipPolygon far = ClipPolygon::from_plane_widget(
+      c + glm::dvec3(500, 0, 500), c + glm::dvec3(510, 0, 500), c + glm::dvec3(500, 0, 510));
+  for (auto& p : far.vertices) p += off;
+  renderer->set_clip(far);
+  const Frame far_polygon_cut = renderer->render();
+  EXPECT_TRUE(far_polygon_cut.rgba != near_polygon.rgba);  // as a polygon it cuts nothing here
+  far.extent = ClipExtent::WholePlane;
+  renderer->set_clip(far);
+  const Frame& far_whole = renderer->render();
+  long differ = 0;
+  for (std::size_t p = 0; p < near_polygon.pixel_count(); ++p) {
+    differ += near_polygon.substance[p] != far_whole.substance[p] ? 1 : 0;
+  }
+  std::printf("[ whole plane ] two polygons on one plane: %ld px of %zu differ\n", differ,
+              near_polygon.pixel_count());
+  EXPECT_EQ(differ, 0);
+}
+
+// Seen exactly edge-on (a standard L or R view of a coronal plane), "in front of the plane" is
+// no side: a whole-plane cut keeps the side the polygon's normal points to, as the VTK views'
+// plane does (ClipPolygon::kEdgeOnCosine), and removes the other whole.
+TEST_F(Clip, AWholePlaneSeenEdgeOnKeepsTheSideItsNormalPointsTo) {
+  const glm::dvec3 c = vol().center_world();
+  ClipPolygon whole = through_centre;
+  whole.extent = ClipExtent::WholePlane;
+  const glm::dvec3 n = glm::normalize(
+      glm::cross(whole.vertices[1] - whole.vertices[0], whole.vertices[3] - whole.vertices[0]));
+  const double margin = 0.5 * std::sqrt(3.0) + 1e-3;
+  for (const double azimuth : {90.0, -90.0}) {
+    const View v = View::anterior(200, 200, 0.9).orbited(azimuth, 0.0);
+    ASSERT_LT(std::abs(glm::dot(v.forward(), n)), ClipPolygon::kEdgeOnCosine);
+    renderer->set_view(v);
+    renderer->set_clip(std::nullopt);
+    // Pixels showing voxels on the side the normal points away from (-n), and on its own.
+    const FrontOfPlane before =
+        front_of_plane(renderer->render(), vol(), subs, c, -n, v, margin, false);
+    renderer->set_clip(whole);
+    const Frame& f = renderer->render();
+    const FrontOfPlane removed = front_of_plane(f, vol(), subs, c, -n, v, margin, false);
+    const FrontOfPlane kept = front_of_plane(f, vol(), subs, c, n, v, margin, false);
+    std::printf(
+        "[ edge-on ] azimuth %+.0f: %ld px on the removed side before the cut, %ld "
+        "after; %ld on the kept side\n",
+        azimuth, before.pixels, removed.pixels, kept.pixels);
+    EXPECT_GT(before.pixels, 5000);
+    EXPECT_EQ(removed.pixels, 0);
+    EXPECT_GT(kept.pixels, 5000);
+  }
+}
+
 // What a viewer says about the pixel under the cursor: the frame's voxel and substance, the
 // normal stored for that voxel, and the intensity there.
 TEST_F(Clip, PixelQueriesNameTheVoxelUnderTheCursor) {

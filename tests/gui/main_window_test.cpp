@@ -148,7 +148,10 @@ class MainWindowTest : public QObject {
     QVERIFY(window_->vtk_views_ready());
   }
 
+  // The paper's polygon cut (View > Cut inside the rectangle only); the whole-plane cut's own
+  // move is theCutReachesAsFarInEveryView's.
   void planeMoveOnlyRecompositesInsideThePolygon() {
+    window_->model().set_cut_extent(ClipExtent::Polygon);
     window_->render_all();
     const Frame before = window_->bsr_frame();
     const Stats s0 = window_->bsr_stats();
@@ -207,6 +210,7 @@ class MainWindowTest : public QObject {
     QVERIFY(changed > 10);
     QCOMPARE(outside, std::size_t{0});
     QCOMPARE(runs(window_->bsr_stats(), Stage::Projection), runs(s0, Stage::Projection));
+    window_->model().set_cut_extent(ClipExtent::WholePlane);
   }
 
   void draggingTheWidgetInAVtkViewMovesEveryPlane() {
@@ -564,6 +568,58 @@ class MainWindowTest : public QObject {
     QCOMPARE(window_->stage_line(), stages);
     QCOMPARE(window_->caption(MainWindow::kBsr), caption);
     QVERIFY2(!caption.contains(" 0.0 ms"), qPrintable(caption));
+  }
+
+  // View > Cut the whole plane / inside the rectangle only: one choice for every view. The
+  // whole plane (the default) opens the head far beyond a small rectangle; the polygon opens
+  // only the rectangle's projection, and the ray cast, which cannot, says so.
+  void theCutReachesAsFarInEveryView() {
+    const double h = 0.3 * radius_;
+    window_->set_plane(centre_ + glm::dvec3(-h, 0, -h), centre_ + glm::dvec3(h, 0, -h),
+                       centre_ + glm::dvec3(-h, 0, h));
+    QVERIFY(window_->model().cut_extent() == ClipExtent::WholePlane);
+    auto* whole = window_->findChild<QAction*>("cut_whole-plane");
+    auto* polygon = window_->findChild<QAction*>("cut_polygon");
+    QVERIFY(whole && polygon && whole->isChecked() && !polygon->isChecked());
+    window_->render_all();
+    // A move of the whole plane, too, only recomposites (and re-splats behind the cut).
+    const Stats s0 = window_->bsr_stats();
+    window_->set_plane(centre_ + glm::dvec3(-h, 3, -h), centre_ + glm::dvec3(h, 3, -h),
+                       centre_ + glm::dvec3(-h, 3, h));
+    window_->render_all();
+    QCOMPARE(runs(window_->bsr_stats(), Stage::Projection), runs(s0, Stage::Projection));
+    QCOMPARE(runs(window_->bsr_stats(), Stage::Shading), runs(s0, Stage::Shading));
+    QVERIFY(runs(window_->bsr_stats(), Stage::Compositing) > runs(s0, Stage::Compositing));
+    const Frame bsr_whole = window_->bsr_frame();
+    const Frame surf_whole = vtk::read_window(window_->render_window(MainWindow::kSurface));
+    QVERIFY(!window_->caption(MainWindow::kRaycast).contains("whole plane"));
+    polygon->trigger();
+    QVERIFY(window_->model().cut_extent() == ClipExtent::Polygon);
+    QVERIFY(whole->isChecked() == false);
+    window_->render_all();
+    const Frame bsr_polygon = window_->bsr_frame();
+    const Frame surf_polygon = vtk::read_window(window_->render_window(MainWindow::kSurface));
+    // The pixels each view changed between the two: the head's section outside the rectangle.
+    const auto changed = [](const Frame& a, const Frame& b) {
+      std::size_t n = 0;
+      for (std::size_t p = 0; p < a.pixel_count(); ++p) {
+        n += std::equal(&a.rgba[4 * p], &a.rgba[4 * p + 3], &b.rgba[4 * p]) ? 0 : 1;
+      }
+      return n;
+    };
+    const std::size_t bsr_changed = changed(bsr_whole, bsr_polygon);
+    const std::size_t surf_changed = changed(surf_whole, surf_polygon);
+    const std::size_t head = lit_pixels(bsr_whole);
+    qInfo("the polygon cut changed %zu BSR pixels and %zu surface pixels; the head covers %zu",
+          bsr_changed, surf_changed, head);
+    // Measured on llvmpipe: 2730 BSR and 2788 surface pixels of the head's 4509 lit ones.
+    QVERIFY(bsr_changed > head / 4);
+    QVERIFY(surf_changed > head / 4);
+    const QString caption = window_->caption(MainWindow::kRaycast);
+    QVERIFY2(caption.contains("cuts the whole plane"), qPrintable(caption));
+    QVERIFY(window_->model().modified());
+    whole->trigger();
+    QVERIFY(window_->model().cut_extent() == ClipExtent::WholePlane);
   }
 
   void aDragOnThePlaneTurnsTheCameraUnlessShiftIsHeld() {

@@ -62,10 +62,29 @@ void save_on_failure(const Frame& bsr, const Frame& other, const std::string& na
   std::printf("saved %s_bsr.png and %s_vtk.png\n", name.c_str(), name.c_str());
 }
 
+// What cuts the head: nothing; a rectangle larger than the head (either extent cuts the same);
+// a 40 mm square through the centre, far smaller than the head's section, cutting the whole
+// plane or only inside its own projection (the paper's polygon).
+enum class Cut { None, Large, SmallWholePlane, SmallPolygon };
+
 struct Case {
   double azimuth, elevation;
-  bool clipped;
+  Cut cut;
 };
+
+const char* to_string(Cut c) {
+  switch (c) {
+    case Cut::None:
+      return "";
+    case Cut::Large:
+      return " clipped";
+    case Cut::SmallWholePlane:
+      return " small polygon, whole plane";
+    case Cut::SmallPolygon:
+      return " small polygon, polygon only";
+  }
+  return "?";
+}
 
 class Agreement3 : public ::testing::TestWithParam<vtk::VtkMethod> {};
 
@@ -83,31 +102,75 @@ TEST_P(Agreement3, FrontmostSubstanceMatchesBsr) {
   // on a voxel face (130 voxels in y), where the nearest voxel is a tie that rounding error
   // settles either way; the plane sits a quarter voxel behind it.
   const double y = 0.25 * s.volume->spacing.y;
-  const ClipPolygon clip = ClipPolygon::from_plane_widget(
+  const ClipPolygon large = ClipPolygon::from_plane_widget(
       c + glm::dvec3(-150, y, -150), c + glm::dvec3(150, y, -150), c + glm::dvec3(-150, y, 150));
-  const Case cases[] = {{0, 0, false},  {40, 20, false}, {-70, 10, false}, {150, -30, false},
-                        {20, 10, true}, {-35, 25, true}, {0, 0, true}};
+  const ClipPolygon small = ClipPolygon::from_plane_widget(
+      c + glm::dvec3(-20, y, -20), c + glm::dvec3(20, y, -20), c + glm::dvec3(-20, y, 20));
+  ClipPolygon small_whole = small;
+  small_whole.extent = ClipExtent::WholePlane;
+  // The ray casts have one volume and one vtkPlane: they cut the whole plane only.
+  const bool polygon_cuts = GetParam() == vtk::VtkMethod::Surface;
+  std::vector<Case> cases = {{0, 0, Cut::None},
+                             {40, 20, Cut::None},
+                             {-70, 10, Cut::None},
+                             {150, -30, Cut::None},
+                             {20, 10, Cut::Large},
+                             {-35, 25, Cut::Large},
+                             {0, 0, Cut::Large},
+                             {25, 15, Cut::SmallWholePlane},
+                             {80, 5, Cut::SmallWholePlane},
+                             {-100, -20, Cut::SmallWholePlane},
+                             // Exactly edge-on, as the standard L and R views see a coronal
+                             // plane: the side the normal points to stays in every view.
+                             {90, 0, Cut::SmallWholePlane},
+                             {-90, 0, Cut::SmallWholePlane}};
+  if (polygon_cuts) {
+    for (const Case& k : {Case{25, 15, Cut::SmallPolygon}, Case{-60, 30, Cut::SmallPolygon},
+                          Case{90, 0, Cut::SmallPolygon}}) {
+      cases.push_back(k);
+    }
+  }
+  std::size_t whole_plane_pixels = 0, polygon_pixels = 0;
   for (const Case& k : cases) {
     const View v = View::anterior(size, size, pixel_mm).orbited(k.azimuth, k.elevation);
+    std::optional<ClipPolygon> clip;
+    if (k.cut == Cut::Large) clip = large;
+    if (k.cut == Cut::SmallWholePlane) clip = small_whole;
+    if (k.cut == Cut::SmallPolygon) clip = small;
     bsr.set_view(v);
     view.set_view(v);
-    bsr.set_clip(k.clipped ? std::optional<ClipPolygon>(clip) : std::nullopt);
-    view.set_clip(k.clipped ? std::optional<ClipPolygon>(clip) : std::nullopt);
+    bsr.set_clip(clip);
+    view.set_clip(clip);
     const Frame& a = bsr.render();
     const Frame b = view.render_offscreen();
     const Agreement r = agree(a, b);
     std::printf("%s view %g,%g%s: %.2f %% of %zu silhouette pixels agree\n",
-                vtk::to_string(GetParam()), k.azimuth, k.elevation, k.clipped ? " clipped" : "",
+                vtk::to_string(GetParam()), k.azimuth, k.elevation, to_string(k.cut),
                 100.0 * r.fraction, r.silhouette);
     EXPECT_GT(r.silhouette, static_cast<std::size_t>(size * size / 10));  // a head, not a speck
-    EXPECT_GE(r.fraction, kMinAgreement)
-        << vtk::to_string(GetParam()) << " at " << k.azimuth << "," << k.elevation;
+    EXPECT_GE(r.fraction, kMinAgreement) << vtk::to_string(GetParam()) << " at " << k.azimuth << ","
+                                         << k.elevation << to_string(k.cut);
     if (r.fraction < kMinAgreement) {
       save_on_failure(a, b,
                       std::string("agreement_") + vtk::to_string(GetParam()) + "_" +
                           std::to_string(static_cast<int>(k.azimuth)) + "_" +
                           std::to_string(static_cast<int>(k.elevation)));
     }
+    // How much of the inside the VTK view shows (pixels of substances other than the
+    // outermost, substance 0): what the cut opened.
+    if (k.azimuth == 25 && (k.cut == Cut::SmallWholePlane || k.cut == Cut::SmallPolygon)) {
+      std::size_t cut = 0;
+      for (std::size_t p = 0; p < b.pixel_count(); ++p) {
+        cut += b.substance[p] != Frame::kNoSubstance && b.substance[p] != 0 ? 1 : 0;
+      }
+      (k.cut == Cut::SmallWholePlane ? whole_plane_pixels : polygon_pixels) = cut;
+    }
+  }
+  if (polygon_cuts) {
+    // The polygon opens only its own 40 mm window: far fewer inner pixels than the plane.
+    std::printf("inner substances on screen at 25,15: whole plane %zu px, polygon %zu px\n",
+                whole_plane_pixels, polygon_pixels);
+    EXPECT_LT(2 * polygon_pixels, whole_plane_pixels);
   }
 }
 

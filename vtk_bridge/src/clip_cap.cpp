@@ -33,6 +33,55 @@ std::int64_t voxel_at(const Volume& volume, const glm::dvec3& world) {
 
 }  // namespace
 
+std::vector<glm::dvec3> cap_outline(const Volume& volume, const ClipPolygon& clip,
+                                    const glm::dvec3& n) {
+  if (clip.extent == ClipExtent::Polygon) return clip.vertices;
+  // The box's corners and their signed distances d = n . (c - p0) to the plane; each of the
+  // 12 edges whose ends lie on opposite sides (or on it) crosses it at c0 + d0/(d0-d1) (c1-c0).
+  const glm::dvec3 p0 = clip.vertices[0];
+  glm::dvec3 corner[8];
+  double d[8];
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 ijk((c & 1) ? static_cast<double>(volume.dims[0]) - 0.5 : -0.5,
+                         (c & 2) ? static_cast<double>(volume.dims[1]) - 0.5 : -0.5,
+                         (c & 4) ? static_cast<double>(volume.dims[2]) - 0.5 : -0.5);
+    corner[c] = volume.index_to_world(ijk);
+    d[c] = glm::dot(n, corner[c] - p0);
+  }
+  std::vector<glm::dvec3> points;
+  for (int a = 0; a < 8; ++a) {
+    for (const int bit : {1, 2, 4}) {
+      if (a & bit) continue;
+      const int b = a | bit;
+      if ((d[a] > 0.0 && d[b] > 0.0) || (d[a] < 0.0 && d[b] < 0.0)) continue;
+      if (d[a] == d[b]) continue;  // an edge lying in the plane: its ends come from other edges
+      points.push_back(corner[a] + (d[a] / (d[a] - d[b])) * (corner[b] - corner[a]));
+    }
+  }
+  if (points.size() < 3) return {};
+  // In order around their centroid, in a basis of the plane; points closer than a micrometre
+  // (the plane through a corner meets three edges there) are one.
+  glm::dvec3 centre(0.0);
+  for (const auto& p : points) centre += p;
+  centre /= static_cast<double>(points.size());
+  const glm::dvec3 e1 = glm::normalize(glm::abs(n.x) < 0.9 ? glm::cross(n, glm::dvec3(1, 0, 0))
+                                                           : glm::cross(n, glm::dvec3(0, 1, 0)));
+  const glm::dvec3 e2 = glm::cross(n, e1);
+  std::sort(points.begin(), points.end(), [&](const glm::dvec3& p, const glm::dvec3& q) {
+    return std::atan2(glm::dot(p - centre, e2), glm::dot(p - centre, e1)) <
+           std::atan2(glm::dot(q - centre, e2), glm::dot(q - centre, e1));
+  });
+  std::vector<glm::dvec3> outline;
+  for (const auto& p : points) {
+    if (outline.empty() || glm::length(p - outline.back()) > 1e-3) outline.push_back(p);
+  }
+  while (outline.size() > 1 && glm::length(outline.front() - outline.back()) <= 1e-3) {
+    outline.pop_back();
+  }
+  if (outline.size() < 3) return {};
+  return outline;
+}
+
 vtkSmartPointer<vtkActor> make_clip_cap(const Volume& volume,
                                         const std::vector<Substance>& substances,
                                         const std::vector<glm::dvec3>& polygon, const glm::dvec3& n,
@@ -79,7 +128,7 @@ vtkSmartPointer<vtkActor> make_clip_cap(const Volume& volume,
   points->SetDataTypeToDouble();
   auto cells = vtkSmartPointer<vtkCellArray>::New();
   auto rgb = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  rgb->SetNumberOfComponents(3);
+  rgb->SetNumberOfComponents(4);
   for (int b = 0; b <= nt; ++b) {
     for (int a = 0; a <= ns; ++a) {
       const glm::dvec3 p = poly[0] + (s0 + a * ds) * e1 + (t0 + b * dt) * e2;
@@ -111,9 +160,13 @@ vtkSmartPointer<vtkActor> make_clip_cap(const Volume& volume,
       const vtkIdType i0 = static_cast<vtkIdType>(b) * (ns + 1) + a;
       const vtkIdType quad[4] = {i0, i0 + 1, i0 + ns + 2, i0 + ns + 1};
       cells->InsertNextCell(4, quad);
-      const unsigned char px[3] = {static_cast<unsigned char>(std::lround(255.0 * c[0])),
+      // As transparent as its substance, as BSR composites the cut (compositing_stage.cpp,
+      // paint_cut); identity colours are opaque.
+      const double alpha = identity_colours ? 1.0 : static_cast<double>(sub.opacity);
+      const unsigned char px[4] = {static_cast<unsigned char>(std::lround(255.0 * c[0])),
                                    static_cast<unsigned char>(std::lround(255.0 * c[1])),
-                                   static_cast<unsigned char>(std::lround(255.0 * c[2]))};
+                                   static_cast<unsigned char>(std::lround(255.0 * c[2])),
+                                   static_cast<unsigned char>(std::lround(255.0 * alpha))};
       rgb->InsertNextTypedTuple(px);
     }
   }

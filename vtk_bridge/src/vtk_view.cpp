@@ -32,6 +32,7 @@
 #include "bsr_vtk/offscreen_window.hpp"
 #include "internal/clip_cap.hpp"
 #include "internal/label_surfaces.hpp"
+#include "internal/prism_cut.hpp"
 #include "internal/vtk_checks.hpp"
 
 namespace bsr::vtk {
@@ -161,8 +162,27 @@ struct VtkView::Impl {
   vtkSmartPointer<vtkPiecewiseFunction> opacities;
   // Surface: one actor per substance (nullptr where it has no voxels)
   std::vector<vtkSmartPointer<vtkActor>> actors;
-  // The cut's cap: the clip polygon resliced through the grid, one opaque quad per texel that
-  // lies in a visible, permeable substance, coloured by the original intensity.
+  // A polygon cut (ClipExtent::Polygon) in the surfaces: a clipping plane cannot stop at the
+  // polygon's edges, so each permeable substance's fragment shader discards what lies in front
+  // of the plane inside the polygon's projection (detail::kPrismCut); the renderer's StartEvent
+  // gives it the projection for the frame's camera (update_prism).
+  bool prism = false;
+  vtkSmartPointer<vtkCallbackCommand> start_observer;  // start_frame, on each frame's start
+
+  Impl() = default;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  // The renderer may outlive the view (a window holds it): its observer must not call back.
+  ~Impl() {
+    if (start_observer) renderer->RemoveObserver(start_observer);
+  }
+  // The cut's cap, drawn in a layer of its own over the view (cap_layer, layer 1, sharing the
+  // camera and testing against the view's depth): a cap as transparent as its substance must
+  // blend over what lies behind the plane, and VTK draws translucent geometry before volumes,
+  // so in the view's own renderer the ray cast behind the cut would be laid over it.
+  vtkSmartPointer<vtkRenderer> cap_layer = vtkSmartPointer<vtkRenderer>::New();
+  // The cut's cap: the clip polygon resliced through the grid, one quad per texel that lies in
+  // a visible, permeable substance, coloured by the original intensity, with its opacity.
   vtkSmartPointer<vtkActor> cap;
   bool cap_dirty = false, cap_usable = false;
   glm::dvec3 cap_normal{0.0};
@@ -170,13 +190,19 @@ struct VtkView::Impl {
 
   void update_cap(const glm::dvec3& n, bool usable) {
     if (cap) {
-      renderer->RemoveActor(cap);
+      cap_layer->RemoveActor(cap);
       cap = nullptr;
     }
     if (!usable) return;
-    cap = detail::make_clip_cap(*volume, substances, clip->vertices, n, intensity,
-                                options.identity_colours);
-    if (cap) renderer->AddActor(cap);
+    // The ray casts cut the whole plane whatever the clip asks (clip_ignores_polygon): their
+    // cap covers the whole section too.
+    ClipPolygon extent = *clip;
+    if (raycast()) extent.extent = ClipExtent::WholePlane;
+    const std::vector<glm::dvec3> outline = detail::cap_outline(*volume, extent, n);
+    if (outline.empty()) return;
+    cap =
+        detail::make_clip_cap(*volume, substances, outline, n, intensity, options.identity_colours);
+    if (cap) cap_layer->AddActor(cap);
   }
 
   bool raycast() const { return options.method != VtkMethod::Surface; }
@@ -305,10 +331,32 @@ struct VtkView::Impl {
     for (std::size_t s = 0; s < actors.size(); ++s) {
       if (!actors[s]) continue;
       actors[s]->SetUserMatrix(matrix);
+      detail::add_prism_cut(actors[s]);
       renderer->AddActor(actors[s]);
       update_actor(s);
     }
     preparation_ms = ms_since(t0);
+  }
+
+  // Before each frame of the view: the cap's layer looks through the view's camera (whoever
+  // set it), and the polygon cut gets this frame's projection.
+  void start_frame() {
+    if (cap_layer->GetActiveCamera() != renderer->GetActiveCamera()) {
+      cap_layer->SetActiveCamera(renderer->GetActiveCamera());
+    }
+    if (!raycast()) update_prism();
+  }
+
+  // The polygon's projection for this frame's camera (detail::prism_uniforms), to every
+  // permeable substance's shader; the others are not cut.
+  void update_prism() {
+    const bool on = prism && clip;
+    const detail::PrismUniforms u =
+        on ? detail::prism_uniforms(renderer, clip->vertices) : detail::PrismUniforms{};
+    for (std::size_t s = 0; s < actors.size(); ++s) {
+      if (!actors[s]) continue;
+      detail::set_prism_uniforms(actors[s], substances[s].permeable ? u : detail::PrismUniforms{});
+    }
   }
 
   void update_actor(std::size_t s) {
@@ -347,7 +395,9 @@ struct VtkView::Impl {
     const bool usable = on && glm::length(n) > 0.0;
     if (usable) {
       n = glm::normalize(n);
-      if (glm::dot(n, view.forward()) < 0.0) n = -n;
+      // Seen edge-on the normal is kept as it is, as BSR keeps that side
+      // (ClipPolygon::kEdgeOnCosine).
+      if (glm::dot(n, view.forward()) < -ClipPolygon::kEdgeOnCosine) n = -n;
       plane->SetOrigin(clip->vertices[0].x, clip->vertices[0].y, clip->vertices[0].z);
       plane->SetNormal(n.x, n.y, n.z);
       // The ray cast starts half a voxel behind the cap, which is opaque geometry on the
@@ -369,11 +419,12 @@ struct VtkView::Impl {
       if (usable) volume_mapper->AddClippingPlane(volume_plane);
       return;
     }
+    prism = usable && clip->extent == ClipExtent::Polygon;
     for (std::size_t s = 0; s < actors.size(); ++s) {
       if (!actors[s]) continue;
       vtkMapper* m = actors[s]->GetMapper();
       m->RemoveAllClippingPlanes();
-      if (usable && substances[s].permeable) m->AddClippingPlane(plane);
+      if (usable && !prism && substances[s].permeable) m->AddClippingPlane(plane);
     }
   }
 };
@@ -406,6 +457,17 @@ VtkView::VtkView(std::shared_ptr<const Volume> volume, std::vector<Substance> su
   impl_->intensity = impl_->volume->intensity_normalisation();
   impl_->renderer->SetBackground(0, 0, 0);
   impl_->renderer->GetActiveCamera()->ParallelProjectionOn();
+  vtkRenderer* cap = impl_->cap_layer;
+  cap->SetLayer(1);
+  cap->SetInteractive(0);
+  cap->SetPreserveDepthBuffer(1);  // what stands in front of the cut hides it
+  cap->SetActiveCamera(impl_->renderer->GetActiveCamera());
+  impl_->start_observer = vtkSmartPointer<vtkCallbackCommand>::New();
+  impl_->start_observer->SetClientData(impl_.get());
+  impl_->start_observer->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+    static_cast<Impl*>(self)->start_frame();
+  });
+  impl_->renderer->AddObserver(vtkCommand::StartEvent, impl_->start_observer);
   if (impl_->raycast()) {
     impl_->build_raycast();
   } else {
@@ -417,6 +479,7 @@ VtkView::VtkView(std::shared_ptr<const Volume> volume, std::vector<Substance> su
 VtkView::~VtkView() = default;
 
 vtkRenderer* VtkView::renderer() const { return impl_->renderer; }
+vtkRenderer* VtkView::cap_layer() const { return impl_->cap_layer; }
 const VtkViewOptions& VtkView::options() const { return impl_->options; }
 double VtkView::preparation_ms() const { return impl_->preparation_ms; }
 
@@ -440,11 +503,15 @@ bool VtkView::clip_ignores_permeability() const {
                      [](const Substance& s) { return s.visible && !s.permeable; });
 }
 
+bool VtkView::clip_ignores_polygon() const {
+  return impl_->raycast() && impl_->clip && impl_->clip->extent == ClipExtent::Polygon;
+}
+
 void VtkView::set_clip(const std::optional<ClipPolygon>& clip, bool with_cap) {
   if (clip) clip->validate();
   impl_->clip = clip;
   if (!with_cap) {
-    if (impl_->cap) impl_->renderer->RemoveActor(impl_->cap);
+    if (impl_->cap) impl_->cap_layer->RemoveActor(impl_->cap);
     impl_->cap = nullptr;
     impl_->cap_dirty = false;
   }
@@ -479,7 +546,9 @@ Frame VtkView::render_offscreen(double* frame_ms) {
   if (!m.window) {
     m.window = new_offscreen_window(to_string(m.options.method));
     m.window->SetMultiSamples(0);  // an identity colour must not blend with its neighbours
+    m.window->SetNumberOfLayers(2);
     m.window->AddRenderer(m.renderer);
+    m.window->AddRenderer(m.cap_layer);
     m.window_trap.watch(m.window);
   }
   const int w = m.view.width, h = m.view.height;

@@ -37,6 +37,9 @@ void add_gui_options(CLI::App& app, GuiOptions& o) {
                  "comparison (BSR, ray cast and surfaces side by side) or four-up (the axial, "
                  "sagittal and coronal slices and BSR)")
       ->check(CLI::IsMember({"comparison", "four-up"}));
+  app.add_option("--preset", o.preset,
+                 "Apply a preset to the substances once open (resources/presets/*.json; as the "
+                 "Presets menu does, and undoable)");
   app.add_option("--screenshot", o.screenshot,
                  "Open the window, render once, save the visible views to this PNG, exit");
 }
@@ -47,6 +50,11 @@ int run_gui(const GuiOptions& o, int argc, char** argv) {
   app::SceneOptions scene = o.scene;
   if (scene.files.empty() && scene.intensity.empty()) scene.phantom = true;
   const vtk::VtkMethod raycast = vtk::parse_vtk_method(o.raycast);
+  const std::optional<ClipExtent> cut = parse_clip_extent(o.scene.cut);
+  if (!cut) throw Error("--cut '" + o.scene.cut + "' is not whole-plane or polygon");
+  // Read before the window opens: a bad preset is refused before any loading.
+  const std::optional<app::Preset> preset =
+      o.preset.empty() ? std::nullopt : std::optional<app::Preset>(app::load_preset(o.preset));
   if (raycast == vtk::VtkMethod::Surface) {
     throw Error("--raycast must be raycast-cpu or raycast-gpu");
   }
@@ -62,6 +70,13 @@ int run_gui(const GuiOptions& o, int argc, char** argv) {
   if (!error.empty()) return 1;
   MainWindow* window = controller.window();
   if (!o.layout.empty()) window->set_layout(*app::parse_layout(o.layout));
+  // A session keeps its own cut.
+  if (o.session.empty()) window->model().set_cut_extent(*cut);
+  if (preset) {
+    const std::size_t matched = window->apply_preset(*preset);
+    std::printf("preset '%s' matched %zu substance%s\n", preset->name.c_str(), matched,
+                matched == 1 ? "" : "s");
+  }
   if (!o.replay.empty()) window->start_replay(o.replay);
   if (o.spacemouse) window->start_spacemouse();
   if (!o.aruco.empty()) window->start_aruco(o.aruco);

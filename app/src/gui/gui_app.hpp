@@ -20,6 +20,7 @@ struct GuiOptions {
   std::string record;       // record every pose to this log, written when the window closes
   std::string screenshot;   // render once, save all views there, exit
   std::string layout;       // comparison or four-up; empty: the session's, or comparison
+  std::string preset;       // a preset applied to the substances once they are open
 };
 
 void add_gui_options(CLI::App& app, GuiOptions& o);

@@ -368,6 +368,10 @@ void MainWindow::on_model_changed(const app::Change& change) {
   if (change.has(app::kClipChanged) && clip_action_) {
     const QSignalBlocker block(clip_action_);
     clip_action_->setChecked(model_->clip_enabled());
+    for (QAction* a : cut_actions_) {
+      const QSignalBlocker block_cut(a);
+      a->setChecked(a->data().toInt() == static_cast<int>(model_->cut_extent()));
+    }
   }
   if (change.has(app::kPropsChanged)) {
     for (int p = 0; p < app::kShownPropCount; ++p) {

@@ -308,6 +308,7 @@ class MainWindow : public QMainWindow {
   // loaded session clears it.
   QUndoStack* undo_ = nullptr;
   QAction* clip_action_ = nullptr;
+  std::vector<QAction*> cut_actions_;  // whole plane, polygon
   QAction* lock_action_ = nullptr;
   QComboBox* mapper_box_ = nullptr;
   QComboBox* blend_box_ = nullptr;

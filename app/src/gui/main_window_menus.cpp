@@ -462,6 +462,23 @@ void MainWindow::build_menus() {
   clip->setCheckable(true);
   clip->setChecked(model_->clip_enabled());
   connect(clip, &QAction::toggled, this, [this](bool on) { set_clip_enabled(on); });
+  // How far the plane cuts, one choice for every view (the ray casts' caption says where they
+  // cannot follow the polygon).
+  auto* extent_group = new QActionGroup(this);
+  const std::pair<ClipExtent, const char*> kExtents[] = {
+      {ClipExtent::WholePlane, "Cut the whole plane"},
+      {ClipExtent::Polygon, "Cut inside the rectangle only"}};
+  for (const auto& [extent, name] : kExtents) {
+    QAction* a = view->addAction(name);
+    a->setObjectName(QString("cut_") + to_string(extent));
+    a->setCheckable(true);
+    a->setData(static_cast<int>(extent));
+    a->setChecked(model_->cut_extent() == extent);
+    extent_group->addAction(a);
+    cut_actions_.push_back(a);
+    const ClipExtent e = extent;
+    connect(a, &QAction::triggered, this, [this, e] { model_->set_cut_extent(e); });
+  }
   QAction* lock = lock_action_ = view->addAction("Lock plane");
   lock->setCheckable(true);
   lock->setShortcut(QKeySequence("Ctrl+L"));

@@ -221,6 +221,13 @@ void SceneModel::set_clip_enabled(bool on) {
   notify({kClipChanged, {}, std::nullopt, false});
 }
 
+void SceneModel::set_cut_extent(ClipExtent extent) {
+  if (extent == cut_extent_) return;
+  cut_extent_ = extent;
+  modified_ = true;
+  notify({kClipChanged, {}, std::nullopt, false});
+}
+
 const char* to_string(Layout layout) { return layout == Layout::FourUp ? "four-up" : "comparison"; }
 
 std::optional<Layout> parse_layout(const std::string& name) {
@@ -407,6 +414,7 @@ Session SceneModel::to_session() const {
   s.plane_point1 = plane_.point1;
   s.plane_point2 = plane_.point2;
   s.clip_enabled = clip_enabled_;
+  s.cut_extent = cut_extent_;
   s.views_visible = views_visible_;
   s.view_options = session_view_options(raycast_options_, surface_options_);
   s.window_level = window_level_;
@@ -492,7 +500,9 @@ void SceneModel::apply_session(const Session& s) {
   }
   if (!change.substances.empty()) change.what |= kSubstancesChanged;
   if (!(plane == plane_)) change.what |= kPlaneChanged;
-  if (s.clip_enabled != clip_enabled_) change.what |= kClipChanged;
+  if (s.clip_enabled != clip_enabled_ || s.cut_extent != cut_extent_) {
+    change.what |= kClipChanged;
+  }
   if (s.views_visible != views_visible_) change.what |= kViewsChanged;
   if (!camera_ || !(*camera_ == camera)) change.what |= kCameraChanged;
   if (!same_view_options(raycast, raycast_options_) ||
@@ -512,6 +522,7 @@ void SceneModel::apply_session(const Session& s) {
   plane_ = plane;
   window_level_ = window_level;
   clip_enabled_ = s.clip_enabled;
+  cut_extent_ = s.cut_extent;
   views_visible_ = s.views_visible;
   camera_ = camera;
   raycast_options_ = raycast;

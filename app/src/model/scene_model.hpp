@@ -151,6 +151,10 @@ class SceneModel {
   PlaneRect default_plane() const;
   bool clip_enabled() const { return clip_enabled_; }
   void set_clip_enabled(bool on);
+  // How far the plane cuts: the whole plane (the default; every view cuts the same
+  // half-space) or only inside its rectangle (the paper's polygon). A kClipChanged notice.
+  ClipExtent cut_extent() const { return cut_extent_; }
+  void set_cut_extent(ClipExtent extent);
 
   bool view_visible(ViewId view) const { return views_visible_[index(view)]; }
   void set_view_visible(ViewId view, bool visible);
@@ -241,6 +245,7 @@ class SceneModel {
   std::string title_;
   PlaneRect plane_;
   bool clip_enabled_ = true;
+  ClipExtent cut_extent_ = ClipExtent::WholePlane;
   std::array<bool, kViewIdCount> views_visible_{true, true, true};
   Layout layout_ = Layout::Comparison;
   glm::dvec3 crosshair_{0.0};

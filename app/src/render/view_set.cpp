@@ -350,7 +350,9 @@ void ViewSet::on_model_changed(const Change& change) {
 std::optional<ClipPolygon> ViewSet::model_clip() const {
   if (!model_.clip_enabled()) return std::nullopt;
   const PlaneRect& p = model_.plane();
-  return ClipPolygon::from_plane_widget(p.origin, p.point1, p.point2);
+  ClipPolygon clip = ClipPolygon::from_plane_widget(p.origin, p.point1, p.point2);
+  clip.extent = model_.cut_extent();
+  return clip;
 }
 
 void ViewSet::apply_clip(bool with_caps) {

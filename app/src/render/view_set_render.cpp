@@ -74,6 +74,7 @@ void ViewSet::rebuild_view(ViewId view, const vtk::VtkViewOptions& options) {
 void ViewSet::swap_view(ViewId view, std::shared_ptr<vtk::VtkView> next) {
   const std::size_t i = index(view);
   windows_[i]->RemoveRenderer(view_renderer(view));
+  if (vtk_views_[i]) windows_[i]->RemoveRenderer(vtk_views_[i]->cap_layer());
   // The view it replaces is freed here: nothing else holds it.
   vtk_views_[i] = std::move(next);
   vtk::VtkView& shown = *vtk_views_[i];
@@ -85,6 +86,9 @@ void ViewSet::swap_view(ViewId view, std::shared_ptr<vtk::VtkView> next) {
   r->SetActiveCamera(camera_);
   r->SetBackground(0, 0, 0);
   windows_[i]->AddRenderer(r);
+  // The cut's cap draws in a layer over the view (vtk_view.hpp).
+  windows_[i]->SetNumberOfLayers(2);
+  windows_[i]->AddRenderer(shown.cap_layer());
   for (auto& prop : props_) {
     if (prop[i]) r->AddActor(prop[i]);
   }
@@ -245,6 +249,9 @@ std::string ViewSet::caption(ViewId view) const {
   if (rebuilds_pending_[i] > 0) out += "  (rebuilding ...)";
   if (view == ViewId::Raycast && vtk_views_[i]->clip_ignores_permeability()) {
     out += "  (one volume: the plane cuts non-permeable substances too)";
+  }
+  if (view == ViewId::Raycast && vtk_views_[i]->clip_ignores_polygon()) {
+    out += "  (cuts the whole plane, not only the polygon)";
   }
   return out;
 }

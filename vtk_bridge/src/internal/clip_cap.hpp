@@ -1,8 +1,8 @@
 #pragma once
-// The cut's cap in the VTK views: the clip polygon resliced through the grid, one opaque quad
-// per texel that lies in a visible, permeable substance, coloured as BSR paints the cut (the
+// The cut's cap in the VTK views: the clip polygon resliced through the grid, one quad per
+// texel that lies in a visible, permeable substance, coloured as BSR paints the cut (the
 // original intensity through the substance's center/window, its colour without intensities,
-// or its identity colour).
+// or its identity colour) and as transparent as the substance (opaque in identity colours).
 #include <vector>
 
 #include <vtkActor.h>
@@ -12,7 +12,16 @@
 #include "bsr/substance.hpp"
 #include "bsr/volume.hpp"
 
+#include "bsr/clip_polygon.hpp"
+
 namespace bsr::vtk::detail {
+
+// The part of the cut's plane the cap covers, in order: the polygon itself, or for a
+// whole-plane cut the plane's section of the grid's box (the voxels' extent, index -0.5 to
+// n - 0.5 on each axis), 3 to 6 vertices; empty where the plane misses the box. n: the
+// polygon's unit normal.
+std::vector<glm::dvec3> cap_outline(const Volume& volume, const ClipPolygon& clip,
+                                    const glm::dvec3& n);
 
 // n: the polygon's unit normal. Null where the polygon meets no such voxel.
 vtkSmartPointer<vtkActor> make_clip_cap(const Volume& volume,
