@@ -121,7 +121,7 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   add_executable(bsr_render_tests core/test_main.cpp render/agreement_test.cpp
                                   render/depth_composite_test.cpp render/many_labels_test.cpp
                                   render/baseline_test.cpp render/offscreen_window_test.cpp
-                                  render/cut_opacity_test.cpp
+                                  render/cut_opacity_test.cpp render/geometry_pass_test.cpp
                                   support/image_compare.cpp)
   target_include_directories(bsr_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(bsr_render_tests PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}"

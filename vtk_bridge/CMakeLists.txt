@@ -6,6 +6,7 @@ add_library(bsr_vtk_bridge
   src/vtk_view.cpp
   src/clip_cap.cpp
   src/prism_cut.cpp
+  src/normal_pass.cpp
   src/label_surfaces.cpp
   src/side_by_side.cpp
   src/camera_sync.cpp

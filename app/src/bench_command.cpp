@@ -594,7 +594,14 @@ int run_bench(const BenchOptions& o) {
         id_view.set_view(sc.view);
         const Frame ids = id_view.render_offscreen();
         if (ss->truth) {
-          put(nv, against_truth(shaded, ids, false, *d.truth, *ss->truth, *ss->truth_cut, cut,
+          // Depth and normals as the view shows them, read back after the timings
+          // (VtkView::render_geometry): the same geometric columns as BSR's.
+          view->set_view(sc.view);
+          const Frame geometry = view->render_geometry();
+          Frame measured = shaded;
+          measured.depth_mm = geometry.depth_mm;
+          measured.normal = geometry.normal;
+          put(nv, against_truth(measured, ids, true, *d.truth, *ss->truth, *ss->truth_cut, cut,
                                 *d.volume, d.substances));
         } else if (reference.count(ss->size)) {
           put(nv, against_reference(shaded, ids, reference[ss->size], reference[ss->size]));

@@ -75,12 +75,18 @@ Errors against_truth(const Frame& shaded, const Frame& ids, bool has_depth_norma
       mismatch += a != b ? 1 : 0;
     }
     if (in[i] && a < 0) ++holes;
+    // A method that gives no depth (+inf) or no normal (none, or zero) there is not
+    // counted: its figure is NaN when it gives none anywhere.
     if (has_depth_normals && in[i] && a == b && a >= 0) {
-      depth.push_back(std::abs(static_cast<double>(shaded.depth_mm[i] - t.depth_mm[i])));
-      const double c = std::clamp(static_cast<double>(glm::dot(glm::normalize(shaded.normal[i]),
-                                                               glm::normalize(t.normal[i]))),
-                                  -1.0, 1.0);
-      normal.push_back(std::acos(c) * 180.0 / kPi);
+      if (std::isfinite(shaded.depth_mm[i])) {
+        depth.push_back(std::abs(static_cast<double>(shaded.depth_mm[i] - t.depth_mm[i])));
+      }
+      if (!shaded.normal.empty() && glm::length(shaded.normal[i]) > 0.0f) {
+        const double c = std::clamp(static_cast<double>(glm::dot(glm::normalize(shaded.normal[i]),
+                                                                 glm::normalize(t.normal[i]))),
+                                    -1.0, 1.0);
+        normal.push_back(std::acos(c) * 180.0 / kPi);
+      }
     }
   }
   e.id_mismatch =

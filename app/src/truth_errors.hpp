@@ -31,6 +31,8 @@ struct Errors {
 };
 
 // Against the phantom's truth `t` (and `tc`, the truth of the cut view, for `cut_frame`).
+// has_depth_normals: `shaded` carries depth_mm and normal (BSR's, or a VTK view's
+// render_geometry; pixels without depth or normal are left out of those figures).
 Errors against_truth(const Frame& shaded, const Frame& ids, bool has_depth_normals,
                      const phantom::Phantom& ph, const phantom::Truth& t, const phantom::Truth& tc,
                      const Frame& cut_frame, const Volume& v, const std::vector<Substance>& subs);

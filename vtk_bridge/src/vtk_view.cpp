@@ -4,6 +4,7 @@
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
+#include <vtkDataArray.h>
 #include <vtkFixedPointVolumeRayCastMapper.h>
 #include <vtkFloatArray.h>
 #include <vtkGPUVolumeRayCastMapper.h>
@@ -32,6 +33,7 @@
 #include "bsr_vtk/offscreen_window.hpp"
 #include "internal/clip_cap.hpp"
 #include "internal/label_surfaces.hpp"
+#include "internal/normal_pass.hpp"
 #include "internal/prism_cut.hpp"
 #include "internal/vtk_checks.hpp"
 
@@ -206,6 +208,7 @@ struct VtkView::Impl {
   }
 
   bool raycast() const { return options.method != VtkMethod::Surface; }
+  void ensure_window();
 
   void build_raycast() {
     const Volume& v = *volume;
@@ -332,6 +335,7 @@ struct VtkView::Impl {
       if (!actors[s]) continue;
       actors[s]->SetUserMatrix(matrix);
       detail::add_prism_cut(actors[s]);
+      if (!options.identity_colours) detail::add_normal_pass(actors[s]);  // lit: it has normals
       renderer->AddActor(actors[s]);
       update_actor(s);
     }
@@ -541,18 +545,21 @@ void VtkView::set_substance(std::size_t index, const Substance& substance) {
   impl_->update_clip();
 }
 
+void VtkView::Impl::ensure_window() {
+  if (!window) {
+    window = new_offscreen_window(to_string(options.method));
+    window->SetMultiSamples(0);  // an identity colour must not blend with its neighbours
+    window->SetNumberOfLayers(2);
+    window->AddRenderer(renderer);
+    window->AddRenderer(cap_layer);
+    window_trap.watch(window);
+  }
+  window->SetSize(view.width, view.height);
+}
+
 Frame VtkView::render_offscreen(double* frame_ms) {
   Impl& m = *impl_;
-  if (!m.window) {
-    m.window = new_offscreen_window(to_string(m.options.method));
-    m.window->SetMultiSamples(0);  // an identity colour must not blend with its neighbours
-    m.window->SetNumberOfLayers(2);
-    m.window->AddRenderer(m.renderer);
-    m.window->AddRenderer(m.cap_layer);
-    m.window_trap.watch(m.window);
-  }
-  const int w = m.view.width, h = m.view.height;
-  m.window->SetSize(w, h);
+  m.ensure_window();
   prepare_frame();
   const auto t0 = Clock::now();
   m.window->Render();
@@ -567,6 +574,84 @@ Frame VtkView::render_offscreen(double* frame_ms) {
     }
   }
   return f;
+}
+
+bool VtkView::has_geometry_depth() const { return impl_->options.method != VtkMethod::RaycastCpu; }
+bool VtkView::has_geometry_normals() const {
+  return impl_->options.method == VtkMethod::Surface && !impl_->options.identity_colours;
+}
+
+Frame VtkView::render_geometry() {
+  Impl& m = *impl_;
+  m.ensure_window();
+  prepare_frame();
+  const int w = m.view.width, h = m.view.height;
+  const bool normals = has_geometry_normals();
+  auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(m.volume_mapper);
+  for (auto& a : m.actors) {
+    if (a && normals) detail::set_normal_pass(a, true);
+  }
+  // The cap, unlit, shows the plane's normal facing the viewer in view coordinates
+  // (x right, y up, z toward the viewer: BSR's right, -down, -forward).
+  const glm::dvec3 r = m.view.right(), d = m.view.down(), f = m.view.forward();
+  if (m.cap && normals) {
+    glm::dvec3 n = m.cap_normal;
+    if (glm::dot(n, f) > 0.0) n = -n;
+    const glm::dvec3 vc(glm::dot(n, r), -glm::dot(n, d), -glm::dot(n, f));
+    m.cap->GetMapper()->ScalarVisibilityOff();
+    m.cap->GetProperty()->SetColor(0.5 * vc.x + 0.5, 0.5 * vc.y + 0.5, 0.5 * vc.z + 0.5);
+  }
+  if (gpu) gpu->RenderToImageOn();  // its depth image: the first non-transparent sample
+  m.window->Render();
+  Frame out = read_window(m.window);
+  std::vector<float> z(static_cast<std::size_t>(w) * h, 1.0f);
+  if (gpu) {
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    gpu->GetDepthImage(image);
+    vtkDataArray* a = image->GetPointData()->GetScalars();
+    if (!a || a->GetNumberOfTuples() != static_cast<vtkIdType>(z.size())) {
+      gpu->RenderToImageOff();
+      throw Error("raycast-gpu: no depth image of the window's size");
+    }
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      z[i] = static_cast<float>(a->GetComponent(static_cast<vtkIdType>(i), 0));
+    }
+    gpu->RenderToImageOff();
+  } else {
+    m.window->GetZbufferData(0, 0, w - 1, h - 1, z.data());
+  }
+  for (auto& a : m.actors) {
+    if (a && normals) detail::set_normal_pass(a, false);
+  }
+  if (m.cap && normals) m.cap->GetMapper()->ScalarVisibilityOn();
+  detail::check(m.window_trap, to_string(m.options.method));
+  detail::check(m.trap, to_string(m.options.method));
+  // The z-buffer of a parallel projection is linear in the distance along the direction of
+  // projection between the clipping range's ends; BSR's depth is w = forward . (x - centre).
+  vtkCamera* cam = m.renderer->GetActiveCamera();
+  double range[2], pos[3];
+  cam->GetClippingRange(range);
+  cam->GetPosition(pos);
+  const double w_camera =
+      glm::dot(f, glm::dvec3(pos[0], pos[1], pos[2]) - m.volume->center_world());
+  out.depth_mm.assign(out.pixel_count(), std::numeric_limits<float>::infinity());
+  if (normals) out.normal.assign(out.pixel_count(), glm::vec3(0.0f));
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const float zb = z[static_cast<std::size_t>(h - 1 - y) * w + x];  // VTK's rows bottom-up
+      const std::size_t p = static_cast<std::size_t>(y) * w + x;
+      if (!(zb < 1.0f)) continue;
+      if (has_geometry_depth()) {
+        out.depth_mm[p] = static_cast<float>(w_camera + range[0] +
+                                             static_cast<double>(zb) * (range[1] - range[0]));
+      }
+      if (normals) {
+        const glm::dvec3 vc = detail::decode_normal(&out.rgba[4 * p]);
+        out.normal[p] = glm::vec3(vc.x * r - vc.y * d - vc.z * f);
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace bsr::vtk

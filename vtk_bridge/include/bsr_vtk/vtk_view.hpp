@@ -101,6 +101,18 @@ class VtkView {
   // identity_colours is on. Throws bsr::Error when VTK reports an error.
   Frame render_offscreen(double* frame_ms = nullptr);
 
+  // The geometry of what the view shows, as BSR's frames carry it, for the bench to measure
+  // every method alike (needs an X display, as render_offscreen). depth_mm (BSR's view-space
+  // depth, +inf where none) from the z-buffer for the surfaces and the cut's cap, and from the
+  // GPU ray cast's depth image (its first non-transparent sample); none from the CPU ray cast,
+  // whose image VTK lays over the scene with no depth (has_geometry_depth). normal (world,
+  // facing the viewer, zero where none) from the surfaces' normal pass: the normal their
+  // shader lights with, within 0.3 degrees (internal/normal_pass.hpp); the cap's is the
+  // plane's. rgba is the pass's own and shows nothing.
+  Frame render_geometry();
+  bool has_geometry_depth() const;
+  bool has_geometry_normals() const;
+
   // The substance whose identity colour is nearest (r, g, b), or Frame::kNoSubstance.
   static std::int32_t decode_identity(std::uint8_t r, std::uint8_t g, std::uint8_t b);
   static void identity_colour(std::size_t index, double rgb[3]);
