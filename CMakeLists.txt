@@ -54,6 +54,7 @@ add_subdirectory(tracking)
 if(BSR_WITH_VTK AND BSR_WITH_APP)
   find_package(CLI11 REQUIRED)
   add_subdirectory(vtk_bridge)
+  add_subdirectory(tests/validation)
   add_subdirectory(app)
 endif()
 

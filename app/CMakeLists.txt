@@ -65,17 +65,28 @@ add_executable(bsr-viewer
   src/render_command.cpp
   src/info_command.cpp
   src/compare_command.cpp
-  src/stress_command.cpp
-  src/stress_numeric_cases.cpp
-  src/stress_support.cpp
-  src/bench_command.cpp
-  src/truth_errors.cpp
-  src/pareto_plot.cpp
   src/vtk_options.cpp
 )
 target_link_libraries(bsr-viewer PRIVATE bsr_gui bsr_tracking bsr_warnings)
 bsr_passive_openmp(bsr-viewer)
 vtk_module_autoinit(TARGETS bsr-viewer MODULES ${VTK_LIBRARIES})
+
+# bsr-bench: bench (plan, runner, report, plots) and stress, on the validation library
+# (tests/validation); none of it is in the viewer's binary.
+add_executable(bsr-bench
+  bench/src/main.cpp
+  bench/src/bench_command.cpp
+  bench/src/pareto_plot.cpp
+  bench/src/stress_command.cpp
+  bench/src/stress_numeric_cases.cpp
+  bench/src/stress_support.cpp
+)
+target_include_directories(bsr-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench/src)
+target_link_libraries(bsr-bench PRIVATE bsr_validation bsr_documents bsr_vtk_bridge bsr_io
+                                        bsr_tracking bsr_core CLI11::CLI11 ${VTK_LIBRARIES}
+                                        bsr_warnings)
+bsr_passive_openmp(bsr-bench)
+vtk_module_autoinit(TARGETS bsr-bench MODULES ${VTK_LIBRARIES})
 
 # The window's benchmarks (first picture, BSR during a camera drag): bench/bsr_gui_bench.cpp,
 # run under xvfb-run.

@@ -155,21 +155,21 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
     set_tests_properties(app.render_phantom_${method} PROPERTIES LABELS "app;render")
   endforeach()
   add_test(NAME app.bench_quick
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_quick
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_quick
             -P ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_quick.cmake)
   set_tests_properties(app.bench_quick PROPERTIES LABELS "app;render" TIMEOUT 600)
   bsr_test(NAME app.bench_focused LABELS app render NEEDS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
-           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer>
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-bench>
                    "-DDATA=${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_focused
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_focused.cmake
            TIMEOUT 300)
-  add_test(NAME app.bench_rejects_unknown_method COMMAND bsr-viewer bench --methods bsr,splat
+  add_test(NAME app.bench_rejects_unknown_method COMMAND bsr-bench bench --methods bsr,splat
            --out-dir ${CMAKE_CURRENT_BINARY_DIR}/never)
   set_tests_properties(app.bench_rejects_unknown_method PROPERTIES LABELS app
-                       PASS_REGULAR_EXPRESSION "bsr-viewer: bench: method 'splat' is not one of bsr, raycast-cpu, raycast-gpu, surface")
+                       PASS_REGULAR_EXPRESSION "bsr-bench: bench: method 'splat' is not one of bsr, raycast-cpu, raycast-gpu, surface")
   add_test(NAME app.stress
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stress
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stress
             -P ${CMAKE_CURRENT_SOURCE_DIR}/app/stress.cmake)
   set_tests_properties(app.stress PROPERTIES LABELS "app;core" TIMEOUT 600)
   add_test(NAME app.compare_phantom COMMAND bsr-viewer compare --phantom --phantom-dims 90x110x100

@@ -1,4 +1,4 @@
-# `bsr-viewer bench --data DATA --quick --sizes 128 --methods bsr,raycast-cpu --threads 1`: a
+# `bsr-bench bench --data DATA --quick --sizes 128 --methods bsr,raycast-cpu --threads 1`: a
 # focused comparison runs only what it names. Every row is the input's load or one of the two
 # methods; every sized row is 128 x 128; every BSR row is on one thread; both methods have a
 # new-view row with a finite time, and the report's title names the options.
@@ -44,7 +44,7 @@ if(new_view_bsr EQUAL 0 OR new_view_raycast EQUAL 0)
   message(FATAL_ERROR "new views: ${new_view_bsr} BSR, ${new_view_raycast} raycast-cpu; both needed")
 endif()
 file(READ "${OUT}/report.md" report)
-if(NOT report MATCHES "^# bsr-viewer bench \\(--quick --sizes 128 --methods bsr,raycast-cpu --threads 1\\)")
+if(NOT report MATCHES "^# bsr-bench bench \\(--quick --sizes 128 --methods bsr,raycast-cpu --threads 1\\)")
   message(FATAL_ERROR "the report does not name its options")
 endif()
 message(STATUS "bench (focused): ${new_view_bsr} BSR and ${new_view_raycast} raycast-cpu new views at 128")

@@ -1,4 +1,4 @@
-# `bsr-viewer bench --quick` on the phantom: every row and file is produced, the error figures
+# `bsr-bench bench --quick` on the phantom: every row and file is produced, the error figures
 # are numbers, and BSR's default variant (ZH 3x3x3, surface footprint) stays inside the
 # bsr_core accuracy bounds: frontmost-substance mismatch 1 % on 1/1/1 (2 % on 1/1/2.5, the
 # figure the core tests hold it to there), mean normal error 3 degrees, mean depth error half

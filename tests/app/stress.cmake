@@ -1,4 +1,4 @@
-# `bsr-viewer stress` in CTest. The command exits non-zero on any FAIL, and three of its cases
+# `bsr-bench stress` in CTest. The command exits non-zero on any FAIL, and three of its cases
 # fail by measurement on this project's own phantom: the normal-error bound (mean under 3,
 # 95th under 7 degrees) at z/x spacing 5 (both) and 8 (the 95th), where the intensity normals
 # come from the ramp fit (bsr_core/src/internal/gradient_kernel.hpp): 3.20 / 12.4 degrees at

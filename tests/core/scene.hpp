@@ -11,6 +11,7 @@
 
 #include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
+#include "validation/rotations.hpp"
 
 namespace bsr::test {
 
@@ -22,12 +23,7 @@ inline Scene make_scene(std::int64_t nx, std::int64_t ny, std::int64_t nz, glm::
   return phantom::make_head_scene(dims, spacing, options);
 }
 
-// A uniformly distributed rotation (normalised Gaussian quaternion), as a view's T_V.
-inline glm::dmat3 random_rotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  const glm::dquat q = glm::normalize(glm::dquat(n(rng), n(rng), n(rng), n(rng)));
-  return glm::mat3_cast(q);
-}
+using validation::random_rotation;
 
 inline double angle_deg(const glm::vec3& a, const glm::vec3& b) {
   const double c = glm::dot(glm::normalize(glm::dvec3(a)), glm::normalize(glm::dvec3(b)));

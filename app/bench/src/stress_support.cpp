@@ -14,17 +14,6 @@ glm::dmat3 axis_angle(glm::dvec3 axis, double angle) {
                                    t * x * z - s * y, t * y * z + s * x, t * z * z + c));
 }
 
-glm::dmat3 random_rotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  glm::dvec4 q(n(rng), n(rng), n(rng), n(rng));
-  q = glm::normalize(q);
-  const double w = q.x, x = q.y, y = q.z, z = q.w;
-  return glm::transpose(
-      glm::dmat3(1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-                 2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)));
-}
-
 double grey(const Frame& f, std::size_t i) {
   return 0.299 * f.rgba[4 * i] + 0.587 * f.rgba[4 * i + 1] + 0.114 * f.rgba[4 * i + 2];
 }

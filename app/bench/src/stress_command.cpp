@@ -21,13 +21,19 @@
 #include "bsr/shading.hpp"
 #include "bsr_tracking/one_euro_filter.hpp"
 #include "bsr_tracking/pose.hpp"
-#include "statistics.hpp"
 #include "stress_support.hpp"
-#include "truth_errors.hpp"
+#include "validation/rotations.hpp"
+#include "validation/statistics.hpp"
+#include "validation/truth_errors.hpp"
 
 namespace bsr::app {
 
 namespace {
+
+using validation::interior;
+using validation::mean;
+using validation::percentile;
+using validation::random_rotation;
 
 // 1. Rotation drift.
 void rotation_drift(Report& rep, bool quick) {

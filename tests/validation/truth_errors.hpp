@@ -11,7 +11,7 @@
 #include "bsr/substance.hpp"
 #include "bsr/volume.hpp"
 
-namespace bsr::app {
+namespace bsr::validation {
 
 // Pixels at least `r` pixels inside the truth's silhouette (a square erosion): 1 inside.
 std::vector<std::uint8_t> interior(const phantom::Truth& t, int r);
@@ -41,4 +41,4 @@ Errors against_truth(const Frame& shaded, const Frame& ids, bool has_depth_norma
 Errors against_reference(const Frame& shaded, const Frame& ids, const Frame& ref_shaded,
                          const Frame& ref_ids);
 
-}  // namespace bsr::app
+}  // namespace bsr::validation

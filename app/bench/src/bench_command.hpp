@@ -3,7 +3,7 @@
 
 namespace bsr::app {
 
-// `bsr-viewer bench [--phantom] [--data LABELS [--intensity FILE]]... [--quick]
+// `bsr-bench bench [--phantom] [--data LABELS [--intensity FILE]]... [--quick]
 //   [--sizes 256,512] [--methods bsr,raycast-cpu] [--threads 2] --out-dir DIR`:
 // every method's run time against its error in one process, same camera and output size;
 // DIR/results.csv, DIR/pareto.png, DIR/images/, DIR/report.md. --sizes, --methods and

@@ -70,9 +70,8 @@ class Report {
   std::vector<StressRow> rows_;
 };
 
-// A rotation by `angle` radians about `axis`, and a uniformly random one.
+// A rotation by `angle` radians about `axis` (random ones: validation/rotations.hpp).
 glm::dmat3 axis_angle(glm::dvec3 axis, double angle);
-glm::dmat3 random_rotation(std::mt19937_64& rng);
 // Luma of pixel i, and its RMSE between two frames.
 double grey(const Frame& f, std::size_t i);
 double grey_rmse(const Frame& a, const Frame& b);

@@ -7,7 +7,7 @@
 #include "bsr_vtk/image_metrics.hpp"
 #include "statistics.hpp"
 
-namespace bsr::app {
+namespace bsr::validation {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -150,4 +150,4 @@ Errors against_reference(const Frame& shaded, const Frame& ids, const Frame& ref
   return e;
 }
 
-}  // namespace bsr::app
+}  // namespace bsr::validation

@@ -25,12 +25,19 @@
 #include "bsr_vtk/side_by_side.hpp"
 #include "bsr_vtk/vtk_view.hpp"
 #include "pareto_plot.hpp"
-#include "statistics.hpp"
-#include "truth_errors.hpp"
+#include "validation/statistics.hpp"
+#include "validation/truth_errors.hpp"
 
 namespace bsr::app {
 
 namespace {
+
+using validation::against_reference;
+using validation::against_truth;
+using validation::difference_image;
+using validation::Errors;
+using validation::percentile;
+using validation::truth_image;
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;

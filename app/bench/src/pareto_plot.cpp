@@ -196,7 +196,7 @@ std::string bench_report(std::size_t rows, const std::vector<ParetoPoint>& point
   std::ostringstream os;
   char buf[512];
   std::snprintf(buf, sizeof buf, "%.0f s", seconds);
-  os << "# bsr-viewer bench" << (plan_options.empty() ? "" : " (" + plan_options + ")") << "\n\n"
+  os << "# bsr-bench bench" << (plan_options.empty() ? "" : " (" + plan_options + ")") << "\n\n"
      << "Machine: " << machine.cpu << ", " << machine.threads << ", " << machine.memory
      << "; OpenGL: " << machine.opengl << "; OpenMP waits: " << machine.openmp_wait
      << ". The whole run took " << buf << ".\n\n"

@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-namespace bsr::app {
+namespace bsr::validation {
 
 // The q-quantile as the element at floor(q n) of the sorted sample (no interpolation: a
 // reported figure is one that was measured); NaN for an empty sample.
@@ -26,4 +26,4 @@ inline double mean(const std::vector<double>& v) {
   return s / static_cast<double>(v.size());
 }
 
-}  // namespace bsr::app
+}  // namespace bsr::validation

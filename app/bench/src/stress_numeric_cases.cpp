@@ -23,9 +23,7 @@
 #include "bsr/shading.hpp"
 #include "bsr_tracking/one_euro_filter.hpp"
 #include "bsr_tracking/pose.hpp"
-#include "statistics.hpp"
 #include "stress_support.hpp"
-#include "truth_errors.hpp"
 
 namespace bsr::app {
 
