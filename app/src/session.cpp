@@ -23,6 +23,14 @@ json vec(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
 
 }  // namespace
 
+const char* to_string(Layout layout) { return layout == Layout::FourUp ? "four-up" : "comparison"; }
+
+std::optional<Layout> parse_layout(const std::string& name) {
+  if (name == "comparison") return Layout::Comparison;
+  if (name == "four-up") return Layout::FourUp;
+  return std::nullopt;
+}
+
 void save_session(const Session& s, const std::string& path) {
   json j;
   j["bsr_viewer_session"] = Session::kVersion;
@@ -78,7 +86,7 @@ void save_session(const Session& s, const std::string& path) {
   if (s.window_level) {
     j["window_level"] = {{"window", s.window_level->window}, {"level", s.window_level->level}};
   }
-  if (s.layout) j["layout"] = *s.layout;
+  if (s.layout) j["layout"] = to_string(*s.layout);
   if (s.crosshair) j["crosshair"] = vec(*s.crosshair);
   if (s.slice_fill) j["slice_fill"] = *s.slice_fill;
   if (!s.rulers.empty() || !s.fiducials.empty()) {
@@ -203,9 +211,10 @@ Session read_session(const std::string& path) {
     s.window_level = w;
   }
   if (j.contains("layout")) {
-    s.layout = r.string(j, "layout", "session");
-    if (*s.layout != "comparison" && *s.layout != "four-up") {
-      throw Error(path + ": layout '" + *s.layout + "' is not comparison or four-up");
+    const std::string name = r.string(j, "layout", "session");
+    s.layout = parse_layout(name);
+    if (!s.layout) {
+      throw Error(path + ": layout '" + name + "' is not comparison or four-up");
     }
   }
   if (j.contains("crosshair")) s.crosshair = r.vec3(j, "crosshair", "session");

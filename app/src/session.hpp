@@ -34,6 +34,13 @@ struct WindowLevel {
   bool valid() const { return window > 0.0 && std::isfinite(window) && std::isfinite(level); }
 };
 
+// How the window lays its views out: the comparison (BSR, the ray cast and the surfaces side
+// by side) or four-up (the axial, sagittal and coronal slices through the crosshair, and BSR).
+enum class Layout : int { Comparison = 0, FourUp = 1 };
+// "comparison", "four-up"; parse_layout gives nullopt for any other name.
+const char* to_string(Layout layout);
+std::optional<Layout> parse_layout(const std::string& name);
+
 // Everything a user would lose by closing the window: what was opened, every substance's
 // Table 1 properties, the camera, the plane widget, which views show, the VTK views' options.
 struct Session {
@@ -55,8 +62,8 @@ struct Session {
   // (and keep the window's).
   std::optional<WindowLevel> window_level;
   // Optional in the file (sessions saved before the slice views load without them): the
-  // layout ("comparison" or "four-up") and the point the slices cross at, world mm.
-  std::optional<std::string> layout;
+  // layout ("comparison" or "four-up" in the file) and the point the slices cross at, world mm.
+  std::optional<Layout> layout;
   std::optional<glm::dvec3> crosshair;
   // Optional: how opaque the labels lie over the slices (0..1).
   std::optional<float> slice_fill;

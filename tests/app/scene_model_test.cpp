@@ -384,7 +384,7 @@ TEST(SceneModel, FourUpShowsBsrAloneOfTheMethodsAndSessionsKeepIt) {
   Session s = model.to_session();
   ASSERT_TRUE(s.layout && s.crosshair);
   s.scene.dicom_series = "1.2.840.9";  // kept beside the files it picks from
-  EXPECT_EQ(*s.layout, "four-up");
+  EXPECT_EQ(*s.layout, Layout::FourUp);
   const std::string path =
       (std::filesystem::temp_directory_path() / "bsr_layout_session.json").string();
   save_session(s, path);
@@ -396,7 +396,9 @@ TEST(SceneModel, FourUpShowsBsrAloneOfTheMethodsAndSessionsKeepIt) {
   EXPECT_EQ(other.layout(), Layout::FourUp);
   EXPECT_EQ(other.crosshair(), point);
   EXPECT_EQ(other.slice_fill(), 0.4f);
-  // Saved before the layouts: the window's stays. A name that is no layout: refused whole.
+  // Saved before the layouts: the window's stays. A session refused for anything (here a
+  // window of zero; a name that is no layout is refused by the reader, HostileDocuments) is
+  // refused whole: its layout is not applied either.
   Session old = s;
   old.layout.reset();
   old.crosshair.reset();
@@ -404,7 +406,7 @@ TEST(SceneModel, FourUpShowsBsrAloneOfTheMethodsAndSessionsKeepIt) {
   other.apply_session(old);
   EXPECT_EQ(other.layout(), Layout::Comparison);
   Session bad = s;
-  bad.layout = "three-up";
+  bad.window_level = WindowLevel{0.0, 0.5};
   bad.plane_origin += glm::dvec3(1.0);
   EXPECT_THROW(other.apply_session(bad), Error);
   EXPECT_EQ(other.layout(), Layout::Comparison);

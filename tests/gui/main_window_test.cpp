@@ -146,6 +146,12 @@ class MainWindowTest : public QObject {
     QVERIFY(window_->bsr_frame().width > 0);  // BSR's picture does not wait for VTK's views
     window_->wait_for_views();
     QVERIFY(window_->vtk_views_ready());
+    // The comparison layout hides the three orthogonal slices: they have made no image yet,
+    // not even a first one (they make it when four-up shows them: fourUpSlicesShareTheCrosshair).
+    for (auto axis : {app::SliceAxis::Axial, app::SliceAxis::Coronal, app::SliceAxis::Sagittal}) {
+      QVERIFY(!window_->slice_view(axis)->isVisible());
+      QCOMPARE(window_->slice_view(axis)->slice().width, 0);
+    }
   }
 
   // The paper's polygon cut (View > Cut inside the rectangle only); the whole-plane cut's own
@@ -1135,6 +1141,7 @@ class MainWindowTest : public QObject {
     for (SlicePanel* p : {axial, coronal, sagittal}) {
       QVERIFY(p->isVisible());
       QVERIFY(p->width() > 100 && p->height() > 100);
+      QVERIFY(p->slice().width > 0);  // made when shown
     }
     // The VTK views render nothing while they are off screen.
     int vtk_renders = 0;

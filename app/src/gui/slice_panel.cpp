@@ -54,8 +54,9 @@ void SlicePanel::on_model_changed(const app::Change& c) {
 }
 
 void SlicePanel::update_slice() {
-  // A hidden panel (an orthogonal slice in the comparison layout) makes nothing until shown.
-  if (!isVisible() && slice_.width != 0) {
+  // A hidden panel (an orthogonal slice in the comparison layout) makes nothing until shown,
+  // its first image included.
+  if (!isVisible()) {
     stale_ = true;
     return;
   }

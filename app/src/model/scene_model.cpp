@@ -228,14 +228,6 @@ void SceneModel::set_cut_extent(ClipExtent extent) {
   notify({kClipChanged, {}, std::nullopt, false});
 }
 
-const char* to_string(Layout layout) { return layout == Layout::FourUp ? "four-up" : "comparison"; }
-
-std::optional<Layout> parse_layout(const std::string& name) {
-  if (name == "comparison") return Layout::Comparison;
-  if (name == "four-up") return Layout::FourUp;
-  return std::nullopt;
-}
-
 void SceneModel::set_layout(Layout layout) {
   if (layout == layout_) return;
   layout_ = layout;
@@ -418,7 +410,7 @@ Session SceneModel::to_session() const {
   s.views_visible = views_visible_;
   s.view_options = session_view_options(raycast_options_, surface_options_);
   s.window_level = window_level_;
-  s.layout = to_string(layout_);
+  s.layout = layout_;
   s.slice_fill = slice_fill_;
   s.rulers.reserve(rulers_.size());
   for (const Ruler& r : rulers_) s.rulers.push_back({r.a, r.b});
@@ -459,12 +451,7 @@ void SceneModel::apply_session(const Session& s) {
   if (!window_level.valid()) {
     throw Error(where + ": a window/level needs a finite window > 0 and a finite level");
   }
-  Layout layout = layout_;
-  if (s.layout) {
-    const std::optional<Layout> named = parse_layout(*s.layout);
-    if (!named) throw Error(where + ": layout '" + *s.layout + "' is not comparison or four-up");
-    layout = *named;
-  }
+  const Layout layout = s.layout.value_or(layout_);
   std::vector<Ruler> rulers;
   std::vector<Fiducial> fiducials;
   try {

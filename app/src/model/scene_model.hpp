@@ -24,12 +24,8 @@ enum class ViewId : int { Bsr = 0, Raycast = 1, Surface = 2 };
 inline constexpr int kViewIdCount = 3;
 const char* to_string(ViewId view);
 
-// How the window lays its views out: the comparison (BSR, the ray cast and the surfaces side
-// by side) or four-up (the axial, sagittal and coronal slices through the crosshair, and BSR).
-enum class Layout : int { Comparison = 0, FourUp = 1 };
-// "comparison", "four-up"; parse_layout gives nullopt for any other name.
-const char* to_string(Layout layout);
-std::optional<Layout> parse_layout(const std::string& name);
+// Layout (the comparison or four-up) is the session's (session.hpp): a session file names it,
+// and its reader is the one place that checks the name.
 
 // The models drawn in every view besides the volume (the stereotactic frame, the wand).
 enum class ShownProp : int { Frame = 0, Wand = 1 };
