@@ -3,10 +3,9 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/bsr_tests.cmake)
 
 # Formatting is part of the suite: every tracked C++ file matches .clang-format. Skipped, not
 # passed, without clang-format or outside a git checkout (a source tarball).
-add_test(NAME lint.clang_format
-         COMMAND sh -c "command -v clang-format >/dev/null && git rev-parse --git-dir >/dev/null 2>&1 || { echo 'skipped: no clang-format or no git checkout'; exit 77; }; git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror"
-         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(lint.clang_format PROPERTIES LABELS lint SKIP_RETURN_CODE 77)
+bsr_test(NAME lint.clang_format LABELS lint NEEDS clang-format git
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+         COMMAND sh -c "if git rev-parse --git-dir >/dev/null 2>&1\nthen git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror\nelse echo 'skipped: not a git checkout' && exit 77\nfi")
 
 # Layer `core`: bsr_core alone, no display.
 add_executable(bsr_core_tests
@@ -82,22 +81,23 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   bsr_test(NAME app.info_frog_segments LABELS app NEEDS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
            COMMAND $<TARGET_FILE:bsr-viewer> info "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
            PASS_REGULAR_EXPRESSION "segment +15 stomach +colour 0.85 0.60 0.50")
-  add_test(NAME app.info_rejects_a_non_nrrd COMMAND bsr-viewer info ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt.nrrd)
-  set_tests_properties(app.info_rejects_a_non_nrrd PROPERTIES LABELS app
-                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt.nrrd: cannot open the NRRD: No such file")
+  bsr_test(NAME app.info_rejects_a_non_nrrd LABELS app
+           COMMAND $<TARGET_FILE:bsr-viewer> info ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt.nrrd
+           PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt.nrrd: cannot open the NRRD: No such file")
 
   # What a picture shows, measured against bounds (tests/support/png_check.cpp).
   add_executable(bsr_png_check support/png_check.cpp)
   target_link_libraries(bsr_png_check PRIVATE bsr_vtk_bridge bsr_warnings)
-  add_test(NAME app.render_phantom_png
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-viewer> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_phantom.png
-            -DCHECK=$<TARGET_FILE:bsr_png_check> -P ${CMAKE_CURRENT_SOURCE_DIR}/app/render_phantom.cmake)
-  set_tests_properties(app.render_phantom_png PROPERTIES LABELS app)
-  add_test(NAME app.render_rejects_bad_size COMMAND bsr-viewer render --phantom --method bsr --size 0x10
-           --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+  bsr_test(NAME app.render_phantom_png LABELS app
+           COMMAND ${CMAKE_COMMAND}
+                   -DEXE=$<TARGET_FILE:bsr-viewer>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_phantom.png
+                   -DCHECK=$<TARGET_FILE:bsr_png_check>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/app/render_phantom.cmake)
   # The one-line error must name the option and the value (a crash or a silent exit fails).
-  set_tests_properties(app.render_rejects_bad_size PROPERTIES LABELS app
-                       PASS_REGULAR_EXPRESSION "bsr-viewer: --size: size 0x10 is outside")
+  bsr_test(NAME app.render_rejects_bad_size LABELS app
+           COMMAND $<TARGET_FILE:bsr-viewer> render --phantom --method bsr --size 0x10 --out ${CMAKE_CURRENT_BINARY_DIR}/never.png
+           PASS_REGULAR_EXPRESSION "bsr-viewer: --size: size 0x10 is outside")
 
   bsr_test(NAME app.render_frog_seg_nrrd LABELS app NEEDS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
            COMMAND $<TARGET_FILE:bsr-viewer> render "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
@@ -110,10 +110,9 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
                    --intensity "${BSR_SHARED_DATA_DIR}/nrrd/head_mr_s16_bigendian.nrrd" --size 128x128
                    --out ${CMAKE_CURRENT_BINARY_DIR}/render_mr.png
            PASS_REGULAR_EXPRESSION "substances by intensity threshold: -?[0-9.]+ \\(Otsu\\)\nwrote")
-  add_test(NAME app.render_rejects_phantom_and_file COMMAND bsr-viewer render --phantom x.nrrd
-           --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
-  set_tests_properties(app.render_rejects_phantom_and_file PROPERTIES LABELS app
-                       PASS_REGULAR_EXPRESSION "bsr-viewer: render: give either --phantom or volume files")
+  bsr_test(NAME app.render_rejects_phantom_and_file LABELS app
+           COMMAND $<TARGET_FILE:bsr-viewer> render --phantom x.nrrd --out ${CMAKE_CURRENT_BINARY_DIR}/never.png
+           PASS_REGULAR_EXPRESSION "bsr-viewer: render: give either --phantom or volume files")
 endif()
 
 if(BSR_WITH_VTK AND BSR_WITH_APP)
@@ -131,14 +130,12 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
 
   # The window test again under an X server of its own: in the shared one another test's
   # connection can keep the server from resetting, and the test could not fail.
-  find_program(XVFB_RUN xvfb-run)
-  if(XVFB_RUN)
-    add_test(NAME render.offscreen_windows_own_server
-             COMMAND ${XVFB_RUN} -a -s "-screen 0 320x240x24" $<TARGET_FILE:bsr_render_tests>
-                     --gtest_filter=OffscreenWindow.WindowsMadeAndDroppedInTurn*)
-    set_tests_properties(render.offscreen_windows_own_server PROPERTIES LABELS render TIMEOUT 300
-                         PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] 1 test")
-  endif()
+  # Skipped, not missing, where xvfb-run is not installed.
+  bsr_test(NAME render.offscreen_windows_own_server LABELS render NEEDS xvfb-run
+           COMMAND xvfb-run -a -s "-screen 0 320x240x24" $<TARGET_FILE:bsr_render_tests>
+                   --gtest_filter=OffscreenWindow.WindowsMadeAndDroppedInTurn*
+           TIMEOUT 300
+           PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] 1 test")
 
   # Each VTK method from the command line, and the captioned three-view comparison.
   # The picture is checked too: the head lit, in colour, in the middle. Measured on the
@@ -146,40 +143,42 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   # diagonal off centre; the bounds are half and twice the lit fraction, half the colours.
   set(png_check_head "--lit|0.08,0.40|--colours|20|--centred|0.08")
   foreach(method raycast-cpu raycast-gpu surface)
-    add_test(NAME app.render_phantom_${method}
-      COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_${method}.png
-              "-DARGS=$<TARGET_FILE:bsr-viewer>|render|--phantom|--method|${method}|--phantom-dims|90x110x100|--spacing|2,2,2|--size|160x160|--view|30,20|--stats|--clip=-120,0,-120:120,0,-120:-120,0,120|--out|${CMAKE_CURRENT_BINARY_DIR}/render_${method}.png"
-              -DCHECK=$<TARGET_FILE:bsr_png_check> "-DCHECK_ARGS=${png_check_head}"
-              "-DEXPECT=wrote .*render_${method}.png \\(160x160, ${method}\\)"
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_and_check_png.cmake)
-    set_tests_properties(app.render_phantom_${method} PROPERTIES LABELS "app;render")
+    bsr_test(NAME app.render_phantom_${method} LABELS app render
+             COMMAND ${CMAKE_COMMAND}
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_${method}.png
+                     "-DARGS=$<TARGET_FILE:bsr-viewer>|render|--phantom|--method|${method}|--phantom-dims|90x110x100|--spacing|2,2,2|--size|160x160|--view|30,20|--stats|--clip=-120,0,-120:120,0,-120:-120,0,120|--out|${CMAKE_CURRENT_BINARY_DIR}/render_${method}.png"
+                     -DCHECK=$<TARGET_FILE:bsr_png_check>
+                     "-DCHECK_ARGS=${png_check_head}"
+                     "-DEXPECT=wrote .*render_${method}.png \\(160x160, ${method}\\)"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_and_check_png.cmake)
   endforeach()
-  add_test(NAME app.bench_quick
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_quick
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_quick.cmake)
-  set_tests_properties(app.bench_quick PROPERTIES LABELS "app;render" TIMEOUT 600)
+  bsr_test(NAME app.bench_quick LABELS app render
+           COMMAND ${CMAKE_COMMAND}
+                   -DEXE=$<TARGET_FILE:bsr-bench>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_quick
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_quick.cmake
+           TIMEOUT 600)
   bsr_test(NAME app.bench_focused LABELS app render NEEDS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-bench>
                    "-DDATA=${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_focused
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_focused.cmake
            TIMEOUT 300)
-  add_test(NAME app.bench_rejects_unknown_method COMMAND bsr-bench bench --methods bsr,splat
-           --out-dir ${CMAKE_CURRENT_BINARY_DIR}/never)
-  set_tests_properties(app.bench_rejects_unknown_method PROPERTIES LABELS app
-                       PASS_REGULAR_EXPRESSION "bsr-bench: bench: method 'splat' is not one of bsr, raycast-cpu, raycast-gpu, surface")
-  add_test(NAME app.stress
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bsr-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stress
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/app/stress.cmake)
-  set_tests_properties(app.stress PROPERTIES LABELS "app;core" TIMEOUT 600)
-  add_test(NAME app.compare_phantom COMMAND bsr-viewer compare --phantom --phantom-dims 90x110x100
-           --spacing 2,2,2 --size 160x160 --out ${CMAKE_CURRENT_BINARY_DIR}/compare.png)
-  set_tests_properties(app.compare_phantom PROPERTIES LABELS "app;render"
-                       PASS_REGULAR_EXPRESSION "wrote .*compare.png.*\nBSR +[0-9.]+ +[0-9.]+\nraycast-cpu +[0-9.]+ +[0-9.]+\nsurface")
-  add_test(NAME app.render_rejects_unknown_method COMMAND bsr-viewer render --phantom --method splat
-           --out ${CMAKE_CURRENT_BINARY_DIR}/never.png)
-  set_tests_properties(app.render_rejects_unknown_method PROPERTIES LABELS app
-                       PASS_REGULAR_EXPRESSION "bsr-viewer: method 'splat' is not one of bsr, raycast-cpu")
+  bsr_test(NAME app.bench_rejects_unknown_method LABELS app
+           COMMAND $<TARGET_FILE:bsr-bench> bench --methods bsr,splat --out-dir ${CMAKE_CURRENT_BINARY_DIR}/never
+           PASS_REGULAR_EXPRESSION "bsr-bench: bench: method 'splat' is not one of bsr, raycast-cpu, raycast-gpu, surface")
+  bsr_test(NAME app.stress LABELS app core
+           COMMAND ${CMAKE_COMMAND}
+                   -DEXE=$<TARGET_FILE:bsr-bench>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stress
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/app/stress.cmake
+           TIMEOUT 600)
+  bsr_test(NAME app.compare_phantom LABELS app render
+           COMMAND $<TARGET_FILE:bsr-viewer> compare --phantom --phantom-dims 90x110x100 --spacing 2,2,2 --size 160x160 --out ${CMAKE_CURRENT_BINARY_DIR}/compare.png
+           PASS_REGULAR_EXPRESSION "wrote .*compare.png.*\nBSR +[0-9.]+ +[0-9.]+\nraycast-cpu +[0-9.]+ +[0-9.]+\nsurface")
+  bsr_test(NAME app.render_rejects_unknown_method LABELS app
+           COMMAND $<TARGET_FILE:bsr-viewer> render --phantom --method splat --out ${CMAKE_CURRENT_BINARY_DIR}/never.png
+           PASS_REGULAR_EXPRESSION "bsr-viewer: method 'splat' is not one of bsr, raycast-cpu")
 endif()
 
 if(BSR_WITH_VTK AND BSR_WITH_APP)
@@ -197,60 +196,57 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   find_package(GDCM REQUIRED)
   target_include_directories(bsr_gui_tests SYSTEM PRIVATE ${GDCM_INCLUDE_DIRS})
   target_link_libraries(bsr_gui_tests PRIVATE bsr_gui gdcmMSFF Qt5::Test bsr_warnings)
-  add_test(NAME app.gui_main_window COMMAND bsr_gui_tests)
-  set_tests_properties(app.gui_main_window PROPERTIES LABELS "app;vtk")
+  bsr_test(NAME app.gui_main_window LABELS app vtk
+           COMMAND $<TARGET_FILE:bsr_gui_tests>)
   add_executable(bsr_controller_tests gui/controller_test.cpp)
   set_target_properties(bsr_controller_tests PROPERTIES AUTOMOC ON)
   target_link_libraries(bsr_controller_tests PRIVATE bsr_gui Qt5::Test bsr_warnings)
-  add_test(NAME app.gui_controller COMMAND bsr_controller_tests)
-  set_tests_properties(app.gui_controller PROPERTIES LABELS app)
+  bsr_test(NAME app.gui_controller LABELS app
+           COMMAND $<TARGET_FILE:bsr_controller_tests>)
   add_executable(bsr_tracking_gui_tests gui/tracking_bindings_test.cpp support/synthetic_camera.cpp)
   target_include_directories(bsr_tracking_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(bsr_tracking_gui_tests PROPERTIES AUTOMOC ON)
   target_link_libraries(bsr_tracking_gui_tests PRIVATE bsr_gui Qt5::Test bsr_warnings)
-  add_test(NAME tracking.gui_bindings COMMAND bsr_tracking_gui_tests)
-  set_tests_properties(tracking.gui_bindings PROPERTIES LABELS "tracking;app")
+  bsr_test(NAME tracking.gui_bindings LABELS tracking app
+           COMMAND $<TARGET_FILE:bsr_tracking_gui_tests>)
   # The screenshot waits for the whole log (10 s); the window says how many poses moved a
   # prop, and where the log's last plane pose (40 mm posterior of the centre, unrotated) put
   # the plane. (How many depends on how fast the three views render: 39 of the log's 903 on
   # llvmpipe, 2026-12-17, where each tick that moves the plane waits for every view.)
-  add_test(NAME tracking.replay_demo_log
-    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/replay.png
-            "-DARGS=$<TARGET_FILE:bsr-viewer>|--phantom-dims|90x110x100|--spacing|2,2,2|--replay|${PROJECT_SOURCE_DIR}/resources/poses/demo.csv|--screenshot|${CMAKE_CURRENT_BINARY_DIR}/replay.png"
-            -DCHECK=$<TARGET_FILE:bsr_png_check> "-DCHECK_ARGS=--panes|3|${png_check_gui}"
-            "-DEXPECT=applied [1-9][0-9]* tracked poses; the plane's centre at -?0.0, 40.0, -?0.0 mm from the volume's.*wrote .*replay.png"
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_and_check_png.cmake)
-  set_tests_properties(tracking.replay_demo_log PROPERTIES LABELS "tracking;app" TIMEOUT 120)
-  add_test(NAME tracking.replay_rejects_a_bad_log COMMAND bsr-viewer --phantom-dims 90x110x100
-           --spacing 2,2,2 --replay ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
-  set_tests_properties(tracking.replay_rejects_a_bad_log PROPERTIES LABELS "tracking;app"
-                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt:1: the header is not time_s,prop")
-  add_test(NAME tracking.aruco_rejects_a_bad_config COMMAND bsr-viewer --phantom-dims 90x110x100
-           --spacing 2,2,2 --aruco ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
-  set_tests_properties(tracking.aruco_rejects_a_bad_config PROPERTIES LABELS "tracking;app"
-                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt: not a valid ArUco configuration")
-  add_test(NAME tracking.aruco_names_a_missing_camera_file COMMAND bsr-viewer --phantom-dims 90x110x100
-           --spacing 2,2,2 --aruco ${PROJECT_SOURCE_DIR}/tests/tracking/missing_video.json
-           --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
-  set_tests_properties(tracking.aruco_names_a_missing_camera_file PROPERTIES LABELS "tracking;app"
-                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*no_such_video.avi: cannot open")
+  bsr_test(NAME tracking.replay_demo_log LABELS tracking app
+           COMMAND ${CMAKE_COMMAND}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/replay.png
+                   "-DARGS=$<TARGET_FILE:bsr-viewer>|--phantom-dims|90x110x100|--spacing|2,2,2|--replay|${PROJECT_SOURCE_DIR}/resources/poses/demo.csv|--screenshot|${CMAKE_CURRENT_BINARY_DIR}/replay.png"
+                   -DCHECK=$<TARGET_FILE:bsr_png_check>
+                   "-DCHECK_ARGS=--panes|3|${png_check_gui}"
+                   "-DEXPECT=applied [1-9][0-9]* tracked poses. the plane.s centre at -?0.0, 40.0, -?0.0 mm from the volume.s.*wrote .*replay.png"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_and_check_png.cmake
+           TIMEOUT 120)
+  bsr_test(NAME tracking.replay_rejects_a_bad_log LABELS tracking app
+           COMMAND $<TARGET_FILE:bsr-viewer> --phantom-dims 90x110x100 --spacing 2,2,2 --replay ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
+           PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt:1: the header is not time_s,prop")
+  bsr_test(NAME tracking.aruco_rejects_a_bad_config LABELS tracking app
+           COMMAND $<TARGET_FILE:bsr-viewer> --phantom-dims 90x110x100 --spacing 2,2,2 --aruco ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
+           PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt: not a valid ArUco configuration")
+  bsr_test(NAME tracking.aruco_names_a_missing_camera_file LABELS tracking app
+           COMMAND $<TARGET_FILE:bsr-viewer> --phantom-dims 90x110x100 --spacing 2,2,2 --aruco ${PROJECT_SOURCE_DIR}/tests/tracking/missing_video.json --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
+           PASS_REGULAR_EXPRESSION "bsr-viewer: .*no_such_video.avi: cannot open")
   # A pose log recorded into a folder: refused at once, not lost at the end of the session.
-  add_test(NAME app.record_into_a_folder_is_refused COMMAND bsr-viewer --phantom-dims 90x110x100
-           --spacing 2,2,2 --record ${CMAKE_CURRENT_BINARY_DIR} --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
-  set_tests_properties(app.record_into_a_folder_is_refused PROPERTIES LABELS "tracking;app"
-                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*: cannot record there \\(it is a folder")
-  add_test(NAME app.gui_screenshot
-    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png
-            "-DARGS=$<TARGET_FILE:bsr-viewer>|--phantom-dims|90x110x100|--spacing|2,2,2|--screenshot|${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png"
-            -DCHECK=$<TARGET_FILE:bsr_png_check> "-DCHECK_ARGS=--panes|3|${png_check_gui}"
-            "-DEXPECT=wrote .*gui_screenshot.png"
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_and_check_png.cmake)
-  set_tests_properties(app.gui_screenshot PROPERTIES LABELS "app;render")
+  bsr_test(NAME app.record_into_a_folder_is_refused LABELS tracking app
+           COMMAND $<TARGET_FILE:bsr-viewer> --phantom-dims 90x110x100 --spacing 2,2,2 --record ${CMAKE_CURRENT_BINARY_DIR} --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
+           PASS_REGULAR_EXPRESSION "bsr-viewer: .*: cannot record there \\(it is a folder")
+  bsr_test(NAME app.gui_screenshot LABELS app render
+           COMMAND ${CMAKE_COMMAND}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png
+                   "-DARGS=$<TARGET_FILE:bsr-viewer>|--phantom-dims|90x110x100|--spacing|2,2,2|--screenshot|${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png"
+                   -DCHECK=$<TARGET_FILE:bsr_png_check>
+                   "-DCHECK_ARGS=--panes|3|${png_check_gui}"
+                   "-DEXPECT=wrote .*gui_screenshot.png"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_and_check_png.cmake)
   # A file that is not JSON: one line naming it, no window left waiting.
-  add_test(NAME app.gui_rejects_bad_session COMMAND bsr-viewer --session ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt
-           --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png)
-  set_tests_properties(app.gui_rejects_bad_session PROPERTIES LABELS app
-                       PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt: not a valid session")
+  bsr_test(NAME app.gui_rejects_bad_session LABELS app
+           COMMAND $<TARGET_FILE:bsr-viewer> --session ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
+           PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt: not a valid session")
 endif()
 
 if(BSR_WITH_VTK AND BSR_WITH_APP)

@@ -3,12 +3,16 @@
 # never as passed and never silently missing.
 #
 #   bsr_test(NAME name LABELS l... NEEDS path-or-program... COMMAND cmd args...
-#            [PASS_REGULAR_EXPRESSION re] [TIMEOUT s])
+#            [PASS_REGULAR_EXPRESSION re] [TIMEOUT s] [WORKING_DIRECTORY dir])
+#
+# Every test of the suite is registered here or by gtest_discover_tests. An argument may not
+# hold a semicolon (CMake would split it): a regular expression matches one with a dot.
 #
 # NEEDS entries that are absolute paths must exist; others are programs on PATH. GoogleTest
 # suites go through gtest_discover_tests, which marks "[  SKIPPED ]" as skipped itself.
 function(bsr_test)
-  cmake_parse_arguments(T "" "NAME;PASS_REGULAR_EXPRESSION;TIMEOUT" "LABELS;NEEDS;COMMAND" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;PASS_REGULAR_EXPRESSION;TIMEOUT;WORKING_DIRECTORY"
+                        "LABELS;NEEDS;COMMAND" ${ARGN})
   set(checks "")
   foreach(need ${T_NEEDS})
     if(IS_ABSOLUTE "${need}")
@@ -19,9 +23,16 @@ function(bsr_test)
   endforeach()
   set(quoted "")
   foreach(arg ${T_COMMAND})
+    # Single-quoted for sh, a quote inside closed, escaped and reopened.
+    string(REPLACE "'" "'\\''" arg "${arg}")
     string(APPEND quoted " '${arg}'")
   endforeach()
-  add_test(NAME ${T_NAME} COMMAND sh -c "${checks}exec${quoted}")
+  if(T_WORKING_DIRECTORY)
+    add_test(NAME ${T_NAME} COMMAND sh -c "${checks}exec${quoted}"
+             WORKING_DIRECTORY "${T_WORKING_DIRECTORY}")
+  else()
+    add_test(NAME ${T_NAME} COMMAND sh -c "${checks}exec${quoted}")
+  endif()
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" SKIP_RETURN_CODE 77)
   if(T_PASS_REGULAR_EXPRESSION)
     set_tests_properties(${T_NAME} PROPERTIES PASS_REGULAR_EXPRESSION "${T_PASS_REGULAR_EXPRESSION}")
