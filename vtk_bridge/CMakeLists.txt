@@ -8,6 +8,8 @@ add_library(bsr_vtk_bridge
   src/prism_cut.cpp
   src/normal_pass.cpp
   src/label_surfaces.cpp
+  src/views/raycast_view.cpp
+  src/views/surface_view.cpp
   src/side_by_side.cpp
   src/camera_sync.cpp
   src/plane_slice.cpp

@@ -1,24 +1,14 @@
 #include "bsr_vtk/vtk_view.hpp"
 
+#include <vtkActor.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
-#include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
-#include <vtkDataArray.h>
-#include <vtkFixedPointVolumeRayCastMapper.h>
-#include <vtkFloatArray.h>
-#include <vtkGPUVolumeRayCastMapper.h>
-#include <vtkImageData.h>
 #include <vtkMapper.h>
 #include <vtkMatrix4x4.h>
-#include <vtkPiecewiseFunction.h>
 #include <vtkPlane.h>
-#include <vtkPointData.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
-#include <vtkUnsignedShortArray.h>
-#include <vtkVolume.h>
-#include <vtkVolumeProperty.h>
 
 #include <algorithm>
 #include <chrono>
@@ -32,10 +22,9 @@
 #include "bsr_vtk/frame_image.hpp"
 #include "bsr_vtk/offscreen_window.hpp"
 #include "internal/clip_cap.hpp"
-#include "internal/label_surfaces.hpp"
 #include "internal/normal_pass.hpp"
-#include "internal/prism_cut.hpp"
 #include "internal/vtk_checks.hpp"
+#include "views/method_view.hpp"
 
 namespace bsr::vtk {
 
@@ -59,29 +48,6 @@ vtkSmartPointer<vtkMatrix4x4> grid_matrix(const Volume& v) {
     m->SetElement(r, 3, v.origin[r]);
   }
   return m;
-}
-
-// The grid as VTK sees it: spacing applied, origin zero, axes aligned (grid_matrix places it).
-// The arrays point into the shared Volume, which the view keeps alive: no copy.
-vtkSmartPointer<vtkImageData> grid_image(const Volume& v, bool intensity) {
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(static_cast<int>(v.dims[0]), static_cast<int>(v.dims[1]),
-                       static_cast<int>(v.dims[2]));
-  image->SetSpacing(v.spacing.x, v.spacing.y, v.spacing.z);
-  image->SetOrigin(0, 0, 0);
-  const auto n = static_cast<vtkIdType>(v.voxel_count());
-  if (intensity) {
-    auto a = vtkSmartPointer<vtkFloatArray>::New();
-    a->SetArray(const_cast<float*>(v.intensity.data()), n, 1);
-    a->SetName("intensity");
-    image->GetPointData()->SetScalars(a);
-  } else {
-    auto a = vtkSmartPointer<vtkUnsignedShortArray>::New();
-    a->SetArray(const_cast<std::uint16_t*>(v.labels.data()), n, 1);
-    a->SetName("labels");
-    image->GetPointData()->SetScalars(a);
-  }
-  return image;
 }
 
 }  // namespace
@@ -146,38 +112,19 @@ struct VtkView::Impl {
   VtkViewOptions options;
   View view;
   std::optional<ClipPolygon> clip;
-  double preparation_ms = 0.0;
 
   vtkSmartPointer<vtkRenderer> renderer = vtkSmartPointer<vtkRenderer>::New();
   vtkSmartPointer<vtkRenderWindow> window;
-  vtkSmartPointer<vtkImageData> image;
   vtkSmartPointer<vtkMatrix4x4> matrix;
   vtkSmartPointer<vtkPlane> plane = vtkSmartPointer<vtkPlane>::New();
   vtkSmartPointer<vtkPlane> volume_plane = vtkSmartPointer<vtkPlane>::New();
   io::VtkErrorTrap trap;
   io::VtkErrorTrap window_trap{true};
 
-  // Ray cast
-  vtkSmartPointer<vtkVolume> prop;
-  vtkSmartPointer<vtkVolumeMapper> volume_mapper;
-  vtkSmartPointer<vtkColorTransferFunction> colours;
-  vtkSmartPointer<vtkPiecewiseFunction> opacities;
-  // Surface: one actor per substance (nullptr where it has no voxels)
-  std::vector<vtkSmartPointer<vtkActor>> actors;
-  // A polygon cut (ClipExtent::Polygon) in the surfaces: a clipping plane cannot stop at the
-  // polygon's edges, so each permeable substance's fragment shader discards what lies in front
-  // of the plane inside the polygon's projection (detail::kPrismCut); the renderer's StartEvent
-  // gives it the projection for the frame's camera (update_prism).
-  bool prism = false;
+  // The method: the label or intensity ray cast, or the label surfaces (views/).
+  std::unique_ptr<detail::MethodView> method;
   vtkSmartPointer<vtkCallbackCommand> start_observer;  // start_frame, on each frame's start
 
-  Impl() = default;
-  Impl(const Impl&) = delete;
-  Impl& operator=(const Impl&) = delete;
-  // The renderer may outlive the view (a window holds it): its observer must not call back.
-  ~Impl() {
-    if (start_observer) renderer->RemoveObserver(start_observer);
-  }
   // The cut's cap, drawn in a layer of its own over the view (cap_layer, layer 1, sharing the
   // camera and testing against the view's depth): a cap as transparent as its substance must
   // blend over what lies behind the plane, and VTK draws translucent geometry before volumes,
@@ -190,16 +137,28 @@ struct VtkView::Impl {
   glm::dvec3 cap_normal{0.0};
   IntensityNormalisation intensity;
 
+  Impl() = default;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  // The renderer may outlive the view (a window holds it): its observer must not call back.
+  ~Impl() {
+    if (start_observer) renderer->RemoveObserver(start_observer);
+  }
+
+  detail::ViewScene scene() {
+    return detail::ViewScene{*volume, substances, options, renderer, matrix, trap};
+  }
+
   void update_cap(const glm::dvec3& n, bool usable) {
     if (cap) {
       cap_layer->RemoveActor(cap);
       cap = nullptr;
     }
     if (!usable) return;
-    // The ray casts cut the whole plane whatever the clip asks (clip_ignores_polygon): their
-    // cap covers the whole section too.
+    // A method that cuts the whole plane whatever the clip asks (clip_ignores_polygon) has
+    // its cap over the whole section too.
     ClipPolygon extent = *clip;
-    if (raycast()) extent.extent = ClipExtent::WholePlane;
+    if (method->cut_ignores_polygon()) extent.extent = ClipExtent::WholePlane;
     const std::vector<glm::dvec3> outline = detail::cap_outline(*volume, extent, n);
     if (outline.empty()) return;
     cap =
@@ -207,183 +166,15 @@ struct VtkView::Impl {
     if (cap) cap_layer->AddActor(cap);
   }
 
-  bool raycast() const { return options.method != VtkMethod::Surface; }
   void ensure_window();
 
-  void build_raycast() {
-    const Volume& v = *volume;
-    const bool labels = options.blend == Blend::Labels;
-    if (!labels && !v.has_intensity()) {
-      throw Error(std::string("ray cast blend '") + to_string(options.blend) +
-                  "' needs an intensity volume; this scene has labels only");
-    }
-    if (options.method == VtkMethod::RaycastCpu && options.blend == Blend::Average) {
-      throw Error("vtkFixedPointVolumeRayCastMapper has no average (X-ray) blend; use raycast-gpu");
-    }
-    image = grid_image(v, !labels);
-    if (options.method == VtkMethod::RaycastCpu) {
-      auto m = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
-      m->SetAutoAdjustSampleDistances(options.adaptive_sampling ? 1 : 0);
-      m->SetLockSampleDistanceToInputSpacing(0);
-      volume_mapper = m;
-    } else {
-      auto m = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
-      m->SetAutoAdjustSampleDistances(options.adaptive_sampling ? 1 : 0);
-      m->SetLockSampleDistanceToInputSpacing(0);
-      volume_mapper = m;
-    }
-    volume_mapper->SetInputData(image);
-    trap.watch(volume_mapper);
-    switch (options.blend) {
-      case Blend::Labels:
-      case Blend::Composite:
-        volume_mapper->SetBlendModeToComposite();
-        break;
-      case Blend::MaximumIntensity:
-        volume_mapper->SetBlendModeToMaximumIntensity();
-        break;
-      case Blend::Average:
-        volume_mapper->SetBlendModeToAverageIntensity();
-        break;
-    }
-    const double step =
-        options.sample_distance_voxels * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
-    if (auto* cpu = vtkFixedPointVolumeRayCastMapper::SafeDownCast(volume_mapper)) {
-      cpu->SetSampleDistance(static_cast<float>(step));
-      cpu->SetInteractiveSampleDistance(static_cast<float>(step));
-    } else if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(volume_mapper)) {
-      gpu->SetSampleDistance(static_cast<float>(step));
-    }
-    colours = vtkSmartPointer<vtkColorTransferFunction>::New();
-    opacities = vtkSmartPointer<vtkPiecewiseFunction>::New();
-    auto property = vtkSmartPointer<vtkVolumeProperty>::New();
-    property->SetColor(colours);
-    property->SetScalarOpacity(opacities);
-    property->SetInterpolationType(options.linear_interpolation ? VTK_LINEAR_INTERPOLATION
-                                                                : VTK_NEAREST_INTERPOLATION);
-    // BSR's opacity is per surface; the ray cast's per unit of depth: one voxel.
-    property->SetScalarOpacityUnitDistance(std::min({v.spacing.x, v.spacing.y, v.spacing.z}));
-    prop = vtkSmartPointer<vtkVolume>::New();
-    prop->SetMapper(volume_mapper);
-    prop->SetProperty(property);
-    if (options.method == VtkMethod::RaycastCpu && !options.linear_interpolation) {
-      // vtkFixedPointVolumeRayCastMapper's nearest sampling takes the voxel whose cell
-      // [i, i+1) holds the sample (it floors), not the nearest voxel centre; moving the grid
-      // half a voxel back puts each voxel's value over its own box, as BSR and the GPU
-      // mapper have it (measured on 4-voxel tiles: 70 % of pixels agreed with BSR before).
-      auto shifted = vtkSmartPointer<vtkMatrix4x4>::New();
-      shifted->DeepCopy(matrix);
-      for (int r = 0; r < 3; ++r) {
-        double t = shifted->GetElement(r, 3);
-        for (int c = 0; c < 3; ++c) t -= 0.5 * v.direction[c][r] * v.spacing[c];
-        shifted->SetElement(r, 3, t);
-      }
-      prop->SetUserMatrix(shifted);
-    } else {
-      prop->SetUserMatrix(matrix);
-    }
-    renderer->AddVolume(prop);
-    update_transfer_functions();
-  }
-
-  void update_transfer_functions() {
-    colours->RemoveAllPoints();
-    opacities->RemoveAllPoints();
-    vtkVolumeProperty* property = prop->GetProperty();
-    if (options.blend != Blend::Labels) {
-      // Intensities: a grey ramp over the data range; opacity rising with intensity.
-      const auto [lo, hi] = std::minmax_element(volume->intensity.begin(), volume->intensity.end());
-      colours->AddRGBPoint(*lo, 0, 0, 0);
-      colours->AddRGBPoint(*hi, 1, 1, 1);
-      opacities->AddPoint(*lo, 0.0);
-      opacities->AddPoint(*hi, options.blend == Blend::Composite ? 0.2 : 1.0);
-      property->SetShade(options.blend == Blend::Composite ? 1 : 0);
-      return;
-    }
-    // A step per label: flat over [label - 0.5, label + 0.5), so nearest sampling reads the
-    // substance's own colour and opacity; background and unlisted labels are transparent.
-    opacities->AddPoint(0.0, 0.0);
-    colours->AddRGBPoint(0.0, 0, 0, 0);
-    constexpr double kEdge = 0.49;
-    for (std::size_t i = 0; i < substances.size(); ++i) {
-      const Substance& s = substances[i];
-      double rgb[3] = {s.colour.r, s.colour.g, s.colour.b};
-      if (options.identity_colours) identity_colour(i, rgb);
-      const double a = s.visible ? (options.identity_colours ? 1.0 : s.opacity) : 0.0;
-      for (double x : {s.label - kEdge, s.label + kEdge}) {
-        colours->AddRGBPoint(x, rgb[0], rgb[1], rgb[2]);
-        opacities->AddPoint(x, a);
-      }
-    }
-    property->SetShade(options.identity_colours ? 0 : 1);
-    if (!substances.empty()) {
-      // One lighting set per volume: the first substance's Table 1 terms.
-      const Substance& s = substances.front();
-      property->SetAmbient(s.ambient);
-      property->SetDiffuse(s.diffuse);
-      property->SetSpecular(s.specular);
-      property->SetSpecularPower(s.specular_exponent);
-    }
-  }
-
-  void build_surfaces() {
-    const auto t0 = Clock::now();
-    image = grid_image(*volume, false);
-    actors = detail::extract_label_surfaces(image, *volume, substances, options.marching_cubes,
-                                            options.smoothing_iterations, trap);
-    for (std::size_t s = 0; s < actors.size(); ++s) {
-      if (!actors[s]) continue;
-      actors[s]->SetUserMatrix(matrix);
-      detail::add_prism_cut(actors[s]);
-      if (!options.identity_colours) detail::add_normal_pass(actors[s]);  // lit: it has normals
-      renderer->AddActor(actors[s]);
-      update_actor(s);
-    }
-    preparation_ms = ms_since(t0);
-  }
-
   // Before each frame of the view: the cap's layer looks through the view's camera (whoever
-  // set it), and the polygon cut gets this frame's projection.
+  // set it), and the method gets its say (the polygon cut's projection).
   void start_frame() {
     if (cap_layer->GetActiveCamera() != renderer->GetActiveCamera()) {
       cap_layer->SetActiveCamera(renderer->GetActiveCamera());
     }
-    if (!raycast()) update_prism();
-  }
-
-  // The polygon's projection for this frame's camera (detail::prism_uniforms), to every
-  // permeable substance's shader; the others are not cut.
-  void update_prism() {
-    const bool on = prism && clip;
-    const detail::PrismUniforms u =
-        on ? detail::prism_uniforms(renderer, clip->vertices) : detail::PrismUniforms{};
-    for (std::size_t s = 0; s < actors.size(); ++s) {
-      if (!actors[s]) continue;
-      detail::set_prism_uniforms(actors[s], substances[s].permeable ? u : detail::PrismUniforms{});
-    }
-  }
-
-  void update_actor(std::size_t s) {
-    vtkActor* actor = actors[s];
-    if (!actor) return;
-    const Substance& sub = substances[s];
-    vtkProperty* p = actor->GetProperty();
-    actor->SetVisibility(sub.visible ? 1 : 0);
-    if (options.identity_colours) {
-      double rgb[3];
-      identity_colour(s, rgb);
-      p->SetColor(rgb);
-      p->LightingOff();
-      p->SetOpacity(1.0);
-      return;
-    }
-    p->SetColor(sub.colour.r, sub.colour.g, sub.colour.b);
-    p->SetOpacity(sub.opacity);
-    p->SetAmbient(sub.ambient);
-    p->SetDiffuse(sub.diffuse);
-    p->SetSpecular(sub.specular);
-    p->SetSpecularPower(sub.specular_exponent);
-    p->SetInterpolationToPhong();
+    method->start_frame();
   }
 
   // The clip plane removes what lies between it and the viewer: its normal is turned away
@@ -404,8 +195,8 @@ struct VtkView::Impl {
       if (glm::dot(n, view.forward()) < -ClipPolygon::kEdgeOnCosine) n = -n;
       plane->SetOrigin(clip->vertices[0].x, clip->vertices[0].y, clip->vertices[0].z);
       plane->SetNormal(n.x, n.y, n.z);
-      // The ray cast starts half a voxel behind the cap, which is opaque geometry on the
-      // plane itself: at equal depth the GPU mapper's samples and the cap's fragments fight.
+      // The ray cast starts half a voxel behind the plane: on the plane itself, at equal
+      // depth, the GPU mapper's samples and the cap's fragments would fight.
       const glm::dvec3 o =
           clip->vertices[0] +
           0.5 * std::min({volume->spacing.x, volume->spacing.y, volume->spacing.z}) * n;
@@ -418,18 +209,7 @@ struct VtkView::Impl {
       cap_normal = n;
       cap_usable = usable;
     }
-    if (raycast()) {
-      volume_mapper->RemoveAllClippingPlanes();
-      if (usable) volume_mapper->AddClippingPlane(volume_plane);
-      return;
-    }
-    prism = usable && clip->extent == ClipExtent::Polygon;
-    for (std::size_t s = 0; s < actors.size(); ++s) {
-      if (!actors[s]) continue;
-      vtkMapper* m = actors[s]->GetMapper();
-      m->RemoveAllClippingPlanes();
-      if (usable && !prism && substances[s].permeable) m->AddClippingPlane(plane);
-    }
+    method->cut(usable ? &*clip : nullptr, plane, volume_plane);
   }
 };
 
@@ -472,10 +252,13 @@ VtkView::VtkView(std::shared_ptr<const Volume> volume, std::vector<Substance> su
     static_cast<Impl*>(self)->start_frame();
   });
   impl_->renderer->AddObserver(vtkCommand::StartEvent, impl_->start_observer);
-  if (impl_->raycast()) {
-    impl_->build_raycast();
+  const detail::ViewScene scene = impl_->scene();
+  if (options.method == VtkMethod::Surface) {
+    impl_->method = detail::make_label_surfaces(scene);
+  } else if (options.blend == Blend::Labels) {
+    impl_->method = detail::make_label_raycast(scene);
   } else {
-    impl_->build_surfaces();
+    impl_->method = detail::make_intensity_raycast(scene);
   }
   set_view(View::anterior(256, 256, 2.0 * impl_->volume->bounding_radius_mm() / 256.0));
 }
@@ -485,7 +268,7 @@ VtkView::~VtkView() = default;
 vtkRenderer* VtkView::renderer() const { return impl_->renderer; }
 vtkRenderer* VtkView::cap_layer() const { return impl_->cap_layer; }
 const VtkViewOptions& VtkView::options() const { return impl_->options; }
-double VtkView::preparation_ms() const { return impl_->preparation_ms; }
+double VtkView::preparation_ms() const { return impl_->method->preparation_ms(); }
 
 void VtkView::set_view(const View& view) {
   view.validate();
@@ -502,14 +285,10 @@ void VtkView::follow_camera() {
 }
 
 bool VtkView::clip_ignores_permeability() const {
-  if (!impl_->raycast() || !impl_->clip) return false;
-  return std::any_of(impl_->substances.begin(), impl_->substances.end(),
-                     [](const Substance& s) { return s.visible && !s.permeable; });
+  return impl_->method->cut_ignores_permeability();
 }
 
-bool VtkView::clip_ignores_polygon() const {
-  return impl_->raycast() && impl_->clip && impl_->clip->extent == ClipExtent::Polygon;
-}
+bool VtkView::clip_ignores_polygon() const { return impl_->method->cut_ignores_polygon(); }
 
 void VtkView::set_clip(const std::optional<ClipPolygon>& clip, bool with_cap) {
   if (clip) clip->validate();
@@ -537,12 +316,8 @@ void VtkView::set_substance(std::size_t index, const Substance& substance) {
     throw Error("VtkView: a substance's label cannot change");
   }
   impl_->substances[index] = substance;
-  if (impl_->raycast()) {
-    impl_->update_transfer_functions();
-  } else {
-    impl_->update_actor(index);
-  }
-  impl_->update_clip();
+  impl_->method->substance_changed(index);
+  impl_->update_clip();  // the cap shows the substances
 }
 
 void VtkView::Impl::ensure_window() {
@@ -576,10 +351,8 @@ Frame VtkView::render_offscreen(double* frame_ms) {
   return f;
 }
 
-bool VtkView::has_geometry_depth() const { return impl_->options.method != VtkMethod::RaycastCpu; }
-bool VtkView::has_geometry_normals() const {
-  return impl_->options.method == VtkMethod::Surface && !impl_->options.identity_colours;
-}
+bool VtkView::has_geometry_depth() const { return impl_->method->has_depth(); }
+bool VtkView::has_geometry_normals() const { return impl_->method->has_normals(); }
 
 Frame VtkView::render_geometry() {
   Impl& m = *impl_;
@@ -587,10 +360,6 @@ Frame VtkView::render_geometry() {
   prepare_frame();
   const int w = m.view.width, h = m.view.height;
   const bool normals = has_geometry_normals();
-  auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(m.volume_mapper);
-  for (auto& a : m.actors) {
-    if (a && normals) detail::set_normal_pass(a, true);
-  }
   // The cap, unlit, shows the plane's normal facing the viewer in view coordinates
   // (x right, y up, z toward the viewer: BSR's right, -down, -forward).
   const glm::dvec3 r = m.view.right(), d = m.view.down(), f = m.view.forward();
@@ -601,28 +370,18 @@ Frame VtkView::render_geometry() {
     m.cap->GetMapper()->ScalarVisibilityOff();
     m.cap->GetProperty()->SetColor(0.5 * vc.x + 0.5, 0.5 * vc.y + 0.5, 0.5 * vc.z + 0.5);
   }
-  if (gpu) gpu->RenderToImageOn();  // its depth image: the first non-transparent sample
-  m.window->Render();
-  Frame out = read_window(m.window);
   std::vector<float> z(static_cast<std::size_t>(w) * h, 1.0f);
-  if (gpu) {
-    auto image = vtkSmartPointer<vtkImageData>::New();
-    gpu->GetDepthImage(image);
-    vtkDataArray* a = image->GetPointData()->GetScalars();
-    if (!a || a->GetNumberOfTuples() != static_cast<vtkIdType>(z.size())) {
-      gpu->RenderToImageOff();
-      throw Error("raycast-gpu: no depth image of the window's size");
-    }
-    for (std::size_t i = 0; i < z.size(); ++i) {
-      z[i] = static_cast<float>(a->GetComponent(static_cast<vtkIdType>(i), 0));
-    }
-    gpu->RenderToImageOff();
-  } else {
-    m.window->GetZbufferData(0, 0, w - 1, h - 1, z.data());
+  Frame out;
+  m.method->geometry_pass(true);
+  try {
+    m.window->Render();
+    out = read_window(m.window);
+    if (!m.method->depth_image(z)) m.window->GetZbufferData(0, 0, w - 1, h - 1, z.data());
+  } catch (...) {
+    m.method->geometry_pass(false);
+    throw;
   }
-  for (auto& a : m.actors) {
-    if (a && normals) detail::set_normal_pass(a, false);
-  }
+  m.method->geometry_pass(false);
   if (m.cap && normals) m.cap->GetMapper()->ScalarVisibilityOn();
   detail::check(m.window_trap, to_string(m.options.method));
   detail::check(m.trap, to_string(m.options.method));
@@ -636,12 +395,13 @@ Frame VtkView::render_geometry() {
       glm::dot(f, glm::dvec3(pos[0], pos[1], pos[2]) - m.volume->center_world());
   out.depth_mm.assign(out.pixel_count(), std::numeric_limits<float>::infinity());
   if (normals) out.normal.assign(out.pixel_count(), glm::vec3(0.0f));
+  const bool depth = has_geometry_depth();
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const float zb = z[static_cast<std::size_t>(h - 1 - y) * w + x];  // VTK's rows bottom-up
       const std::size_t p = static_cast<std::size_t>(y) * w + x;
       if (!(zb < 1.0f)) continue;
-      if (has_geometry_depth()) {
+      if (depth) {
         out.depth_mm[p] = static_cast<float>(w_camera + range[0] +
                                              static_cast<double>(zb) * (range[1] - range[0]));
       }

@@ -1,0 +1,239 @@
+// The ray cast methods (views/method_view.hpp): VTK's CPU or GPU mapper over one volume,
+// the label map with a step transfer function per substance, or the intensities.
+#include <vtkColorTransferFunction.h>
+#include <vtkDataArray.h>
+#include <vtkFixedPointVolumeRayCastMapper.h>
+#include <vtkFloatArray.h>
+#include <vtkGPUVolumeRayCastMapper.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkUnsignedShortArray.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+
+#include <algorithm>
+#include <string>
+
+#include "bsr/error.hpp"
+#include "views/method_view.hpp"
+
+namespace bsr::vtk::detail {
+
+vtkSmartPointer<vtkImageData> grid_image(const Volume& v, bool intensity) {
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(static_cast<int>(v.dims[0]), static_cast<int>(v.dims[1]),
+                       static_cast<int>(v.dims[2]));
+  image->SetSpacing(v.spacing.x, v.spacing.y, v.spacing.z);
+  image->SetOrigin(0, 0, 0);
+  const auto n = static_cast<vtkIdType>(v.voxel_count());
+  if (intensity) {
+    auto a = vtkSmartPointer<vtkFloatArray>::New();
+    a->SetArray(const_cast<float*>(v.intensity.data()), n, 1);
+    a->SetName("intensity");
+    image->GetPointData()->SetScalars(a);
+  } else {
+    auto a = vtkSmartPointer<vtkUnsignedShortArray>::New();
+    a->SetArray(const_cast<std::uint16_t*>(v.labels.data()), n, 1);
+    a->SetName("labels");
+    image->GetPointData()->SetScalars(a);
+  }
+  return image;
+}
+
+namespace {
+
+// What both ray casts share: the mapper, its sampling and blend, the volume prop and its
+// placement, the clip plane. The transfer functions are each method's own.
+class RaycastView : public MethodView {
+ public:
+  RaycastView(const ViewScene& scene, bool intensity) : MethodView(scene) {
+    const VtkViewOptions& o = scene.options;
+    const Volume& v = scene.volume;
+    if (o.method == VtkMethod::RaycastCpu && o.blend == Blend::Average) {
+      throw Error("vtkFixedPointVolumeRayCastMapper has no average (X-ray) blend; use raycast-gpu");
+    }
+    image_ = grid_image(v, intensity);
+    if (o.method == VtkMethod::RaycastCpu) {
+      auto m = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
+      m->SetAutoAdjustSampleDistances(o.adaptive_sampling ? 1 : 0);
+      m->SetLockSampleDistanceToInputSpacing(0);
+      mapper_ = m;
+    } else {
+      auto m = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
+      m->SetAutoAdjustSampleDistances(o.adaptive_sampling ? 1 : 0);
+      m->SetLockSampleDistanceToInputSpacing(0);
+      mapper_ = m;
+    }
+    mapper_->SetInputData(image_);
+    scene.trap.watch(mapper_);
+    switch (o.blend) {
+      case Blend::Labels:
+      case Blend::Composite:
+        mapper_->SetBlendModeToComposite();
+        break;
+      case Blend::MaximumIntensity:
+        mapper_->SetBlendModeToMaximumIntensity();
+        break;
+      case Blend::Average:
+        mapper_->SetBlendModeToAverageIntensity();
+        break;
+    }
+    const double step =
+        o.sample_distance_voxels * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
+    if (auto* cpu = vtkFixedPointVolumeRayCastMapper::SafeDownCast(mapper_)) {
+      cpu->SetSampleDistance(static_cast<float>(step));
+      cpu->SetInteractiveSampleDistance(static_cast<float>(step));
+    } else if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(mapper_)) {
+      gpu->SetSampleDistance(static_cast<float>(step));
+    }
+    colours_ = vtkSmartPointer<vtkColorTransferFunction>::New();
+    opacities_ = vtkSmartPointer<vtkPiecewiseFunction>::New();
+    property_ = vtkSmartPointer<vtkVolumeProperty>::New();
+    property_->SetColor(colours_);
+    property_->SetScalarOpacity(opacities_);
+    property_->SetInterpolationType(o.linear_interpolation ? VTK_LINEAR_INTERPOLATION
+                                                           : VTK_NEAREST_INTERPOLATION);
+    // BSR's opacity is per surface; the ray cast's per unit of depth: one voxel.
+    property_->SetScalarOpacityUnitDistance(std::min({v.spacing.x, v.spacing.y, v.spacing.z}));
+    prop_ = vtkSmartPointer<vtkVolume>::New();
+    prop_->SetMapper(mapper_);
+    prop_->SetProperty(property_);
+    if (o.method == VtkMethod::RaycastCpu && !o.linear_interpolation) {
+      // vtkFixedPointVolumeRayCastMapper's nearest sampling takes the voxel whose cell
+      // [i, i+1) holds the sample (it floors), not the nearest voxel centre; moving the grid
+      // half a voxel back puts each voxel's value over its own box, as BSR and the GPU
+      // mapper have it (measured on 4-voxel tiles: 70 % of pixels agreed with BSR before).
+      auto shifted = vtkSmartPointer<vtkMatrix4x4>::New();
+      shifted->DeepCopy(scene.grid_matrix);
+      for (int r = 0; r < 3; ++r) {
+        double t = shifted->GetElement(r, 3);
+        for (int c = 0; c < 3; ++c) t -= 0.5 * v.direction[c][r] * v.spacing[c];
+        shifted->SetElement(r, 3, t);
+      }
+      prop_->SetUserMatrix(shifted);
+    } else {
+      prop_->SetUserMatrix(scene.grid_matrix);
+    }
+    scene.renderer->AddVolume(prop_);
+  }
+
+  void cut(const ClipPolygon* clip, vtkPlane* /*plane*/, vtkPlane* volume_plane) override {
+    has_clip_ = clip != nullptr;
+    polygon_ = clip && clip->extent == ClipExtent::Polygon;
+    mapper_->RemoveAllClippingPlanes();
+    if (clip) mapper_->AddClippingPlane(volume_plane);
+  }
+
+  // One volume, one clipping plane: it cuts every substance, and the whole plane.
+  bool cut_ignores_permeability() const override {
+    return has_clip_ && std::any_of(scene_.substances.begin(), scene_.substances.end(),
+                                    [](const Substance& s) { return s.visible && !s.permeable; });
+  }
+  bool cut_ignores_polygon() const override { return polygon_; }
+
+  // The GPU mapper's depth image (RenderToImage): the depth of its first non-transparent
+  // sample. The CPU mapper's image is laid over the scene with no depth.
+  bool has_depth() const override { return gpu() != nullptr; }
+  void geometry_pass(bool on) override {
+    if (auto* g = gpu()) g->SetRenderToImage(on ? 1 : 0);
+  }
+  bool depth_image(std::vector<float>& z) override {
+    auto* g = gpu();
+    if (!g) return false;
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    g->GetDepthImage(image);
+    vtkDataArray* a = image->GetPointData()->GetScalars();
+    if (!a || a->GetNumberOfTuples() != static_cast<vtkIdType>(z.size())) {
+      throw Error("raycast-gpu: no depth image of the window's size");
+    }
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      z[i] = static_cast<float>(a->GetComponent(static_cast<vtkIdType>(i), 0));
+    }
+    return true;
+  }
+
+ protected:
+  vtkGPUVolumeRayCastMapper* gpu() const {
+    return vtkGPUVolumeRayCastMapper::SafeDownCast(mapper_);
+  }
+
+  vtkSmartPointer<vtkImageData> image_;
+  vtkSmartPointer<vtkVolumeMapper> mapper_;
+  vtkSmartPointer<vtkColorTransferFunction> colours_;
+  vtkSmartPointer<vtkPiecewiseFunction> opacities_;
+  vtkSmartPointer<vtkVolumeProperty> property_;
+  vtkSmartPointer<vtkVolume> prop_;
+  bool has_clip_ = false, polygon_ = false;
+};
+
+// The label map: a step per label, flat over [label - 0.5, label + 0.5), so nearest sampling
+// reads the substance's own colour and opacity; background and unlisted labels transparent.
+class LabelRaycast final : public RaycastView {
+ public:
+  explicit LabelRaycast(const ViewScene& scene) : RaycastView(scene, false) {
+    update_transfer_functions();
+  }
+  void substance_changed(std::size_t /*index*/) override { update_transfer_functions(); }
+
+ private:
+  void update_transfer_functions() {
+    colours_->RemoveAllPoints();
+    opacities_->RemoveAllPoints();
+    opacities_->AddPoint(0.0, 0.0);
+    colours_->AddRGBPoint(0.0, 0, 0, 0);
+    constexpr double kEdge = 0.49;
+    const bool identity = scene_.options.identity_colours;
+    for (std::size_t i = 0; i < scene_.substances.size(); ++i) {
+      const Substance& s = scene_.substances[i];
+      double rgb[3] = {s.colour.r, s.colour.g, s.colour.b};
+      if (identity) VtkView::identity_colour(i, rgb);
+      const double a = s.visible ? (identity ? 1.0 : s.opacity) : 0.0;
+      for (double x : {s.label - kEdge, s.label + kEdge}) {
+        colours_->AddRGBPoint(x, rgb[0], rgb[1], rgb[2]);
+        opacities_->AddPoint(x, a);
+      }
+    }
+    property_->SetShade(identity ? 0 : 1);
+    if (!scene_.substances.empty()) {
+      // One lighting set per volume: the first substance's Table 1 terms.
+      const Substance& s = scene_.substances.front();
+      property_->SetAmbient(s.ambient);
+      property_->SetDiffuse(s.diffuse);
+      property_->SetSpecular(s.specular);
+      property_->SetSpecularPower(s.specular_exponent);
+    }
+  }
+};
+
+// The intensities: a grey ramp over the data range, opacity rising with intensity; shaded
+// for the composite blend. The substances do not enter.
+class IntensityRaycast final : public RaycastView {
+ public:
+  explicit IntensityRaycast(const ViewScene& scene) : RaycastView(scene, true) {
+    const auto [lo, hi] =
+        std::minmax_element(scene.volume.intensity.begin(), scene.volume.intensity.end());
+    const bool composite = scene.options.blend == Blend::Composite;
+    colours_->AddRGBPoint(*lo, 0, 0, 0);
+    colours_->AddRGBPoint(*hi, 1, 1, 1);
+    opacities_->AddPoint(*lo, 0.0);
+    opacities_->AddPoint(*hi, composite ? 0.2 : 1.0);
+    property_->SetShade(composite ? 1 : 0);
+  }
+  void substance_changed(std::size_t /*index*/) override {}
+};
+
+}  // namespace
+
+std::unique_ptr<MethodView> make_label_raycast(const ViewScene& scene) {
+  return std::make_unique<LabelRaycast>(scene);
+}
+
+std::unique_ptr<MethodView> make_intensity_raycast(const ViewScene& scene) {
+  if (!scene.volume.has_intensity()) {
+    throw Error(std::string("ray cast blend '") + to_string(scene.options.blend) +
+                "' needs an intensity volume; this scene has labels only");
+  }
+  return std::make_unique<IntensityRaycast>(scene);
+}
+
+}  // namespace bsr::vtk::detail
