@@ -12,6 +12,7 @@
 #include "bsr/renderer.hpp"
 #include "bsr_vtk/frame_image.hpp"
 #include "bsr_vtk/vtk_view.hpp"
+#include "render/head_scene.hpp"
 
 namespace bsr::test {
 namespace {
@@ -19,13 +20,7 @@ namespace {
 // The viewer issue's bound on frontmost-substance agreement.
 constexpr double kMinAgreement = 0.97;
 
-const phantom::Scene& scene() {
-  static const phantom::Scene s = [] {
-    const std::int64_t dims[3] = {110, 130, 120};
-    return phantom::make_head_scene(dims, glm::dvec3(1.6, 1.6, 1.6));
-  }();
-  return s;
-}
+const phantom::Scene& scene() { return render_head(); }
 
 struct Agreement {
   double fraction = 0.0;

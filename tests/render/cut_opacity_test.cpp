@@ -11,6 +11,7 @@
 #include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr_vtk/vtk_view.hpp"
+#include "render/head_scene.hpp"
 
 namespace bsr::test {
 namespace {
@@ -24,13 +25,7 @@ constexpr double kRoundingLevels = 2.0;
 // 92.2; with an opaque cap each VTK view changes by 0.0).
 constexpr double kMinMeanChange = 10.0;
 
-const phantom::Scene& scene() {
-  static const phantom::Scene s = [] {
-    const std::int64_t dims[3] = {110, 130, 120};
-    return phantom::make_head_scene(dims, glm::dvec3(1.6, 1.6, 1.6));
-  }();
-  return s;
-}
+const phantom::Scene& scene() { return render_head(); }
 
 double grey(const Frame& f, std::size_t p) {
   return (f.rgba[4 * p] + f.rgba[4 * p + 1] + f.rgba[4 * p + 2]) / 3.0;

@@ -12,6 +12,7 @@
 #include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr_vtk/vtk_view.hpp"
+#include "render/head_scene.hpp"
 
 namespace bsr::test {
 namespace {
@@ -64,9 +65,8 @@ Measured measure(const Frame& geo, const Frame& ids, const phantom::Truth& t, do
 }
 
 TEST(GeometryPass, TheVtkViewsDepthAndNormalsMatchTheTruth) {
-  const std::int64_t dims[3] = {110, 130, 120};
-  const double voxel = 1.6;
-  const phantom::Scene s = phantom::make_head_scene(dims, glm::dvec3(voxel));
+  const double voxel = kRenderHeadVoxelMm;
+  const phantom::Scene& s = render_head();
   const int size = 200;
   const View v =
       View::anterior(size, size, 2.0 * s.volume->bounding_radius_mm() / size).orbited(30, 20);
