@@ -5,6 +5,8 @@
 // depth w is cut where w < w_plane(u, v), which over the whole screen is exactly the half-space
 // in front of the plane, also when the plane is seen nearly edge-on.
 #include <algorithm>
+#include <array>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -16,15 +18,15 @@ namespace bsr::detail {
 namespace {
 
 // The grid's box projected: its voxels' extent, index -0.5 to n - 0.5 on each axis (the same
-// box the voxel test in rasterise_clip uses), as (u px, v px, w mm) corners.
-std::vector<glm::dvec3> grid_projection(const Volume& volume, const ViewTransform& vt) {
-  std::vector<glm::dvec3> box;
-  box.reserve(8);
-  for (int c = 0; c < 8; ++c) {
+// box the voxel test in rasterise_clip uses), as (u px, v px, w mm) corners. On the stack: a
+// clip move allocates nothing for it.
+std::array<glm::dvec3, 8> grid_projection(const Volume& volume, const ViewTransform& vt) {
+  std::array<glm::dvec3, 8> box;
+  for (std::size_t c = 0; c < box.size(); ++c) {
     const glm::dvec3 ijk((c & 1) ? static_cast<double>(volume.dims[0]) - 0.5 : -0.5,
                          (c & 2) ? static_cast<double>(volume.dims[1]) - 0.5 : -0.5,
                          (c & 4) ? static_cast<double>(volume.dims[2]) - 0.5 : -0.5);
-    box.push_back(vt.project_world(volume.index_to_world(ijk)));
+    box[c] = vt.project_world(volume.index_to_world(ijk));
   }
   return box;
 }
@@ -35,14 +37,15 @@ struct PixelBox {
   int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
   bool empty() const { return x1 < x0 || y1 < y0; }
 };
-PixelBox pixel_box(const std::vector<glm::dvec3>& points, const ViewTransform& vt) {
+PixelBox pixel_box(const glm::dvec3* points, std::size_t count, const ViewTransform& vt) {
+  assert(points && count > 0);
   double umin = std::numeric_limits<double>::max(), umax = -umin;
   double vmin = umin, vmax = -umin;
-  for (const auto& p : points) {
-    umin = std::min(umin, p.x);
-    umax = std::max(umax, p.x);
-    vmin = std::min(vmin, p.y);
-    vmax = std::max(vmax, p.y);
+  for (const glm::dvec3* p = points; p != points + count; ++p) {
+    umin = std::min(umin, p->x);
+    umax = std::max(umax, p->x);
+    vmin = std::min(vmin, p->y);
+    vmax = std::max(vmax, p->y);
   }
   PixelBox b;
   b.x0 = std::max(0, static_cast<int>(std::ceil(umin - 0.5)));
@@ -58,7 +61,8 @@ PixelBox pixel_box(const std::vector<glm::dvec3>& points, const ViewTransform& v
 // surface is painted: voxel -1); the other side is left outside the raster (NaN).
 void rasterise_edge_on(const Volume& volume, const std::vector<glm::dvec3>& q,
                        const glm::dvec3& normal, const ViewTransform& vt, ClipRaster& r) {
-  const PixelBox px = pixel_box(grid_projection(volume, vt), vt);
+  const std::array<glm::dvec3, 8> box = grid_projection(volume, vt);
+  const PixelBox px = pixel_box(box.data(), box.size(), vt);
   if (px.empty()) return;
   r.active = true;
   r.normal_world = glm::vec3(glm::normalize(glm::transpose(vt.rotation) * normal));
@@ -128,7 +132,9 @@ void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const View
 
   // The raster's extent: the polygon's projection, or for a whole-plane cut the grid's, the
   // only pixels where the plane can remove or show anything.
-  const PixelBox px = pixel_box(whole_plane ? grid_projection(volume, vt) : q, vt);
+  const std::array<glm::dvec3, 8> box = grid_projection(volume, vt);
+  const PixelBox px =
+      whole_plane ? pixel_box(box.data(), box.size(), vt) : pixel_box(q.data(), q.size(), vt);
   if (px.empty()) return;
   const int x0 = px.x0, y0 = px.y0, x1 = px.x1, y1 = px.y1;
 
