@@ -73,17 +73,23 @@ vtk_module_autoinit(TARGETS bsr-viewer MODULES ${VTK_LIBRARIES})
 
 # bsr-bench: bench (plan, runner, report, plots) and stress, on the validation library
 # (tests/validation); none of it is in the viewer's binary.
-add_executable(bsr-bench
-  bench/src/main.cpp
-  bench/src/bench_command.cpp
-  bench/src/pareto_plot.cpp
+# The stress suite's cases, a library of their own so that the gtest suite
+# (tests/app/stress_test.cpp) runs each group as a test.
+add_library(bsr_stress STATIC
   bench/src/stress_command.cpp
   bench/src/stress_numeric_cases.cpp
   bench/src/stress_support.cpp
 )
-target_include_directories(bsr-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench/src)
-target_link_libraries(bsr-bench PRIVATE bsr_validation bsr_documents bsr_vtk_bridge bsr_io
-                                        bsr_tracking bsr_core CLI11::CLI11 ${VTK_LIBRARIES}
+target_include_directories(bsr_stress PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench/src)
+target_link_libraries(bsr_stress PUBLIC bsr_validation bsr_documents bsr_tracking bsr_core
+                                        CLI11::CLI11 PRIVATE bsr_warnings)
+add_executable(bsr-bench
+  bench/src/main.cpp
+  bench/src/bench_command.cpp
+  bench/src/pareto_plot.cpp
+)
+target_link_libraries(bsr-bench PRIVATE bsr_stress bsr_validation bsr_documents bsr_vtk_bridge
+                                        bsr_io bsr_tracking bsr_core CLI11::CLI11 ${VTK_LIBRARIES}
                                         bsr_warnings)
 bsr_passive_openmp(bsr-bench)
 vtk_module_autoinit(TARGETS bsr-bench MODULES ${VTK_LIBRARIES})

@@ -3,7 +3,10 @@
 # never as passed and never silently missing.
 #
 #   bsr_test(NAME name LABELS l... NEEDS path-or-program... COMMAND cmd args...
-#            [PASS_REGULAR_EXPRESSION re] [TIMEOUT s] [WORKING_DIRECTORY dir])
+#            [PASS_REGULAR_EXPRESSION re] [TIMEOUT s] [WORKING_DIRECTORY dir] [WILL_FAIL])
+#
+# WILL_FAIL: a known failure, measured and not loosened, that CTest reports passed while it
+# fails and failed once it passes (so that it is taken off).
 #
 # Every test of the suite is registered here or by gtest_discover_tests. An argument may not
 # hold a semicolon (CMake would split it): a regular expression matches one with a dot.
@@ -11,7 +14,7 @@
 # NEEDS entries that are absolute paths must exist; others are programs on PATH. GoogleTest
 # suites go through gtest_discover_tests, which marks "[  SKIPPED ]" as skipped itself.
 function(bsr_test)
-  cmake_parse_arguments(T "" "NAME;PASS_REGULAR_EXPRESSION;TIMEOUT;WORKING_DIRECTORY"
+  cmake_parse_arguments(T "WILL_FAIL" "NAME;PASS_REGULAR_EXPRESSION;TIMEOUT;WORKING_DIRECTORY"
                         "LABELS;NEEDS;COMMAND" ${ARGN})
   set(checks "")
   foreach(need ${T_NEEDS})
@@ -39,5 +42,8 @@ function(bsr_test)
   endif()
   if(T_TIMEOUT)
     set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT})
+  endif()
+  if(T_WILL_FAIL)
+    set_tests_properties(${T_NAME} PROPERTIES WILL_FAIL TRUE)
   endif()
 endfunction()

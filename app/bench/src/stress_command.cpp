@@ -28,8 +28,6 @@
 
 namespace bsr::app {
 
-namespace {
-
 using validation::interior;
 using validation::mean;
 using validation::percentile;
@@ -268,6 +266,8 @@ void degenerate_clips(Report& rep) {
   rep.add("clip nudged +-1e-6 mm: largest depth change, voxel layers", worst_layers, "<= 1",
           worst_layers <= 1.0 + 1e-6);
 }
+
+namespace {
 
 struct StressOptions {
   std::string out_dir;

@@ -42,6 +42,7 @@ class Report {
     rows_.push_back({name, std::nan(""), why, "SKIP"});
     print(rows_.back());
   }
+  const std::vector<StressRow>& rows() const { return rows_; }
   bool failed() const {
     return std::any_of(rows_.begin(), rows_.end(),
                        [](const StressRow& r) { return r.result == "FAIL"; });
@@ -86,7 +87,13 @@ double fit_pixel(const Volume& v, int size);
 // The head phantom at these dimensions and spacing.
 phantom::Scene head(const std::int64_t dims[3], const glm::dvec3& spacing);
 
-// Cases 4 to 7 (stress_numeric_cases.cpp).
+// The suite's groups, each adding its rows to the report: cases 1 to 3 and the degenerate
+// clips (stress_command.cpp), 4 to 7 (stress_numeric_cases.cpp). `bsr-bench stress` runs them
+// all; the gtest suite tests/app/stress_test.cpp runs each as a test.
+void rotation_drift(Report& rep, bool quick);
+void anisotropy_and_zoom(Report& rep, bool quick);
+void planar_floor(Report& rep, bool quick);
+void degenerate_clips(Report& rep);
 void determinism(Report& rep, bool quick);
 void compositing_precision(Report& rep);
 void extremes(Report& rep, bool quick);
