@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <ostream>
 #include <set>
 #include <string>
 
@@ -37,17 +39,24 @@ std::size_t expect_passes(const Report& r) {
   return checked;
 }
 
-TEST(Stress, RotationDrift) {
-  Report r;
-  rotation_drift(r, false);
-  EXPECT_GT(expect_passes(r), 0u);
-}
+// The groups with bounded checks, each a test; a group's full run (`quick` off), as
+// `bsr-bench stress` runs it.
+struct Group {
+  const char* name;
+  std::function<void(Report&)> run;
+  bool measures_known_failures = false;  // they must still be among its rows
+};
 
-TEST(Stress, AnisotropyAndZoomOutsideTheKnownFailures) {
+// Named in the test list by its name, not its bytes.
+void PrintTo(const Group& g, std::ostream* os) { *os << g.name; }
+
+class Stress : public ::testing::TestWithParam<Group> {};
+
+TEST_P(Stress, EveryCheckPassesItsBound) {
   Report r;
-  anisotropy_and_zoom(r, false);
+  GetParam().run(r);
   EXPECT_GT(expect_passes(r), 0u);
-  // The known failures are still measured.
+  if (!GetParam().measures_known_failures) return;
   for (const std::string& name : known_failures()) {
     EXPECT_TRUE(std::any_of(r.rows().begin(), r.rows().end(), [&](const StressRow& row) {
       return row.name == name;
@@ -55,9 +64,21 @@ TEST(Stress, AnisotropyAndZoomOutsideTheKnownFailures) {
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(
+    Groups, Stress,
+    ::testing::Values(Group{"RotationDrift", [](Report& r) { rotation_drift(r, false); }},
+                      Group{"AnisotropyAndZoomOutsideTheKnownFailures",
+                            [](Report& r) { anisotropy_and_zoom(r, false); }, true},
+                      Group{"DegenerateClips", [](Report& r) { degenerate_clips(r); }},
+                      Group{"Determinism", [](Report& r) { determinism(r, false); }},
+                      Group{"CompositingPrecision", [](Report& r) { compositing_precision(r); }},
+                      Group{"Extremes", [](Report& r) { extremes(r, false); }},
+                      Group{"TrackerInput", [](Report& r) { tracker_input(r); }}),
+    [](const ::testing::TestParamInfo<Group>& info) { return std::string(info.param.name); });
+
 // The operator's own error on exact planes: figures that explain the anisotropy rows, with no
 // bound of their own (INFO); each is measured and finite, at z/x 1, 2.5, 5 and 8.
-TEST(Stress, PlanarFloorIsMeasured) {
+TEST(StressGroups, PlanarFloorIsMeasured) {
   Report r;
   planar_floor(r, false);
   EXPECT_EQ(expect_passes(r), 0u);
@@ -66,36 +87,6 @@ TEST(Stress, PlanarFloorIsMeasured) {
     EXPECT_EQ(row.result, "INFO") << row.name;
     EXPECT_TRUE(std::isfinite(row.measured)) << row.name;
   }
-}
-
-TEST(Stress, DegenerateClips) {
-  Report r;
-  degenerate_clips(r);
-  EXPECT_GT(expect_passes(r), 0u);
-}
-
-TEST(Stress, Determinism) {
-  Report r;
-  determinism(r, false);
-  EXPECT_GT(expect_passes(r), 0u);
-}
-
-TEST(Stress, CompositingPrecision) {
-  Report r;
-  compositing_precision(r);
-  EXPECT_GT(expect_passes(r), 0u);
-}
-
-TEST(Stress, Extremes) {
-  Report r;
-  extremes(r, false);
-  EXPECT_GT(expect_passes(r), 0u);
-}
-
-TEST(Stress, TrackerInput) {
-  Report r;
-  tracker_input(r);
-  EXPECT_GT(expect_passes(r), 0u);
 }
 
 // Registered WILL_FAIL: fails today by measurement, on purpose not loosened.
