@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -89,6 +90,12 @@ glm::dvec3 parse_vec3(const std::string& option, const std::string& text) {
   if (p.size() != 3) bad(option, text, expected);
   return {number(option, text, p[0], expected), number(option, text, p[1], expected),
           number(option, text, p[2], expected)};
+}
+
+ClipExtent parse_cut(const std::string& where, const std::string& text) {
+  const std::optional<ClipExtent> extent = parse_clip_extent(text);
+  if (!extent) throw Error(where + " '" + text + "' is not whole-plane or polygon");
+  return *extent;
 }
 
 std::array<glm::dvec3, 3> parse_clip(const std::string& option, const std::string& text) {

@@ -4,6 +4,8 @@
 
 #include <glm/glm.hpp>
 
+#include "bsr/clip_polygon.hpp"
+
 namespace bsr::app {
 
 // Parsers for the command line's compound values. Each throws bsr::Error naming the
@@ -16,5 +18,7 @@ std::array<std::int64_t, 3> parse_dims(const std::string& option,
 glm::dvec3 parse_vec3(const std::string& option, const std::string& text);  // X,Y,Z
 // OX,OY,OZ:P1X,P1Y,P1Z:P2X,P2Y,P2Z (vtkPlaneWidget's origin, point1, point2)
 std::array<glm::dvec3, 3> parse_clip(const std::string& option, const std::string& text);
+// A cut's extent by its name, "whole-plane" or "polygon"; throws naming `where` and the text.
+ClipExtent parse_cut(const std::string& where, const std::string& text);
 
 }  // namespace bsr::app

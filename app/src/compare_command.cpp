@@ -68,7 +68,7 @@ void run_compare(const CompareOptions& o) {
 
   Frame frames[2];
   Timing tv[2];
-  std::string notes[2];  // what a view cannot show as asked, as the window's captions say it
+  std::string notes[2];  // where a view cuts otherwise than BSR, as the window's captions say
   const vtk::VtkMethod methods[2] = {raycast, vtk::VtkMethod::Surface};
   for (int i = 0; i < 2; ++i) {
     t0 = Clock::now();
@@ -79,7 +79,7 @@ void run_compare(const CompareOptions& o) {
     tv[i].first_ms = ms(t0, Clock::now());
     view.set_view(s.view);
     frames[i] = view.render_offscreen(&tv[i].new_view_ms);
-    if (view.clip_ignores_polygon()) notes[i] = " (cuts the whole plane)";
+    notes[i] = view.cut_notes();
   }
   const std::string names[3] = {"BSR", vtk::to_string(methods[0]) + notes[0],
                                 "surface (discrete FE)" + notes[1]};

@@ -49,8 +49,7 @@ AppScene load_app_scene(const std::string& command, const SceneOptions& o) {
   if (!(o.zoom > 0.0) || o.zoom > 1000.0) {
     throw Error(command + ": --zoom " + std::to_string(o.zoom) + " must be in (0, 1000]");
   }
-  const std::optional<ClipExtent> extent = parse_clip_extent(o.cut);
-  if (!extent) throw Error(command + ": --cut '" + o.cut + "' is not whole-plane or polygon");
+  const ClipExtent extent = parse_cut(command + ": --cut", o.cut);
   const auto size = parse_size("--size", o.size);
   const auto angles = parse_view("--view", o.view);
   AppScene s;
@@ -94,7 +93,7 @@ AppScene load_app_scene(const std::string& command, const SceneOptions& o) {
   if (!o.clip.empty()) {
     const auto c = parse_clip("--clip", o.clip);
     s.clip = ClipPolygon::from_plane_widget(c[0], c[1], c[2]);
-    s.clip->extent = *extent;
+    s.clip->extent = extent;
   }
   return s;
 }

@@ -11,6 +11,7 @@
 #include "bsr/error.hpp"
 #include "bsr_io/file_gate.hpp"
 #include "bsr_tracking/pose.hpp"
+#include "cli_values.hpp"
 #include "json_reader.hpp"
 
 namespace bsr::app {
@@ -187,10 +188,7 @@ Session read_session(const std::string& path) {
   s.plane_point2 = r.vec3(plane, "point2", "plane");
   s.clip_enabled = r.boolean(plane, "enabled", "plane");
   if (plane.contains("extent")) {
-    const std::string extent = r.string(plane, "extent", "plane");
-    const std::optional<ClipExtent> e = parse_clip_extent(extent);
-    if (!e) throw Error(path + ": plane.extent '" + extent + "' is not whole-plane or polygon");
-    s.cut_extent = *e;
+    s.cut_extent = parse_cut(path + ": plane.extent", r.string(plane, "extent", "plane"));
   }
   // A plane widget's rectangle: two edges from the origin that span an area.
   const glm::dvec3 e1 = s.plane_point1 - s.plane_origin, e2 = s.plane_point2 - s.plane_origin;

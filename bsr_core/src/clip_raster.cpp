@@ -17,17 +17,12 @@ namespace bsr::detail {
 
 namespace {
 
-// The grid's box projected: its voxels' extent, index -0.5 to n - 0.5 on each axis (the same
-// box the voxel test in rasterise_clip uses), as (u px, v px, w mm) corners. On the stack: a
-// clip move allocates nothing for it.
+// The grid's box projected: its voxels' extent (Volume::box_corners, the same box the voxel
+// test in rasterise_clip uses), as (u px, v px, w mm) corners. On the stack: a clip move
+// allocates nothing for it.
 std::array<glm::dvec3, 8> grid_projection(const Volume& volume, const ViewTransform& vt) {
-  std::array<glm::dvec3, 8> box;
-  for (std::size_t c = 0; c < box.size(); ++c) {
-    const glm::dvec3 ijk((c & 1) ? static_cast<double>(volume.dims[0]) - 0.5 : -0.5,
-                         (c & 2) ? static_cast<double>(volume.dims[1]) - 0.5 : -0.5,
-                         (c & 4) ? static_cast<double>(volume.dims[2]) - 0.5 : -0.5);
-    box[c] = vt.project_world(volume.index_to_world(ijk));
-  }
+  std::array<glm::dvec3, 8> box = volume.box_corners();
+  for (glm::dvec3& c : box) c = vt.project_world(c);
   return box;
 }
 
@@ -132,9 +127,13 @@ void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const View
 
   // The raster's extent: the polygon's projection, or for a whole-plane cut the grid's, the
   // only pixels where the plane can remove or show anything.
-  const std::array<glm::dvec3, 8> box = grid_projection(volume, vt);
-  const PixelBox px =
-      whole_plane ? pixel_box(box.data(), box.size(), vt) : pixel_box(q.data(), q.size(), vt);
+  PixelBox px;
+  if (whole_plane) {
+    const std::array<glm::dvec3, 8> box = grid_projection(volume, vt);
+    px = pixel_box(box.data(), box.size(), vt);
+  } else {
+    px = pixel_box(q.data(), q.size(), vt);
+  }
   if (px.empty()) return;
   const int x0 = px.x0, y0 = px.y0, x1 = px.x1, y1 = px.y1;
 

@@ -109,6 +109,18 @@ glm::dvec3 Volume::center_world() const {
   return index_to_world(c);
 }
 
+std::array<glm::dvec3, 8> Volume::box_corners() const {
+  std::array<glm::dvec3, 8> corners;
+  for (std::size_t c = 0; c < corners.size(); ++c) {
+    glm::dvec3 ijk;
+    for (int a = 0; a < 3; ++a) {
+      ijk[a] = (c >> a) & 1 ? static_cast<double>(dims[a]) - 0.5 : -0.5;
+    }
+    corners[c] = index_to_world(ijk);
+  }
+  return corners;
+}
+
 double Volume::bounding_radius_mm() const {
   const glm::dvec3 extent(static_cast<double>(dims[0]) * spacing.x,
                           static_cast<double>(dims[1]) * spacing.y,

@@ -10,6 +10,7 @@
 #include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "bsr/shading.hpp"
@@ -39,15 +40,9 @@ std::vector<glm::dvec3> cap_outline(const Volume& volume, const ClipPolygon& cli
   // The box's corners and their signed distances d = n . (c - p0) to the plane; each of the
   // 12 edges whose ends lie on opposite sides (or on it) crosses it at c0 + d0/(d0-d1) (c1-c0).
   const glm::dvec3 p0 = clip.vertices[0];
-  glm::dvec3 corner[8];
+  const std::array<glm::dvec3, 8> corner = volume.box_corners();
   double d[8];
-  for (int c = 0; c < 8; ++c) {
-    const glm::dvec3 ijk((c & 1) ? static_cast<double>(volume.dims[0]) - 0.5 : -0.5,
-                         (c & 2) ? static_cast<double>(volume.dims[1]) - 0.5 : -0.5,
-                         (c & 4) ? static_cast<double>(volume.dims[2]) - 0.5 : -0.5);
-    corner[c] = volume.index_to_world(ijk);
-    d[c] = glm::dot(n, corner[c] - p0);
-  }
+  for (std::size_t c = 0; c < corner.size(); ++c) d[c] = glm::dot(n, corner[c] - p0);
   std::vector<glm::dvec3> points;
   for (int a = 0; a < 8; ++a) {
     for (const int bit : {1, 2, 4}) {

@@ -4,6 +4,7 @@
 #include <vtkShaderProperty.h>
 #include <vtkUniforms.h>
 
+#include <array>
 #include <cassert>
 #include <cmath>
 
@@ -37,7 +38,8 @@ PrismUniforms prism_uniforms(vtkRenderer* renderer, const std::vector<glm::dvec3
   PrismUniforms u;
   const std::size_t n = polygon.size();
   if (n < ClipPolygon::kMinVertices) return u;
-  std::vector<glm::dvec3> q(n);  // window x, y (pixels, bottom-left origin) and depth [0, 1]
+  // Window x, y (pixels, bottom-left origin) and depth [0, 1]; on the stack, once a frame.
+  std::array<glm::dvec3, ClipPolygon::kMaxVertices> q;
   for (std::size_t i = 0; i < n; ++i) {
     renderer->SetWorldPoint(polygon[i].x, polygon[i].y, polygon[i].z, 1.0);
     renderer->WorldToDisplay();

@@ -290,6 +290,14 @@ bool VtkView::clip_ignores_permeability() const {
 
 bool VtkView::clip_ignores_polygon() const { return impl_->method->cut_ignores_polygon(); }
 
+std::string VtkView::cut_notes() const {
+  std::string out;
+  if (clip_ignores_permeability())
+    out += "  (one volume: the plane cuts non-permeable substances too)";
+  if (clip_ignores_polygon()) out += "  (cuts the whole plane, not only the polygon)";
+  return out;
+}
+
 void VtkView::set_clip(const std::optional<ClipPolygon>& clip, bool with_cap) {
   if (clip) clip->validate();
   impl_->clip = clip;

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "bsr/error.hpp"
+#include "cli_values.hpp"
 #include "controller.hpp"
 #include "main_window.hpp"
 #include "session.hpp"
@@ -50,8 +51,7 @@ int run_gui(const GuiOptions& o, int argc, char** argv) {
   app::SceneOptions scene = o.scene;
   if (scene.files.empty() && scene.intensity.empty()) scene.phantom = true;
   const vtk::VtkMethod raycast = vtk::parse_vtk_method(o.raycast);
-  const std::optional<ClipExtent> cut = parse_clip_extent(o.scene.cut);
-  if (!cut) throw Error("--cut '" + o.scene.cut + "' is not whole-plane or polygon");
+  const ClipExtent cut = app::parse_cut("--cut", o.scene.cut);
   // Read before the window opens: a bad preset is refused before any loading.
   const std::optional<app::Preset> preset =
       o.preset.empty() ? std::nullopt : std::optional<app::Preset>(app::load_preset(o.preset));
@@ -71,7 +71,7 @@ int run_gui(const GuiOptions& o, int argc, char** argv) {
   MainWindow* window = controller.window();
   if (!o.layout.empty()) window->set_layout(*app::parse_layout(o.layout));
   // A session keeps its own cut.
-  if (o.session.empty()) window->model().set_cut_extent(*cut);
+  if (o.session.empty()) window->model().set_cut_extent(cut);
   if (preset) {
     const std::size_t matched = window->apply_preset(*preset);
     std::printf("preset '%s' matched %zu substance%s\n", preset->name.c_str(), matched,

@@ -39,12 +39,7 @@ const char* to_string(SliceAxis axis) {
 WorldBox world_box(const Volume& v) {
   WorldBox box{glm::dvec3(std::numeric_limits<double>::infinity()),
                glm::dvec3(-std::numeric_limits<double>::infinity())};
-  for (int c = 0; c < 8; ++c) {
-    glm::dvec3 ijk;
-    for (int a = 0; a < 3; ++a) {
-      ijk[a] = (c >> a) & 1 ? static_cast<double>(v.dims[a]) - 0.5 : -0.5;
-    }
-    const glm::dvec3 p = v.index_to_world(ijk);
+  for (const glm::dvec3& p : v.box_corners()) {
     box.lo = glm::min(box.lo, p);
     box.hi = glm::max(box.hi, p);
   }

@@ -247,12 +247,7 @@ std::string ViewSet::caption(ViewId view) const {
   std::snprintf(text, sizeof text, "%s  %.1f ms", kViewNames[i], frame_ms_[i]);
   std::string out = text;
   if (rebuilds_pending_[i] > 0) out += "  (rebuilding ...)";
-  if (view == ViewId::Raycast && vtk_views_[i]->clip_ignores_permeability()) {
-    out += "  (one volume: the plane cuts non-permeable substances too)";
-  }
-  if (view == ViewId::Raycast && vtk_views_[i]->clip_ignores_polygon()) {
-    out += "  (cuts the whole plane, not only the polygon)";
-  }
+  if (view != ViewId::Bsr) out += vtk_views_[i]->cut_notes();  // BSR cuts as asked
   return out;
 }
 

@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -49,6 +50,9 @@ struct Volume {
   glm::dvec3 center_world() const;
   // Radius of the sphere around center_world() that holds every voxel box.
   double bounding_radius_mm() const;
+  // The world corners of the voxels' box, index -0.5 to n - 0.5 on each axis: corner c lies
+  // at the upper end of axis a where bit a of c is set.
+  std::array<glm::dvec3, 8> box_corners() const;
 };
 
 }  // namespace bsr

@@ -92,6 +92,9 @@ class VtkView {
   // The ray casts' one vtkPlane cuts a half-space: true where the clip asks for the polygon
   // alone (ClipExtent::Polygon), which only BSR and the surfaces honour.
   bool clip_ignores_polygon() const;
+  // What a caption adds where the view cuts otherwise than BSR (the two above), each note
+  // as "  (...)"; empty where it cuts as BSR does. The window's captions and compare's.
+  std::string cut_notes() const;
 
   // Time spent building the VTK pipeline's data (surface extraction, ms).
   double preparation_ms() const;

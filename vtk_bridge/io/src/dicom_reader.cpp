@@ -257,7 +257,7 @@ std::vector<Header> scan(const std::string& folder, std::vector<std::string>* sk
     // pixel data is read whole.
     if (!check_structure(bytes, e.string(), true)) {
       if (bytes.size() < h.file_bytes) bytes = read_entry(real, e);
-      check_structure(bytes, e.string(), false);  // fails, naming why
+      check_structure(bytes, e.string(), false);  // throws, naming the fault, if it has one
     }
     if (!parse_header(bytes, name, &h)) fail(e.string(), "GDCM cannot parse its header");
     if (h.rows == 0 || h.columns == 0) {

@@ -9,10 +9,9 @@
 #include <vtkSmartPointer.h>
 #include <glm/glm.hpp>
 
+#include "bsr/clip_polygon.hpp"
 #include "bsr/substance.hpp"
 #include "bsr/volume.hpp"
-
-#include "bsr/clip_polygon.hpp"
 
 namespace bsr::vtk::detail {
 

@@ -71,6 +71,8 @@ class LabelSurfaces final : public MethodView {
   // The polygon's projection for this frame's camera (prism_uniforms), to every permeable
   // substance's shader; the others are not cut.
   void start_frame() override {
+    if (polygon_.empty() && !prism_set_) return;  // off, and the shaders know it
+    prism_set_ = !polygon_.empty();
     const PrismUniforms u =
         polygon_.empty() ? PrismUniforms{} : prism_uniforms(scene_.renderer, polygon_);
     for (std::size_t s = 0; s < actors_.size(); ++s) {
@@ -100,6 +102,7 @@ class LabelSurfaces final : public MethodView {
   std::vector<vtkSmartPointer<vtkActor>> actors_;  // nullptr where a substance has no voxels
   vtkPlane* plane_ = nullptr;                      // VtkView's, while a clip is set
   std::vector<glm::dvec3> polygon_;                // a polygon cut's vertices; empty: none
+  bool prism_set_ = false;  // the shaders were last given a polygon (turned off once it goes)
 };
 
 }  // namespace
