@@ -29,16 +29,19 @@ find_package(X11 REQUIRED)
 
 target_include_directories(bsr_vtk_bridge PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(bsr_vtk_bridge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core bsr_io bsr_tracking ${VTK_LIBRARIES} PRIVATE ${OPENCV_CORE_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} X11::X11 bsr_warnings)
+target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core bsr_io bsr_tracking ${VTK_LIBRARIES} PRIVATE BSR::vtkBSRVolume ${OPENCV_CORE_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} X11::X11 bsr_warnings)
 target_include_directories(bsr_vtk_bridge SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 vtk_module_autoinit(TARGETS bsr_vtk_bridge MODULES ${VTK_LIBRARIES})
 
-# The VTK subclasses (vtkext/), named as VTK names its classes, are a VTK module of their own,
-# BSR::vtkBSRExt, which links this library. (Nothing is installed; vtk_module_build still wants
-# relative install destinations, which GNUInstallDirs gives.)
+# The VTK subclasses, named as VTK names its classes, are VTK modules of their own: BSR::vtkBSRExt
+# (vtkext/: the image actor, the plane widget, the interactor style), which links this library,
+# and BSR::vtkBSRVolume (vtkvolume/: the polygon-cut CPU ray cast), which this library links.
+# (Nothing is installed; vtk_module_build still wants relative install destinations, which
+# GNUInstallDirs gives.)
 include(GNUInstallDirs)
 vtk_module_scan(
   MODULE_FILES     "${CMAKE_CURRENT_SOURCE_DIR}/vtkext/vtk.module"
+                   "${CMAKE_CURRENT_SOURCE_DIR}/vtkvolume/vtk.module"
   PROVIDES_MODULES bsr_vtk_modules
   WANT_BY_DEFAULT  ON
   ENABLE_TESTS     OFF)
@@ -54,4 +57,8 @@ if(BSR_BUILD_BENCHMARKS)
   add_executable(bsr_io_bench bench/bsr_io_bench.cpp)
   target_compile_definitions(bsr_io_bench PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}")
   target_link_libraries(bsr_io_bench PRIVATE bsr_vtk_bridge benchmark::benchmark bsr_warnings)
+  # The VTK views' cut (a display is needed: xvfb-run -a bin/bsr_view_bench).
+  add_executable(bsr_view_bench bench/bsr_view_bench.cpp)
+  target_compile_definitions(bsr_view_bench PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}")
+  target_link_libraries(bsr_view_bench PRIVATE bsr_vtk_bridge benchmark::benchmark bsr_warnings)
 endif()

@@ -578,7 +578,7 @@ class MainWindowTest : public QObject {
 
   // View > Cut the whole plane / inside the rectangle only: one choice for every view. The
   // whole plane (the default) opens the head far beyond a small rectangle; the polygon opens
-  // only the rectangle's projection, and the ray cast, which cannot, says so.
+  // only the rectangle's projection, in the ray cast too.
   void theCutReachesAsFarInEveryView() {
     const double h = 0.3 * radius_;
     window_->set_plane(centre_ + glm::dvec3(-h, 0, -h), centre_ + glm::dvec3(h, 0, -h),
@@ -598,13 +598,14 @@ class MainWindowTest : public QObject {
     QVERIFY(runs(window_->bsr_stats(), Stage::Compositing) > runs(s0, Stage::Compositing));
     const Frame bsr_whole = window_->bsr_frame();
     const Frame surf_whole = vtk::read_window(window_->render_window(MainWindow::kSurface));
-    QVERIFY(!window_->caption(MainWindow::kRaycast).contains("whole plane"));
+    const Frame ray_whole = vtk::read_window(window_->render_window(MainWindow::kRaycast));
     polygon->trigger();
     QVERIFY(window_->model().cut_extent() == ClipExtent::Polygon);
     QVERIFY(whole->isChecked() == false);
     window_->render_all();
     const Frame bsr_polygon = window_->bsr_frame();
     const Frame surf_polygon = vtk::read_window(window_->render_window(MainWindow::kSurface));
+    const Frame ray_polygon = vtk::read_window(window_->render_window(MainWindow::kRaycast));
     // The pixels each view changed between the two: the head's section outside the rectangle.
     const auto changed = [](const Frame& a, const Frame& b) {
       std::size_t n = 0;
@@ -615,14 +616,18 @@ class MainWindowTest : public QObject {
     };
     const std::size_t bsr_changed = changed(bsr_whole, bsr_polygon);
     const std::size_t surf_changed = changed(surf_whole, surf_polygon);
+    const std::size_t ray_changed = changed(ray_whole, ray_polygon);
     const std::size_t head = lit_pixels(bsr_whole);
-    qInfo("the polygon cut changed %zu BSR pixels and %zu surface pixels; the head covers %zu",
-          bsr_changed, surf_changed, head);
-    // Measured on llvmpipe: 2730 BSR and 2788 surface pixels of the head's 4509 lit ones.
+    qInfo(
+        "the polygon cut changed %zu BSR, %zu surface and %zu ray cast pixels; the head "
+        "covers %zu",
+        bsr_changed, surf_changed, ray_changed, head);
+    // Measured on llvmpipe: 2730 BSR, 2788 surface and 3022 ray cast pixels of the head's 4509
+    // lit ones.
     QVERIFY(bsr_changed > head / 4);
     QVERIFY(surf_changed > head / 4);
-    const QString caption = window_->caption(MainWindow::kRaycast);
-    QVERIFY2(caption.contains("cuts the whole plane"), qPrintable(caption));
+    QVERIFY(ray_changed > head / 4);
+    QVERIFY(!window_->caption(MainWindow::kRaycast).contains("whole plane"));
     QVERIFY(window_->model().modified());
     whole->trigger();
     QVERIFY(window_->model().cut_extent() == ClipExtent::WholePlane);

@@ -103,8 +103,6 @@ TEST_P(Agreement3, FrontmostSubstanceMatchesBsr) {
       c + glm::dvec3(-20, y, -20), c + glm::dvec3(20, y, -20), c + glm::dvec3(-20, y, 20));
   ClipPolygon small_whole = small;
   small_whole.extent = ClipExtent::WholePlane;
-  // The ray casts have one volume and one vtkPlane: they cut the whole plane only.
-  const bool polygon_cuts = GetParam() == vtk::VtkMethod::Surface;
   std::vector<Case> cases = {{0, 0, Cut::None},
                              {40, 20, Cut::None},
                              {-70, 10, Cut::None},
@@ -118,13 +116,12 @@ TEST_P(Agreement3, FrontmostSubstanceMatchesBsr) {
                              // Exactly edge-on, as the standard L and R views see a coronal
                              // plane: the side the normal points to stays in every view.
                              {90, 0, Cut::SmallWholePlane},
-                             {-90, 0, Cut::SmallWholePlane}};
-  if (polygon_cuts) {
-    for (const Case& k : {Case{25, 15, Cut::SmallPolygon}, Case{-60, 30, Cut::SmallPolygon},
-                          Case{90, 0, Cut::SmallPolygon}}) {
-      cases.push_back(k);
-    }
-  }
+                             {-90, 0, Cut::SmallWholePlane},
+                             // The polygon alone (the surfaces' shader, the CPU ray cast's
+                             // second pass, the GPU ray cast's shader); edge-on it cuts nothing.
+                             {25, 15, Cut::SmallPolygon},
+                             {-60, 30, Cut::SmallPolygon},
+                             {90, 0, Cut::SmallPolygon}};
   std::size_t whole_plane_pixels = 0, polygon_pixels = 0;
   for (const Case& k : cases) {
     const View v = View::anterior(size, size, pixel_mm).orbited(k.azimuth, k.elevation);
@@ -161,12 +158,11 @@ TEST_P(Agreement3, FrontmostSubstanceMatchesBsr) {
       (k.cut == Cut::SmallWholePlane ? whole_plane_pixels : polygon_pixels) = cut;
     }
   }
-  if (polygon_cuts) {
-    // The polygon opens only its own 40 mm window: far fewer inner pixels than the plane.
-    std::printf("inner substances on screen at 25,15: whole plane %zu px, polygon %zu px\n",
-                whole_plane_pixels, polygon_pixels);
-    EXPECT_LT(2 * polygon_pixels, whole_plane_pixels);
-  }
+  // The polygon opens only its own 40 mm window: far fewer inner pixels than the plane.
+  std::printf("%s inner substances on screen at 25,15: whole plane %zu px, polygon %zu px\n",
+              vtk::to_string(GetParam()), whole_plane_pixels, polygon_pixels);
+  EXPECT_GT(polygon_pixels, 0u);
+  EXPECT_LT(2 * polygon_pixels, whole_plane_pixels);
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, Agreement3,

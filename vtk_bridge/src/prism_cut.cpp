@@ -1,4 +1,5 @@
-// The polygon cut in the surfaces' fragment shader (internal/prism_cut.hpp).
+// The polygon cut in the surfaces' and the GPU ray cast's fragment shaders
+// (internal/prism_cut.hpp).
 #include "internal/prism_cut.hpp"
 
 #include <vtkShaderProperty.h>
@@ -30,6 +31,35 @@ constexpr const char* kPrismImpl = R"(//VTK::Clip::Impl
     }
   }
 )";
+
+// At the start of the ray cast, around VTK's own clipping of the ray's range. The fragment's
+// display position comes from gl_FragCoord as the ray cast derives its ray from it (through
+// in_windowLowerLeftCorner and in_inverseWindowSize, which also hold when the mapper renders
+// at a reduced image size), scaled to the renderer's viewport, bsrViewport = (x, y, w, h).
+constexpr const char* kVolumePrismInit = R"(
+  bool bsrCutsRay = true;
+  if (bsrPrismOn == 1) {
+    vec2 bsrPixel = bsrViewport.xy + (gl_FragCoord.xy - in_windowLowerLeftCorner) *
+                                     in_inverseWindowSize * bsrViewport.zw;
+    bsrCutsRay = bsrPrismEdges > 0;
+    for (int k = 0; k < 8; ++k) {
+      if (k < bsrPrismEdges &&
+          bsrPrismEdge[k].x * bsrPixel.x + bsrPrismEdge[k].y * bsrPixel.y +
+          bsrPrismEdge[k].z < 0.0) {
+        bsrCutsRay = false;
+      }
+    }
+  }
+  if (bsrCutsRay) {
+  //VTK::Clipping::Init
+  }
+)";
+
+void set_edge_uniforms(vtkUniforms* f, int on, const PrismUniforms& u) {
+  f->SetUniformi("bsrPrismOn", on);
+  f->SetUniformi("bsrPrismEdges", u.on ? u.edges : 0);
+  f->SetUniform3fv("bsrPrismEdge", static_cast<int>(ClipPolygon::kMaxVertices), u.edge);
+}
 
 }  // namespace
 
@@ -98,10 +128,31 @@ void add_prism_cut(vtkActor* actor) {
 
 void set_prism_uniforms(vtkActor* actor, const PrismUniforms& u) {
   vtkUniforms* f = actor->GetShaderProperty()->GetFragmentCustomUniforms();
-  f->SetUniformi("bsrPrismOn", u.on);
-  f->SetUniformi("bsrPrismEdges", u.edges);
-  f->SetUniform3fv("bsrPrismEdge", static_cast<int>(ClipPolygon::kMaxVertices), u.edge);
+  set_edge_uniforms(f, u.on, u);
   f->SetUniform3f("bsrPrismPlane", u.plane);
+}
+
+void add_prism_cut(vtkVolume* volume) {
+  // First: before VTK replaces //VTK::Clipping::Init with its code, inside the block above.
+  volume->GetShaderProperty()->AddFragmentShaderReplacement("//VTK::Clipping::Init", true,
+                                                            kVolumePrismInit, false);
+  set_prism_uniforms(volume, nullptr, false, PrismUniforms{});
+}
+
+void set_prism_uniforms(vtkVolume* volume, vtkRenderer* renderer, bool polygon,
+                        const PrismUniforms& u) {
+  vtkUniforms* f = volume->GetShaderProperty()->GetFragmentCustomUniforms();
+  set_edge_uniforms(f, polygon ? 1 : 0, u);
+  float viewport[4] = {0.0f, 0.0f, 1.0f, 1.0f};
+  if (renderer) {
+    const int* corner = renderer->GetOrigin();
+    const int* size = renderer->GetSize();
+    viewport[0] = static_cast<float>(corner[0]);
+    viewport[1] = static_cast<float>(corner[1]);
+    viewport[2] = static_cast<float>(size[0]);
+    viewport[3] = static_cast<float>(size[1]);
+  }
+  f->SetUniform4f("bsrViewport", viewport);
 }
 
 }  // namespace bsr::vtk::detail

@@ -155,11 +155,7 @@ struct VtkView::Impl {
       cap = nullptr;
     }
     if (!usable) return;
-    // A method that cuts the whole plane whatever the clip asks (clip_ignores_polygon) has
-    // its cap over the whole section too.
-    ClipPolygon extent = *clip;
-    if (method->cut_ignores_polygon()) extent.extent = ClipExtent::WholePlane;
-    const std::vector<glm::dvec3> outline = detail::cap_outline(*volume, extent, n);
+    const std::vector<glm::dvec3> outline = detail::cap_outline(*volume, *clip, n);
     if (outline.empty()) return;
     cap =
         detail::make_clip_cap(*volume, substances, outline, n, intensity, options.identity_colours);
@@ -288,13 +284,10 @@ bool VtkView::clip_ignores_permeability() const {
   return impl_->method->cut_ignores_permeability();
 }
 
-bool VtkView::clip_ignores_polygon() const { return impl_->method->cut_ignores_polygon(); }
-
 std::string VtkView::cut_notes() const {
   std::string out;
   if (clip_ignores_permeability())
     out += "  (one volume: the plane cuts non-permeable substances too)";
-  if (clip_ignores_polygon()) out += "  (cuts the whole plane, not only the polygon)";
   return out;
 }
 

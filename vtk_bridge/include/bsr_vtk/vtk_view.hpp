@@ -71,9 +71,8 @@ class VtkView {
   // The camera BSR's view describes: parallel projection, its rotation, pixel size and pan.
   void set_view(const View& view);
   // The clip polygon's plane clips the permeable substances on the viewer's side (surfaces
-  // per substance; the ray cast clips the whole volume, having one mapper). The surfaces cut
-  // as the polygon's extent says; the ray casts always cut the whole plane (see
-  // clip_ignores_polygon).
+  // per substance; the ray cast clips the whole volume, having one mapper), as far as the
+  // polygon's extent says: the whole plane, or inside the polygon's projection only.
   // with_cap false leaves the cut open (no intensity cap): rebuilding the cap costs a reslice
   // of the plane, too much on every step of a drag; call again with true on release.
   void set_clip(const std::optional<ClipPolygon>& clip, bool with_cap = true);
@@ -89,11 +88,8 @@ class VtkView {
   // true when that differs from what BSR shows (a clip is set and some substance is not
   // permeable), for the view to say so.
   bool clip_ignores_permeability() const;
-  // The ray casts' one vtkPlane cuts a half-space: true where the clip asks for the polygon
-  // alone (ClipExtent::Polygon), which only BSR and the surfaces honour.
-  bool clip_ignores_polygon() const;
-  // What a caption adds where the view cuts otherwise than BSR (the two above), each note
-  // as "  (...)"; empty where it cuts as BSR does. The window's captions and compare's.
+  // What a caption adds where the view cuts otherwise than BSR (the above), each note as
+  // "  (...)"; empty where it cuts as BSR does. The window's captions and compare's.
   std::string cut_notes() const;
 
   // Time spent building the VTK pipeline's data (surface extraction, ms).

@@ -9,6 +9,7 @@
 
 #include <vtkActor.h>
 #include <vtkRenderer.h>
+#include <vtkVolume.h>
 #include <glm/glm.hpp>
 
 #include "bsr/clip_polygon.hpp"
@@ -31,5 +32,13 @@ PrismUniforms prism_uniforms(vtkRenderer* renderer, const std::vector<glm::dvec3
 // Adds the cut to the actor's fragment shader, off until set_prism_uniforms turns it on.
 void add_prism_cut(vtkActor* actor);
 void set_prism_uniforms(vtkActor* actor, const PrismUniforms& u);
+
+// The GPU ray cast (vtkGPUVolumeRayCastMapper), whose clipping planes shorten each ray's
+// sample range (//VTK::Clipping::Init in its fragment shader): with the polygon on, only the
+// rays inside the projection are shortened, so the planes cut inside the prism alone; a
+// projection with no interior (u.on == 0) cuts no ray. Off: the planes cut every ray.
+void add_prism_cut(vtkVolume* volume);
+void set_prism_uniforms(vtkVolume* volume, vtkRenderer* renderer, bool polygon,
+                        const PrismUniforms& u);
 
 }  // namespace bsr::vtk::detail

@@ -49,9 +49,8 @@ class MethodView {
   // Before each frame, on the renderer's StartEvent.
   virtual void start_frame() {}
   // Where the method cannot cut as BSR does, for the captions: every substance, permeable or
-  // not (one volume); the whole plane where the clip asks for its polygon alone.
+  // not (one volume).
   virtual bool cut_ignores_permeability() const { return false; }
-  virtual bool cut_ignores_polygon() const { return false; }
 
   // The geometry pass (VtkView::render_geometry): switched on for one frame, then off.
   // has_depth: the frame's depth can be read, from the z-buffer unless depth_image gives it

@@ -1,5 +1,8 @@
 // The ray cast methods (views/method_view.hpp): VTK's CPU or GPU mapper over one volume,
-// the label map with a step transfer function per substance, or the intensities.
+// the label map with a step transfer function per substance, or the intensities. A polygon
+// cut is the CPU mapper's second pass (vtkBSRPrismRayCastMapper) or the GPU mapper's shader
+// (prism_cut.cpp): each cuts only the rays inside the polygon's projection.
+#include <vtkBSRPrismRayCastMapper.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
 #include <vtkFixedPointVolumeRayCastMapper.h>
@@ -15,6 +18,7 @@
 #include <string>
 
 #include "bsr/error.hpp"
+#include "internal/prism_cut.hpp"
 #include "views/method_view.hpp"
 
 namespace bsr::vtk::detail {
@@ -54,7 +58,7 @@ class RaycastView : public MethodView {
     }
     image_ = grid_image(v, intensity);
     if (o.method == VtkMethod::RaycastCpu) {
-      auto m = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
+      auto m = vtkSmartPointer<vtkBSRPrismRayCastMapper>::New();
       m->SetAutoAdjustSampleDistances(o.adaptive_sampling ? 1 : 0);
       m->SetLockSampleDistanceToInputSpacing(0);
       mapper_ = m;
@@ -114,22 +118,40 @@ class RaycastView : public MethodView {
     } else {
       prop_->SetUserMatrix(scene.grid_matrix);
     }
+    if (gpu()) add_prism_cut(prop_);
     scene.renderer->AddVolume(prop_);
   }
 
   void cut(const ClipPolygon* clip, vtkPlane* /*plane*/, vtkPlane* volume_plane) override {
     has_clip_ = clip != nullptr;
-    polygon_ = clip && clip->extent == ClipExtent::Polygon;
+    polygon_.clear();
+    if (clip && clip->extent == ClipExtent::Polygon) polygon_ = clip->vertices;
     mapper_->RemoveAllClippingPlanes();
     if (clip) mapper_->AddClippingPlane(volume_plane);
   }
 
-  // One volume, one clipping plane: it cuts every substance, and the whole plane.
+  // The polygon's projection for this frame's camera (prism_uniforms), to the mapper.
+  void start_frame() override {
+    const bool polygon = !polygon_.empty();
+    if (!polygon && !prism_set_) return;  // whole plane, and the mapper knows it
+    prism_set_ = polygon;
+    const PrismUniforms u = polygon ? prism_uniforms(scene_.renderer, polygon_) : PrismUniforms{};
+    if (auto* cpu = vtkBSRPrismRayCastMapper::SafeDownCast(mapper_)) {
+      if (polygon) {
+        cpu->SetPrism(u.on ? u.edges : 0, u.edge);
+      } else {
+        cpu->RemovePrism();
+      }
+    } else {
+      set_prism_uniforms(prop_, scene_.renderer, polygon, u);
+    }
+  }
+
+  // One volume, one clipping plane: it cuts every substance.
   bool cut_ignores_permeability() const override {
     return has_clip_ && std::any_of(scene_.substances.begin(), scene_.substances.end(),
                                     [](const Substance& s) { return s.visible && !s.permeable; });
   }
-  bool cut_ignores_polygon() const override { return polygon_; }
 
   // The GPU mapper's depth image (RenderToImage): the depth of its first non-transparent
   // sample. The CPU mapper's image is laid over the scene with no depth.
@@ -163,7 +185,9 @@ class RaycastView : public MethodView {
   vtkSmartPointer<vtkPiecewiseFunction> opacities_;
   vtkSmartPointer<vtkVolumeProperty> property_;
   vtkSmartPointer<vtkVolume> prop_;
-  bool has_clip_ = false, polygon_ = false;
+  bool has_clip_ = false;
+  std::vector<glm::dvec3> polygon_;  // a polygon cut's vertices; empty: none (or whole plane)
+  bool prism_set_ = false;           // the mapper was last given a polygon
 };
 
 // The label map: a step per label, flat over [label - 0.5, label + 0.5), so nearest sampling
