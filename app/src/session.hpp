@@ -21,8 +21,8 @@ struct SessionViewOptions {
   std::string blend = "labels";                // labels, composite, mip, average
   double sample_distance_voxels = 0.5;         // 0.1 .. 4, the toolbar's range
   bool linear_interpolation = false;
-  bool marching_cubes = false;   // the surfaces: discrete marching cubes, not flying edges
-  int smoothing_iterations = 0;  // 0 .. 200
+  bool marching_cubes = false;    // the surfaces: discrete marching cubes, not flying edges
+  int smoothing_iterations = 20;  // 0 .. 200
 };
 
 // The slices' grey mapping, in the image's own units: level - window / 2 is black, level +

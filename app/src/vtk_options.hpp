@@ -12,7 +12,7 @@ struct VtkOptions {
   std::string blend = "labels";
   double sample_distance = 0.5;
   bool linear = false;
-  int smoothing = 0;
+  int smoothing = 20;
   bool marching_cubes = false;
 };
 

@@ -38,7 +38,7 @@ struct VtkViewOptions {
   double sample_distance_voxels = 0.5;  // ray step, in units of the smallest spacing
   bool linear_interpolation = false;    // labels are nearest by nature; intensities may blend
   bool marching_cubes = false;          // Surface: vtkDiscreteMarchingCubes, not flying edges
-  int smoothing_iterations = 0;         // Surface: vtkWindowedSincPolyDataFilter when > 0
+  int smoothing_iterations = 20;        // Surface: vtkWindowedSincPolyDataFilter when > 0
   // Every substance flat, unlit and opaque in a colour that encodes its index, so the frame's
   // frontmost substance can be read back from its pixels (agreement tests, bench).
   bool identity_colours = false;

@@ -190,8 +190,13 @@ class RaycastView : public MethodView {
   bool prism_set_ = false;           // the mapper was last given a polygon
 };
 
-// The label map: a step per label, flat over [label - 0.5, label + 0.5), so nearest sampling
+// The label map: a step per label, flat over [label - 1/2, label + 1/2), so nearest sampling
 // reads the substance's own colour and opacity; background and unlisted labels transparent.
+// The steps are steps on both sides: a piecewise function ramps between its points, and a
+// step from (0, 0) straight to (label - 1/2, a) would give interpolated values below
+// label - 1/2 part of the opacity, which linear sampling accumulates outside the object
+// (measured on a 40 mm sphere at 1/1/1 mm: silhouettes 4.95 px too big on the CPU ray cast
+// and 2.44 on the GPU's, against 2.51 and 1.21 with nearest sampling; VtkSettings.Study).
 class LabelRaycast final : public RaycastView {
  public:
   explicit LabelRaycast(const ViewScene& scene) : RaycastView(scene, false) {
@@ -205,17 +210,24 @@ class LabelRaycast final : public RaycastView {
     opacities_->RemoveAllPoints();
     opacities_->AddPoint(0.0, 0.0);
     colours_->AddRGBPoint(0.0, 0, 0, 0);
-    constexpr double kEdge = 0.49;
+    // Just inside a step's open end: far below any interpolation's resolution that matters.
+    constexpr double kInside = 1e-3;
     const bool identity = scene_.options.identity_colours;
+    std::vector<bool> listed(65537, false);
+    for (const Substance& s : scene_.substances) listed[s.label] = true;
     for (std::size_t i = 0; i < scene_.substances.size(); ++i) {
       const Substance& s = scene_.substances[i];
       double rgb[3] = {s.colour.r, s.colour.g, s.colour.b};
       if (identity) VtkView::identity_colour(i, rgb);
       const double a = s.visible ? (identity ? 1.0 : s.opacity) : 0.0;
-      for (double x : {s.label - kEdge, s.label + kEdge}) {
+      const double lo = s.label - 0.5, hi = s.label + 0.5 - kInside;
+      for (double x : {lo, hi}) {
         colours_->AddRGBPoint(x, rgb[0], rgb[1], rgb[2]);
         opacities_->AddPoint(x, a);
       }
+      // Transparent at once beyond a side no other substance's step continues.
+      if (s.label == 0 || !listed[s.label - 1u]) opacities_->AddPoint(lo - kInside, 0.0);
+      if (!listed[s.label + 1u]) opacities_->AddPoint(s.label + 0.5, 0.0);
     }
     property_->SetShade(identity ? 0 : 1);
     if (!scene_.substances.empty()) {
