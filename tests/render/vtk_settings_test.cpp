@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "bsr/clip_polygon.hpp"
 #include "bsr/substance.hpp"
 #include "bsr/volume.hpp"
 #include "bsr_vtk/vtk_view.hpp"
@@ -24,6 +25,9 @@ namespace {
 constexpr double kPxPerMm = 3.3;
 constexpr double kOuterMm = 40.0;
 constexpr double kShellInnerMm = 36.0;
+// The cap's area against the section's, and its centroid's distance from the section's.
+constexpr double kCapAreaTolerance = 0.02;
+constexpr double kCapCentroidPx = 1.0;
 
 std::shared_ptr<const Volume> shell_volume(const glm::dvec3& spacing, double inner_mm) {
   auto v = std::make_shared<Volume>();
@@ -174,6 +178,64 @@ TEST(VtkSettings, Study) {
           }
         }
       }
+    }
+  }
+}
+
+// The cut's cap in every view covers the plane's section of the object: a sphere cut through
+// its centre by an oblique plane, seen from 30/20 degrees, its cap (flat, unlit, in the
+// substance's own colour, which the lit volume or surfaces never hit exactly) against the
+// analytic disc's projection, pi R^2 |n . d| (px^2).
+TEST(VtkSettings, TheCapCoversTheSectionInEveryView) {
+  const glm::dvec3 n = glm::normalize(glm::dvec3(0.4, 1.0, 0.3));
+  const glm::dvec3 e1 = glm::normalize(glm::cross(n, glm::dvec3(0, 0, 1)));
+  const glm::dvec3 e2 = glm::cross(n, e1);
+  const int size = 300;
+  Substance sub;
+  sub.name = "sphere";
+  sub.label = 1;
+  sub.colour = glm::vec3(0.2f, 0.8f, 0.4f);
+  const std::uint8_t cap[3] = {51, 204, 102};
+  for (const glm::dvec3 spacing : {glm::dvec3(1, 1, 1), glm::dvec3(1, 1, 5)}) {
+    const auto volume = shell_volume(spacing, 0.0);
+    const glm::dvec3 c(0.0);
+    const ClipPolygon whole = [&] {
+      ClipPolygon p = ClipPolygon::from_plane_widget(
+          c - 60.0 * e1 - 60.0 * e2, c + 60.0 * e1 - 60.0 * e2, c - 60.0 * e1 + 60.0 * e2);
+      p.extent = ClipExtent::WholePlane;
+      return p;
+    }();
+    const View v = View::anterior(size, size, 1.0 / kPxPerMm).orbited(30, 20);
+    const double disc =
+        M_PI * std::pow(kOuterMm * kPxPerMm, 2) * std::abs(glm::dot(n, v.forward()));
+    for (const auto m :
+         {vtk::VtkMethod::RaycastCpu, vtk::VtkMethod::RaycastGpu, vtk::VtkMethod::Surface}) {
+      vtk::VtkViewOptions o;
+      o.method = m;
+      vtk::VtkView view(volume, {sub}, o);
+      view.set_view(v);
+      view.set_clip(whole);
+      const Frame f = view.render_offscreen();
+      long count = 0;
+      double cx = 0.0, cy = 0.0;
+      for (std::size_t p = 0; p < f.pixel_count(); ++p) {
+        if (f.rgba[4 * p] == cap[0] && f.rgba[4 * p + 1] == cap[1] && f.rgba[4 * p + 2] == cap[2]) {
+          ++count;
+          cx += static_cast<double>(p % size) + 0.5;
+          cy += static_cast<double>(p / size) + 0.5;
+        }
+      }
+      const double off = count ? std::hypot(cx / count - 0.5 * size, cy / count - 0.5 * size) : 0.0;
+      std::printf(
+          "%s at %g/%g/%g mm: cap %ld px, %.3f of the section's %.0f; centroid %.1f px "
+          "off\n",
+          vtk::to_string(m), spacing.x, spacing.y, spacing.z, count, count / disc, disc, off);
+      // Measured 0.998-0.999 and 0.0 px in every view at both spacings (the GPU ray cast's
+      // cap once covered 0.876 with its centroid 14 px off at 1/1/5, drawn in the view's own
+      // renderer); two percent is the section's voxel staircase at most.
+      EXPECT_NEAR(count / disc, 1.0, kCapAreaTolerance)
+          << vtk::to_string(m) << " z/x " << spacing.z;
+      EXPECT_LT(off, kCapCentroidPx) << vtk::to_string(m) << " z/x " << spacing.z;
     }
   }
 }
