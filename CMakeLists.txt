@@ -37,6 +37,7 @@ find_package(glm REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_subdirectory(bsr_core)
+add_subdirectory(phantom)
 
 if(BSR_WITH_VTK)
   # Debian's VTK 9.1 package requires MPI's C component to be found first.

@@ -16,7 +16,7 @@ add_library(bsr_documents STATIC
   src/recent_files.cpp
 )
 target_include_directories(bsr_documents PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(bsr_documents PUBLIC bsr_io bsr_tracking bsr_core CLI11::CLI11
+target_link_libraries(bsr_documents PUBLIC bsr_io bsr_tracking bsr_core bsr_phantom CLI11::CLI11
                                     nlohmann_json::nlohmann_json PRIVATE bsr_warnings)
 
 # The scene model, the one owner of what the window shows, and the tracking controller that

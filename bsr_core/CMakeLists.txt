@@ -16,7 +16,6 @@ add_library(bsr_core
   src/compositing_stage.cpp
   src/cut_stage.cpp
   src/renderer.cpp
-  src/phantom.cpp
   src/threshold.cpp
   src/threading.cpp
 )
@@ -44,6 +43,6 @@ set_target_properties(bsr_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(BSR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bsr_core_bench bench/bsr_core_bench.cpp)
-  target_link_libraries(bsr_core_bench PRIVATE bsr_core benchmark::benchmark bsr_warnings)
+  target_link_libraries(bsr_core_bench PRIVATE bsr_core bsr_phantom benchmark::benchmark bsr_warnings)
   bsr_passive_openmp(bsr_core_bench)
 endif()

@@ -24,7 +24,7 @@ add_executable(bsr_core_tests
   core/shading_test.cpp
 )
 target_include_directories(bsr_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(bsr_core_tests PRIVATE bsr_core GTest::gtest bsr_warnings)
+target_link_libraries(bsr_core_tests PRIVATE bsr_core bsr_phantom GTest::gtest bsr_warnings)
 gtest_discover_tests(bsr_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 if(TARGET bsr_core_bench_launcher)
   bsr_test(NAME core.openmp_wait_policy LABELS core
@@ -125,7 +125,7 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   target_include_directories(bsr_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(bsr_render_tests PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}"
                              BSR_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
-  target_link_libraries(bsr_render_tests PRIVATE bsr_vtk_bridge BSR::vtkBSRExt GTest::gtest bsr_warnings)
+  target_link_libraries(bsr_render_tests PRIVATE bsr_vtk_bridge BSR::vtkBSRExt bsr_validation GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
   # The window test again under an X server of its own: in the shared one another test's
@@ -195,7 +195,7 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
                              BSR_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
   find_package(GDCM REQUIRED)
   target_include_directories(bsr_gui_tests SYSTEM PRIVATE ${GDCM_INCLUDE_DIRS})
-  target_link_libraries(bsr_gui_tests PRIVATE bsr_gui gdcmMSFF Qt5::Test bsr_warnings)
+  target_link_libraries(bsr_gui_tests PRIVATE bsr_gui bsr_validation gdcmMSFF Qt5::Test bsr_warnings)
   bsr_test(NAME app.gui_main_window LABELS app vtk
            COMMAND $<TARGET_FILE:bsr_gui_tests>)
   add_executable(bsr_controller_tests gui/controller_test.cpp)

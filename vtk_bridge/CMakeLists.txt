@@ -15,22 +15,15 @@ add_library(bsr_vtk_bridge
   src/plane_slice.cpp
   src/model_loader.cpp
   src/tracker_bridge.cpp
-  src/image_metrics.cpp
   src/offscreen_window.cpp
 )
 add_library(bsr::vtk_bridge ALIAS bsr_vtk_bridge)
-# OpenCV's core and imgproc for image metrics (Debian ships no CMake package for them alone).
-find_path(OPENCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
-find_library(OPENCV_CORE_LIBRARY opencv_core REQUIRED)
-find_library(OPENCV_IMGPROC_LIBRARY opencv_imgproc REQUIRED)
-
 # Xlib, to hold one X display connection for the process (bsr_vtk/offscreen_window.hpp).
 find_package(X11 REQUIRED)
 
 target_include_directories(bsr_vtk_bridge PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(bsr_vtk_bridge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core bsr_io bsr_tracking ${VTK_LIBRARIES} PRIVATE BSR::vtkBSRVolume ${OPENCV_CORE_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} X11::X11 bsr_warnings)
-target_include_directories(bsr_vtk_bridge SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
+target_link_libraries(bsr_vtk_bridge PUBLIC bsr_core bsr_io bsr_tracking ${VTK_LIBRARIES} PRIVATE BSR::vtkBSRVolume X11::X11 bsr_warnings)
 vtk_module_autoinit(TARGETS bsr_vtk_bridge MODULES ${VTK_LIBRARIES})
 
 # The VTK subclasses, named as VTK names its classes, are VTK modules of their own: BSR::vtkBSRExt

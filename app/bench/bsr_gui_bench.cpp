@@ -24,7 +24,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "bsr/phantom.hpp"
+#include "bsr_phantom/phantom.hpp"
 #include "gui/main_window.hpp"
 #include "scene_options.hpp"
 
@@ -37,8 +37,8 @@ double seconds(Clock::time_point a, Clock::time_point b) {
 }
 
 // 0: the built-in phantom (the window's default, 256^3 at 1 mm); 1: the frog; 2: a brain-sized
-// volume, the gyrified cortex phantom (bsr/phantom.hpp: a folded grey-matter ribbon over white
-// matter, nearly every ribbon voxel a surface voxel) on a 142x178x142 grid at 1 mm with a
+// volume, the gyrified cortex phantom (bsr_phantom/phantom.hpp: a folded grey-matter ribbon over
+// white matter, nearly every ribbon voxel a surface voxel) on a 142x178x142 grid at 1 mm with a
 // partial-volume intensity standing in for the T1, the size of a segmented MR head.
 constexpr int kBrainSized = 2;
 bsr::app::SceneOptions scene_options(int which) {

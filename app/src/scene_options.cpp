@@ -5,8 +5,8 @@
 #include <utility>
 
 #include "bsr/error.hpp"
-#include "bsr/phantom.hpp"
 #include "bsr_io/scene_loader.hpp"
+#include "bsr_phantom/phantom.hpp"
 #include "cli_values.hpp"
 
 namespace bsr::app {

@@ -14,15 +14,23 @@ root=$(git -C "$(dirname "$0")" rev-parse --show-toplevel)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$tmp/a"
-git -C "$root" archive "$rev" bsr_core | tar -x -C "$tmp/a"
+# The phantom is its own library (phantom/) since 2026-12-22; before, it was bsr_core's.
+git -C "$root" archive "$rev" bsr_core $(git -C "$root" ls-tree --name-only "$rev" phantom) |
+  tar -x -C "$tmp/a"
 objs=()
 build() {  # build VARIANT TREE
   local v=$1 tree=$2
-  mkdir -p "$tmp/obj_$v"
-  for f in "$tree"/bsr_core/src/*.cpp "$root/bsr_core/bench/ab/ab_variant.cpp"; do
+  mkdir -p "$tmp/obj_$v" "$tmp/shim_$v/bsr_phantom"
+  local sources=("$tree"/bsr_core/src/*.cpp "$root/bsr_core/bench/ab/ab_variant.cpp")
+  if [[ -f "$tree/phantom/src/phantom.cpp" ]]; then
+    sources+=("$tree/phantom/src/phantom.cpp")
+  else  # the old tree's phantom.cpp is among bsr_core's sources; its header was bsr/phantom.hpp
+    echo '#include "bsr/phantom.hpp"' > "$tmp/shim_$v/bsr_phantom/phantom.hpp"
+  fi
+  for f in "${sources[@]}"; do
     local o="$tmp/obj_$v/$(basename "$f" .cpp).o"
     g++ -std=c++20 -O3 -DNDEBUG -fopenmp -Dbsr="bsr_$v" -I"$tree/bsr_core/include" \
-        -I"$tree/bsr_core/src" -c "$f" -o "$o" &
+        -I"$tree/bsr_core/src" -I"$tree/phantom/include" -I"$tmp/shim_$v" -c "$f" -o "$o" &
     objs+=("$o")
   done
   wait

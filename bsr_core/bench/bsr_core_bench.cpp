@@ -11,9 +11,9 @@
 #include <map>
 #include <memory>
 
-#include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr/threading.hpp"
+#include "bsr_phantom/phantom.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "bsr/error.hpp"
-#include "bsr/phantom.hpp"
+#include "bsr_phantom/phantom.hpp"
 #include "preset.hpp"
 
 namespace bsr::test {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "bsr/error.hpp"
-#include "bsr/phantom.hpp"
+#include "bsr_phantom/phantom.hpp"
 #include "model/ortho_slices.hpp"
 #include "model/scene_model.hpp"
 #include "preset.hpp"

@@ -21,7 +21,7 @@
 #include <thread>
 #include <vector>
 
-#include "bsr/phantom.hpp"
+#include "bsr_phantom/phantom.hpp"
 #include "bsr_vtk/offscreen_window.hpp"
 #include "model/scene_model.hpp"
 #include "render/view_set.hpp"

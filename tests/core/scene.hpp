@@ -9,8 +9,8 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
+#include "bsr_phantom/phantom.hpp"
 #include "validation/rotations.hpp"
 
 namespace bsr::test {

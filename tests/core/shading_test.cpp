@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "bsr/phantom.hpp"
 #include "bsr/shading.hpp"
+#include "bsr_phantom/phantom.hpp"
 
 namespace bsr::test {
 namespace {
@@ -39,8 +39,8 @@ TEST(Shading, SpecularPowerOfAFractionalExponentIsPow) {
 }
 
 // The renderer's eq. 8 (float, repeated squaring, cos 2 theta as 2 cos^2 - 1) against the
-// truth's (double, mu = 2 theta and std::pow: bsr/phantom.hpp): within half an 8-bit level of
-// a colour channel (1/510) over the range of every Table 1 property, the angle and the depth.
+// truth's (double, mu = 2 theta and std::pow: bsr_phantom/phantom.hpp): within half an 8-bit level
+// of a colour channel (1/510) over the range of every Table 1 property, the angle and the depth.
 TEST(Shading, Eq8AgreesWithTheTruthsOwnWithinHalfAnOutputLevel) {
   const double kHalfLevel = 0.5 / 255.0;
   double worst = 0.0;

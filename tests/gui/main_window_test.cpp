@@ -52,7 +52,7 @@
 #include <glm/gtc/epsilon.hpp>
 
 #include "bsr/error.hpp"
-#include "bsr/phantom.hpp"
+#include "bsr_phantom/phantom.hpp"
 #include "bsr_vtk/frame_image.hpp"
 #include "gui/main_window.hpp"
 #include "gui/slice_panel.hpp"

@@ -14,7 +14,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "bsr/phantom.hpp"
+#include "bsr_phantom/phantom.hpp"
 #include "bsr_tracking/pose_log.hpp"
 #include "gui/main_window.hpp"
 #include "gui/tracking_panel.hpp"

@@ -10,9 +10,9 @@
 #include <optional>
 #include <string>
 
-#include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr_io/scene_loader.hpp"
+#include "bsr_phantom/phantom.hpp"
 #include "bsr_vtk/vtk_view.hpp"
 #include "support/image_compare.hpp"
 

@@ -14,8 +14,8 @@
 #include <array>
 #include <cstdlib>
 
-#include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
+#include "bsr_phantom/phantom.hpp"
 #include "bsr_vtk/camera_sync.hpp"
 #include "bsr_vtk/frame_image.hpp"
 #include "bsr_vtk/offscreen_window.hpp"

@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
+#include "bsr_phantom/phantom.hpp"
 #include "bsr_vtk/vtk_view.hpp"
 #include "render/head_scene.hpp"
 

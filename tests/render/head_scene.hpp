@@ -3,7 +3,7 @@
 // per process (each suite runs as its own process per test, so once per test).
 #include <cstdint>
 
-#include "bsr/phantom.hpp"
+#include "bsr_phantom/phantom.hpp"
 
 namespace bsr::test {
 

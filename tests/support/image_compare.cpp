@@ -6,11 +6,11 @@
 
 #include "bsr/error.hpp"
 #include "bsr_vtk/frame_image.hpp"
-#include "bsr_vtk/image_metrics.hpp"
+#include "validation/image_metrics.hpp"
 
 namespace bsr::test {
 
-double ssim(const Frame& a, const Frame& b) { return vtk::ssim(a, b); }
+double ssim(const Frame& a, const Frame& b) { return validation::ssim(a, b); }
 
 BaselineResult compare_with_baseline(const Frame& frame, const std::string& name,
                                      const std::string& out_dir, double threshold) {

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "bsr/shading.hpp"
-#include "bsr_vtk/image_metrics.hpp"
 #include "statistics.hpp"
+#include "validation/image_metrics.hpp"
 
 namespace bsr::validation {
 
@@ -99,9 +99,9 @@ Errors against_truth(const Frame& shaded, const Frame& ids, bool has_depth_norma
     e.normal_p95 = percentile(normal, 0.95);
   }
   const Frame truth = truth_image(t);
-  e.rmse = vtk::rmse(shaded, truth);
-  e.psnr = vtk::psnr(shaded, truth);
-  e.ssim = vtk::ssim(shaded, truth);
+  e.rmse = rmse(shaded, truth);
+  e.psnr = psnr(shaded, truth);
+  e.ssim = ssim(shaded, truth);
   // The cut: each pixel whose ray meets the clip plane inside a permeable substance, against
   // the analytic intensity there through that substance's center/window, as BSR paints it
   // (the phantom's substances are opaque, so the cut is that grey alone). Measured on the quick
@@ -144,9 +144,9 @@ Errors against_reference(const Frame& shaded, const Frame& ids, const Frame& ref
   }
   e.id_mismatch =
       silhouette ? static_cast<double>(mismatch) / static_cast<double>(silhouette) : 0.0;
-  e.rmse = vtk::rmse(shaded, ref_shaded);
-  e.psnr = vtk::psnr(shaded, ref_shaded);
-  e.ssim = vtk::ssim(shaded, ref_shaded);
+  e.rmse = rmse(shaded, ref_shaded);
+  e.psnr = psnr(shaded, ref_shaded);
+  e.ssim = ssim(shaded, ref_shaded);
   return e;
 }
 

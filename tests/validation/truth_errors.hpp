@@ -1,5 +1,5 @@
 #pragma once
-// A rendered frame measured against the phantom's analytic truth (bsr/phantom.hpp), or, for
+// A rendered frame measured against the phantom's analytic truth (bsr_phantom/phantom.hpp), or, for
 // data with no truth, against a reference method's frames: the figures bench reports and
 // stress bounds.
 #include <cstdint>
@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "bsr/frame.hpp"
-#include "bsr/phantom.hpp"
 #include "bsr/substance.hpp"
 #include "bsr/volume.hpp"
+#include "bsr_phantom/phantom.hpp"
 
 namespace bsr::validation {
 

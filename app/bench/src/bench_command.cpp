@@ -16,12 +16,11 @@
 
 #include "atomic_file.hpp"
 #include "bsr/error.hpp"
-#include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
 #include "bsr/shading.hpp"
 #include "bsr_io/scene_loader.hpp"
+#include "bsr_phantom/phantom.hpp"
 #include "bsr_vtk/frame_image.hpp"
-#include "bsr_vtk/image_metrics.hpp"
 #include "bsr_vtk/side_by_side.hpp"
 #include "bsr_vtk/vtk_view.hpp"
 #include "pareto_plot.hpp"

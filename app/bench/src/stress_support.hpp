@@ -12,8 +12,8 @@
 #include <glm/glm.hpp>
 
 #include "bsr/frame.hpp"
-#include "bsr/phantom.hpp"
 #include "bsr/volume.hpp"
+#include "bsr_phantom/phantom.hpp"
 
 namespace bsr::app {
 

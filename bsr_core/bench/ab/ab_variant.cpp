@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "bsr/phantom.hpp"
 #include "bsr/renderer.hpp"
+#include "bsr_phantom/phantom.hpp"
 
 namespace bsr {
 

@@ -1,7 +1,8 @@
 #pragma once
+// Image metrics for the bench and the suites (validation, not the viewer).
 #include "bsr/frame.hpp"
 
-namespace bsr::vtk {
+namespace bsr::validation {
 
 // Image comparison of two frames of one size, on their RGB (OpenCV core and imgproc).
 // Structural similarity (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01,
@@ -12,4 +13,4 @@ double rmse(const Frame& a, const Frame& b);
 // Peak signal to noise ratio for 8-bit images, dB (infinity for identical frames).
 double psnr(const Frame& a, const Frame& b);
 
-}  // namespace bsr::vtk
+}  // namespace bsr::validation

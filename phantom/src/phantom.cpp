@@ -1,6 +1,6 @@
 // The analytic phantoms (the head, the gyrified cortex): rasterisation and exact ray casting
 // of nested ellipsoids, folded or not.
-#include "bsr/phantom.hpp"
+#include "bsr_phantom/phantom.hpp"
 
 #include <omp.h>
 

@@ -1,4 +1,4 @@
-#include "bsr_vtk/image_metrics.hpp"
+#include "validation/image_metrics.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -9,7 +9,7 @@
 
 #include "bsr/error.hpp"
 
-namespace bsr::vtk {
+namespace bsr::validation {
 
 namespace {
 
@@ -73,4 +73,4 @@ double psnr(const Frame& a, const Frame& b) {
   return e > 0.0 ? 20.0 * std::log10(255.0 / e) : std::numeric_limits<double>::infinity();
 }
 
-}  // namespace bsr::vtk
+}  // namespace bsr::validation
