@@ -2,8 +2,9 @@
 // one frame of each ray cast at 512x512 with no cut, a whole-plane cut and a polygon cut, so
 // the polygon's price (the CPU mapper's second pass over the prism's rays,
 // vtkBSRPrismRayCastMapper; the GPU mapper's per-ray test in its shader) reads against the
-// frame it adds to. A frame includes its cut's cap (a whole section's cap is the larger: on
-// llvmpipe about 75 ms of the whole-plane frame). Runs under a display (xvfb-run here).
+// frame it adds to. A frame includes its cut's cap, one textured quad (drawn as one quad per
+// texel it took about 75 ms of the whole-plane frame on llvmpipe; now about 1). Runs under a
+// display (xvfb-run here).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>

@@ -2,16 +2,21 @@
 #include "internal/clip_cap.hpp"
 
 #include <vtkCellArray.h>
-#include <vtkCellData.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
-#include <vtkUnsignedCharArray.h>
+#include <vtkShaderProperty.h>
+#include <vtkTexture.h>
+#include <vtkUniforms.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "bsr/shading.hpp"
 #include "bsr_vtk/vtk_view.hpp"
@@ -31,6 +36,17 @@ std::int64_t voxel_at(const Volume& volume, const glm::dvec3& world) {
   }
   return idx[0] + volume.dims[0] * (idx[1] + volume.dims[1] * idx[2]);
 }
+
+// After VTK's texture lookup: a texel with no cap is discarded (no colour, no depth); in the
+// geometry pass (set_cap_flat) the cap is one opaque colour.
+constexpr const char* kCapTexelImpl = R"(//VTK::TCoord::Impl
+  if (gl_FragData[0].a <= 0.0) {
+    discard;
+  }
+  if (bsrCapFlat == 1) {
+    gl_FragData[0] = vec4(bsrCapFlatColour, 1.0);
+  }
+)";
 
 }  // namespace
 
@@ -119,17 +135,14 @@ vtkSmartPointer<vtkActor> make_clip_cap(const Volume& volume,
     const Substance& sub = substances[i];
     if (sub.visible && sub.permeable) index_of[sub.label] = static_cast<std::int32_t>(i);
   }
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetDataTypeToDouble();
-  auto cells = vtkSmartPointer<vtkCellArray>::New();
-  auto rgb = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  rgb->SetNumberOfComponents(4);
-  for (int b = 0; b <= nt; ++b) {
-    for (int a = 0; a <= ns; ++a) {
-      const glm::dvec3 p = poly[0] + (s0 + a * ds) * e1 + (t0 + b * dt) * e2;
-      points->InsertNextPoint(p.x, p.y, p.z);
-    }
-  }
+  // The texels, row b = t, column a = s; alpha 0 where the cap has none (the shader discards
+  // them, so they leave no depth either).
+  auto texels = vtkSmartPointer<vtkImageData>::New();
+  texels->SetDimensions(ns, nt, 1);
+  texels->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
+  auto* px = static_cast<unsigned char*>(texels->GetScalarPointer());
+  std::fill(px, px + 4 * static_cast<std::size_t>(ns) * static_cast<std::size_t>(nt), 0);
+  std::size_t covered = 0;
   for (int b = 0; b < nt; ++b) {
     for (int a = 0; a < ns; ++a) {
       const glm::dvec2 q(s0 + (a + 0.5) * ds, t0 + (b + 0.5) * dt);
@@ -152,32 +165,60 @@ vtkSmartPointer<vtkActor> make_clip_cap(const Volume& volume,
         c[1] = sub.colour.g;
         c[2] = sub.colour.b;
       }
-      const vtkIdType i0 = static_cast<vtkIdType>(b) * (ns + 1) + a;
-      const vtkIdType quad[4] = {i0, i0 + 1, i0 + ns + 2, i0 + ns + 1};
-      cells->InsertNextCell(4, quad);
       // As transparent as its substance, as BSR composites the cut (compositing_stage.cpp,
-      // paint_cut); identity colours are opaque.
+      // paint_cut); identity colours are opaque. At least one level, so that a cap at an
+      // opacity that rounds to 0 is still a cap (it leaves depth, as before).
       const double alpha = identity_colours ? 1.0 : static_cast<double>(sub.opacity);
-      const unsigned char px[4] = {static_cast<unsigned char>(std::lround(255.0 * c[0])),
-                                   static_cast<unsigned char>(std::lround(255.0 * c[1])),
-                                   static_cast<unsigned char>(std::lround(255.0 * c[2])),
-                                   static_cast<unsigned char>(std::lround(255.0 * alpha))};
-      rgb->InsertNextTypedTuple(px);
+      unsigned char* t = px + 4 * (static_cast<std::size_t>(b) * ns + static_cast<std::size_t>(a));
+      for (int k = 0; k < 3; ++k) t[k] = static_cast<unsigned char>(std::lround(255.0 * c[k]));
+      t[3] = static_cast<unsigned char>(std::max(1L, std::lround(255.0 * alpha)));
+      ++covered;
     }
   }
-  if (cells->GetNumberOfCells() == 0) return nullptr;
+  if (covered == 0) return nullptr;
+  // One quad over the texels' rectangle, texture coordinates 0..1 across it.
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  auto tcoords = vtkSmartPointer<vtkFloatArray>::New();
+  tcoords->SetNumberOfComponents(2);
+  for (const auto& [u, w] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 1}}) {
+    const glm::dvec3 p = poly[0] + (u ? s1 : s0) * e1 + (w ? t1 : t0) * e2;
+    points->InsertNextPoint(p.x, p.y, p.z);
+    const float st[2] = {static_cast<float>(u), static_cast<float>(w)};
+    tcoords->InsertNextTypedTuple(st);
+  }
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  const vtkIdType quad[4] = {0, 1, 2, 3};
+  cells->InsertNextCell(4, quad);
   auto data = vtkSmartPointer<vtkPolyData>::New();
   data->SetPoints(points);
   data->SetPolys(cells);
-  data->GetCellData()->SetScalars(rgb);
+  data->GetPointData()->SetTCoords(tcoords);
+  auto texture = vtkSmartPointer<vtkTexture>::New();
+  texture->SetInputData(texels);
+  texture->SetColorModeToDirectScalars();
+  texture->InterpolateOff();  // a texel is a voxel's value: nearest, as the quads were
+  texture->RepeatOff();
+  texture->EdgeClampOn();
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   mapper->SetInputData(data);
-  mapper->SetScalarModeToUseCellData();
-  mapper->SetColorModeToDirectScalars();
+  mapper->ScalarVisibilityOff();
   auto cap = vtkSmartPointer<vtkActor>::New();
   cap->SetMapper(mapper);
+  cap->SetTexture(texture);
   cap->GetProperty()->LightingOff();
+  cap->GetShaderProperty()->AddFragmentShaderReplacement("//VTK::TCoord::Impl", true, kCapTexelImpl,
+                                                         false);
+  set_cap_flat(cap, false, glm::dvec3(0.0));
   return cap;
+}
+
+void set_cap_flat(vtkActor* cap, bool flat, const glm::dvec3& rgb) {
+  vtkUniforms* f = cap->GetShaderProperty()->GetFragmentCustomUniforms();
+  f->SetUniformi("bsrCapFlat", flat ? 1 : 0);
+  const float c[3] = {static_cast<float>(rgb.x), static_cast<float>(rgb.y),
+                      static_cast<float>(rgb.z)};
+  f->SetUniform3f("bsrCapFlatColour", c);
 }
 
 }  // namespace bsr::vtk::detail

@@ -368,8 +368,7 @@ Frame VtkView::render_geometry() {
     glm::dvec3 n = m.cap_normal;
     if (glm::dot(n, f) > 0.0) n = -n;
     const glm::dvec3 vc(glm::dot(n, r), -glm::dot(n, d), -glm::dot(n, f));
-    m.cap->GetMapper()->ScalarVisibilityOff();
-    m.cap->GetProperty()->SetColor(0.5 * vc.x + 0.5, 0.5 * vc.y + 0.5, 0.5 * vc.z + 0.5);
+    detail::set_cap_flat(m.cap, true, 0.5 * vc + 0.5);
   }
   std::vector<float> z(static_cast<std::size_t>(w) * h, 1.0f);
   Frame out;
@@ -380,10 +379,11 @@ Frame VtkView::render_geometry() {
     if (!m.method->depth_image(z)) m.window->GetZbufferData(0, 0, w - 1, h - 1, z.data());
   } catch (...) {
     m.method->geometry_pass(false);
+    if (m.cap && normals) detail::set_cap_flat(m.cap, false, glm::dvec3(0.0));
     throw;
   }
   m.method->geometry_pass(false);
-  if (m.cap && normals) m.cap->GetMapper()->ScalarVisibilityOn();
+  if (m.cap && normals) detail::set_cap_flat(m.cap, false, glm::dvec3(0.0));
   detail::check(m.window_trap, to_string(m.options.method));
   detail::check(m.trap, to_string(m.options.method));
   // The z-buffer of a parallel projection is linear in the distance along the direction of

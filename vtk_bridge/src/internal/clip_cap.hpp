@@ -1,8 +1,10 @@
 #pragma once
-// The cut's cap in the VTK views: the clip polygon resliced through the grid, one quad per
-// texel that lies in a visible, permeable substance, coloured as BSR paints the cut (the
-// original intensity through the substance's center/window, its colour without intensities,
-// or its identity colour) and as transparent as the substance (opaque in identity colours).
+// The cut's cap in the VTK views: the clip polygon resliced through the grid into a texture
+// on one quad (a quarter voxel per texel, nearest sampling), each texel that lies in a
+// visible, permeable substance coloured as BSR paints the cut (the original intensity
+// through the substance's center/window, its colour without intensities, or its identity
+// colour) and as transparent as the substance (opaque in identity colours). One quad per
+// texel, as it was, cost 75 ms a frame on llvmpipe for the frog's whole section.
 #include <vector>
 
 #include <vtkActor.h>
@@ -28,5 +30,7 @@ vtkSmartPointer<vtkActor> make_clip_cap(const Volume& volume,
                                         const std::vector<glm::dvec3>& polygon, const glm::dvec3& n,
                                         const IntensityNormalisation& intensity,
                                         bool identity_colours);
+// The geometry pass's cap: one opaque colour (flat), or its texels (not flat).
+void set_cap_flat(vtkActor* cap, bool flat, const glm::dvec3& rgb);
 
 }  // namespace bsr::vtk::detail
