@@ -118,7 +118,7 @@ TEST_P(Agreement3, FrontmostSubstanceMatchesBsr) {
                              {90, 0, Cut::SmallWholePlane},
                              {-90, 0, Cut::SmallWholePlane},
                              // The polygon alone (the surfaces' shader, the CPU ray cast's
-                             // second pass, the GPU ray cast's shader); edge-on it cuts nothing.
+                             // spans, the GPU ray cast's shader); edge-on it cuts nothing.
                              {25, 15, Cut::SmallPolygon},
                              {-60, 30, Cut::SmallPolygon},
                              {90, 0, Cut::SmallPolygon}};

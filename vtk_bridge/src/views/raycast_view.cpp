@@ -1,7 +1,7 @@
 // The ray cast methods (views/method_view.hpp): VTK's CPU or GPU mapper over one volume,
 // the label map with a step transfer function per substance, or the intensities. A polygon
-// cut is the CPU mapper's second pass (vtkBSRPrismRayCastMapper) or the GPU mapper's shader
-// (prism_cut.cpp): each cuts only the rays inside the polygon's projection.
+// cut is the CPU mapper's rows cast in three spans (vtkBSRPrismRayCastMapper) or the GPU
+// mapper's shader (prism_cut.cpp): each cuts only the rays inside the polygon's projection.
 #include <vtkBSRPrismRayCastMapper.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
@@ -210,7 +210,8 @@ class LabelRaycast final : public RaycastView {
     opacities_->RemoveAllPoints();
     opacities_->AddPoint(0.0, 0.0);
     colours_->AddRGBPoint(0.0, 0, 0, 0);
-    // Just inside a step's open end: far below any interpolation's resolution that matters.
+    // A step's last point, this far inside its half-open interval: the jump to the next
+    // step is a thousandth of a label wide, far below what an interpolation resolves.
     constexpr double kInside = 1e-3;
     const bool identity = scene_.options.identity_colours;
     std::vector<bool> listed(65537, false);
