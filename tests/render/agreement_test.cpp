@@ -13,6 +13,7 @@
 #include "bsr_vtk/frame_image.hpp"
 #include "bsr_vtk/vtk_view.hpp"
 #include "render/head_scene.hpp"
+#include "render/vtk_methods.hpp"
 
 namespace bsr::test {
 namespace {
@@ -165,14 +166,7 @@ TEST_P(Agreement3, FrontmostSubstanceMatchesBsr) {
   EXPECT_LT(2 * polygon_pixels, whole_plane_pixels);
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, Agreement3,
-                         ::testing::Values(vtk::VtkMethod::RaycastCpu, vtk::VtkMethod::RaycastGpu,
-                                           vtk::VtkMethod::Surface),
-                         [](const auto& param_info) {
-                           std::string n = vtk::to_string(param_info.param);
-                           for (char& ch : n) ch = ch == '-' ? '_' : ch;
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Methods, Agreement3, every_vtk_method(), vtk_method_name);
 
 }  // namespace
 }  // namespace bsr::test

@@ -13,6 +13,7 @@
 #include "bsr/clip_polygon.hpp"
 #include "bsr_vtk/vtk_view.hpp"
 #include "render/head_scene.hpp"
+#include "render/vtk_methods.hpp"
 
 namespace bsr::test {
 namespace {
@@ -113,14 +114,7 @@ TEST_P(PolygonCut, IsTheUncutFrameOutsideItsProjectionAndTheWholePlaneCutInside)
   EXPECT_GT(inside_cut, inside_checked / 4);
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, PolygonCut,
-                         ::testing::Values(vtk::VtkMethod::RaycastCpu, vtk::VtkMethod::RaycastGpu,
-                                           vtk::VtkMethod::Surface),
-                         [](const auto& param_info) {
-                           std::string n = vtk::to_string(param_info.param);
-                           for (char& ch : n) ch = ch == '-' ? '_' : ch;
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Methods, PolygonCut, every_vtk_method(), vtk_method_name);
 
 }  // namespace
 }  // namespace bsr::test

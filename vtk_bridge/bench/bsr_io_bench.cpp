@@ -10,6 +10,7 @@
 #include "bsr/renderer.hpp"
 #include "bsr_io/scene_loader.hpp"
 #include "bsr_io/volume_loader.hpp"
+#include "frog_scene.hpp"
 
 namespace {
 
@@ -26,19 +27,7 @@ void BM_Load(benchmark::State& state, const char* relative) {
   state.SetLabel(relative);
 }
 
-// The frog (frog.seg.nrrd), loaded once; null where ../shared/data is absent.
-const bsr::io::LoadedScene* frog() {
-  static const std::optional<bsr::io::LoadedScene> scene =
-      []() -> std::optional<bsr::io::LoadedScene> {
-    const std::filesystem::path path =
-        std::filesystem::path(BSR_SHARED_DATA_DIR) / "frog" / "frog.seg.nrrd";
-    if (!std::filesystem::exists(path)) return std::nullopt;
-    bsr::io::SceneFiles files;
-    files.labels = path.string();
-    return bsr::io::load_scene(files);
-  }();
-  return scene ? &*scene : nullptr;
-}
+using bsr::bench::frog;
 
 // A renderer on the frog with the benchmark's output side (range 0) and threads (range 1),
 // viewed from 30/10 degrees; null, and the benchmark skipped, where the frog is absent.

@@ -1,9 +1,9 @@
 // Google Benchmark of the VTK views' cut on the frog (../shared/data; skipped where absent):
 // one frame of each ray cast at 512x512 with no cut, a whole-plane cut and a polygon cut, so
 // the polygon's price (the CPU mapper's rows cast in three spans, vtkBSRPrismRayCastMapper;
-// the GPU mapper's per-ray test in its shader) reads against the frames either side of it. A frame includes its cut's cap, one textured quad (drawn as one quad per
-// texel it took about 75 ms of the whole-plane frame on llvmpipe; now about 1). Runs under a
-// display (xvfb-run here).
+// the GPU mapper's per-ray test in its shader) reads against the frames either side of it. A frame
+// includes its cut's cap, one textured quad (drawn as one quad per texel it took about 75 ms of the
+// whole-plane frame on llvmpipe; now about 1). Runs under a display (xvfb-run here).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -13,21 +13,11 @@
 #include "bsr/clip_polygon.hpp"
 #include "bsr_io/scene_loader.hpp"
 #include "bsr_vtk/vtk_view.hpp"
+#include "frog_scene.hpp"
 
 namespace {
 
-const bsr::io::LoadedScene* frog() {
-  static const std::optional<bsr::io::LoadedScene> scene =
-      []() -> std::optional<bsr::io::LoadedScene> {
-    const std::filesystem::path path =
-        std::filesystem::path(BSR_SHARED_DATA_DIR) / "frog" / "frog.seg.nrrd";
-    if (!std::filesystem::exists(path)) return std::nullopt;
-    bsr::io::SceneFiles files;
-    files.labels = path.string();
-    return bsr::io::load_scene(files);
-  }();
-  return scene ? &*scene : nullptr;
-}
+using bsr::bench::frog;
 
 enum Cut { kNone = 0, kWholePlane = 1, kPolygon = 2 };
 
