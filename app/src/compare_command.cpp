@@ -81,18 +81,24 @@ void run_compare(const CompareOptions& o) {
     frames[i] = view.render_offscreen(&tv[i].new_view_ms);
     notes[i] = view.cut_notes();
   }
-  const std::string names[3] = {"BSR", vtk::to_string(methods[0]) + notes[0],
-                                "surface (discrete FE)" + notes[1]};
+  // The surfaces as they were made: which contouring, how much smoothing.
+  const vtk::VtkViewOptions so = make_vtk_options(vtk::VtkMethod::Surface, o.vtk);
+  const std::string surface =
+      std::string("surface (") + (so.marching_cubes ? "discrete MC" : "discrete FE") +
+      (so.smoothing_iterations > 0 ? ", smoothed " + std::to_string(so.smoothing_iterations)
+                                   : std::string()) +
+      ")";
+  const std::string names[3] = {"BSR", vtk::to_string(methods[0]) + notes[0], surface + notes[1]};
   const Frame strip = vtk::side_by_side(
       {&bsr_frame, &frames[0], &frames[1]},
       {caption(names[0], tb), caption(names[1], tv[0]), caption(names[2], tv[1])});
   vtk::write_png(strip, o.out);
   std::printf("wrote %s (%s, %dx%d per view)\n", o.out.c_str(), s.what.c_str(), s.view.width,
               s.view.height);
-  std::printf("%-22s %12s %14s\n", "view", "new view ms", "first frame ms");
+  std::printf("%-36s %12s %14s\n", "view", "new view ms", "first frame ms");
   const Timing* all[3] = {&tb, &tv[0], &tv[1]};
   for (int i = 0; i < 3; ++i) {
-    std::printf("%-22s %12.1f %14.1f\n", names[i].c_str(), all[i]->new_view_ms, all[i]->first_ms);
+    std::printf("%-36s %12.1f %14.1f\n", names[i].c_str(), all[i]->new_view_ms, all[i]->first_ms);
   }
 }
 
