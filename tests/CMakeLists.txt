@@ -137,20 +137,21 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
            TIMEOUT 300
            PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] 1 test")
 
+  # The small phantom the application's tests open (2 mm voxels: a second's work).
+  set(small_phantom --phantom-dims 90x110x100 --spacing 2,2,2)
   # Each VTK method from the command line, and the captioned three-view comparison.
   # The picture is checked too: the head lit, in colour, in the middle. Measured on the
   # phantom (2026-12-17): 15-18 % of the pixels lit, 41-63 colours, centroid 0.02 of the
   # diagonal off centre; the bounds are half and twice the lit fraction, half the colours.
-  set(png_check_head "--lit|0.08,0.40|--colours|20|--centred|0.08")
+  set(png_check_head --lit 0.08,0.40 --colours 20 --centred 0.08)
   foreach(method raycast-cpu raycast-gpu surface)
-    bsr_test(NAME app.render_phantom_${method} LABELS app render
-             COMMAND ${CMAKE_COMMAND}
-                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_${method}.png
-                     "-DARGS=$<TARGET_FILE:bsr-viewer>|render|--phantom|--method|${method}|--phantom-dims|90x110x100|--spacing|2,2,2|--size|160x160|--view|30,20|--stats|--clip=-120,0,-120:120,0,-120:-120,0,120|--out|${CMAKE_CURRENT_BINARY_DIR}/render_${method}.png"
-                     -DCHECK=$<TARGET_FILE:bsr_png_check>
-                     "-DCHECK_ARGS=${png_check_head}"
-                     "-DEXPECT=wrote .*render_${method}.png \\(160x160, ${method}\\)"
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_and_check_png.cmake)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/render_${method}.png)
+    bsr_picture_test(NAME app.render_phantom_${method} LABELS app render OUT ${out}
+                     COMMAND $<TARGET_FILE:bsr-viewer> render --phantom --method ${method}
+                             ${small_phantom} --size 160x160 --view 30,20 --stats
+                             --clip=-120,0,-120:120,0,-120:-120,0,120 --out ${out}
+                     CHECK_ARGS ${png_check_head}
+                     EXPECT "wrote .*render_${method}.png \\(160x160, ${method}\\)")
   endforeach()
   bsr_test(NAME app.bench_quick LABELS app render
            COMMAND ${CMAKE_COMMAND}
@@ -174,7 +175,7 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/app/stress.cmake
            TIMEOUT 600)
   bsr_test(NAME app.compare_phantom LABELS app render
-           COMMAND $<TARGET_FILE:bsr-viewer> compare --phantom --phantom-dims 90x110x100 --spacing 2,2,2 --size 160x160 --out ${CMAKE_CURRENT_BINARY_DIR}/compare.png
+           COMMAND $<TARGET_FILE:bsr-viewer> compare --phantom ${small_phantom} --size 160x160 --out ${CMAKE_CURRENT_BINARY_DIR}/compare.png
            PASS_REGULAR_EXPRESSION "wrote .*compare.png.*\nBSR +[0-9.]+ +[0-9.]+\nraycast-cpu +[0-9.]+ +[0-9.]+\nsurface")
   bsr_test(NAME app.render_rejects_unknown_method LABELS app
            COMMAND $<TARGET_FILE:bsr-viewer> render --phantom --method splat --out ${CMAKE_CURRENT_BINARY_DIR}/never.png
@@ -184,7 +185,7 @@ endif()
 if(BSR_WITH_VTK AND BSR_WITH_APP)
   # The window's screenshot: three views, each checked as the render pictures are. Measured
   # (2026-12-17): 20 % lit in each, 179-335 colours, centroids 0.02 off centre.
-  set(png_check_gui "--lit|0.10,0.40|--colours|60|--centred|0.08")
+  set(png_check_gui --lit 0.10,0.40 --colours 60 --centred 0.08)
   # Layer `app`: Qt Test drives the window (under xvfb-run in ./test.sh).
   find_package(Qt5 REQUIRED COMPONENTS Test)
   add_executable(bsr_gui_tests gui/main_window_test.cpp support/image_compare.cpp
@@ -213,36 +214,33 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   # prop, and where the log's last plane pose (40 mm posterior of the centre, unrotated) put
   # the plane. (How many depends on how fast the three views render: 39 of the log's 903 on
   # llvmpipe, 2026-12-17, where each tick that moves the plane waits for every view.)
-  bsr_test(NAME tracking.replay_demo_log LABELS tracking app
-           COMMAND ${CMAKE_COMMAND}
-                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/replay.png
-                   "-DARGS=$<TARGET_FILE:bsr-viewer>|--phantom-dims|90x110x100|--spacing|2,2,2|--replay|${PROJECT_SOURCE_DIR}/resources/poses/demo.csv|--screenshot|${CMAKE_CURRENT_BINARY_DIR}/replay.png"
-                   -DCHECK=$<TARGET_FILE:bsr_png_check>
-                   "-DCHECK_ARGS=--panes|3|${png_check_gui}"
-                   "-DEXPECT=applied [1-9][0-9]* tracked poses. the plane.s centre at -?0.0, 40.0, -?0.0 mm from the volume.s.*wrote .*replay.png"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_and_check_png.cmake
-           TIMEOUT 120)
+  bsr_picture_test(NAME tracking.replay_demo_log LABELS tracking app
+                   OUT ${CMAKE_CURRENT_BINARY_DIR}/replay.png
+                   COMMAND $<TARGET_FILE:bsr-viewer> ${small_phantom}
+                           --replay ${PROJECT_SOURCE_DIR}/resources/poses/demo.csv
+                           --screenshot ${CMAKE_CURRENT_BINARY_DIR}/replay.png
+                   CHECK_ARGS --panes 3 ${png_check_gui}
+                   EXPECT "applied [1-9][0-9]* tracked poses. the plane.s centre at -?0.0, 40.0, -?0.0 mm from the volume.s.*wrote .*replay.png"
+                   TIMEOUT 120)
   bsr_test(NAME tracking.replay_rejects_a_bad_log LABELS tracking app
-           COMMAND $<TARGET_FILE:bsr-viewer> --phantom-dims 90x110x100 --spacing 2,2,2 --replay ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
+           COMMAND $<TARGET_FILE:bsr-viewer> ${small_phantom} --replay ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
            PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt:1: the header is not time_s,prop")
   bsr_test(NAME tracking.aruco_rejects_a_bad_config LABELS tracking app
-           COMMAND $<TARGET_FILE:bsr-viewer> --phantom-dims 90x110x100 --spacing 2,2,2 --aruco ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
+           COMMAND $<TARGET_FILE:bsr-viewer> ${small_phantom} --aruco ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
            PASS_REGULAR_EXPRESSION "bsr-viewer: .*CMakeLists.txt: not a valid ArUco configuration")
   bsr_test(NAME tracking.aruco_names_a_missing_camera_file LABELS tracking app
-           COMMAND $<TARGET_FILE:bsr-viewer> --phantom-dims 90x110x100 --spacing 2,2,2 --aruco ${PROJECT_SOURCE_DIR}/tests/tracking/missing_video.json --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
+           COMMAND $<TARGET_FILE:bsr-viewer> ${small_phantom} --aruco ${PROJECT_SOURCE_DIR}/tests/tracking/missing_video.json --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
            PASS_REGULAR_EXPRESSION "bsr-viewer: .*no_such_video.avi: cannot open")
   # A pose log recorded into a folder: refused at once, not lost at the end of the session.
   bsr_test(NAME app.record_into_a_folder_is_refused LABELS tracking app
-           COMMAND $<TARGET_FILE:bsr-viewer> --phantom-dims 90x110x100 --spacing 2,2,2 --record ${CMAKE_CURRENT_BINARY_DIR} --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
+           COMMAND $<TARGET_FILE:bsr-viewer> ${small_phantom} --record ${CMAKE_CURRENT_BINARY_DIR} --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png
            PASS_REGULAR_EXPRESSION "bsr-viewer: .*: cannot record there \\(it is a folder")
-  bsr_test(NAME app.gui_screenshot LABELS app render
-           COMMAND ${CMAKE_COMMAND}
-                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png
-                   "-DARGS=$<TARGET_FILE:bsr-viewer>|--phantom-dims|90x110x100|--spacing|2,2,2|--screenshot|${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png"
-                   -DCHECK=$<TARGET_FILE:bsr_png_check>
-                   "-DCHECK_ARGS=--panes|3|${png_check_gui}"
-                   "-DEXPECT=wrote .*gui_screenshot.png"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_and_check_png.cmake)
+  bsr_picture_test(NAME app.gui_screenshot LABELS app render
+                   OUT ${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png
+                   COMMAND $<TARGET_FILE:bsr-viewer> ${small_phantom}
+                           --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png
+                   CHECK_ARGS --panes 3 ${png_check_gui}
+                   EXPECT "wrote .*gui_screenshot.png")
   # A file that is not JSON: one line naming it, no window left waiting.
   bsr_test(NAME app.gui_rejects_bad_session LABELS app
            COMMAND $<TARGET_FILE:bsr-viewer> --session ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png

@@ -8,7 +8,8 @@
 # WILL_FAIL: a known failure, measured and not loosened, that CTest reports passed while it
 # fails and failed once it passes (so that it is taken off).
 #
-# Every test of the suite is registered here or by gtest_discover_tests. An argument may not
+# Every test of the suite is registered here (bsr_test, or bsr_picture_test below) or by
+# gtest_discover_tests. An argument may not
 # hold a semicolon (CMake would split it): a regular expression matches one with a dot.
 #
 # NEEDS entries that are absolute paths must exist; others are programs on PATH. GoogleTest
@@ -46,4 +47,26 @@ function(bsr_test)
   if(T_WILL_FAIL)
     set_tests_properties(${T_NAME} PROPERTIES WILL_FAIL TRUE)
   endif()
+endfunction()
+
+# A picture test: runs a program that writes a PNG, matches its output against EXPECT, then
+# checks what the picture shows with bsr_png_check (tests/app/run_and_check_png.cmake says
+# why). COMMAND and CHECK_ARGS are lists; OUT is the PNG the command writes.
+#
+#   bsr_picture_test(NAME name LABELS l... OUT png COMMAND cmd args... CHECK_ARGS a...
+#                    EXPECT re [TIMEOUT s])
+function(bsr_picture_test)
+  cmake_parse_arguments(P "" "NAME;OUT;EXPECT;TIMEOUT" "LABELS;COMMAND;CHECK_ARGS" ${ARGN})
+  string(REPLACE ";" "|" command "${P_COMMAND}")
+  string(REPLACE ";" "|" check_args "${P_CHECK_ARGS}")
+  set(timeout "")
+  if(P_TIMEOUT)
+    set(timeout TIMEOUT ${P_TIMEOUT})
+  endif()
+  bsr_test(NAME ${P_NAME} LABELS ${P_LABELS}
+           COMMAND ${CMAKE_COMMAND} -DOUT=${P_OUT} "-DARGS=${command}"
+                   -DCHECK=$<TARGET_FILE:bsr_png_check> "-DCHECK_ARGS=${check_args}"
+                   "-DEXPECT=${P_EXPECT}"
+                   -P ${PROJECT_SOURCE_DIR}/tests/app/run_and_check_png.cmake
+           ${timeout})
 endfunction()
