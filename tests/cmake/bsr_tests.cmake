@@ -9,8 +9,8 @@
 # fails and failed once it passes (so that it is taken off).
 #
 # Every test of the suite is registered here (bsr_test, or bsr_picture_test below) or by
-# gtest_discover_tests. An argument may not
-# hold a semicolon (CMake would split it): a regular expression matches one with a dot.
+# gtest_discover_tests. An argument may not hold a semicolon (CMake would split it): a
+# regular expression matches one with a dot.
 #
 # NEEDS entries that are absolute paths must exist; others are programs on PATH. GoogleTest
 # suites go through gtest_discover_tests, which marks "[  SKIPPED ]" as skipped itself.

@@ -175,18 +175,23 @@ template <typename SetSubstance, typename SetClip, typename Render>
 void time_edits(std::vector<Row>& rows, const Row& base, int runs, const Scene& sc,
                 const Substance& first, SetSubstance&& set_substance, SetClip&& set_clip,
                 Render&& render) {
-  Row rc = base;
-  rc.stage = "recomposite_opacity";
-  bool half = false;
-  timed(rc, runs, [&] {
-    half = !half;
-    Substance s = first;
-    s.opacity = half ? 0.5f : 1.0f;
-    set_substance(s);
-    render();
-  });
-  set_substance(first);
-  rows.push_back(rc);
+  // A substance edit toggled on and off, each run; the substance restored after.
+  const auto toggled = [&](const char* stage, auto&& edit) {
+    Row r = base;
+    r.stage = stage;
+    bool on = false;
+    timed(r, runs, [&] {
+      on = !on;
+      Substance s = first;
+      if (on) edit(s);
+      set_substance(s);
+      render();
+    });
+    set_substance(first);
+    rows.push_back(r);
+  };
+  // Each edit changes the substance whatever it was (a no-op would time nothing).
+  toggled("recomposite_opacity", [](Substance& s) { s.opacity = s.opacity == 0.5f ? 1.0f : 0.5f; });
   Row cm = base;
   cm.stage = "clip_move";
   bool moved = false;
@@ -197,18 +202,10 @@ void time_edits(std::vector<Row>& rows, const Row& base, int runs, const Scene& 
   });
   set_clip(std::optional<ClipPolygon>());
   rows.push_back(cm);
-  Row cc = base;
-  cc.stage = "colour_change";
-  bool red = false;
-  timed(cc, runs, [&] {
-    red = !red;
-    Substance s = first;
-    s.colour = red ? glm::vec3(1, 0, 0) : first.colour;
-    set_substance(s);
-    render();
+  toggled("colour_change", [](Substance& s) {
+    const glm::vec3 red(1, 0, 0);
+    s.colour = s.colour == red ? glm::vec3(0, 1, 0) : red;
   });
-  set_substance(first);
-  rows.push_back(cc);
 }
 
 struct BenchOptions {
