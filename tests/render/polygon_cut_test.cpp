@@ -23,7 +23,8 @@ namespace {
 constexpr double kEdgeMarginPx = 0.5;
 // The CPU mapper draws its image as a texture that mixes each pixel with a little of its
 // neighbours' (measured: pixels up to 0.9 px outside the projection carried up to a tenth of
-// the cut pixel beside them, in the uncut and cut frames alike), so one pixel more there.
+// the cut pixel beside them, in the uncut and cut frames alike: with this margin at 0, 24 to
+// 94 pixels differ at each view, all within 0.9 px of an edge), so one pixel more there.
 constexpr double kCpuTextureMarginPx = 1.0;
 
 bool same_pixel(const Frame& a, const Frame& b, std::size_t p) {

@@ -1,9 +1,10 @@
 // Google Benchmark of the VTK views' cut on the frog (../shared/data; skipped where absent):
 // one frame of each ray cast at 512x512 with no cut, a whole-plane cut and a polygon cut, so
 // the polygon's price (the CPU mapper's rows cast in three spans, vtkBSRPrismRayCastMapper;
-// the GPU mapper's per-ray test in its shader) reads against the frames either side of it. A frame
-// includes its cut's cap, one textured quad (drawn as one quad per texel it took about 75 ms of the
-// whole-plane frame on llvmpipe; now about 1). Runs under a display (xvfb-run here).
+// the GPU mapper's per-ray test in its shader) reads against the frames either side of it. A
+// frame includes its cut's cap, one textured quad (docs/ARCHITECTURE.md: drawn as one quad per
+// texel it cost about 80 ms of the whole-plane frame on llvmpipe). Runs under a display
+// (xvfb-run here).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>

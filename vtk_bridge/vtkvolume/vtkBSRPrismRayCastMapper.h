@@ -9,9 +9,10 @@
 // (vtkFixedPointVolumeRayCastHelper.h, VTKKWRCHelper_OuterInitialization), and the polygon is
 // convex, so each row's inside pixels (pixel centres inside the projection) are one span.
 // Every ray is cast once, so a frame costs its rays (uncut outside the projection, cut inside)
-// plus two more thread launches. Measured on the frog at 512x512 (bsr_view_bench, 2 cores),
-// this Render: no cut 151 ms, whole plane 73 ms, a polygon a quarter of the radius on a side
-// 130 ms (left 70, right 50, inside 10; the spans 0.02 ms).
+// plus two more thread launches. On the frog at 512x512, 2 cores (bsr_view_bench,
+// BM_VtkCutFrame, one interleaved run, medians of 8): no cut 156 ms a frame, whole plane 77.7,
+// a polygon a quarter of the radius on a side 131. Uncut rays cost more than cut ones here,
+// so the polygon's frame lies between the two.
 //
 // The prism is given per frame in display pixels, as the surfaces' fragment shader has it
 // (vtk_bridge/src/internal/prism_cut.hpp): edge k is e_k(x, y) = a x + b y + c, the pixel

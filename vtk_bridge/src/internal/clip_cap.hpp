@@ -4,7 +4,7 @@
 // visible, permeable substance coloured as BSR paints the cut (the original intensity
 // through the substance's center/window, its colour without intensities, or its identity
 // colour) and as transparent as the substance (opaque in identity colours). One quad per
-// texel, as it was, cost 75 ms a frame on llvmpipe for the frog's whole section.
+// texel, as it was, cost about 80 ms a frame on llvmpipe for the frog's whole section.
 #include <vector>
 
 #include <vtkActor.h>

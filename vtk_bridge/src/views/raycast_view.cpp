@@ -195,8 +195,9 @@ class RaycastView : public MethodView {
 // The steps are steps on both sides: a piecewise function ramps between its points, and a
 // step from (0, 0) straight to (label - 1/2, a) would give interpolated values below
 // label - 1/2 part of the opacity, which linear sampling accumulates outside the object
-// (measured on a 40 mm sphere at 1/1/1 mm: silhouettes 4.95 px too big on the CPU ray cast
-// and 2.44 on the GPU's, against 2.51 and 1.21 with nearest sampling; VtkSettings.Study).
+// (VtkSettings.Study, a 40 mm sphere at 1/1/1 mm, the GPU ray cast: linear 2.44 px too big
+// with the ramps, 0.61 without, nearest 1.21; the CPU mapper's linear stays 4.95 either way,
+// docs/ARCHITECTURE.md says what is known of it).
 class LabelRaycast final : public RaycastView {
  public:
   explicit LabelRaycast(const ViewScene& scene) : RaycastView(scene, false) {
