@@ -74,7 +74,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Group{"CompositingPrecision", [](Report& r) { compositing_precision(r); }},
                       Group{"Extremes", [](Report& r) { extremes(r, false); }},
                       Group{"TrackerInput", [](Report& r) { tracker_input(r); }}),
-    [](const ::testing::TestParamInfo<Group>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<Group>& p) { return std::string(p.param.name); });
 
 // The operator's own error on exact planes: figures that explain the anisotropy rows, with no
 // bound of their own (INFO); each is measured and finite, at z/x 1, 2.5, 5 and 8.

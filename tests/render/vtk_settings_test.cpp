@@ -168,7 +168,9 @@ TEST(VtkSettings, Study) {
         const Figures f = measure(volume, s.options);
         std::printf("  %-36s bias %+6.2f px  holes %5ld  dark %6ld\n", s.name.c_str(), f.bias_px,
                     f.holes, f.dark);
-        if (inner == 0.0) EXPECT_EQ(f.holes, 0) << s.name << ", " << shape;
+        if (inner == 0.0) {
+          EXPECT_EQ(f.holes, 0) << s.name << ", " << shape;
+        }
         if (s.options.method == vtk::VtkMethod::RaycastGpu) {
           if (!s.options.linear_interpolation && s.options.sample_distance_voxels == 0.5) {
             gpu_nearest = f.bias_px;
@@ -225,15 +227,17 @@ TEST(VtkSettings, TheCapCoversTheSectionInEveryView) {
           cy += static_cast<double>(p / size) + 0.5;
         }
       }
-      const double off = count ? std::hypot(cx / count - 0.5 * size, cy / count - 0.5 * size) : 0.0;
+      const double pixels = static_cast<double>(count);
+      const double off =
+          count ? std::hypot(cx / pixels - 0.5 * size, cy / pixels - 0.5 * size) : 0.0;
       std::printf(
           "%s at %g/%g/%g mm: cap %ld px, %.3f of the section's %.0f; centroid %.1f px "
           "off\n",
-          vtk::to_string(m), spacing.x, spacing.y, spacing.z, count, count / disc, disc, off);
+          vtk::to_string(m), spacing.x, spacing.y, spacing.z, count, pixels / disc, disc, off);
       // Measured 0.998-0.999 and 0.0 px in every view at both spacings (the GPU ray cast's
       // cap once covered 0.876 with its centroid 14 px off at 1/1/5, drawn in the view's own
       // renderer); two percent is the section's voxel staircase at most.
-      EXPECT_NEAR(count / disc, 1.0, kCapAreaTolerance)
+      EXPECT_NEAR(pixels / disc, 1.0, kCapAreaTolerance)
           << vtk::to_string(m) << " z/x " << spacing.z;
       EXPECT_LT(off, kCapCentroidPx) << vtk::to_string(m) << " z/x " << spacing.z;
     }

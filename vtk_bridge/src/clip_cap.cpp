@@ -184,8 +184,8 @@ vtkSmartPointer<vtkActor> make_clip_cap(const Volume& volume,
   for (const auto& [u, w] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 1}}) {
     const glm::dvec3 p = poly[0] + (u ? s1 : s0) * e1 + (w ? t1 : t0) * e2;
     points->InsertNextPoint(p.x, p.y, p.z);
-    const float st[2] = {static_cast<float>(u), static_cast<float>(w)};
-    tcoords->InsertNextTypedTuple(st);
+    const float uv[2] = {static_cast<float>(u), static_cast<float>(w)};
+    tcoords->InsertNextTypedTuple(uv);
   }
   auto cells = vtkSmartPointer<vtkCellArray>::New();
   const vtkIdType quad[4] = {0, 1, 2, 3};
