@@ -263,16 +263,11 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   target_link_libraries(bsr_app_tests PRIVATE bsr_gui GTest::gtest bsr_warnings)
   gtest_discover_tests(bsr_app_tests PROPERTIES LABELS app DISCOVERY_TIMEOUT 60)
 
-  # The stress suite's groups as tests (app/bench/src/stress_*.cpp). The checks that fail by
-  # measurement today have a test of their own, WILL_FAIL until the accuracy issue's
-  # anisotropic normals make it pass (then CTest reports it, and it is taken off).
+  # The stress suite's groups as tests (app/bench/src/stress_*.cpp), one test a group.
   add_executable(bsr_stress_tests core/test_main.cpp app/stress_test.cpp)
   target_link_libraries(bsr_stress_tests PRIVATE bsr_stress GTest::gtest bsr_warnings)
-  gtest_discover_tests(bsr_stress_tests TEST_FILTER "-StressKnownFailures.*"
-                       PROPERTIES LABELS "app;core" TIMEOUT 600 DISCOVERY_TIMEOUT 60)
-  bsr_test(NAME StressKnownFailures.AnisotropicNormalsWithinTheBound LABELS app core WILL_FAIL
-           COMMAND $<TARGET_FILE:bsr_stress_tests> --gtest_filter=StressKnownFailures.*
-           TIMEOUT 600)
+  gtest_discover_tests(bsr_stress_tests PROPERTIES LABELS "app;core" TIMEOUT 600
+                       DISCOVERY_TIMEOUT 60)
 
   # The view set without Qt: offscreen windows, a queue for a host. Linked without Qt.
   add_executable(bsr_view_set_tests core/test_main.cpp app/view_set_test.cpp)

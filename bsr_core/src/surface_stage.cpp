@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -213,12 +214,161 @@ std::pair<double, double> across_boundary(const Volume& volume, const glm::dvec3
   return {sample_trilinear(volume, c - step), sample_trilinear(volume, c + step)};
 }
 
+// Each label's intensity away from its boundaries: the mean over its voxels whose six face
+// neighbours share their label (NaN for a label with no such voxel). The ramp fit takes its
+// plateaus from here where a third material lies in its neighbourhood (normal_of_voxel).
+// One pass in one thread, so that the sums' order, and with it every bit of the normals,
+// does not depend on the thread count: 37-42 ms on the 512x512x40 head of
+// BM_SurfaceDetermination/3, whose stage 1 this change took from 548-624 ms to 719-720 ms on
+// two threads (alternating runs, 2026-12-23): most of its voxels see a third material within
+// the fit's reach, so they pay for outside_label and the third-material scan too.
+std::vector<double> interior_means(const Volume& volume) {
+  const std::int64_t nx = volume.dims[0], ny = volume.dims[1], nz = volume.dims[2];
+  const std::int64_t sy = nx, sz = nx * ny;
+  std::vector<double> sum(65536, 0.0), count(65536, 0.0);
+  const std::uint16_t* lab = volume.labels.data();
+  const float* data = volume.intensity.data();
+  for (std::int64_t z = 1; z + 1 < nz; ++z) {
+    for (std::int64_t y = 1; y + 1 < ny; ++y) {
+      for (std::int64_t x = 1; x + 1 < nx; ++x) {
+        const std::int64_t idx = x + y * sy + z * sz;
+        const std::uint16_t l = lab[idx];
+        if (lab[idx - 1] != l || lab[idx + 1] != l || lab[idx - sy] != l || lab[idx + sy] != l ||
+            lab[idx - sz] != l || lab[idx + sz] != l) {
+          continue;
+        }
+        sum[l] += static_cast<double>(data[idx]);
+        count[l] += 1.0;
+      }
+    }
+  }
+  for (std::size_t l = 0; l < sum.size(); ++l) {
+    sum[l] = count[l] > 0.0 ? sum[l] / count[l] : std::numeric_limits<double>::quiet_NaN();
+  }
+  return sum;
+}
+
+// The label across most of the voxel's open faces (the smaller label on a tie, so the
+// background wins where it is one of them): the material the voxel's boundary faces.
+std::uint16_t outside_label(const Volume& volume, std::uint16_t label, std::int64_t i,
+                            std::int64_t j, std::int64_t k) {
+  std::uint16_t seen[6];
+  int votes[6] = {0, 0, 0, 0, 0, 0};
+  int kinds = 0;
+  const std::int64_t at[3] = {i, j, k};
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const int step : {-1, 1}) {
+      std::int64_t p[3] = {at[0], at[1], at[2]};
+      p[axis] += step;
+      if (p[axis] < 0 || p[axis] >= volume.dims[axis]) continue;
+      const std::uint16_t l = volume.labels[static_cast<std::size_t>(
+          p[0] + volume.dims[0] * (p[1] + volume.dims[1] * p[2]))];
+      if (l == label) continue;
+      int w = 0;
+      while (w < kinds && seen[w] != l) ++w;
+      if (w == kinds) seen[kinds++] = l;
+      ++votes[w];
+    }
+  }
+  if (kinds == 0) return label;  // only diagonal neighbours differ
+  int best = 0;
+  for (int w = 1; w < kinds; ++w) {
+    if (votes[w] > votes[best] || (votes[w] == votes[best] && seen[w] < seen[best])) best = w;
+  }
+  return seen[best];
+}
+
+// The ramp fit's shading normal at surface voxel (i, j, k) of `label` (thick slices with
+// intensity), or `fallback` where the fit has no contrast or no solution. g: the stencil's
+// gradient; toward: the direction into the substance; i_in, i_out: the intensities either
+// side of it along the stencil's normal.
+//
+// The fit models two materials, the substance and what lies outside it. Where a layer is
+// thinner than the fit's reach, a third material's samples break that model: on the head
+// phantom at 1/1/5 the skin, 3 mm thick over the skull at the crown, is a single slice with
+// air above and skull below, the skull's samples read as the ramp going back down, and the
+// crown's normals came out in the slice plane (mean error 26.7 degrees on the slice below
+// the top, against 0.8-1.0 on the slices at the equator; `bsr-bench stress`'s anisotropy case).
+// There the fit counts samples of the substance and of its outside material (outside_label)
+// by value, and a third material's as a plateau on its own side of the boundary: the
+// substance's where it lies inside (along the gradient of "not the outside material"), the
+// outside's where it lies beyond. The plateaus are then the two materials' interior means,
+// not samples along the stencil's normal, which the third material reaches too.
+glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::uint16_t label,
+                         std::int64_t i, std::int64_t j, std::int64_t k,
+                         const std::vector<double>& plateaus, const glm::dvec3& g,
+                         const glm::dvec3& toward, double i_in, double i_out,
+                         const glm::dvec3& fallback, double* scratch) {
+  const float* data = volume.intensity.data();
+  const std::uint16_t* labels = volume.labels.data();
+  const std::int64_t* dims = volume.dims;
+  const std::uint16_t outside = outside_label(volume, label, i, j, k);
+  bool third = false;
+  if (outside != label && !plateaus.empty()) {
+    const RampFit& f = kern.ramp;
+    const bool interior = i >= f.radius[0] && j >= f.radius[1] && k >= f.radius[2] &&
+                          i + f.radius[0] < dims[0] && j + f.radius[1] < dims[1] &&
+                          k + f.radius[2] < dims[2];
+    const std::int64_t base = i + dims[0] * (j + dims[1] * k);
+    for (std::size_t t = 0; t < f.taps.size() && !third; ++t) {
+      std::int64_t at = base + f.linear[t];
+      if (!interior) {
+        const auto& o = f.taps[t].offset;
+        const std::int64_t x = std::clamp<std::int64_t>(i + o[0], 0, dims[0] - 1);
+        const std::int64_t y = std::clamp<std::int64_t>(j + o[1], 0, dims[1] - 1);
+        const std::int64_t z = std::clamp<std::int64_t>(k + o[2], 0, dims[2] - 1);
+        at = x + dims[0] * (y + dims[1] * z);
+      }
+      third = labels[at] != label && labels[at] != outside;
+    }
+  }
+  glm::dvec3 fitted;
+  glm::dvec3 into = toward;
+  if (!third) {
+    const double lo = std::min(i_in, i_out), hi = std::max(i_in, i_out);
+    if (!(hi - lo > 1e-6 * (std::abs(lo) + std::abs(hi) + 1.0))) return fallback;
+    fitted = kern.ramp.apply(
+        dims, i, j, k,
+        [data](std::int64_t idx, std::size_t) { return static_cast<double>(data[idx]); }, lo, hi, g,
+        scratch);
+  } else {
+    const double p_in = plateaus[label], p_out = plateaus[outside];
+    if (!(std::isfinite(p_in) && std::isfinite(p_out))) return fallback;
+    const double lo = std::min(p_in, p_out), hi = std::max(p_in, p_out);
+    if (!(hi - lo > 1e-6 * (std::abs(lo) + std::abs(hi) + 1.0))) return fallback;
+    // Into the substance: up the gradient of "not the outside material", by central
+    // difference, or by ZH 3x3x3 where that vanishes.
+    const auto not_outside = [labels, outside](std::int64_t idx) {
+      return labels[idx] != outside ? 1.0 : 0.0;
+    };
+    into = kern.mask.apply(dims, i, j, k, not_outside, kern.mask_linear.data());
+    if (!(glm::length(into) > 0.0)) {
+      into = kern.diagonal.apply(dims, i, j, k, not_outside, kern.diagonal_linear.data());
+    }
+    if (!(glm::length(into) > 0.0)) return fallback;
+    const std::vector<RampFit::Tap>& taps = kern.ramp.taps;
+    const auto sample = [&](std::int64_t idx, std::size_t t) {
+      const std::uint16_t l = labels[idx];
+      if (l == label || l == outside) return static_cast<double>(data[idx]);
+      return glm::dot(taps[t].q, into) >= 0.0 ? p_in : p_out;
+    };
+    // Start from the boundary the masks give: a ramp across one voxel's width along it.
+    const glm::dvec3 u = glm::normalize(into);
+    const double width = glm::dot(glm::abs(u), volume.spacing);
+    fitted = kern.ramp.apply(dims, i, j, k, sample, lo, hi, u * ((p_in - p_out) / width), scratch);
+  }
+  const double flen = glm::length(fitted);
+  if (!(flen > 1e-9)) return fallback;
+  return (glm::dot(fitted, into) > 0.0 ? -fitted : fitted) / flen;
+}
+
 // The encoded normal and sub-voxel offset of the surface voxel (i, j, k) of the substance
-// with `label`. scratch: 4 kern.ramp.taps.size() values.
+// with `label`. scratch: 4 kern.ramp.taps.size() values. `plateaus`: interior_means() on
+// thick slices with intensity, else empty.
 void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::dmat3& to_world,
                      NormalEncoding encoding, std::uint16_t label, std::int64_t i, std::int64_t j,
-                     std::int64_t k, double* scratch, std::uint16_t& normal_out,
-                     float& offset_out) {
+                     std::int64_t k, const std::vector<double>& plateaus, double* scratch,
+                     std::uint16_t& normal_out, float& offset_out) {
   const bool has_intensity = volume.has_intensity();
   const float* data = has_intensity ? volume.intensity.data() : nullptr;
   const std::uint16_t* labels = volume.labels.data();
@@ -261,14 +411,9 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   // with intensity, measured with a denser fit), against 99.79 % with the stencil alone and
   // 99.70 % with this split (mean depth error 0.90, 0.81 mm).
   glm::dvec3 n_shade = n_grid;
-  const double lo = std::min(i_in, i_out), hi = std::max(i_in, i_out);
-  if (fit && hi - lo > 1e-6 * (std::abs(lo) + std::abs(hi) + 1.0)) {
-    const glm::dvec3 fitted = kern.ramp.apply(
-        volume.dims, i, j, k, [data](std::int64_t idx) { return static_cast<double>(data[idx]); },
-        lo, hi, g, scratch);
-    const double flen = glm::length(fitted);
-    if (flen > 1e-9) n_shade = (glm::dot(fitted, toward) > 0.0 ? -fitted : fitted) / flen;
-  }
+  if (fit)
+    n_shade = fitted_normal(volume, kern, label, i, j, k, plateaus, g, toward, i_in, i_out, n_grid,
+                            scratch);
   // Sub-voxel surface position from the partial-volume fraction f of the voxel: a box of
   // width w along the normal straddling a planar boundary is f inside, so the boundary sits
   // (f - 1/2) w outward from the centre. f comes from the voxel's intensity between the
@@ -342,6 +487,11 @@ void compute_normals(const Volume& volume, const NormalRequest* requests, std::s
       chunks.push_back({r, b, std::min(n, b + kNormalChunk)});
     }
   }
+  std::vector<double> plateaus;
+  if (std::any_of(kernels.begin(), kernels.end(),
+                  [](const BoundKernels& k) { return k.thick_slices; })) {
+    plateaus = interior_means(volume);
+  }
   // Gradients are per grid axis; in the world they transform with the inverse transpose of
   // the direction matrix (the identity's own transpose when it is orthonormal).
   const glm::dmat3 to_world = glm::transpose(glm::inverse(volume.direction));
@@ -355,8 +505,8 @@ void compute_normals(const Volume& volume, const NormalRequest* requests, std::s
     std::vector<double> scratch(4 * kern.ramp.taps.size());
     for (std::size_t v = ch.begin; v < ch.end; ++v) {
       const VoxelPos& at = set.pos[v];
-      normal_of_voxel(volume, kern, to_world, encoding, q.label, at.x, at.y, at.z, scratch.data(),
-                      set.normal[v], set.offset_mm[v]);
+      normal_of_voxel(volume, kern, to_world, encoding, q.label, at.x, at.y, at.z, plateaus,
+                      scratch.data(), set.normal[v], set.offset_mm[v]);
     }
   }
 }

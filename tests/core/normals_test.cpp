@@ -240,6 +240,127 @@ TEST(Normals, ThickSlicesFollowABoxSampledPlane) {
   }
 }
 
+// Thick slices over a layer thinner than a slice (the head's skin at its crown: 3 mm over the
+// skull, in 5 mm slices): a sheet of substance S 0.6 slices thick (3 mm at z/x 5), tilted up
+// to 40 degrees from the slices, with air on one side and a third material T on the other,
+// box-sampled as a partial-volume image (each voxel the mixture its box holds, labelled by
+// majority), and a block of S elsewhere that gives S its own intensity. The S voxels that
+// face the air, away from the border and the block, must follow the sheet. Most of them are
+// the layer's only slice and face T too, so the normal's line is compared (shading turns it
+// toward the viewer). The ramp fit counts T's samples as a plateau on their own side
+// (surface_stage.cpp, fitted_normal). Measured on 2026-12-23, mean / 95th percentile:
+// z/x 5 6.91 / 21.8 degrees, z/x 8 9.38 / 27.3; with T's samples counted by value, as before,
+// 18.5 / 56.3 and 32.0 / 76.6 (the third-material branch of fitted_normal disabled by a local
+// edit). The bounds are those figures with margin, so that the old behaviour fails. The stress
+// suite's bounds (3 / 7) are met on the head phantom (`bsr-bench stress`) but not here: where the
+// layer lies inside one slice, moving its outer face moves air against T, not against S, so the
+// in-plane contrast is T's and the two-material fit reads the tilt short.
+TEST(Normals, ThickSlicesFollowALayerThinnerThanASlice) {
+  constexpr int kNx = 27, kNz = 11, kSub = 6, kSheets = 24;
+  constexpr double kLayer = 0.6, kAir = 0.0, kSheet = 520.0, kThird = 140.0;
+  for (const double ratio : {5.0, 8.0}) {
+    const glm::dvec3 spacing(1.0, 1.0, ratio);
+    const double thickness = kLayer * ratio;  // 3 mm at z/x 5
+    std::mt19937_64 rng(static_cast<std::uint64_t>(ratio * 17));
+    std::normal_distribution<double> g(0.0, 1.0);
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    std::vector<double> errors;
+    for (int p = 0; p < kSheets; ++p) {
+      // Sheets within 40 degrees of the slices' plane, where 3 mm is thinner than a slice.
+      glm::dvec3 n;
+      do {
+        n = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+      } while (std::abs(n.z) < std::cos(40.0 * 3.14159265358979 / 180.0));
+      Volume v;
+      v.dims[0] = v.dims[1] = kNx;
+      v.dims[2] = kNz;
+      v.spacing = spacing;
+      const auto count = static_cast<std::size_t>(kNx * kNx * kNz);
+      v.labels.assign(count, 0);
+      v.intensity.assign(count, 0.0f);
+      v.intensity_type = ScalarType::Float32;
+      const glm::dvec3 centre = v.index_to_world(glm::dvec3(kNx / 2, kNx / 2, kNz / 2));
+      // The sheet's outer face passes through the centre voxel's box; air lies along +n.
+      const double d = u(rng) * glm::dot(glm::abs(n), spacing);
+      // S's block: the grid's first 6 x 6 columns, every slice.
+      const auto in_block = [](int i, int j) { return i < 6 && j < 6; };
+      for (int k = 0; k < kNz; ++k) {
+        for (int j = 0; j < kNx; ++j) {
+          for (int i = 0; i < kNx; ++i) {
+            const std::size_t at = static_cast<std::size_t>(i + kNx * (j + kNx * k));
+            if (in_block(i, j)) {
+              v.labels[at] = 1;
+              v.intensity[at] = static_cast<float>(kSheet);
+              continue;
+            }
+            int held[3] = {0, 0, 0};  // air, S, T
+            for (int c = 0; c < kSub; ++c) {
+              for (int b = 0; b < kSub; ++b) {
+                for (int a = 0; a < kSub; ++a) {
+                  const glm::dvec3 idx(i + (a + 0.5) / kSub - 0.5, j + (b + 0.5) / kSub - 0.5,
+                                       k + (c + 0.5) / kSub - 0.5);
+                  const double s = glm::dot(n, v.index_to_world(idx) - centre) - d;
+                  ++held[s > 0.0 ? 0 : (s > -thickness ? 1 : 2)];
+                }
+              }
+            }
+            const double all = kSub * kSub * kSub;
+            v.intensity[at] =
+                static_cast<float>((held[0] * kAir + held[1] * kSheet + held[2] * kThird) / all);
+            const int most = static_cast<int>(std::max_element(held, held + 3) - held);
+            v.labels[at] = static_cast<std::uint16_t>(most);
+          }
+        }
+      }
+      Substance sheet, third;
+      sheet.name = "sheet";
+      sheet.label = 1;
+      third.name = "third";
+      third.label = 2;
+      const auto vol = std::make_shared<const Volume>(v);
+      Renderer r(vol, {sheet, third});
+      const auto label = [&](int i, int j, int k) {
+        return v.labels[static_cast<std::size_t>(i + kNx * (j + kNx * k))];
+      };
+      // S's surface voxels with an air face neighbour, 5 voxels in plane from the border and
+      // from the block and 2 slices from the border, beyond the fit's reach at z/x 8.
+      for (int k = 2; k < kNz - 2; ++k) {
+        for (int j = 5; j < kNx - 5; ++j) {
+          for (int i = 5; i < kNx - 5; ++i) {
+            if (label(i, j, k) != 1 || (i < 11 && j < 11)) continue;
+            int faces[3] = {0, 0, 0};  // face neighbours of air, S, T
+            ++faces[label(i - 1, j, k)];
+            ++faces[label(i + 1, j, k)];
+            ++faces[label(i, j - 1, k)];
+            ++faces[label(i, j + 1, k)];
+            ++faces[label(i, j, k - 1)];
+            ++faces[label(i, j, k + 1)];
+            if (faces[0] == 0) continue;
+            // Such a voxel faces both sides where it is the layer's only slice; shading turns
+            // the normal toward the viewer (bsr_core/src/shading_stage.cpp), so its line is
+            // what counts.
+            const glm::vec3 got = r.stored_normal(0, i + kNx * (j + kNx * k));
+            const double e = angle_deg(got, glm::vec3(n));
+            errors.push_back(std::min(e, 180.0 - e));
+          }
+        }
+      }
+    }
+    ASSERT_GT(errors.size(), 500u);
+    std::sort(errors.begin(), errors.end());
+    double sum = 0.0;
+    for (const double e : errors) sum += e;
+    const double mean = sum / static_cast<double>(errors.size());
+    const double p95 = errors[errors.size() * 95 / 100];
+    std::printf(
+        "z/x %.0f, 3 mm layer over a third material: %zu voxels, normal error mean %.2f, "
+        "95th %.2f deg\n",
+        ratio, errors.size(), mean, p95);
+    EXPECT_LT(mean, ratio == 5.0 ? 9.0 : 12.0) << "z/x " << ratio;
+    EXPECT_LT(p95, ratio == 5.0 ? 28.0 : 35.0) << "z/x " << ratio;
+  }
+}
+
 // The mean angle between BSR's and the truth's normals where both show the same substance,
 // on the label-only phantom seen from 20/10 degrees at 128x128.
 double label_only_normal_error(const std::int64_t dims[3], const glm::dvec3& spacing) {

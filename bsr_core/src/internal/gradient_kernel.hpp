@@ -118,7 +118,8 @@ struct RampFit {
 
   // The fitted gradient (per mm, grid axes) at voxel (i, j, k), from the stencil's estimate
   // g0 and the plateaus lo < hi; the last solution when the samples leave the fit singular.
-  // Samples outside the grid clamp to it. `scratch` holds 4 taps.size() values.
+  // Samples outside the grid clamp to it; sample(index, tap) gives the value of tap number
+  // `tap` at the grid's linear index. `scratch` holds 4 taps.size() values.
   template <typename Sample>
   glm::dvec3 apply(const std::int64_t dims[3], std::int64_t i, std::int64_t j, std::int64_t k,
                    Sample&& sample, double lo, double hi, const glm::dvec3& g0,
@@ -140,13 +141,13 @@ struct RampFit {
     for (std::size_t t = 0; t < n; ++t) {
       double v;
       if (interior) {
-        v = sample(base + linear[t]);
+        v = sample(base + linear[t], t);
       } else {
         const auto& o = taps[t].offset;
         const std::int64_t x = std::clamp<std::int64_t>(i + o[0], 0, dims[0] - 1);
         const std::int64_t y = std::clamp<std::int64_t>(j + o[1], 0, dims[1] - 1);
         const std::int64_t z = std::clamp<std::int64_t>(k + o[2], 0, dims[2] - 1);
-        v = sample(x + y * sy + z * sz);
+        v = sample(x + y * sy + z * sz, t);
       }
       v = std::clamp(v, lo, hi);
       if (t == centre) centre_value = v;
