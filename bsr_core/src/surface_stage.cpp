@@ -384,7 +384,21 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   // Where the intensity is flat (a constant image, or two substances of equal intensity)
   // the label mask still has a boundary: fall back to it rather than encode a zero vector.
   const bool from_intensity = glm::length(g) > 1e-9;
-  if (!from_intensity) g = kern.label.apply(volume.dims, i, j, k, inside, kern.label_linear.data());
+  if (!from_intensity) {
+    // The mask operator differentiates "not the material the voxel faces" rather than the
+    // substance's own mask: the two are the same where the substance meets one material, and
+    // where a layer is thinner than the operator's reach (the phantom's 3 mm skin at the
+    // crown, one 5 mm slice with air above and skull below) the substance's own mask falls off
+    // on both sides and its gradient lies in the slice plane, while the boundary with what
+    // the voxel faces stays whole.
+    const std::uint16_t outside = outside_label(volume, label, i, j, k);
+    const auto not_outside = [labels, outside](std::int64_t idx) {
+      return labels[idx] != outside ? 1.0 : 0.0;
+    };
+    g = outside != label
+            ? kern.label.apply(volume.dims, i, j, k, not_outside, kern.label_linear.data())
+            : kern.label.apply(volume.dims, i, j, k, inside, kern.label_linear.data());
+  }
   // Orient the normal out of the substance: the gradient of its own mask points in (where its
   // central difference vanishes, the diagonal neighbours' ZH 3x3x3 does).
   const glm::dvec3 mask_grad =
