@@ -5,6 +5,8 @@
 #include <cmath>
 #include <optional>
 #include <set>
+#include <string>
+#include <utility>
 
 #include "bsr/error.hpp"
 #include "scene.hpp"
@@ -86,7 +88,11 @@ std::shared_ptr<const Volume> balls(int labels, bool intensity) {
 std::vector<Substance> named(int labels) {
   std::vector<Substance> subs(static_cast<std::size_t>(labels));
   for (int i = 0; i < labels; ++i) {
-    subs[static_cast<std::size_t>(i)].name = "s" + std::to_string(i + 1);
+    // Appended rather than "s" + to_string(): GCC 12's -Wrestrict misreads the inlined
+    // operator+ (a false positive of that compiler).
+    std::string name = "s";
+    name += std::to_string(i + 1);
+    subs[static_cast<std::size_t>(i)].name = std::move(name);
     subs[static_cast<std::size_t>(i)].label = static_cast<std::uint16_t>(i + 1);
   }
   return subs;
