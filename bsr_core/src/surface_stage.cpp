@@ -425,9 +425,10 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   // with intensity, measured with a denser fit), against 99.79 % with the stencil alone and
   // 99.70 % with this split (mean depth error 0.90, 0.81 mm).
   glm::dvec3 n_shade = n_grid;
-  if (fit)
+  if (fit) {
     n_shade = fitted_normal(volume, kern, label, i, j, k, plateaus, g, toward, i_in, i_out, n_grid,
                             scratch);
+  }
   // Sub-voxel surface position from the partial-volume fraction f of the voxel: a box of
   // width w along the normal straddling a planar boundary is f inside, so the boundary sits
   // (f - 1/2) w outward from the centre. f comes from the voxel's intensity between the
