@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "bsr/gradient.hpp"
 #include "bsr/normal_codec.hpp"
@@ -152,6 +154,27 @@ TEST(Normals, ConstantIntensityFallsBackToTheMask) {
   EXPECT_EQ(face_centres, 6 * 4);
 }
 
+// An nx x nx x nz grid of background with float intensities 0.
+Volume empty_grid(int nx, int nz, const glm::dvec3& spacing) {
+  Volume v;
+  v.dims[0] = v.dims[1] = nx;
+  v.dims[2] = nz;
+  v.spacing = spacing;
+  const auto count = static_cast<std::size_t>(nx * nx * nz);
+  v.labels.assign(count, 0);
+  v.intensity.assign(count, 0.0f);
+  v.intensity_type = ScalarType::Float32;
+  return v;
+}
+
+// The mean and the 95th percentile of angle errors (sorts them).
+std::pair<double, double> mean_and_95th(std::vector<double>& errors) {
+  std::sort(errors.begin(), errors.end());
+  double sum = 0.0;
+  for (const double e : errors) sum += e;
+  return {sum / static_cast<double>(errors.size()), errors[errors.size() * 95 / 100]};
+}
+
 // Thick slices (1/1/5 and 1/1/8 mm): on a planar boundary box-sampled as a partial-volume
 // image (each voxel the fraction of its box inside, 6^3 sub-samples), every surface voxel away
 // from the grid's border gets the plane's normal within the stress suite's bounds (mean under
@@ -169,14 +192,7 @@ TEST(Normals, ThickSlicesFollowABoxSampledPlane) {
     std::vector<double> errors;
     for (int p = 0; p < kPlanes; ++p) {
       const glm::dvec3 n = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
-      Volume v;
-      v.dims[0] = v.dims[1] = kNx;
-      v.dims[2] = kNz;
-      v.spacing = spacing;
-      const auto count = static_cast<std::size_t>(kNx * kNx * kNz);
-      v.labels.assign(count, 0);
-      v.intensity.assign(count, 0.0f);
-      v.intensity_type = ScalarType::Float32;
+      Volume v = empty_grid(kNx, kNz, spacing);
       const glm::dvec3 centre = v.index_to_world(glm::dvec3(kNx / 2, kNx / 2, kNz / 2));
       // Through the centre voxel's box: offset within its half-extent along n.
       const double d = u(rng) * glm::dot(glm::abs(n), spacing);
@@ -228,11 +244,7 @@ TEST(Normals, ThickSlicesFollowABoxSampledPlane) {
       }
     }
     ASSERT_GT(errors.size(), 500u);
-    std::sort(errors.begin(), errors.end());
-    double sum = 0.0;
-    for (const double e : errors) sum += e;
-    const double mean = sum / static_cast<double>(errors.size());
-    const double p95 = errors[errors.size() * 95 / 100];
+    const auto [mean, p95] = mean_and_95th(errors);
     std::printf("z/x %.0f: %zu surface voxels, normal error mean %.2f, 95th %.2f deg\n", ratio,
                 errors.size(), mean, p95);
     EXPECT_LT(mean, 3.0) << "z/x " << ratio;
@@ -271,14 +283,7 @@ TEST(Normals, ThickSlicesFollowALayerThinnerThanASlice) {
       do {
         n = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
       } while (std::abs(n.z) < std::cos(40.0 * 3.14159265358979 / 180.0));
-      Volume v;
-      v.dims[0] = v.dims[1] = kNx;
-      v.dims[2] = kNz;
-      v.spacing = spacing;
-      const auto count = static_cast<std::size_t>(kNx * kNx * kNz);
-      v.labels.assign(count, 0);
-      v.intensity.assign(count, 0.0f);
-      v.intensity_type = ScalarType::Float32;
+      Volume v = empty_grid(kNx, kNz, spacing);
       const glm::dvec3 centre = v.index_to_world(glm::dvec3(kNx / 2, kNx / 2, kNz / 2));
       // The sheet's outer face passes through the centre voxel's box; air lies along +n.
       const double d = u(rng) * glm::dot(glm::abs(n), spacing);
@@ -347,15 +352,11 @@ TEST(Normals, ThickSlicesFollowALayerThinnerThanASlice) {
       }
     }
     ASSERT_GT(errors.size(), 500u);
-    std::sort(errors.begin(), errors.end());
-    double sum = 0.0;
-    for (const double e : errors) sum += e;
-    const double mean = sum / static_cast<double>(errors.size());
-    const double p95 = errors[errors.size() * 95 / 100];
+    const auto [mean, p95] = mean_and_95th(errors);
     std::printf(
-        "z/x %.0f, 3 mm layer over a third material: %zu voxels, normal error mean %.2f, "
+        "z/x %.0f, %.1f mm layer over a third material: %zu voxels, normal error mean %.2f, "
         "95th %.2f deg\n",
-        ratio, errors.size(), mean, p95);
+        ratio, thickness, errors.size(), mean, p95);
     EXPECT_LT(mean, ratio == 5.0 ? 9.0 : 12.0) << "z/x " << ratio;
     EXPECT_LT(p95, ratio == 5.0 ? 28.0 : 35.0) << "z/x " << ratio;
   }
