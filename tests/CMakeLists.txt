@@ -22,6 +22,7 @@ add_executable(bsr_core_tests
   core/view_test.cpp
   core/threshold_test.cpp
   core/shading_test.cpp
+  core/silhouette_test.cpp
 )
 target_include_directories(bsr_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bsr_core_tests PRIVATE bsr_core bsr_phantom GTest::gtest bsr_warnings)

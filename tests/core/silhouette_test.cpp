@@ -1,0 +1,166 @@
+// Silhouettes against analytic ones: a sphere (radius 40 mm), an ellipsoid (40/30/24 mm) and a
+// thin shell (40/36 mm), box-sampled (each voxel the fraction of its box inside, 4^3
+// sub-samples; labels by majority), label-only and with that fraction as intensity, at
+// 1/1/1, 1/1/2.5 and 1/1/5 mm, seen in 8 seeded views at 3.3 px/mm. The bias is the mean
+// outward displacement of BSR's silhouette: the covered area's excess over the analytic
+// projection's, divided by that projection's perimeter (for a circle, the radius bias).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "scene.hpp"
+
+namespace bsr::test {
+namespace {
+
+constexpr double kPxPerMm = 3.3;
+constexpr int kViews = 8;
+constexpr int kSize = 320;  // 97 mm across, the 80 mm shapes with room
+constexpr double kPi = 3.14159265358979323846;
+
+struct Shape {
+  const char* name;
+  glm::dvec3 radii;    // outer ellipsoid's semi-axes, mm
+  double inner = 0.0;  // a shell's inner radius, mm (spheres only); 0: solid
+};
+
+std::shared_ptr<const Volume> sample(const Shape& shape, const glm::dvec3& spacing,
+                                     bool with_intensity) {
+  auto v = std::make_shared<Volume>();
+  for (int a = 0; a < 3; ++a) {
+    v->dims[a] = static_cast<std::int64_t>(std::ceil((2.0 * shape.radii[a] + 12.0) / spacing[a]));
+  }
+  v->spacing = spacing;
+  v->origin = -0.5 * glm::dvec3(v->dims[0] - 1, v->dims[1] - 1, v->dims[2] - 1) * spacing;
+  v->labels.assign(static_cast<std::size_t>(v->voxel_count()), 0);
+  if (with_intensity) {
+    v->intensity.assign(v->labels.size(), 0.0f);
+    v->intensity_type = ScalarType::Float32;
+  }
+  constexpr int kSub = 4;
+  std::size_t i = 0;
+  for (std::int64_t z = 0; z < v->dims[2]; ++z) {
+    for (std::int64_t y = 0; y < v->dims[1]; ++y) {
+      for (std::int64_t x = 0; x < v->dims[0]; ++x, ++i) {
+        int in = 0;
+        for (int c = 0; c < kSub; ++c) {
+          for (int b = 0; b < kSub; ++b) {
+            for (int a = 0; a < kSub; ++a) {
+              const glm::dvec3 p =
+                  v->index_to_world(glm::dvec3(static_cast<double>(x) + (a + 0.5) / kSub - 0.5,
+                                               static_cast<double>(y) + (b + 0.5) / kSub - 0.5,
+                                               static_cast<double>(z) + (c + 0.5) / kSub - 0.5));
+              const double outer = glm::length(p / shape.radii);
+              in += outer <= 1.0 && glm::length(p) >= shape.inner ? 1 : 0;
+            }
+          }
+        }
+        const double f = static_cast<double>(in) / (kSub * kSub * kSub);
+        v->labels[i] = f >= 0.5 ? 1 : 0;
+        if (with_intensity) v->intensity[i] = static_cast<float>(100.0 * f);
+      }
+    }
+  }
+  return v;
+}
+
+// The analytic silhouette of the outer ellipsoid seen along `forward`: an ellipse. Its area
+// is pi a b c |M^-1 d|, and its semi-axes come from the projected quadric; the perimeter by
+// Ramanujan's second approximation.
+std::pair<double, double> ellipse_area_perimeter(const glm::dvec3& r, const glm::dmat3& rot) {
+  // View-space axes in world coordinates: the rotation's rows (View's convention does not
+  // matter: the silhouette's shape depends only on the direction).
+  const glm::dvec3 u = glm::transpose(rot)[0], v = glm::transpose(rot)[1],
+                   d = glm::transpose(rot)[2];
+  // The silhouette of x^T A x = 1, A = diag(1/r^2), projected along d: the 2x2 quadric
+  // B = P^T (A - A d d^T A / (d^T A d)) P with P = [u v].
+  const glm::dmat3 A(glm::dvec3(1.0 / (r.x * r.x), 0, 0), glm::dvec3(0, 1.0 / (r.y * r.y), 0),
+                     glm::dvec3(0, 0, 1.0 / (r.z * r.z)));
+  const glm::dvec3 Ad = A * d;
+  const double dAd = glm::dot(d, Ad);
+  const auto q = [&](const glm::dvec3& a, const glm::dvec3& b) {
+    return glm::dot(a, A * b) - glm::dot(a, Ad) * glm::dot(b, Ad) / dAd;
+  };
+  const double b11 = q(u, u), b12 = q(u, v), b22 = q(v, v);
+  const double tr = b11 + b22, det = b11 * b22 - b12 * b12;
+  const double disc = std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
+  const double l1 = 0.5 * tr + disc, l2 = 0.5 * tr - disc;  // eigenvalues: 1/semi-axis^2
+  const double a = 1.0 / std::sqrt(l2), b = 1.0 / std::sqrt(l1);
+  const double h = (a - b) * (a - b) / ((a + b) * (a + b));
+  const double perimeter = kPi * (a + b) * (1.0 + 3.0 * h / (10.0 + std::sqrt(4.0 - 3.0 * h)));
+  return {kPi * a * b, perimeter};
+}
+
+// The mean bias over the views, in mm.
+double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool with_intensity) {
+  const auto volume = sample(shape, spacing, with_intensity);
+  Substance s;
+  s.name = shape.name;
+  s.label = 1;
+  Renderer r(volume, {s});
+  std::mt19937_64 rng(2026);
+  double sum = 0.0;
+  for (int k = 0; k < kViews; ++k) {
+    View view = View::anterior(kSize, kSize, 1.0 / kPxPerMm);
+    view.rotation = random_rotation(rng);
+    r.set_view(view);
+    const Frame& f = r.render();
+    const auto covered = std::count_if(f.substance.begin(), f.substance.end(),
+                                       [](std::int32_t sub) { return sub >= 0; });
+    const double area_mm2 = static_cast<double>(covered) / (kPxPerMm * kPxPerMm);
+    const auto [truth_area, perimeter] = ellipse_area_perimeter(shape.radii, view.rotation);
+    sum += (area_mm2 - truth_area) / perimeter;
+  }
+  return sum / kViews;
+}
+
+// The accuracy issue asks at most 0.1 voxel at every spacing; not met. Each case is held to
+// its figure measured on 2026-12-23 with kMargin, so that a regression fails: mm, label-only
+// and with intensity, at 1/1/1, 1/1/2.5 and 1/1/5. Before the footprint's rim test carried
+// the surface plane one box deeper and the sub-voxel offset inverted the box's own fraction
+// (splat_stage.cpp, surface_stage.cpp box_offset), the same cases measured 0.28-0.32 mm at
+// 1/1/1, 0.49-0.68 at 1/1/2.5 and 0.94-1.18 at 1/1/5. Carried no deeper (every outside rim
+// pixel dropped) the intensity cases but the shell reach 0.088-0.102 mm at every spacing, but
+// the stress suite's anisotropy case opens 14 holes at z/x 5 and NoHoles 2 at 1/1/1; half a
+// box deeper, 3 at z/x 5.
+constexpr double kMargin = 1.25;
+struct Measured {
+  double label_only, intensity;
+};
+constexpr Measured kSphere[3] = {{0.125, 0.116}, {0.224, 0.155}, {0.551, 0.222}};
+constexpr Measured kEllipsoid[3] = {{0.117, 0.116}, {0.244, 0.166}, {0.667, 0.277}};
+// The thin shell with intensity: its 4 mm wall's intensity never reaches the plateau 1.5
+// widths out along a grazing normal, so the sub-voxel plane is placed outward.
+constexpr Measured kShell[3] = {{0.125, 0.121}, {0.226, 0.590}, {0.575, 1.127}};
+
+TEST(Silhouettes, FollowTheSubVoxelSurface) {
+  const Shape shapes[] = {{"sphere", glm::dvec3(40.0)},
+                          {"ellipsoid", glm::dvec3(40.0, 30.0, 24.0)},
+                          {"shell", glm::dvec3(40.0), 36.0}};
+  const Measured* measured[] = {kSphere, kEllipsoid, kShell};
+  const double spacings[] = {1.0, 2.5, 5.0};
+  for (int zi = 0; zi < 3; ++zi) {
+    const glm::dvec3 spacing(1.0, 1.0, spacings[zi]);
+    for (int si = 0; si < 3; ++si) {
+      const Shape& shape = shapes[si];
+      for (const bool with_intensity : {false, true}) {
+        const double bias = silhouette_bias_mm(shape, spacing, with_intensity);
+        std::printf("1/1/%.1f %-9s %-10s: silhouette bias %+.3f mm = %+.2f px = %+.3f voxel\n",
+                    spacing.z, shape.name, with_intensity ? "intensity" : "label-only", bias,
+                    bias * kPxPerMm, bias / spacing.x);
+        const Measured& m = measured[si][zi];
+        const double bound = kMargin * (with_intensity ? m.intensity : m.label_only);
+        EXPECT_LT(std::abs(bias), bound) << shape.name << " at 1/1/" << spacing.z
+                                         << (with_intensity ? " with intensity" : " label-only");
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bsr::test
