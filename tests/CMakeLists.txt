@@ -26,7 +26,18 @@ add_executable(bsr_core_tests
 )
 target_include_directories(bsr_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bsr_core_tests PRIVATE bsr_core bsr_phantom GTest::gtest bsr_warnings)
-gtest_discover_tests(bsr_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(bsr_core_tests TEST_FILTER "-SliceSpacings/NoHolesTenThousand.*"
+                     PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+# The accuracy issue's hole count over 10,000 seeded views per slice spacing fails by
+# measurement at every spacing (tests/core/footprint_test.cpp gives the figures): one test a
+# spacing, WILL_FAIL, so that CTest reports the day one passes. Labelled `core_sweep`, not
+# `core`, so that the sanitizer run, which takes the `core` label, leaves out this 8-minute
+# sweep; the 1,000-view NoHoles tests run the same code there.
+foreach(ratio 1 2_5 5 8)
+  bsr_test(NAME NoHolesTenThousand.z_over_x_${ratio} LABELS core_sweep WILL_FAIL TIMEOUT 900
+           COMMAND $<TARGET_FILE:bsr_core_tests>
+                   --gtest_filter=SliceSpacings/NoHolesTenThousand.SeededViewsOnShapesAndThePhantom/z_over_x_${ratio})
+endforeach()
 if(TARGET bsr_core_bench_launcher)
   bsr_test(NAME core.openmp_wait_policy LABELS core
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/core/openmp_wait_policy.sh

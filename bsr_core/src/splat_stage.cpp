@@ -202,33 +202,21 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
               const float exit = std::clamp(std::min({ex0, ex1, ex2}), dw, half_depth);
               const float a = nu * (px->ox - fu) + nv * (px->oy - fv);
               bool outside;  // the ray misses the surface's inside within this box
-              bool beyond;   // ... and within the next box's depth too
               float enter = dw;
               if (plane_kind == 0) {
                 enter = (delta - a) * inv_nw;
-                const float meets = (delta + margin_mm - a) * inv_nw;
-                outside = meets > exit;
-                beyond = meets > exit + 2.0f * half_depth;
+                outside = (delta + margin_mm - a) * inv_nw > exit;
               } else if (plane_kind == 1) {
                 outside = (delta + margin_mm - a) * inv_nw < dw;
-                beyond = outside;  // deeper, the ray only goes farther out
               } else {
                 outside = a > delta + margin_mm;
-                beyond = outside;
               }
               if (outside) {
-                // Dropped where the ray then leaves the substance (an open face). Behind a
-                // closed face the same substance continues, maybe in a voxel never projected
-                // (one whose open faces all face away): dropped there only where the voxel's
-                // own surface plane, carried one box deeper (the box's whole depth extent),
-                // still keeps the ray outside. Keeping every such pixel, as this did before,
-                // left a sphere's silhouette 0.31 voxel too large at 1/1/1 and 0.95 at 1/1/5;
-                // now 0.12 and 0.22 with intensity (Silhouettes.FollowTheSubVoxelSurface, with
-                // box_offset in surface_stage.cpp). Carried half a box deeper, or not at all,
-                // holes open (3 and 14 pixels in the stress suite's anisotropy case at z/x 5).
+                // Dropped only where the ray then leaves the substance (an open face): behind
+                // a closed face the same substance continues, maybe in a voxel never projected.
                 const std::uint8_t leaving = ex0 <= ex1 ? (ex0 <= ex2 ? back[0] : back[2])
                                                         : (ex1 <= ex2 ? back[1] : back[2]);
-                if ((faces & leaving) != 0 || beyond) continue;
+                if ((faces & leaving) != 0) continue;
               }
               store(px, std::clamp(enter, dw, exit));
             }

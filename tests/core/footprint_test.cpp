@@ -1,11 +1,16 @@
 // Stages 2-3: the footprint leaves no holes for any rotation, zoom and anisotropy.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <ostream>
 #include <random>
+#include <string>
 #include <tuple>
+#include <vector>
 
 #include "scene.hpp"
 
@@ -88,8 +93,11 @@ struct Coverage {
 // estimates from partial volume, which is good to a fraction of a voxel, so it is held to the
 // pixels inside both the boxes' and the analytic object's silhouettes by more than half the
 // largest voxel spacing (and at least one pixel).
-Coverage check_view(const Scene& scene, Renderer& r, const View& view, Footprint footprint) {
-  const Volume& vol = *scene.volume;
+// The analytic silhouette of a view: 1 where the pixel's ray meets the object.
+using TruthMask = std::function<std::vector<std::uint8_t>(const View&)>;
+
+Coverage check_view(const Volume& vol, Renderer& r, const View& view, Footprint footprint,
+                    const TruthMask& truth_mask) {
   r.set_view(view);
   const Frame& f = r.render();
   const glm::dvec3 centre = vol.center_world();
@@ -109,10 +117,9 @@ Coverage check_view(const Scene& scene, Renderer& r, const View& view, Footprint
   }
   std::vector<std::uint8_t> must(sil);
   if (footprint == Footprint::Surface) {
-    const phantom::Truth truth =
-        scene.phantom.trace(vol, scene.substances, view, Light{}, std::nullopt);
+    const std::vector<std::uint8_t> truth = truth_mask(view);
     std::vector<std::uint8_t> both(sil.size());
-    for (std::size_t p = 0; p < sil.size(); ++p) both[p] = sil[p] && truth.substance[p] >= 0;
+    for (std::size_t p = 0; p < sil.size(); ++p) both[p] = sil[p] && truth[p];
     const double largest = std::max({vol.spacing.x, vol.spacing.y, vol.spacing.z});
     const int reach = std::max(1, static_cast<int>(std::ceil(0.5 * largest / view.pixel_mm)));
     for (int y = 0; y < view.height; ++y) {
@@ -155,6 +162,17 @@ Coverage check_view(const Scene& scene, Renderer& r, const View& view, Footprint
   return c;
 }
 
+// The phantom's own analytic silhouette, from its ray tracer.
+TruthMask phantom_mask(const Scene& scene) {
+  return [&scene](const View& view) {
+    const phantom::Truth t =
+        scene.phantom.trace(*scene.volume, scene.substances, view, Light{}, std::nullopt);
+    std::vector<std::uint8_t> m(t.substance.size());
+    for (std::size_t p = 0; p < m.size(); ++p) m[p] = t.substance[p] >= 0 ? 1 : 0;
+    return m;
+  };
+}
+
 class NoHoles : public ::testing::TestWithParam<std::tuple<glm::dvec3, Footprint>> {};
 
 TEST_P(NoHoles, ThousandRandomRotationsAndZooms) {
@@ -175,7 +193,7 @@ TEST_P(NoHoles, ThousandRandomRotationsAndZooms) {
   for (int i = 0; i < 1000; ++i) {
     View view = View::anterior(64, 64, voxel / std::exp(log_zoom(rng)));
     view.rotation = random_rotation(rng);
-    const Coverage c = check_view(scene, r, view, footprint);
+    const Coverage c = check_view(*scene.volume, r, view, footprint, phantom_mask(scene));
     rim += c.rim_dropped;
     if (c.holes + c.overshoot > 0 && worst_view < 0) worst_view = i;
     holes += c.holes;
@@ -200,6 +218,137 @@ INSTANTIATE_TEST_SUITE_P(SpacingsAndFootprints, NoHoles,
                                                   ? "Anisotropic_0_9_0_9_4_5"
                                                   : "Isotropic_1_1_1") +
                                   "_" + to_string(std::get<1>(param_info.param));
+                         });
+
+// Ten thousand seeded views per slice spacing (z/x 1, 2.5, 5 and 8), with the default
+// Surface footprint, on a sphere (radius 20 mm), an ellipsoid (20/15/12 mm) and a thin shell
+// (20/17 mm), box-sampled, each label-only and with its partial-volume intensity (1,400 views
+// each), and on the phantom (1,600): no pixel inside both the voxel boxes' and the analytic
+// silhouettes by more than half the largest spacing may be left uncovered, and none may be
+// covered more than a pixel outside the boxes' silhouette (check_view). The accuracy issue's
+// bound, zero holes, fails today at every spacing (2026-12-23): 1, 2, 168 and 3,595 holes
+// (and at z/x 8 one pixel beyond), out of 21.6-22.2 M silhouette pixels. The 1,000-view
+// NoHoles tests above, on the phantom alone, see none of them. Where the slices are thick,
+// the trim drops rim pixels by a sub-voxel plane whose placement (the partial-volume
+// fraction, or label-only the 3x3x3 block's mask mean) errs by more than the half slice
+// that the check allows. Registered WILL_FAIL per spacing (tests/CMakeLists.txt).
+struct Ellipsoid {
+  glm::dvec3 radii;
+  double inner = 0.0;  // a shell's inner radius (spheres only)
+};
+
+std::shared_ptr<const Volume> box_sampled(const Ellipsoid& e, const glm::dvec3& spacing,
+                                          bool with_intensity) {
+  auto v = std::make_shared<Volume>();
+  for (int a = 0; a < 3; ++a) {
+    v->dims[a] = static_cast<std::int64_t>(std::ceil((2.0 * e.radii[a] + 6.0) / spacing[a]));
+  }
+  v->spacing = spacing;
+  v->origin = -0.5 * glm::dvec3(v->dims[0] - 1, v->dims[1] - 1, v->dims[2] - 1) * spacing;
+  v->labels.assign(static_cast<std::size_t>(v->voxel_count()), 0);
+  if (with_intensity) {
+    v->intensity.assign(v->labels.size(), 0.0f);
+    v->intensity_type = ScalarType::Float32;
+  }
+  constexpr int kSub = 4;
+  std::size_t i = 0;
+  for (std::int64_t z = 0; z < v->dims[2]; ++z) {
+    for (std::int64_t y = 0; y < v->dims[1]; ++y) {
+      for (std::int64_t x = 0; x < v->dims[0]; ++x, ++i) {
+        int in = 0;
+        for (int c = 0; c < kSub; ++c) {
+          for (int b = 0; b < kSub; ++b) {
+            for (int a = 0; a < kSub; ++a) {
+              const glm::dvec3 p =
+                  v->index_to_world(glm::dvec3(static_cast<double>(x) + (a + 0.5) / kSub - 0.5,
+                                               static_cast<double>(y) + (b + 0.5) / kSub - 0.5,
+                                               static_cast<double>(z) + (c + 0.5) / kSub - 0.5));
+              in += glm::length(p / e.radii) <= 1.0 && glm::length(p) >= e.inner ? 1 : 0;
+            }
+          }
+        }
+        const double f = static_cast<double>(in) / (kSub * kSub * kSub);
+        v->labels[i] = f >= 0.5 ? 1 : 0;
+        if (with_intensity) v->intensity[i] = static_cast<float>(100.0 * f);
+      }
+    }
+  }
+  return v;
+}
+
+// The ellipsoid's silhouette: the pixel's ray, through the world origin's projection, meets
+// x^T diag(1/r^2) x = 1 where its quadratic has real roots.
+TruthMask ellipsoid_mask(const Ellipsoid& e, const glm::dvec3& centre) {
+  return [e, centre](const View& view) {
+    const glm::dmat3 rt = glm::transpose(view.rotation);
+    const glm::dvec3 d = view.forward() / e.radii;
+    std::vector<std::uint8_t> m(static_cast<std::size_t>(view.width) * view.height);
+    for (int y = 0; y < view.height; ++y) {
+      for (int x = 0; x < view.width; ++x) {
+        const glm::dvec3 o =
+            (centre + rt * glm::dvec3((x + 0.5 - 0.5 * view.width) * view.pixel_mm,
+                                      (y + 0.5 - 0.5 * view.height) * view.pixel_mm, 0.0)) /
+            e.radii;
+        const double a = glm::dot(d, d), b = glm::dot(o, d), c = glm::dot(o, o) - 1.0;
+        m[static_cast<std::size_t>(y) * view.width + x] = b * b - a * c >= 0.0 ? 1 : 0;
+      }
+    }
+    return m;
+  };
+}
+
+class NoHolesTenThousand : public ::testing::TestWithParam<double> {};
+
+TEST_P(NoHolesTenThousand, SeededViewsOnShapesAndThePhantom) {
+  const double ratio = GetParam();
+  const glm::dvec3 spacing(1.0, 1.0, ratio);
+  std::mt19937_64 rng(static_cast<std::uint64_t>(20261223 + ratio * 10));
+  std::uniform_real_distribution<double> log_zoom(std::log(0.5), std::log(4.0));
+  int holes = 0, overshoot = 0, views = 0;
+  long inside = 0;
+  const auto run = [&](const Volume& vol, Renderer& r, const TruthMask& mask, int count,
+                       const std::string& what) {
+    int bad = 0;
+    for (int i = 0; i < count; ++i) {
+      View view = View::anterior(64, 64, 1.0 / std::exp(log_zoom(rng)));
+      view.rotation = random_rotation(rng);
+      const Coverage c = check_view(vol, r, view, Footprint::Surface, mask);
+      bad += c.holes + c.overshoot;
+      holes += c.holes;
+      overshoot += c.overshoot;
+      inside += c.inside;
+      ++views;
+    }
+    EXPECT_EQ(bad, 0) << what << " at z/x " << ratio;
+  };
+  const Ellipsoid shapes[] = {
+      {glm::dvec3(20.0)}, {glm::dvec3(20.0, 15.0, 12.0)}, {glm::dvec3(20.0), 17.0}};
+  const char* names[] = {"sphere", "ellipsoid", "shell"};
+  for (int s = 0; s < 3; ++s) {
+    for (const bool with_intensity : {false, true}) {
+      const auto vol = box_sampled(shapes[s], spacing, with_intensity);
+      Substance sub;
+      sub.name = names[s];
+      sub.label = 1;
+      Renderer r(vol, {sub});
+      run(*vol, r, ellipsoid_mask(shapes[s], vol->center_world()), 1400,
+          std::string(names[s]) + (with_intensity ? " with intensity" : " label-only"));
+    }
+  }
+  const Scene scene =
+      make_scene(24, 24, std::max<std::int64_t>(4, std::llround(24.0 / ratio)), spacing);
+  Renderer r(scene.volume, scene.substances);
+  run(*scene.volume, r, phantom_mask(scene), 1600, "phantom");
+  std::printf("z/x %.1f: %d views, %ld silhouette px, %d holes, %d px beyond 1 px\n", ratio, views,
+              inside, holes, overshoot);
+  EXPECT_EQ(views, 10000);
+}
+
+INSTANTIATE_TEST_SUITE_P(SliceSpacings, NoHolesTenThousand, ::testing::Values(1.0, 2.5, 5.0, 8.0),
+                         [](const auto& spacing_info) {
+                           const double r = spacing_info.param;
+                           return "z_over_x_" + std::to_string(static_cast<int>(r)) +
+                                  (r != std::floor(r) ? "_5" : "");
                          });
 
 }  // namespace

@@ -121,22 +121,28 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
 
 // The accuracy issue asks at most 0.1 voxel at every spacing; not met. Each case is held to
 // its figure measured on 2026-12-23 with kMargin, so that a regression fails: mm, label-only
-// and with intensity, at 1/1/1, 1/1/2.5 and 1/1/5. Before the footprint's rim test carried
-// the surface plane one box deeper and the sub-voxel offset inverted the box's own fraction
-// (splat_stage.cpp, surface_stage.cpp box_offset), the same cases measured 0.28-0.32 mm at
-// 1/1/1, 0.49-0.68 at 1/1/2.5 and 0.94-1.18 at 1/1/5. Carried no deeper (every outside rim
-// pixel dropped) the intensity cases but the shell reach 0.088-0.102 mm at every spacing, but
-// the stress suite's anisotropy case opens 14 holes at z/x 5 and NoHoles 2 at 1/1/1; half a
-// box deeper, 3 at z/x 5.
+// and with intensity, at 1/1/1, 1/1/2.5 and 1/1/5.
+//
+// Tried that day and taken out (git history, "Silhouettes follow the sub-voxel surface"):
+// the sub-voxel offset from the inverse of the box's own distribution along the normal
+// instead of the line (f - 1/2) w, and the rim test dropping a grazing pixel behind a closed
+// face too where the voxel's plane, carried one box deeper, still keeps the ray outside. It
+// took these biases to 0.116-0.125 mm at 1/1/1, 0.155-0.244 at 1/1/2.5 and 0.222-0.667 at
+// 1/1/5 (0.09-0.10 for the solid shapes with intensity with the plane carried no deeper),
+// but it opened more holes over NoHolesTenThousand's views (footprint_test.cpp): 8, 12, 667
+// and 6,616 at z/x 1, 2.5, 5 and 8, against 1, 2, 168 and 3,595 without it. A per-voxel
+// plane that follows the surface more closely leaves cracks between neighbours' planes; a
+// smaller silhouette is not worth a hole.
 constexpr double kMargin = 1.25;
 struct Measured {
   double label_only, intensity;
 };
-constexpr Measured kSphere[3] = {{0.125, 0.116}, {0.224, 0.155}, {0.551, 0.222}};
-constexpr Measured kEllipsoid[3] = {{0.117, 0.116}, {0.244, 0.166}, {0.667, 0.277}};
+constexpr Measured kSphere[3] = {{0.317, 0.309}, {0.492, 0.486}, {0.941, 0.946}};
+constexpr Measured kEllipsoid[3] = {{0.288, 0.283}, {0.486, 0.506}, {1.016, 1.051}};
 // The thin shell with intensity: its 4 mm wall's intensity never reaches the plateau 1.5
-// widths out along a grazing normal, so the sub-voxel plane is placed outward.
-constexpr Measured kShell[3] = {{0.125, 0.121}, {0.226, 0.590}, {0.575, 1.127}};
+// widths out along a normal whose width is 3 mm or more, so the sub-voxel plane is placed
+// outward.
+constexpr Measured kShell[3] = {{0.317, 0.310}, {0.492, 0.677}, {0.945, 1.175}};
 
 TEST(Silhouettes, FollowTheSubVoxelSurface) {
   const Shape shapes[] = {{"sphere", glm::dvec3(40.0)},
