@@ -232,50 +232,6 @@ INSTANTIATE_TEST_SUITE_P(SpacingsAndFootprints, NoHoles,
 // the trim drops rim pixels by a sub-voxel plane whose placement (the partial-volume
 // fraction, or label-only the 3x3x3 block's mask mean) errs by more than the half slice
 // that the check allows. Registered WILL_FAIL per spacing (tests/CMakeLists.txt).
-struct Ellipsoid {
-  glm::dvec3 radii;
-  double inner = 0.0;  // a shell's inner radius (spheres only)
-};
-
-std::shared_ptr<const Volume> box_sampled(const Ellipsoid& e, const glm::dvec3& spacing,
-                                          bool with_intensity) {
-  auto v = std::make_shared<Volume>();
-  for (int a = 0; a < 3; ++a) {
-    v->dims[a] = static_cast<std::int64_t>(std::ceil((2.0 * e.radii[a] + 6.0) / spacing[a]));
-  }
-  v->spacing = spacing;
-  v->origin = -0.5 * glm::dvec3(v->dims[0] - 1, v->dims[1] - 1, v->dims[2] - 1) * spacing;
-  v->labels.assign(static_cast<std::size_t>(v->voxel_count()), 0);
-  if (with_intensity) {
-    v->intensity.assign(v->labels.size(), 0.0f);
-    v->intensity_type = ScalarType::Float32;
-  }
-  constexpr int kSub = 4;
-  std::size_t i = 0;
-  for (std::int64_t z = 0; z < v->dims[2]; ++z) {
-    for (std::int64_t y = 0; y < v->dims[1]; ++y) {
-      for (std::int64_t x = 0; x < v->dims[0]; ++x, ++i) {
-        int in = 0;
-        for (int c = 0; c < kSub; ++c) {
-          for (int b = 0; b < kSub; ++b) {
-            for (int a = 0; a < kSub; ++a) {
-              const glm::dvec3 p =
-                  v->index_to_world(glm::dvec3(static_cast<double>(x) + (a + 0.5) / kSub - 0.5,
-                                               static_cast<double>(y) + (b + 0.5) / kSub - 0.5,
-                                               static_cast<double>(z) + (c + 0.5) / kSub - 0.5));
-              in += glm::length(p / e.radii) <= 1.0 && glm::length(p) >= e.inner ? 1 : 0;
-            }
-          }
-        }
-        const double f = static_cast<double>(in) / (kSub * kSub * kSub);
-        v->labels[i] = f >= 0.5 ? 1 : 0;
-        if (with_intensity) v->intensity[i] = static_cast<float>(100.0 * f);
-      }
-    }
-  }
-  return v;
-}
-
 // The ellipsoid's silhouette: the pixel's ray, through the world origin's projection, meets
 // x^T diag(1/r^2) x = 1 where its quadratic has real roots.
 TruthMask ellipsoid_mask(const Ellipsoid& e, const glm::dvec3& centre) {
@@ -326,7 +282,7 @@ TEST_P(NoHolesTenThousand, SeededViewsOnShapesAndThePhantom) {
   const char* names[] = {"sphere", "ellipsoid", "shell"};
   for (int s = 0; s < 3; ++s) {
     for (const bool with_intensity : {false, true}) {
-      const auto vol = box_sampled(shapes[s], spacing, with_intensity);
+      const auto vol = box_sampled(shapes[s], spacing, with_intensity, 6.0);
       Substance sub;
       sub.name = names[s];
       sub.label = 1;

@@ -29,46 +29,6 @@ struct Shape {
   double inner = 0.0;  // a shell's inner radius, mm (spheres only); 0: solid
 };
 
-std::shared_ptr<const Volume> sample(const Shape& shape, const glm::dvec3& spacing,
-                                     bool with_intensity) {
-  auto v = std::make_shared<Volume>();
-  for (int a = 0; a < 3; ++a) {
-    v->dims[a] = static_cast<std::int64_t>(std::ceil((2.0 * shape.radii[a] + 12.0) / spacing[a]));
-  }
-  v->spacing = spacing;
-  v->origin = -0.5 * glm::dvec3(v->dims[0] - 1, v->dims[1] - 1, v->dims[2] - 1) * spacing;
-  v->labels.assign(static_cast<std::size_t>(v->voxel_count()), 0);
-  if (with_intensity) {
-    v->intensity.assign(v->labels.size(), 0.0f);
-    v->intensity_type = ScalarType::Float32;
-  }
-  constexpr int kSub = 4;
-  std::size_t i = 0;
-  for (std::int64_t z = 0; z < v->dims[2]; ++z) {
-    for (std::int64_t y = 0; y < v->dims[1]; ++y) {
-      for (std::int64_t x = 0; x < v->dims[0]; ++x, ++i) {
-        int in = 0;
-        for (int c = 0; c < kSub; ++c) {
-          for (int b = 0; b < kSub; ++b) {
-            for (int a = 0; a < kSub; ++a) {
-              const glm::dvec3 p =
-                  v->index_to_world(glm::dvec3(static_cast<double>(x) + (a + 0.5) / kSub - 0.5,
-                                               static_cast<double>(y) + (b + 0.5) / kSub - 0.5,
-                                               static_cast<double>(z) + (c + 0.5) / kSub - 0.5));
-              const double outer = glm::length(p / shape.radii);
-              in += outer <= 1.0 && glm::length(p) >= shape.inner ? 1 : 0;
-            }
-          }
-        }
-        const double f = static_cast<double>(in) / (kSub * kSub * kSub);
-        v->labels[i] = f >= 0.5 ? 1 : 0;
-        if (with_intensity) v->intensity[i] = static_cast<float>(100.0 * f);
-      }
-    }
-  }
-  return v;
-}
-
 // The analytic silhouette of the outer ellipsoid seen along `forward`: an ellipse. Its area
 // is pi a b c |M^-1 d|, and its semi-axes come from the projected quadric; the perimeter by
 // Ramanujan's second approximation.
@@ -98,7 +58,7 @@ std::pair<double, double> ellipse_area_perimeter(const glm::dvec3& r, const glm:
 
 // The mean bias over the views, in mm.
 double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool with_intensity) {
-  const auto volume = sample(shape, spacing, with_intensity);
+  const auto volume = box_sampled({shape.radii, shape.inner}, spacing, with_intensity, 12.0);
   Substance s;
   s.name = shape.name;
   s.label = 1;
