@@ -31,8 +31,9 @@ gtest_discover_tests(bsr_core_tests TEST_FILTER "-SliceSpacings/NoHolesTenThousa
 # The accuracy issue's hole count over 10,000 seeded views per slice spacing fails by
 # measurement at every spacing (tests/core/footprint_test.cpp gives the figures): one test a
 # spacing, WILL_FAIL, so that CTest reports the day one passes. Labelled `core_sweep`, not
-# `core`, so that the sanitizer run, which takes the `core` label, leaves out this 8-minute
-# sweep; the 1,000-view NoHoles tests run the same code there.
+# `core`, so that the sanitizer run, which takes the `core` label, leaves out this sweep (19 s
+# at z/x 1 on a quiet machine, several times that under a sanitizer); the 1,000-view NoHoles
+# tests run the same code there.
 foreach(ratio 1 2_5 5 8)
   bsr_test(NAME NoHolesTenThousand.z_over_x_${ratio} LABELS core_sweep WILL_FAIL TIMEOUT 900
            COMMAND $<TARGET_FILE:bsr_core_tests>
