@@ -92,6 +92,7 @@ struct Renderer::Impl {
   glm::vec3 background{0.0f};
 
   bool surfaces_done = false;
+  std::vector<double> plateaus;  // compute_normals' per-label interior means, once per volume
   bool composite_dirty = true;
   Frame frame;
   Stats stats;
@@ -259,11 +260,16 @@ void Renderer::Impl::run_surfaces() {
   if (requests.empty()) return;
   const auto t0 = Clock::now();
   detail::compute_normals(*volume, requests.data(), requests.size(), options.normal_encoding,
-                          threads);
+                          threads, plateaus);
   for (std::size_t s = 0; s < substances.size(); ++s) {
     if (state[s].normals_valid) continue;
     state[s].normals_valid = true;
     state[s].shading_dirty = true;
+    // The Surface footprint's splat places depths on, and trims the rim by, each voxel's
+    // normal and sub-voxel offset, so its buffers are stale too: without this, a frame after a
+    // change of surface character differed from a fresh renderer's on 141 pixels of 128x128
+    // (Normals.ACharacterChangeMatchesAFreshRenderer).
+    if (options.footprint == Footprint::Surface) state[s].projected_view = 0;
     ++stats[Stage::Surfaces].runs;  // one run per substance whose normals were computed
   }
   stats[Stage::Surfaces].last_ms += ms_since(t0);

@@ -218,10 +218,11 @@ std::pair<double, double> across_boundary(const Volume& volume, const glm::dvec3
 // neighbours share their label (NaN for a label with no such voxel). The ramp fit takes its
 // plateaus from here where a third material lies in its neighbourhood (normal_of_voxel).
 // One pass in one thread, so that the sums' order, and with it every bit of the normals,
-// does not depend on the thread count: 37-42 ms on the 512x512x40 head of
-// BM_SurfaceDetermination/3, whose stage 1 this change took from 548-624 ms to 719-720 ms on
-// two threads (alternating runs, 2026-12-23): most of its voxels see a third material within
-// the fit's reach, so they pay for outside_label and the third-material scan too.
+// does not depend on the thread count; done once per volume (compute_normals keeps it). The
+// third-material fit took BM_SurfaceDetermination/3 (the 512x512x40 head at 0.7/0.7/5, two
+// threads) from 548-624 ms to 719-720 ms in alternating runs on 2026-12-23: most of that
+// head's voxels see a third material within the fit's reach, so they pay for outside_label
+// and the third-material scan, besides this pass.
 std::vector<double> interior_means(const Volume& volume) {
   const std::int64_t nx = volume.dims[0], ny = volume.dims[1], nz = volume.dims[2];
   const std::int64_t sy = nx, sz = nx * ny;
@@ -278,6 +279,12 @@ std::uint16_t outside_label(const Volume& volume, std::uint16_t label, std::int6
   return seen[best];
 }
 
+// The mask "not `label`" over the grid's labels, for the gradient operators: the outside
+// material's complement, whose boundary is the one a voxel facing that material shows.
+inline auto not_label(const std::uint16_t* labels, std::uint16_t label) {
+  return [labels, label](std::int64_t idx) { return labels[idx] != label ? 1.0 : 0.0; };
+}
+
 // The ramp fit's shading normal at surface voxel (i, j, k) of `label` (thick slices with
 // intensity), or `fallback` where the fit has no contrast or no solution. g: the stencil's
 // gradient; toward: the direction into the substance; i_in, i_out: the intensities either
@@ -287,8 +294,8 @@ std::uint16_t outside_label(const Volume& volume, std::uint16_t label, std::int6
 // thinner than the fit's reach, a third material's samples break that model: on the head
 // phantom at 1/1/5 the skin, 3 mm thick over the skull at the crown, is a single slice with
 // air above and skull below, the skull's samples read as the ramp going back down, and the
-// crown's normals came out in the slice plane (mean error 26.7 degrees on the slice below
-// the top, against 0.8-1.0 on the slices at the equator; `bsr-bench stress`'s anisotropy case).
+// crown's normals came out in the slice plane (`bsr-bench stress`'s anisotropy case at z/x 5:
+// 3.20 / 12.4 degrees mean / 95th before this, 2.05 / 5.93 after).
 // There the fit counts samples of the substance and of its outside material (outside_label)
 // by value, and a third material's as a plateau on its own side of the boundary: the
 // substance's where it lies inside (along the gradient of "not the outside material"), the
@@ -338,9 +345,7 @@ glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::ui
     if (!(hi - lo > 1e-6 * (std::abs(lo) + std::abs(hi) + 1.0))) return fallback;
     // Into the substance: up the gradient of "not the outside material", by central
     // difference, or by ZH 3x3x3 where that vanishes.
-    const auto not_outside = [labels, outside](std::int64_t idx) {
-      return labels[idx] != outside ? 1.0 : 0.0;
-    };
+    const auto not_outside = not_label(labels, outside);
     into = kern.mask.apply(dims, i, j, k, not_outside, kern.mask_linear.data());
     if (!(glm::length(into) > 0.0)) {
       into = kern.diagonal.apply(dims, i, j, k, not_outside, kern.diagonal_linear.data());
@@ -392,9 +397,7 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
     // on both sides and its gradient lies in the slice plane, while the boundary with what
     // the voxel faces stays whole.
     const std::uint16_t outside = outside_label(volume, label, i, j, k);
-    const auto not_outside = [labels, outside](std::int64_t idx) {
-      return labels[idx] != outside ? 1.0 : 0.0;
-    };
+    const auto not_outside = not_label(labels, outside);
     g = outside != label
             ? kern.label.apply(volume.dims, i, j, k, not_outside, kern.label_linear.data())
             : kern.label.apply(volume.dims, i, j, k, inside, kern.label_linear.data());
@@ -475,7 +478,7 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
 // threads share a single large substance as evenly as many small ones. Each voxel's result
 // depends on nothing but the volume, so the bits do not depend on the thread count.
 void compute_normals(const Volume& volume, const NormalRequest* requests, std::size_t count,
-                     NormalEncoding encoding, int threads) {
+                     NormalEncoding encoding, int threads, std::vector<double>& plateaus) {
   assert(count == 0 || requests != nullptr);
   constexpr std::size_t kNormalChunk = 4096;
   // Kernels per surface character, built once for all the requests that share it.
@@ -502,9 +505,8 @@ void compute_normals(const Volume& volume, const NormalRequest* requests, std::s
       chunks.push_back({r, b, std::min(n, b + kNormalChunk)});
     }
   }
-  std::vector<double> plateaus;
-  if (std::any_of(kernels.begin(), kernels.end(),
-                  [](const BoundKernels& k) { return k.thick_slices; })) {
+  if (plateaus.empty() && std::any_of(kernels.begin(), kernels.end(),
+                                      [](const BoundKernels& k) { return k.thick_slices; })) {
     plateaus = interior_means(volume);
   }
   // Gradients are per grid axis; in the world they transform with the inverse transpose of

@@ -127,7 +127,8 @@ TEST_F(DirtyStages, ReflectivityReshadesOneSubstanceCharacterRecomputesItsNormal
   s.character = SurfaceCharacter::Rough;
   renderer->set_substance(1, s);
   renderer->render();
-  expect_runs(1, 0, 1, 1);
+  // And re-projects it: the default Surface footprint splats by the normals and offsets.
+  expect_runs(1, 1, 1, 1);
 }
 
 TEST_F(DirtyStages, LightReshadesEveryVisibleSubstance) {

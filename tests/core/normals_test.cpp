@@ -362,6 +362,43 @@ TEST(Normals, ThickSlicesFollowALayerThinnerThanASlice) {
   }
 }
 
+// After a change of one substance's surface character, the frame must be the bits of a
+// renderer built with that character from the start: the normals are recomputed and, since
+// the Surface footprint splats by them, that substance is splatted again (renderer.cpp). On
+// thick slices this also covers the ramp fit's per-label interior means, which the renderer
+// computes once per volume and keeps (compute_normals).
+TEST(Normals, ACharacterChangeMatchesAFreshRenderer) {
+  for (const double z : {1.0, 5.0}) {
+    const Scene scene = make_scene(72, 88, static_cast<std::int64_t>(80 / z), glm::dvec3(1, 1, z));
+    RendererOptions opt;
+    opt.output_normals = true;
+    Renderer changed(scene.volume, scene.substances, opt);
+    const View view = View::anterior(128, 128, 2.0 * scene.volume->bounding_radius_mm() / 128)
+                          .orbited(30.0, 20.0);
+    changed.set_view(view);
+    changed.render();
+    std::vector<Substance> smooth = scene.substances;
+    smooth[0].character = SurfaceCharacter::Smooth;
+    changed.set_substance(0, smooth[0]);
+    Renderer fresh(scene.volume, smooth, opt);
+    fresh.set_view(view);
+    const Frame& a = changed.render();
+    const Frame& b = fresh.render();
+    ASSERT_EQ(a.pixel_count(), b.pixel_count());
+    std::size_t covered = 0, differ = 0;
+    for (std::size_t p = 0; p < a.pixel_count(); ++p) {
+      covered += a.substance[p] >= 0 ? 1 : 0;
+      differ += a.normal[p] != b.normal[p] || a.substance[p] != b.substance[p] ||
+                        a.depth_mm[p] != b.depth_mm[p]
+                    ? 1
+                    : 0;
+    }
+    EXPECT_GT(covered, 2000u) << "1/1/" << z;
+    EXPECT_EQ(differ, 0u) << "1/1/" << z;
+    EXPECT_TRUE(a.rgba == b.rgba) << "1/1/" << z;
+  }
+}
+
 // The mean angle between BSR's and the truth's normals where both show the same substance,
 // on the label-only phantom seen from 20/10 degrees at 128x128.
 double label_only_normal_error(const std::int64_t dims[3], const glm::dvec3& spacing) {

@@ -25,8 +25,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 struct Shape {
   const char* name;
-  glm::dvec3 radii;    // outer ellipsoid's semi-axes, mm
-  double inner = 0.0;  // a shell's inner radius, mm (spheres only); 0: solid
+  Ellipsoid body;  // tests/core/scene.hpp
 };
 
 // The analytic silhouette of the outer ellipsoid seen along `forward`: an ellipse. Its area
@@ -58,7 +57,7 @@ std::pair<double, double> ellipse_area_perimeter(const glm::dvec3& r, const glm:
 
 // The mean bias over the views, in mm.
 double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool with_intensity) {
-  const auto volume = box_sampled({shape.radii, shape.inner}, spacing, with_intensity, 12.0);
+  const auto volume = box_sampled(shape.body, spacing, with_intensity, 12.0);
   Substance s;
   s.name = shape.name;
   s.label = 1;
@@ -73,7 +72,7 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
     const auto covered = std::count_if(f.substance.begin(), f.substance.end(),
                                        [](std::int32_t sub) { return sub >= 0; });
     const double area_mm2 = static_cast<double>(covered) / (kPxPerMm * kPxPerMm);
-    const auto [truth_area, perimeter] = ellipse_area_perimeter(shape.radii, view.rotation);
+    const auto [truth_area, perimeter] = ellipse_area_perimeter(shape.body.radii, view.rotation);
     sum += (area_mm2 - truth_area) / perimeter;
   }
   return sum / kViews;
@@ -105,9 +104,9 @@ constexpr Measured kEllipsoid[3] = {{0.288, 0.283}, {0.486, 0.506}, {1.016, 1.05
 constexpr Measured kShell[3] = {{0.317, 0.310}, {0.492, 0.677}, {0.945, 1.175}};
 
 TEST(Silhouettes, FollowTheSubVoxelSurface) {
-  const Shape shapes[] = {{"sphere", glm::dvec3(40.0)},
-                          {"ellipsoid", glm::dvec3(40.0, 30.0, 24.0)},
-                          {"shell", glm::dvec3(40.0), 36.0}};
+  const Shape shapes[] = {{"sphere", {glm::dvec3(40.0)}},
+                          {"ellipsoid", {glm::dvec3(40.0, 30.0, 24.0)}},
+                          {"shell", {glm::dvec3(40.0), 36.0}}};
   const Measured* measured[] = {kSphere, kEllipsoid, kShell};
   const double spacings[] = {1.0, 2.5, 5.0};
   for (int zi = 0; zi < 3; ++zi) {

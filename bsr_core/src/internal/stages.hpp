@@ -40,8 +40,11 @@ struct NormalRequest {
   SurfaceCharacter character = SurfaceCharacter::Normal;
   SurfaceSet* set = nullptr;
 };
+// `plateaus`: each label's interior mean intensity, which the thick-slice ramp fit needs; an
+// empty vector is filled on first need and then reused, so a later request (one substance's
+// surface character changed) does not pass over the volume again. It belongs to `volume`.
 void compute_normals(const Volume& volume, const NormalRequest* requests, std::size_t count,
-                     NormalEncoding encoding, int threads);
+                     NormalEncoding encoding, int threads, std::vector<double>& plateaus);
 
 struct ProjectionResult {
   std::uint64_t projected = 0;
