@@ -254,6 +254,16 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
                            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png
                    CHECK_ARGS --panes 3 ${png_check_gui}
                    EXPECT "wrote .*gui_screenshot.png")
+  # The window's drag benchmark runs (a layout change once broke it unnoticed) and does what
+  # its figure assumes: each step of the drag renders one BSR frame and no VTK frame. With the
+  # VTK views hidden, the window fits the suite's 1280x1024 screen.
+  if(TARGET bsr_gui_bench)
+    bsr_test(NAME app.gui_bench_camera_drag LABELS app render
+             NEEDS "${BSR_SHARED_DATA_DIR}/frog/frog.seg.nrrd"
+             COMMAND $<TARGET_FILE:bsr_gui_bench> --benchmark_filter=CameraDrag/vtk_visible:0
+             PASS_REGULAR_EXPRESSION "bsr_frames_per_step=1 .*vtk_renders=0 width=512"
+             TIMEOUT 300)
+  endif()
   # A file that is not JSON: one line naming it, no window left waiting.
   bsr_test(NAME app.gui_rejects_bad_session LABELS app
            COMMAND $<TARGET_FILE:bsr-viewer> --session ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --screenshot ${CMAKE_CURRENT_BINARY_DIR}/never.png

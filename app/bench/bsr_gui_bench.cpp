@@ -7,10 +7,10 @@
 //  - BM_CameraDrag: one step of a left-button rotate drag in the BSR view (512x512 on the
 //    frog) with the ray cast and the surfaces visible beside it, as the interactor delivers it:
 //    a mouse move, then the event loop's turn. Counters: fps (BSR frames a second),
-//    vtk_renders (VTK frames during the drag: the views wait for its pause or release).
-#include <QVTKOpenGLNativeWidget.h>
+//    vtk_renders (VTK frames during the drag: the views wait for its pause or release),
+//    move_ms and loop_ms (the step's two parts) and bsr_ms (BSR's own stages, within the move).
+#include <QVTKOpenGLStereoWidget.h>
 #include <QApplication>
-#include <QSplitter>
 #include <QSurfaceFormat>
 
 #include <vtkCallbackCommand.h>
@@ -23,6 +23,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "bsr_phantom/phantom.hpp"
 #include "gui/main_window.hpp"
@@ -89,12 +90,27 @@ void BM_FirstPicture(benchmark::State& state) {
     bsr::gui::MainWindow window(std::move(input));
     window.set_unsaved_prompt([] { return bsr::gui::MainWindow::UnsavedAnswer::Discard; });
     window.resize(1500, 900);
+    // BSR's frame is on screen when its window ends the first render that drew one: the
+    // event loop's turn that drew it may go on to the other views' windows (each a native
+    // window with its own first expose), so the time is taken in the window's EndEvent.
+    struct FirstFrame {
+      bsr::gui::MainWindow* window;
+      std::optional<Clock::time_point> at;
+    } first{&window, std::nullopt};
+    auto drawn = vtkSmartPointer<vtkCallbackCommand>::New();
+    drawn->SetClientData(&first);
+    drawn->SetCallback([](vtkObject*, unsigned long, void* data, void*) {
+      auto* f = static_cast<FirstFrame*>(data);
+      if (!f->at && f->window->bsr_frame().width > 0) f->at = Clock::now();
+    });
+    window.render_window(bsr::gui::MainWindow::kBsr)->AddObserver(vtkCommand::EndEvent, drawn);
     window.show();
-    while (window.bsr_frame().width == 0) {
+    while (!first.at) {
       QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
-      window.render_all();
+      if (!first.at) window.render_all();
     }
-    const auto t_bsr = Clock::now();
+    window.render_window(bsr::gui::MainWindow::kBsr)->RemoveObserver(drawn);
+    const auto t_bsr = *first.at;
     window.wait_for_views();
     window.render_all();
     const auto t_vtk = Clock::now();
@@ -117,18 +133,18 @@ BENCHMARK(BM_FirstPicture)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);
 
-// Makes the BSR view `w` x `h` pixels: the window and the splitter are sized around it.
-void size_bsr_view(bsr::gui::MainWindow& window, int w, int h) {
-  auto* splitter = window.findChild<QSplitter*>();
-  for (int attempt = 0; attempt < 6; ++attempt) {
+// Makes the BSR view `w` x `h` pixels: the window is resized around it (the views share the
+// window's width equally, so the window grows by the difference times the visible views).
+// Returns false where the window manager would not give it that size.
+bool size_bsr_view(bsr::gui::MainWindow& window, int w, int h, int visible_views) {
+  for (int attempt = 0; attempt < 8; ++attempt) {
     QCoreApplication::processEvents();
     const int* size = window.render_window(bsr::gui::MainWindow::kBsr)->GetSize();
-    if (size[0] == w && size[1] == h) return;
-    QList<int> sizes = splitter->sizes();
-    sizes[0] += w - size[0];
-    splitter->setSizes(sizes);
-    window.resize(window.width() + (w - size[0]), window.height() + (h - size[1]));
+    if (size[0] == w && size[1] == h) return true;
+    window.resize(window.width() + (w - size[0]) * visible_views, window.height() + (h - size[1]));
   }
+  const int* size = window.render_window(bsr::gui::MainWindow::kBsr)->GetSize();
+  return size[0] == w && size[1] == h;
 }
 
 void BM_CameraDrag(benchmark::State& state) {
@@ -145,7 +161,12 @@ void BM_CameraDrag(benchmark::State& state) {
     window.set_view_visible(bsr::gui::MainWindow::kRaycast, false);
     window.set_view_visible(bsr::gui::MainWindow::kSurface, false);
   }
-  size_bsr_view(window, 512, 512);
+  if (!size_bsr_view(window, 512, 512, vtk_visible ? 3 : 1)) {
+    state.SkipWithError(
+        "the BSR view could not be made 512x512 (run under xvfb-run -s "
+        "\"-screen 0 2560x1440x24\")");
+    return;
+  }
   window.render_all();
   const int* size = window.render_window(bsr::gui::MainWindow::kBsr)->GetSize();
   int vtk_renders = 0;
@@ -161,7 +182,7 @@ void BM_CameraDrag(benchmark::State& state) {
   i->InvokeEvent(vtkCommand::LeftButtonPressEvent);
   int step = 0;
   double move_s = 0, events_s = 0;
-  const std::uint64_t frames0 = window.bsr_stats().frames;
+  const bsr::Stats stats0 = window.bsr_stats();
   for (auto _ : state) {
     const auto t0 = Clock::now();
     // To and fro over 40 pixels (a few degrees a step), as a hand does.
@@ -177,13 +198,19 @@ void BM_CameraDrag(benchmark::State& state) {
     state.SetIterationTime(seconds(t0, t2));
   }
   i->InvokeEvent(vtkCommand::LeftButtonReleaseEvent);
-  const auto frames = static_cast<double>(window.bsr_stats().frames - frames0);
+  const auto frames = static_cast<double>(window.bsr_stats().frames - stats0.frames);
   state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
   state.counters["bsr_frames_per_step"] = frames / static_cast<double>(state.iterations());
   state.counters["vtk_renders"] = vtk_renders;
   // Where a step's time goes: the interactor's move (the style turns the camera and renders
   // the BSR window), and the event loop's turn after it.
   state.counters["move_ms"] = 1e3 * move_s / static_cast<double>(state.iterations());
+  // Of the move, BSR's own stages (the renderer's stage times, all stages).
+  double bsr_ms = 0.0;
+  for (std::size_t k = 0; k < bsr::kStageCount; ++k) {
+    bsr_ms += window.bsr_stats().stages[k].total_ms - stats0.stages[k].total_ms;
+  }
+  state.counters["bsr_ms"] = bsr_ms / static_cast<double>(state.iterations());
   state.counters["loop_ms"] = 1e3 * events_s / static_cast<double>(state.iterations());
   state.counters["width"] = size[0];
   state.counters["height"] = size[1];
@@ -201,7 +228,7 @@ BENCHMARK(BM_CameraDrag)
 }  // namespace
 
 int main(int argc, char** argv) {
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
   QApplication app(argc, argv);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
