@@ -6,6 +6,8 @@
 // camera opens with pictures, captions keep the last frame that did work, a drag on the plane
 // turns the camera, a double click edits every selected row, keys that would desynchronise
 // the views do nothing, closing asks about unsaved changes.
+#include <QVTKOpenGLStereoWidget.h>
+#include <QVTKOpenGLWindow.h>
 #include <vtkActor.h>
 #include <vtkActorCollection.h>
 #include <vtkCallbackCommand.h>
@@ -29,6 +31,7 @@
 #include <QLineEdit>
 #include <QListWidget>
 #include <QMessageBox>
+#include <QMimeData>
 #include <QMouseEvent>
 #include <QPushButton>
 #include <QRegularExpression>
@@ -57,6 +60,7 @@
 #include "gui/main_window.hpp"
 #include "gui/slice_panel.hpp"
 #include "gui/substance_table.hpp"
+#include "gui/view_pane.hpp"
 #include "model/ortho_slices.hpp"
 #include "session.hpp"
 #include "support/dicom_series_writer.hpp"
@@ -1254,13 +1258,38 @@ class MainWindowTest : public QObject {
     QCOMPARE(coronal->rect().origin.y, expected.y);
     QCOMPARE(sagittal->rect().origin.x, expected.x);
 
-    // The four-up screenshot is the views' area as it is on screen.
+    // The four-up screenshot is the views' area as it is on screen, BSR's pane included: the
+    // render window is a native window Qt's grab leaves blank, so its pixels must be BSR's
+    // (the plane widget, the props and the orientation cube cover some of them).
     const QString shot = QDir::temp().filePath("bsr_fourup.png");
     QFile::remove(shot);
     window_->save_screenshot(shot.toStdString());
     const Frame png = vtk::read_png(shot.toStdString());
     QVERIFY(png.width > 2 * axial->width() && png.height > 2 * axial->height() - 10);
     QFile::remove(shot);
+    ViewPane* bsr_pane = nullptr;
+    for (ViewPane* pane : window_->findChildren<ViewPane*>()) {
+      if (pane->window() == window_->render_window(MainWindow::kBsr)) bsr_pane = pane;
+    }
+    QVERIFY(bsr_pane && bsr_pane->isVisible());
+    const QPoint pane_at = bsr_pane->view_widget()->mapTo(bsr_pane->parentWidget(), QPoint(0, 0));
+    const Frame& bsr = window_->bsr_frame();
+    std::size_t covered = 0, in_shot = 0;
+    for (int y = 0; y < bsr.height; ++y) {
+      for (int x = 0; x < bsr.width; ++x) {
+        const std::size_t k = static_cast<std::size_t>(y) * bsr.width + x;
+        if (bsr.substance[k] < 0) continue;
+        ++covered;
+        const int sx = pane_at.x() + x, sy = pane_at.y() + y;
+        if (sx >= png.width || sy >= png.height) continue;
+        const std::size_t o = static_cast<std::size_t>(sy) * png.width + sx;
+        in_shot += std::memcmp(&png.rgba[4 * o], &bsr.rgba[4 * k], 3) == 0 ? 1 : 0;
+      }
+    }
+    QVERIFY2(covered > 1000 && in_shot > covered * 8 / 10,
+             qPrintable(QString("BSR's %1 covered pixels, %2 of them in the screenshot")
+                            .arg(covered)
+                            .arg(in_shot)));
 
     for (int v : {MainWindow::kRaycast, MainWindow::kSurface}) {
       window_->render_window(v)->RemoveObserver(count);
@@ -1487,6 +1516,39 @@ class MainWindowTest : public QObject {
     crosshair_mode->trigger();
     model.set_layout(app::Layout::Comparison);
     window_->wait_for_views();
+  }
+
+  // The views are native child windows (view_pane.hpp): a file dragged onto one reaches
+  // the window as anywhere else, and none of them multisamples (BSR's image is drawn pixel
+  // for pixel; four samples cost llvmpipe about 10 ms a frame).
+  void filesDroppedOnAViewOpenAndNoViewMultisamples() {
+    const QString file = QDir::temp().filePath("bsr_dropped.nrrd");
+    for (ViewPane* pane : window_->findChildren<ViewPane*>()) {
+      QCOMPARE(pane->window()->GetMultiSamples(), 0);
+      auto* gl = pane->view_widget()->findChild<QVTKOpenGLWindow*>();
+      if (gl == nullptr) {
+        auto* stereo = qobject_cast<QVTKOpenGLStereoWidget*>(pane->view_widget());
+        QVERIFY(stereo);
+        gl = stereo->embeddedOpenGLWindow();
+      }
+      QVERIFY(gl);
+      QMimeData mime;
+      mime.setUrls({QUrl::fromLocalFile(file)});
+      QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+      enter.setAccepted(false);
+      QCoreApplication::sendEvent(gl, &enter);
+      QVERIFY(enter.isAccepted());
+      std::vector<std::vector<std::string>> opened;
+      const auto connection =
+          connect(window_.get(), &MainWindow::openRequested, this,
+                  [&](const app::SceneOptions& o) { opened.push_back(o.files); });
+      QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+      QCoreApplication::sendEvent(gl, &drop);
+      disconnect(connection);
+      QCOMPARE(opened.size(), std::size_t{1});
+      QCOMPARE(opened[0].size(), std::size_t{1});
+      QCOMPARE(QString::fromStdString(opened[0][0]), file);
+    }
   }
 
   void cleanupTestCase() { window_.reset(); }

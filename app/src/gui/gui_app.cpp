@@ -1,6 +1,6 @@
 #include "gui_app.hpp"
 
-#include <QVTKOpenGLNativeWidget.h>
+#include <QVTKOpenGLStereoWidget.h>
 #include <QApplication>
 #include <QStandardPaths>
 #include <QSurfaceFormat>
@@ -46,7 +46,7 @@ void add_gui_options(CLI::App& app, GuiOptions& o) {
 }
 
 int run_gui(const GuiOptions& o, int argc, char** argv) {
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
   QApplication qt(argc, argv);
   app::SceneOptions scene = o.scene;
   if (scene.files.empty() && scene.intensity.empty()) scene.phantom = true;

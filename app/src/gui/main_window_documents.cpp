@@ -10,6 +10,7 @@
 #include <QUndoStack>
 #include <QtConcurrent/QtConcurrent>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -20,6 +21,7 @@
 #include "slice_panel.hpp"
 #include "substance_table.hpp"
 #include "tracking_panel.hpp"
+#include "view_pane.hpp"
 
 namespace bsr::gui {
 
@@ -124,9 +126,25 @@ void MainWindow::save_screenshot(const std::string& path, int only) {
   wait_for_views();
   render_all();
   if (only < 0 && model_->layout() == app::Layout::FourUp) {
-    // The four-up layout as it is on screen: the slices with their overlays, and BSR (Qt
-    // grabs a render window's last frame with the widgets around it).
-    const QImage shot = views_area_->grab().toImage().convertToFormat(QImage::Format_RGBA8888);
+    // The four-up layout as it is on screen: the slices with their overlays, and BSR. Qt
+    // grabs the widgets; a render window is a native window it cannot grab (view_pane.hpp),
+    // so each shown pane's last frame is read from VTK and laid in its place.
+    QImage shot = views_area_->grab().toImage().convertToFormat(QImage::Format_RGBA8888);
+    const double ratio = shot.devicePixelRatio();
+    for (int i = 0; i < kViewCount; ++i) {
+      if (!panes_[i]->isVisible()) continue;
+      const Frame view = vtk::read_window(panes_[i]->window());
+      const QPoint at = panes_[i]->view_widget()->mapTo(views_area_, QPoint(0, 0)) * ratio;
+      for (int y = 0; y < view.height; ++y) {
+        const int row = at.y() + y;
+        const int x0 = std::max(0, -at.x());
+        const int x1 = std::min(view.width, shot.width() - at.x());
+        if (row < 0 || row >= shot.height() || x1 <= x0) continue;
+        std::memcpy(shot.scanLine(row) + static_cast<std::size_t>(at.x() + x0) * 4,
+                    view.rgba.data() + (static_cast<std::size_t>(y) * view.width + x0) * 4,
+                    static_cast<std::size_t>(x1 - x0) * 4);
+      }
+    }
     Frame f;
     f.width = shot.width();
     f.height = shot.height();

@@ -1,7 +1,6 @@
 // MainWindow: the toolbar and the menus, and what their actions call.
 #include "main_window.hpp"
 
-#include <QVTKOpenGLNativeWidget.h>
 #include <QAction>
 #include <QActionGroup>
 #include <QApplication>
