@@ -1525,13 +1525,9 @@ class MainWindowTest : public QObject {
     const QString file = QDir::temp().filePath("bsr_dropped.nrrd");
     for (ViewPane* pane : window_->findChildren<ViewPane*>()) {
       QCOMPARE(pane->window()->GetMultiSamples(), 0);
-      auto* gl = pane->view_widget()->findChild<QVTKOpenGLWindow*>();
-      if (gl == nullptr) {
-        auto* stereo = qobject_cast<QVTKOpenGLStereoWidget*>(pane->view_widget());
-        QVERIFY(stereo);
-        gl = stereo->embeddedOpenGLWindow();
-      }
-      QVERIFY(gl);
+      auto* stereo = qobject_cast<QVTKOpenGLStereoWidget*>(pane->view_widget());
+      QVERIFY(stereo && stereo->embeddedOpenGLWindow());
+      QVTKOpenGLWindow* gl = stereo->embeddedOpenGLWindow();
       QMimeData mime;
       mime.setUrls({QUrl::fromLocalFile(file)});
       QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);

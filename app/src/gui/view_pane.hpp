@@ -2,8 +2,8 @@
 // One view's pane: its caption over its VTK render window. The render window is a native
 // child window (QVTKOpenGLStereoWidget, a QVTKOpenGLWindow in a window container), not a
 // QOpenGLWidget: Qt then does not compose the whole top-level window through OpenGL each
-// time one view draws. On this project's machine (llvmpipe) that composition cost 17 ms of
-// every step of a camera drag with three views shown (bsr_gui_bench, BM_CameraDrag). The
+// time one view draws. On this project's machine (llvmpipe) that composition cost 14-20 ms
+// of every step of a camera drag with three views shown (bsr_gui_bench, BM_CameraDrag). The
 // native window's events reach the widget and its parents as before (QVTKOpenGLStereoWidget
 // forwards them), files dropped on a view included.
 #include <QWidget>
