@@ -1260,7 +1260,7 @@ class MainWindowTest : public QObject {
 
     // The four-up screenshot is the views' area as it is on screen, BSR's pane included: the
     // render window is a native window Qt's grab leaves blank, so its pixels must be BSR's
-    // (the plane widget, the props and the orientation cube cover some of them).
+    // (the plane widget, the props and the orientation cube cover a few of them).
     const QString shot = QDir::temp().filePath("bsr_fourup.png");
     QFile::remove(shot);
     window_->save_screenshot(shot.toStdString());
@@ -1286,7 +1286,9 @@ class MainWindowTest : public QObject {
         in_shot += std::memcmp(&png.rgba[4 * o], &bsr.rgba[4 * k], 3) == 0 ? 1 : 0;
       }
     }
-    QVERIFY2(covered > 1000 && in_shot > covered * 8 / 10,
+    // Measured 3,063 of 3,135 (97.7 %) on 2026-12-23; 0 with the render windows left out.
+    qInfo("four-up screenshot: %zu of BSR's %zu covered pixels", in_shot, covered);
+    QVERIFY2(covered > 1000 && in_shot > covered * 95 / 100,
              qPrintable(QString("BSR's %1 covered pixels, %2 of them in the screenshot")
                             .arg(covered)
                             .arg(in_shot)));
