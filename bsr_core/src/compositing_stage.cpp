@@ -20,6 +20,15 @@ struct Entry {
   float shade;
 };
 
+// The clip polygon at one pixel.
+struct ClipPixel {
+  bool in = false;          // inside the polygon
+  std::uint32_t bits = 0;   // ordered bits of the plane's depth (0 outside: nothing lies before it)
+  float depth = 0.0f;       // the plane's depth, mm
+  std::int64_t voxel = -1;  // the voxel the plane passes through, -1 outside the grid
+  std::int32_t cut = -1;    // the substance painted on the cut, if any
+};
+
 inline bool before(const Entry& a, const Entry& b) {
   return a.depth_bits < b.depth_bits || (a.depth_bits == b.depth_bits && a.substance < b.substance);
 }
@@ -100,6 +109,49 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
                  1.0f - subs[s].opacity < kSaturated};
   }
   for (const auto& l : tile_lists) longest = std::max(longest, l.size());
+  // Whether the cut through any substance compositing may paint there saturates the pixel
+  // alone (paint_cut() below paints a visible permeable substance with opacity > 0).
+  bool cuts_saturate = true;
+  for (std::size_t s = 0; s < subs.size(); ++s) {
+    if (subs[s].visible && subs[s].permeable && subs[s].opacity > 0.0f && !layers[s].saturates) {
+      cuts_saturate = false;
+    }
+  }
+
+  // The clip polygon at pixel (x, y): the plane's depth, the voxel it passes through, and the
+  // substance whose cut is painted there (visible, permeable, not transparent).
+  const auto clip_at = [&](int x, int y) {
+    ClipPixel c;
+    if (clip.active && x >= clip.x0 && y >= clip.y0 && x < clip.x0 + clip.w &&
+        y < clip.y0 + clip.h) {
+      const std::size_t o = static_cast<std::size_t>(y - clip.y0) * clip.w + (x - clip.x0);
+      const float d = clip.depth_mm[o];
+      if (!std::isnan(d)) {
+        c.in = true;
+        c.depth = d;
+        c.bits = ordered_bits(d);
+        c.voxel = clip.voxel[o];
+        if (c.voxel >= 0) {
+          const std::uint16_t s = lut[labels[c.voxel]];
+          if (s != kNoSubstanceIndex && subs[s].visible && subs[s].permeable &&
+              subs[s].opacity > 0.0f) {
+            c.cut = s;
+          }
+        }
+      }
+    }
+    return c;
+  };
+  // The colour painted on the cut through substance c.cut (c.cut >= 0).
+  const auto cut_colour = [&](const ClipPixel& c) {
+    const Substance& cs = subs[static_cast<std::size_t>(c.cut)];
+    if (paint_colour) return clip_colour;
+    if (has_intensity) {
+      const float norm = (intensity[c.voxel] - imin) * iscale;
+      return glm::vec3(apply_window(norm, cs.center, cs.window));
+    }
+    return cs.colour;  // label-only: no I(p) to show, the substance's own colour
+  };
 
 #pragma omp parallel num_threads(threads)
   {
@@ -108,6 +160,9 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
     // A tile's nearest key and its substance per pixel (the nearest-only path).
     std::vector<std::uint64_t> near_key(static_cast<std::size_t>(kTileSize) * kTileSize);
     std::vector<std::uint32_t> near_sub(near_key.size());
+    // The nearest-with-the-cut path: each tile pixel's cut and its nearest entry's shade.
+    std::vector<ClipPixel> near_clip(near_key.size());
+    std::vector<float> near_shade(near_key.size());
 // Static: each thread takes a contiguous run of tiles (measured 2.4x faster than handing
 // out single tiles dynamically at 512x512 on two threads).
 #pragma omp for schedule(static)
@@ -123,39 +178,17 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
       // scene, all opaque, is composited this way).
       const bool clip_here = clip.active && tile_x1 > clip.x0 && tile_x0 < clip.x0 + clip.w &&
                              tile_y1 > clip.y0 && tile_y0 < clip.y0 + clip.h;
-      bool nearest_only = !clip_here;
+      bool all_saturate = true;
       for (std::size_t li = 0; li < list_size; ++li) {
-        nearest_only = nearest_only && layers[list[li]].saturates;
+        all_saturate = all_saturate && layers[list[li]].saturates;
       }
-      if (nearest_only) {
-        // Layer by layer over the rows the layer covers, in substance order with a strict
-        // comparison: the same tie-break as before(), and no per-pixel bounds tests.
-        std::fill(near_key.begin(), near_key.end(), kEmptyKey);
-        for (std::size_t li = 0; li < list_size; ++li) {
-          const std::uint32_t s = list[li];
-          const Layer& b = layers[s];
-          const int xa = std::max(tile_x0, b.x0), xb = std::min(tile_x1, b.x0 + b.w);
-          const int ya = std::max(tile_y0, b.y0), yb = std::min(tile_y1, b.y0 + b.h);
-          for (int y = ya; y < yb; ++y) {
-            const std::uint64_t* row = b.key + (static_cast<std::ptrdiff_t>(y - b.y0) * b.w - b.x0);
-            const std::ptrdiff_t t0 =
-                static_cast<std::ptrdiff_t>(y - tile_y0) * kTileSize - tile_x0;
-            std::uint64_t* nk = near_key.data() + t0;
-            std::uint32_t* ns = near_sub.data() + t0;
-            for (int x = xa; x < xb; ++x) {
-              const bool nearer = (row[x] >> 32) < (nk[x] >> 32);
-              nk[x] = nearer ? row[x] : nk[x];
-              ns[x] = nearer ? s : ns[x];
-            }
-          }
-        }
-        // The front voxels' grid positions are read below at random: ask for all of the
-        // tile's at once, so that their cache misses overlap instead of one per pixel.
-        for (std::size_t k = 0; k < near_key.size(); ++k) {
-          if (near_key[k] == kEmptyKey) continue;
-          __builtin_prefetch(surfaces[near_sub[k]].pos.data() + (near_key[k] & 0xFFFFFFFFu));
-        }
-      }
+      const bool nearest_only = !clip_here && all_saturate;
+      // With the clip here, the loop below still stops at the first thing it composites when
+      // every substance present and every cut it may paint saturate alone: the nearest entry
+      // the cut leaves (a permeable substance's from its layer behind the cut, at or behind the
+      // plane), or the cut itself where it lies nearer or at the same depth. The frog's plane
+      // drag is composited this way.
+      const bool nearest_cut = clip_here && all_saturate && cuts_saturate;
       // The colour and alpha at pixel p, composited over the background.
       const auto write_colour = [&](std::size_t p, const glm::vec3& colour, float opacity) {
         // NOLINTBEGIN(bugprone-incorrect-roundings): round to nearest by truncating v + 0.5
@@ -168,9 +201,73 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
         for (int c = 0; c < 3; ++c) frame.rgba[p * 4 + c] = to_byte(out[c]);
         frame.rgba[p * 4 + 3] = to_byte(opacity);
       };
-      if (nearest_only) {
-        // The loop below for one saturating entry and no clip, without its general machinery:
-        // the same expressions, so the same bits.
+      // The loop below for one saturating entry, without its general machinery: the same
+      // expressions, so the same bits. Cut: the clip is here (nearest_cut).
+      const auto composite_nearest = [&]<bool Cut>() {
+        if constexpr (Cut) {
+          for (int y = tile_y0; y < tile_y1; ++y) {
+            for (int x = tile_x0; x < tile_x1; ++x) {
+              near_clip[static_cast<std::size_t>(y - tile_y0) * kTileSize + (x - tile_x0)] =
+                  clip_at(x, y);
+            }
+          }
+        }
+        // Layer by layer over the rows the layer covers, in substance order with a strict
+        // comparison: the same tie-break as before(), and no per-pixel bounds tests.
+        std::fill(near_key.begin(), near_key.end(), kEmptyKey);
+        for (std::size_t li = 0; li < list_size; ++li) {
+          const std::uint32_t s = list[li];
+          const Layer& b = layers[s];
+          const int xa = std::max(tile_x0, b.x0), xb = std::min(tile_x1, b.x0 + b.w);
+          const int ya = std::max(tile_y0, b.y0), yb = std::min(tile_y1, b.y0 + b.h);
+          // Inside the cut a permeable substance's entry comes from its layer behind the cut
+          // where that covers the pixel, and is removed where it lies in front of the plane.
+          const SubstanceBuffer* l = Cut && b.permeable ? b.behind : nullptr;
+          for (int y = ya; y < yb; ++y) {
+            const std::ptrdiff_t brow = static_cast<std::ptrdiff_t>(y - b.y0) * b.w - b.x0;
+            const std::uint64_t* row = b.key + brow;
+            const std::ptrdiff_t t0 =
+                static_cast<std::ptrdiff_t>(y - tile_y0) * kTileSize - tile_x0;
+            std::uint64_t* nk = near_key.data() + t0;
+            std::uint32_t* ns = near_sub.data() + t0;
+            if constexpr (!Cut) {
+              for (int x = xa; x < xb; ++x) {
+                const bool nearer = (row[x] >> 32) < (nk[x] >> 32);
+                nk[x] = nearer ? row[x] : nk[x];
+                ns[x] = nearer ? s : ns[x];
+              }
+            } else {
+              const float* shade_row = b.shade + brow;
+              const ClipPixel* nc = near_clip.data() + t0;
+              float* nsh = near_shade.data() + t0;
+              const bool behind_row = l != nullptr && y >= l->y0 && y < l->y0 + l->h;
+              const std::ptrdiff_t lrow =
+                  behind_row ? static_cast<std::ptrdiff_t>(y - l->y0) * l->w - l->x0 : 0;
+              const int lxa = behind_row ? l->x0 : 0, lxb = behind_row ? l->x0 + l->w : 0;
+              for (int x = xa; x < xb; ++x) {
+                std::uint64_t key = row[x];
+                float shade = shade_row[x];
+                if (b.permeable && nc[x].in) {
+                  if (x >= lxa && x < lxb) {
+                    key = l->key[lrow + x];
+                    shade = l->shade[lrow + x];
+                  }
+                  if (static_cast<std::uint32_t>(key >> 32) < nc[x].bits) key = kEmptyKey;
+                }
+                const bool nearer = (key >> 32) < (nk[x] >> 32);
+                nk[x] = nearer ? key : nk[x];
+                ns[x] = nearer ? s : ns[x];
+                nsh[x] = nearer ? shade : nsh[x];
+              }
+            }
+          }
+        }
+        // The front voxels' grid positions are read below at random: ask for all of the
+        // tile's at once, so that their cache misses overlap instead of one per pixel.
+        for (std::size_t k = 0; k < near_key.size(); ++k) {
+          if (near_key[k] == kEmptyKey) continue;
+          __builtin_prefetch(surfaces[near_sub[k]].pos.data() + (near_key[k] & 0xFFFFFFFFu));
+        }
         for (int y = tile_y0; y < tile_y1; ++y) {
           for (int x = tile_x0; x < tile_x1; ++x) {
             const std::size_t t0 =
@@ -183,12 +280,33 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
             std::int32_t sub = Frame::kNoSubstance;
             std::int64_t voxel = Frame::kNoVoxel;
             glm::vec3 normal(0.0f);
-            if (best != kEmptyKey) {
+            bool cut_first = false;
+            if constexpr (Cut) {
+              // The cut is painted before an entry at the plane's depth or behind it.
+              const ClipPixel& cp = near_clip[t0];
+              cut_first = cp.cut >= 0 &&
+                          (best == kEmptyKey || static_cast<std::uint32_t>(best >> 32) >= cp.bits);
+              if (cut_first) {
+                const float a = subs[static_cast<std::size_t>(cp.cut)].opacity * (1.0f - opacity);
+                colour += a * cut_colour(cp);
+                opacity += a;
+                depth = cp.depth;
+                sub = cp.cut;
+                voxel = cp.voxel;
+                normal = clip.normal_world;
+              }
+            }
+            if (!cut_first && best != kEmptyKey) {
               const std::uint32_t s = near_sub[t0];
               const auto index = static_cast<std::uint32_t>(best & 0xFFFFFFFFu);
               const Layer& b = layers[s];
-              const std::size_t o = static_cast<std::size_t>(y - b.y0) * b.w + (x - b.x0);
-              colour += (1.0f * b.shade[o]) * b.alpha_colour;
+              float shade;
+              if constexpr (Cut) {
+                shade = near_shade[t0];
+              } else {
+                shade = b.shade[static_cast<std::size_t>(y - b.y0) * b.w + (x - b.x0)];
+              }
+              colour += (1.0f * shade) * b.alpha_colour;
               opacity += 1.0f * b.alpha;
               depth = from_ordered_bits(static_cast<std::uint32_t>(best >> 32));
               sub = static_cast<std::int32_t>(s);
@@ -208,33 +326,20 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
             if (in.output_normals) frame.normal[p] = normal;
           }
         }
+      };
+      if (nearest_only) {
+        composite_nearest.template operator()<false>();
+        continue;
+      }
+      if (nearest_cut) {
+        composite_nearest.template operator()<true>();
         continue;
       }
       for (int y = tile_y0; y < tile_y1; ++y) {
         for (int x = tile_x0; x < tile_x1; ++x) {
-          // The clip polygon at this pixel: the plane's depth and the voxel it passes through.
-          bool in_clip = false;
-          std::uint32_t clip_bits = 0;
-          float clip_depth = 0.0f;
-          std::int64_t clip_voxel = -1;
-          std::int32_t cut = -1;  // substance painted on the cut, if any
-          if (clip.active && x >= clip.x0 && y >= clip.y0 && x < clip.x0 + clip.w &&
-              y < clip.y0 + clip.h) {
-            const std::size_t o = static_cast<std::size_t>(y - clip.y0) * clip.w + (x - clip.x0);
-            clip_depth = clip.depth_mm[o];
-            if (!std::isnan(clip_depth)) {
-              in_clip = true;
-              clip_bits = ordered_bits(clip_depth);
-              clip_voxel = clip.voxel[o];
-              if (clip_voxel >= 0) {
-                const std::uint16_t s = lut[labels[clip_voxel]];
-                if (s != kNoSubstanceIndex && subs[s].visible && subs[s].permeable &&
-                    subs[s].opacity > 0.0f) {
-                  cut = s;
-                }
-              }
-            }
-          }
+          const ClipPixel cp = clip_at(x, y);
+          const bool in_clip = cp.in;
+          const std::uint32_t clip_bits = cp.bits;
 
           // Inside the cut a permeable substance's entry comes from its layer behind the cut
           // where one was built: its nearest voxel at or behind the plane (cut_stage.cpp).
@@ -289,26 +394,15 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
           bool clip_done = !in_clip;
           auto paint_cut = [&]() {
             clip_done = true;
-            if (cut < 0) return;
-            const Substance& cs = subs[static_cast<std::size_t>(cut)];
-            glm::vec3 c;
-            if (paint_colour) {
-              c = clip_colour;
-            } else if (has_intensity) {
-              const float norm = (intensity[clip_voxel] - imin) * iscale;
-              const float g = apply_window(norm, cs.center, cs.window);
-              c = glm::vec3(g);
-            } else {
-              c = cs.colour;  // label-only: no I(p) to show, the substance's own colour
-            }
-            const float a = cs.opacity * (1.0f - opacity);
-            colour += a * c;
+            if (cp.cut < 0) return;
+            const float a = subs[static_cast<std::size_t>(cp.cut)].opacity * (1.0f - opacity);
+            colour += a * cut_colour(cp);
             opacity += a;
             if (!have_front) {
               have_front = true;
-              front_depth = clip_depth;
-              front_sub = cut;
-              front_voxel = clip_voxel;
+              front_depth = cp.depth;
+              front_sub = cp.cut;
+              front_voxel = cp.voxel;
               front_normal = clip.normal_world;
             }
           };

@@ -397,6 +397,88 @@ TEST(BehindTheCutStages, ManySubstancesBitIdenticalForAnyThreadCount) {
   EXPECT_GE(stats[1][Stage::BehindCut].runs, 8u);
 }
 
+// Compositing has a fast path for tiles the clip crosses where every substance present, and
+// every cut it may paint, saturates a pixel alone (nearest_cut in
+// bsr_core/src/compositing_stage.cpp): the nearest entry the cut leaves, or the cut itself.
+// It must give the general front-to-back loop's bits. The scene puts a substance X that cannot
+// be seen (non-permeable, inside a non-permeable shell S that lies wholly behind the plane)
+// among the others: at opacity 0.5 it sends the tiles it covers down the general loop, at
+// opacity 1 down the fast path, and nothing else differs. Those tiles hold a hollow permeable
+// shell H, cut open (its far wall from its layer behind the cut), S seen through the cut with
+// the cut open (no cut painted), and a small permeable ball T that the plane passes through
+// (its cut painted with the intensity).
+TEST(BehindTheCutStages, SaturatedCutFastPathGivesTheGeneralLoopsBits) {
+  std::mt19937_64 rng(11);
+  constexpr int kViews = 6;
+  long cut_painted = 0, s_seen = 0, h_seen = 0;
+  for (int k = 0; k < kViews; ++k) {
+    auto v = make_shell(glm::dvec3(1.0), false);  // H: outer 40, inner 36, label 1
+    const CutView c = cut_view(rng, *v);
+    const glm::dvec3 o = v->center_world(), f = c.view.forward();
+    const glm::dvec3 a = glm::normalize(glm::cross(
+        c.normal, std::abs(c.normal.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+    // S and X about o + 14 f: at least 14 cos 27 = 12.5 mm behind the tilted plane, S's radius 10.
+    const glm::dvec3 sx = o + 14.0 * f, t = o + 9.0 * a;
+    v->intensity.assign(v->labels.size(), 0.0f);
+    v->intensity_type = ScalarType::Float32;
+    std::size_t i = 0;
+    for (std::int64_t z = 0; z < v->dims[2]; ++z) {
+      for (std::int64_t y = 0; y < v->dims[1]; ++y) {
+        for (std::int64_t x = 0; x < v->dims[0]; ++x, ++i) {
+          const glm::dvec3 p = v->index_to_world(glm::dvec3(x, y, z));
+          const double rs = glm::length(p - sx);
+          if (rs <= 6.0) {
+            v->labels[i] = 3;  // X
+          } else if (rs <= 10.0) {
+            v->labels[i] = 2;  // S
+          } else if (glm::length(p - t) <= 4.0) {
+            v->labels[i] = 4;  // T
+          }
+          v->intensity[i] = static_cast<float>(100.0 * v->labels[i] + static_cast<double>(x));
+        }
+      }
+    }
+    std::vector<Substance> subs(4, shell_substance());
+    const char* names[] = {"H", "S", "X", "T"};
+    for (std::size_t j = 0; j < subs.size(); ++j) {
+      subs[j].name = names[j];
+      subs[j].label = static_cast<std::uint16_t>(j + 1);
+      subs[j].colour = glm::vec3(0.2f + 0.2f * static_cast<float>(j), 0.7f, 0.5f);
+      subs[j].permeable = j == 0 || j == 3;
+    }
+    Frame frames[2];
+    for (int fast = 0; fast < 2; ++fast) {
+      subs[2].opacity = fast ? 1.0f : 0.5f;
+      Renderer r(v, subs);
+      r.set_view(c.view);
+      r.set_clip(c.polygon);
+      frames[fast] = r.render();
+    }
+    const Frame& g = frames[0];
+    const Frame& q = frames[1];
+    EXPECT_TRUE(g.rgba == q.rgba) << "view " << k;
+    EXPECT_TRUE(g.substance == q.substance) << "view " << k;
+    EXPECT_TRUE(g.voxel == q.voxel) << "view " << k;
+    EXPECT_EQ(0,
+              std::memcmp(g.depth_mm.data(), q.depth_mm.data(), g.depth_mm.size() * sizeof(float)))
+        << "view " << k;
+    for (std::size_t p = 0; p < g.substance.size(); ++p) {
+      EXPECT_NE(g.substance[p], 2) << "X was seen at pixel " << p << ", view " << k;
+      // The cut is painted grey (the windowed intensity); T's own surface is shaded in colour.
+      cut_painted += g.substance[p] == 3 && g.rgba[p * 4] == g.rgba[p * 4 + 1] &&
+                     g.rgba[p * 4 + 1] == g.rgba[p * 4 + 2];
+      s_seen += g.substance[p] == 1;
+      h_seen += g.substance[p] == 0;
+    }
+  }
+  std::printf("over %d views: the cut through T painted on %ld pixels, S seen on %ld, H on %ld\n",
+              kViews, cut_painted, s_seen, h_seen);
+  // Each case the fast path decides is present (the counts are over all views).
+  EXPECT_GT(cut_painted, 0);
+  EXPECT_GT(s_seen, 0);
+  EXPECT_GT(h_seen, 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Spacings, BehindTheCut,
                          ::testing::Values(Spacing{"0.5/0.5/0.5", glm::dvec3(0.5), false},
                                            Spacing{"1/1/1", glm::dvec3(1.0), false},
