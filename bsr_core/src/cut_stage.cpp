@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 #include "bsr/shading.hpp"
 #include "internal/stages.hpp"
@@ -43,35 +44,117 @@ void find_cut_open(const Volume& volume, const ClipRaster& clip,
   out.any = any;
 }
 
-void find_cut_need(const ClipRaster& clip, const CutOpen& open, const SubstanceBuffer& front,
-                   int width, int height, CutNeed& out, int threads) {
-  assert(width > 0 && height > 0 && open.open.size() == clip.depth_mm.size());
-  out.blocks_x = (width + kCutBlock - 1) / kCutBlock;
-  out.blocks_y = (height + kCutBlock - 1) / kCutBlock;
-  out.blocks.assign(static_cast<std::size_t>(out.blocks_x) * out.blocks_y, 0);
-  out.x0 = out.y0 = out.x1 = out.y1 = 0;
-  if (!clip.active || !open.any) return;
-  const int xa = std::max(front.x0, clip.x0), xb = std::min(front.x0 + front.w, clip.x0 + clip.w);
-  const int ya = std::max(front.y0, clip.y0), yb = std::min(front.y0 + front.h, clip.y0 + clip.h);
-  if (xb <= xa || yb <= ya) return;
-  int x0 = width, y0 = height, x1 = 0, y1 = 0;
-  const int by0 = ya / kCutBlock, by1 = (yb - 1) / kCutBlock;
+BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, int threads) {
+  assert(in.set && in.substance && in.light && in.vt && in.facing && in.projected &&
+         in.chunk_counts && in.runs && in.footprint && in.clip && in.open && in.front && in.need &&
+         in.scratch);
+  const ClipRaster& clip = *in.clip;
+  const CutOpen& open = *in.open;
+  const SubstanceBuffer& front = *in.front;
+  CutNeed& need = *in.need;
+  assert(clip.active && open.open.size() == clip.depth_mm.size());
+  SubstanceBuffer& behind = layer.buffer;
+  behind.tiles.clear();  // compositing reads the front buffer's tiles: behind covers a subset
+  const std::size_t area = static_cast<std::size_t>(front.w) * front.h;
+  const bool warm = in.warm && behind.x0 == front.x0 && behind.y0 == front.y0 &&
+                    behind.w == front.w && behind.h == front.h && layer.valid.size() == area;
+  if (!warm) {
+    behind.x0 = front.x0;
+    behind.y0 = front.y0;
+    behind.w = front.w;
+    behind.h = front.h;
+    resize_buffer(behind.key, area);
+    resize_buffer(behind.shade, area);
+    resize_buffer(layer.plane, area);
+    assign_buffer(layer.valid, area, std::uint8_t{0});
+  }
+  const ViewTransform& vt = *in.vt;
+  need.blocks_x = (vt.width + kCutBlock - 1) / kCutBlock;
+  need.blocks_y = (vt.height + kCutBlock - 1) / kCutBlock;
+  const std::size_t nblocks = static_cast<std::size_t>(need.blocks_x) * need.blocks_y;
+  assign_buffer(need.blocks, nblocks, std::uint8_t{0});
+  assign_buffer(need.add_blocks, nblocks, std::uint8_t{0});
+  need.x0 = need.y0 = need.x1 = need.y1 = 0;
+  const PlaneDepth before = layer.last;
+  layer.last = {clip.w00, clip.w_du, clip.w_dv};
+  if (area == 0) return {};
+
+  // Each pixel of the front's rectangle, classified for this plane (BehindLayer):
+  //  - outside the polygon: never read;
+  //  - the front empty, or at or behind the plane: the front key, exact for any plane here;
+  //  - the cut opaque: never seen, not kept;
+  //  - needed, and exact for the last plane, which lay no nearer: exact still if its key lies
+  //    at or behind this plane (the voxels it may take shrank to those behind this plane, and
+  //    the nearest of them is among them); where the last plane lay farther, the voxels
+  //    between the two planes are added by the splat, its minimum then exact;
+  //  - needed otherwise: found again from nothing.
+  // `plane` then holds this frame's depth for the next build.
+  const int bx = need.blocks_x;
+  int x0 = vt.width, y0 = vt.height, x1 = 0, y1 = 0;
+  bool needed = false;
+  const int by0 = behind.y0 / kCutBlock, by1 = (behind.y0 + behind.h - 1) / kCutBlock;
   // One block row per iteration: each marks only its own row of blocks.
-#pragma omp parallel for num_threads(threads) reduction(min : x0, y0) reduction(max : x1, y1)
+#pragma omp parallel for num_threads(threads) reduction(min                           \
+                                                        : x0, y0) reduction(max       \
+                                                                            : x1, y1) \
+    reduction(||                                                                      \
+              : needed)
   for (int by = by0; by <= by1; ++by) {
-    std::uint8_t* row = out.blocks.data() + static_cast<std::size_t>(by) * out.blocks_x;
-    for (int y = std::max(ya, by * kCutBlock); y < std::min(yb, (by + 1) * kCutBlock); ++y) {
-      const std::size_t c = static_cast<std::size_t>(y - clip.y0) * clip.w - clip.x0;
-      const std::size_t f = static_cast<std::size_t>(y - front.y0) * front.w - front.x0;
-      for (int x = xa; x < xb; ++x) {
-        if (open.open[c + x] == 0) continue;
-        const std::uint64_t key = front.key[f + x];
-        if (key == kEmptyKey) continue;
-        // Its front lies in front of the plane: removed, so what is behind must be found.
-        if (!(from_ordered_bits(static_cast<std::uint32_t>(key >> 32)) < clip.depth_mm[c + x])) {
+    std::uint8_t* fresh_row = need.blocks.data() + static_cast<std::size_t>(by) * bx;
+    std::uint8_t* add_row = need.add_blocks.data() + static_cast<std::size_t>(by) * bx;
+    const int ya = std::max(behind.y0, by * kCutBlock);
+    const int yb = std::min(behind.y0 + behind.h, (by + 1) * kCutBlock);
+    for (int y = ya; y < yb; ++y) {
+      const std::size_t row = static_cast<std::size_t>(y - behind.y0) * behind.w;
+      std::uint64_t* key = behind.key.data() + row;
+      float* shade = behind.shade.data() + row;
+      std::uint8_t* valid = layer.valid.data() + row;
+      float* plane = layer.plane.data() + row;
+      const std::uint64_t* fk = front.key.data() + row;
+      const float* fs = front.shade.data() + row;
+      const bool clip_row = y >= clip.y0 && y < clip.y0 + clip.h;
+      for (int i = 0; i < behind.w; ++i) {
+        const int x = behind.x0 + i;
+        float p = std::numeric_limits<float>::quiet_NaN();
+        bool is_open = false;
+        if (clip_row && x >= clip.x0 && x < clip.x0 + clip.w) {
+          const std::size_t c = static_cast<std::size_t>(y - clip.y0) * clip.w + (x - clip.x0);
+          p = clip.depth_mm[c];
+          is_open = open.open[c] != 0;
+        }
+        const float last = plane[i];
+        plane[i] = p;
+        if (std::isnan(p)) {
+          valid[i] = 0;
           continue;
         }
-        row[x / kCutBlock] = 1;
+        if (fk[i] == kEmptyKey ||
+            !(from_ordered_bits(static_cast<std::uint32_t>(fk[i] >> 32)) < p)) {
+          key[i] = fk[i];
+          shade[i] = fk[i] == kEmptyKey ? 0.0f : fs[i];
+          valid[i] = 1;
+          continue;
+        }
+        if (!is_open) {
+          valid[i] = 0;
+          continue;
+        }
+        needed = true;
+        if (valid[i] != 0) {
+          if (p < last) {
+            add_row[x / kCutBlock] = 1;
+          } else if (key[i] == kEmptyKey ||
+                     !(from_ordered_bits(static_cast<std::uint32_t>(key[i] >> 32)) < p)) {
+            continue;  // still exact: nothing to splat here
+          } else {
+            key[i] = kEmptyKey;
+            fresh_row[x / kCutBlock] = 1;
+          }
+        } else {
+          key[i] = kEmptyKey;
+          valid[i] = 1;
+          fresh_row[x / kCutBlock] = 1;
+        }
         x0 = std::min(x0, x);
         x1 = std::max(x1, x + 1);
         y0 = std::min(y0, y);
@@ -79,82 +162,48 @@ void find_cut_need(const ClipRaster& clip, const CutOpen& open, const SubstanceB
       }
     }
   }
-  if (x1 > x0 && y1 > y0) {
-    out.x0 = x0;
-    out.y0 = y0;
-    out.x1 = x1;
-    out.y1 = y1;
-  }
-}
+  if (x1 <= x0 || y1 <= y0) return {needed, 0};
+  need.x0 = x0;
+  need.y0 = y0;
+  need.x1 = x1;
+  need.y1 = y1;
+  splat_behind_cut(*in.set, in.splat, *in.projected, *in.chunk_counts, *in.runs, in.chunk, vt,
+                   *in.footprint, clip, before, need, layer, *in.scratch, threads);
+  BehindCutResult result{needed, 0};
+  for (const std::uint32_t n : in.scratch->selected_counts) result.splatted += n;
 
-void build_behind_cut(const BehindCutInputs& in, SubstanceBuffer& behind, int threads) {
-  assert(in.set && in.substance && in.light && in.vt && in.facing && in.projected &&
-         in.chunk_counts && in.runs && in.footprint && in.clip && in.need && in.front &&
-         in.scratch);
-  const ClipRaster& clip = *in.clip;
-  const SubstanceBuffer& front = *in.front;
-  assert(clip.active);
-  behind.tiles.clear();  // compositing reads the front buffer's tiles: behind covers a subset
-  // need's rectangle lies inside both the front buffer's and the clip raster's.
-  const CutNeed& need = *in.need;
-  const int x0 = need.x0, y0 = need.y0;
-  behind.x0 = x0;
-  behind.y0 = y0;
-  behind.w = std::max(0, need.x1 - need.x0);
-  behind.h = std::max(0, need.y1 - need.y0);
-  const std::size_t area = static_cast<std::size_t>(behind.w) * behind.h;
-  resize_buffer(behind.key, area);
-  resize_buffer(behind.shade, area);
-  if (area == 0) return;
-
-  // The front key where it already lies at or behind the plane: the front buffer holds each
-  // pixel's minimum over all the substance's footprints, so no voxel behind the plane can be
-  // nearer there, and the splat's occlusion test rejects every voxel that touches only such
-  // pixels. The same outside the polygon (NaN), where compositing never reads the layer. Where
-  // the front lies in front of the plane the layer starts empty.
-  const int w = behind.w, h = behind.h;
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (int y = 0; y < h; ++y) {
-    const std::uint64_t* fk =
-        front.key.data() + static_cast<std::size_t>(y + y0 - front.y0) * front.w + (x0 - front.x0);
-    const float* fs = front.shade.data() + static_cast<std::size_t>(y + y0 - front.y0) * front.w +
-                      (x0 - front.x0);
-    const float* plane =
-        clip.depth_mm.data() + static_cast<std::size_t>(y + y0 - clip.y0) * clip.w + (x0 - clip.x0);
-    std::uint64_t* bk = behind.key.data() + static_cast<std::size_t>(y) * w;
-    float* bs = behind.shade.data() + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      const bool kept = fk[x] != kEmptyKey &&
-                        !(from_ordered_bits(static_cast<std::uint32_t>(fk[x] >> 32)) < plane[x]);
-      bk[x] = kept ? fk[x] : kEmptyKey;
-      bs[x] = kept ? fs[x] : 0.0f;  // an empty front pixel's shade was never written
-    }
-  }
-  splat_behind_cut(*in.set, in.splat, *in.projected, *in.chunk_counts, *in.runs, in.chunk, *in.vt,
-                   *in.footprint, clip, *in.need, behind, *in.scratch, threads);
-
-  // Eq. 8 for the pixels the splat won (their key differs from the front's), exactly as
-  // shade_buffer() computes it (shading_stage.cpp).
+  // Eq. 8 for the needed pixels of the blocks splatted, where the key is not the front's,
+  // exactly as shade_buffer() computes it (shading_stage.cpp). A key kept from the last build
+  // gets the same shade again.
   const float* const cos_of = in.facing->data();
   const std::uint16_t* codes = in.set->normal.data();
-  const double front_mm = in.vt->front_mm;
+  const double front_mm = vt.front_mm;
   const Substance& substance = *in.substance;
   const Light& light = *in.light;
 #pragma omp parallel for num_threads(threads) schedule(static)
-  for (int y = 0; y < h; ++y) {
-    const std::uint64_t* fk =
-        front.key.data() + static_cast<std::size_t>(y + y0 - front.y0) * front.w + (x0 - front.x0);
-    const std::uint64_t* bk = behind.key.data() + static_cast<std::size_t>(y) * w;
-    float* bs = behind.shade.data() + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      const std::uint64_t key = bk[x];
-      if (key == kEmptyKey || key == fk[x]) continue;
+  for (int y = y0; y < y1; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y - behind.y0) * behind.w;
+    const std::uint64_t* fk = front.key.data() + row;
+    const std::uint64_t* bk = behind.key.data() + row;
+    float* bs = behind.shade.data() + row;
+    const std::size_t brow = static_cast<std::size_t>(y / kCutBlock) * bx;
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t b = brow + static_cast<std::size_t>(x / kCutBlock);
+      if (need.blocks[b] == 0 && need.add_blocks[b] == 0) continue;
+      const int i = x - behind.x0;
+      const std::uint64_t key = bk[i];
+      // A valid pixel whose key is neither empty nor the front's is a needed one.
+      if (layer.valid[static_cast<std::size_t>(y - behind.y0) * behind.w + i] == 0 ||
+          key == kEmptyKey || key == fk[i]) {
+        continue;
+      }
       const auto index = static_cast<std::uint32_t>(key & 0xFFFFFFFFu);
       const float depth = from_ordered_bits(static_cast<std::uint32_t>(key >> 32));
-      bs[x] =
+      bs[i] =
           shade_eq8(substance, light, cos_of[codes[index]], static_cast<double>(depth) - front_mm);
     }
   }
+  return result;
 }
 
 }  // namespace bsr::detail

@@ -50,7 +50,8 @@ struct Renderer::Impl {
     };
     CutKey behind_for;
     bool behind_built = false;
-    bool behind_needed = false;  // for behind_for: the layer is in use
+    bool behind_needed = false;         // for behind_for: the layer is in use
+    std::uint64_t behind_splatted = 0;  // voxels its last build splatted again
   };
 
   std::shared_ptr<const Volume> volume;
@@ -60,7 +61,7 @@ struct Renderer::Impl {
   std::vector<PerSubstance> state;
   std::vector<SurfaceSet> surfaces;  // stage 1 output, indexed like substances
   std::vector<SubstanceBuffer> buffers;
-  std::vector<SubstanceBuffer> behind;              // stage 4b, indexed like substances
+  std::vector<detail::BehindLayer> behind;          // stage 4b, indexed like substances
   std::vector<const SubstanceBuffer*> behind_used;  // this frame's, for compositing
   detail::CutOpen cut_open;
   std::uint64_t cut_open_clip = 0;     // clip_raster_serial it was found for
@@ -452,27 +453,30 @@ void Renderer::Impl::run_behind_cut() {
   const auto build = [&](std::size_t s, detail::CutNeed& need, detail::BehindCutScratch& scratch,
                          int t) {
     PerSubstance& st = state[s];
-    detail::find_cut_need(clip_raster, cut_open, buffers[s], vt.width, vt.height, need, t);
-    st.behind_needed = need.any();
-    if (st.behind_needed) {
-      detail::BehindCutInputs in;
-      in.set = &surfaces[s];
-      in.substance = &substances[s];
-      in.light = &light;
-      in.vt = &vt;
-      in.facing = &facing;
-      in.splat = splat;
-      in.projected = &st.projection.projected;
-      in.chunk_counts = &st.projection.chunk_counts;
-      in.runs = &st.projection.runs;
-      in.chunk = kChunk;
-      in.footprint = &footprint;
-      in.clip = &clip_raster;
-      in.need = &need;
-      in.front = &buffers[s];
-      in.scratch = &scratch;
-      detail::build_behind_cut(in, behind[s], t);
-    }
+    detail::BehindCutInputs in;
+    in.set = &surfaces[s];
+    in.substance = &substances[s];
+    in.light = &light;
+    in.vt = &vt;
+    in.facing = &facing;
+    in.splat = splat;
+    in.projected = &st.projection.projected;
+    in.chunk_counts = &st.projection.chunk_counts;
+    in.runs = &st.projection.runs;
+    in.chunk = kChunk;
+    in.footprint = &footprint;
+    in.clip = &clip_raster;
+    in.open = &cut_open;
+    in.front = &buffers[s];
+    in.need = &need;
+    in.scratch = &scratch;
+    // Kept from the last clip move where the view and the substance's shading are those it
+    // was built for (a change of either re-splats or reshades the front buffer).
+    in.warm =
+        st.behind_built && st.behind_for.view == view_version && st.behind_for.shaded == st.shaded;
+    const detail::BehindCutResult built = detail::build_behind_cut(in, behind[s], t);
+    st.behind_needed = built.needed;
+    st.behind_splatted = built.splatted;
     st.behind_for = {view_version, clip_raster_serial, cut_open_version, st.shaded};
     st.behind_built = true;
   };
@@ -493,12 +497,15 @@ void Renderer::Impl::run_behind_cut() {
   } else {
     for (std::size_t s : rebuild) build(s, cut_need, behind_scratch, threads);
   }
-  for (std::size_t s : rebuild) stats[Stage::BehindCut].runs += state[s].behind_needed ? 1 : 0;
+  for (std::size_t s : rebuild) {
+    stats[Stage::BehindCut].runs += state[s].behind_needed ? 1 : 0;
+    stats.voxels_behind_cut += state[s].behind_splatted;
+  }
   for (std::size_t s = 0; s < substances.size(); ++s) {
     const Substance& sub = substances[s];
     if (!sub.visible || !sub.permeable || sub.opacity <= 0.0f) continue;
     if (state[s].projected_view != view_version) continue;
-    if (state[s].behind_needed) behind_used[s] = &behind[s];
+    if (state[s].behind_needed) behind_used[s] = &behind[s].buffer;
   }
   stats[Stage::BehindCut].last_ms += ms_since(t0);
 }

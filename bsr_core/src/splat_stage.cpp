@@ -349,17 +349,18 @@ void splat_finish(const ViewTransform& vt, SubstanceBuffer& buffer) {
 
 namespace {
 
-// The projected voxels that may win a pixel of the layer behind the cut, in their projection
-// order (nearest slices first, which the occlusion test relies on), laid out in chunks like
-// the projection's. A voxel is dropped when its footprint misses the layer's rectangle, when it
-// lies wholly in front of the plane, or when its footprint meets no block that needs the layer;
-// whole runs are dropped by their bounds first.
+// The projected voxels that may change a needed pixel of the layer behind the cut, in their
+// projection order (nearest slices first, which the occlusion test relies on), laid out in
+// chunks like the projection's. A voxel is kept when it does not lie wholly in front of the
+// plane and its footprint meets a block found from nothing (need.blocks), or meets a block
+// where the plane came nearer (need.add_blocks) and does not lie wholly behind the last plane
+// `before` there. Whole runs are dropped by their bounds first.
 void select_behind_cut(const std::vector<ProjectedVoxel>& projected,
                        const std::vector<std::uint32_t>& chunk_counts,
                        const std::vector<ProjectedRun>& runs, std::size_t chunk,
                        const ViewTransform& vt, const FootprintTable& footprint,
-                       const ClipRaster& clip, const CutNeed& need, BehindCutScratch& scratch,
-                       int threads) {
+                       const ClipRaster& clip, const PlaneDepth& before, const CutNeed& need,
+                       BehindCutScratch& scratch, int threads) {
   const std::size_t chunks = chunk_counts.size();
   const std::size_t runs_per_chunk = chunk / kRunLength;
   std::vector<ProjectedVoxel>& out = scratch.selected;
@@ -377,32 +378,44 @@ void select_behind_cut(const std::vector<ProjectedVoxel>& projected,
   const int bw = need.blocks_x, bh = need.blocks_y;
   const int grow_x = static_cast<int>(std::ceil(reach_u / kCutBlock));
   const int grow_y = static_cast<int>(std::ceil(reach_v / kCutBlock));
-  std::vector<std::uint8_t>& grown = scratch.grown;
-  std::vector<std::uint8_t>& rows = scratch.grown_rows;
-  rows.assign(need.blocks.size(), 0);
-  for (int by = 0; by < bh; ++by) {
-    const std::uint8_t* src = need.blocks.data() + static_cast<std::size_t>(by) * bw;
-    std::uint8_t* dst = rows.data() + static_cast<std::size_t>(by) * bw;
-    for (int bx = 0; bx < bw; ++bx) {
-      if (src[bx] == 0) continue;
-      for (int g = std::max(0, bx - grow_x); g <= std::min(bw - 1, bx + grow_x); ++g) dst[g] = 1;
+  const auto grow = [&](const std::vector<std::uint8_t>& blocks, std::vector<std::uint8_t>& grown) {
+    std::vector<std::uint8_t>& rows = scratch.grown_rows;
+    rows.assign(blocks.size(), 0);
+    bool any = false;
+    for (int by = 0; by < bh; ++by) {
+      const std::uint8_t* src = blocks.data() + static_cast<std::size_t>(by) * bw;
+      std::uint8_t* dst = rows.data() + static_cast<std::size_t>(by) * bw;
+      for (int bx = 0; bx < bw; ++bx) {
+        if (src[bx] == 0) continue;
+        any = true;
+        for (int g = std::max(0, bx - grow_x); g <= std::min(bw - 1, bx + grow_x); ++g) dst[g] = 1;
+      }
     }
-  }
-  grown.assign(need.blocks.size(), 0);
-  for (int by = 0; by < bh; ++by) {
-    const std::uint8_t* src = rows.data() + static_cast<std::size_t>(by) * bw;
-    for (int g = std::max(0, by - grow_y); g <= std::min(bh - 1, by + grow_y); ++g) {
-      std::uint8_t* dst = grown.data() + static_cast<std::size_t>(g) * bw;
-      for (int bx = 0; bx < bw; ++bx) dst[bx] |= src[bx];
+    grown.assign(blocks.size(), 0);
+    if (!any) return false;
+    for (int by = 0; by < bh; ++by) {
+      const std::uint8_t* src = rows.data() + static_cast<std::size_t>(by) * bw;
+      for (int g = std::max(0, by - grow_y); g <= std::min(bh - 1, by + grow_y); ++g) {
+        std::uint8_t* dst = grown.data() + static_cast<std::size_t>(g) * bw;
+        for (int bx = 0; bx < bw; ++bx) dst[bx] |= src[bx];
+      }
     }
-  }
-  const std::uint8_t* const grown_blocks = grown.data();
+    return true;
+  };
+  const bool any_fresh = grow(need.blocks, scratch.grown);
+  const bool any_add = grow(need.add_blocks, scratch.grown_add);
+  const std::uint8_t* const fresh = scratch.grown.data();
+  const std::uint8_t* const add = scratch.grown_add.data();
   const float half_depth = static_cast<float>(vt.half_depth_extent_mm);
   // The plane w = w00 + w_du u + w_dv v comes nearer under a footprint than at its centre by
   // at most |w_du| reach_u + |w_dv| reach_v; a millimetre more covers the floats' rounding.
+  // The same bound, the other way, for the last plane.
   const auto w00 = static_cast<float>(clip.w00), du = static_cast<float>(clip.w_du),
              dv = static_cast<float>(clip.w_dv);
   const float slack = std::abs(du) * reach_u + std::abs(dv) * reach_v + 1.0f;
+  const auto b00 = static_cast<float>(before.w00), bdu = static_cast<float>(before.w_du),
+             bdv = static_cast<float>(before.w_dv);
+  const float before_slack = std::abs(bdu) * reach_u + std::abs(bdv) * reach_v + 1.0f;
   const auto lo_u = static_cast<float>(need.x0), hi_u = static_cast<float>(need.x1);
   const auto lo_v = static_cast<float>(need.y0), hi_v = static_cast<float>(need.y1);
   const auto block_x = [&](float u) {
@@ -417,8 +430,8 @@ void select_behind_cut(const std::vector<ProjectedVoxel>& projected,
     ProjectedVoxel* dst = out.data() + c * chunk;
     std::uint32_t kept = 0;
     for (std::uint32_t r0 = 0; r0 < chunk_counts[c]; r0 += kRunLength) {
-      // A run whose bounds miss the layer's rectangle, lie wholly in front of the plane (its
-      // nearest point under the run's box), or meet no needed block is skipped whole.
+      // A run whose bounds miss the rectangle to splat, lie wholly in front of the plane (its
+      // nearest point under the run's box), or meet no block that needs them is skipped whole.
       const ProjectedRun& run = runs[c * runs_per_chunk + r0 / kRunLength];
       if (run.u1 + reach_u < lo_u || run.u0 - reach_u > hi_u || run.v1 + reach_v < lo_v ||
           run.v0 - reach_v > hi_v) {
@@ -427,10 +440,14 @@ void select_behind_cut(const std::vector<ProjectedVoxel>& projected,
       const float plane_nearest =
           w00 + std::min(du * run.u0, du * run.u1) + std::min(dv * run.v0, dv * run.v1) - slack;
       if (run.w1 + half_depth < plane_nearest) continue;
+      const float before_farthest = b00 + std::max(bdu * run.u0, bdu * run.u1) +
+                                    std::max(bdv * run.v0, bdv * run.v1) + before_slack;
+      const bool run_add = any_add && run.w0 - half_depth < before_farthest;
       bool run_needed = false;
       for (int by = block_y(run.v0); by <= block_y(run.v1) && !run_needed; ++by) {
         for (int bx = block_x(run.u0); bx <= block_x(run.u1); ++bx) {
-          run_needed = run_needed || grown_blocks[static_cast<std::size_t>(by) * bw + bx] != 0;
+          const std::size_t b = static_cast<std::size_t>(by) * bw + bx;
+          run_needed = run_needed || (any_fresh && fresh[b] != 0) || (run_add && add[b] != 0);
         }
       }
       if (!run_needed) continue;
@@ -438,7 +455,9 @@ void select_behind_cut(const std::vector<ProjectedVoxel>& projected,
       for (std::uint32_t i = r0; i < r1; ++i) {
         const ProjectedVoxel& pv = src[i];
         if (pv.w + half_depth < w00 + du * pv.u + dv * pv.v - slack) continue;
-        if (grown_blocks[static_cast<std::size_t>(block_y(pv.v)) * bw + block_x(pv.u)] != 0) {
+        const std::size_t b = static_cast<std::size_t>(block_y(pv.v)) * bw + block_x(pv.u);
+        if (fresh[b] != 0 ||
+            (add[b] != 0 && pv.w - half_depth < b00 + bdu * pv.u + bdv * pv.v + before_slack)) {
           dst[kept++] = pv;
         }
       }
@@ -454,27 +473,33 @@ void splat_behind_cut(const SurfaceSet& set, const SplatOptions& options,
                       const std::vector<std::uint32_t>& chunk_counts,
                       const std::vector<ProjectedRun>& runs, std::size_t chunk,
                       const ViewTransform& vt, const FootprintTable& footprint,
-                      const ClipRaster& clip, const CutNeed& need, SubstanceBuffer& behind,
-                      BehindCutScratch& scratch, int threads) {
+                      const ClipRaster& clip, const PlaneDepth& before, const CutNeed& need,
+                      BehindLayer& layer, BehindCutScratch& scratch, int threads) {
   assert(chunk > 0 && clip.active);
-  // The layer lies inside the clip raster's rectangle (cut_stage.cpp sizes it so).
-  assert(behind.x0 >= clip.x0 && behind.y0 >= clip.y0 && behind.x0 + behind.w <= clip.x0 + clip.w &&
-         behind.y0 + behind.h <= clip.y0 + clip.h);
+  SubstanceBuffer& behind = layer.buffer;
   assert(behind.key.size() == static_cast<std::size_t>(behind.w) * behind.h);
-  if (behind.w == 0 || behind.h == 0) return;
-  select_behind_cut(projected, chunk_counts, runs, chunk, vt, footprint, clip, need, scratch,
-                    threads);
+  assert(layer.plane.size() == behind.key.size());
+  // need's rectangle lies inside the layer's (build_behind_cut finds it there).
+  assert(need.x0 >= behind.x0 && need.y0 >= behind.y0 && need.x1 <= behind.x0 + behind.w &&
+         need.y1 <= behind.y0 + behind.h);
+  if (!need.any()) return;
+  select_behind_cut(projected, chunk_counts, runs, chunk, vt, footprint, clip, before, need,
+                    scratch, threads);
   const NormalDecoder decoder(options.encoding);
   SplatContext ctx = make_context(set, options, decoder, scratch.selected, scratch.selected_counts,
                                   chunk, vt, footprint, behind);
-  ctx.cut_depth = clip.depth_mm.data();
-  ctx.cut_stride = clip.w;
-  ctx.cut_ox = behind.x0 - clip.x0;
-  ctx.cut_oy = behind.y0 - clip.y0;
-  const int bands = std::max(1, std::min(threads, behind.h));
+  // The plane's depth per layer pixel, NaN outside the polygon: this frame's, laid out like the
+  // layer.
+  ctx.cut_depth = layer.plane.data();
+  ctx.cut_stride = behind.w;
+  ctx.cut_ox = 0;
+  ctx.cut_oy = 0;
+  // Rows outside need's hold no pixel to find: the bands cover need's rows only.
+  const int row0 = need.y0 - behind.y0, rows = need.y1 - need.y0;
+  const int bands = std::max(1, std::min(threads, rows));
 #pragma omp parallel for num_threads(threads) schedule(static, 1)
   for (int band = 0; band < bands; ++band) {
-    const int lo = behind.h * band / bands, hi = behind.h * (band + 1) / bands;
+    const int lo = row0 + rows * band / bands, hi = row0 + rows * (band + 1) / bands;
     if (options.surface) {
       splat_band<true, true>(ctx, lo, hi);
     } else {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -397,6 +398,51 @@ TEST(BehindTheCutStages, ManySubstancesBitIdenticalForAnyThreadCount) {
   EXPECT_GE(stats[1][Stage::BehindCut].runs, 8u);
 }
 
+// The scene of the fast-path test below, for cut view c: a hollow permeable shell H (label 1,
+// make_shell's), inside it a non-permeable ball X (label 3) in a non-permeable shell S (label 2)
+// wholly behind the plane, and a small permeable ball T (label 4) the plane passes through; an
+// intensity of 100 per label plus x.
+struct MixedCutScene {
+  std::shared_ptr<Volume> volume;
+  std::vector<Substance> substances;  // H, S, X, T
+};
+
+MixedCutScene mixed_cut_scene(const CutView& c, std::shared_ptr<Volume> v) {
+  const glm::dvec3 o = v->center_world(), f = c.view.forward();
+  const glm::dvec3 a = glm::normalize(
+      glm::cross(c.normal, std::abs(c.normal.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+  // S and X about o + 14 f: at least 14 cos 27 = 12.5 mm behind the tilted plane, S's radius 10.
+  const glm::dvec3 sx = o + 14.0 * f, t = o + 9.0 * a;
+  v->intensity.assign(v->labels.size(), 0.0f);
+  v->intensity_type = ScalarType::Float32;
+  std::size_t i = 0;
+  for (std::int64_t z = 0; z < v->dims[2]; ++z) {
+    for (std::int64_t y = 0; y < v->dims[1]; ++y) {
+      for (std::int64_t x = 0; x < v->dims[0]; ++x, ++i) {
+        const glm::dvec3 p = v->index_to_world(glm::dvec3(x, y, z));
+        const double rs = glm::length(p - sx);
+        if (rs <= 6.0) {
+          v->labels[i] = 3;  // X
+        } else if (rs <= 10.0) {
+          v->labels[i] = 2;  // S
+        } else if (glm::length(p - t) <= 4.0) {
+          v->labels[i] = 4;  // T
+        }
+        v->intensity[i] = static_cast<float>(100.0 * v->labels[i] + static_cast<double>(x));
+      }
+    }
+  }
+  std::vector<Substance> subs(4, shell_substance());
+  const char* names[] = {"H", "S", "X", "T"};
+  for (std::size_t j = 0; j < subs.size(); ++j) {
+    subs[j].name = names[j];
+    subs[j].label = static_cast<std::uint16_t>(j + 1);
+    subs[j].colour = glm::vec3(0.2f + 0.2f * static_cast<float>(j), 0.7f, 0.5f);
+    subs[j].permeable = j == 0 || j == 3;
+  }
+  return {v, subs};
+}
+
 // Compositing has a fast path for tiles the clip crosses where every substance present, and
 // every cut it may paint, saturates a pixel alone (nearest_cut in
 // bsr_core/src/compositing_stage.cpp): the nearest entry the cut leaves, or the cut itself.
@@ -414,38 +460,8 @@ TEST(BehindTheCutStages, SaturatedCutFastPathGivesTheGeneralLoopsBits) {
   for (int k = 0; k < kViews; ++k) {
     auto v = make_shell(glm::dvec3(1.0), false);  // H: outer 40, inner 36, label 1
     const CutView c = cut_view(rng, *v);
-    const glm::dvec3 o = v->center_world(), f = c.view.forward();
-    const glm::dvec3 a = glm::normalize(glm::cross(
-        c.normal, std::abs(c.normal.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
-    // S and X about o + 14 f: at least 14 cos 27 = 12.5 mm behind the tilted plane, S's radius 10.
-    const glm::dvec3 sx = o + 14.0 * f, t = o + 9.0 * a;
-    v->intensity.assign(v->labels.size(), 0.0f);
-    v->intensity_type = ScalarType::Float32;
-    std::size_t i = 0;
-    for (std::int64_t z = 0; z < v->dims[2]; ++z) {
-      for (std::int64_t y = 0; y < v->dims[1]; ++y) {
-        for (std::int64_t x = 0; x < v->dims[0]; ++x, ++i) {
-          const glm::dvec3 p = v->index_to_world(glm::dvec3(x, y, z));
-          const double rs = glm::length(p - sx);
-          if (rs <= 6.0) {
-            v->labels[i] = 3;  // X
-          } else if (rs <= 10.0) {
-            v->labels[i] = 2;  // S
-          } else if (glm::length(p - t) <= 4.0) {
-            v->labels[i] = 4;  // T
-          }
-          v->intensity[i] = static_cast<float>(100.0 * v->labels[i] + static_cast<double>(x));
-        }
-      }
-    }
-    std::vector<Substance> subs(4, shell_substance());
-    const char* names[] = {"H", "S", "X", "T"};
-    for (std::size_t j = 0; j < subs.size(); ++j) {
-      subs[j].name = names[j];
-      subs[j].label = static_cast<std::uint16_t>(j + 1);
-      subs[j].colour = glm::vec3(0.2f + 0.2f * static_cast<float>(j), 0.7f, 0.5f);
-      subs[j].permeable = j == 0 || j == 3;
-    }
+    MixedCutScene scene = mixed_cut_scene(c, v);
+    std::vector<Substance>& subs = scene.substances;
     Frame frames[2];
     for (int fast = 0; fast < 2; ++fast) {
       subs[2].opacity = fast ? 1.0f : 0.5f;
@@ -477,6 +493,80 @@ TEST(BehindTheCutStages, SaturatedCutFastPathGivesTheGeneralLoopsBits) {
   EXPECT_GT(cut_painted, 0);
   EXPECT_GT(s_seen, 0);
   EXPECT_GT(h_seen, 0);
+}
+
+// Stage 4b keeps each substance's layer from one clip move to the next in a view and finds
+// again only what the move changed (bsr_core/src/cut_stage.cpp, build_behind_cut). A drag must
+// give, at every step, the bits of a renderer that never saw the earlier steps: the plane
+// going back and forth by a millimetre or less and by jumps, tilting, standing still, an
+// opacity change that opens the cut through H and closes it again, and the clip taken away
+// and brought back. The drag runs on one thread, the fresh renderers on two.
+TEST(BehindTheCutStages, ADraggedPlaneGivesAFreshRenderersBits) {
+  std::mt19937_64 rng(17);
+  auto v = make_shell(glm::dvec3(1.0), false);
+  const CutView c = cut_view(rng, *v);
+  const MixedCutScene scene = mixed_cut_scene(c, v);
+  const glm::dvec3 o = v->center_world();
+  const glm::dvec3 a0 = glm::normalize(
+      glm::cross(c.normal, std::abs(c.normal.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+  // The square of cut_view() about o + offset n, its normal tilted by `tilt` towards a0.
+  const auto polygon = [&](double offset, double tilt) {
+    const glm::dvec3 n = glm::normalize(c.normal + tilt * a0);
+    const glm::dvec3 a = glm::normalize(glm::cross(n, a0 + glm::dvec3(0.0, 0.0, 1e-3)));
+    const glm::dvec3 b = glm::cross(n, a);
+    const glm::dvec3 p = o + offset * n;
+    const double e = 120.0;
+    return ClipPolygon::from_plane_widget(p - e * a - e * b, p + e * a - e * b, p - e * a + e * b);
+  };
+  struct Step {
+    double offset, tilt;
+    float h_opacity;
+    bool clip;
+  };
+  const Step steps[] = {
+      {0, 0, 1, true},      {1, 0, 1, true},    {2, 0, 1, true},      {2.6, 0, 1, true},
+      {3.5, 0, 1, true},    {2.5, 0, 1, true},  {1.8, 0, 1, true},    {-1, 0, 1, true},
+      {-1, 0, 1, true},     {-6, 0, 1, true},   {-5.2, 0, 1, true},   {12, 0, 1, true},
+      {11.5, 0, 1, true},   {4, 0.3, 1, true},  {3, 0.3, 1, true},    {3, 0.3, 0.5f, true},
+      {2, 0.3, 0.5f, true}, {2, 0.3, 1, true},  {1, 0.3, 1, true},    {0, 0, 1, false},
+      {-3, 0, 1, true},     {-2, 0.1, 1, true}, {-2.5, 0.1, 1, true}, {-1.5, 0.1, 1, true}};
+  RendererOptions one;
+  one.threads = 1;
+  Renderer drag(scene.volume, scene.substances, one);
+  drag.set_view(c.view);
+  drag.render();
+  drag.reset_stats();
+  std::uint64_t fresh_voxels = 0;
+  int k = 0;
+  for (const Step& step : steps) {
+    std::vector<Substance> subs = scene.substances;
+    subs[0].opacity = step.h_opacity;
+    const std::optional<ClipPolygon> clip =
+        step.clip ? std::optional<ClipPolygon>(polygon(step.offset, step.tilt)) : std::nullopt;
+    drag.set_substance(0, subs[0]);
+    drag.set_clip(clip);
+    const Frame& d = drag.render();
+    RendererOptions two;
+    two.threads = 2;
+    Renderer fresh(scene.volume, subs, two);
+    fresh.set_view(c.view);
+    fresh.set_clip(clip);
+    const Frame& f = fresh.render();
+    fresh_voxels += fresh.stats().voxels_behind_cut;
+    EXPECT_TRUE(d.rgba == f.rgba) << "step " << k;
+    EXPECT_TRUE(d.substance == f.substance) << "step " << k;
+    EXPECT_TRUE(d.voxel == f.voxel) << "step " << k;
+    EXPECT_EQ(0,
+              std::memcmp(d.depth_mm.data(), f.depth_mm.data(), d.depth_mm.size() * sizeof(float)))
+        << "step " << k;
+    ++k;
+  }
+  const std::uint64_t drag_voxels = drag.stats().voxels_behind_cut;
+  std::printf(
+      "voxels splatted again behind the cut over %d steps: drag %llu, fresh renderers %llu\n", k,
+      static_cast<unsigned long long>(drag_voxels), static_cast<unsigned long long>(fresh_voxels));
+  EXPECT_GT(fresh_voxels, 0u);
+  EXPECT_LT(drag_voxels, fresh_voxels);
 }
 
 INSTANTIATE_TEST_SUITE_P(Spacings, BehindTheCut,

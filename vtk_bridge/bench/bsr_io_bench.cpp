@@ -100,6 +100,7 @@ void BM_FrogPlaneDrag(benchmark::State& state) {
   const auto n = static_cast<double>(state.iterations());
   state.counters["behind_cut_ms"] = r.stats()[bsr::Stage::BehindCut].total_ms / n;
   state.counters["composite_ms"] = r.stats()[bsr::Stage::Compositing].total_ms / n;
+  state.counters["behind_voxels"] = static_cast<double>(r.stats().voxels_behind_cut) / n;
   state.SetItemsProcessed(state.iterations());
   state.SetLabel("frog " + std::to_string(state.range(0)) + "x" + std::to_string(state.range(0)) +
                  ", " + std::to_string(state.range(1)) + " threads; items/s = frames/s");

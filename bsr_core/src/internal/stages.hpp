@@ -150,29 +150,54 @@ void find_cut_open(const Volume& volume, const ClipRaster& clip,
                    const std::vector<std::uint16_t>& label_to_substance, CutOpen& out, int threads);
 
 // Where one substance needs its layer: the open pixels where its front lies in front of the
-// plane. The screen in blocks of kCutBlock^2 pixels, marked where it needs the layer, and
-// those pixels' bounding rectangle (the layer's extent).
+// plane. The screen in blocks of kCutBlock^2 pixels: `blocks` where a needed pixel's layer is
+// found again from nothing, `add_blocks` where the plane came nearer over a needed pixel whose
+// layer held the nearest key behind the previous plane (only the voxels between the two planes
+// can change it there), and the bounding rectangle of the pixels of both.
 inline constexpr int kCutBlock = 8;
 struct CutNeed {
-  std::vector<std::uint8_t> blocks;  // blocks_x * blocks_y, row-major
+  std::vector<std::uint8_t> blocks;      // blocks_x * blocks_y, row-major
+  std::vector<std::uint8_t> add_blocks;  // the same
   int blocks_x = 0, blocks_y = 0;
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // pixels [x0, x1) x [y0, y1); empty: none needed
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // pixels [x0, x1) x [y0, y1); empty: none to splat
   bool any() const { return x1 > x0 && y1 > y0; }
 };
-void find_cut_need(const ClipRaster& clip, const CutOpen& open, const SubstanceBuffer& front,
-                   int width, int height, CutNeed& out, int threads);
+
+// The plane's depth over the screen, w = w00 + w_du u + w_dv v (ClipRaster's terms).
+struct PlaneDepth {
+  double w00 = 0.0, w_du = 0.0, w_dv = 0.0;
+};
+
+// One substance's layer behind the cut, kept from one clip move to the next in the same view
+// and shading. It covers the front buffer's rectangle. Compositing reads it at the pixels inside
+// the polygon; there `key` is exact (the nearest key at or behind the plane) wherever it can
+// show: the front lies behind the plane (the front key), the front is empty, or the cut is
+// open and the front lies in front of the plane (a needed pixel). Where the cut is opaque it is
+// not kept, since the cut is painted first there and saturates the pixel.
+struct BehindLayer {
+  SubstanceBuffer buffer;  // key and shade; tiles unused (compositing reads the front's)
+  // Per pixel: whether key is exact for the plane depth in `plane`, the depth the clip raster
+  // gave that pixel in the last build (NaN outside the polygon).
+  std::vector<std::uint8_t> valid;
+  std::vector<float> plane;
+  PlaneDepth last;  // the last build's plane
+};
 
 // Reused between builds, so that a clip move allocates nothing once warm.
 struct BehindCutScratch {
   std::vector<ProjectedVoxel> selected;
   std::vector<std::uint32_t> selected_counts;
-  std::vector<std::uint8_t> grown, grown_rows;  // the needed blocks grown by a footprint
+  // The two kinds of needed blocks grown by a footprint.
+  std::vector<std::uint8_t> grown, grown_add, grown_rows;
 };
 
-// The substance's layer behind the cut over need's rectangle: each pixel holds the nearest
-// key at or behind the plane. Pixels whose front key already lies behind the plane keep it
-// (and its shade); in the blocks that need it, the projected voxels are splatted again
-// (splat_behind_cut) and the pixels they win shaded by eq. 8.
+// Updates the substance's layer behind the cut for this frame's clip raster and open pixels.
+// Each pixel is classified (BehindLayer); a needed pixel keeps its key where that is still the
+// nearest behind the plane (the plane went back, not past it), and otherwise is found by
+// splatting the projected voxels again (splat_behind_cut): all of them behind the plane that
+// reach a pixel found from nothing, and those between the two planes that reach one where the
+// plane came nearer. The pixels the splat won are shaded by eq. 8. The keys at the pixels that
+// can show are the same bits as a build from nothing (warm = false) gives.
 struct BehindCutInputs {
   const SurfaceSet* set = nullptr;
   const Substance* substance = nullptr;
@@ -186,22 +211,29 @@ struct BehindCutInputs {
   std::size_t chunk = 0;
   const FootprintTable* footprint = nullptr;
   const ClipRaster* clip = nullptr;
-  const CutNeed* need = nullptr;
+  const CutOpen* open = nullptr;
   const SubstanceBuffer* front = nullptr;
+  CutNeed* need = nullptr;
   BehindCutScratch* scratch = nullptr;
+  // The layer was last built for this view, this shading of the substance, and a clip.
+  bool warm = false;
 };
-void build_behind_cut(const BehindCutInputs& in, SubstanceBuffer& behind, int threads);
+struct BehindCutResult {
+  bool needed = false;         // some pixel needs the layer this frame
+  std::uint64_t splatted = 0;  // projected voxels splatted again
+};
+BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, int threads);
 
-// The splat of build_behind_cut (splat_stage.cpp): behind's rectangle lies inside the clip
-// raster's and its keys are initialised; stores only depths at or behind the plane, of voxels
-// whose footprint meets a block that needs the layer.
+// The splat of build_behind_cut (splat_stage.cpp) into layer.buffer, over need's rows: stores
+// only depths at or behind layer.plane, of the voxels that may change a needed pixel (the
+// plane `before` is the last build's, for need.add_blocks).
 void splat_behind_cut(const SurfaceSet& set, const SplatOptions& options,
                       const std::vector<ProjectedVoxel>& projected,
                       const std::vector<std::uint32_t>& chunk_counts,
                       const std::vector<ProjectedRun>& runs, std::size_t chunk,
                       const ViewTransform& vt, const FootprintTable& footprint,
-                      const ClipRaster& clip, const CutNeed& need, SubstanceBuffer& behind,
-                      BehindCutScratch& scratch, int threads);
+                      const ClipRaster& clip, const PlaneDepth& before, const CutNeed& need,
+                      BehindLayer& layer, BehindCutScratch& scratch, int threads);
 
 struct CompositeInputs {
   const Volume* volume = nullptr;
