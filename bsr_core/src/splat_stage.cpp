@@ -378,26 +378,40 @@ void select_behind_cut(const std::vector<ProjectedVoxel>& projected,
   const int bw = need.blocks_x, bh = need.blocks_y;
   const int grow_x = static_cast<int>(std::ceil(reach_u / kCutBlock));
   const int grow_y = static_cast<int>(std::ceil(reach_v / kCutBlock));
+  // Only need's blocks can be marked (build_behind_cut clears the layer's), so the grown ones
+  // lie within its block range widened by the growth, [gx0, gx1] x [gy0, gy1]: the masks are
+  // cleared and grown there only, and a voxel whose centre block lies outside is needed by none.
+  const int nbx0 = need.x0 / kCutBlock, nbx1 = (need.x1 - 1) / kCutBlock;
+  const int nby0 = need.y0 / kCutBlock, nby1 = (need.y1 - 1) / kCutBlock;
+  const int gx0 = std::max(0, nbx0 - grow_x), gx1 = std::min(bw - 1, nbx1 + grow_x);
+  const int gy0 = std::max(0, nby0 - grow_y), gy1 = std::min(bh - 1, nby1 + grow_y);
   const auto grow = [&](const std::vector<std::uint8_t>& blocks, std::vector<std::uint8_t>& grown) {
     std::vector<std::uint8_t>& rows = scratch.grown_rows;
-    rows.assign(blocks.size(), 0);
+    resize_buffer(rows, blocks.size());
+    resize_buffer(grown, blocks.size());
     bool any = false;
-    for (int by = 0; by < bh; ++by) {
+    for (int by = gy0; by <= gy1; ++by) {
+      const std::size_t row = static_cast<std::size_t>(by) * bw;
+      std::fill(rows.begin() + static_cast<std::ptrdiff_t>(row + gx0),
+                rows.begin() + static_cast<std::ptrdiff_t>(row + gx1 + 1), std::uint8_t{0});
+      std::fill(grown.begin() + static_cast<std::ptrdiff_t>(row + gx0),
+                grown.begin() + static_cast<std::ptrdiff_t>(row + gx1 + 1), std::uint8_t{0});
+    }
+    for (int by = nby0; by <= nby1; ++by) {
       const std::uint8_t* src = blocks.data() + static_cast<std::size_t>(by) * bw;
       std::uint8_t* dst = rows.data() + static_cast<std::size_t>(by) * bw;
-      for (int bx = 0; bx < bw; ++bx) {
+      for (int bx = nbx0; bx <= nbx1; ++bx) {
         if (src[bx] == 0) continue;
         any = true;
         for (int g = std::max(0, bx - grow_x); g <= std::min(bw - 1, bx + grow_x); ++g) dst[g] = 1;
       }
     }
-    grown.assign(blocks.size(), 0);
     if (!any) return false;
-    for (int by = 0; by < bh; ++by) {
+    for (int by = nby0; by <= nby1; ++by) {
       const std::uint8_t* src = rows.data() + static_cast<std::size_t>(by) * bw;
       for (int g = std::max(0, by - grow_y); g <= std::min(bh - 1, by + grow_y); ++g) {
         std::uint8_t* dst = grown.data() + static_cast<std::size_t>(g) * bw;
-        for (int bx = 0; bx < bw; ++bx) dst[bx] |= src[bx];
+        for (int bx = gx0; bx <= gx1; ++bx) dst[bx] |= src[bx];
       }
     }
     return true;
@@ -418,11 +432,13 @@ void select_behind_cut(const std::vector<ProjectedVoxel>& projected,
   const float before_slack = std::abs(bdu) * reach_u + std::abs(bdv) * reach_v + 1.0f;
   const auto lo_u = static_cast<float>(need.x0), hi_u = static_cast<float>(need.x1);
   const auto lo_v = static_cast<float>(need.y0), hi_v = static_cast<float>(need.y1);
+  // A screen position's block, clamped into the grown range (a position outside it lies
+  // beyond every needed block's reach, and the run and voxel tests below first test that).
   const auto block_x = [&](float u) {
-    return std::clamp(floor_to_int(u), 0, vt.width - 1) / kCutBlock;
+    return std::clamp(std::clamp(floor_to_int(u), 0, vt.width - 1) / kCutBlock, gx0, gx1);
   };
   const auto block_y = [&](float v) {
-    return std::clamp(floor_to_int(v), 0, vt.height - 1) / kCutBlock;
+    return std::clamp(std::clamp(floor_to_int(v), 0, vt.height - 1) / kCutBlock, gy0, gy1);
   };
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (std::size_t c = 0; c < chunks; ++c) {
@@ -455,6 +471,10 @@ void select_behind_cut(const std::vector<ProjectedVoxel>& projected,
       for (std::uint32_t i = r0; i < r1; ++i) {
         const ProjectedVoxel& pv = src[i];
         if (pv.w + half_depth < w00 + du * pv.u + dv * pv.v - slack) continue;
+        if (pv.u + reach_u < lo_u || pv.u - reach_u > hi_u || pv.v + reach_v < lo_v ||
+            pv.v - reach_v > hi_v) {
+          continue;
+        }
         const std::size_t b = static_cast<std::size_t>(block_y(pv.v)) * bw + block_x(pv.u);
         if (fresh[b] != 0 ||
             (add[b] != 0 && pv.w - half_depth < b00 + bdu * pv.u + bdv * pv.v + before_slack)) {

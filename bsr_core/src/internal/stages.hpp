@@ -154,7 +154,7 @@ void find_cut_open(const Volume& volume, const ClipRaster& clip,
 // found again from nothing, `add_blocks` where the plane came nearer over a needed pixel whose
 // layer held the nearest key behind the previous plane (only the voxels between the two planes
 // can change it there), and the bounding rectangle of the pixels of both.
-inline constexpr int kCutBlock = 8;
+inline constexpr int kCutBlock = 4;
 struct CutNeed {
   std::vector<std::uint8_t> blocks;      // blocks_x * blocks_y, row-major
   std::vector<std::uint8_t> add_blocks;  // the same
