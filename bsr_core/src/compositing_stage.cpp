@@ -161,8 +161,8 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
     std::vector<std::uint64_t> near_key(static_cast<std::size_t>(kTileSize) * kTileSize);
     std::vector<std::uint32_t> near_sub(near_key.size());
     // The nearest-with-the-cut path: each tile pixel's cut and its nearest entry's shade.
-    std::vector<ClipPixel> near_clip(near_key.size());
-    std::vector<float> near_shade(near_key.size());
+    std::vector<ClipPixel> near_clip(clip.active ? near_key.size() : 0);
+    std::vector<float> near_shade(near_clip.size());
 // Static: each thread takes a contiguous run of tiles (measured 2.4x faster than handing
 // out single tiles dynamically at 512x512 on two threads).
 #pragma omp for schedule(static)
