@@ -94,11 +94,10 @@ BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, 
   bool needed = false;
   const int by0 = behind.y0 / kCutBlock, by1 = (behind.y0 + behind.h - 1) / kCutBlock;
   // One block row per iteration: each marks only its own row of blocks.
-#pragma omp parallel for num_threads(threads) reduction(min                           \
-                                                        : x0, y0) reduction(max       \
-                                                                            : x1, y1) \
-    reduction(||                                                                      \
-              : needed)
+  // clang-format off
+#pragma omp parallel for num_threads(threads) \
+    reduction(min : x0, y0) reduction(max : x1, y1) reduction(|| : needed)
+  // clang-format on
   for (int by = by0; by <= by1; ++by) {
     std::uint8_t* fresh_row = need.blocks.data() + static_cast<std::size_t>(by) * bx;
     std::uint8_t* add_row = need.add_blocks.data() + static_cast<std::size_t>(by) * bx;

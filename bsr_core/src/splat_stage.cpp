@@ -378,8 +378,8 @@ void select_behind_cut(const std::vector<ProjectedVoxel>& projected,
   const int bw = need.blocks_x, bh = need.blocks_y;
   const int grow_x = static_cast<int>(std::ceil(reach_u / kCutBlock));
   const int grow_y = static_cast<int>(std::ceil(reach_v / kCutBlock));
-  // Only need's blocks can be marked (build_behind_cut clears the layer's), so the grown ones
-  // lie within its block range widened by the growth, [gx0, gx1] x [gy0, gy1]: the masks are
+  // Only blocks in need's rectangle are marked (build_behind_cut clears the rest), so the grown
+  // ones lie within its block range widened by the growth, [gx0, gx1] x [gy0, gy1]: the masks are
   // cleared and grown there only, and a voxel whose centre block lies outside is needed by none.
   const int nbx0 = need.x0 / kCutBlock, nbx1 = (need.x1 - 1) / kCutBlock;
   const int nby0 = need.y0 / kCutBlock, nby1 = (need.y1 - 1) / kCutBlock;

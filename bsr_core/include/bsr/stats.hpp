@@ -34,8 +34,8 @@ struct Stats {
   // the same substance (part of voxels_projected; where a substance's splat runs in several
   // bands of rows, within the band holding the voxel's centre row).
   std::uint64_t voxels_occluded = 0;
-  // Splatted again by stage 4b (the layers behind the cut), all substances, summed over every
-  // render() since the last reset.
+  // Projected voxels stage 4b (the layers behind the cut) splatted again, before its occlusion
+  // test, all substances, summed over every render() since the last reset.
   std::uint64_t voxels_behind_cut = 0;
   std::uint64_t frames = 0;  // render() calls that produced a new frame
 

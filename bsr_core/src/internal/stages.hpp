@@ -220,7 +220,7 @@ struct BehindCutInputs {
 };
 struct BehindCutResult {
   bool needed = false;         // some pixel needs the layer this frame
-  std::uint64_t splatted = 0;  // projected voxels splatted again
+  std::uint64_t splatted = 0;  // projected voxels splatted again (before the occlusion test)
 };
 BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, int threads);
 
