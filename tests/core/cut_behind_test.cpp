@@ -326,6 +326,16 @@ TEST(BehindTheCutStages, NonPermeableShellKeepsItsNearWall) {
   EXPECT_GE(static_cast<double>(near_wall) / static_cast<double>(seen), 1.0 - kMaxBlackShare);
 }
 
+// Two frames with the same colour, frontmost substance, voxel and depth bits.
+void expect_same_bits(const Frame& a, const Frame& b, const std::string& what) {
+  EXPECT_TRUE(a.rgba == b.rgba) << what;
+  EXPECT_TRUE(a.substance == b.substance) << what;
+  EXPECT_TRUE(a.voxel == b.voxel) << what;
+  ASSERT_EQ(a.depth_mm.size(), b.depth_mm.size()) << what;
+  EXPECT_EQ(0, std::memcmp(a.depth_mm.data(), b.depth_mm.data(), a.depth_mm.size() * sizeof(float)))
+      << what;
+}
+
 // The layer behind the cut is bit-identical for any thread count, as every stage is.
 // Renders four seeded cut views of `volume` with 1, 2 and 3 threads and expects the same
 // colour, voxel and depth bits from each; returns the three renderers' stats.
@@ -348,10 +358,8 @@ std::vector<Stats> expect_same_bits_for_any_thread_count(std::shared_ptr<const V
       frames.push_back(r->render());
     }
     for (std::size_t i = 1; i < frames.size(); ++i) {
-      EXPECT_TRUE(frames[i].rgba == frames[0].rgba) << "view " << k << ", renderer " << i;
-      EXPECT_TRUE(frames[i].voxel == frames[0].voxel) << "view " << k << ", renderer " << i;
-      EXPECT_EQ(0, std::memcmp(frames[i].depth_mm.data(), frames[0].depth_mm.data(),
-                               frames[0].depth_mm.size() * sizeof(float)));
+      expect_same_bits(frames[i], frames[0],
+                       "view " + std::to_string(k) + ", renderer " + std::to_string(i));
     }
   }
   std::vector<Stats> stats;
@@ -472,12 +480,7 @@ TEST(BehindTheCutStages, SaturatedCutFastPathGivesTheGeneralLoopsBits) {
     }
     const Frame& g = frames[0];
     const Frame& q = frames[1];
-    EXPECT_TRUE(g.rgba == q.rgba) << "view " << k;
-    EXPECT_TRUE(g.substance == q.substance) << "view " << k;
-    EXPECT_TRUE(g.voxel == q.voxel) << "view " << k;
-    EXPECT_EQ(0,
-              std::memcmp(g.depth_mm.data(), q.depth_mm.data(), g.depth_mm.size() * sizeof(float)))
-        << "view " << k;
+    expect_same_bits(g, q, "view " + std::to_string(k));
     for (std::size_t p = 0; p < g.substance.size(); ++p) {
       EXPECT_NE(g.substance[p], 2) << "X was seen at pixel " << p << ", view " << k;
       // The cut is painted grey (the windowed intensity); T's own surface is shaded in colour.
@@ -553,12 +556,7 @@ TEST(BehindTheCutStages, ADraggedPlaneGivesAFreshRenderersBits) {
     fresh.set_clip(clip);
     const Frame& f = fresh.render();
     fresh_voxels += fresh.stats().voxels_behind_cut;
-    EXPECT_TRUE(d.rgba == f.rgba) << "step " << k;
-    EXPECT_TRUE(d.substance == f.substance) << "step " << k;
-    EXPECT_TRUE(d.voxel == f.voxel) << "step " << k;
-    EXPECT_EQ(0,
-              std::memcmp(d.depth_mm.data(), f.depth_mm.data(), d.depth_mm.size() * sizeof(float)))
-        << "step " << k;
+    expect_same_bits(d, f, "step " + std::to_string(k));
     ++k;
   }
   const std::uint64_t drag_voxels = drag.stats().voxels_behind_cut;
