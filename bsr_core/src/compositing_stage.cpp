@@ -163,6 +163,9 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
     // The nearest-with-the-cut path: each tile pixel's cut and its nearest entry's shade.
     std::vector<ClipPixel> near_clip(clip.active ? near_key.size() : 0);
     std::vector<float> near_shade(near_clip.size());
+    // Its plane's depth bits, apart for the layer loops: 0 outside the polygon, where no
+    // entry lies in front of the plane (no real depth has ordered bits 0).
+    std::vector<std::uint32_t> near_bits(near_clip.size());
 // Static: each thread takes a contiguous run of tiles (measured 2.4x faster than handing
 // out single tiles dynamically at 512x512 on two threads).
 #pragma omp for schedule(static)
@@ -207,8 +210,10 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
         if constexpr (Cut) {
           for (int y = tile_y0; y < tile_y1; ++y) {
             for (int x = tile_x0; x < tile_x1; ++x) {
-              near_clip[static_cast<std::size_t>(y - tile_y0) * kTileSize + (x - tile_x0)] =
-                  clip_at(x, y);
+              const std::size_t t0 =
+                  static_cast<std::size_t>(y - tile_y0) * kTileSize + (x - tile_x0);
+              near_clip[t0] = clip_at(x, y);
+              near_bits[t0] = near_clip[t0].bits;  // 0 outside the polygon
             }
           }
         }
@@ -238,26 +243,50 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
               }
             } else {
               const float* shade_row = b.shade + brow;
-              const ClipPixel* nc = near_clip.data() + t0;
+              const std::uint32_t* cb = near_bits.data() + t0;
               float* nsh = near_shade.data() + t0;
-              const bool behind_row = l != nullptr && y >= l->y0 && y < l->y0 + l->h;
-              const std::ptrdiff_t lrow =
-                  behind_row ? static_cast<std::ptrdiff_t>(y - l->y0) * l->w - l->x0 : 0;
-              const int lxa = behind_row ? l->x0 : 0, lxb = behind_row ? l->x0 + l->w : 0;
-              for (int x = xa; x < xb; ++x) {
-                std::uint64_t key = row[x];
-                float shade = shade_row[x];
-                if (b.permeable && nc[x].in) {
-                  if (x >= lxa && x < lxb) {
-                    key = l->key[lrow + x];
-                    shade = l->shade[lrow + x];
-                  }
-                  if (static_cast<std::uint32_t>(key >> 32) < nc[x].bits) key = kEmptyKey;
-                }
+              // The nearer of the entry and what the tile holds, in substance order.
+              const auto take = [&](int x, std::uint64_t key, float shade) {
                 const bool nearer = (key >> 32) < (nk[x] >> 32);
                 nk[x] = nearer ? key : nk[x];
                 ns[x] = nearer ? s : ns[x];
                 nsh[x] = nearer ? shade : nsh[x];
+              };
+              if (!b.permeable) {
+                for (int x = xa; x < xb; ++x) take(x, row[x], shade_row[x]);
+              } else if (l != nullptr && l->x0 == b.x0 && l->y0 == b.y0 && l->w == b.w &&
+                         l->h == b.h) {
+                // The layer over the front's own rectangle (cut_stage.cpp builds it so): the
+                // same index. Outside the polygon (bits 0) the front entry, inside the layer's,
+                // removed where it lies in front of the plane.
+                const std::uint64_t* lk =
+                    l->key.data() + (static_cast<std::ptrdiff_t>(y - b.y0) * b.w - b.x0);
+                const float* ls =
+                    l->shade.data() + (static_cast<std::ptrdiff_t>(y - b.y0) * b.w - b.x0);
+                for (int x = xa; x < xb; ++x) {
+                  const bool in_polygon = cb[x] != 0;
+                  std::uint64_t key = in_polygon ? lk[x] : row[x];
+                  const float shade = in_polygon ? ls[x] : shade_row[x];
+                  key = static_cast<std::uint32_t>(key >> 32) < cb[x] ? kEmptyKey : key;
+                  take(x, key, shade);
+                }
+              } else {
+                const bool behind_row = l != nullptr && y >= l->y0 && y < l->y0 + l->h;
+                const std::ptrdiff_t lrow =
+                    behind_row ? static_cast<std::ptrdiff_t>(y - l->y0) * l->w - l->x0 : 0;
+                const int lxa = behind_row ? l->x0 : 0, lxb = behind_row ? l->x0 + l->w : 0;
+                for (int x = xa; x < xb; ++x) {
+                  std::uint64_t key = row[x];
+                  float shade = shade_row[x];
+                  if (cb[x] != 0) {
+                    if (x >= lxa && x < lxb) {
+                      key = l->key[lrow + x];
+                      shade = l->shade[lrow + x];
+                    }
+                    if (static_cast<std::uint32_t>(key >> 32) < cb[x]) key = kEmptyKey;
+                  }
+                  take(x, key, shade);
+                }
               }
             }
           }
