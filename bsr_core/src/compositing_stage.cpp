@@ -86,7 +86,10 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
     const std::uint64_t* key;
     const float* shade;
     int x0, y0, w, h;
-    const SubstanceBuffer* behind;  // its layer behind the cut, or null
+    // Its layer behind the cut, laid out like the front buffer (cut_stage.cpp builds it over
+    // the front's rectangle), or null.
+    const std::uint64_t* behind_key;
+    const float* behind_shade;
     glm::vec3 alpha_colour;
     float alpha;
     bool permeable;
@@ -96,13 +99,16 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
   std::size_t longest = 0;
   for (std::size_t s = 0; s < subs.size(); ++s) {
     const SubstanceBuffer& b = bufs[s];
+    const SubstanceBuffer* l = in.behind ? (*in.behind)[s] : nullptr;
+    assert(!l || (l->x0 == b.x0 && l->y0 == b.y0 && l->w == b.w && l->h == b.h));
     layers[s] = {b.key.data(),
                  b.shade.data(),
                  b.x0,
                  b.y0,
                  b.w,
                  b.h,
-                 in.behind ? (*in.behind)[s] : nullptr,
+                 l ? l->key.data() : nullptr,
+                 l ? l->shade.data() : nullptr,
                  subs[s].opacity * subs[s].colour,
                  subs[s].opacity,
                  subs[s].permeable,
@@ -225,9 +231,6 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
           const Layer& b = layers[s];
           const int xa = std::max(tile_x0, b.x0), xb = std::min(tile_x1, b.x0 + b.w);
           const int ya = std::max(tile_y0, b.y0), yb = std::min(tile_y1, b.y0 + b.h);
-          // Inside the cut a permeable substance's entry comes from its layer behind the cut
-          // where that covers the pixel, and is removed where it lies in front of the plane.
-          const SubstanceBuffer* l = Cut && b.permeable ? b.behind : nullptr;
           for (int y = ya; y < yb; ++y) {
             const std::ptrdiff_t brow = static_cast<std::ptrdiff_t>(y - b.y0) * b.w - b.x0;
             const std::uint64_t* row = b.key + brow;
@@ -252,39 +255,19 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
                 ns[x] = nearer ? s : ns[x];
                 nsh[x] = nearer ? shade : nsh[x];
               };
+              // Inside the cut (bits non-zero) a permeable substance's entry comes from its
+              // layer behind the cut, if it has one, and is removed where it lies in front of
+              // the plane.
               if (!b.permeable) {
                 for (int x = xa; x < xb; ++x) take(x, row[x], shade_row[x]);
-              } else if (l != nullptr && l->x0 == b.x0 && l->y0 == b.y0 && l->w == b.w &&
-                         l->h == b.h) {
-                // The layer over the front's own rectangle (cut_stage.cpp builds it so): the
-                // same index. Outside the polygon (bits 0) the front entry, inside the layer's,
-                // removed where it lies in front of the plane.
-                const std::uint64_t* lk =
-                    l->key.data() + (static_cast<std::ptrdiff_t>(y - b.y0) * b.w - b.x0);
-                const float* ls =
-                    l->shade.data() + (static_cast<std::ptrdiff_t>(y - b.y0) * b.w - b.x0);
+              } else {
+                const std::uint64_t* lk = b.behind_key ? b.behind_key + brow : row;
+                const float* ls = b.behind_shade ? b.behind_shade + brow : shade_row;
                 for (int x = xa; x < xb; ++x) {
                   const bool in_polygon = cb[x] != 0;
                   std::uint64_t key = in_polygon ? lk[x] : row[x];
                   const float shade = in_polygon ? ls[x] : shade_row[x];
                   key = static_cast<std::uint32_t>(key >> 32) < cb[x] ? kEmptyKey : key;
-                  take(x, key, shade);
-                }
-              } else {
-                const bool behind_row = l != nullptr && y >= l->y0 && y < l->y0 + l->h;
-                const std::ptrdiff_t lrow =
-                    behind_row ? static_cast<std::ptrdiff_t>(y - l->y0) * l->w - l->x0 : 0;
-                const int lxa = behind_row ? l->x0 : 0, lxb = behind_row ? l->x0 + l->w : 0;
-                for (int x = xa; x < xb; ++x) {
-                  std::uint64_t key = row[x];
-                  float shade = shade_row[x];
-                  if (cb[x] != 0) {
-                    if (x >= lxa && x < lxb) {
-                      key = l->key[lrow + x];
-                      shade = l->shade[lrow + x];
-                    }
-                    if (static_cast<std::uint32_t>(key >> 32) < cb[x]) key = kEmptyKey;
-                  }
                   take(x, key, shade);
                 }
               }
@@ -381,20 +364,10 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
                 static_cast<unsigned>(ly) >= static_cast<unsigned>(b.h)) {
               continue;
             }
-            std::uint64_t key;
-            float shade;
-            const SubstanceBuffer* l = in_clip && b.permeable ? b.behind : nullptr;
-            if (l != nullptr && static_cast<unsigned>(x - l->x0) < static_cast<unsigned>(l->w) &&
-                static_cast<unsigned>(y - l->y0) < static_cast<unsigned>(l->h)) {
-              const std::size_t o =
-                  static_cast<std::size_t>(y - l->y0) * l->w + static_cast<std::size_t>(x - l->x0);
-              key = l->key[o];
-              shade = l->shade[o];
-            } else {
-              const std::size_t o = static_cast<std::size_t>(ly) * b.w + lx;
-              key = b.key[o];
-              shade = b.shade[o];
-            }
+            const std::size_t o = static_cast<std::size_t>(ly) * b.w + lx;
+            const bool from_layer = in_clip && b.permeable && b.behind_key != nullptr;
+            const std::uint64_t key = from_layer ? b.behind_key[o] : b.key[o];
+            const float shade = from_layer ? b.behind_shade[o] : b.shade[o];
             if (key == kEmptyKey) continue;
             entries[count++] = {static_cast<std::uint32_t>(key >> 32), s,
                                 static_cast<std::uint32_t>(key & 0xFFFFFFFFu), shade};

@@ -81,7 +81,22 @@ struct CutView {
   View view;
   ClipPolygon polygon;
   glm::dvec3 normal;
+  glm::dvec3 axis;  // in the plane: the square's first side
 };
+
+// An axis in the plane of unit normal n.
+glm::dvec3 plane_axis(const glm::dvec3& n) {
+  return glm::normalize(
+      glm::cross(n, std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+}
+
+// A square 240 mm on a side (larger than any grid here) about p, of unit normal n, its first
+// side along a (in the plane).
+ClipPolygon plane_square(const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& a) {
+  const glm::dvec3 b = glm::cross(n, a);
+  const double e = 120.0;
+  return ClipPolygon::from_plane_widget(p - e * a - e * b, p + e * a - e * b, p - e * a + e * b);
+}
 
 CutView cut_view(std::mt19937_64& rng, const Volume& volume) {
   CutView c;
@@ -90,13 +105,8 @@ CutView cut_view(std::mt19937_64& rng, const Volume& volume) {
   const glm::dvec3 f = c.view.forward(), r = c.view.right(), d = c.view.down();
   std::uniform_real_distribution<double> u(-0.5, 0.5);
   c.normal = glm::normalize(-f + u(rng) * r + u(rng) * d);
-  const glm::dvec3 a = glm::normalize(
-      glm::cross(c.normal, std::abs(c.normal.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
-  const glm::dvec3 b = glm::cross(c.normal, a);
-  const glm::dvec3 o = volume.center_world();
-  const double e = 120.0;
-  c.polygon =
-      ClipPolygon::from_plane_widget(o - e * a - e * b, o + e * a - e * b, o - e * a + e * b);
+  c.axis = plane_axis(c.normal);
+  c.polygon = plane_square(volume.center_world(), c.normal, c.axis);
   return c;
 }
 
@@ -416,9 +426,7 @@ struct MixedCutScene {
 };
 
 MixedCutScene mixed_cut_scene(const CutView& c, std::shared_ptr<Volume> v) {
-  const glm::dvec3 o = v->center_world(), f = c.view.forward();
-  const glm::dvec3 a = glm::normalize(
-      glm::cross(c.normal, std::abs(c.normal.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+  const glm::dvec3 o = v->center_world(), f = c.view.forward(), a = c.axis;
   // S and X about o + 14 f: at least 14 cos 27 = 12.5 mm behind the tilted plane, S's radius 10.
   const glm::dvec3 sx = o + 14.0 * f, t = o + 9.0 * a;
   v->intensity.assign(v->labels.size(), 0.0f);
@@ -510,16 +518,10 @@ TEST(BehindTheCutStages, ADraggedPlaneGivesAFreshRenderersBits) {
   const CutView c = cut_view(rng, *v);
   const MixedCutScene scene = mixed_cut_scene(c, v);
   const glm::dvec3 o = v->center_world();
-  const glm::dvec3 a0 = glm::normalize(
-      glm::cross(c.normal, std::abs(c.normal.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
-  // The square of cut_view() about o + offset n, its normal tilted by `tilt` towards a0.
+  // cut_view()'s square about o + offset n, its normal tilted by `tilt` towards its axis.
   const auto polygon = [&](double offset, double tilt) {
-    const glm::dvec3 n = glm::normalize(c.normal + tilt * a0);
-    const glm::dvec3 a = glm::normalize(glm::cross(n, a0 + glm::dvec3(0.0, 0.0, 1e-3)));
-    const glm::dvec3 b = glm::cross(n, a);
-    const glm::dvec3 p = o + offset * n;
-    const double e = 120.0;
-    return ClipPolygon::from_plane_widget(p - e * a - e * b, p + e * a - e * b, p - e * a + e * b);
+    const glm::dvec3 n = glm::normalize(c.normal + tilt * c.axis);
+    return plane_square(o + offset * n, n, plane_axis(n));
   };
   struct Step {
     double offset, tilt;

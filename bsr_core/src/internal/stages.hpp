@@ -240,8 +240,9 @@ struct CompositeInputs {
   const std::vector<Substance>* substances = nullptr;
   const std::vector<SurfaceSet>* surfaces = nullptr;
   const std::vector<SubstanceBuffer>* buffers = nullptr;
-  // Per substance its layer behind the cut, or null where none is needed this frame. Outside
-  // the layer's rectangle the front buffer is used, its voxels in front of the plane removed.
+  // Per substance its layer behind the cut over the front buffer's rectangle, or null where
+  // none is needed this frame (then the front buffer is used inside the cut, its voxels in
+  // front of the plane removed).
   const std::vector<const SubstanceBuffer*>* behind = nullptr;
   const std::vector<std::uint16_t>* label_to_substance = nullptr;
   // Table 1's center/window work on intensities normalised to [0, 1] by the volume's range:
