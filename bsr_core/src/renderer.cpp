@@ -352,7 +352,7 @@ void Renderer::Impl::run_view_stages() {
         }
         st->extent = detail::project_finish(st->projection);
         // Stage 3, a task per band of buffer rows.
-        const int rows = detail::splat_begin(st->extent, vt, footprint, *buffer);
+        const int rows = detail::splat_begin(st->extent, vt, footprint, *buffer, bands);
         const int nb = std::min(bands, rows);
         std::uint64_t* skipped = &occluded[j];
 #pragma omp taskgroup
@@ -361,7 +361,7 @@ void Renderer::Impl::run_view_stages() {
           timed(cpu[j][1], [&] {
             const std::uint64_t n =
                 detail::splat_rows(surfaces[s], splat, st->projection, vt, footprint, *buffer,
-                                   rows * b / nb, rows * (b + 1) / nb);
+                                   rows * b / nb, rows * (b + 1) / nb, b);
 #pragma omp atomic
             *skipped += n;
           });

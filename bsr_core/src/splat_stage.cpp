@@ -30,6 +30,9 @@ struct SplatContext {
   // outside the polygon).
   const float* cut_depth = nullptr;
   int cut_stride = 0, cut_ox = 0, cut_oy = 0;
+  // The front buffer's trimmed pixels (splat_band<true, false> only): the band's drops that
+  // found their pixel empty, for splat_finish's refill.
+  std::vector<TrimmedPixel>* trimmed = nullptr;
 };
 
 // |n . view direction| below which a voxel's surface plane may trim its footprint.
@@ -202,21 +205,47 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
               const float exit = std::clamp(std::min({ex0, ex1, ex2}), dw, half_depth);
               const float a = nu * (px->ox - fu) + nv * (px->oy - fv);
               bool outside;  // the ray misses the surface's inside within this box
+              bool beyond;   // ... and within the next box's depth too
               float enter = dw;
               if (plane_kind == 0) {
                 enter = (delta - a) * inv_nw;
-                outside = (delta + margin_mm - a) * inv_nw > exit;
+                const float meets = (delta + margin_mm - a) * inv_nw;
+                outside = meets > exit;
+                beyond = meets > exit + 2.0f * half_depth;
               } else if (plane_kind == 1) {
                 outside = (delta + margin_mm - a) * inv_nw < dw;
+                beyond = outside;
               } else {
                 outside = a > delta + margin_mm;
+                beyond = outside;
               }
               if (outside) {
-                // Dropped only where the ray then leaves the substance (an open face): behind
-                // a closed face the same substance continues, maybe in a voxel never projected.
+                // Dropped where the ray then leaves the substance (an open face). Behind a
+                // closed face the same substance continues, maybe in a voxel never projected
+                // (one whose open faces all face away): dropped there only where the voxel's
+                // own surface plane, carried one box deeper (the box's whole depth extent),
+                // still keeps the ray outside. Keeping every such pixel left a sphere's
+                // silhouette 0.31 voxel too large at 1/1/1 and 0.95 at 1/1/5; with this and
+                // box_offset (surface_stage.cpp) 0.12 and 0.22 with intensity
+                // (Silhouettes.FollowTheSubVoxelSurface). What a misplaced plane drops inside
+                // the silhouette, refill_enclosed_trims puts back.
                 const std::uint8_t leaving = ex0 <= ex1 ? (ex0 <= ex2 ? back[0] : back[2])
                                                         : (ex1 <= ex2 ? back[1] : back[2]);
-                if ((faces & leaving) != 0) continue;
+                if ((faces & leaving) != 0 || beyond) {
+                  // A drop onto a pixel still empty is kept for the refill: only a pixel that
+                  // stays empty can open a hole, and one that holds a key now always will.
+                  if constexpr (!Behind) {
+                    const std::uint64_t& slot = slot_of(px);
+                    if (slot == kEmptyKey) {
+                      ctx.trimmed->push_back(
+                          {static_cast<std::uint32_t>(&slot - keys),
+                           (static_cast<std::uint64_t>(ordered_bits(w + std::clamp(enter, dw, exit)))
+                            << 32) |
+                               index | px->pad});
+                    }
+                  }
+                  continue;
+                }
               }
               store(px, std::clamp(enter, dw, exit));
             }
@@ -275,8 +304,13 @@ SplatContext make_context(const SurfaceSet& set, const SplatOptions& options,
 }  // namespace
 
 int splat_begin(const ProjectionResult& extent, const ViewTransform& vt,
-                const FootprintTable& footprint, SubstanceBuffer& buffer) {
+                const FootprintTable& footprint, SubstanceBuffer& buffer, int bands) {
+  assert(bands > 0);
   buffer.tiles.clear();
+  if (buffer.trim.bands.size() < static_cast<std::size_t>(bands)) {
+    buffer.trim.bands.resize(static_cast<std::size_t>(bands));
+  }
+  for (auto& band : buffer.trim.bands) band.clear();
   if (extent.u_max < extent.u_min) {
     buffer.x0 = buffer.y0 = buffer.w = buffer.h = 0;
     buffer.key.clear();
@@ -298,6 +332,8 @@ int splat_begin(const ProjectionResult& extent, const ViewTransform& vt,
   const std::size_t area = static_cast<std::size_t>(buffer.w) * buffer.h;
   assign_buffer(buffer.key, area, kEmptyKey);
   resize_buffer(buffer.shade, area);
+  // Zero between frames (refill_enclosed_trims clears what it marks): only the growth is set.
+  if (buffer.trim.mark.size() < area) buffer.trim.mark.resize(area, 0);
   return area == 0 ? 0 : buffer.h;
 }
 
@@ -306,20 +342,106 @@ int splat_begin(const ProjectionResult& extent, const ViewTransform& vt,
 // wins whatever the order, so the result does not depend on how the rows are split.
 std::uint64_t splat_rows(const SurfaceSet& set, const SplatOptions& options,
                          const ProjectionOutput& projection, const ViewTransform& vt,
-                         const FootprintTable& footprint, SubstanceBuffer& buffer, int lo, int hi) {
+                         const FootprintTable& footprint, SubstanceBuffer& buffer, int lo, int hi,
+                         int band) {
   assert(projection.chunk > 0);
   assert(0 <= lo && lo <= hi && hi <= buffer.h);
+  assert(band >= 0 && static_cast<std::size_t>(band) < buffer.trim.bands.size());
   const NormalDecoder decoder(options.encoding);
-  const SplatContext ctx =
-      make_context(set, options, decoder, projection.projected, projection.chunk_counts,
-                   projection.chunk, vt, footprint, buffer);
+  SplatContext ctx = make_context(set, options, decoder, projection.projected,
+                                  projection.chunk_counts, projection.chunk, vt, footprint, buffer);
+  ctx.trimmed = &buffer.trim.bands[static_cast<std::size_t>(band)];
   return options.surface ? splat_band<true, false>(ctx, lo, hi)
                          : splat_band<false, false>(ctx, lo, hi);
 }
 
+namespace {
+
+// The trim may only wear the silhouette away from outside: a pixel it emptied is left empty
+// where a chain of such pixels (8-connected) reaches a pixel no voxel of the substance covers,
+// or the buffer's edge, and refilled with the nearest key dropped on it where covered pixels
+// enclose it. Each voxel's trim is decided by its own surface plane, so where the substance
+// is thinner than a slice (a 3 mm shell on 5 or 8 mm slices) the label volume is a sieve of
+// patches that the voxel planes misplace; a ray that passes one voxel's corner between two
+// patches was trimmed there although covered pixels surround it, a hole in the surface
+// (NoHolesTenThousand, footprint_test.cpp). The flood runs over the emptied pixels alone, a
+// few hundred a frame (the first pass keeps only the drops on pixels still empty), and the
+// refilled keys are minima over the splat's keys, so the frame does not depend on the bands.
+void refill_enclosed_trims(const ViewTransform& vt, SubstanceBuffer& buffer) {
+  TrimScratch& t = buffer.trim;
+  std::uint64_t* const keys = buffer.key.data();
+  t.empty.clear();
+  for (const auto& band : t.bands) {
+    for (const TrimmedPixel& d : band) {
+      if (keys[d.pixel] == kEmptyKey) t.empty.push_back(d);
+    }
+  }
+  if (t.empty.empty()) return;
+  // One entry per pixel, its nearest drop.
+  std::sort(t.empty.begin(), t.empty.end(), [](const TrimmedPixel& a, const TrimmedPixel& b) {
+    return a.pixel != b.pixel ? a.pixel < b.pixel : a.key < b.key;
+  });
+  t.empty.erase(std::unique(t.empty.begin(), t.empty.end(),
+                            [](const TrimmedPixel& a, const TrimmedPixel& b) {
+                              return a.pixel == b.pixel;
+                            }),
+                t.empty.end());
+  std::uint8_t* const mark = t.mark.data();
+  for (const TrimmedPixel& d : t.empty) mark[d.pixel] = 1;
+  const int w = buffer.w, h = buffer.h;
+  const auto key_of = [&](std::uint32_t pixel) {
+    const auto it = std::lower_bound(
+        t.empty.begin(), t.empty.end(), pixel,
+        [](const TrimmedPixel& d, std::uint32_t p) { return d.pixel < p; });
+    assert(it != t.empty.end() && it->pixel == pixel);
+    return it->key;
+  };
+  for (const TrimmedPixel& seed : t.empty) {
+    if (mark[seed.pixel] != 1) continue;
+    t.stack.assign(1, seed.pixel);
+    t.component.clear();
+    mark[seed.pixel] = 2;
+    bool open = false;  // reaches an uncovered pixel or the buffer's edge
+    while (!t.stack.empty()) {
+      const std::uint32_t p = t.stack.back();
+      t.stack.pop_back();
+      t.component.push_back(p);
+      const int x = static_cast<int>(p % static_cast<std::uint32_t>(w));
+      const int y = static_cast<int>(p / static_cast<std::uint32_t>(w));
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= w || yy >= h) {
+            // Beyond the buffer but on the screen: uncovered (the buffer spans the
+            // substance's footprints). Beyond the screen: unknown, taken as covered, since the
+            // substance goes on there where the screen cuts its rectangle.
+            const int sx = buffer.x0 + xx, sy = buffer.y0 + yy;
+            open = open || (sx >= 0 && sy >= 0 && sx < vt.width && sy < vt.height);
+            continue;
+          }
+          const auto q = static_cast<std::uint32_t>(yy * w + xx);
+          if (mark[q] == 1) {
+            mark[q] = 2;
+            t.stack.push_back(q);
+          } else if (mark[q] == 0 && keys[q] == kEmptyKey) {
+            open = true;
+          }
+        }
+      }
+    }
+    if (!open) {
+      for (const std::uint32_t p : t.component) keys[p] = key_of(p);
+    }
+  }
+  for (const TrimmedPixel& d : t.empty) mark[d.pixel] = 0;
+}
+
+}  // namespace
+
 void splat_finish(const ViewTransform& vt, SubstanceBuffer& buffer) {
   buffer.tiles.clear();
   if (buffer.w <= 0 || buffer.h <= 0) return;
+  refill_enclosed_trims(vt, buffer);
   const std::uint64_t* keys = buffer.key.data();
   const int x0 = buffer.x0, y0 = buffer.y0, bw = buffer.w, bh = buffer.h;
   // Tiles with coverage, so compositing skips substances absent from a tile.

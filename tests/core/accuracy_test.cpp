@@ -120,10 +120,12 @@ TEST(Accuracy, IsotropicOneVoxelPerPixel) {
 TEST(Accuracy, Anisotropic_1_1_2_5) {
   // The issue asks the normal bound on 1/1/2.5 too. Mismatch and depth are coarser there
   // (a voxel is 2.5 pixels deep at one voxel per pixel): they are held to the figures
-  // measured (1.79% and 0.58 voxel), with margin, so that a regression still fails.
+  // measured on 2026-12-24 (1.26% and 0.56 voxel; 1.79% and 0.58 before the footprint's rim
+  // test carried the surface plane one box deeper, splat_stage.cpp), with margin, so that a
+  // regression fails.
   report_and_check("spacing 1/1/2.5",
                    measure(make_scene(200, 240, 88, glm::dvec3(1.0, 1.0, 2.5)), kHidden),
-                   Bounds{0.02, 0.65, kIssueBounds.normal_mean});
+                   Bounds{0.0145, 0.63, kIssueBounds.normal_mean});
 }
 
 // The folded truth itself: the analytic gradient against central differences, and the

@@ -93,6 +93,12 @@ struct Coverage {
 // estimates from partial volume, which is good to a fraction of a voxel, so it is held to the
 // pixels inside both the boxes' and the analytic object's silhouettes by more than half the
 // largest voxel spacing (and at least one pixel).
+// Both silhouettes are taken over the view grown by that reach on every side (the same
+// centre and pixel size, so its pixel (x + R, y + R) is the view's (x, y)): how far inside
+// the silhouette an edge pixel lies depends on what lies beyond the image. (Clamping the
+// neighbourhood at the image's edge instead counted every trimmed rim pixel in the first or
+// last row or column as a hole wherever the silhouette crossed the edge: all three holes
+// over NoHolesTenThousand's 20,000 views at z/x 1 and 2.5, on 2026-12-24, were such.)
 // The analytic silhouette of a view: 1 where the pixel's ray meets the object.
 using TruthMask = std::function<std::vector<std::uint8_t>(const View&)>;
 
@@ -100,63 +106,69 @@ Coverage check_view(const Volume& vol, Renderer& r, const View& view, Footprint 
                     const TruthMask& truth_mask) {
   r.set_view(view);
   const Frame& f = r.render();
+  const double largest = std::max({vol.spacing.x, vol.spacing.y, vol.spacing.z});
+  const int reach = footprint == Footprint::Surface
+                        ? std::max(1, static_cast<int>(std::ceil(0.5 * largest / view.pixel_mm)))
+                        : 1;
+  View grown = view;
+  grown.width = view.width + 2 * reach;
+  grown.height = view.height + 2 * reach;
+  const int gw = grown.width, gh = grown.height;
+  const auto at = [gw, reach](int x, int y) {  // the grown grid's index of view pixel (x, y)
+    return static_cast<std::size_t>(y + reach) * gw + static_cast<std::size_t>(x + reach);
+  };
   const glm::dvec3 centre = vol.center_world();
-  const glm::dmat3 rt = glm::transpose(view.rotation);
+  const glm::dmat3 rt = glm::transpose(grown.rotation);
   const double back = -10.0 * vol.bounding_radius_mm();
-  std::vector<std::uint8_t> sil(f.pixel_count());
+  std::vector<std::uint8_t> sil(static_cast<std::size_t>(gw) * gh);
   Coverage c;
-  for (int y = 0; y < view.height; ++y) {
-    for (int x = 0; x < view.width; ++x) {
+  for (int y = 0; y < gh; ++y) {
+    for (int x = 0; x < gw; ++x) {
       const glm::dvec3 o =
-          centre + rt * glm::dvec3((x + 0.5 - 0.5 * view.width) * view.pixel_mm,
-                                   (y + 0.5 - 0.5 * view.height) * view.pixel_mm, back);
-      const std::size_t p = static_cast<std::size_t>(y) * view.width + x;
-      sil[p] = ray_hits_labels(vol, o, view.forward()) ? 1 : 0;
-      c.inside += sil[p];
+          centre + rt * glm::dvec3((x + 0.5 - 0.5 * gw) * grown.pixel_mm,
+                                   (y + 0.5 - 0.5 * gh) * grown.pixel_mm, back);
+      sil[static_cast<std::size_t>(y) * gw + x] =
+          ray_hits_labels(vol, o, grown.forward()) ? 1 : 0;
     }
   }
-  std::vector<std::uint8_t> must(sil);
+  for (int y = 0; y < view.height; ++y) {
+    for (int x = 0; x < view.width; ++x) c.inside += sil[at(x, y)];
+  }
+  std::vector<std::uint8_t> must(f.pixel_count());
+  for (int y = 0; y < view.height; ++y) {
+    for (int x = 0; x < view.width; ++x) {
+      must[static_cast<std::size_t>(y) * view.width + x] = sil[at(x, y)];
+    }
+  }
   if (footprint == Footprint::Surface) {
-    const std::vector<std::uint8_t> truth = truth_mask(view);
-    std::vector<std::uint8_t> both(sil.size());
-    for (std::size_t p = 0; p < sil.size(); ++p) both[p] = sil[p] && truth[p];
-    const double largest = std::max({vol.spacing.x, vol.spacing.y, vol.spacing.z});
-    const int reach = std::max(1, static_cast<int>(std::ceil(0.5 * largest / view.pixel_mm)));
+    const std::vector<std::uint8_t> truth = truth_mask(grown);
     for (int y = 0; y < view.height; ++y) {
       for (int x = 0; x < view.width; ++x) {
         bool all = true;
         for (int dy = -reach; dy <= reach; ++dy) {
           for (int dx = -reach; dx <= reach; ++dx) {
-            const int xx = std::clamp(x + dx, 0, view.width - 1),
-                      yy = std::clamp(y + dy, 0, view.height - 1);
-            all = all && both[static_cast<std::size_t>(yy) * view.width + xx];
+            const std::size_t q = at(x + dx, y + dy);
+            all = all && sil[q] && truth[q];
           }
         }
         must[static_cast<std::size_t>(y) * view.width + x] = all ? 1 : 0;
       }
     }
   }
-  for (std::size_t p = 0; p < sil.size(); ++p) {
-    if (f.substance[p] >= 0) continue;
-    if (must[p]) {
-      ++c.holes;
-    } else if (sil[p]) {
-      ++c.rim_dropped;
-    }
-  }
   for (int y = 0; y < view.height; ++y) {
     for (int x = 0; x < view.width; ++x) {
-      if (f.substance[static_cast<std::size_t>(y) * view.width + x] < 0) continue;
-      bool near = false;
-      for (int dy = -1; dy <= 1 && !near; ++dy) {
-        for (int dx = -1; dx <= 1 && !near; ++dx) {
-          const int xx = x + dx, yy = y + dy;
-          if (xx >= 0 && yy >= 0 && xx < view.width && yy < view.height) {
-            near = sil[static_cast<std::size_t>(yy) * view.width + xx] != 0;
-          }
+      const std::size_t p = static_cast<std::size_t>(y) * view.width + x;
+      if (f.substance[p] >= 0) {
+        bool near = false;
+        for (int dy = -1; dy <= 1 && !near; ++dy) {
+          for (int dx = -1; dx <= 1 && !near; ++dx) near = sil[at(x + dx, y + dy)] != 0;
         }
+        if (!near) ++c.overshoot;
+      } else if (must[p]) {
+        ++c.holes;
+      } else if (sil[at(x, y)]) {
+        ++c.rim_dropped;
       }
-      if (!near) ++c.overshoot;
     }
   }
   return c;
@@ -226,12 +238,14 @@ INSTANTIATE_TEST_SUITE_P(SpacingsAndFootprints, NoHoles,
 // each), and on the phantom (1,600): no pixel inside both the voxel boxes' and the analytic
 // silhouettes by more than half the largest spacing may be left uncovered, and none may be
 // covered more than a pixel outside the boxes' silhouette (check_view). The accuracy issue's
-// bound, zero holes, fails today at every spacing (2026-12-23): 1, 2, 168 and 3,595 holes
-// (and at z/x 8 one pixel beyond), out of 21.6-22.2 M silhouette pixels. The 1,000-view
-// NoHoles tests above, on the phantom alone, see none of them. Where the slices are thick,
-// the trim drops rim pixels by a sub-voxel plane whose placement (the partial-volume
-// fraction, or label-only the 3x3x3 block's mask mean) errs by more than the half slice
-// that the check allows. Registered WILL_FAIL per spacing (tests/CMakeLists.txt).
+// bound is zero holes. Measured 2026-12-24, out of 21.6-22.2 M silhouette pixels a spacing:
+// 0, 0, 0 and 83 holes at z/x 1, 2.5, 5 and 8, all of z/x 8's on the thin shell, whose 3 mm
+// wall on 8 mm slices leaves the label volume a sieve of patches; z/x 8 is registered
+// WILL_FAIL (tests/CMakeLists.txt). Before stage 3 refilled the trimmed pixels that covered
+// ones enclose (splat_stage.cpp), with the looser trim of that day (no box_offset, no drop
+// behind a closed face), 0, 0, 153 and 3,491 (and 1, 2, 168 and 3,595 with the
+// neighbourhood clamped at the image's edge, check_view); with the refill and that trim,
+// 0, 0, 0 and 45. The 1,000-view NoHoles tests above, on the phantom alone, saw none.
 // The ellipsoid's silhouette: the pixel's ray, through the world origin's projection, meets
 // x^T diag(1/r^2) x = 1 where its quadratic has real roots.
 TruthMask ellipsoid_mask(const Ellipsoid& e, const glm::dvec3& centre) {

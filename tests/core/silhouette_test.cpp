@@ -79,29 +79,28 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
 }
 
 // The accuracy issue asks at most 0.1 voxel at every spacing; not met. Each case is held to
-// its figure measured on 2026-12-23 with kMargin, so that a regression fails: mm, label-only
+// its figure measured on 2026-12-24 with kMargin, so that a regression fails: mm, label-only
 // and with intensity, at 1/1/1, 1/1/2.5 and 1/1/5.
 //
-// Tried that day and taken out (git history, "Silhouettes follow the sub-voxel surface"):
-// the sub-voxel offset from the inverse of the box's own distribution along the normal
-// instead of the line (f - 1/2) w, and the rim test dropping a grazing pixel behind a closed
-// face too where the voxel's plane, carried one box deeper, still keeps the ray outside. It
-// took these biases to 0.116-0.125 mm at 1/1/1, 0.155-0.244 at 1/1/2.5 and 0.222-0.667 at
-// 1/1/5 (0.09-0.10 for the solid shapes with intensity with the plane carried no deeper),
-// but it opened more holes over NoHolesTenThousand's views (footprint_test.cpp): 8, 12, 667
-// and 6,616 at z/x 1, 2.5, 5 and 8, against 1, 2, 168 and 3,595 without it. A per-voxel
-// plane that follows the surface more closely leaves cracks between neighbours' planes; a
-// smaller silhouette is not worth a hole.
+// The sub-voxel offset inverts the box's own distribution along the normal (box_offset in
+// surface_stage.cpp) instead of the line (f - 1/2) w, and the rim test drops a grazing pixel
+// behind a closed face too where the voxel's plane, carried one box deeper, still keeps the
+// ray outside (splat_stage.cpp). That took these biases from 0.283-0.317 mm at 1/1/1,
+// 0.486-0.677 at 1/1/2.5 and 0.941-1.175 at 1/1/5 to the figures below. Tried first on
+// 2026-12-23 and taken out then: per-voxel planes that follow the surface closely leave
+// cracks between neighbours' planes, and it opened 8, 12, 667 and 6,616 holes over
+// NoHolesTenThousand's views (footprint_test.cpp) at z/x 1, 2.5, 5 and 8. Since stage 3
+// refills the trimmed pixels that covered ones enclose, it opens 0, 0, 0 and 83.
 constexpr double kMargin = 1.25;
 struct Measured {
   double label_only, intensity;
 };
-constexpr Measured kSphere[3] = {{0.317, 0.309}, {0.492, 0.486}, {0.941, 0.946}};
-constexpr Measured kEllipsoid[3] = {{0.288, 0.283}, {0.486, 0.506}, {1.016, 1.051}};
+constexpr Measured kSphere[3] = {{0.125, 0.116}, {0.224, 0.155}, {0.550, 0.222}};
+constexpr Measured kEllipsoid[3] = {{0.117, 0.116}, {0.243, 0.166}, {0.666, 0.277}};
 // The thin shell with intensity: its 4 mm wall's intensity never reaches the plateau 1.5
 // widths out along a normal whose width is 3 mm or more, so the sub-voxel plane is placed
 // outward.
-constexpr Measured kShell[3] = {{0.317, 0.310}, {0.492, 0.677}, {0.945, 1.175}};
+constexpr Measured kShell[3] = {{0.125, 0.121}, {0.226, 0.590}, {0.575, 1.127}};
 
 TEST(Silhouettes, FollowTheSubVoxelSurface) {
   const Shape shapes[] = {{"sphere", {glm::dvec3(40.0)}},

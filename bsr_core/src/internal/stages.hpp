@@ -89,12 +89,15 @@ struct SplatOptions {
 // returns its row count (0: nothing to splat); splat_rows splats every voxel's footprint
 // rows within buffer rows [lo, hi) (distinct row ranges may run at once) and returns how
 // many voxels it skipped as hidden, of those whose centre row lies in them, so that the
-// ranges' counts add up to each voxel once; splat_finish lists the covered tiles.
+// ranges' counts add up to each voxel once; splat_finish refills the pixels the Surface
+// footprint's trim emptied inside the silhouette and lists the covered tiles. Row ranges run
+// at once are given distinct band numbers below the bands passed to splat_begin.
 int splat_begin(const ProjectionResult& extent, const ViewTransform& vt,
-                const FootprintTable& footprint, SubstanceBuffer& buffer);
+                const FootprintTable& footprint, SubstanceBuffer& buffer, int bands);
 std::uint64_t splat_rows(const SurfaceSet& set, const SplatOptions& options,
                          const ProjectionOutput& projection, const ViewTransform& vt,
-                         const FootprintTable& footprint, SubstanceBuffer& buffer, int lo, int hi);
+                         const FootprintTable& footprint, SubstanceBuffer& buffer, int lo, int hi,
+                         int band);
 void splat_finish(const ViewTransform& vt, SubstanceBuffer& buffer);
 
 // Stage 4's view term, G.S = |n . forward| (the normal flipped toward the viewer), for each

@@ -51,11 +51,30 @@ inline float from_ordered_bits(std::uint32_t u) {
 }
 
 // Stage 2-4 buffers of one substance, over the screen rectangle its voxels reach.
+// A pixel that the Surface footprint's trim left empty when it dropped it, with the key the
+// dropped voxel would have stored there (stage 3; splat_stage.cpp refills it when it lies in
+// the silhouette's interior).
+struct TrimmedPixel {
+  std::uint32_t pixel;  // buffer offset, y * w + x
+  std::uint64_t key;
+};
+
+// What stage 3 keeps between frames to find the trimmed pixels that open a hole: the drops
+// per band of rows (each band appends to its own), and one mark per buffer pixel, zero
+// between frames.
+struct TrimScratch {
+  std::vector<std::vector<TrimmedPixel>> bands;
+  std::vector<TrimmedPixel> empty;   // the drops still empty after the splat, one per pixel
+  std::vector<std::uint8_t> mark;    // 1: dropped and empty; 2: visited
+  std::vector<std::uint32_t> stack, component;
+};
+
 struct SubstanceBuffer {
   int x0 = 0, y0 = 0, w = 0, h = 0;
   std::vector<std::uint64_t> key;    // z-buffer: depth and voxel pointer (the paper's two)
   std::vector<float> shade;          // reflected intensity f(s), eq. 8
   std::vector<std::uint32_t> tiles;  // screen tiles holding at least one covered pixel
+  TrimScratch trim;
 };
 
 // Stage 2 output: one record per voxel that survived face and screen culling.
