@@ -164,6 +164,9 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
         const std::int64_t cut_origin =
             static_cast<std::int64_t>(iv - y0 + ctx.cut_oy) * ctx.cut_stride +
             static_cast<std::int64_t>(iu - x0 + ctx.cut_ox);
+        const auto key_at = [&](const FootprintTable::Pixel* px, float dw) {
+          return (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index | px->pad;
+        };
         const auto store = [&](const FootprintTable::Pixel* px, float dw) {
           if constexpr (Behind) {
             // In front of the plane (or outside the polygon, NaN): removed by the cut.
@@ -172,8 +175,7 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                               px->dx];
             if (!(w + dw >= plane)) return;
           }
-          const std::uint64_t key =
-              (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index | px->pad;
+          const std::uint64_t key = key_at(px, dw);
           std::uint64_t& slot = slot_of(px);
           slot = std::min(slot, key);  // branch-free: the comparison is unpredictable
         };
@@ -237,11 +239,8 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                   if constexpr (!Behind) {
                     const std::uint64_t& slot = slot_of(px);
                     if (slot == kEmptyKey) {
-                      ctx.trimmed->push_back(
-                          {static_cast<std::uint32_t>(&slot - keys),
-                           (static_cast<std::uint64_t>(ordered_bits(w + std::clamp(enter, dw, exit)))
-                            << 32) |
-                               index | px->pad});
+                      ctx.trimmed->push_back({static_cast<std::uint32_t>(&slot - keys),
+                                              key_at(px, std::clamp(enter, dw, exit))});
                     }
                   }
                   continue;
@@ -358,49 +357,40 @@ std::uint64_t splat_rows(const SurfaceSet& set, const SplatOptions& options,
 namespace {
 
 // The trim may only wear the silhouette away from outside: a pixel it emptied is left empty
-// where a chain of such pixels (8-connected) reaches a pixel no voxel of the substance covers,
-// or the buffer's edge, and refilled with the nearest key dropped on it where covered pixels
-// enclose it. Each voxel's trim is decided by its own surface plane, so where the substance
-// is thinner than a slice (a 3 mm shell on 5 or 8 mm slices) the label volume is a sieve of
-// patches that the voxel planes misplace; a ray that passes one voxel's corner between two
-// patches was trimmed there although covered pixels surround it, a hole in the surface
-// (NoHolesTenThousand, footprint_test.cpp). The flood runs over the emptied pixels alone, a
-// few hundred a frame (the first pass keeps only the drops on pixels still empty), and the
-// refilled keys are minima over the splat's keys, so the frame does not depend on the bands.
+// where a chain of such pixels (8-connected) reaches a pixel no voxel of the substance covers
+// on the screen (past the screen's edge the substance is taken to go on), and refilled with
+// the nearest key dropped on it where covered pixels enclose it. Each voxel's trim is decided
+// by its own surface plane, so where neighbours' planes disagree, or where the substance is
+// thinner than a slice (a 3 mm shell on 5 or 8 mm slices, a sieve of patches in the labels),
+// a ray that passes one voxel's corner was trimmed although covered pixels surround it: a
+// hole in the surface (NoHolesTenThousand, footprint_test.cpp). The flood runs over the
+// emptied pixels alone, 400-1,300 a substance on the head phantom at 512x512 (the bands keep
+// only the drops on pixels empty at the time), and a refilled key is the minimum over the
+// drops on its pixel, so the frame does not depend on the bands.
 void refill_enclosed_trims(const ViewTransform& vt, SubstanceBuffer& buffer) {
   TrimScratch& t = buffer.trim;
   std::uint64_t* const keys = buffer.key.data();
+  std::uint8_t* const mark = t.mark.data();
+  // The pixels the splat left empty that a drop fell on, each marked 1 and holding its
+  // nearest drop's key while the flood runs (mark 0 with a key: covered).
   t.empty.clear();
   for (const auto& band : t.bands) {
     for (const TrimmedPixel& d : band) {
-      if (keys[d.pixel] == kEmptyKey) t.empty.push_back(d);
+      if (mark[d.pixel] != 0) {
+        keys[d.pixel] = std::min(keys[d.pixel], d.key);
+      } else if (keys[d.pixel] == kEmptyKey) {
+        mark[d.pixel] = 1;
+        keys[d.pixel] = d.key;
+        t.empty.push_back(d.pixel);
+      }
     }
   }
-  if (t.empty.empty()) return;
-  // One entry per pixel, its nearest drop.
-  std::sort(t.empty.begin(), t.empty.end(), [](const TrimmedPixel& a, const TrimmedPixel& b) {
-    return a.pixel != b.pixel ? a.pixel < b.pixel : a.key < b.key;
-  });
-  t.empty.erase(std::unique(t.empty.begin(), t.empty.end(),
-                            [](const TrimmedPixel& a, const TrimmedPixel& b) {
-                              return a.pixel == b.pixel;
-                            }),
-                t.empty.end());
-  std::uint8_t* const mark = t.mark.data();
-  for (const TrimmedPixel& d : t.empty) mark[d.pixel] = 1;
   const int w = buffer.w, h = buffer.h;
-  const auto key_of = [&](std::uint32_t pixel) {
-    const auto it = std::lower_bound(
-        t.empty.begin(), t.empty.end(), pixel,
-        [](const TrimmedPixel& d, std::uint32_t p) { return d.pixel < p; });
-    assert(it != t.empty.end() && it->pixel == pixel);
-    return it->key;
-  };
-  for (const TrimmedPixel& seed : t.empty) {
-    if (mark[seed.pixel] != 1) continue;
-    t.stack.assign(1, seed.pixel);
+  for (const std::uint32_t seed : t.empty) {
+    if (mark[seed] != 1) continue;
+    t.stack.assign(1, seed);
     t.component.clear();
-    mark[seed.pixel] = 2;
+    mark[seed] = 2;
     bool open = false;  // reaches an uncovered pixel or the buffer's edge
     while (!t.stack.empty()) {
       const std::uint32_t p = t.stack.back();
@@ -429,11 +419,12 @@ void refill_enclosed_trims(const ViewTransform& vt, SubstanceBuffer& buffer) {
         }
       }
     }
-    if (!open) {
-      for (const std::uint32_t p : t.component) keys[p] = key_of(p);
+    // An open chain is trimmed silhouette: empty again. An enclosed one keeps its keys.
+    if (open) {
+      for (const std::uint32_t p : t.component) keys[p] = kEmptyKey;
     }
   }
-  for (const TrimmedPixel& d : t.empty) mark[d.pixel] = 0;
+  for (const std::uint32_t p : t.empty) mark[p] = 0;
 }
 
 }  // namespace

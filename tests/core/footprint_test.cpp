@@ -124,11 +124,9 @@ Coverage check_view(const Volume& vol, Renderer& r, const View& view, Footprint 
   Coverage c;
   for (int y = 0; y < gh; ++y) {
     for (int x = 0; x < gw; ++x) {
-      const glm::dvec3 o =
-          centre + rt * glm::dvec3((x + 0.5 - 0.5 * gw) * grown.pixel_mm,
-                                   (y + 0.5 - 0.5 * gh) * grown.pixel_mm, back);
-      sil[static_cast<std::size_t>(y) * gw + x] =
-          ray_hits_labels(vol, o, grown.forward()) ? 1 : 0;
+      const glm::dvec3 o = centre + rt * glm::dvec3((x + 0.5 - 0.5 * gw) * grown.pixel_mm,
+                                                    (y + 0.5 - 0.5 * gh) * grown.pixel_mm, back);
+      sil[static_cast<std::size_t>(y) * gw + x] = ray_hits_labels(vol, o, grown.forward()) ? 1 : 0;
     }
   }
   for (int y = 0; y < view.height; ++y) {
@@ -239,13 +237,14 @@ INSTANTIATE_TEST_SUITE_P(SpacingsAndFootprints, NoHoles,
 // silhouettes by more than half the largest spacing may be left uncovered, and none may be
 // covered more than a pixel outside the boxes' silhouette (check_view). The accuracy issue's
 // bound is zero holes. Measured 2026-12-24, out of 21.6-22.2 M silhouette pixels a spacing:
-// 0, 0, 0 and 83 holes at z/x 1, 2.5, 5 and 8, all of z/x 8's on the thin shell, whose 3 mm
+// 0, 0, 0 and 97 holes at z/x 1, 2.5, 5 and 8, all of z/x 8's on the thin shell, whose 3 mm
 // wall on 8 mm slices leaves the label volume a sieve of patches; z/x 8 is registered
 // WILL_FAIL (tests/CMakeLists.txt). Before stage 3 refilled the trimmed pixels that covered
 // ones enclose (splat_stage.cpp), with the looser trim of that day (no box_offset, no drop
 // behind a closed face), 0, 0, 153 and 3,491 (and 1, 2, 168 and 3,595 with the
 // neighbourhood clamped at the image's edge, check_view); with the refill and that trim,
-// 0, 0, 0 and 45. The 1,000-view NoHoles tests above, on the phantom alone, saw none.
+// 0, 0, 0 and 45; with the tighter trim and a 0.25 px margin (0.1 px now), 0, 0, 0 and 83.
+// The 1,000-view NoHoles tests above, on the phantom alone, saw none.
 // The ellipsoid's silhouette: the pixel's ray, through the world origin's projection, meets
 // x^T diag(1/r^2) x = 1 where its quadratic has real roots.
 TruthMask ellipsoid_mask(const Ellipsoid& e, const glm::dvec3& centre) {

@@ -78,29 +78,34 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
   return sum / kViews;
 }
 
-// The accuracy issue asks at most 0.1 voxel at every spacing; not met. Each case is held to
+// The accuracy issue asks at most 0.1 voxel at every spacing: met at 1/1/1 (0.075-0.086
+// mm), not at 1/1/2.5 and 1/1/5. Each case is held to
 // its figure measured on 2026-12-24 with kMargin, so that a regression fails: mm, label-only
 // and with intensity, at 1/1/1, 1/1/2.5 and 1/1/5.
 //
 // The sub-voxel offset inverts the box's own distribution along the normal (box_offset in
 // surface_stage.cpp) instead of the line (f - 1/2) w, and the rim test drops a grazing pixel
 // behind a closed face too where the voxel's plane, carried one box deeper, still keeps the
-// ray outside (splat_stage.cpp). That took these biases from 0.283-0.317 mm at 1/1/1,
-// 0.486-0.677 at 1/1/2.5 and 0.941-1.175 at 1/1/5 to the figures below. Tried first on
+// ray outside (splat_stage.cpp), and the margin the plane allows is 0.1 px (it was 0.25:
+// RendererOptions::surface_margin_px). That took these biases from 0.283-0.317 mm at 1/1/1,
+// 0.486-0.677 at 1/1/2.5 and 0.941-1.175 at 1/1/5 to the figures below (with the 0.25 px
+// margin, 0.116-0.125, 0.155-0.590 and 0.222-1.127). Tried first on
 // 2026-12-23 and taken out then: per-voxel planes that follow the surface closely leave
 // cracks between neighbours' planes, and it opened 8, 12, 667 and 6,616 holes over
 // NoHolesTenThousand's views (footprint_test.cpp) at z/x 1, 2.5, 5 and 8. Since stage 3
-// refills the trimmed pixels that covered ones enclose, it opens 0, 0, 0 and 83.
+// refills the trimmed pixels that covered ones enclose, it opens 0, 0, 0 and 97.
 constexpr double kMargin = 1.25;
 struct Measured {
   double label_only, intensity;
 };
-constexpr Measured kSphere[3] = {{0.125, 0.116}, {0.224, 0.155}, {0.550, 0.222}};
-constexpr Measured kEllipsoid[3] = {{0.117, 0.116}, {0.243, 0.166}, {0.666, 0.277}};
+constexpr Measured kSphere[3] = {{0.086, 0.075}, {0.187, 0.122}, {0.515, 0.188}};
+constexpr Measured kEllipsoid[3] = {{0.079, 0.079}, {0.212, 0.134}, {0.629, 0.244}};
 // The thin shell with intensity: its 4 mm wall's intensity never reaches the plateau 1.5
 // widths out along a normal whose width is 3 mm or more, so the sub-voxel plane is placed
 // outward.
-constexpr Measured kShell[3] = {{0.125, 0.121}, {0.226, 0.590}, {0.575, 1.127}};
+constexpr Measured kShell[3] = {{0.086, 0.081}, {0.190, 0.577}, {0.551, 1.105}};
+// Met at 1/1/1, and held there to the issue's bound itself.
+constexpr double kIssueBoundVoxel = 0.1;
 
 TEST(Silhouettes, FollowTheSubVoxelSurface) {
   const Shape shapes[] = {{"sphere", {glm::dvec3(40.0)}},
@@ -121,6 +126,10 @@ TEST(Silhouettes, FollowTheSubVoxelSurface) {
         const double bound = kMargin * (with_intensity ? m.intensity : m.label_only);
         EXPECT_LT(std::abs(bias), bound) << shape.name << " at 1/1/" << spacing.z
                                          << (with_intensity ? " with intensity" : " label-only");
+        if (zi == 0) {
+          EXPECT_LT(std::abs(bias), kIssueBoundVoxel * spacing.x)
+              << shape.name << (with_intensity ? " with intensity" : " label-only");
+        }
       }
     }
   }

@@ -38,9 +38,12 @@ struct RendererOptions {
   // voxel's projected silhouette more tightly: the overshoot is at most 1/(2 phases) px.
   int footprint_phases = 8;
   Footprint footprint = Footprint::Surface;
-  // Surface footprint only: how far (pixels) coverage may reach past the estimated surface,
-  // so that estimation noise never opens a gap inside the true silhouette.
-  double surface_margin_px = 0.25;
+  // Surface footprint only: how far (pixels) coverage may reach past the estimated surface.
+  // Holes inside the silhouette are stage 3's refill's to prevent, not the margin's; the
+  // margin trades silhouette bias against depth error at grazing pixels. 0.1 px: sphere bias
+  // 0.075 mm at 1/1/1 (0.116 at 0.25 px, 0.050 at 0), depth RMSE of Accuracy at 1/1/2.5
+  // 0.587 voxel (0.562 at 0.25 px, 0.748 at 0), measured 2026-12-24.
+  double surface_margin_px = 0.1;
   bool output_normals = false;  // fill Frame::normal (tests, bench)
 };
 

@@ -79,8 +79,8 @@ void project_chunk(const SurfaceSet& set, const ViewTransform& vt, const Footpri
 ProjectionResult project_finish(const ProjectionOutput& out);
 
 struct SplatOptions {
-  bool surface = true;  // Footprint::Surface; false: Footprint::Box
-  double margin_px = 0.25;
+  bool surface = true;     // Footprint::Surface; false: Footprint::Box
+  double margin_px = 0.1;  // RendererOptions::surface_margin_px
   NormalEncoding encoding = NormalEncoding::Octahedral;
 };
 

@@ -64,8 +64,8 @@ struct TrimmedPixel {
 // between frames.
 struct TrimScratch {
   std::vector<std::vector<TrimmedPixel>> bands;
-  std::vector<TrimmedPixel> empty;   // the drops still empty after the splat, one per pixel
-  std::vector<std::uint8_t> mark;    // 1: dropped and empty; 2: visited
+  std::vector<std::uint32_t> empty;  // the pixels a drop hit that the splat left empty
+  std::vector<std::uint8_t> mark;    // 1: such a pixel; 2: visited by the flood
   std::vector<std::uint32_t> stack, component;
 };
 
