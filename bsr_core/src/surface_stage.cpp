@@ -560,12 +560,13 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
     n_shade = fitted_normal(volume, kern, label, i, j, k, plateaus, g, toward, i_in, i_out, n_grid,
                             scratch);
   }
-  // Sub-voxel surface position from the partial-volume fraction f of the voxel: a box of
-  // width w along the normal straddling a planar boundary is f inside, so the boundary sits
-  // (f - 1/2) w outward from the centre. f comes from the voxel's intensity between the
-  // intensities one and a half widths inside and outside; label-only volumes use the
-  // 3x3x3 mean of the mask (width 3 w). Where contrast or orientation is missing, a quarter
-  // width (the mean for centres uniformly inside the boundary's half-width).
+  // Sub-voxel surface position from the partial-volume fraction f of the voxel: a box
+  // straddling a planar boundary is f inside, so the boundary sits where the box's own
+  // distribution along the normal leaves f inside (box_offset; (f - 1/2) w, w the box's width
+  // along the normal, only for an axis-aligned normal). f comes from the voxel's intensity between
+  // the intensities one and a half widths inside and outside; label-only volumes use the 3x3x3 mean
+  // of the mask (width 3 w). Where contrast or orientation is missing, a quarter width (the mean
+  // for centres uniformly inside the boundary's half-width).
   const double extent[3] = {std::abs(n_grid.x) * volume.spacing.x,
                             std::abs(n_grid.y) * volume.spacing.y,
                             std::abs(n_grid.z) * volume.spacing.z};

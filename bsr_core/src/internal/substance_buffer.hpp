@@ -50,7 +50,6 @@ inline float from_ordered_bits(std::uint32_t u) {
   return f;
 }
 
-// Stage 2-4 buffers of one substance, over the screen rectangle its voxels reach.
 // A pixel that the Surface footprint's trim left empty when it dropped it, with the key the
 // dropped voxel would have stored there (stage 3; splat_stage.cpp refills it when it lies in
 // the silhouette's interior).
@@ -69,6 +68,7 @@ struct TrimScratch {
   std::vector<std::uint32_t> stack, component;
 };
 
+// Stage 2-4 buffers of one substance, over the screen rectangle its voxels reach.
 struct SubstanceBuffer {
   int x0 = 0, y0 = 0, w = 0, h = 0;
   std::vector<std::uint64_t> key;    // z-buffer: depth and voxel pointer (the paper's two)
