@@ -313,6 +313,34 @@ TEST_P(NoHolesTenThousand, SeededViewsOnShapesAndThePhantom) {
   EXPECT_EQ(views, 10000);
 }
 
+// The refill in the `core` run (the sweep above is outside it): the thin shell (20/17 mm)
+// with intensity at z/x 5, where the trim's planes misplace the sieve of patches that a
+// 3 mm wall leaves on 5 mm slices. 400 seeded views, zero holes; with the refill taken out
+// of splat_finish (splat_stage.cpp), 148 holes (2026-12-24).
+TEST(NoHoles, AThinShellOnThickSlicesKeepsItsInterior) {
+  const Ellipsoid shell{glm::dvec3(20.0), 17.0};
+  const auto vol = box_sampled(shell, glm::dvec3(1.0, 1.0, 5.0), true, 6.0);
+  Substance sub;
+  sub.name = "shell";
+  sub.label = 1;
+  Renderer r(vol, {sub});
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> log_zoom(std::log(0.5), std::log(4.0));
+  int holes = 0;
+  long inside = 0;
+  for (int i = 0; i < 400; ++i) {
+    View view = View::anterior(64, 64, 1.0 / std::exp(log_zoom(rng)));
+    view.rotation = random_rotation(rng);
+    const Coverage c =
+        check_view(*vol, r, view, Footprint::Surface, ellipsoid_mask(shell, vol->center_world()));
+    holes += c.holes + c.overshoot;
+    inside += c.inside;
+  }
+  std::printf("thin shell at 1/1/5: 400 views, %ld silhouette px, %d holes\n", inside, holes);
+  EXPECT_EQ(holes, 0);
+  EXPECT_GT(inside, 400000);
+}
+
 INSTANTIATE_TEST_SUITE_P(SliceSpacings, NoHolesTenThousand, ::testing::Values(1.0, 2.5, 5.0, 8.0),
                          [](const auto& spacing_info) {
                            const double r = spacing_info.param;
