@@ -228,18 +228,44 @@ std::pair<double, double> across_boundary(const Volume& volume, const glm::dvec3
 // the true 0.37, so every trimmed silhouette was too large. F is increasing, so Newton's
 // steps from the line's guess, kept inside a bisection bracket, converge in a few iterations
 // (to 1e-7 of the fraction, far below an intensity's own resolution).
-double box_offset_exact(double f, const double a_in[3]) {
-  double a[3] = {a_in[0], a_in[1], a_in[2]};
+// The box's extents along the normal in decreasing order, a0 >= a1 >= a2, and their sum w.
+struct BoxExtents {
+  double a[3];
+  double w;
+};
+BoxExtents sorted_extents(const double a_in[3]) {
+  BoxExtents e{{a_in[0], a_in[1], a_in[2]}, 0.0};
+  double* a = e.a;
   if (a[0] < a[1]) std::swap(a[0], a[1]);
   if (a[1] < a[2]) std::swap(a[1], a[2]);
   if (a[0] < a[1]) std::swap(a[0], a[1]);
-  const double w = a[0] + a[1] + a[2];
-  if (!(w > 0.0)) return 0.0;
-  // Whole or empty boxes (a surface voxel wholly of its substance is common: a boundary
-  // between two substances of equal intensity, or a voxel just inside a partial one) end at
-  // the box's faces; there F's density vanishes and Newton's steps would crawl.
-  if (!(f > 0.0)) return -0.5 * w;
-  if (!(f < 1.0)) return 0.5 * w;
+  e.w = a[0] + a[1] + a[2];
+  return e;
+}
+
+// The offsets that need no distribution: a box of no width, and whole or empty boxes (a
+// surface voxel wholly of its substance is common: a boundary between two substances of
+// equal intensity, or a voxel just inside a partial one), which end at the box's faces;
+// there F's density vanishes and Newton's steps would crawl. False where f is strictly
+// inside (0, 1) and w > 0.
+bool offset_at_faces(double f, double w, double& offset) {
+  if (!(w > 0.0)) {
+    offset = 0.0;
+  } else if (!(f > 0.0)) {
+    offset = -0.5 * w;
+  } else if (!(f < 1.0)) {
+    offset = 0.5 * w;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+double box_offset_exact(double f, const double a_in[3]) {
+  const BoxExtents box = sorted_extents(a_in);
+  const double* a = box.a;
+  const double w = box.w;
+  if (double at_faces = 0.0; offset_at_faces(f, w, at_faces)) return at_faces;
   const int dims = a[2] > 1e-4 * w ? 3 : (a[1] > 1e-4 * w ? 2 : 1);
   if (dims == 1) return (f - 0.5) * a[0];
   // The corners' offsets e . a and signs (-1)^|e|, once; then each step is branch-free.
@@ -328,14 +354,10 @@ class OffsetTable {
 
 double box_offset(double f, const double a_in[3]) {
   static const OffsetTable table;  // built once, on first use (thread-safe)
-  double a[3] = {a_in[0], a_in[1], a_in[2]};
-  if (a[0] < a[1]) std::swap(a[0], a[1]);
-  if (a[1] < a[2]) std::swap(a[1], a[2]);
-  if (a[0] < a[1]) std::swap(a[0], a[1]);
-  const double w = a[0] + a[1] + a[2];
-  if (!(w > 0.0)) return 0.0;
-  if (!(f > 0.0)) return -0.5 * w;
-  if (!(f < 1.0)) return 0.5 * w;
+  const BoxExtents box = sorted_extents(a_in);
+  const double* a = box.a;
+  const double w = box.w;
+  if (double at_faces = 0.0; offset_at_faces(f, w, at_faces)) return at_faces;
   const double upper = f >= 0.5 ? f : 1.0 - f;
   const double r1 = a[1] / a[0], r2 = a[1] > 0.0 ? a[2] / a[1] : 0.0;
   const double g = table.at(r1, r2, std::cbrt(2.0 * (1.0 - upper)));
