@@ -586,9 +586,9 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   // straddling a planar boundary is f inside, so the boundary sits where the box's own
   // distribution along the normal leaves f inside (box_offset; (f - 1/2) w, w the box's width
   // along the normal, only for an axis-aligned normal). f comes from the voxel's intensity between
-  // the intensities one and a half widths inside and outside; label-only volumes use the 3x3x3 mean
-  // of the mask (width 3 w). Where contrast or orientation is missing, a quarter width (the mean
-  // for centres uniformly inside the boundary's half-width).
+  // the intensities one and a half widths inside and outside; label-only volumes use the mask's
+  // mean over a block about one coarsest spacing each side (below). Where contrast or orientation
+  // is missing, a quarter width (the mean for centres uniformly inside the boundary's half-width).
   const double extent[3] = {std::abs(n_grid.x) * volume.spacing.x,
                             std::abs(n_grid.y) * volume.spacing.y,
                             std::abs(n_grid.z) * volume.spacing.z};
@@ -601,11 +601,23 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
         t = box_offset((i_c - i_out) / (i_in - i_out), extent) / width;
       }
     } else {
+      // The block spans about one coarsest spacing each side on every axis, so that on thick
+      // slices it is physically near-isotropic (7x7x3 voxels at 1/1/2.5 and at 1/1/5, capped at
+      // 3 each side to bound the cost), not 3x3x3 voxels that reach 2.5-5x farther across the
+      // slices. Silhouettes.FollowTheSubVoxelSurface, label-only, 2026-12-24: 0.105-0.113 mm at
+      // 1/1/2.5 (0.187-0.212 with 3x3x3) and 0.273-0.474 at 1/1/5 (0.515-0.629); 1/1/1 keeps
+      // 3x3x3. Stage 1 of a label-only 256x256x46 head phantom at 0.9/0.9/5, two threads:
+      // 195-255 ms against 192-221 with 3x3x3 (alternating runs; uncapped, 13x13x3 there,
+      // 271-410 for 0.206-0.255 mm).
       double sum = 0.0;
       int count = 0;
-      for (int dz = -1; dz <= 1; ++dz) {
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
+      const double coarsest = std::max({volume.spacing.x, volume.spacing.y, volume.spacing.z});
+      const int rx = std::clamp(static_cast<int>(std::lround(coarsest / volume.spacing.x)), 1, 3);
+      const int ry = std::clamp(static_cast<int>(std::lround(coarsest / volume.spacing.y)), 1, 3);
+      const int rz = std::clamp(static_cast<int>(std::lround(coarsest / volume.spacing.z)), 1, 3);
+      for (int dz = -rz; dz <= rz; ++dz) {
+        for (int dy = -ry; dy <= ry; ++dy) {
+          for (int dx = -rx; dx <= rx; ++dx) {
             const std::int64_t x = std::clamp<std::int64_t>(i + dx, 0, volume.dims[0] - 1);
             const std::int64_t y = std::clamp<std::int64_t>(j + dy, 0, volume.dims[1] - 1);
             const std::int64_t z = std::clamp<std::int64_t>(k + dz, 0, volume.dims[2] - 1);
@@ -616,7 +628,8 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
       }
       // The fraction of the 3x3x3 block inside, whose extents along n are three times the
       // voxel's.
-      const double block[3] = {3.0 * extent[0], 3.0 * extent[1], 3.0 * extent[2]};
+      const double block[3] = {(2 * rx + 1) * extent[0], (2 * ry + 1) * extent[1],
+                               (2 * rz + 1) * extent[2]};
       t = box_offset(sum / count, block) / width;
     }
   }

@@ -89,7 +89,9 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
 // ray outside (splat_stage.cpp), and the margin the plane allows is 0.1 px (it was 0.25:
 // RendererOptions::surface_margin_px). That took these biases from 0.283-0.317 mm at 1/1/1,
 // 0.486-0.677 at 1/1/2.5 and 0.941-1.175 at 1/1/5 to the figures below (with the 0.25 px
-// margin, 0.116-0.125, 0.155-0.590 and 0.222-1.127). Tried first on
+// margin, 0.116-0.125, 0.155-0.590 and 0.222-1.127), and label-only the mask's block is
+// near-isotropic in mm on thick slices (surface_stage.cpp; 0.187-0.212 and 0.515-0.629
+// label-only at 1/1/2.5 and 1/1/5 with 3x3x3). Tried first on
 // 2026-12-23 and taken out then: per-voxel planes that follow the surface closely leave
 // cracks between neighbours' planes, and it opened 8, 12, 667 and 6,616 holes over
 // NoHolesTenThousand's views (footprint_test.cpp) at z/x 1, 2.5, 5 and 8. Since stage 3
@@ -98,12 +100,12 @@ constexpr double kMargin = 1.25;
 struct Measured {
   double label_only, intensity;
 };
-constexpr Measured kSphere[3] = {{0.086, 0.075}, {0.187, 0.122}, {0.515, 0.188}};
-constexpr Measured kEllipsoid[3] = {{0.079, 0.079}, {0.212, 0.134}, {0.629, 0.244}};
+constexpr Measured kSphere[3] = {{0.086, 0.075}, {0.105, 0.122}, {0.273, 0.188}};
+constexpr Measured kEllipsoid[3] = {{0.079, 0.079}, {0.113, 0.134}, {0.342, 0.244}};
 // The thin shell with intensity: its 4 mm wall's intensity never reaches the plateau 1.5
 // widths out along a normal whose width is 3 mm or more, so the sub-voxel plane is placed
 // outward.
-constexpr Measured kShell[3] = {{0.086, 0.081}, {0.190, 0.577}, {0.551, 1.105}};
+constexpr Measured kShell[3] = {{0.086, 0.081}, {0.036, 0.577}, {0.474, 1.105}};
 // Met at 1/1/1, and held there to the issue's bound itself.
 constexpr double kIssueBoundVoxel = 0.1;
 
