@@ -604,7 +604,7 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
       // The block spans about one coarsest spacing each side on every axis, so that on thick
       // slices it is physically near-isotropic (7x7x3 voxels at 1/1/2.5 and at 1/1/5, capped at
       // 3 each side to bound the cost), not 3x3x3 voxels that reach 2.5-5x farther across the
-      // slices. Silhouettes.FollowTheSubVoxelSurface, label-only, 2026-12-24: 0.105-0.113 mm at
+      // slices. Silhouettes.FollowTheSubVoxelSurface, label-only, 2026-12-24: 0.036-0.113 mm at
       // 1/1/2.5 (0.187-0.212 with 3x3x3) and 0.273-0.474 at 1/1/5 (0.515-0.629); 1/1/1 keeps
       // 3x3x3. Stage 1 of a label-only 256x256x46 head phantom at 0.9/0.9/5, two threads:
       // 195-255 ms against 192-221 with 3x3x3 (alternating runs; uncapped, 13x13x3 there,
