@@ -227,10 +227,10 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                 // (one whose open faces all face away): dropped there only where the voxel's
                 // own surface plane, carried one box deeper (the box's whole depth extent),
                 // still keeps the ray outside. Keeping every such pixel left a sphere's
-                // silhouette 0.31 voxel too large at 1/1/1 and 0.95 at 1/1/5; with this and
-                // box_offset (surface_stage.cpp) 0.12 and 0.22 with intensity
-                // (Silhouettes.FollowTheSubVoxelSurface). What a misplaced plane drops inside
-                // the silhouette, refill_enclosed_trims puts back.
+                // silhouette 0.31 voxel too large at 1/1/1 and 0.95 at 1/1/5; with this,
+                // box_offset (surface_stage.cpp) and the 0.1 px margin 0.075 and 0.19 with
+                // intensity (Silhouettes.FollowTheSubVoxelSurface). What a misplaced plane drops
+                // inside the silhouette, refill_enclosed_trims puts back.
                 const std::uint8_t leaving = ex0 <= ex1 ? (ex0 <= ex2 ? back[0] : back[2])
                                                         : (ex1 <= ex2 ? back[1] : back[2]);
                 if ((faces & leaving) != 0 || beyond) {
@@ -364,9 +364,8 @@ namespace {
 // thinner than a slice (a 3 mm shell on 5 or 8 mm slices, a sieve of patches in the labels),
 // a ray that passes one voxel's corner was trimmed although covered pixels surround it: a
 // hole in the surface (NoHolesTenThousand, footprint_test.cpp). The flood runs over the
-// emptied pixels alone, 400-1,300 a substance on the head phantom at 512x512 (the bands keep
-// only the drops on pixels empty at the time), and a refilled key is the minimum over the
-// drops on its pixel, so the frame does not depend on the bands.
+// emptied pixels alone (the bands keep only the drops on pixels empty at the time), and a refilled
+// key is the minimum over the drops on its pixel, so the frame does not depend on the bands.
 void refill_enclosed_trims(const ViewTransform& vt, SubstanceBuffer& buffer) {
   TrimScratch& t = buffer.trim;
   std::uint64_t* const keys = buffer.key.data();

@@ -178,6 +178,8 @@ struct BoundKernels {
   std::vector<std::int64_t> intensity_linear, label_linear, mask_linear, diagonal_linear;
   bool thick_slices = false;
   RampFit ramp;
+  // Label-only sub-voxel offset: the mask's block half-size per axis (normal_of_voxel).
+  int mask_block[3] = {1, 1, 1};
 };
 
 BoundKernels bind_kernels(const Volume& volume, SurfaceCharacter character) {
@@ -201,6 +203,11 @@ BoundKernels bind_kernels(const Volume& volume, SurfaceCharacter character) {
   k.intensity_linear = k.intensity.linear_offsets(volume.dims);
   k.label_linear = k.label.linear_offsets(volume.dims);
   k.mask_linear = k.mask.linear_offsets(volume.dims);
+  // About one coarsest spacing each side on every axis, at most 3 voxels (normal_of_voxel).
+  const double coarsest = std::max({h.x, h.y, h.z});
+  for (int a = 0; a < 3; ++a) {
+    k.mask_block[a] = std::clamp(static_cast<int>(std::lround(coarsest / h[a])), 1, 3);
+  }
   return k;
 }
 
@@ -214,20 +221,6 @@ std::pair<double, double> across_boundary(const Volume& volume, const glm::dvec3
   return {sample_trilinear(volume, c - step), sample_trilinear(volume, c + step)};
 }
 
-// The offset from a box's centre, along a unit normal n, of the plane n . x = delta that leaves
-// the fraction f of the box on its inner side (n . x <= delta). a[k] = h_k |n_k|, the box's
-// extents projected onto n. With u uniform in the box, n . u is the sum of three uniform
-// variables on [-a_k / 2, a_k / 2], so the fraction is their sum's distribution: with
-// x = delta + (a0 + a1 + a2) / 2,
-//   F(x) = sum over corners e in {0,1}^3 of (-1)^|e| max(0, x - e . a)^3 / (6 a0 a1 a2),
-// the box's volume below the plane by inclusion and exclusion over its corners, and its
-// density F'(x) the same sum of squares over 2 a0 a1 a2 (one or two extents near zero drop
-// their dimension). The linear model delta = (f - 1/2) w, w = a0 + a1 + a2, that this
-// replaces is F's inverse only for an axis-aligned normal; along a diagonal the distribution
-// is bell-shaped, and for f = 0.9 the line put the plane 0.69 mm out of a 1 mm voxel against
-// the true 0.37, so every trimmed silhouette was too large. F is increasing, so Newton's
-// steps from the line's guess, kept inside a bisection bracket, converge in a few iterations
-// (to 1e-7 of the fraction, far below an intensity's own resolution).
 // The box's extents along the normal in decreasing order, a0 >= a1 >= a2, and their sum w.
 struct BoxExtents {
   double a[3];
@@ -246,8 +239,8 @@ BoxExtents sorted_extents(const double a_in[3]) {
 // The offsets that need no distribution: a box of no width, and whole or empty boxes (a
 // surface voxel wholly of its substance is common: a boundary between two substances of
 // equal intensity, or a voxel just inside a partial one), which end at the box's faces;
-// there F's density vanishes and Newton's steps would crawl. False where f is strictly
-// inside (0, 1) and w > 0.
+// there the fraction's density vanishes and Newton's steps would crawl. False where f is
+// strictly inside (0, 1) and w > 0.
 bool offset_at_faces(double f, double w, double& offset) {
   if (!(w > 0.0)) {
     offset = 0.0;
@@ -261,6 +254,20 @@ bool offset_at_faces(double f, double w, double& offset) {
   return true;
 }
 
+// The offset from a box's centre, along a unit normal n, of the plane n . x = delta that leaves
+// the fraction f of the box on its inner side (n . x <= delta). a[k] = h_k |n_k|, the box's
+// extents projected onto n. With u uniform in the box, n . u is the sum of three uniform
+// variables on [-a_k / 2, a_k / 2], so the fraction is their sum's distribution: with
+// x = delta + (a0 + a1 + a2) / 2,
+//   F(x) = sum over corners e in {0,1}^3 of (-1)^|e| max(0, x - e . a)^3 / (6 a0 a1 a2),
+// the box's volume below the plane by inclusion and exclusion over its corners, and its
+// density F'(x) the same sum of squares over 2 a0 a1 a2 (one or two extents near zero drop
+// their dimension). The linear model delta = (f - 1/2) w, w = a0 + a1 + a2, that this
+// replaces is F's inverse only for an axis-aligned normal; along a diagonal the distribution
+// is bell-shaped, and for f = 0.9 the line put the plane 0.69 mm out of a 1 mm voxel against
+// the true 0.37, so every trimmed silhouette was too large. F is increasing, so Newton's
+// steps from the line's guess, kept inside a bisection bracket, converge in a few iterations
+// (to 1e-7 of the fraction, far below an intensity's own resolution).
 double box_offset_exact(double f, const double a_in[3]) {
   const BoxExtents box = sorted_extents(a_in);
   const double* a = box.a;
@@ -606,15 +613,11 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
       // 3 each side to bound the cost), not 3x3x3 voxels that reach 2.5-5x farther across the
       // slices. Silhouettes.FollowTheSubVoxelSurface, label-only, 2026-12-24: 0.036-0.113 mm at
       // 1/1/2.5 (0.187-0.212 with 3x3x3) and 0.273-0.474 at 1/1/5 (0.515-0.629); 1/1/1 keeps
-      // 3x3x3. Stage 1 of a label-only 256x256x46 head phantom at 0.9/0.9/5, two threads:
-      // 195-255 ms against 192-221 with 3x3x3 (alternating runs; uncapped, 13x13x3 there,
-      // 271-410 for 0.206-0.255 mm).
+      // 3x3x3. The cap bounds the loop at 147 mask reads a label-only surface voxel (27 with
+      // 3x3x3; uncapped, 0.9/0.9/5 would take 13x13x3 = 507 for 0.206-0.255 mm at 1/1/5).
       double sum = 0.0;
       int count = 0;
-      const double coarsest = std::max({volume.spacing.x, volume.spacing.y, volume.spacing.z});
-      const int rx = std::clamp(static_cast<int>(std::lround(coarsest / volume.spacing.x)), 1, 3);
-      const int ry = std::clamp(static_cast<int>(std::lround(coarsest / volume.spacing.y)), 1, 3);
-      const int rz = std::clamp(static_cast<int>(std::lround(coarsest / volume.spacing.z)), 1, 3);
+      const int rx = kern.mask_block[0], ry = kern.mask_block[1], rz = kern.mask_block[2];
       for (int dz = -rz; dz <= rz; ++dz) {
         for (int dy = -ry; dy <= ry; ++dy) {
           for (int dx = -rx; dx <= rx; ++dx) {
@@ -626,7 +629,7 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
           }
         }
       }
-      // The fraction of the 3x3x3 block inside, whose extents along n are three times the
+      // The fraction of the block inside, whose extents along n are (2 r + 1) times the
       // voxel's.
       const double block[3] = {(2 * rx + 1) * extent[0], (2 * ry + 1) * extent[1],
                                (2 * rz + 1) * extent[2]};

@@ -427,10 +427,10 @@ double label_only_normal_error(const std::int64_t dims[3], const glm::dvec3& spa
 TEST(Normals, LabelOnlyVolumesGetSmoothMaskNormals) {
   // The Gaussian mask operator (GradientKernel::for_mask) of "not the material the voxel
   // faces" (surface_stage.cpp). The accuracy issue's bounds, 3 degrees at 1/1/1 and 6 at
-  // 1/1/5. Measured on 2026-12-23: 1.86 and 4.08; with the substance's own mask, as before,
-  // 2.84 and 8.61, the 3 mm skin at the crown, a single 5 mm slice, taking its normals in the
-  // slice plane; with the 5x5x5 Zucker-Hummel operator before that, 5.43 and 14.21 (2.7 at
-  // 1/1/1 from intensities).
+  // 1/1/5. Measured on 2026-12-24: 1.86 and 4.31 (4.08 when first measured, on 12-23); with the
+  // substance's own mask, as before, 2.84 and 8.61, the 3 mm skin at the crown, a single 5 mm
+  // slice, taking its normals in the slice plane; with the 5x5x5 Zucker-Hummel operator before
+  // that, 5.43 and 14.21 (2.7 at 1/1/1 from intensities).
   const std::int64_t iso[3] = {96, 112, 104}, thick[3] = {96, 112, 21};
   const double e1 = label_only_normal_error(iso, glm::dvec3(1.0));
   const double e5 = label_only_normal_error(thick, glm::dvec3(1.0, 1.0, 5.0));
