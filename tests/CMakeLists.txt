@@ -29,18 +29,12 @@ target_link_libraries(bsr_core_tests PRIVATE bsr_core bsr_phantom GTest::gtest b
 gtest_discover_tests(bsr_core_tests TEST_FILTER "-SliceSpacings/NoHolesTenThousand.*"
                      PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 # The accuracy issue's hole count over 10,000 seeded views per slice spacing, one test a
-# spacing (tests/core/footprint_test.cpp gives the figures): zero at z/x 1, 2.5 and 5; at z/x
-# 8 it fails by measurement, WILL_FAIL, so that CTest reports the day it passes. Labelled
-# `core_sweep`, not `core`, so that the sanitizer run, which takes the `core` label, leaves
-# out this sweep (15-30 s a spacing on a quiet machine, several times that under a sanitizer);
-# the 1,000-view NoHoles tests run the same code there.
+# spacing (tests/core/footprint_test.cpp gives the figures): zero at z/x 1, 2.5, 5 and 8.
+# Labelled `core_sweep`, not `core`, so that the sanitizer run, which takes the `core` label,
+# leaves out this sweep (15-30 s a spacing on a quiet machine, several times that under a
+# sanitizer); the 1,000-view NoHoles tests run the same code there.
 foreach(ratio 1 2_5 5 8)
-  if(ratio STREQUAL "8")
-    set(_expect WILL_FAIL)
-  else()
-    set(_expect)
-  endif()
-  bsr_test(NAME NoHolesTenThousand.z_over_x_${ratio} LABELS core_sweep ${_expect} TIMEOUT 900
+  bsr_test(NAME NoHolesTenThousand.z_over_x_${ratio} LABELS core_sweep TIMEOUT 900
            COMMAND $<TARGET_FILE:bsr_core_tests>
                    --gtest_filter=SliceSpacings/NoHolesTenThousand.SeededViewsOnShapesAndThePhantom/z_over_x_${ratio})
 endforeach()

@@ -1,5 +1,6 @@
 // Stage 3: splatting each projected voxel's footprint into its substance's z-buffer.
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 
@@ -356,6 +357,78 @@ std::uint64_t splat_rows(const SurfaceSet& set, const SplatOptions& options,
 
 namespace {
 
+// How far inside the voxels' footprints the trim may legitimately empty a pixel. A covered
+// pixel lies in the projected box of a voxel whose centre is inside the substance, so the
+// footprints reach past the true silhouette by at most the box's projected half-diagonal
+// r = max_s |P (a0 + s1 a1 + s2 a2)| / 2 (a_k the index steps on the screen, s the four
+// diagonals' signs). A pixel the trim rightly empties lies outside the true silhouette, so
+// where the background beside it is wider than the voxels can resolve, an uncovered pixel lies
+// within about r of it. An emptied pixel farther than that from every uncovered pixel is taken
+// for a hole the voxels' planes cut: a shell thinner than the slices, seen edge-on, is a sieve
+// of patches in the labels, and its trimmed chains ran from a real gap between patches far
+// into its silhouette. The cost: a gap narrower than about 2r between two parts of one
+// substance may be bridged where it runs far from open background.
+double trim_reach_px(const ViewTransform& vt) {
+  double longest = 0.0;
+  for (const double s1 : {1.0, -1.0}) {
+    for (const double s2 : {1.0, -1.0}) {
+      const glm::dvec3 d = vt.a[0] + s1 * vt.a[1] + s2 * vt.a[2];
+      longest = std::max(longest, std::hypot(d.x, d.y));
+    }
+  }
+  // One pixel more: coverage is sampled at pixel centres, so the uncovered pixel nearest a
+  // footprint's edge may lie up to a pixel beyond it. Measured: with no such pixel the refill
+  // bridges real gaps (substance mismatch 0.30 -> 1.39 % in Accuracy.IsotropicOneVoxelPerPixel,
+  // accuracy_test.cpp); with it every Accuracy figure is as without the reach, or better.
+  return 0.5 * longest + 1.0;
+}
+
+void prepare_reach(const ViewTransform& vt, TrimScratch& t) {
+  const double r = trim_reach_px(vt);
+  const long r_sq = std::lround(std::floor(r * r));
+  if (r_sq == t.reach_sq) return;
+  t.reach_sq = r_sq;
+  t.reach.clear();
+  const int n = static_cast<int>(std::floor(r));
+  for (int dy = -n; dy <= n; ++dy) {
+    for (int dx = -n; dx <= n; ++dx) {
+      const long d_sq = static_cast<long>(dx) * dx + static_cast<long>(dy) * dy;
+      if (d_sq > 0 && d_sq <= r_sq) t.reach.push_back({dx, dy});
+    }
+  }
+  const auto nearer = [](const std::array<std::int32_t, 2>& a,
+                         const std::array<std::int32_t, 2>& b) {
+    const long da = static_cast<long>(a[0]) * a[0] + static_cast<long>(a[1]) * a[1];
+    const long db = static_cast<long>(b[0]) * b[0] + static_cast<long>(b[1]) * b[1];
+    return da != db ? da < db : a < b;
+  };
+  std::sort(t.reach.begin(), t.reach.end(), nearer);
+}
+
+// Whether a pixel no footprint covers lies within the trim's reach of buffer pixel p, nearest
+// first: beyond the buffer on the screen counts as uncovered, beyond the screen as covered (as
+// in the flood), and a pixel of any chain (mark non-zero) as covered.
+bool uncovered_within_reach(const ViewTransform& vt, const SubstanceBuffer& buffer,
+                            std::uint32_t p) {
+  const TrimScratch& t = buffer.trim;
+  const int w = buffer.w, h = buffer.h;
+  const int x = static_cast<int>(p % static_cast<std::uint32_t>(w));
+  const int y = static_cast<int>(p / static_cast<std::uint32_t>(w));
+  const std::uint64_t* const keys = buffer.key.data();
+  const std::uint8_t* const mark = t.mark.data();
+  for (const auto& [dx, dy] : t.reach) {
+    const int xx = x + dx, yy = y + dy;
+    if (xx < 0 || yy < 0 || xx >= w || yy >= h) {
+      const int sx = buffer.x0 + xx, sy = buffer.y0 + yy;
+      if (sx >= 0 && sy >= 0 && sx < vt.width && sy < vt.height) return true;
+      continue;
+    }
+    const std::size_t q = static_cast<std::size_t>(yy) * w + xx;
+    if (mark[q] == 0 && keys[q] == kEmptyKey) return true;
+  }
+  return false;
+}
+
 // The trim may only wear the silhouette away from outside: a pixel it emptied is left empty
 // where a chain of such pixels (8-connected) reaches a pixel no voxel of the substance covers
 // on the screen (past the screen's edge the substance is taken to go on), and refilled with
@@ -366,8 +439,13 @@ namespace {
 // hole in the surface (NoHolesTenThousand, footprint_test.cpp). The flood runs over the
 // emptied pixels alone (the bands keep only the drops on pixels empty at the time), and a refilled
 // key is the minimum over the drops on its pixel, so the frame does not depend on the bands.
+// An open chain's pixel is emptied only within trim_reach_px of an uncovered pixel. The test
+// scans the disc of that reach nearest first, so a pixel near the silhouette stops at once;
+// a pixel refilled deep inside scans it whole (pi r^2 reads, r in pixels: about 30 at
+// 3.3 px/mm on 1/1/1, 600 on 1/1/8).
 void refill_enclosed_trims(const ViewTransform& vt, SubstanceBuffer& buffer) {
   TrimScratch& t = buffer.trim;
+  prepare_reach(vt, t);
   std::uint64_t* const keys = buffer.key.data();
   std::uint8_t* const mark = t.mark.data();
   // The pixels the splat left empty that a drop fell on, each marked 1 and holding its
@@ -418,9 +496,12 @@ void refill_enclosed_trims(const ViewTransform& vt, SubstanceBuffer& buffer) {
         }
       }
     }
-    // An open chain is trimmed silhouette: empty again. An enclosed one keeps its keys.
+    // An open chain is trimmed silhouette: empty again, but only within the trim's reach of
+    // an uncovered pixel. An enclosed one keeps its keys.
     if (open) {
-      for (const std::uint32_t p : t.component) keys[p] = kEmptyKey;
+      for (const std::uint32_t p : t.component) {
+        if (uncovered_within_reach(vt, buffer, p)) keys[p] = kEmptyKey;
+      }
     }
   }
   for (const std::uint32_t p : t.empty) mark[p] = 0;

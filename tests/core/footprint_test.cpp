@@ -237,9 +237,11 @@ INSTANTIATE_TEST_SUITE_P(SpacingsAndFootprints, NoHoles,
 // silhouettes by more than half the largest spacing may be left uncovered, and none may be
 // covered more than a pixel outside the boxes' silhouette (check_view). The accuracy issue's
 // bound is zero holes. Measured 2026-12-24, out of 21.6-22.2 M silhouette pixels a spacing:
-// 0, 0, 0 and 97 holes at z/x 1, 2.5, 5 and 8, all of z/x 8's on the thin shell, whose 3 mm
-// wall on 8 mm slices leaves the label volume a sieve of patches; z/x 8 is registered
-// WILL_FAIL (tests/CMakeLists.txt). Before stage 3 refilled the trimmed pixels that covered
+// 0, 0, 0 and 0 holes at z/x 1, 2.5, 5 and 8. Before the refill kept a trimmed chain empty
+// only within the trim's reach of an uncovered pixel (splat_stage.cpp), z/x 8 had 97, all on
+// the thin shell, whose 3 mm wall on 8 mm slices leaves the label volume a sieve of patches:
+// chains of trimmed pixels ran from real gaps between them far into the silhouette. Before
+// stage 3 refilled the trimmed pixels that covered
 // ones enclose (splat_stage.cpp), with the looser trim of that day (no box_offset, no drop
 // behind a closed face), 0, 0, 153 and 3,491 (and 1, 2, 168 and 3,595 with the
 // neighbourhood clamped at the image's edge, check_view); with the refill and that trim,
@@ -314,12 +316,17 @@ TEST_P(NoHolesTenThousand, SeededViewsOnShapesAndThePhantom) {
 }
 
 // The refill in the `core` run (the sweep above is outside it): the thin shell (20/17 mm)
-// with intensity at z/x 5, where the trim's planes misplace the sieve of patches that a
-// 3 mm wall leaves on 5 mm slices. 400 seeded views, zero holes; with the refill taken out
-// of splat_finish (splat_stage.cpp), 148 holes (2026-12-24).
-TEST(NoHoles, AThinShellOnThickSlicesKeepsItsInterior) {
+// with intensity on 5 and 8 mm slices, where the trim's planes misplace the sieve of patches
+// that a 3 mm wall leaves. 400 seeded views each, zero holes. With the refill taken out of
+// splat_finish (splat_stage.cpp), 148 holes at z/x 5 (2026-12-24); with the refill opening a
+// whole chain that reaches an uncovered pixel, not only within the trim's reach of one,
+// 56 at z/x 8 (2026-12-24).
+class NoHolesThinShell : public ::testing::TestWithParam<double> {};
+
+TEST_P(NoHolesThinShell, KeepsItsInteriorOnThickSlices) {
+  const double ratio = GetParam();
   const Ellipsoid shell{glm::dvec3(20.0), 17.0};
-  const auto vol = box_sampled(shell, glm::dvec3(1.0, 1.0, 5.0), true, 6.0);
+  const auto vol = box_sampled(shell, glm::dvec3(1.0, 1.0, ratio), true, 6.0);
   Substance sub;
   sub.name = "shell";
   sub.label = 1;
@@ -336,10 +343,17 @@ TEST(NoHoles, AThinShellOnThickSlicesKeepsItsInterior) {
     holes += c.holes + c.overshoot;
     inside += c.inside;
   }
-  std::printf("thin shell at 1/1/5: 400 views, %ld silhouette px, %d holes\n", inside, holes);
+  std::printf("thin shell at 1/1/%g: 400 views, %ld silhouette px, %d holes\n", ratio, inside,
+              holes);
   EXPECT_EQ(holes, 0);
   EXPECT_GT(inside, 400000);
 }
+
+INSTANTIATE_TEST_SUITE_P(SliceSpacings, NoHolesThinShell, ::testing::Values(5.0, 8.0),
+                         [](const auto& spacing_info) {
+                           return "z_over_x_" +
+                                  std::to_string(static_cast<int>(spacing_info.param));
+                         });
 
 INSTANTIATE_TEST_SUITE_P(SliceSpacings, NoHolesTenThousand, ::testing::Values(1.0, 2.5, 5.0, 8.0),
                          [](const auto& spacing_info) {

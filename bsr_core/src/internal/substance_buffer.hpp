@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -66,6 +67,10 @@ struct TrimScratch {
   std::vector<std::uint32_t> empty;  // the pixels a drop hit that the splat left empty
   std::vector<std::uint8_t> mark;    // 1: such a pixel; 2: visited by the flood
   std::vector<std::uint32_t> stack, component;
+  // Pixel offsets (dx, dy) within the trim's reach, nearest first, and the squared reach
+  // (px^2) they were made for (splat_stage.cpp's refill rebuilds them when it changes).
+  std::vector<std::array<std::int32_t, 2>> reach;
+  long reach_sq = -1;
 };
 
 // Stage 2-4 buffers of one substance, over the screen rectangle its voxels reach.
