@@ -2,8 +2,10 @@
 // recomposite after an opacity change, and clip-polygon move.
 //   bsr_core_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // Arguments: dataset (0: the head at 256^3, 1/1/1 mm; 1: the head at 512x512x200, 0.7/0.7/2.0;
-// 2: the gyrified cortex at 160^3, 1/1/1; 3, surface determination only: the head at
-// 512x512x40, 0.7/0.7/5.0, thick slices whose normals take the ramp fit), output side, threads.
+// 2: the gyrified cortex at 160^3, 1/1/1; surface determination only, 3: the head at
+// 512x512x40, 0.7/0.7/5.0, thick slices whose normals take the ramp fit, and 4: the same
+// labels without the intensity, whose sub-voxel offset is the mask's mean over a block of
+// 7x7x3 voxels there, surface_stage.cpp), output side, threads.
 // BM_SurfaceDeterminationLabels: the same surface voxels under 3 and under 365 labels.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -25,6 +27,14 @@ const bsr::phantom::Scene& dataset(int which) {
       {256, 256, 256}, {512, 512, 200}, {160, 160, 160}, {512, 512, 40}};
   const glm::dvec3 spacing[4] = {glm::dvec3(1.0), glm::dvec3(0.7, 0.7, 2.0), glm::dvec3(1.0),
                                  glm::dvec3(0.7, 0.7, 5.0)};
+  if (which == 4) {  // dataset 3's labels alone, as a segmentation file holds them
+    bsr::phantom::Scene scene = dataset(3);
+    auto labels_only = std::make_shared<bsr::Volume>(*scene.volume);
+    labels_only->intensity.clear();
+    labels_only->intensity_type = bsr::ScalarType::None;
+    scene.volume = std::move(labels_only);
+    return cache.emplace(which, std::move(scene)).first->second;
+  }
   return cache
       .emplace(which, which == 2 ? bsr::phantom::make_cortex_scene(dims[which], spacing[which])
                                  : bsr::phantom::make_head_scene(dims[which], spacing[which]))
@@ -35,7 +45,8 @@ const char* dataset_name(int which) {
   return which == 0   ? "256^3"
          : which == 1 ? "512x512x200"
          : which == 2 ? "cortex 160^3"
-                      : "512x512x40 at 5 mm";
+         : which == 3 ? "512x512x40 at 5 mm"
+                      : "512x512x40 at 5 mm, label-only";
 }
 
 bsr::View fitted_view(const bsr::Volume& v, int side) {
@@ -267,6 +278,8 @@ BENCHMARK(BM_SurfaceDetermination)
     ->Args({1, 0, 2})
     ->Args({3, 0, 1})
     ->Args({3, 0, 2})
+    ->Args({4, 0, 1})
+    ->Args({4, 0, 2})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);

@@ -615,6 +615,9 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
       // 1/1/2.5 (0.187-0.212 with 3x3x3) and 0.273-0.474 at 1/1/5 (0.515-0.629); 1/1/1 keeps
       // 3x3x3. The cap bounds the loop at 147 mask reads a label-only surface voxel (27 with
       // 3x3x3; uncapped, 0.9/0.9/5 would take 13x13x3 = 507 for 0.206-0.255 mm at 1/1/5).
+      // Stage 1 whole on the head's labels at 0.7/0.7/5 (BM_SurfaceDetermination/4,
+      // bsr_core_bench), two alternating runs of each: 814/748 ms on one thread and 405/410 on
+      // two, against 723/782 and 428/361 with 3x3x3, about 4 % (2026-12-24).
       double sum = 0.0;
       int count = 0;
       const int rx = kern.mask_block[0], ry = kern.mask_block[1], rz = kern.mask_block[2];
