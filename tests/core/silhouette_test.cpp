@@ -95,7 +95,9 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
 // 2026-12-23 and taken out then: per-voxel planes that follow the surface closely leave
 // cracks between neighbours' planes, and it opened 8, 12, 667 and 6,616 holes over
 // NoHolesTenThousand's views (footprint_test.cpp) at z/x 1, 2.5, 5 and 8. Since stage 3
-// refills the trimmed pixels that covered ones enclose, it opens 0, 0, 0 and 97.
+// refills the trimmed pixels that covered ones enclose, it opens 0, 0, 0 and 97, and 0, 0, 0
+// and 0 since the refill empties a trimmed chain only within the trim's reach of an uncovered
+// pixel.
 constexpr double kMargin = 1.25;
 struct Measured {
   double label_only, intensity;
