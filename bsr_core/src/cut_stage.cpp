@@ -167,7 +167,7 @@ BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, 
   need.x1 = x1;
   need.y1 = y1;
   splat_behind_cut(*in.set, in.splat, *in.projected, *in.chunk_counts, *in.runs, in.chunk, vt,
-                   *in.footprint, clip, before, need, layer, *in.scratch, threads);
+                   *in.footprint, clip, before, need, front, layer, *in.scratch, threads);
   BehindCutResult result{needed, 0};
   for (const std::uint32_t n : in.scratch->selected_counts) result.splatted += n;
 

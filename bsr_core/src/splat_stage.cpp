@@ -31,6 +31,9 @@ struct SplatContext {
   // outside the polygon).
   const float* cut_depth = nullptr;
   int cut_stride = 0, cut_ox = 0, cut_oy = 0;
+  // ... and the front buffer's keys, laid out like the layer: a pixel whose front key is not
+  // cut away takes that key (build_behind_cut), so the splat leaves it alone.
+  const std::uint64_t* front_keys = nullptr;
   // The front buffer's trimmed pixels (splat_band<true, false> only): the band's drops that
   // found their pixel empty, for splat_finish's refill.
   std::vector<TrimmedPixel>* trimmed = nullptr;
@@ -51,7 +54,7 @@ inline int floor_to_int(float f) {
 // Returns how many voxels it skipped as hidden, of those whose centre row (clamped into the
 // buffer) lies in the band, so that the bands' counts add up to each voxel once.
 // Behind: the layer behind the cut (splat_behind_cut), over the voxels select_behind_cut()
-// kept. Only depths at or behind the plane are stored.
+// kept. Only depths at or behind the plane are stored, and the trim drops nothing.
 template <bool Surface, bool Behind>
 std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int band_hi) {
   std::uint64_t occluded = 0;
@@ -175,6 +178,11 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                 ctx.cut_depth[cut_origin + static_cast<std::int64_t>(px->dy) * ctx.cut_stride +
                               px->dx];
             if (!(w + dw >= plane)) return;
+            // Not a pixel the layer finds: the untrimmed splat could beat the front's trimmed
+            // key there, and which voxels reach it depends on the need blocks, not the pixel.
+            const std::uint64_t fk =
+                ctx.front_keys[origin + static_cast<std::int64_t>(px->dy) * bw + px->dx];
+            if (!(from_ordered_bits(static_cast<std::uint32_t>(fk >> 32)) < plane)) return;
           }
           const std::uint64_t key = key_at(px, dw);
           std::uint64_t& slot = slot_of(px);
@@ -222,7 +230,14 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                 outside = a > delta + margin_mm;
                 beyond = outside;
               }
-              if (outside) {
+              // The layer behind the cut keeps every pixel: it is re-splatted block by block
+              // as the plane moves, so no refill could tell a hole the trim opened from
+              // silhouette there, and the trim's holes showed the background through the
+              // far wall of a hollow substance (BehindTheCut.HollowShellShowsItsFarWall,
+              // cut_behind_test.cpp: 0.20-0.27 % of the cut's pixels black at 1/1/5 and
+              // 0.57-0.78 % at 1/1/8 with the trim, none without it). An outside pixel takes
+              // the box's exit depth there, where the ray leaves the voxel.
+              if (!Behind && outside) {
                 // Dropped where the ray then leaves the substance (an open face). Behind a
                 // closed face the same substance continues, maybe in a voxel never projected
                 // (one whose open faces all face away): dropped there only where the voxel's
@@ -237,12 +252,10 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                 if ((faces & leaving) != 0 || beyond) {
                   // A drop onto a pixel still empty is kept for the refill: only a pixel that
                   // stays empty can open a hole, and one that holds a key now always will.
-                  if constexpr (!Behind) {
-                    const std::uint64_t& slot = slot_of(px);
-                    if (slot == kEmptyKey) {
-                      ctx.trimmed->push_back({static_cast<std::uint32_t>(&slot - keys),
-                                              key_at(px, std::clamp(enter, dw, exit))});
-                    }
+                  const std::uint64_t& slot = slot_of(px);
+                  if (slot == kEmptyKey) {
+                    ctx.trimmed->push_back({static_cast<std::uint32_t>(&slot - keys),
+                                            key_at(px, std::clamp(enter, dw, exit))});
                   }
                   continue;
                 }
@@ -687,9 +700,12 @@ void splat_behind_cut(const SurfaceSet& set, const SplatOptions& options,
                       const std::vector<ProjectedRun>& runs, std::size_t chunk,
                       const ViewTransform& vt, const FootprintTable& footprint,
                       const ClipRaster& clip, const PlaneDepth& before, const CutNeed& need,
-                      BehindLayer& layer, BehindCutScratch& scratch, int threads) {
+                      const SubstanceBuffer& front, BehindLayer& layer, BehindCutScratch& scratch,
+                      int threads) {
   assert(chunk > 0 && clip.active);
   SubstanceBuffer& behind = layer.buffer;
+  assert(front.x0 == behind.x0 && front.y0 == behind.y0 && front.w == behind.w &&
+         front.h == behind.h);
   assert(behind.key.size() == static_cast<std::size_t>(behind.w) * behind.h);
   assert(layer.plane.size() == behind.key.size());
   // need's rectangle lies inside the layer's (build_behind_cut finds it there).
@@ -707,6 +723,7 @@ void splat_behind_cut(const SurfaceSet& set, const SplatOptions& options,
   ctx.cut_stride = behind.w;
   ctx.cut_ox = 0;
   ctx.cut_oy = 0;
+  ctx.front_keys = front.key.data();
   // Rows outside need's hold no pixel to find: the bands cover need's rows only.
   const int row0 = need.y0 - behind.y0, rows = need.y1 - need.y0;
   const int bands = std::max(1, std::min(threads, rows));

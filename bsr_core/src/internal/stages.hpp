@@ -228,15 +228,17 @@ struct BehindCutResult {
 BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, int threads);
 
 // The splat of build_behind_cut (splat_stage.cpp) into layer.buffer, over need's rows: stores
-// only depths at or behind layer.plane, of the voxels that may change a needed pixel (the
-// plane `before` is the last build's, for need.add_blocks).
+// only depths at or behind layer.plane, at pixels whose front key the plane cuts away, of the
+// voxels that may change a needed pixel (the plane `before` is the last build's, for
+// need.add_blocks).
 void splat_behind_cut(const SurfaceSet& set, const SplatOptions& options,
                       const std::vector<ProjectedVoxel>& projected,
                       const std::vector<std::uint32_t>& chunk_counts,
                       const std::vector<ProjectedRun>& runs, std::size_t chunk,
                       const ViewTransform& vt, const FootprintTable& footprint,
                       const ClipRaster& clip, const PlaneDepth& before, const CutNeed& need,
-                      BehindLayer& layer, BehindCutScratch& scratch, int threads);
+                      const SubstanceBuffer& front, BehindLayer& layer, BehindCutScratch& scratch,
+                      int threads);
 
 struct CompositeInputs {
   const Volume* volume = nullptr;
