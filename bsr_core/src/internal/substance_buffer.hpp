@@ -67,10 +67,17 @@ struct TrimScratch {
   std::vector<std::uint32_t> empty;  // the pixels a drop hit that the splat left empty
   std::vector<std::uint8_t> mark;    // 1: such a pixel; 2: visited by the flood
   std::vector<std::uint32_t> stack, component;
-  // Pixel offsets (dx, dy) within the trim's reach, nearest first, and the squared reach
-  // (px^2) they were made for (splat_stage.cpp's refill rebuilds them when it changes).
-  std::vector<std::array<std::int32_t, 2>> reach;
+  // The trim's reach (splat_stage.cpp's refill rebuilds these when it changes): its square
+  // in px^2, the offsets (dx, dy) within it and within 3 px, nearest first, and the disc's
+  // half-width per row dy = -n..n.
   long reach_sq = -1;
+  std::vector<std::array<std::int32_t, 2>> near;
+  std::vector<std::int32_t> half_width;
+  // The open chains' pixels that no uncovered pixel lies within 3 px of, and per row of their
+  // rectangle grown by the reach, prefix counts of uncovered pixels (16 bits: a row is at most
+  // the screen's 16384 pixels and twice the reach wide).
+  std::vector<std::uint32_t> deep;
+  std::vector<std::uint16_t> prefix;
 };
 
 // Stage 2-4 buffers of one substance, over the screen rectangle its voxels reach.
