@@ -546,6 +546,9 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   // Where the intensity is flat (a constant image, or two substances of equal intensity)
   // the label mask still has a boundary: fall back to it rather than encode a zero vector.
   const bool from_intensity = glm::length(g) > 1e-9;
+  // The gradient of "not the material the voxel faces": it points away from that material,
+  // into the substance, by construction.
+  bool from_faced_mask = false;
   if (!from_intensity) {
     // The mask operator differentiates "not the material the voxel faces" rather than the
     // substance's own mask: the two are the same where the substance meets one material, and
@@ -555,18 +558,24 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
     // the voxel faces stays whole.
     const std::uint16_t outside = outside_label(volume, label, i, j, k);
     const auto not_outside = not_label(labels, outside);
+    from_faced_mask = outside != label;
     g = outside != label
             ? kern.label.apply(volume.dims, i, j, k, not_outside, kern.label_linear.data())
             : kern.label.apply(volume.dims, i, j, k, inside, kern.label_linear.data());
   }
-  // Orient the normal out of the substance: the gradient of its own mask points in (where its
-  // central difference vanishes, the diagonal neighbours' ZH 3x3x3 does).
+  // Orient the normal out of the substance: the gradient of its own mask points in. Where its
+  // central difference vanishes, the faced material's mask gradient orients itself when the
+  // normal is that gradient, and the diagonal neighbours' ZH 3x3x3 orients the rest. On a layer
+  // one slice thick the substance's own mask falls off on both sides, and the diagonal
+  // operator's sign there is the balance of the two sides, not the outside
+  // (Normals.AOneSliceLabelLayerPointsTowardWhatItFaces: 0 of 64 normals pointed to the air).
   const glm::dvec3 mask_grad =
       kern.mask.apply(volume.dims, i, j, k, inside, kern.mask_linear.data());
   const bool oriented = glm::length(mask_grad) > 0.0;
-  const glm::dvec3 toward =
-      oriented ? mask_grad
-               : kern.diagonal.apply(volume.dims, i, j, k, inside, kern.diagonal_linear.data());
+  const glm::dvec3 toward = oriented          ? mask_grad
+                            : from_faced_mask ? g
+                                              : kern.diagonal.apply(volume.dims, i, j, k, inside,
+                                                                    kern.diagonal_linear.data());
   const double flip = glm::dot(g, toward) > 0.0 ? -1.0 : 1.0;
   const double glen = glm::length(g);
   const glm::dvec3 n_grid = glen > 0.0 ? flip * g / glen : glm::dvec3(0, 0, 1);
@@ -612,12 +621,13 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
       // slices it is physically near-isotropic (7x7x3 voxels at 1/1/2.5 and at 1/1/5, capped at
       // 3 each side to bound the cost), not 3x3x3 voxels that reach 2.5-5x farther across the
       // slices. Silhouettes.FollowTheSubVoxelSurface, label-only, 2026-12-24: 0.036-0.113 mm at
-      // 1/1/2.5 (0.187-0.212 with 3x3x3) and 0.273-0.474 at 1/1/5 (0.515-0.629); 1/1/1 keeps
-      // 3x3x3. The cap bounds the loop at 147 mask reads a label-only surface voxel (27 with
-      // 3x3x3; uncapped, 0.9/0.9/5 would take 13x13x3 = 507 for 0.206-0.255 mm at 1/1/5).
-      // Stage 1 whole on the head's labels at 0.7/0.7/5 (BM_SurfaceDetermination/4,
-      // bsr_core_bench), two alternating runs of each: 814/748 ms on one thread and 405/410 on
-      // two, against 723/782 and 428/361 with 3x3x3, about 4 % (2026-12-24).
+      // 1/1/2.5 (0.187-0.212 with 3x3x3) and 0.273-0.474 at 1/1/5 (0.515-0.629), 0.273-0.356
+      // since a one-slice layer is oriented by the faced material (above); 1/1/1 keeps 3x3x3. The
+      // cap bounds the loop at 147 mask reads a label-only surface voxel (27 with 3x3x3; uncapped,
+      // 0.9/0.9/5 would take 13x13x3 = 507 for 0.206-0.255 mm at 1/1/5). Stage 1 whole on the
+      // head's labels at 0.7/0.7/5 (BM_SurfaceDetermination/4, bsr_core_bench), two alternating
+      // runs of each: 814/748 ms on one thread and 405/410 on two, against 723/782 and 428/361 with
+      // 3x3x3, about 4 % (2026-12-24).
       double sum = 0.0;
       int count = 0;
       const int rx = kern.mask_block[0], ry = kern.mask_block[1], rz = kern.mask_block[2];

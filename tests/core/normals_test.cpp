@@ -424,10 +424,52 @@ double label_only_normal_error(const std::int64_t dims[3], const glm::dvec3& spa
   return n > 0 ? sum / n : 180.0;
 }
 
+// A layer one slice thick, label-only, with air above and another substance below: the
+// substance's own mask falls off on both sides, so its gradient, which orients the normals of
+// the other cases, vanishes there. The normal must still point out of the substance toward
+// the material it faces (the air, outside_label in surface_stage.cpp), since the splat's trim
+// keeps the pixels on the plane's inner side (splat_stage.cpp).
+TEST(Normals, AOneSliceLabelLayerPointsTowardWhatItFaces) {
+  for (const double dz : {1.0, 5.0}) {
+    Volume v;
+    constexpr int kN = 24, kNz = 12, kLayer = 6;
+    v.dims[0] = v.dims[1] = kN;
+    v.dims[2] = kNz;
+    v.spacing = glm::dvec3(1.0, 1.0, dz);
+    v.labels.assign(static_cast<std::size_t>(kN * kN * kNz), 0);
+    for (int k = 2; k <= kLayer; ++k) {
+      for (int j = 2; j < kN - 2; ++j) {
+        for (int i = 2; i < kN - 2; ++i) {
+          v.labels[static_cast<std::size_t>(i + kN * (j + kN * k))] = k == kLayer ? 1 : 2;
+        }
+      }
+    }
+    Substance layer;
+    layer.name = "layer";
+    layer.label = 1;
+    Substance below;
+    below.name = "below";
+    below.label = 2;
+    Renderer r(std::make_shared<const Volume>(v), {layer, below});
+    int checked = 0, outward = 0;
+    for (int j = 8; j < 16; ++j) {
+      for (int i = 8; i < 16; ++i) {
+        const glm::vec3 n = r.stored_normal(0, i + kN * (j + kN * kLayer));
+        ++checked;
+        outward += n.z > 0.9f ? 1 : 0;
+      }
+    }
+    std::printf("one-slice layer at 1/1/%g: %d of %d normals point to the air\n", dz, outward,
+                checked);
+    EXPECT_EQ(outward, checked) << "1/1/" << dz;
+  }
+}
+
 TEST(Normals, LabelOnlyVolumesGetSmoothMaskNormals) {
   // The Gaussian mask operator (GradientKernel::for_mask) of "not the material the voxel
   // faces" (surface_stage.cpp). The accuracy issue's bounds, 3 degrees at 1/1/1 and 6 at
-  // 1/1/5. Measured on 2026-12-24: 1.86 and 4.31 (4.08 when first measured, on 12-23); with the
+  // 1/1/5. Measured on 2026-12-24: 1.86 and 4.35 (4.31 before a one-slice layer's normals were
+  // oriented by the faced material, 4.08 when first measured, on 12-23); with the
   // substance's own mask, as before, 2.84 and 8.61, the 3 mm skin at the crown, a single 5 mm
   // slice, taking its normals in the slice plane; with the 5x5x5 Zucker-Hummel operator before
   // that, 5.43 and 14.21 (2.7 at 1/1/1 from intensities).

@@ -107,7 +107,7 @@ constexpr Measured kEllipsoid[3] = {{0.079, 0.079}, {0.113, 0.134}, {0.342, 0.24
 // The thin shell with intensity: its 4 mm wall's intensity never reaches the plateau 1.5
 // widths out along a normal whose width is 3 mm or more, so the sub-voxel plane is placed
 // outward.
-constexpr Measured kShell[3] = {{0.086, 0.081}, {0.036, 0.577}, {0.474, 1.105}};
+constexpr Measured kShell[3] = {{0.086, 0.081}, {0.036, 0.577}, {0.356, 1.105}};
 // Met at 1/1/1, and held there to the issue's bound itself.
 constexpr double kIssueBoundVoxel = 0.1;
 
