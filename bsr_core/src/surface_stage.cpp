@@ -524,6 +524,43 @@ glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::ui
   return (glm::dot(fitted, into) > 0.0 ? -fitted : fitted) / flen;
 }
 
+// The substance's intensity for the sub-voxel offset, given across_boundary's samples. On a
+// wall thinner than 1.5 widths with the same material on both sides (a hollow shell: a 4 mm
+// wall on 2.5 or 5 mm slices, a cyst), the inside sample lies past the wall, in that material
+// again, and its contrast with the outside falls short: f comes out too large and the surface
+// is placed outward. There the samples 0.5-1.25 widths inside that still lie in the substance
+// are taken too, and the one of largest contrast with the outside is the substance's. Only
+// samples on the voxel's own normal, so a slowly varying image (an MR bias field) still sets
+// the local contrast. Silhouettes.FollowTheSubVoxelSurface, the shell with intensity,
+// 2026-12-24: 0.577 -> 0.397 mm at 1/1/2.5 and 1.105 -> 0.917 at 1/1/5. Without the same
+// material on both sides (the phantom's 3 mm skin over its skull, a third material) the
+// phantom's normals moved past the stress suite's bounds at z/x 2.5 (3.0005 / 7.011 degrees
+// against 3 / 7); with it the phantom's Accuracy figures are unchanged (accuracy_test.cpp)
+// and that stress case is at 2.980 / 6.963 (2.970 / 6.953 without the change).
+double inside_intensity(const Volume& volume, std::uint16_t label, std::int64_t i, std::int64_t j,
+                        std::int64_t k, const glm::dvec3& n, double width, double i_in,
+                        double i_out) {
+  const auto label_at = [&](const glm::dvec3& q) {
+    const auto x = std::clamp<std::int64_t>(std::llround(q.x), 0, volume.dims[0] - 1);
+    const auto y = std::clamp<std::int64_t>(std::llround(q.y), 0, volume.dims[1] - 1);
+    const auto z = std::clamp<std::int64_t>(std::llround(q.z), 0, volume.dims[2] - 1);
+    return volume.labels[static_cast<std::size_t>(x + volume.dims[0] * (y + volume.dims[1] * z))];
+  };
+  const glm::dvec3 c(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
+  const glm::dvec3 step = width * n / volume.spacing;  // one width, in index units
+  const std::uint16_t beyond = label_at(c - 1.5 * step);
+  if (beyond == label) return i_in;
+  if (beyond != outside_label(volume, label, i, j, k)) return i_in;
+  double best = i_in;
+  for (const double d : {0.5, 0.75, 1.0, 1.25}) {
+    const glm::dvec3 q = c - d * step;
+    if (label_at(q) != label) continue;
+    const double s = sample_trilinear(volume, q);
+    if (std::abs(s - i_out) > std::abs(best - i_out)) best = s;
+  }
+  return best;
+}
+
 // The encoded normal and sub-voxel offset of the surface voxel (i, j, k) of the substance
 // with `label`. scratch: 4 kern.ramp.taps.size() values. `plateaus`: interior_means() on
 // thick slices with intensity, else empty.
@@ -613,8 +650,9 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   if (oriented) {
     if (has_intensity) {
       const double i_c = data[i + volume.dims[0] * (j + volume.dims[1] * k)];
-      if (std::abs(i_in - i_out) > 1e-6 * (std::abs(i_in) + std::abs(i_out) + 1.0)) {
-        t = box_offset((i_c - i_out) / (i_in - i_out), extent) / width;
+      const double i_sub = inside_intensity(volume, label, i, j, k, n_grid, width, i_in, i_out);
+      if (std::abs(i_sub - i_out) > 1e-6 * (std::abs(i_sub) + std::abs(i_out) + 1.0)) {
+        t = box_offset((i_c - i_out) / (i_sub - i_out), extent) / width;
       }
     } else {
       // The block spans about one coarsest spacing each side on every axis, so that on thick

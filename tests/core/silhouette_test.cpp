@@ -104,10 +104,11 @@ struct Measured {
 };
 constexpr Measured kSphere[3] = {{0.086, 0.075}, {0.105, 0.122}, {0.273, 0.188}};
 constexpr Measured kEllipsoid[3] = {{0.079, 0.079}, {0.113, 0.134}, {0.342, 0.244}};
-// The thin shell with intensity: its 4 mm wall's intensity never reaches the plateau 1.5
-// widths out along a normal whose width is 3 mm or more, so the sub-voxel plane is placed
-// outward.
-constexpr Measured kShell[3] = {{0.086, 0.081}, {0.036, 0.577}, {0.356, 1.105}};
+// The thin shell with intensity: its 4 mm wall's intensity never reaches the plateau across a
+// normal whose width is 3 mm or more, so the sub-voxel plane is placed outward (0.577 and
+// 1.105 mm before inside_intensity, surface_stage.cpp, took the substance's intensity from
+// inside the wall).
+constexpr Measured kShell[3] = {{0.086, 0.081}, {0.036, 0.397}, {0.356, 0.917}};
 // Met at 1/1/1, and held there to the issue's bound itself.
 constexpr double kIssueBoundVoxel = 0.1;
 
