@@ -9,8 +9,11 @@ add_library(bsr_core
   src/view_transform.cpp
   src/footprint_table.cpp
   src/surface_stage.cpp
+  src/surface_voxels.cpp
+  src/box_offset.cpp
   src/projection_stage.cpp
   src/splat_stage.cpp
+  src/trim_refill.cpp
   src/shading_stage.cpp
   src/clip_raster.cpp
   src/compositing_stage.cpp

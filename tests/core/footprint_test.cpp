@@ -238,11 +238,11 @@ INSTANTIATE_TEST_SUITE_P(SpacingsAndFootprints, NoHoles,
 // covered more than a pixel outside the boxes' silhouette (check_view). The accuracy issue's
 // bound is zero holes. Measured 2026-12-24, out of 21.6-22.2 M silhouette pixels a spacing:
 // 0, 0, 0 and 0 holes at z/x 1, 2.5, 5 and 8. Before the refill kept a trimmed chain empty
-// only within the trim's reach of an uncovered pixel (splat_stage.cpp), z/x 8 had 97, all on
+// only within the trim's reach of an uncovered pixel (trim_refill.cpp), z/x 8 had 97, all on
 // the thin shell, whose 3 mm wall on 8 mm slices leaves the label volume a sieve of patches:
 // chains of trimmed pixels ran from real gaps between them far into the silhouette. Before
 // stage 3 refilled the trimmed pixels that covered
-// ones enclose (splat_stage.cpp), with the looser trim of that day (no box_offset, no drop
+// ones enclose (trim_refill.cpp), with the looser trim of that day (no box_offset, no drop
 // behind a closed face), 0, 0, 153 and 3,491 (and 1, 2, 168 and 3,595 with the
 // neighbourhood clamped at the image's edge, check_view); with the refill and that trim,
 // 0, 0, 0 and 45; with the tighter trim and a 0.25 px margin (0.1 px now), 0, 0, 0 and 83.

@@ -84,7 +84,7 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
 // and with intensity, at 1/1/1, 1/1/2.5 and 1/1/5.
 //
 // The sub-voxel offset inverts the box's own distribution along the normal (box_offset in
-// surface_stage.cpp) instead of the line (f - 1/2) w, and the rim test drops a grazing pixel
+// box_offset.cpp) instead of the line (f - 1/2) w, and the rim test drops a grazing pixel
 // behind a closed face too where the voxel's plane, carried one box deeper, still keeps the
 // ray outside (splat_stage.cpp), and the margin the plane allows is 0.1 px (it was 0.25:
 // RendererOptions::surface_margin_px). That took these biases from 0.283-0.317 mm at 1/1/1,

@@ -1,0 +1,129 @@
+// Stage 1: the surface voxels of every substance and their six-face masks (the normals and
+// offsets: surface_stage.cpp).
+#include <algorithm>
+#include <cassert>
+#include <cstdlib>
+#include <vector>
+
+#include "internal/stages.hpp"
+
+namespace bsr::detail {
+
+namespace {
+
+// A surface voxel found by the slab pass, before it is sorted into its substance's set.
+struct Found {
+  VoxelPos pos;
+  std::uint16_t substance;
+  std::uint8_t faces;
+};
+
+// One z-slab of the label volume. A voxel belongs to V_S when some voxel of its 26-
+// neighbourhood has another label; voxels on the grid's border count as bordering the
+// outside. The face test comes first because it also yields the open-face mask, and only a
+// voxel with all six faces closed needs the 20 edge and corner neighbours. The slab's voxels
+// go to one list whatever their substance, and count[s] counts substance s's.
+void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, std::int64_t z0,
+                      std::int64_t z1, std::vector<Found>& found, std::size_t* count) {
+  const std::int64_t nx = vol.dims[0], ny = vol.dims[1], nz = vol.dims[2];
+  const std::int64_t sy = nx, sz = nx * ny;
+  const std::uint16_t* lab = vol.labels.data();
+  std::int64_t diag[20];
+  int nd = 0;
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (std::abs(dx) + std::abs(dy) + std::abs(dz) >= 2) diag[nd++] = dx + dy * sy + dz * sz;
+      }
+    }
+  }
+  assert(nd == 20);
+  for (std::int64_t z = z0; z < z1; ++z) {
+    for (std::int64_t y = 0; y < ny; ++y) {
+      const std::int64_t row = y * sy + z * sz;
+      for (std::int64_t x = 0; x < nx; ++x) {
+        const std::int64_t idx = row + x;
+        const std::uint16_t l = lab[idx];
+        const std::uint16_t s = lut[l];
+        if (s == kNoSubstanceIndex) continue;
+        std::uint8_t open = 0;
+        if (x + 1 >= nx || lab[idx + 1] != l) open |= face_bit(0, false);
+        if (x == 0 || lab[idx - 1] != l) open |= face_bit(0, true);
+        if (y + 1 >= ny || lab[idx + sy] != l) open |= face_bit(1, false);
+        if (y == 0 || lab[idx - sy] != l) open |= face_bit(1, true);
+        if (z + 1 >= nz || lab[idx + sz] != l) open |= face_bit(2, false);
+        if (z == 0 || lab[idx - sz] != l) open |= face_bit(2, true);
+        bool surface = open != 0;
+        if (!surface) {
+          // All six face neighbours exist, so all 26 do.
+          for (int d = 0; d < 20; ++d) {
+            if (lab[idx + diag[d]] != l) {
+              surface = true;
+              break;
+            }
+          }
+        }
+        if (!surface) continue;
+        found.push_back({{static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y),
+                          static_cast<std::uint16_t>(z)},
+                         s,
+                         open});
+        ++count[s];
+      }
+    }
+  }
+}
+
+}  // namespace
+
+// Two parallel passes whatever the substance count: each slab finds its surface voxels into
+// one list, then each slab scatters its list into the substances' sets at offsets from a
+// prefix sum over (substance, slab). Slab order within each set keeps the sets sorted by
+// linear index for any thread count, and nothing is allocated per (slab, substance) pair
+// beyond a counter: 365 labels cost 1.14-1.21x what 3 labels with the same surface voxels do
+// (BM_SurfaceDeterminationLabels, stage 1 whole; 1.46x before, with per-substance lists and
+// a parallel region per substance's normals).
+void determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& lut,
+                        std::vector<SurfaceSet>& out, int threads) {
+  assert(lut.size() == 65536);
+  const std::size_t nsub = out.size();
+  const std::int64_t nz = volume.dims[2];
+  const int slabs =
+      static_cast<int>(std::min<std::int64_t>(nz, std::int64_t{4} * std::max(1, threads)));
+  const auto nslab = static_cast<std::size_t>(slabs);
+  std::vector<std::vector<Found>> found(nslab);
+  // count[slab * nsub + s], then each slab's first index in substance s's set.
+  std::vector<std::size_t> at(nslab * nsub, 0);
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+  for (int s = 0; s < slabs; ++s) {
+    const std::int64_t z0 = nz * s / slabs;
+    const std::int64_t z1 = nz * (s + 1) / slabs;
+    surfaces_in_slab(volume, lut, z0, z1, found[static_cast<std::size_t>(s)],
+                     at.data() + static_cast<std::size_t>(s) * nsub);
+  }
+  for (std::size_t sub = 0; sub < nsub; ++sub) {
+    std::size_t total = 0;
+    for (std::size_t s = 0; s < nslab; ++s) {
+      const std::size_t n = at[s * nsub + sub];
+      at[s * nsub + sub] = total;
+      total += n;
+    }
+    SurfaceSet& dst = out[sub];
+    dst.clear();
+    dst.pos.resize(total);
+    dst.faces.resize(total);
+    dst.normal.resize(total);
+    dst.offset_mm.resize(total);
+  }
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+  for (int s = 0; s < slabs; ++s) {
+    std::size_t* cursor = at.data() + static_cast<std::size_t>(s) * nsub;
+    for (const Found& f : found[static_cast<std::size_t>(s)]) {
+      const std::size_t i = cursor[f.substance]++;
+      out[f.substance].pos[i] = f.pos;
+      out[f.substance].faces[i] = f.faces;
+    }
+  }
+}
+
+}  // namespace bsr::detail
