@@ -107,32 +107,94 @@ std::pair<double, double> across_boundary(const Volume& volume, const glm::dvec3
 }
 
 // Each label's intensity away from its boundaries: the mean over its voxels whose six face
-// neighbours share their label (NaN for a label with no such voxel). The ramp fit takes its
-// plateaus from here where a third material lies in its neighbourhood (normal_of_voxel).
-// One pass in one thread, so that the sums' order, and with it every bit of the normals,
-// does not depend on the thread count; done once per volume (compute_normals keeps it). The
-// third-material fit took BM_SurfaceDetermination/3 (the 512x512x40 head at 0.7/0.7/5, two
-// threads) from 548-624 ms to 719-720 ms in alternating runs on 2026-12-23: most of that
-// head's voxels see a third material within the fit's reach, so they pay for outside_label
-// and the third-material scan, besides this pass.
-std::vector<double> interior_means(const Volume& volume) {
+// neighbours share their label (NaN for a label with no such voxel; on grids over kFullPass
+// voxels, those on every other row of every other slice). The ramp fit takes its
+// plateaus from here where a third material lies in its neighbourhood (normal_of_voxel), and
+// a hollow wall its substance's intensity (inside_intensity). Done once per volume
+// (compute_normals keeps it), over kMeanSlabs slabs of slices whose bounds depend only on the
+// grid, each summed in order and the slabs added in order, so that every bit of the means,
+// and with them of the normals, is the same for any thread count. The third-material fit took
+// BM_SurfaceDetermination/3 (the 512x512x40 head at 0.7/0.7/5, two threads) from 548-624 ms
+// to 719-720 ms in alternating runs on 2026-12-23, when this pass ran on one thread: most of
+// that head's voxels see a third material within the fit's reach, so they pay for
+// outside_label and the third-material scan, besides this pass.
+std::vector<double> interior_means(const Volume& volume, int threads) {
   const std::int64_t nx = volume.dims[0], ny = volume.dims[1], nz = volume.dims[2];
   const std::int64_t sy = nx, sz = nx * ny;
-  std::vector<double> sum(65536, 0.0), count(65536, 0.0);
+  constexpr std::int64_t kMeanSlabs = 16;
+  const std::int64_t inner = std::max<std::int64_t>(0, nz - 2);
+  const std::int64_t slabs = std::min(kMeanSlabs, std::max<std::int64_t>(1, inner));
+  // Per slab, the labels it met and their sums: a few labels each, not 65536.
+  struct Partial {
+    std::vector<std::uint16_t> label;
+    std::vector<double> sum, count;
+  };
+  std::vector<Partial> partial(static_cast<std::size_t>(slabs));
+  // A mean over tens of millions of voxels needs no more than a quarter of them: grids over
+  // kFullPass voxels take the rows of every other row and slice (the labels the test reads
+  // are then three quarters of the grid, the intensities a quarter). On the 512x512x200 head
+  // on two threads this pass took 73-108 ms over every voxel and 33-34 ms over a quarter, whose
+  // means differ from the whole's by at most 2e-5 of their value (2026-12-24, a throwaway
+  // harness timing this function alone).
+  constexpr std::int64_t kFullPass = std::int64_t{1} << 25;
+  const std::int64_t stride = nx * ny * nz > kFullPass ? 2 : 1;
   const std::uint16_t* lab = volume.labels.data();
   const float* data = volume.intensity.data();
-  for (std::int64_t z = 1; z + 1 < nz; ++z) {
-    for (std::int64_t y = 1; y + 1 < ny; ++y) {
-      for (std::int64_t x = 1; x + 1 < nx; ++x) {
-        const std::int64_t idx = x + y * sy + z * sz;
-        const std::uint16_t l = lab[idx];
-        if (lab[idx - 1] != l || lab[idx + 1] != l || lab[idx - sy] != l || lab[idx + sy] != l ||
-            lab[idx - sz] != l || lab[idx + sz] != l) {
-          continue;
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<double> sum(65536, 0.0), count(65536, 0.0);
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t s = 0; s < slabs; ++s) {
+      const std::int64_t z0 = 1 + inner * s / slabs, z1 = 1 + inner * (s + 1) / slabs;
+      for (std::int64_t z = z0; z < z1; ++z) {
+        if (z % stride != 0) continue;
+        for (std::int64_t y = stride; y + 1 < ny; y += stride) {
+          // A run of one label's interior voxels is summed in a register (two sums, even
+          // and odd x, so that the adds do not wait on each other) and added to the label's
+          // total when the run ends: the totals' store and reload per voxel made this pass
+          // a chain of dependent adds.
+          std::uint16_t run = 0;
+          double run_sum[2] = {0.0, 0.0};
+          std::int64_t run_count = 0;
+          const auto flush = [&]() {
+            sum[run] += run_sum[0] + run_sum[1];
+            count[run] += static_cast<double>(run_count);
+            run_sum[0] = run_sum[1] = 0.0;
+            run_count = 0;
+          };
+          const std::int64_t row = y * sy + z * sz;
+          for (std::int64_t x = 1; x + 1 < nx; ++x) {
+            const std::int64_t idx = x + row;
+            const std::uint16_t l = lab[idx];
+            if (lab[idx - 1] != l || lab[idx + 1] != l || lab[idx - sy] != l ||
+                lab[idx + sy] != l || lab[idx - sz] != l || lab[idx + sz] != l) {
+              continue;
+            }
+            if (l != run) {
+              flush();
+              run = l;
+            }
+            run_sum[x & 1] += static_cast<double>(data[idx]);
+            ++run_count;
+          }
+          flush();
         }
-        sum[l] += static_cast<double>(data[idx]);
-        count[l] += 1.0;
       }
+      Partial& out = partial[static_cast<std::size_t>(s)];
+      for (std::size_t l = 0; l < sum.size(); ++l) {
+        if (count[l] == 0.0) continue;
+        out.label.push_back(static_cast<std::uint16_t>(l));
+        out.sum.push_back(sum[l]);
+        out.count.push_back(count[l]);
+        sum[l] = count[l] = 0.0;
+      }
+    }
+  }
+  std::vector<double> sum(65536, 0.0), count(65536, 0.0);
+  for (const Partial& part : partial) {
+    for (std::size_t e = 0; e < part.label.size(); ++e) {
+      sum[part.label[e]] += part.sum[e];
+      count[part.label[e]] += part.count[e];
     }
   }
   for (std::size_t l = 0; l < sum.size(); ++l) {
@@ -261,44 +323,71 @@ glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::ui
 
 // The substance's intensity for the sub-voxel offset, given across_boundary's samples. On a
 // wall thinner than 1.5 widths with the same material on both sides (a hollow shell: a 4 mm
-// wall on 2.5 or 5 mm slices, a cyst), the inside sample lies past the wall, in that material
-// again, and its contrast with the outside falls short: f comes out too large and the surface
-// is placed outward. There the samples 0.5-1.25 widths inside that still lie in the substance
-// are taken too, and the one of largest contrast with the outside is the substance's. Only
-// samples on the voxel's own normal, so a slowly varying image (an MR bias field) still sets
-// the local contrast. Silhouettes.FollowTheSubVoxelSurface, the shell with intensity,
-// 2026-12-24: 0.577 -> 0.397 mm at 1/1/2.5 and 1.105 -> 0.917 at 1/1/5. Without the same
-// material on both sides (the phantom's 3 mm skin over its skull, a third material) the
-// phantom's normals moved past the stress suite's bounds at z/x 2.5 (3.0005 / 7.011 degrees
-// against 3 / 7); with it the phantom's Accuracy figures are unchanged (accuracy_test.cpp)
-// and that stress case is at 2.980 / 6.963 (2.970 / 6.953 without the change).
+// wall on 2.5 or 5 mm slices, a cyst, a skull between two layers of one tissue), the inside
+// sample lies past the wall or on its far ramp, where the outside material comes back, and
+// its contrast with the outside falls short: f comes out too large and the surface is placed
+// outward (on the shell at 1/1/5, planes 1.2-1.7 mm outside the sphere where they belong
+// within 0.1). That is told by the labels of the sample's trilinear cell: substance and
+// outside material only, and not all substance. There the substance's interior mean
+// (interior_means) is its intensity; a substance with no interior voxel keeps the samples
+// 0.5-1.25 widths inside that still lie in the substance, the one of largest contrast with
+// the outside. A cell that meets a third material keeps the sample (the phantom's 3 mm skin
+// over its skull: taking the interior mean there too moved the phantom's depth RMSE at
+// 1/1/2.5 from 0.567 to 0.629 voxel, accuracy_test.cpp). A substance whose intensity varies
+// over the image (an MR bias field) takes its mean there, not its local value: on a wall this
+// thin the local samples hold no plateau at all. Silhouettes.FollowTheSubVoxelSurface, the
+// shell with intensity, 2026-12-24: 0.397 -> 0.132 mm at 1/1/2.5 and 0.917 -> 0.671 at 1/1/5
+// (0.577 and 1.105 with the sample alone); the phantom's Accuracy at 1/1/2.5: substance
+// mismatch 1.068 -> 1.074 %, depth RMSE 0.567 voxel unchanged.
 double inside_intensity(const Volume& volume, std::uint16_t label, std::int64_t i, std::int64_t j,
                         std::int64_t k, const glm::dvec3& n, double width, double i_in,
-                        double i_out) {
-  const auto label_at = [&](const glm::dvec3& q) {
-    const auto x = std::clamp<std::int64_t>(std::llround(q.x), 0, volume.dims[0] - 1);
-    const auto y = std::clamp<std::int64_t>(std::llround(q.y), 0, volume.dims[1] - 1);
-    const auto z = std::clamp<std::int64_t>(std::llround(q.z), 0, volume.dims[2] - 1);
-    return volume.labels[static_cast<std::size_t>(x + volume.dims[0] * (y + volume.dims[1] * z))];
+                        double i_out, const std::vector<double>& plateaus) {
+  const std::int64_t nx = volume.dims[0], ny = volume.dims[1], nz = volume.dims[2];
+  const auto label_of = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return volume.labels[static_cast<std::size_t>(x + nx * (y + ny * z))];
   };
   const glm::dvec3 c(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
   const glm::dvec3 step = width * n / volume.spacing;  // one width, in index units
-  const std::uint16_t beyond = label_at(c - 1.5 * step);
-  if (beyond == label) return i_in;
-  if (beyond != outside_label(volume, label, i, j, k)) return i_in;
+  // across_boundary's inside sample and its cell, clamped as sample_trilinear clamps.
+  const glm::dvec3 q =
+      glm::clamp(c - 1.5 * step, glm::dvec3(0.0),
+                 glm::dvec3(static_cast<double>(nx - 1), static_cast<double>(ny - 1),
+                            static_cast<double>(nz - 1)));
+  const auto x0 = static_cast<std::int64_t>(std::floor(q.x));
+  const auto y0 = static_cast<std::int64_t>(std::floor(q.y));
+  const auto z0 = static_cast<std::int64_t>(std::floor(q.z));
+  const std::int64_t xs[2] = {x0, std::min(x0 + 1, nx - 1)};
+  const std::int64_t ys[2] = {y0, std::min(y0 + 1, ny - 1)};
+  const std::int64_t zs[2] = {z0, std::min(z0 + 1, nz - 1)};
+  bool inside = true;
+  for (int corner = 0; corner < 8 && inside; ++corner) {
+    inside = label_of(xs[corner & 1], ys[(corner >> 1) & 1], zs[corner >> 2]) == label;
+  }
+  if (inside) return i_in;
+  const std::uint16_t outside = outside_label(volume, label, i, j, k);
+  if (outside == label) return i_in;
+  for (int corner = 0; corner < 8; ++corner) {
+    const std::uint16_t l = label_of(xs[corner & 1], ys[(corner >> 1) & 1], zs[corner >> 2]);
+    if (l != label && l != outside) return i_in;  // a third material
+  }
+  if (!plateaus.empty() && std::isfinite(plateaus[label])) return plateaus[label];
   double best = i_in;
   for (const double d : {0.5, 0.75, 1.0, 1.25}) {
-    const glm::dvec3 q = c - d * step;
-    if (label_at(q) != label) continue;
-    const double s = sample_trilinear(volume, q);
-    if (std::abs(s - i_out) > std::abs(best - i_out)) best = s;
+    const glm::dvec3 p = c - d * step;
+    if (label_of(std::clamp<std::int64_t>(std::llround(p.x), 0, nx - 1),
+                 std::clamp<std::int64_t>(std::llround(p.y), 0, ny - 1),
+                 std::clamp<std::int64_t>(std::llround(p.z), 0, nz - 1)) != label) {
+      continue;
+    }
+    const double sample = sample_trilinear(volume, p);
+    if (std::abs(sample - i_out) > std::abs(best - i_out)) best = sample;
   }
   return best;
 }
 
 // The encoded normal and sub-voxel offset of the surface voxel (i, j, k) of the substance
-// with `label`. scratch: 4 kern.ramp.taps.size() values. `plateaus`: interior_means() on
-// thick slices with intensity, else empty.
+// with `label`. scratch: 4 kern.ramp.taps.size() values. `plateaus`: interior_means() where the
+// volume has intensity, else empty.
 void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::dmat3& to_world,
                      NormalEncoding encoding, std::uint16_t label, std::int64_t i, std::int64_t j,
                      std::int64_t k, const std::vector<double>& plateaus, double* scratch,
@@ -385,7 +474,8 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   if (oriented) {
     if (has_intensity) {
       const double i_c = data[i + volume.dims[0] * (j + volume.dims[1] * k)];
-      const double i_sub = inside_intensity(volume, label, i, j, k, n_grid, width, i_in, i_out);
+      const double i_sub =
+          inside_intensity(volume, label, i, j, k, n_grid, width, i_in, i_out, plateaus);
       if (std::abs(i_sub - i_out) > 1e-6 * (std::abs(i_sub) + std::abs(i_out) + 1.0)) {
         t = box_offset((i_c - i_out) / (i_sub - i_out), extent) / width;
       }
@@ -462,10 +552,7 @@ void compute_normals(const Volume& volume, const NormalRequest* requests, std::s
       chunks.push_back({r, b, std::min(n, b + kNormalChunk)});
     }
   }
-  if (plateaus.empty() && std::any_of(kernels.begin(), kernels.end(),
-                                      [](const BoundKernels& k) { return k.thick_slices; })) {
-    plateaus = interior_means(volume);
-  }
+  if (plateaus.empty() && volume.has_intensity()) plateaus = interior_means(volume, threads);
   // Gradients are per grid axis; in the world they transform with the inverse transpose of
   // the direction matrix (the identity's own transpose when it is orthonormal).
   const glm::dmat3 to_world = glm::transpose(glm::inverse(volume.direction));

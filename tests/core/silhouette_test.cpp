@@ -105,10 +105,11 @@ struct Measured {
 constexpr Measured kSphere[3] = {{0.086, 0.075}, {0.105, 0.122}, {0.273, 0.188}};
 constexpr Measured kEllipsoid[3] = {{0.079, 0.079}, {0.113, 0.134}, {0.342, 0.244}};
 // The thin shell with intensity: its 4 mm wall's intensity never reaches the plateau across a
-// normal whose width is 3 mm or more, so the sub-voxel plane is placed outward (0.577 and
-// 1.105 mm before inside_intensity, surface_stage.cpp, took the substance's intensity from
-// inside the wall).
-constexpr Measured kShell[3] = {{0.086, 0.081}, {0.036, 0.397}, {0.356, 0.917}};
+// normal whose width is 3 mm or more, so the sample 1.5 widths inside reads the hollow's ramp
+// and the sub-voxel plane was placed outward: 0.577 and 1.105 mm at 1/1/2.5 and 1/1/5 with
+// that sample, 0.397 and 0.917 with samples nearer the wall, and the figures below since a
+// hollow wall takes its substance's interior mean (inside_intensity, surface_stage.cpp).
+constexpr Measured kShell[3] = {{0.086, 0.081}, {0.036, 0.132}, {0.356, 0.671}};
 // Met at 1/1/1, and held there to the issue's bound itself.
 constexpr double kIssueBoundVoxel = 0.1;
 

@@ -40,8 +40,9 @@ struct NormalRequest {
   SurfaceCharacter character = SurfaceCharacter::Normal;
   SurfaceSet* set = nullptr;
 };
-// `plateaus`: each label's interior mean intensity, which the thick-slice ramp fit needs; an
-// empty vector is filled on first need and then reused, so a later request (one substance's
+// `plateaus`: each label's interior mean intensity, which the thick-slice ramp fit and a hollow
+// wall's sub-voxel offset need; an empty vector is filled on first need (a volume with
+// intensity) and then reused, so a later request (one substance's
 // surface character changed) does not pass over the volume again. It belongs to `volume`.
 void compute_normals(const Volume& volume, const NormalRequest* requests, std::size_t count,
                      NormalEncoding encoding, int threads, std::vector<double>& plateaus);
