@@ -136,6 +136,11 @@ void vtkBSRPrismRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol) {
   vtkNew<vtkTimerLog> timer;
   timer->StartTimer();
   // vtkFixedPointVolumeRayCastMapper::Render's sequence, with the rays cast in three parts.
+  // Written out here because VTK 9.1 gives no narrower hook: RenderSubVolume, the one step
+  // that differs, is not virtual, and Render runs it once (vtkFixedPointVolumeRayCastMapper.h).
+  // A VTK upgrade must be checked against that sequence (abort checks, timing, the stored
+  // render time); tests/render/polygon_cut_test.cpp compares this sequence's frame outside the
+  // prism with the superclass's own uncut frame, pixel for pixel.
   double origin[3] = {0.0, 0.0, 0.0}, spacing[3] = {0.0, 0.0, 0.0};
   int extent[6] = {0, 0, 0, 0, 0, 0};
   this->PerImageInitialization(ren, vol, 0, origin, spacing, extent);
