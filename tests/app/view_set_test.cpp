@@ -12,9 +12,13 @@
 #include <vtkCamera.h>
 #include <vtkCommand.h>
 #include <vtkInteractorObserver.h>
+#include <vtkPlaneWidget.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
 
+#include <cmath>
+#include <cstdio>
 #include <deque>
 #include <mutex>
 #include <optional>
@@ -22,6 +26,7 @@
 #include <vector>
 
 #include "bsr_phantom/phantom.hpp"
+#include "bsr_vtk/frame_image.hpp"
 #include "bsr_vtk/offscreen_window.hpp"
 #include "model/scene_model.hpp"
 #include "render/view_set.hpp"
@@ -149,6 +154,64 @@ struct Fixture {
   std::array<RenderCount, ViewSet::kViewCount> counts;
   std::unique_ptr<ViewSet> views;
 };
+
+// The plane widget's outline (white lines, vtkPlaneWidget's default) where the rectangle lies
+// inside the head's section, so that the cut's cap lies under it: sampled along the middle
+// three fifths of each edge (the corners carry the handles), a white pixel within 2 px of
+// each sample, in every view.
+TEST(ViewSet, ThePlanesOutlineShowsOverTheCutInEveryView) {
+  Fixture f;
+  for (std::size_t i = 0; i < ViewSet::kViewCount; ++i) {
+    f.views->render_window(static_cast<ViewId>(i))->GetInteractor()->Initialize();
+  }
+  f.settle();
+  const PlaneRect whole = f.model->plane();
+  const glm::dvec3 centre = 0.5 * (whole.point1 + whole.point2);
+  const auto shrink = [&](const glm::dvec3& p) { return centre + 0.35 * (p - centre); };
+  f.model->set_plane({shrink(whole.origin), shrink(whole.point1), shrink(whole.point2)}, false);
+  f.host.drain();
+  f.views->render_all();
+  f.host.drain();
+  for (const ViewId v : {ViewId::Bsr, ViewId::Raycast, ViewId::Surface}) {
+    vtkRenderWindow* window = f.views->render_window(v);
+    const Frame frame = vtk::read_window(window);
+    vtkPlaneWidget* widget = f.views->plane_widget(v);
+    ASSERT_TRUE(widget->GetEnabled());
+    double o[3], p1[3], p2[3];
+    widget->GetOrigin(o);
+    widget->GetPoint1(p1);
+    widget->GetPoint2(p2);
+    const glm::dvec3 a(o[0], o[1], o[2]), b(p1[0], p1[1], p1[2]), c(p2[0], p2[1], p2[2]);
+    const glm::dvec3 corners[4] = {a, b, b + c - a, c};
+    vtkRenderer* renderer = f.views->view_renderer(v);
+    const auto white_near = [&](const glm::dvec3& w) {
+      renderer->SetWorldPoint(w.x, w.y, w.z, 1.0);
+      renderer->WorldToDisplay();
+      const double* d = renderer->GetDisplayPoint();
+      const int x0 = static_cast<int>(std::lround(d[0]));
+      const int y0 = frame.height - 1 - static_cast<int>(std::lround(d[1]));
+      for (int dy = -2; dy <= 2; ++dy) {
+        for (int dx = -2; dx <= 2; ++dx) {
+          const int x = x0 + dx, y = y0 + dy;
+          if (x < 0 || y < 0 || x >= frame.width || y >= frame.height) continue;
+          const std::uint8_t* px = &frame.rgba[4 * (static_cast<std::size_t>(y) * frame.width + x)];
+          if (px[0] > 200 && px[1] > 200 && px[2] > 200) return true;
+        }
+      }
+      return false;
+    };
+    int samples = 0, seen = 0;
+    for (int e = 0; e < 4; ++e) {
+      for (int k = 1; k <= 6; ++k) {
+        const double t = 0.2 + 0.6 * (k - 1) / 5.0;
+        ++samples;
+        seen += white_near(corners[e] + t * (corners[(e + 1) % 4] - corners[e])) ? 1 : 0;
+      }
+    }
+    std::printf("%s: the outline seen at %d of %d samples\n", to_string(v), seen, samples);
+    EXPECT_EQ(seen, samples) << to_string(v);
+  }
+}
 
 TEST(ViewSet, TheVtkViewsAreBuiltOnAnotherThreadAndAppearWhenReady) {
   Fixture f;

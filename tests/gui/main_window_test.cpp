@@ -716,7 +716,7 @@ class MainWindowTest : public QObject {
       }
       return n;
     };
-    const int wireframe = wireframes();  // the plane widget's outline is one
+    const int wireframe = wireframes();
     // w (wireframe), 3 (stereo) and i (the plane widget) in one view: nothing changes.
     for (char k : {'w', '3', 'i'}) key(surface, k);
     QCOMPARE(wireframes(), wireframe);
@@ -1260,10 +1260,15 @@ class MainWindowTest : public QObject {
 
     // The four-up screenshot is the views' area as it is on screen, BSR's pane included: the
     // render window is a native window Qt's grab leaves blank, so its pixels must be BSR's
-    // (the plane widget, the props and the orientation cube cover a few of them).
+    // (the props and the orientation cube cover a few of them). The plane widget draws over
+    // everything (ViewSet's widget layer) and would cover its outline's length of them: it is
+    // off for the shot.
+    window_->plane_widget(MainWindow::kBsr)->Off();
+    window_->render_all();
     const QString shot = QDir::temp().filePath("bsr_fourup.png");
     QFile::remove(shot);
     window_->save_screenshot(shot.toStdString());
+    window_->plane_widget(MainWindow::kBsr)->On();
     const Frame png = vtk::read_png(shot.toStdString());
     QVERIFY(png.width > 2 * axial->width() && png.height > 2 * axial->height() - 10);
     QFile::remove(shot);
@@ -1286,7 +1291,8 @@ class MainWindowTest : public QObject {
         in_shot += std::memcmp(&png.rgba[4 * o], &bsr.rgba[4 * k], 3) == 0 ? 1 : 0;
       }
     }
-    // Measured 3,063 of 3,135 (97.7 %) on 2026-12-23; 0 with the render windows left out.
+    // Measured 3,063 of 3,135 (97.7 %) on 2026-12-23 with the widget on, 1,730 of 1,744
+    // (99.2 %) on 2026-12-24 with it off; 0 with the render windows left out.
     qInfo("four-up screenshot: %zu of BSR's %zu covered pixels", in_shot, covered);
     QVERIFY2(covered > 1000 && in_shot > covered * 95 / 100,
              qPrintable(QString("BSR's %1 covered pixels, %2 of them in the screenshot")

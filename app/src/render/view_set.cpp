@@ -162,8 +162,21 @@ void ViewSet::build_views() {
 
     // The camera has every drag but those aimed at the plane's handles and arrows, or made
     // with Shift held (vtkBSRPlaneWidget.h).
+    // The widget's outline and handles draw in a layer over everything: the outline lies in
+    // the cut's plane, where the cap (a layer of its own, vtk_view.hpp) won the depth tie with
+    // its lines, and at the polygon's edge the ray cast composited the uncut volume over them
+    // (ViewSet.ThePlanesOutlineShowsOverTheCutInEveryView, a rectangle inside the head's
+    // section: 6 of 24 samples of the outline seen in the ray cast, 19 in the surfaces and in
+    // BSR before). A clinician grabs the plane by its outline, so it shows through the head.
+    widget_layers_[i] = vtkSmartPointer<vtkRenderer>::New();
+    widget_layers_[i]->SetLayer(kWidgetLayer);
+    widget_layers_[i]->SetInteractive(0);  // the styles keep the view's renderer
+    widget_layers_[i]->SetActiveCamera(camera_);
+    windows_[i]->SetNumberOfLayers(kWidgetLayer + 1);
+    windows_[i]->AddRenderer(widget_layers_[i]);
     planes_[i] = vtkSmartPointer<vtkBSRPlaneWidget>::New();
     planes_[i]->SetInteractor(windows_[i]->GetInteractor());
+    planes_[i]->SetCurrentRenderer(widget_layers_[i]);
     planes_[i]->SetRepresentationToOutline();
     planes_[i]->PlaceWidget(bounds);
     auto plane_observer = vtkSmartPointer<vtkCallbackCommand>::New();
@@ -210,8 +223,8 @@ void ViewSet::enable_widgets() {
   for (std::size_t i = 0; i < kViewCount; ++i) {
     markers_[i]->SetEnabled(1);
     markers_[i]->InteractiveOff();
-    // The view's renderer, not whichever the pointer last poked (the orientation cube's).
-    planes_[i]->SetCurrentRenderer(view_renderer(static_cast<ViewId>(i)));
+    // Its layer, not whichever renderer the pointer last poked (the orientation cube's).
+    planes_[i]->SetCurrentRenderer(widget_layers_[i]);
     planes_[i]->SetEnabled(model_.clip_enabled() ? 1 : 0);
   }
   widgets_enabled_ = true;

@@ -179,6 +179,8 @@ class ViewSet {
   // How long a drag must pause before the VTK views render: longer than the gap between
   // two mouse moves (10-20 ms), short enough to feel like a response.
   static constexpr int kVtkIdleMs = 250;
+  // A window's layers: 0 the view, 1 the cut's cap (the VTK views), 2 the plane widget.
+  static constexpr int kWidgetLayer = 2;
 
   vtkSmartPointer<vtkCamera> camera_;
   vtkSmartPointer<vtkRenderer> bsr_renderer_;
@@ -187,6 +189,9 @@ class ViewSet {
   // their first build lands; their windows show the placeholder renderers until then.
   VtkViews vtk_views_;
   std::array<vtkSmartPointer<vtkRenderer>, kViewCount> placeholders_;
+  // Each window's top layer (kWidgetLayer), which the plane widget draws in: over the view and
+  // the cut's cap, with a depth buffer of its own (view_set.cpp, the constructor).
+  std::array<vtkSmartPointer<vtkRenderer>, kViewCount> widget_layers_;
   std::array<vtkSmartPointer<vtkBSRPlaneWidget>, kViewCount> planes_;
   std::array<vtkSmartPointer<vtkBSRInteractorStyle>, kViewCount> styles_;
   std::array<vtkSmartPointer<vtkOrientationMarkerWidget>, kViewCount> markers_;

@@ -86,20 +86,12 @@ void ViewSet::swap_view(ViewId view, std::shared_ptr<vtk::VtkView> next) {
   r->SetActiveCamera(camera_);
   r->SetBackground(0, 0, 0);
   windows_[i]->AddRenderer(r);
-  // The cut's cap draws in a layer over the view (vtk_view.hpp).
-  windows_[i]->SetNumberOfLayers(2);
+  // The cut's cap draws in a layer over the view (vtk_view.hpp), under the widget's.
   windows_[i]->AddRenderer(shown.cap_layer());
   for (auto& prop : props_) {
     if (prop[i]) r->AddActor(prop[i]);
   }
   for (auto& m : measurement_actors_) r->AddActor(m[i]);
-  // The plane widget draws in the renderer it was given: the new one, from now on (also
-  // when the clip is off and the widget is enabled later); re-enabling moves it there.
-  planes_[i]->SetCurrentRenderer(r);
-  if (widgets_enabled_ && model_.clip_enabled()) {
-    planes_[i]->Off();
-    planes_[i]->On();
-  }
   apply_clip();
   if (host_.shown()) render_all();  // (the constructor swaps in views it was given, unshown)
 }
