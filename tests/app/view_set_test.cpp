@@ -160,6 +160,7 @@ struct Fixture {
 // three fifths of each edge (the corners carry the handles), a white pixel within 2 px of
 // each sample, in every view.
 TEST(ViewSet, ThePlanesOutlineShowsOverTheCutInEveryView) {
+  constexpr int kSamplesPerEdge = 6;
   Fixture f;
   for (std::size_t i = 0; i < ViewSet::kViewCount; ++i) {
     f.views->render_window(static_cast<ViewId>(i))->GetInteractor()->Initialize();
@@ -172,11 +173,10 @@ TEST(ViewSet, ThePlanesOutlineShowsOverTheCutInEveryView) {
   f.host.drain();
   f.views->render_all();
   f.host.drain();
-  for (const ViewId v : {ViewId::Bsr, ViewId::Raycast, ViewId::Surface}) {
-    vtkRenderWindow* window = f.views->render_window(v);
-    const Frame frame = vtk::read_window(window);
+  // Per view, how many samples of the outline have a white pixel near them.
+  const auto outline_seen = [&](ViewId v) {
+    const Frame frame = vtk::read_window(f.views->render_window(v));
     vtkPlaneWidget* widget = f.views->plane_widget(v);
-    ASSERT_TRUE(widget->GetEnabled());
     double o[3], p1[3], p2[3];
     widget->GetOrigin(o);
     widget->GetPoint1(p1);
@@ -200,16 +200,32 @@ TEST(ViewSet, ThePlanesOutlineShowsOverTheCutInEveryView) {
       }
       return false;
     };
-    int samples = 0, seen = 0;
+    int seen = 0;
     for (int e = 0; e < 4; ++e) {
-      for (int k = 1; k <= 6; ++k) {
-        const double t = 0.2 + 0.6 * (k - 1) / 5.0;
-        ++samples;
+      for (int k = 0; k < kSamplesPerEdge; ++k) {
+        const double t = 0.2 + 0.6 * k / (kSamplesPerEdge - 1.0);
         seen += white_near(corners[e] + t * (corners[(e + 1) % 4] - corners[e])) ? 1 : 0;
       }
     }
-    std::printf("%s: the outline seen at %d of %d samples\n", to_string(v), seen, samples);
-    EXPECT_EQ(seen, samples) << to_string(v);
+    return seen;
+  };
+  constexpr int kSamples = 4 * kSamplesPerEdge;
+  for (const ViewId v : {ViewId::Bsr, ViewId::Raycast, ViewId::Surface}) {
+    ASSERT_TRUE(f.views->plane_widget(v)->GetEnabled());
+    const int seen = outline_seen(v);
+    std::printf("%s: the outline seen at %d of %d samples\n", to_string(v), seen, kSamples);
+    EXPECT_EQ(seen, kSamples) << to_string(v);
+  }
+  // The white is the outline's: with the widgets off, the same samples see none.
+  for (const ViewId v : {ViewId::Bsr, ViewId::Raycast, ViewId::Surface}) {
+    f.views->plane_widget(v)->Off();
+  }
+  f.views->render_all();
+  f.host.drain();
+  for (const ViewId v : {ViewId::Bsr, ViewId::Raycast, ViewId::Surface}) {
+    const int seen = outline_seen(v);
+    std::printf("%s, widget off: white at %d of %d samples\n", to_string(v), seen, kSamples);
+    EXPECT_EQ(seen, 0) << to_string(v);
   }
 }
 

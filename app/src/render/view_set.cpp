@@ -160,8 +160,6 @@ void ViewSet::build_views() {
     styles_[i]->AddObserver(vtkCommand::StartInteractionEvent, interaction);
     styles_[i]->AddObserver(vtkCommand::EndInteractionEvent, interaction);
 
-    // The camera has every drag but those aimed at the plane's handles and arrows, or made
-    // with Shift held (vtkBSRPlaneWidget.h).
     // The widget's outline and handles draw in a layer over everything: the outline lies in
     // the cut's plane, where the cap (a layer of its own, vtk_view.hpp) won the depth tie with
     // its lines, and at the polygon's edge the ray cast composited the uncut volume over them
@@ -174,6 +172,8 @@ void ViewSet::build_views() {
     widget_layers_[i]->SetActiveCamera(camera_);
     windows_[i]->SetNumberOfLayers(kWidgetLayer + 1);
     windows_[i]->AddRenderer(widget_layers_[i]);
+    // The camera has every drag but those aimed at the plane's handles and arrows, or made
+    // with Shift held (vtkBSRPlaneWidget.h).
     planes_[i] = vtkSmartPointer<vtkBSRPlaneWidget>::New();
     planes_[i]->SetInteractor(windows_[i]->GetInteractor());
     planes_[i]->SetCurrentRenderer(widget_layers_[i]);
