@@ -335,8 +335,9 @@ glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::ui
 // the outside. A cell that meets a third material keeps the sample (the phantom's 3 mm skin
 // over its skull: taking the interior mean there too moved the phantom's depth RMSE at
 // 1/1/2.5 from 0.567 to 0.629 voxel, accuracy_test.cpp). A substance whose intensity varies
-// over the image (an MR bias field) takes its mean there, not its local value: on a wall this
-// thin the local samples hold no plateau at all. Silhouettes.FollowTheSubVoxelSurface, the
+// over the image (an MR bias field, or one label over tissues of different intensity, as a
+// "brain" over grey and white matter) takes its mean there, not its local value: on a wall
+// this thin the local samples hold no plateau at all. Silhouettes.FollowTheSubVoxelSurface, the
 // shell with intensity, 2026-12-24: 0.397 -> 0.132 mm at 1/1/2.5 and 0.917 -> 0.671 at 1/1/5
 // (0.577 and 1.105 with the sample alone); the phantom's Accuracy at 1/1/2.5: substance
 // mismatch 1.068 -> 1.074 %, depth RMSE 0.567 voxel unchanged.
