@@ -170,6 +170,9 @@ TEST(ViewSet, ThePlanesOutlineShowsOverTheCutInEveryView) {
   const glm::dvec3 centre = 0.5 * (whole.point1 + whole.point2);
   const auto shrink = [&](const glm::dvec3& p) { return centre + 0.35 * (p - centre); };
   f.model->set_plane({shrink(whole.origin), shrink(whole.point1), shrink(whole.point2)}, false);
+  // Off and on again: a vtkPlaneWidget that is disabled forgets its renderer.
+  f.model->set_clip_enabled(false);
+  f.model->set_clip_enabled(true);
   f.host.drain();
   f.views->render_all();
   f.host.drain();

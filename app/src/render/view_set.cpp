@@ -176,7 +176,6 @@ void ViewSet::build_views() {
     // with Shift held (vtkBSRPlaneWidget.h).
     planes_[i] = vtkSmartPointer<vtkBSRPlaneWidget>::New();
     planes_[i]->SetInteractor(windows_[i]->GetInteractor());
-    planes_[i]->SetCurrentRenderer(widget_layers_[i]);
     planes_[i]->SetRepresentationToOutline();
     planes_[i]->PlaceWidget(bounds);
     auto plane_observer = vtkSmartPointer<vtkCallbackCommand>::New();
@@ -223,11 +222,23 @@ void ViewSet::enable_widgets() {
   for (std::size_t i = 0; i < kViewCount; ++i) {
     markers_[i]->SetEnabled(1);
     markers_[i]->InteractiveOff();
-    // Its layer, not whichever renderer the pointer last poked (the orientation cube's).
-    planes_[i]->SetCurrentRenderer(widget_layers_[i]);
-    planes_[i]->SetEnabled(model_.clip_enabled() ? 1 : 0);
   }
   widgets_enabled_ = true;
+  show_plane_widgets();
+}
+
+void ViewSet::show_plane_widgets() {
+  for (std::size_t i = 0; i < kViewCount; ++i) {
+    if (!model_.clip_enabled()) {
+      planes_[i]->SetEnabled(0);
+      continue;
+    }
+    // A vtkPlaneWidget that is disabled forgets its renderer, and enabled without one takes
+    // whichever the pointer last poked (the view's, or the orientation cube's): its layer,
+    // each time.
+    planes_[i]->SetCurrentRenderer(widget_layers_[i]);
+    planes_[i]->SetEnabled(1);
+  }
 }
 
 void ViewSet::build_props() {
@@ -322,9 +333,7 @@ void ViewSet::on_model_changed(const Change& change) {
       }
     }
   }
-  if (change.has(kClipChanged) && widgets_enabled_) {
-    for (auto& p : planes_) p->SetEnabled(model_.clip_enabled() ? 1 : 0);
-  }
+  if (change.has(kClipChanged) && widgets_enabled_) show_plane_widgets();
   if (change.has(kPropsChanged)) show_props();
   if (change.has(kMeasurementsChanged)) show_measurements();
   if (change.has(kPointerModeChanged)) ruler_pending_.reset();

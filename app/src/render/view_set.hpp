@@ -153,6 +153,8 @@ class ViewSet {
   void on_left_release();
   std::optional<Pick> pick_at_event() const;
   void show_plane(bool dragging);
+  // Each plane widget on in its window's widget layer while the clip is on, off otherwise.
+  void show_plane_widgets();
   void apply_clip(bool with_caps = true);
   void apply_vtk_clip(bool with_caps);
   std::optional<ClipPolygon> model_clip() const;
