@@ -18,8 +18,13 @@ namespace bsr::detail {
 
 namespace {
 
-// Trilinear intensity at a continuous index position, clamped to the grid.
-double sample_trilinear(const Volume& v, const glm::dvec3& p) {
+// The trilinear cell of a continuous index position, clamped to the grid: its corners'
+// indices per axis and the position's fractions within it.
+struct TrilinearCell {
+  std::int64_t x[2], y[2], z[2];
+  double fx, fy, fz;
+};
+TrilinearCell trilinear_cell(const Volume& v, const glm::dvec3& p) {
   const std::int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
   const glm::dvec3 q =
       glm::clamp(p, glm::dvec3(0.0),
@@ -28,17 +33,24 @@ double sample_trilinear(const Volume& v, const glm::dvec3& p) {
   const auto i0 = static_cast<std::int64_t>(std::floor(q.x));
   const auto j0 = static_cast<std::int64_t>(std::floor(q.y));
   const auto k0 = static_cast<std::int64_t>(std::floor(q.z));
-  const std::int64_t i1 = std::min(i0 + 1, nx - 1), j1 = std::min(j0 + 1, ny - 1),
-                     k1 = std::min(k0 + 1, nz - 1);
-  const double fx = q.x - static_cast<double>(i0), fy = q.y - static_cast<double>(j0),
-               fz = q.z - static_cast<double>(k0);
-  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-    return static_cast<double>(v.intensity[static_cast<std::size_t>(i + nx * (j + ny * k))]);
+  return {{i0, std::min(i0 + 1, nx - 1)}, {j0, std::min(j0 + 1, ny - 1)},
+          {k0, std::min(k0 + 1, nz - 1)}, q.x - static_cast<double>(i0),
+          q.y - static_cast<double>(j0),  q.z - static_cast<double>(k0)};
+}
+
+// Trilinear intensity at a continuous index position, clamped to the grid.
+double sample_trilinear(const Volume& v, const glm::dvec3& p) {
+  const std::int64_t nx = v.dims[0], ny = v.dims[1];
+  const TrilinearCell c = trilinear_cell(v, p);
+  const double fx = c.fx, fy = c.fy, fz = c.fz;
+  auto at = [&](int a, int b, int d) {
+    return static_cast<double>(
+        v.intensity[static_cast<std::size_t>(c.x[a] + nx * (c.y[b] + ny * c.z[d]))]);
   };
-  const double c00 = at(i0, j0, k0) * (1 - fx) + at(i1, j0, k0) * fx;
-  const double c10 = at(i0, j1, k0) * (1 - fx) + at(i1, j1, k0) * fx;
-  const double c01 = at(i0, j0, k1) * (1 - fx) + at(i1, j0, k1) * fx;
-  const double c11 = at(i0, j1, k1) * (1 - fx) + at(i1, j1, k1) * fx;
+  const double c00 = at(0, 0, 0) * (1 - fx) + at(1, 0, 0) * fx;
+  const double c10 = at(0, 1, 0) * (1 - fx) + at(1, 1, 0) * fx;
+  const double c01 = at(0, 0, 1) * (1 - fx) + at(1, 0, 1) * fx;
+  const double c11 = at(0, 1, 1) * (1 - fx) + at(1, 1, 1) * fx;
   return (c00 * (1 - fy) + c10 * fy) * (1 - fz) + (c01 * (1 - fy) + c11 * fy) * fz;
 }
 
@@ -150,10 +162,11 @@ std::vector<double> interior_means(const Volume& volume, int threads) {
       for (std::int64_t z = z0; z < z1; ++z) {
         if (z % stride != 0) continue;
         for (std::int64_t y = stride; y + 1 < ny; y += stride) {
-          // A run of one label's interior voxels is summed in a register (two sums, even
-          // and odd x, so that the adds do not wait on each other) and added to the label's
-          // total when the run ends: the totals' store and reload per voxel made this pass
-          // a chain of dependent adds.
+          // A run of one label's interior voxels is summed in registers (two sums, even and
+          // odd x) and added to the label's total when the run ends, not to the total at each
+          // voxel: on one thread over every voxel of the 512x512x200 head, in a throwaway
+          // harness timing this function (2026-12-24), 197-233 ms with the totals, 110-210
+          // with the runs (noisy runs).
           std::uint16_t run = 0;
           double run_sum[2] = {0.0, 0.0};
           std::int64_t run_count = 0;
@@ -350,26 +363,20 @@ double inside_intensity(const Volume& volume, std::uint16_t label, std::int64_t 
   };
   const glm::dvec3 c(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
   const glm::dvec3 step = width * n / volume.spacing;  // one width, in index units
-  // across_boundary's inside sample and its cell, clamped as sample_trilinear clamps.
-  const glm::dvec3 q =
-      glm::clamp(c - 1.5 * step, glm::dvec3(0.0),
-                 glm::dvec3(static_cast<double>(nx - 1), static_cast<double>(ny - 1),
-                            static_cast<double>(nz - 1)));
-  const auto x0 = static_cast<std::int64_t>(std::floor(q.x));
-  const auto y0 = static_cast<std::int64_t>(std::floor(q.y));
-  const auto z0 = static_cast<std::int64_t>(std::floor(q.z));
-  const std::int64_t xs[2] = {x0, std::min(x0 + 1, nx - 1)};
-  const std::int64_t ys[2] = {y0, std::min(y0 + 1, ny - 1)};
-  const std::int64_t zs[2] = {z0, std::min(z0 + 1, nz - 1)};
+  // across_boundary's inside sample's cell.
+  const TrilinearCell cell = trilinear_cell(volume, c - 1.5 * step);
+  const auto corner_label = [&](int corner) {
+    return label_of(cell.x[corner & 1], cell.y[(corner >> 1) & 1], cell.z[corner >> 2]);
+  };
   bool inside = true;
   for (int corner = 0; corner < 8 && inside; ++corner) {
-    inside = label_of(xs[corner & 1], ys[(corner >> 1) & 1], zs[corner >> 2]) == label;
+    inside = corner_label(corner) == label;
   }
   if (inside) return i_in;
   const std::uint16_t outside = outside_label(volume, label, i, j, k);
   if (outside == label) return i_in;
   for (int corner = 0; corner < 8; ++corner) {
-    const std::uint16_t l = label_of(xs[corner & 1], ys[(corner >> 1) & 1], zs[corner >> 2]);
+    const std::uint16_t l = corner_label(corner);
     if (l != label && l != outside) return i_in;  // a third material
   }
   if (!plateaus.empty() && std::isfinite(plateaus[label])) return plateaus[label];
