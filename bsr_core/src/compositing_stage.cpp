@@ -1,7 +1,9 @@
 // Stage 5: front-to-back compositing across the substance buffers, with the clip polygon.
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -159,6 +161,19 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
     return cs.colour;  // label-only: no I(p) to show, the substance's own colour
   };
 
+  // NOLINTBEGIN(bugprone-incorrect-roundings): round to nearest by truncating v + 0.5 (the
+  // values are non-negative), no libm call.
+  const auto to_byte = [](float v) {
+    return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+  };
+  // NOLINTEND(bugprone-incorrect-roundings)
+  // A pixel nothing covers: write_colour's bytes for no colour and no opacity.
+  std::array<std::uint8_t, 4> empty_rgba{};
+  for (int c = 0; c < 3; ++c) {
+    empty_rgba[static_cast<std::size_t>(c)] = to_byte(glm::vec3(0.0f)[c] + (1.0f - 0.0f) * bg[c]);
+  }
+  empty_rgba[3] = to_byte(0.0f);
+
 #pragma omp parallel num_threads(threads)
   {
     std::vector<Entry> entry_store(longest + 1);
@@ -172,6 +187,9 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
     // Its plane's depth bits, apart for the layer loops: 0 outside the polygon, where no
     // entry lies in front of the plane (no real depth has ordered bits 0).
     std::vector<std::uint32_t> near_bits(near_clip.size());
+    // Per tile row, the columns [lo, hi) that may need a permeable substance's entry: those
+    // outside the polygon or where the cut paints nothing (see composite_nearest).
+    std::vector<int> need_lo(clip.active ? kTileSize : 0), need_hi(need_lo.size());
 // Static: each thread takes a contiguous run of tiles (measured 2.4x faster than handing
 // out single tiles dynamically at 512x512 on two threads).
 #pragma omp for schedule(static)
@@ -200,12 +218,6 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
       const bool nearest_cut = clip_here && all_saturate && cuts_saturate;
       // The colour and alpha at pixel p, composited over the background.
       const auto write_colour = [&](std::size_t p, const glm::vec3& colour, float opacity) {
-        // NOLINTBEGIN(bugprone-incorrect-roundings): round to nearest by truncating v + 0.5
-        // (the values are non-negative), no libm call.
-        const auto to_byte = [](float v) {
-          return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
-        };
-        // NOLINTEND(bugprone-incorrect-roundings)
         const glm::vec3 out = colour + (1.0f - opacity) * bg;
         for (int c = 0; c < 3; ++c) frame.rgba[p * 4 + c] = to_byte(out[c]);
         frame.rgba[p * 4 + 3] = to_byte(opacity);
@@ -214,13 +226,27 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
       // expressions, so the same bits. Cut: the clip is here (nearest_cut).
       const auto composite_nearest = [&]<bool Cut>() {
         if constexpr (Cut) {
+          // Where the cut paints a substance (c.cut >= 0) no permeable substance's entry can
+          // show: inside the polygon each is removed in front of the plane, so what is left
+          // of it lies at or behind the plane, where the cut, painted first and saturating
+          // alone (cuts_saturate), hides it. Only a non-permeable entry in front of the plane
+          // shows there. So the permeable layers are read only over each row's span of the
+          // other pixels, the same bits with less of the layers read: on the frog's coronal
+          // drag the plane passes through tissue over most of the cut.
           for (int y = tile_y0; y < tile_y1; ++y) {
+            int lo = tile_x1, hi = tile_x0;
             for (int x = tile_x0; x < tile_x1; ++x) {
               const std::size_t t0 =
                   static_cast<std::size_t>(y - tile_y0) * kTileSize + (x - tile_x0);
               near_clip[t0] = clip_at(x, y);
               near_bits[t0] = near_clip[t0].bits;  // 0 outside the polygon
+              if (near_clip[t0].cut < 0) {
+                lo = std::min(lo, x);
+                hi = x + 1;
+              }
             }
+            need_lo[static_cast<std::size_t>(y - tile_y0)] = lo;
+            need_hi[static_cast<std::size_t>(y - tile_y0)] = hi;
           }
         }
         // Layer by layer over the rows the layer covers, in substance order with a strict
@@ -263,7 +289,9 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
               } else {
                 const std::uint64_t* lk = b.behind_key ? b.behind_key + brow : row;
                 const float* ls = b.behind_shade ? b.behind_shade + brow : shade_row;
-                for (int x = xa; x < xb; ++x) {
+                const auto tr = static_cast<std::size_t>(y - tile_y0);
+                const int na = std::max(xa, need_lo[tr]), nb = std::min(xb, need_hi[tr]);
+                for (int x = na; x < nb; ++x) {
                   const bool in_polygon = cb[x] != 0;
                   std::uint64_t key = in_polygon ? lk[x] : row[x];
                   const float shade = in_polygon ? ls[x] : shade_row[x];
@@ -339,6 +367,39 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
           }
         }
       };
+      // A tile no visible substance covers shows the background, or the cut where the
+      // plane passes through a substance it paints (a voxel whose substance's footprints the
+      // trim wore away here): the loops below with no entry, written without them. Most of
+      // the frame where the data fills little of it, as the frog does at its bounding
+      // sphere's zoom (204 of 256 tiles empty at 512x512).
+      if (list_size == 0) {
+        for (int y = tile_y0; y < tile_y1; ++y) {
+          const std::size_t row = static_cast<std::size_t>(y) * width;
+          for (int x = tile_x0; x < tile_x1; ++x) {
+            const std::size_t p = row + x;
+            const ClipPixel cp = clip_here ? clip_at(x, y) : ClipPixel{};
+            if (cp.cut < 0) {
+              std::memcpy(&frame.rgba[p * 4], empty_rgba.data(), 4);
+              frame.depth_mm[p] = std::numeric_limits<float>::infinity();
+              frame.substance[p] = Frame::kNoSubstance;
+              frame.voxel[p] = Frame::kNoVoxel;
+              if (in.output_normals) frame.normal[p] = glm::vec3(0.0f);
+              continue;
+            }
+            glm::vec3 colour(0.0f);
+            float opacity = 0.0f;
+            const float a = subs[static_cast<std::size_t>(cp.cut)].opacity * (1.0f - opacity);
+            colour += a * cut_colour(cp);
+            opacity += a;
+            write_colour(p, colour, opacity);
+            frame.depth_mm[p] = cp.depth;
+            frame.substance[p] = cp.cut;
+            frame.voxel[p] = cp.voxel;
+            if (in.output_normals) frame.normal[p] = clip.normal_world;
+          }
+        }
+        continue;
+      }
       if (nearest_only) {
         composite_nearest.template operator()<false>();
         continue;

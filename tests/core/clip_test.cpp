@@ -151,6 +151,53 @@ TEST_F(Clip, NonPermeableSubstanceInFrontStays) {
   EXPECT_GT(changed, skin_px / 2);
 }
 
+// Pixels nothing covers show the background: compositing writes the screen tiles no
+// substance covers apart from its loops (bsr_core/src/compositing_stage.cpp), so both must
+// give the background's bytes, no depth, no substance and no voxel; with and without a cut,
+// with every substance opaque (the nearest-entry paths) and with the skin translucent (the
+// general loop). The view is zoomed out so that most tiles are empty.
+TEST_F(Clip, PixelsNothingCoversShowTheBackground) {
+  // Each channel's 255 * c lies far from a rounding boundary: 51, 102 and 153.
+  renderer->set_background(glm::vec3(0.2f, 0.4f, 0.6f));
+  const std::uint8_t want[4] = {51, 102, 153, 0};
+  renderer->set_view(View::anterior(256, 256, 1.6).orbited(35, 25));
+  constexpr int kTile = 32;  // compositing's screen tile
+  long in_empty_tiles = 0, in_covered_tiles = 0, wrong = 0;
+  for (const bool cut : {false, true}) {
+    for (const float skin_opacity : {1.0f, 0.5f}) {
+      Substance skin = subs[0];
+      skin.opacity = skin_opacity;
+      renderer->set_substance(0, skin);
+      if (cut) {
+        renderer->set_clip(through_centre);
+      } else {
+        renderer->set_clip(std::nullopt);
+      }
+      const Frame& f = renderer->render();
+      std::vector<char> covered(
+          static_cast<std::size_t>((f.width / kTile + 1) * (f.height / kTile + 1)));
+      const auto tile = [&](std::size_t p) {
+        const auto x = static_cast<int>(p % f.width), y = static_cast<int>(p / f.width);
+        return static_cast<std::size_t>((y / kTile) * (f.width / kTile + 1) + x / kTile);
+      };
+      for (std::size_t p = 0; p < f.pixel_count(); ++p) {
+        if (f.substance[p] != Frame::kNoSubstance) covered[tile(p)] = 1;
+      }
+      for (std::size_t p = 0; p < f.pixel_count(); ++p) {
+        if (f.substance[p] != Frame::kNoSubstance) continue;
+        (covered[tile(p)] ? in_covered_tiles : in_empty_tiles) += 1;
+        wrong += !std::equal(want, want + 4, &f.rgba[p * 4]) || f.voxel[p] != Frame::kNoVoxel ||
+                 !std::isinf(f.depth_mm[p]);
+      }
+    }
+  }
+  std::printf("background pixels: %ld in empty tiles, %ld in covered ones, %ld wrong\n",
+              in_empty_tiles, in_covered_tiles, wrong);
+  EXPECT_GT(in_empty_tiles, 10000);
+  EXPECT_GT(in_covered_tiles, 1000);
+  EXPECT_EQ(wrong, 0);
+}
+
 TEST_F(Clip, ClipColourPaintsTheCut) {
   ClipPolygon p = through_centre;
   p.paint = ClipPaint::Colour;

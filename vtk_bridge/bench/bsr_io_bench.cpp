@@ -67,6 +67,41 @@ void BM_FrogRecomposite(benchmark::State& state) {
                  ", " + std::to_string(state.range(1)) + " threads");
 }
 
+// A new view of the frog: a 1 degree turn a frame, orbiting to and fro over 40 degrees as a
+// drag does, after one sweep over the range (the buffers grow to their working size). The
+// counters give the stages and the figure the speed issue bounds: ms per million surface
+// voxels.
+void BM_FrogNewView(benchmark::State& state) {
+  const std::unique_ptr<bsr::Renderer> renderer = frog_renderer(state);
+  if (!renderer) return;
+  bsr::Renderer& r = *renderer;
+  const bsr::View view = r.view();
+  int step = 0;
+  const auto turn = [&] {
+    const int k = step++ % 80;
+    r.set_view(view.orbited(k < 40 ? k : 80 - k, 0.0));
+    benchmark::DoNotOptimize(r.render().rgba.data());
+  };
+  for (int k = 0; k < 80; ++k) turn();
+  r.reset_stats();
+  for (auto _ : state) turn();
+  std::size_t voxels = 0;
+  for (std::size_t i = 0; i < r.substances().size(); ++i) voxels += r.surface_voxel_count(i);
+  const double mvox = static_cast<double>(voxels) / 1e6;
+  const auto n = static_cast<double>(state.iterations());
+  const bsr::Stats& st = r.stats();
+  const double total = st[bsr::Stage::Projection].total_ms + st[bsr::Stage::Splatting].total_ms +
+                       st[bsr::Stage::Shading].total_ms + st[bsr::Stage::Compositing].total_ms;
+  state.counters["surface_Mvox"] = mvox;
+  state.counters["ms_per_Mvox"] = total / n / mvox;
+  state.counters["project_ms"] = st[bsr::Stage::Projection].total_ms / n;
+  state.counters["splat_ms"] = st[bsr::Stage::Splatting].total_ms / n;
+  state.counters["shade_ms"] = st[bsr::Stage::Shading].total_ms / n;
+  state.counters["composite_ms"] = st[bsr::Stage::Compositing].total_ms / n;
+  state.SetLabel("frog " + std::to_string(state.range(0)) + "x" + std::to_string(state.range(0)) +
+                 ", " + std::to_string(state.range(1)) + " threads");
+}
+
 // A plane drag: the widget moves 1 mm each frame (as a mouse drag does), BSR re-runs its clip,
 // what shows behind it and compositing only; items per second is frames per second.
 void BM_FrogPlaneDrag(benchmark::State& state) {
@@ -108,6 +143,11 @@ void BM_FrogPlaneDrag(benchmark::State& state) {
 
 }  // namespace
 
+BENCHMARK(BM_FrogNewView)
+    ->Args({512, 1})
+    ->Args({512, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_FrogPlaneDrag)
     ->Args({512, 1})
     ->Args({512, 2})
