@@ -239,6 +239,12 @@ void Renderer::set_background(const glm::vec3& rgb) {
   impl_->composite_dirty = true;
 }
 
+void Renderer::set_output_normals(bool on) {
+  if (impl_->options.output_normals == on) return;
+  impl_->options.output_normals = on;
+  impl_->composite_dirty = true;
+}
+
 void Renderer::Impl::ensure_view_transform() {
   if (vt_version == view_version) return;
   vt = detail::ViewTransform::make(*volume, view);

@@ -2,6 +2,7 @@
 // stages it invalidates.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "scene.hpp"
@@ -66,6 +67,31 @@ TEST_F(DirtyStages, OpacityColourPermeabilityAndWindowOnlyRecomposite) {
   s.window = 0.2f;
   renderer->set_substance(0, s);
   renderer->render();
+  expect_runs(0, 0, 0, 1);
+}
+
+// The bench times frames without normals and takes them from one frame more.
+TEST_F(DirtyStages, NormalsOnAndOffOnlyRecomposite) {
+  const Frame without = renderer->render();
+  ASSERT_TRUE(without.normal.empty());
+  renderer->set_output_normals(true);
+  const Frame with = renderer->render();
+  expect_runs(0, 0, 0, 1);
+  ASSERT_EQ(with.normal.size(), with.pixel_count());
+  long shown = 0, unit = 0;
+  for (std::size_t p = 0; p < with.pixel_count(); ++p) {
+    if (with.substance[p] < 0) continue;
+    ++shown;
+    unit += std::abs(glm::length(with.normal[p]) - 1.0f) < 1e-3f ? 1 : 0;
+  }
+  ASSERT_GT(shown, 1000);
+  EXPECT_EQ(unit, shown);
+  EXPECT_EQ(with.rgba, without.rgba);  // the picture itself does not change
+  renderer->set_output_normals(true);  // no change: nothing runs
+  renderer->render();
+  expect_runs(0, 0, 0, 0);
+  renderer->set_output_normals(false);
+  EXPECT_TRUE(renderer->render().normal.empty());
   expect_runs(0, 0, 0, 1);
 }
 

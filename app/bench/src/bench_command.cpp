@@ -150,9 +150,9 @@ void put(Row& r, const Errors& e) {
 struct ViewFrames {
   Frame shaded, cut;
 };
-template <typename SetView, typename SetClip, typename Render>
+template <typename SetView, typename SetClip, typename SetNormals, typename Render>
 ViewFrames time_new_view(Row& nv, int runs, const Scene& sc, SetView&& set_view, SetClip&& set_clip,
-                         Render&& render) {
+                         SetNormals&& set_normals, Render&& render) {
   nv.stage = "new_view";
   bool flip = false;
   timed(nv, runs, [&] {
@@ -161,11 +161,13 @@ ViewFrames time_new_view(Row& nv, int runs, const Scene& sc, SetView&& set_view,
     render();
   });
   set_view(sc.view);
+  set_normals(true);  // the error figures' frames (a no-op for the VTK views)
   ViewFrames f;
   f.shaded = render();
   set_clip(std::optional<ClipPolygon>(sc.clip));
   f.cut = render();
   set_clip(std::optional<ClipPolygon>());
+  set_normals(false);
   return f;
 }
 
@@ -475,7 +477,9 @@ int run_bench(const BenchOptions& o) {
           RendererOptions ro;
           ro.footprint = fp;
           ro.threads = threads;
-          ro.output_normals = true;
+          // Timed as the viewer renders, without per-pixel normals; the error figures' frames
+          // get them (time_new_view).
+          ro.output_normals = false;
           const std::string variant = bsr_variant(op, fp);
           Row base;
           base.dataset = d.name;
@@ -498,6 +502,7 @@ int run_bench(const BenchOptions& o) {
             const auto [shaded, cut] = time_new_view(
                 nv, plan.runs, sc, [&](const View& v) { r->set_view(v); },
                 [&](const std::optional<ClipPolygon>& c) { r->set_clip(c); },
+                [&](bool on) { r->set_output_normals(on); },
                 [&]() -> const Frame& { return r->render(); });  // no copy inside the timing
             // Frames do not depend on the thread count, so the first is the reference's.
             const bool is_reference =
@@ -592,7 +597,7 @@ int run_bench(const BenchOptions& o) {
         Row nv = base;
         const auto [shaded, cut] = time_new_view(
             nv, plan.vtk_runs, sc, [&](const View& v) { view->set_view(v); },
-            [&](const std::optional<ClipPolygon>& c) { view->set_clip(c); },
+            [&](const std::optional<ClipPolygon>& c) { view->set_clip(c); }, [](bool) {},
             [&] { return view->render_offscreen(); });
         id_view.set_view(sc.view);
         const Frame ids = id_view.render_offscreen();

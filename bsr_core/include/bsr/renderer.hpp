@@ -70,6 +70,10 @@ class Renderer {
   void set_light(const Light& light);
   void set_clip(std::optional<ClipPolygon> clip);
   void set_background(const glm::vec3& rgb);
+  // Whether frames fill Frame::normal (RendererOptions::output_normals): only compositing runs
+  // again. The bench times frames without them, as the viewer renders, and takes the normals
+  // its error figures need from one frame more.
+  void set_output_normals(bool on);
 
   // Runs the dirty stages and returns the frame; the reference stays valid until the next
   // render() or destruction.
