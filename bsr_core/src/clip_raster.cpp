@@ -86,8 +86,21 @@ void rasterise_edge_on(const Volume& volume, const std::vector<glm::dvec3>& q,
 
 }  // namespace
 
+OccupiedBox occupied_box(const std::vector<SurfaceSet>& surfaces) {
+  OccupiedBox b;
+  b.lo = glm::ivec3(std::numeric_limits<int>::max());
+  b.hi = glm::ivec3(std::numeric_limits<int>::min());
+  for (const SurfaceSet& set : surfaces) {
+    for (const VoxelPos& p : set.pos) {
+      b.lo = glm::min(b.lo, glm::ivec3(p.x, p.y, p.z));
+      b.hi = glm::max(b.hi, glm::ivec3(p.x, p.y, p.z));
+    }
+  }
+  return b;
+}
+
 void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const ViewTransform& vt,
-                    ClipRaster& r, int threads) {
+                    const OccupiedBox& occupied, ClipRaster& r, int threads) {
   // Reset to inactive, keeping the buffers' memory for this raster.
   r.active = false;
   r.x0 = r.y0 = r.w = r.h = 0;
@@ -133,6 +146,22 @@ void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const View
     px = pixel_box(box.data(), box.size(), vt);
   } else {
     px = pixel_box(q.data(), q.size(), vt);
+  }
+  if (occupied.empty()) return;
+  {
+    std::array<glm::dvec3, 8> box;
+    for (std::size_t c = 0; c < box.size(); ++c) {
+      glm::dvec3 ijk;
+      for (int a = 0; a < 3; ++a) {
+        ijk[a] = (c >> a) & 1 ? occupied.hi[a] + 0.5 : occupied.lo[a] - 0.5;
+      }
+      box[c] = vt.project_world(volume.index_to_world(ijk));
+    }
+    const PixelBox data = pixel_box(box.data(), box.size(), vt);
+    px.x0 = std::max(px.x0, data.x0);
+    px.y0 = std::max(px.y0, data.y0);
+    px.x1 = std::min(px.x1, data.x1);
+    px.y1 = std::min(px.y1, data.y1);
   }
   if (px.empty()) return;
   const int x0 = px.x0, y0 = px.y0, x1 = px.x1, y1 = px.y1;

@@ -93,6 +93,7 @@ struct Renderer::Impl {
   glm::vec3 background{0.0f};
 
   bool surfaces_done = false;
+  detail::OccupiedBox occupied;  // where the substances' voxels lie, with the surfaces
   std::vector<double> plateaus;  // compute_normals' per-label interior means, once per volume
   bool composite_dirty = true;
   Frame frame;
@@ -256,6 +257,7 @@ void Renderer::Impl::run_surfaces() {
   if (!surfaces_done) {
     const auto t0 = Clock::now();
     detail::determine_surfaces(*volume, label_to_substance, surfaces, threads);
+    occupied = detail::occupied_box(surfaces);
     surfaces_done = true;
     stats[Stage::Surfaces].last_ms += ms_since(t0);
   }
@@ -521,7 +523,7 @@ void Renderer::Impl::run_composite() {
     clip_raster.active = false;  // its buffers kept for the next clip
   } else if (clip_raster_version != clip_version || clip_raster_view != view_version) {
     const auto t0 = Clock::now();
-    detail::rasterise_clip(*volume, *clip, vt, clip_raster, threads);
+    detail::rasterise_clip(*volume, *clip, vt, occupied, clip_raster, threads);
     clip_raster_version = clip_version;
     clip_raster_view = view_version;
     ++clip_raster_serial;

@@ -198,6 +198,61 @@ TEST_F(Clip, PixelsNothingCoversShowTheBackground) {
   EXPECT_EQ(wrong, 0);
 }
 
+// Compositing rasterises the plane only over the projection of the box that holds every
+// substance's voxels (clip_raster.cpp), which its surface voxels bound because a voxel on the
+// grid's border is a surface voxel. A substance that fills the grid to five of its faces, cut
+// through its border column by a plane tilted to the view, must show its cut wherever the
+// plane passes through it.
+TEST(ClipRaster, ASubstanceFillingTheGridToItsBorderShowsItsWholeCut) {
+  auto v = std::make_shared<Volume>();
+  v->dims[0] = 40;
+  v->dims[1] = 36;
+  v->dims[2] = 32;
+  v->spacing = glm::dvec3(1.0, 1.0, 1.5);
+  v->origin = glm::dvec3(-20.0, -18.0, -24.0);
+  v->labels.assign(static_cast<std::size_t>(v->voxel_count()), 0);
+  for (std::int64_t z = 0; z < v->dims[2]; ++z) {
+    for (std::int64_t y = 0; y < v->dims[1]; ++y) {
+      for (std::int64_t x = 0; x < 12; ++x) {  // the slab x < 12, whole in y and z
+        v->labels[static_cast<std::size_t>(x + v->dims[0] * (y + v->dims[1] * z))] = 1;
+      }
+    }
+  }
+  Substance slab;
+  slab.name = "slab";
+  slab.label = 1;
+  Renderer r(v, {slab});
+  const View view = View::anterior(160, 160, 0.5).orbited(30, 20);
+  r.set_view(view);
+  // The plane x = -20 mm, through the centres of the border column x = 0, a square larger
+  // than the grid.
+  const glm::dvec3 n(1.0, 0.0, 0.0), p0(-20.0, 0.0, 0.0);
+  r.set_clip(ClipPolygon::from_plane_widget(
+      p0 + glm::dvec3(0, -60, -60), p0 + glm::dvec3(0, 60, -60), p0 + glm::dvec3(0, -60, 60)));
+  const Frame& f = r.render();
+  long through = 0, shown = 0;
+  for (int y = 0; y < view.height; ++y) {
+    for (int x = 0; x < view.width; ++x) {
+      glm::dvec3 w;
+      if (!plane_point(view, *v, p0, n, x, y, w)) continue;
+      const glm::dvec3 exact = v->world_to_index(w);
+      const glm::dvec3 ijk = glm::round(exact);
+      // Away from the voxel layers' boundaries, where either neighbour may be the nearest.
+      if (glm::any(glm::greaterThan(glm::abs(exact - ijk), glm::dvec3(0.45)))) continue;
+      const glm::ivec3 i(ijk);
+      if (i.x < 0 || i.y < 0 || i.z < 0 || i.x >= 12 || i.y >= 36 || i.z >= 32) continue;
+      ++through;
+      const std::int64_t voxel = i.x + 40 * (i.y + std::int64_t{36} * i.z);
+      const std::size_t p = static_cast<std::size_t>(y) * view.width + x;
+      shown += f.substance[p] == 0 && f.voxel[p] == voxel ? 1 : 0;
+    }
+  }
+  std::printf("the plane passes through the slab at %ld pixels; its cut shows at %ld\n", through,
+              shown);
+  ASSERT_GT(through, 2000);
+  EXPECT_EQ(shown, through);
+}
+
 TEST_F(Clip, ClipColourPaintsTheCut) {
   ClipPolygon p = through_centre;
   p.paint = ClipPaint::Colour;

@@ -125,9 +125,21 @@ struct ClipRaster {
   double w00 = 0.0, w_du = 0.0, w_dv = 0.0;
 };
 
-// Into r, reusing its buffers (a clip move allocates nothing once warm).
+// The grid positions of every substance's voxels lie in [lo, hi] (inclusive; lo > hi on some
+// axis when there are none): the box of the surface voxels, which hold each substance's
+// extremes (a voxel on the grid's border is a surface voxel, surface_voxels.cpp).
+struct OccupiedBox {
+  glm::ivec3 lo{0}, hi{-1};
+  bool empty() const { return hi.x < lo.x || hi.y < lo.y || hi.z < lo.z; }
+};
+OccupiedBox occupied_box(const std::vector<SurfaceSet>& surfaces);
+
+// Into r, reusing its buffers (a clip move allocates nothing once warm). Only the pixels whose
+// centre lies in the projection of `occupied`'s voxel boxes are rasterised: elsewhere the plane
+// passes through no substance and no substance lies in front of it, so nothing reads the
+// raster there (the frog fills a small part of its grid, and its grid of the screen).
 void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const ViewTransform& vt,
-                    ClipRaster& r, int threads);
+                    const OccupiedBox& occupied, ClipRaster& r, int threads);
 
 // Stage 4b, the layer behind the cut (cut_stage.cpp). Each substance buffer keeps only the
 // substance's nearest voxel per pixel; where the clip removes that voxel (it lies in front of
