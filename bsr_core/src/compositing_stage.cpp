@@ -42,6 +42,18 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
   const ViewTransform& vt = *in.vt;
   const int width = vt.width, height = vt.height;
   const std::size_t npx = static_cast<std::size_t>(width) * height;
+  // The background tiles the last composite left in the frame hold their bits still where
+  // the frame's size, the background and the choice of normals are the same.
+  Kept unkept;
+  Kept& kept = in.kept ? *in.kept : unkept;
+  if (kept.width != width || kept.height != height || kept.background != in.background ||
+      kept.normals != in.output_normals || frame.width != width || frame.height != height) {
+    kept.width = width;
+    kept.height = height;
+    kept.background = in.background;
+    kept.normals = in.output_normals;
+    kept.background_tiles.clear();
+  }
   frame.width = width;
   frame.height = height;
   frame.rgba.resize(npx * 4);
@@ -60,6 +72,8 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
   const int tiles_x = (width + kTileSize - 1) / kTileSize;
   const int tiles_y = (height + kTileSize - 1) / kTileSize;
   const std::size_t ntiles = static_cast<std::size_t>(tiles_x) * tiles_y;
+  kept.background_tiles.resize(ntiles, 0);
+  std::uint8_t* const background_tile = kept.background_tiles.data();
 
   // Per tile, the visible substances with coverage there, in substance order. Substances
   // that cannot contribute (hidden, fully transparent) are left out here, once per frame.
@@ -367,11 +381,38 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
           }
         }
       };
-      // A tile no visible substance covers shows the background, or the cut where the
-      // plane passes through a substance it paints (a voxel whose substance's footprints the
-      // trim wore away here): the loops below with no entry, written without them. Most of
-      // the frame where the data fills little of it, as the frog does at its bounding
-      // sphere's zoom (204 of 256 tiles empty at 512x512).
+      // A tile no visible substance covers shows the background (above), or with the clip
+      // raster here the cut where the plane passes through a substance it paints (a voxel
+      // whose substance's footprints the trim wore away here): the loops below with no
+      // entry, written without them. Most of the frame where the data fills little of it, as
+      // the frog does at its bounding sphere's zoom (204 of 256 tiles empty at 512x512).
+      // Written as background below, or by the loops after it.
+      const bool was_background = background_tile[t] != 0;
+      background_tile[t] = 0;
+      if (list_size == 0 && !clip_here) {
+        // Background whole: the frog's new view and recomposite leave most of the frame so,
+        // and a tile that was background already is not written again.
+        background_tile[t] = 1;
+        if (was_background) continue;
+        for (int y = tile_y0; y < tile_y1; ++y) {
+          const std::size_t row = static_cast<std::size_t>(y) * width;
+          const auto n = static_cast<std::size_t>(tile_x1 - tile_x0);
+          for (std::size_t k = 0; k < n; ++k) {
+            std::memcpy(&frame.rgba[(row + tile_x0 + k) * 4], empty_rgba.data(), 4);
+          }
+          std::fill_n(frame.depth_mm.begin() + static_cast<std::ptrdiff_t>(row + tile_x0), n,
+                      std::numeric_limits<float>::infinity());
+          std::fill_n(frame.substance.begin() + static_cast<std::ptrdiff_t>(row + tile_x0), n,
+                      Frame::kNoSubstance);
+          std::fill_n(frame.voxel.begin() + static_cast<std::ptrdiff_t>(row + tile_x0), n,
+                      Frame::kNoVoxel);
+          if (in.output_normals) {
+            std::fill_n(frame.normal.begin() + static_cast<std::ptrdiff_t>(row + tile_x0), n,
+                        glm::vec3(0.0f));
+          }
+        }
+        continue;
+      }
       if (list_size == 0) {
         for (int y = tile_y0; y < tile_y1; ++y) {
           const std::size_t row = static_cast<std::size_t>(y) * width;

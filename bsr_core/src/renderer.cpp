@@ -97,6 +97,7 @@ struct Renderer::Impl {
   std::vector<double> plateaus;  // compute_normals' per-label interior means, once per volume
   bool composite_dirty = true;
   Frame frame;
+  detail::Kept composite_kept;  // what the last composite left in `frame`
   Stats stats;
 
   void run_surfaces();
@@ -546,6 +547,7 @@ void Renderer::Impl::run_composite() {
   in.normal_encoding = options.normal_encoding;
   in.background = background;
   in.output_normals = options.output_normals;
+  in.kept = &composite_kept;
   detail::composite(in, frame, threads);
   ++stats[Stage::Compositing].runs;
   stats[Stage::Compositing].last_ms += ms_since(t0);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 
 #include "bsr/error.hpp"
 #include "bsr/shading.hpp"
@@ -251,6 +252,56 @@ TEST(ClipRaster, ASubstanceFillingTheGridToItsBorderShowsItsWholeCut) {
               shown);
   ASSERT_GT(through, 2000);
   EXPECT_EQ(shown, through);
+}
+
+// Compositing keeps the tiles it wrote whole as background and does not write them again
+// while they stay so (compositing_stage.cpp, Kept). A renderer taken through new views,
+// zooms, a background change, a new size, normals on and a clip must give at each step the
+// bits of a renderer that renders that state first.
+TEST_F(Clip, KeptBackgroundTilesGiveAFreshRenderersBits) {
+  struct Step {
+    View view;
+    glm::vec3 background;
+    bool normals, clipped;
+  };
+  const View far_view = View::anterior(256, 256, 1.6).orbited(35, 25);
+  const std::vector<Step> steps = {
+      {far_view, glm::vec3(0.2f, 0.4f, 0.6f), false, false},
+      {far_view.orbited(40, -10), glm::vec3(0.2f, 0.4f, 0.6f), false, false},
+      {View::anterior(256, 256, 0.6).orbited(80, 5), glm::vec3(0.2f, 0.4f, 0.6f), false, false},
+      {far_view, glm::vec3(0.2f, 0.4f, 0.6f), false, false},
+      {far_view, glm::vec3(0.0f), false, false},
+      {View::anterior(200, 180, 1.6).orbited(35, 25), glm::vec3(0.0f), false, false},
+      {View::anterior(200, 180, 1.6).orbited(35, 25), glm::vec3(0.0f), true, false},
+      {far_view, glm::vec3(0.0f), true, true},
+      {far_view, glm::vec3(0.0f), false, false},
+  };
+  Renderer kept(scene_->volume, subs);
+  int step = 0;
+  for (const Step& st : steps) {
+    kept.set_view(st.view);
+    kept.set_background(st.background);
+    kept.set_output_normals(st.normals);
+    kept.set_clip(st.clipped ? std::optional<ClipPolygon>(through_centre) : std::nullopt);
+    Renderer fresh(scene_->volume, subs);
+    fresh.set_view(st.view);
+    fresh.set_background(st.background);
+    fresh.set_output_normals(st.normals);
+    fresh.set_clip(st.clipped ? std::optional<ClipPolygon>(through_centre) : std::nullopt);
+    const Frame& a = kept.render();
+    const Frame& b = fresh.render();
+    const std::string what = "step " + std::to_string(step++);
+    EXPECT_TRUE(a.rgba == b.rgba) << what;
+    EXPECT_TRUE(a.substance == b.substance) << what;
+    EXPECT_TRUE(a.voxel == b.voxel) << what;
+    ASSERT_EQ(a.depth_mm.size(), b.depth_mm.size()) << what;
+    EXPECT_EQ(0,
+              std::memcmp(a.depth_mm.data(), b.depth_mm.data(), a.depth_mm.size() * sizeof(float)))
+        << what;
+    ASSERT_EQ(a.normal.size(), b.normal.size()) << what;
+    EXPECT_EQ(0, std::memcmp(a.normal.data(), b.normal.data(), a.normal.size() * sizeof(glm::vec3)))
+        << what;
+  }
 }
 
 TEST_F(Clip, ClipColourPaintsTheCut) {
