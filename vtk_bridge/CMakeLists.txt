@@ -50,6 +50,8 @@ if(BSR_BUILD_BENCHMARKS)
   add_executable(bsr_io_bench bench/bsr_io_bench.cpp)
   target_compile_definitions(bsr_io_bench PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}")
   target_link_libraries(bsr_io_bench PRIVATE bsr_vtk_bridge benchmark::benchmark bsr_warnings)
+  # The new-view loop it shares with bsr_core_bench.
+  target_include_directories(bsr_io_bench PRIVATE ${PROJECT_SOURCE_DIR}/bsr_core/bench)
   # The VTK views' cut (a display is needed: xvfb-run -a bin/bsr_view_bench).
   add_executable(bsr_view_bench bench/bsr_view_bench.cpp)
   target_compile_definitions(bsr_view_bench PRIVATE BSR_SHARED_DATA_DIR="${BSR_SHARED_DATA_DIR}")

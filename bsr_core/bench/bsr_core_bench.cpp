@@ -16,6 +16,7 @@
 #include "bsr/renderer.hpp"
 #include "bsr/threading.hpp"
 #include "bsr_phantom/phantom.hpp"
+#include "new_view_loop.hpp"
 
 namespace {
 
@@ -161,42 +162,12 @@ void BM_NewView(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
   const int side = static_cast<int>(state.range(1));
   const auto renderer = prepared(state);
-  bsr::Renderer& r = *renderer;
-  const bsr::View view = r.view();
-  int step = 0;
-  const auto turn = [&] {
-    // A 1 degree rotation is a new view (every stage after the first runs), orbiting to and
-    // fro over 40 degrees as a user's drag does.
-    const int k = step++ % 80;
-    r.set_view(view.orbited(k < 40 ? k : 80 - k, 0.0));
-    benchmark::DoNotOptimize(r.render().rgba.data());
-  };
-  // One sweep over the 40 degrees first: the substances' buffers grow to the largest
-  // rectangles of the range (a quarter more), and the steady state after it allocates
-  // nothing. A turn that runs on to new angles faults only where a rectangle outgrows its
-  // headroom (measured once, with a turn that never came back, at about 0.05 faults a frame
-  // at 1024x1024 over 10 s: not a figure this benchmark reproduces).
-  for (int k = 0; k < 80; ++k) turn();
-  r.reset_stats();
-  const long faults = minor_faults();
-  for (auto _ : state) turn();
+  // A turn that runs on to new angles faults only where a rectangle outgrows its headroom
+  // (measured once, with a turn that never came back, at about 0.05 faults a frame at
+  // 1024x1024 over 10 s: not a figure this benchmark reproduces).
+  long faults = 0;
+  bsr::bench::orbit_new_views(state, *renderer, [&] { faults = minor_faults(); });
   report_faults(state, faults);
-  const double mvox = static_cast<double>(surface_voxels(r)) / 1e6;
-  const auto n = static_cast<double>(state.iterations());
-  const bsr::Stats& st = r.stats();
-  const double total = st[bsr::Stage::Projection].total_ms + st[bsr::Stage::Splatting].total_ms +
-                       st[bsr::Stage::Shading].total_ms + st[bsr::Stage::Compositing].total_ms;
-  state.counters["surface_Mvox"] = mvox;
-  state.counters["ms_per_Mvox"] = total / n / mvox;
-  state.counters["project_ms"] = st[bsr::Stage::Projection].total_ms / n;
-  state.counters["splat_ms"] = st[bsr::Stage::Splatting].total_ms / n;
-  state.counters["shade_ms"] = st[bsr::Stage::Shading].total_ms / n;
-  state.counters["composite_ms"] = st[bsr::Stage::Compositing].total_ms / n;
-  // Of the last view's projected voxels, the share the splat skipped as hidden.
-  state.counters["occluded_share"] =
-      st.voxels_projected > 0
-          ? static_cast<double>(st.voxels_occluded) / static_cast<double>(st.voxels_projected)
-          : 0.0;
   label(state, which, side);
 }
 

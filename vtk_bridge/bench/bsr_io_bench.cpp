@@ -11,6 +11,7 @@
 #include "bsr_io/scene_loader.hpp"
 #include "bsr_io/volume_loader.hpp"
 #include "frog_scene.hpp"
+#include "new_view_loop.hpp"
 
 namespace {
 
@@ -68,36 +69,11 @@ void BM_FrogRecomposite(benchmark::State& state) {
 }
 
 // A new view of the frog: a 1 degree turn a frame, orbiting to and fro over 40 degrees as a
-// drag does, after one sweep over the range (the buffers grow to their working size). The
-// counters give the stages and the figure the speed issue bounds: ms per million surface
-// voxels.
+// drag does (new_view_loop.hpp); ms_per_Mvox is the figure the speed targets bound.
 void BM_FrogNewView(benchmark::State& state) {
   const std::unique_ptr<bsr::Renderer> renderer = frog_renderer(state);
   if (!renderer) return;
-  bsr::Renderer& r = *renderer;
-  const bsr::View view = r.view();
-  int step = 0;
-  const auto turn = [&] {
-    const int k = step++ % 80;
-    r.set_view(view.orbited(k < 40 ? k : 80 - k, 0.0));
-    benchmark::DoNotOptimize(r.render().rgba.data());
-  };
-  for (int k = 0; k < 80; ++k) turn();
-  r.reset_stats();
-  for (auto _ : state) turn();
-  std::size_t voxels = 0;
-  for (std::size_t i = 0; i < r.substances().size(); ++i) voxels += r.surface_voxel_count(i);
-  const double mvox = static_cast<double>(voxels) / 1e6;
-  const auto n = static_cast<double>(state.iterations());
-  const bsr::Stats& st = r.stats();
-  const double total = st[bsr::Stage::Projection].total_ms + st[bsr::Stage::Splatting].total_ms +
-                       st[bsr::Stage::Shading].total_ms + st[bsr::Stage::Compositing].total_ms;
-  state.counters["surface_Mvox"] = mvox;
-  state.counters["ms_per_Mvox"] = total / n / mvox;
-  state.counters["project_ms"] = st[bsr::Stage::Projection].total_ms / n;
-  state.counters["splat_ms"] = st[bsr::Stage::Splatting].total_ms / n;
-  state.counters["shade_ms"] = st[bsr::Stage::Shading].total_ms / n;
-  state.counters["composite_ms"] = st[bsr::Stage::Compositing].total_ms / n;
+  bsr::bench::orbit_new_views(state, *renderer, [] {});
   state.SetLabel("frog " + std::to_string(state.range(0)) + "x" + std::to_string(state.range(0)) +
                  ", " + std::to_string(state.range(1)) + " threads");
 }
