@@ -44,8 +44,8 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
   const std::size_t npx = static_cast<std::size_t>(width) * height;
   // The background tiles the last composite left in the frame hold their bits still where
   // the frame's size, the background and the choice of normals are the same.
-  Kept unkept;
-  Kept& kept = in.kept ? *in.kept : unkept;
+  CompositeKept unkept;
+  CompositeKept& kept = in.kept ? *in.kept : unkept;
   if (kept.width != width || kept.height != height || kept.background != in.background ||
       kept.normals != in.output_normals || frame.width != width || frame.height != height) {
     kept.width = width;
@@ -381,17 +381,13 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
           }
         }
       };
-      // A tile no visible substance covers shows the background (above), or with the clip
-      // raster here the cut where the plane passes through a substance it paints (a voxel
-      // whose substance's footprints the trim wore away here): the loops below with no
-      // entry, written without them. Most of the frame where the data fills little of it, as
-      // the frog does at its bounding sphere's zoom (204 of 256 tiles empty at 512x512).
-      // Written as background below, or by the loops after it.
+      // A tile no visible substance covers is written without the loops below: most of the
+      // frame where the data fills little of it, as the frog does at its bounding sphere's
+      // zoom (204 of 256 tiles empty at 512x512). With no clip raster here it is background
+      // whole, and one that was background already is not written again (CompositeKept).
       const bool was_background = background_tile[t] != 0;
-      background_tile[t] = 0;
+      background_tile[t] = 0;  // the paths after the first write other bits
       if (list_size == 0 && !clip_here) {
-        // Background whole: the frog's new view and recomposite leave most of the frame so,
-        // and a tile that was background already is not written again.
         background_tile[t] = 1;
         if (was_background) continue;
         for (int y = tile_y0; y < tile_y1; ++y) {
@@ -413,12 +409,15 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
         }
         continue;
       }
+      // With the clip raster here: the background, or the cut where the plane passes through
+      // a substance it paints (a voxel whose substance's footprints the trim wore away here),
+      // as the loops below give them with no entry.
       if (list_size == 0) {
         for (int y = tile_y0; y < tile_y1; ++y) {
           const std::size_t row = static_cast<std::size_t>(y) * width;
           for (int x = tile_x0; x < tile_x1; ++x) {
             const std::size_t p = row + x;
-            const ClipPixel cp = clip_here ? clip_at(x, y) : ClipPixel{};
+            const ClipPixel cp = clip_at(x, y);
             if (cp.cut < 0) {
               std::memcpy(&frame.rgba[p * 4], empty_rgba.data(), 4);
               frame.depth_mm[p] = std::numeric_limits<float>::infinity();

@@ -97,7 +97,7 @@ struct Renderer::Impl {
   std::vector<double> plateaus;  // compute_normals' per-label interior means, once per volume
   bool composite_dirty = true;
   Frame frame;
-  detail::Kept composite_kept;  // what the last composite left in `frame`
+  detail::CompositeKept composite_kept;  // what the last composite left in `frame`
   Stats stats;
 
   void run_surfaces();

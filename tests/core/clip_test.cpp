@@ -255,9 +255,9 @@ TEST(ClipRaster, ASubstanceFillingTheGridToItsBorderShowsItsWholeCut) {
 }
 
 // Compositing keeps the tiles it wrote whole as background and does not write them again
-// while they stay so (compositing_stage.cpp, Kept). A renderer taken through new views,
-// zooms, a background change, a new size, normals on and a clip must give at each step the
-// bits of a renderer that renders that state first.
+// while they stay so (compositing_stage.cpp, CompositeKept). A renderer taken through new
+// views, zooms, a background change, a new size, normals on and a clip must give at each
+// step the bits of a renderer that renders that state first.
 TEST_F(Clip, KeptBackgroundTilesGiveAFreshRenderersBits) {
   struct Step {
     View view;

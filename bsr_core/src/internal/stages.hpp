@@ -253,6 +253,17 @@ void splat_behind_cut(const SurfaceSet& set, const SplatOptions& options,
                       const SubstanceBuffer& front, BehindLayer& layer, BehindCutScratch& scratch,
                       int threads);
 
+// What compositing leaves in the frame for the next composite into it: the screen tiles it
+// wrote whole as background (no substance covered them and no cut was painted there), for
+// that frame size, background and choice of normals. Such a tile that is empty again holds
+// its bits already and is not written again.
+struct CompositeKept {
+  int width = 0, height = 0;
+  glm::vec3 background{-1.0f};
+  bool normals = false;
+  std::vector<std::uint8_t> background_tiles;
+};
+
 struct CompositeInputs {
   const Volume* volume = nullptr;
   const std::vector<Substance>* substances = nullptr;
@@ -274,18 +285,7 @@ struct CompositeInputs {
   glm::vec3 background{0.0f};
   bool output_normals = false;
   // Kept with the frame from one composite to the next (null: none kept).
-  struct Kept* kept = nullptr;
-};
-
-// What compositing leaves in the frame for the next composite into it: the screen tiles it
-// wrote whole as background (no substance covered them and no cut was painted there), for
-// that frame size, background and choice of normals. Such a tile that is empty again holds
-// its bits already and is not written again.
-struct Kept {
-  int width = 0, height = 0;
-  glm::vec3 background{-1.0f};
-  bool normals = false;
-  std::vector<std::uint8_t> background_tiles;
+  CompositeKept* kept = nullptr;
 };
 
 // Stage 5: front-to-back compositing across the substance buffers (eqs. 9-10) with the
