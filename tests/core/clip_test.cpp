@@ -299,8 +299,11 @@ TEST_F(Clip, KeptBackgroundTilesGiveAFreshRenderersBits) {
               std::memcmp(a.depth_mm.data(), b.depth_mm.data(), a.depth_mm.size() * sizeof(float)))
         << what;
     ASSERT_EQ(a.normal.size(), b.normal.size()) << what;
-    EXPECT_EQ(0, std::memcmp(a.normal.data(), b.normal.data(), a.normal.size() * sizeof(glm::vec3)))
-        << what;
+    if (!a.normal.empty()) {  // memcmp may not be given the null data() of an empty vector
+      EXPECT_EQ(0,
+                std::memcmp(a.normal.data(), b.normal.data(), a.normal.size() * sizeof(glm::vec3)))
+          << what;
+    }
   }
 }
 
