@@ -54,11 +54,7 @@ bsr::View fitted_view(const bsr::Volume& v, int side) {
   return bsr::View::anterior(side, side, 2.0 * v.bounding_radius_mm() / side).orbited(30, 20);
 }
 
-std::size_t surface_voxels(const bsr::Renderer& r) {
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < r.substances().size(); ++i) n += r.surface_voxel_count(i);
-  return n;
-}
+using bsr::bench::surface_voxels;
 
 // A renderer on the benchmark's dataset and thread count, with one frame of the fitted
 // view at the benchmark's output size already rendered.

@@ -14,6 +14,13 @@ namespace bsr::bench {
 // the timed loop. Counters: surface_Mvox, ms_per_Mvox (stages 2-5 a frame per million
 // surface voxels), each stage's ms a frame, and occluded_share (of the last view's projected
 // voxels, the share the splat skipped as hidden).
+// Every substance's surface voxels (running stage 1 where it has not run).
+inline std::size_t surface_voxels(const Renderer& r) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < r.substances().size(); ++i) n += r.surface_voxel_count(i);
+  return n;
+}
+
 template <typename TimingStarts>
 void orbit_new_views(benchmark::State& state, Renderer& r, TimingStarts&& timing_starts) {
   const View view = r.view();
@@ -27,9 +34,7 @@ void orbit_new_views(benchmark::State& state, Renderer& r, TimingStarts&& timing
   r.reset_stats();
   timing_starts();
   for (auto _ : state) turn();
-  std::size_t voxels = 0;
-  for (std::size_t i = 0; i < r.substances().size(); ++i) voxels += r.surface_voxel_count(i);
-  const double mvox = static_cast<double>(voxels) / 1e6;
+  const double mvox = static_cast<double>(surface_voxels(r)) / 1e6;
   const auto n = static_cast<double>(state.iterations());
   const Stats& st = r.stats();
   const double total = st[Stage::Projection].total_ms + st[Stage::Splatting].total_ms +

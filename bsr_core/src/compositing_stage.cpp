@@ -43,13 +43,12 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
   const int width = vt.width, height = vt.height;
   const std::size_t npx = static_cast<std::size_t>(width) * height;
   // The background tiles the last composite left in the frame hold their bits still where
-  // the frame's size, the background and the choice of normals are the same.
+  // the frame's size (it is the last composite's), the background and the choice of normals
+  // are the same.
   CompositeKept unkept;
   CompositeKept& kept = in.kept ? *in.kept : unkept;
-  if (kept.width != width || kept.height != height || kept.background != in.background ||
-      kept.normals != in.output_normals || frame.width != width || frame.height != height) {
-    kept.width = width;
-    kept.height = height;
+  if (kept.background != in.background || kept.normals != in.output_normals ||
+      frame.width != width || frame.height != height) {
     kept.background = in.background;
     kept.normals = in.output_normals;
     kept.background_tiles.clear();

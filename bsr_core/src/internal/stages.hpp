@@ -255,10 +255,9 @@ void splat_behind_cut(const SurfaceSet& set, const SplatOptions& options,
 
 // What compositing leaves in the frame for the next composite into it: the screen tiles it
 // wrote whole as background (no substance covered them and no cut was painted there), for
-// that frame size, background and choice of normals. Such a tile that is empty again holds
-// its bits already and is not written again.
+// that frame (its size is the frame's own), background and choice of normals. Such a tile
+// that is empty again holds its bits already and is not written again.
 struct CompositeKept {
-  int width = 0, height = 0;
   glm::vec3 background{-1.0f};
   bool normals = false;
   std::vector<std::uint8_t> background_tiles;
