@@ -8,6 +8,7 @@
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -222,6 +223,13 @@ struct Spacing {
   // wall's surface 1.08 mm off on average there, and some of it beyond the band.
   double min_far_share = 1.0 - kMaxBlackShare;
 };
+
+// CTest's name for each case (gtest_discover_tests appends the printed parameter): without
+// this GoogleTest prints the struct's bytes, padding and the name's pointer included, so the
+// registered names changed from one build to the next.
+void PrintTo(const Spacing& s, std::ostream* os) {
+  *os << s.name << (s.intensity ? " with intensity" : " label-only");
+}
 
 class BehindTheCut : public ::testing::TestWithParam<Spacing> {};
 
