@@ -7,13 +7,6 @@
 
 namespace bsr::bench {
 
-// Turns r's view by 1 degree a frame (each a new view: every stage after the first runs),
-// orbiting to and fro over 40 degrees as a user's drag does. One sweep over the range comes
-// first: the substances' buffers grow to the largest rectangles of the range (a quarter
-// more), and the steady state after it allocates nothing. `timing_starts` runs just before
-// the timed loop. Counters: surface_Mvox, ms_per_Mvox (stages 2-5 a frame per million
-// surface voxels), each stage's ms a frame, and occluded_share (of the last view's projected
-// voxels, the share the splat skipped as hidden).
 // Every substance's surface voxels (running stage 1 where it has not run).
 inline std::size_t surface_voxels(const Renderer& r) {
   std::size_t n = 0;
@@ -21,6 +14,13 @@ inline std::size_t surface_voxels(const Renderer& r) {
   return n;
 }
 
+// Turns r's view by 1 degree a frame (each a new view: every stage after the first runs),
+// orbiting to and fro over 40 degrees as a user's drag does. One sweep over the range comes
+// first: the substances' buffers grow to the largest rectangles of the range (a quarter
+// more), and the steady state after it allocates nothing. `timing_starts` runs just before
+// the timed loop. Counters: surface_Mvox, ms_per_Mvox (stages 2-5 a frame per million
+// surface voxels), each stage's ms a frame, and occluded_share (of the last view's projected
+// voxels, the share the splat skipped as hidden).
 template <typename TimingStarts>
 void orbit_new_views(benchmark::State& state, Renderer& r, TimingStarts&& timing_starts) {
   const View view = r.view();

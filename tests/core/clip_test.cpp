@@ -2,10 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstring>
+#include <string>
 
 #include "bsr/error.hpp"
 #include "bsr/shading.hpp"
+#include "frame_bits.hpp"
 #include "scene.hpp"
 
 namespace bsr::test {
@@ -290,20 +291,7 @@ TEST_F(Clip, KeptBackgroundTilesGiveAFreshRenderersBits) {
     fresh.set_clip(st.clipped ? std::optional<ClipPolygon>(through_centre) : std::nullopt);
     const Frame& a = kept.render();
     const Frame& b = fresh.render();
-    const std::string what = "step " + std::to_string(step++);
-    EXPECT_TRUE(a.rgba == b.rgba) << what;
-    EXPECT_TRUE(a.substance == b.substance) << what;
-    EXPECT_TRUE(a.voxel == b.voxel) << what;
-    ASSERT_EQ(a.depth_mm.size(), b.depth_mm.size()) << what;
-    EXPECT_EQ(0,
-              std::memcmp(a.depth_mm.data(), b.depth_mm.data(), a.depth_mm.size() * sizeof(float)))
-        << what;
-    ASSERT_EQ(a.normal.size(), b.normal.size()) << what;
-    if (!a.normal.empty()) {  // memcmp may not be given the null data() of an empty vector
-      EXPECT_EQ(0,
-                std::memcmp(a.normal.data(), b.normal.data(), a.normal.size() * sizeof(glm::vec3)))
-          << what;
-    }
+    expect_same_bits(a, b, "step " + std::to_string(step++));
   }
 }
 

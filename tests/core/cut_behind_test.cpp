@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -13,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "frame_bits.hpp"
 #include "scene.hpp"
 
 namespace bsr::test {
@@ -349,16 +349,6 @@ TEST(BehindTheCutStages, NonPermeableShellKeepsItsNearWall) {
               100.0 * static_cast<double>(near_wall) / static_cast<double>(seen));
   ASSERT_GT(seen, 4 * 10000);
   EXPECT_GE(static_cast<double>(near_wall) / static_cast<double>(seen), 1.0 - kMaxBlackShare);
-}
-
-// Two frames with the same colour, frontmost substance, voxel and depth bits.
-void expect_same_bits(const Frame& a, const Frame& b, const std::string& what) {
-  EXPECT_TRUE(a.rgba == b.rgba) << what;
-  EXPECT_TRUE(a.substance == b.substance) << what;
-  EXPECT_TRUE(a.voxel == b.voxel) << what;
-  ASSERT_EQ(a.depth_mm.size(), b.depth_mm.size()) << what;
-  EXPECT_EQ(0, std::memcmp(a.depth_mm.data(), b.depth_mm.data(), a.depth_mm.size() * sizeof(float)))
-      << what;
 }
 
 // The layer behind the cut is bit-identical for any thread count, as every stage is.

@@ -1,22 +1,11 @@
 // Output is bit-identical for any thread count.
 #include <gtest/gtest.h>
 
-#include <cstring>
-
+#include "frame_bits.hpp"
 #include "scene.hpp"
 
 namespace bsr::test {
 namespace {
-
-void expect_identical(const Frame& a, const Frame& b) {
-  ASSERT_EQ(a.width, b.width);
-  EXPECT_TRUE(a.rgba == b.rgba);
-  EXPECT_TRUE(a.substance == b.substance);
-  EXPECT_TRUE(a.voxel == b.voxel);
-  ASSERT_EQ(a.depth_mm.size(), b.depth_mm.size());
-  EXPECT_EQ(0,
-            std::memcmp(a.depth_mm.data(), b.depth_mm.data(), a.depth_mm.size() * sizeof(float)));
-}
 
 TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalFrames) {
   phantom::RasterOptions ro;
@@ -41,7 +30,7 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalFrames) {
       r1.set_clip(clip);
       r2.set_clip(clip);
     }
-    expect_identical(r1.render(), r2.render());
+    expect_same_bits(r1.render(), r2.render());
   }
 }
 

@@ -137,7 +137,7 @@ OccupiedBox occupied_box(const std::vector<SurfaceSet>& surfaces);
 // Into r, reusing its buffers (a clip move allocates nothing once warm). Only the pixels whose
 // centre lies in the projection of `occupied`'s voxel boxes are rasterised: elsewhere the plane
 // passes through no substance and no substance lies in front of it, so nothing reads the
-// raster there (the frog fills a small part of its grid, and its grid of the screen).
+// raster there (the frog's tissues fill a small part of its grid).
 void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const ViewTransform& vt,
                     const OccupiedBox& occupied, ClipRaster& r, int threads);
 
