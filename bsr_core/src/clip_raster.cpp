@@ -86,19 +86,6 @@ void rasterise_edge_on(const Volume& volume, const std::vector<glm::dvec3>& q,
 
 }  // namespace
 
-OccupiedBox occupied_box(const std::vector<SurfaceSet>& surfaces) {
-  OccupiedBox b;
-  b.lo = glm::ivec3(std::numeric_limits<int>::max());
-  b.hi = glm::ivec3(std::numeric_limits<int>::min());
-  for (const SurfaceSet& set : surfaces) {
-    for (const VoxelPos& p : set.pos) {
-      b.lo = glm::min(b.lo, glm::ivec3(p.x, p.y, p.z));
-      b.hi = glm::max(b.hi, glm::ivec3(p.x, p.y, p.z));
-    }
-  }
-  return b;
-}
-
 void rasterise_clip(const Volume& volume, const ClipPolygon& polygon, const ViewTransform& vt,
                     const OccupiedBox& occupied, ClipRaster& r, int threads) {
   // Reset to inactive, keeping the buffers' memory for this raster.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cstdlib>
+#include <limits>
 #include <vector>
 
 #include "internal/stages.hpp"
@@ -82,9 +83,10 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
 // linear index for any thread count, and nothing is allocated per (slab, substance) pair
 // beyond a counter: 365 labels cost 1.14-1.21x what 3 labels with the same surface voxels do
 // (BM_SurfaceDeterminationLabels, stage 1 whole; 1.46x before, with per-substance lists and
-// a parallel region per substance's normals).
-void determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& lut,
-                        std::vector<SurfaceSet>& out, int threads) {
+// a parallel region per substance's normals). The scatter also takes each slab's box of the
+// voxels it places, so the occupied box costs no pass of its own.
+OccupiedBox determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& lut,
+                               std::vector<SurfaceSet>& out, int threads) {
   assert(lut.size() == 65536);
   const std::size_t nsub = out.size();
   const std::int64_t nz = volume.dims[2];
@@ -115,15 +117,28 @@ void determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& 
     dst.normal.resize(total);
     dst.offset_mm.resize(total);
   }
+  std::vector<OccupiedBox> boxes(nslab);
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (int s = 0; s < slabs; ++s) {
     std::size_t* cursor = at.data() + static_cast<std::size_t>(s) * nsub;
+    glm::ivec3 lo(std::numeric_limits<int>::max()), hi(std::numeric_limits<int>::min());
     for (const Found& f : found[static_cast<std::size_t>(s)]) {
       const std::size_t i = cursor[f.substance]++;
       out[f.substance].pos[i] = f.pos;
       out[f.substance].faces[i] = f.faces;
+      const glm::ivec3 p(f.pos.x, f.pos.y, f.pos.z);
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
     }
+    boxes[static_cast<std::size_t>(s)] = {lo, hi};
   }
+  OccupiedBox box{glm::ivec3(std::numeric_limits<int>::max()),
+                  glm::ivec3(std::numeric_limits<int>::min())};
+  for (const OccupiedBox& b : boxes) {
+    box.lo = glm::min(box.lo, b.lo);
+    box.hi = glm::max(box.hi, b.hi);
+  }
+  return box;
 }
 
 }  // namespace bsr::detail

@@ -28,10 +28,20 @@ inline constexpr std::uint16_t kNoSubstanceIndex = 0xFFFF;
 // level, so the pixel is saturated and compositing stops (the paper's FTB stopping rule).
 inline constexpr float kSaturated = 1.0f / 512.0f;
 
+// The grid positions of every substance's voxels lie in [lo, hi] (inclusive; lo > hi on some
+// axis when there are none): the box of the surface voxels, which hold each substance's
+// extremes (a voxel on the grid's border is a surface voxel, surface_voxels.cpp).
+struct OccupiedBox {
+  glm::ivec3 lo{0}, hi{-1};
+  bool empty() const { return hi.x < lo.x || hi.y < lo.y || hi.z < lo.z; }
+};
+
 // Stage 1a: V_S of every substance in one pass over the labels. label_to_substance maps
-// each of the 65536 label values to a substance index or kNoSubstanceIndex.
-void determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& label_to_substance,
-                        std::vector<SurfaceSet>& out, int threads);
+// each of the 65536 label values to a substance index or kNoSubstanceIndex. Returns the box of
+// every substance's surface voxels, found on the way (rasterise_clip's bound).
+OccupiedBox determine_surfaces(const Volume& volume,
+                               const std::vector<std::uint16_t>& label_to_substance,
+                               std::vector<SurfaceSet>& out, int threads);
 
 // Stage 1b: the normals and sub-voxel offsets of the surface voxels of `count` substances
 // (each by its own surface character), in one parallel region.
@@ -124,15 +134,6 @@ struct ClipRaster {
   // w = w00 + w_du u + w_dv v (pixel (x, y) has its centre at (x + 0.5, y + 0.5)).
   double w00 = 0.0, w_du = 0.0, w_dv = 0.0;
 };
-
-// The grid positions of every substance's voxels lie in [lo, hi] (inclusive; lo > hi on some
-// axis when there are none): the box of the surface voxels, which hold each substance's
-// extremes (a voxel on the grid's border is a surface voxel, surface_voxels.cpp).
-struct OccupiedBox {
-  glm::ivec3 lo{0}, hi{-1};
-  bool empty() const { return hi.x < lo.x || hi.y < lo.y || hi.z < lo.z; }
-};
-OccupiedBox occupied_box(const std::vector<SurfaceSet>& surfaces);
 
 // Into r, reusing its buffers (a clip move allocates nothing once warm). Only the pixels whose
 // centre lies in the projection of `occupied`'s voxel boxes are rasterised: elsewhere the plane
