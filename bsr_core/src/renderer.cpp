@@ -257,8 +257,7 @@ void Renderer::Impl::ensure_view_transform() {
 void Renderer::Impl::run_surfaces() {
   if (!surfaces_done) {
     const auto t0 = Clock::now();
-    detail::determine_surfaces(*volume, label_to_substance, surfaces, threads);
-    occupied = detail::occupied_box(surfaces);
+    occupied = detail::determine_surfaces(*volume, label_to_substance, surfaces, threads);
     surfaces_done = true;
     stats[Stage::Surfaces].last_ms += ms_since(t0);
   }
@@ -458,6 +457,13 @@ void Renderer::Impl::run_behind_cut() {
     const PerSubstance::CutKey key{view_version, clip_raster_serial, cut_open_version, st.shaded};
     if (!st.behind_built || !(st.behind_for == key)) rebuild.push_back(s);
   }
+  // Most projected voxels first, so that the dynamic schedule below ends on small units: the
+  // frog's skin holds 44 % of its surface voxels, and taken in substance order it started
+  // after the others had been shared out.
+  std::sort(rebuild.begin(), rebuild.end(), [this](std::size_t a, std::size_t b) {
+    const std::uint64_t na = state[a].extent.projected, nb = state[b].extent.projected;
+    return na > nb || (na == nb && a < b);
+  });
   // One substance's layer with `t` threads and its own scratch.
   const auto build = [&](std::size_t s, detail::CutNeed& need, detail::BehindCutScratch& scratch,
                          int t) {
