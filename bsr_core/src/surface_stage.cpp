@@ -529,22 +529,33 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
 
 }  // namespace
 
-// One parallel region for every request: the sets are cut into chunks of kNormalChunk
-// voxels, handed out dynamically, so 365 small substances cost one barrier, not 365, and two
-// threads share a single large substance as evenly as many small ones. Each voxel's result
-// depends on nothing but the volume, so the bits do not depend on the thread count.
+// One parallel region for every request, over slices of the grid: a work item is one slice,
+// every request's voxels in it (each set is sorted by linear index, so a slice's voxels of a
+// set are one range). The voxels are then visited in nearly the grid's order whatever the
+// label count, and an item's stencils read the same few slices. Taken substance by substance,
+// 365 balls took 1.48-1.53x the time of the same balls under 3 labels on one thread (each
+// ball's stencils reading its own short rows, far apart); by slice 1.01-1.02x, the 365 balls
+// 375-383 ms against 552-556 (BM_SurfaceDeterminationLabels/365/1, bsr_core_bench, two
+// alternating runs, 2026-12-24), and the 256^3 head 285-301 against 329-334. 365 small
+// substances cost one barrier, not 365, and two threads share a single large substance as
+// evenly as many small ones. Each voxel's result depends on nothing but the volume, so the
+// bits depend on neither the thread count nor the order.
 void compute_normals(const Volume& volume, const NormalRequest* requests, std::size_t count,
                      NormalEncoding encoding, int threads, std::vector<double>& plateaus) {
   assert(count == 0 || requests != nullptr);
-  constexpr std::size_t kNormalChunk = 4096;
   // Kernels per surface character, built once for all the requests that share it.
   constexpr std::size_t kCharacters = 3;
   std::vector<BoundKernels> kernels(kCharacters);
   bool bound[kCharacters] = {false, false, false};
-  struct Chunk {
+  struct Range {
     std::size_t request, begin, end;
   };
-  std::vector<Chunk> chunks;
+  const auto nz = static_cast<std::size_t>(volume.dims[2]);
+  // The ranges of every request, request by request, then sorted by slice (counting sort:
+  // `at[z]` is slice z's first range), keeping request order within a slice.
+  std::vector<Range> ranges;
+  std::vector<std::uint16_t> range_z;
+  std::vector<std::size_t> at(nz + 1, 0);
   for (std::size_t r = 0; r < count; ++r) {
     const NormalRequest& q = requests[r];
     assert(q.set != nullptr);
@@ -554,29 +565,54 @@ void compute_normals(const Volume& volume, const NormalRequest* requests, std::s
       kernels[c] = bind_kernels(volume, q.character);
       bound[c] = true;
     }
-    const std::size_t n = q.set->size();
+    const std::vector<VoxelPos>& pos = q.set->pos;
+    const std::size_t n = pos.size();
     q.set->normal.resize(n);
     q.set->offset_mm.resize(n);
-    for (std::size_t b = 0; b < n; b += kNormalChunk) {
-      chunks.push_back({r, b, std::min(n, b + kNormalChunk)});
+    for (std::size_t b = 0; b < n;) {
+      const std::uint16_t z = pos[b].z;
+      std::size_t e = b + 1;
+      while (e < n && pos[e].z == z) ++e;
+      assert(e == n || pos[e].z > z);
+      ranges.push_back({r, b, e});
+      range_z.push_back(z);
+      ++at[static_cast<std::size_t>(z) + 1];
+      b = e;
     }
+  }
+  for (std::size_t z = 0; z < nz; ++z) at[z + 1] += at[z];
+  std::vector<Range> by_slice(ranges.size());
+  {
+    std::vector<std::size_t> cursor(at.begin(), at.end() - 1);
+    for (std::size_t i = 0; i < ranges.size(); ++i) by_slice[cursor[range_z[i]]++] = ranges[i];
   }
   if (plateaus.empty() && volume.has_intensity()) plateaus = interior_means(volume, threads);
   // Gradients are per grid axis; in the world they transform with the inverse transpose of
   // the direction matrix (the identity's own transpose when it is orthonormal).
   const glm::dmat3 to_world = glm::transpose(glm::inverse(volume.direction));
-  const auto nchunks = static_cast<std::int64_t>(chunks.size());
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
-  for (std::int64_t c = 0; c < nchunks; ++c) {
-    const Chunk& ch = chunks[static_cast<std::size_t>(c)];
-    const NormalRequest& q = requests[ch.request];
-    const BoundKernels& kern = kernels[static_cast<std::size_t>(q.character)];
-    SurfaceSet& set = *q.set;
-    std::vector<double> scratch(4 * kern.ramp.taps.size());
-    for (std::size_t v = ch.begin; v < ch.end; ++v) {
-      const VoxelPos& at = set.pos[v];
-      normal_of_voxel(volume, kern, to_world, encoding, q.label, at.x, at.y, at.z, plateaus,
-                      scratch.data(), set.normal[v], set.offset_mm[v]);
+  const auto slices = static_cast<std::int64_t>(nz);
+#pragma omp parallel num_threads(threads)
+  {
+    // Per thread, the ramp fit's scratch, sized for the largest kernel bound.
+    std::size_t taps = 0;
+    for (std::size_t c = 0; c < kCharacters; ++c) {
+      if (bound[c]) taps = std::max(taps, kernels[c].ramp.taps.size());
+    }
+    std::vector<double> scratch(4 * taps);
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t z = 0; z < slices; ++z) {
+      for (std::size_t i = at[static_cast<std::size_t>(z)]; i < at[static_cast<std::size_t>(z) + 1];
+           ++i) {
+        const Range& rg = by_slice[i];
+        const NormalRequest& q = requests[rg.request];
+        const BoundKernels& kern = kernels[static_cast<std::size_t>(q.character)];
+        SurfaceSet& set = *q.set;
+        for (std::size_t v = rg.begin; v < rg.end; ++v) {
+          const VoxelPos& p = set.pos[v];
+          normal_of_voxel(volume, kern, to_world, encoding, q.label, p.x, p.y, p.z, plateaus,
+                          scratch.data(), set.normal[v], set.offset_mm[v]);
+        }
+      }
     }
   }
 }
