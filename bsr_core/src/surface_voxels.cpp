@@ -81,10 +81,10 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
 // one list, then each slab scatters its list into the substances' sets at offsets from a
 // prefix sum over (substance, slab). Slab order within each set keeps the sets sorted by
 // linear index for any thread count, and nothing is allocated per (slab, substance) pair
-// beyond a counter: 365 labels cost 1.14-1.21x what 3 labels with the same surface voxels do
-// (BM_SurfaceDeterminationLabels, stage 1 whole; 1.46x before, with per-substance lists and
-// a parallel region per substance's normals). The scatter also takes each slab's box of the
-// voxels it places, so the occupied box costs no pass of its own.
+// beyond a counter (with per-substance lists and a parallel region per substance's normals,
+// 365 labels cost 1.46x what 3 labels with the same surface voxels do; stage 1 whole, with
+// compute_normals' slice order, 1.01-1.02x: BM_SurfaceDeterminationLabels). The scatter also
+// takes each slab's box of the voxels it places, so the occupied box costs no pass of its own.
 OccupiedBox determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& lut,
                                std::vector<SurfaceSet>& out, int threads) {
   assert(lut.size() == 65536);
