@@ -529,32 +529,32 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
 
 }  // namespace
 
-// One parallel region for every request, over slices of the grid: a work item is one slice,
-// every request's voxels in it (each set is sorted by linear index, so a slice's voxels of a
-// set are one range). The voxels are then visited in nearly the grid's order whatever the
-// label count, and an item's stencils read the same few slices. Taken substance by substance,
-// 365 balls took 1.48-1.53x the time of the same balls under 3 labels on one thread (each
-// ball's stencils reading its own short rows, far apart); by slice 1.01-1.02x, the 365 balls
-// 375-383 ms against 552-556 (BM_SurfaceDeterminationLabels/365/1, bsr_core_bench, two
-// alternating runs, 2026-12-24), and the 256^3 head 285-301 against 329-334. 365 small
-// substances cost one barrier, not 365, and two threads share a single large substance as
-// evenly as many small ones. Each voxel's result depends on nothing but the volume, so the
-// bits depend on neither the thread count nor the order.
+// One parallel region for every request, in the grid's slice order: the work items are runs
+// of one slice's voxels, every request's in it (each set is sorted by linear index, so a
+// slice's voxels of a set are one range), of at most kItemVoxels each. The voxels are then
+// visited in nearly the grid's order whatever the label count, and an item's stencils read
+// the same few slices. Taken substance by substance, 365 balls took 1.48-1.53x the time of the
+// same balls under 3 labels on one thread (each ball's stencils reading its own short rows,
+// far apart); in slice order 1.00x, the 365 balls 367-368 ms against 550-557
+// (BM_SurfaceDeterminationLabels/365/1, bsr_core_bench, alternating runs, 2026-12-24). 365 small
+// substances cost one barrier, not 365, and two threads share a single large substance, or a grid
+// of a few large slices, as evenly as many small ones. Each voxel's result depends on nothing but
+// the volume, so the bits depend on neither the thread count nor the order.
 void compute_normals(const Volume& volume, const NormalRequest* requests, std::size_t count,
                      NormalEncoding encoding, int threads, std::vector<double>& plateaus) {
   assert(count == 0 || requests != nullptr);
+  constexpr std::size_t kItemVoxels = 4096;
   // Kernels per surface character, built once for all the requests that share it.
   constexpr std::size_t kCharacters = 3;
   std::vector<BoundKernels> kernels(kCharacters);
   bool bound[kCharacters] = {false, false, false};
   struct Range {
-    std::size_t request, begin, end;
+    std::size_t request, begin, end, z;
   };
   const auto nz = static_cast<std::size_t>(volume.dims[2]);
-  // The ranges of every request, request by request, then sorted by slice (counting sort:
-  // `at[z]` is slice z's first range), keeping request order within a slice.
+  // Every request's ranges of one slice and at most kItemVoxels, request by request; then
+  // counting-sorted by slice (`at[z]`: slice z's first), request order kept within a slice.
   std::vector<Range> ranges;
-  std::vector<std::uint16_t> range_z;
   std::vector<std::size_t> at(nz + 1, 0);
   for (std::size_t r = 0; r < count; ++r) {
     const NormalRequest& q = requests[r];
@@ -570,39 +570,48 @@ void compute_normals(const Volume& volume, const NormalRequest* requests, std::s
     q.set->normal.resize(n);
     q.set->offset_mm.resize(n);
     for (std::size_t b = 0; b < n;) {
-      const std::uint16_t z = pos[b].z;
+      const std::size_t z = pos[b].z;
       std::size_t e = b + 1;
-      while (e < n && pos[e].z == z) ++e;
-      assert(e == n || pos[e].z > z);
-      ranges.push_back({r, b, e});
-      range_z.push_back(z);
-      ++at[static_cast<std::size_t>(z) + 1];
+      while (e < n && e - b < kItemVoxels && pos[e].z == z) ++e;
+      assert(e == n || pos[e].z >= z);
+      ranges.push_back({r, b, e, z});
+      ++at[z + 1];
       b = e;
     }
   }
   for (std::size_t z = 0; z < nz; ++z) at[z + 1] += at[z];
   std::vector<Range> by_slice(ranges.size());
-  {
-    std::vector<std::size_t> cursor(at.begin(), at.end() - 1);
-    for (std::size_t i = 0; i < ranges.size(); ++i) by_slice[cursor[range_z[i]]++] = ranges[i];
+  for (const Range& rg : ranges) by_slice[at[rg.z]++] = rg;  // at[z] ends as slice z + 1's first
+  // The items: consecutive ranges of one slice, closed where the slice changes or the next
+  // range would take the item past kItemVoxels. item_first[k] is item k's first range.
+  std::vector<std::size_t> item_first;
+  std::size_t item_voxels = 0;
+  for (std::size_t i = 0; i < by_slice.size(); ++i) {
+    const std::size_t size = by_slice[i].end - by_slice[i].begin;
+    if (i == 0 || by_slice[i].z != by_slice[i - 1].z || item_voxels + size > kItemVoxels) {
+      item_first.push_back(i);
+      item_voxels = 0;
+    }
+    item_voxels += size;
   }
+  item_first.push_back(by_slice.size());
   if (plateaus.empty() && volume.has_intensity()) plateaus = interior_means(volume, threads);
   // Gradients are per grid axis; in the world they transform with the inverse transpose of
   // the direction matrix (the identity's own transpose when it is orthonormal).
   const glm::dmat3 to_world = glm::transpose(glm::inverse(volume.direction));
-  const auto slices = static_cast<std::int64_t>(nz);
+  const auto items = static_cast<std::int64_t>(item_first.size() - 1);
+  // The ramp fit's scratch per thread, for the largest kernel bound.
+  std::size_t taps = 0;
+  for (std::size_t c = 0; c < kCharacters; ++c) {
+    if (bound[c]) taps = std::max(taps, kernels[c].ramp.taps.size());
+  }
 #pragma omp parallel num_threads(threads)
   {
-    // Per thread, the ramp fit's scratch, sized for the largest kernel bound.
-    std::size_t taps = 0;
-    for (std::size_t c = 0; c < kCharacters; ++c) {
-      if (bound[c]) taps = std::max(taps, kernels[c].ramp.taps.size());
-    }
     std::vector<double> scratch(4 * taps);
 #pragma omp for schedule(dynamic, 1)
-    for (std::int64_t z = 0; z < slices; ++z) {
-      for (std::size_t i = at[static_cast<std::size_t>(z)]; i < at[static_cast<std::size_t>(z) + 1];
-           ++i) {
+    for (std::int64_t k = 0; k < items; ++k) {
+      const auto item = static_cast<std::size_t>(k);
+      for (std::size_t i = item_first[item]; i < item_first[item + 1]; ++i) {
         const Range& rg = by_slice[i];
         const NormalRequest& q = requests[rg.request];
         const BoundKernels& kern = kernels[static_cast<std::size_t>(q.character)];

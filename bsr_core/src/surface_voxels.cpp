@@ -83,7 +83,7 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
 // linear index for any thread count, and nothing is allocated per (slab, substance) pair
 // beyond a counter (with per-substance lists and a parallel region per substance's normals,
 // 365 labels cost 1.46x what 3 labels with the same surface voxels do; stage 1 whole, with
-// compute_normals' slice order, 1.01-1.02x: BM_SurfaceDeterminationLabels). The scatter also
+// compute_normals' slice order, 1.00-1.02x: BM_SurfaceDeterminationLabels). The scatter also
 // takes each slab's box of the voxels it places, so the occupied box costs no pass of its own.
 OccupiedBox determine_surfaces(const Volume& volume, const std::vector<std::uint16_t>& lut,
                                std::vector<SurfaceSet>& out, int threads) {
