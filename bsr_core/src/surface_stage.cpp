@@ -569,11 +569,17 @@ void compute_normals(const Volume& volume, const NormalRequest* requests, std::s
     const std::size_t n = pos.size();
     q.set->normal.resize(n);
     q.set->offset_mm.resize(n);
+    // A range ends where the slice does, found by bisection in the next kItemVoxels (the set
+    // is sorted by z), not by reading every voxel's position on one thread.
     for (std::size_t b = 0; b < n;) {
       const std::size_t z = pos[b].z;
-      std::size_t e = b + 1;
-      while (e < n && e - b < kItemVoxels && pos[e].z == z) ++e;
-      assert(e == n || pos[e].z >= z);
+      const auto window_end =
+          pos.begin() + static_cast<std::ptrdiff_t>(std::min(n, b + kItemVoxels));
+      const std::size_t e = static_cast<std::size_t>(
+          std::partition_point(pos.begin() + static_cast<std::ptrdiff_t>(b), window_end,
+                               [z](const VoxelPos& p) { return p.z == z; }) -
+          pos.begin());
+      assert(e > b && (e == n || pos[e].z >= z));
       ranges.push_back({r, b, e, z});
       ++at[z + 1];
       b = e;

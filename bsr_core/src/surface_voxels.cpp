@@ -117,27 +117,29 @@ OccupiedBox determine_surfaces(const Volume& volume, const std::vector<std::uint
     dst.normal.resize(total);
     dst.offset_mm.resize(total);
   }
-  std::vector<OccupiedBox> boxes(nslab);
+  // Each slab's box, then their union; `none` holds nothing and adds nothing to a union.
+  const OccupiedBox none{glm::ivec3(std::numeric_limits<int>::max()),
+                         glm::ivec3(std::numeric_limits<int>::min())};
+  const auto add = [](OccupiedBox& box, const glm::ivec3& lo, const glm::ivec3& hi) {
+    box.lo = glm::min(box.lo, lo);
+    box.hi = glm::max(box.hi, hi);
+  };
+  std::vector<OccupiedBox> boxes(nslab, none);
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (int s = 0; s < slabs; ++s) {
     std::size_t* cursor = at.data() + static_cast<std::size_t>(s) * nsub;
-    glm::ivec3 lo(std::numeric_limits<int>::max()), hi(std::numeric_limits<int>::min());
+    OccupiedBox box = none;  // a local, not boxes[s]: neighbouring slabs share a cache line
     for (const Found& f : found[static_cast<std::size_t>(s)]) {
       const std::size_t i = cursor[f.substance]++;
       out[f.substance].pos[i] = f.pos;
       out[f.substance].faces[i] = f.faces;
       const glm::ivec3 p(f.pos.x, f.pos.y, f.pos.z);
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
+      add(box, p, p);
     }
-    boxes[static_cast<std::size_t>(s)] = {lo, hi};
+    boxes[static_cast<std::size_t>(s)] = box;
   }
-  OccupiedBox box{glm::ivec3(std::numeric_limits<int>::max()),
-                  glm::ivec3(std::numeric_limits<int>::min())};
-  for (const OccupiedBox& b : boxes) {
-    box.lo = glm::min(box.lo, b.lo);
-    box.hi = glm::max(box.hi, b.hi);
-  }
+  OccupiedBox box = none;
+  for (const OccupiedBox& b : boxes) add(box, b.lo, b.hi);
   return box;
 }
 
