@@ -108,7 +108,6 @@ struct Renderer::Impl {
     detail::SplatOptions o;
     o.surface = options.footprint == Footprint::Surface;
     o.margin_px = options.surface_margin_px;
-    o.encoding = options.normal_encoding;
     return o;
   }
   void ensure_view_transform();

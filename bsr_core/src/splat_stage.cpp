@@ -4,7 +4,6 @@
 #include <cassert>
 #include <cmath>
 
-#include "internal/normal_decode.hpp"
 #include "internal/stages.hpp"
 #include "internal/trim_refill.hpp"
 
@@ -18,7 +17,6 @@ struct SplatContext {
   std::size_t chunks, chunk;
   const FootprintTable* footprint;
   const SurfaceSet* set;
-  const NormalDecoder* decode;
   std::uint64_t* keys;
   int x0, y0, bw, bh;
   // The slopes p_k, q_k of the box's face planes (FootprintTable holds their pixel terms)
@@ -142,7 +140,7 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
         std::uint8_t faces = 0;
         bool may_trim = false;
         if constexpr (Surface) {
-          const glm::vec3 n = to_view * (*ctx.decode)(set.normal[pv.index]);
+          const glm::vec3 n = to_view * set.unit_normal[pv.index];
           delta = set.offset_mm[pv.index];
           nu = n.x * r;
           nv = n.y * r;
@@ -279,7 +277,6 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
 // What every band of one substance's splat shares: its records, the footprint and the
 // view's face planes, and the buffer it writes.
 SplatContext make_context(const SurfaceSet& set, const SplatOptions& options,
-                          const NormalDecoder& decoder,
                           const std::vector<ProjectedVoxel>& projected,
                           const std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
                           const ViewTransform& vt, const FootprintTable& footprint,
@@ -291,7 +288,6 @@ SplatContext make_context(const SurfaceSet& set, const SplatOptions& options,
   ctx.chunk = chunk;
   ctx.footprint = &footprint;
   ctx.set = &set;
-  ctx.decode = &decoder;
   ctx.keys = buffer.key.data();
   ctx.x0 = buffer.x0;
   ctx.y0 = buffer.y0;
@@ -361,9 +357,8 @@ std::uint64_t splat_rows(const SurfaceSet& set, const SplatOptions& options,
   assert(projection.chunk > 0);
   assert(0 <= lo && lo <= hi && hi <= buffer.h);
   assert(band >= 0 && static_cast<std::size_t>(band) < buffer.trim.bands.size());
-  const NormalDecoder decoder(options.encoding);
-  SplatContext ctx = make_context(set, options, decoder, projection.projected,
-                                  projection.chunk_counts, projection.chunk, vt, footprint, buffer);
+  SplatContext ctx = make_context(set, options, projection.projected, projection.chunk_counts,
+                                  projection.chunk, vt, footprint, buffer);
   ctx.trimmed = &buffer.trim.bands[static_cast<std::size_t>(band)];
   return options.surface ? splat_band<true, false>(ctx, lo, hi)
                          : splat_band<false, false>(ctx, lo, hi);
@@ -561,9 +556,8 @@ void splat_behind_cut(const SurfaceSet& set, const SplatOptions& options,
   if (!need.any()) return;
   select_behind_cut(projected, chunk_counts, runs, chunk, vt, footprint, clip, before, need,
                     scratch, threads);
-  const NormalDecoder decoder(options.encoding);
-  SplatContext ctx = make_context(set, options, decoder, scratch.selected, scratch.selected_counts,
-                                  chunk, vt, footprint, behind);
+  SplatContext ctx = make_context(set, options, scratch.selected, scratch.selected_counts, chunk,
+                                  vt, footprint, behind);
   // The plane's depth per layer pixel, NaN outside the polygon: this frame's, laid out like the
   // layer.
   ctx.cut_depth = layer.plane.data();

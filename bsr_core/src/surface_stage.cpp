@@ -12,6 +12,7 @@
 #include "bsr/gradient.hpp"
 #include "internal/box_offset.hpp"
 #include "internal/gradient_kernel.hpp"
+#include "internal/normal_decode.hpp"
 #include "internal/stages.hpp"
 
 namespace bsr::detail {
@@ -569,6 +570,7 @@ void compute_normals(const Volume& volume, const NormalRequest* requests, std::s
     const std::size_t n = pos.size();
     q.set->normal.resize(n);
     q.set->offset_mm.resize(n);
+    q.set->unit_normal.resize(n);
     // A range ends where the slice does, found by bisection in the next kItemVoxels (the set
     // is sorted by z), not by reading every voxel's position on one thread.
     for (std::size_t b = 0; b < n;) {
@@ -611,6 +613,7 @@ void compute_normals(const Volume& volume, const NormalRequest* requests, std::s
   for (std::size_t c = 0; c < kCharacters; ++c) {
     if (bound[c]) taps = std::max(taps, kernels[c].ramp.taps.size());
   }
+  const NormalDecoder decode(encoding);
 #pragma omp parallel num_threads(threads)
   {
     std::vector<double> scratch(4 * taps);
@@ -626,6 +629,7 @@ void compute_normals(const Volume& volume, const NormalRequest* requests, std::s
           const VoxelPos& p = set.pos[v];
           normal_of_voxel(volume, kern, to_world, encoding, q.label, p.x, p.y, p.z, plateaus,
                           scratch.data(), set.normal[v], set.offset_mm[v]);
+          set.unit_normal[v] = decode(set.normal[v]);
         }
       }
     }

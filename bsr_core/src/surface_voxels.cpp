@@ -116,6 +116,7 @@ OccupiedBox determine_surfaces(const Volume& volume, const std::vector<std::uint
     dst.faces.resize(total);
     dst.normal.resize(total);
     dst.offset_mm.resize(total);
+    dst.unit_normal.resize(total);
   }
   // Each slab's box, then their union; `none` holds nothing and adds nothing to a union.
   const OccupiedBox none{glm::ivec3(std::numeric_limits<int>::max()),

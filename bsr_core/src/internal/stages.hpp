@@ -92,7 +92,6 @@ ProjectionResult project_finish(const ProjectionOutput& out);
 struct SplatOptions {
   bool surface = true;     // Footprint::Surface; false: Footprint::Box
   double margin_px = 0.1;  // RendererOptions::surface_margin_px
-  NormalEncoding encoding = NormalEncoding::Octahedral;
 };
 
 // Stage 3: splat each projected voxel's footprint into the substance's z-buffer, in steps

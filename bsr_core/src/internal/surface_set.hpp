@@ -2,6 +2,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 namespace bsr::detail {
 
 // Face bits of the six-face masks: bit 2a is the +a face, bit 2a+1 the -a face (a = x, y, z).
@@ -26,6 +28,13 @@ struct SurfaceSet {
   // out of the substance) lies offset_mm along it from the voxel centre, between zero (the
   // centre is inside) and half the box's extent along the normal.
   std::vector<float> offset_mm;
+  // The stored normal decoded (NormalDecoder, internal/normal_decode.hpp: the floats every
+  // kernel's decode gives), once in stage 1. The splat's per-voxel set-up reads it in list
+  // order instead of decoding the code again for every view: the decode's dependent chain
+  // (int to float, the octahedral fold, a square root and a division) stood before the
+  // voxel's plane, and the frog's new view took 12 % longer with it (splat_stage.cpp). 12
+  // bytes a surface voxel, beside the 13 above.
+  std::vector<glm::vec3> unit_normal;
 
   std::size_t size() const { return pos.size(); }
   void clear() {
@@ -33,6 +42,7 @@ struct SurfaceSet {
     normal.clear();
     faces.clear();
     offset_mm.clear();
+    unit_normal.clear();
   }
 };
 
