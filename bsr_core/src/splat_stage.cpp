@@ -41,6 +41,9 @@ struct SplatContext {
 // |n . view direction| below which a voxel's surface plane may trim its footprint.
 constexpr float kGrazing = 0.5f;
 
+// Voxels whose pixel and phase splat_band finds in one loop before their hidden tests.
+constexpr std::uint32_t kAhead = 32;
+
 // floor() without a libm call on baseline x86-64 (no SSE4.1 round instruction).
 inline int floor_to_int(float f) {
   const int i = static_cast<int>(f);
@@ -72,202 +75,221 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
   const std::size_t chunks = ctx.chunks, chunk = ctx.chunk;
   const ProjectedVoxel* const projected = ctx.projected;
   const std::uint32_t* const chunk_counts = ctx.chunk_counts;
+  struct {
+    int iu[kAhead], iv[kAhead], phase[kAhead];
+    float fu[kAhead], fv[kAhead];
+  } ahead;
   for (std::size_t c = 0; c < chunks; ++c) {
     const ProjectedVoxel* src = projected + c * chunk;
     const std::uint32_t count = chunk_counts[c];
-    for (std::uint32_t i = 0; i < count; ++i) {
-      const ProjectedVoxel& pv = src[i];
-      const int iu = floor_to_int(pv.u);
-      const int iv = floor_to_int(pv.v);
-      const float fu = pv.u - static_cast<float>(iu);
-      const float fv = pv.v - static_cast<float>(iv);
-      const auto fphases = static_cast<float>(phases);
-      const int phase = std::min(phases - 1, static_cast<int>(fv * fphases)) * phases +
-                        std::min(phases - 1, static_cast<int>(fu * fphases));
-      if (may_be_empty && footprint.begin(phase) == footprint.end(phase)) continue;
-      const FootprintTable::Pixel* first =
-          padded > 0 ? footprint.padded(phase) : footprint.begin(phase);
-      const FootprintTable::Pixel* last = padded > 0 ? first + padded : footprint.end(phase);
-      const FootprintTable::Extent& ext = footprint.extent(phase);
-      const int by0 = iv + ext.dy0 - y0, by1 = iv + ext.dy1 - y0;
-      if (by1 < band_lo || by0 >= band_hi) continue;
-      const int bx0 = iu + ext.dx0 - x0, bx1 = iu + ext.dx1 - x0;
-      if constexpr (Behind) {
-        if (bx1 < 0 || bx0 >= bw) continue;
+    for (std::uint32_t block = 0; block < count; block += kAhead) {
+      const std::uint32_t nb = std::min(kAhead, count - block);
+      // Each voxel's pixel, sub-pixel position and phase, for the block ahead of its hidden
+      // tests: a loop with no branch, so that the float-to-int chain of one voxel overlaps the
+      // next voxels' instead of standing before each hidden test's unpredictable branch.
+      for (std::uint32_t k = 0; k < nb; ++k) {
+        const ProjectedVoxel& pv = src[block + k];
+        const int iu = floor_to_int(pv.u);
+        const int iv = floor_to_int(pv.v);
+        const float fu = pv.u - static_cast<float>(iu);
+        const float fv = pv.v - static_cast<float>(iv);
+        const auto fphases = static_cast<float>(phases);
+        ahead.iu[k] = iu;
+        ahead.iv[k] = iv;
+        ahead.fu[k] = fu;
+        ahead.fv[k] = fv;
+        ahead.phase[k] = std::min(phases - 1, static_cast<int>(fv * fphases)) * phases +
+                         std::min(phases - 1, static_cast<int>(fu * fphases));
       }
-      const bool checked = bx0 < 0 || bx1 >= bw || by0 < band_lo || by1 >= band_hi;
-      // Most voxels' footprints lie wholly inside the band: they run without per-pixel
-      // bounds tests (Checked = false).
-      const auto splat_voxel = [&]<bool Checked>() {
-        const std::int64_t origin =
-            static_cast<std::int64_t>(iv - y0) * bw + static_cast<std::int64_t>(iu - x0);
-        const auto inside = [&](const FootprintTable::Pixel* px) {
-          if constexpr (!Checked) return true;
-          const int x = iu + px->dx - x0, y = iv + px->dy - y0;
-          return x >= 0 && x < bw && y >= band_lo && y < band_hi;
-        };
-        const auto slot_of = [&](const FootprintTable::Pixel* px) -> std::uint64_t& {
-          return keys[origin + static_cast<std::int64_t>(px->dy) * bw + px->dx];
-        };
-        // Exactly hidden: every footprint pixel already holds a depth nearer than the nearest
-        // this voxel can write (w + dw with dw >= -half_depth, and float rounding is monotonic),
-        // so no store below could change the buffer. Tested before the voxel's set-up and pixel
-        // work. Its occluders of the same substance mostly come first in projection's
-        // nearest-slice-first walk: 57 % of the projected voxels of the 256^3 phantom at 512x512
-        // are skipped here.
-        {
-          const std::uint32_t nearest = ordered_bits(pv.w - half_depth);
-          bool hidden = true;
-          for (const FootprintTable::Pixel* px = first; px != last; ++px) {
-            if (inside(px) && static_cast<std::uint32_t>(slot_of(px) >> 32) >= nearest) {
-              hidden = false;
+      for (std::uint32_t k = 0; k < nb; ++k) {
+        const ProjectedVoxel& pv = src[block + k];
+        const int iu = ahead.iu[k], iv = ahead.iv[k], phase = ahead.phase[k];
+        const float fu = ahead.fu[k], fv = ahead.fv[k];
+        if (may_be_empty && footprint.begin(phase) == footprint.end(phase)) continue;
+        const FootprintTable::Pixel* first =
+            padded > 0 ? footprint.padded(phase) : footprint.begin(phase);
+        const FootprintTable::Pixel* last = padded > 0 ? first + padded : footprint.end(phase);
+        const FootprintTable::Extent& ext = footprint.extent(phase);
+        const int by0 = iv + ext.dy0 - y0, by1 = iv + ext.dy1 - y0;
+        if (by1 < band_lo || by0 >= band_hi) continue;
+        const int bx0 = iu + ext.dx0 - x0, bx1 = iu + ext.dx1 - x0;
+        if constexpr (Behind) {
+          if (bx1 < 0 || bx0 >= bw) continue;
+        }
+        const bool checked = bx0 < 0 || bx1 >= bw || by0 < band_lo || by1 >= band_hi;
+        // Most voxels' footprints lie wholly inside the band: they run without per-pixel
+        // bounds tests (Checked = false).
+        const auto splat_voxel = [&]<bool Checked>() {
+          const std::int64_t origin =
+              static_cast<std::int64_t>(iv - y0) * bw + static_cast<std::int64_t>(iu - x0);
+          const auto inside = [&](const FootprintTable::Pixel* px) {
+            if constexpr (!Checked) return true;
+            const int x = iu + px->dx - x0, y = iv + px->dy - y0;
+            return x >= 0 && x < bw && y >= band_lo && y < band_hi;
+          };
+          const auto slot_of = [&](const FootprintTable::Pixel* px) -> std::uint64_t& {
+            return keys[origin + static_cast<std::int64_t>(px->dy) * bw + px->dx];
+          };
+          // Exactly hidden: every footprint pixel already holds a depth nearer than the nearest
+          // this voxel can write (w + dw with dw >= -half_depth, and float rounding is monotonic),
+          // so no store below could change the buffer. Tested before the voxel's set-up and pixel
+          // work. Its occluders of the same substance mostly come first in projection's
+          // nearest-slice-first walk: 57 % of the projected voxels of the 256^3 phantom at 512x512
+          // are skipped here.
+          {
+            const std::uint32_t nearest = ordered_bits(pv.w - half_depth);
+            bool hidden = true;
+            for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+              if (inside(px) && static_cast<std::uint32_t>(slot_of(px) >> 32) >= nearest) {
+                hidden = false;
+                break;
+              }
+            }
+            if (hidden) {
+              const int centre_row = std::clamp(iv - y0, 0, ctx.bh - 1);
+              occluded += static_cast<std::uint64_t>(centre_row >= band_lo && centre_row < band_hi);
+              return;
+            }
+          }
+          // The voxel's share of the face planes: p_k fu + q_k fv.
+          const float v0 = pp[0] * fu + pq[0] * fv, v1 = pp[1] * fu + pq[1] * fv,
+                      v2 = pp[2] * fu + pq[2] * fv;
+          // The voxel's surface plane in view space, n . x <= delta (x in mm from the centre),
+          // met by the pixel's ray at depth (delta - a) / n_w, a = (n_u du + n_v dv) r_V.
+          float nu = 0.0f, nv = 0.0f, inv_nw = 0.0f, delta = 0.0f;
+          int plane_kind = 0;  // 0 faces the viewer, 1 faces away, 2 edge-on
+          std::uint8_t faces = 0;
+          bool may_trim = false;
+          if constexpr (Surface) {
+            const glm::vec3 n = to_view * set.unit_normal[pv.index];
+            delta = set.offset_mm[pv.index];
+            nu = n.x * r;
+            nv = n.y * r;
+            plane_kind = n.z < -1e-6f ? 0 : (n.z > 1e-6f ? 1 : 2);
+            // Only surfaces seen at a grazing angle are trimmed: that is where the box staircase
+            // misplaces the silhouette, while on a surface facing the viewer a trimmed pixel gains
+            // nothing and a wrong plane estimate (a thin layer, a noisy voxel) would open a hole.
+            may_trim = std::abs(n.z) < kGrazing;
+            inv_nw = plane_kind == 2 ? 0.0f : 1.0f / n.z;
+            faces = set.faces[pv.index];
+          }
+          // Per voxel, one of three per-pixel depths: the plane's (a surface facing the viewer,
+          // well conditioned across the footprint), the box's entry (no surface plane, or one
+          // facing away that may not trim), or both with the rim test (a grazing surface).
+          enum class Mode { Plane, Box, Trim };
+          const Mode mode = !Surface          ? Mode::Box
+                            : may_trim        ? Mode::Trim
+                            : plane_kind == 0 ? Mode::Plane
+                                              : Mode::Box;
+          const float plane_base = (delta + nu * fu + nv * fv) * inv_nw;
+          const std::uint32_t index = pv.index;
+          const float w = pv.w;
+          // The plane's depths under this footprint, indexed like slot_of (Behind only).
+          const std::int64_t cut_origin =
+              static_cast<std::int64_t>(iv - y0 + ctx.cut_oy) * ctx.cut_stride +
+              static_cast<std::int64_t>(iu - x0 + ctx.cut_ox);
+          const auto key_at = [&](const FootprintTable::Pixel* px, float dw) {
+            return (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index | px->pad;
+          };
+          const auto store = [&](const FootprintTable::Pixel* px, float dw) {
+            if constexpr (Behind) {
+              // In front of the plane (or outside the polygon, NaN): removed by the cut.
+              const float plane =
+                  ctx.cut_depth[cut_origin + static_cast<std::int64_t>(px->dy) * ctx.cut_stride +
+                                px->dx];
+              if (!(w + dw >= plane)) return;
+              // Not a pixel the layer finds: the untrimmed splat could beat the front's trimmed
+              // key there, and which voxels reach it depends on the need blocks, not the pixel.
+              const std::uint64_t fk =
+                  ctx.front_keys[origin + static_cast<std::int64_t>(px->dy) * bw + px->dx];
+              if (!(from_ordered_bits(static_cast<std::uint32_t>(fk >> 32)) < plane)) return;
+            }
+            const std::uint64_t key = key_at(px, dw);
+            std::uint64_t& slot = slot_of(px);
+            slot = std::min(slot, key);  // branch-free: the comparison is unpredictable
+          };
+          // Depth where the ray enters the voxel box: the union of a substance's boxes then has
+          // its exact front surface in the buffer, not a voxel-centre staircase.
+          const auto box_entry = [&](const FootprintTable::Pixel* px) {
+            const float dw = std::max({px->entry[0] - v0, px->entry[1] - v1, px->entry[2] - v2});
+            return std::clamp(dw, -half_depth, half_depth);
+          };
+          switch (mode) {
+            case Mode::Plane:
+              for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+                if (!inside(px)) continue;
+                store(px, std::clamp(plane_base - (nu * px->ox + nv * px->oy) * inv_nw, -half_depth,
+                                     half_depth));
+              }
               break;
-            }
-          }
-          if (hidden) {
-            const int centre_row = std::clamp(iv - y0, 0, ctx.bh - 1);
-            occluded += static_cast<std::uint64_t>(centre_row >= band_lo && centre_row < band_hi);
-            return;
-          }
-        }
-        // The voxel's share of the face planes: p_k fu + q_k fv.
-        const float v0 = pp[0] * fu + pq[0] * fv, v1 = pp[1] * fu + pq[1] * fv,
-                    v2 = pp[2] * fu + pq[2] * fv;
-        // The voxel's surface plane in view space, n . x <= delta (x in mm from the centre),
-        // met by the pixel's ray at depth (delta - a) / n_w, a = (n_u du + n_v dv) r_V.
-        float nu = 0.0f, nv = 0.0f, inv_nw = 0.0f, delta = 0.0f;
-        int plane_kind = 0;  // 0 faces the viewer, 1 faces away, 2 edge-on
-        std::uint8_t faces = 0;
-        bool may_trim = false;
-        if constexpr (Surface) {
-          const glm::vec3 n = to_view * set.unit_normal[pv.index];
-          delta = set.offset_mm[pv.index];
-          nu = n.x * r;
-          nv = n.y * r;
-          plane_kind = n.z < -1e-6f ? 0 : (n.z > 1e-6f ? 1 : 2);
-          // Only surfaces seen at a grazing angle are trimmed: that is where the box staircase
-          // misplaces the silhouette, while on a surface facing the viewer a trimmed pixel gains
-          // nothing and a wrong plane estimate (a thin layer, a noisy voxel) would open a hole.
-          may_trim = std::abs(n.z) < kGrazing;
-          inv_nw = plane_kind == 2 ? 0.0f : 1.0f / n.z;
-          faces = set.faces[pv.index];
-        }
-        // Per voxel, one of three per-pixel depths: the plane's (a surface facing the viewer,
-        // well conditioned across the footprint), the box's entry (no surface plane, or one
-        // facing away that may not trim), or both with the rim test (a grazing surface).
-        enum class Mode { Plane, Box, Trim };
-        const Mode mode = !Surface          ? Mode::Box
-                          : may_trim        ? Mode::Trim
-                          : plane_kind == 0 ? Mode::Plane
-                                            : Mode::Box;
-        const float plane_base = (delta + nu * fu + nv * fv) * inv_nw;
-        const std::uint32_t index = pv.index;
-        const float w = pv.w;
-        // The plane's depths under this footprint, indexed like slot_of (Behind only).
-        const std::int64_t cut_origin =
-            static_cast<std::int64_t>(iv - y0 + ctx.cut_oy) * ctx.cut_stride +
-            static_cast<std::int64_t>(iu - x0 + ctx.cut_ox);
-        const auto key_at = [&](const FootprintTable::Pixel* px, float dw) {
-          return (static_cast<std::uint64_t>(ordered_bits(w + dw)) << 32) | index | px->pad;
-        };
-        const auto store = [&](const FootprintTable::Pixel* px, float dw) {
-          if constexpr (Behind) {
-            // In front of the plane (or outside the polygon, NaN): removed by the cut.
-            const float plane =
-                ctx.cut_depth[cut_origin + static_cast<std::int64_t>(px->dy) * ctx.cut_stride +
-                              px->dx];
-            if (!(w + dw >= plane)) return;
-            // Not a pixel the layer finds: the untrimmed splat could beat the front's trimmed
-            // key there, and which voxels reach it depends on the need blocks, not the pixel.
-            const std::uint64_t fk =
-                ctx.front_keys[origin + static_cast<std::int64_t>(px->dy) * bw + px->dx];
-            if (!(from_ordered_bits(static_cast<std::uint32_t>(fk >> 32)) < plane)) return;
-          }
-          const std::uint64_t key = key_at(px, dw);
-          std::uint64_t& slot = slot_of(px);
-          slot = std::min(slot, key);  // branch-free: the comparison is unpredictable
-        };
-        // Depth where the ray enters the voxel box: the union of a substance's boxes then has
-        // its exact front surface in the buffer, not a voxel-centre staircase.
-        const auto box_entry = [&](const FootprintTable::Pixel* px) {
-          const float dw = std::max({px->entry[0] - v0, px->entry[1] - v1, px->entry[2] - v2});
-          return std::clamp(dw, -half_depth, half_depth);
-        };
-        switch (mode) {
-          case Mode::Plane:
-            for (const FootprintTable::Pixel* px = first; px != last; ++px) {
-              if (!inside(px)) continue;
-              store(px, std::clamp(plane_base - (nu * px->ox + nv * px->oy) * inv_nw, -half_depth,
-                                   half_depth));
-            }
-            break;
-          case Mode::Box:
-            for (const FootprintTable::Pixel* px = first; px != last; ++px) {
-              if (!inside(px)) continue;
-              store(px, box_entry(px));
-            }
-            break;
-          case Mode::Trim:
-            for (const FootprintTable::Pixel* px = first; px != last; ++px) {
-              if (!inside(px)) continue;
-              const float dw = box_entry(px);
-              const float ex0 = px->exit[0] - v0, ex1 = px->exit[1] - v1, ex2 = px->exit[2] - v2;
-              const float exit = std::clamp(std::min({ex0, ex1, ex2}), dw, half_depth);
-              const float a = nu * (px->ox - fu) + nv * (px->oy - fv);
-              bool outside;  // the ray misses the surface's inside within this box
-              bool beyond;   // ... and within the next box's depth too
-              float enter = dw;
-              if (plane_kind == 0) {
-                enter = (delta - a) * inv_nw;
-                const float meets = (delta + margin_mm - a) * inv_nw;
-                outside = meets > exit;
-                beyond = meets > exit + 2.0f * half_depth;
-              } else if (plane_kind == 1) {
-                outside = (delta + margin_mm - a) * inv_nw < dw;
-                beyond = outside;
-              } else {
-                outside = a > delta + margin_mm;
-                beyond = outside;
+            case Mode::Box:
+              for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+                if (!inside(px)) continue;
+                store(px, box_entry(px));
               }
-              // The layer behind the cut keeps every pixel: it is re-splatted block by block
-              // as the plane moves, so no refill could tell a hole the trim opened from
-              // silhouette there, and the trim's holes showed the background through the
-              // far wall of a hollow substance (BehindTheCut.HollowShellShowsItsFarWall,
-              // cut_behind_test.cpp: 0.20-0.27 % of the cut's pixels black at 1/1/5 and
-              // 0.57-0.78 % at 1/1/8 with the trim, none without it). An outside pixel takes
-              // the box's exit depth there, where the ray leaves the voxel.
-              if (!Behind && outside) {
-                // Dropped where the ray then leaves the substance (an open face). Behind a
-                // closed face the same substance continues, maybe in a voxel never projected
-                // (one whose open faces all face away): dropped there only where the voxel's
-                // own surface plane, carried one box deeper (the box's whole depth extent),
-                // still keeps the ray outside. Keeping every such pixel left a sphere's
-                // silhouette 0.31 voxel too large at 1/1/1 and 0.95 at 1/1/5; with this,
-                // box_offset (box_offset.cpp) and the 0.1 px margin 0.075 and 0.19 with
-                // intensity (Silhouettes.FollowTheSubVoxelSurface). What a misplaced plane drops
-                // inside the silhouette, refill_enclosed_trims puts back.
-                const std::uint8_t leaving = ex0 <= ex1 ? (ex0 <= ex2 ? back[0] : back[2])
-                                                        : (ex1 <= ex2 ? back[1] : back[2]);
-                if ((faces & leaving) != 0 || beyond) {
-                  // A drop onto a pixel still empty is kept for the refill: only a pixel that
-                  // stays empty can open a hole, and one that holds a key now always will.
-                  const std::uint64_t& slot = slot_of(px);
-                  if (slot == kEmptyKey) {
-                    ctx.trimmed->push_back({static_cast<std::uint32_t>(&slot - keys),
-                                            key_at(px, std::clamp(enter, dw, exit))});
-                  }
-                  continue;
+              break;
+            case Mode::Trim:
+              for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+                if (!inside(px)) continue;
+                const float dw = box_entry(px);
+                const float ex0 = px->exit[0] - v0, ex1 = px->exit[1] - v1, ex2 = px->exit[2] - v2;
+                const float exit = std::clamp(std::min({ex0, ex1, ex2}), dw, half_depth);
+                const float a = nu * (px->ox - fu) + nv * (px->oy - fv);
+                bool outside;  // the ray misses the surface's inside within this box
+                bool beyond;   // ... and within the next box's depth too
+                float enter = dw;
+                if (plane_kind == 0) {
+                  enter = (delta - a) * inv_nw;
+                  const float meets = (delta + margin_mm - a) * inv_nw;
+                  outside = meets > exit;
+                  beyond = meets > exit + 2.0f * half_depth;
+                } else if (plane_kind == 1) {
+                  outside = (delta + margin_mm - a) * inv_nw < dw;
+                  beyond = outside;
+                } else {
+                  outside = a > delta + margin_mm;
+                  beyond = outside;
                 }
+                // The layer behind the cut keeps every pixel: it is re-splatted block by block
+                // as the plane moves, so no refill could tell a hole the trim opened from
+                // silhouette there, and the trim's holes showed the background through the
+                // far wall of a hollow substance (BehindTheCut.HollowShellShowsItsFarWall,
+                // cut_behind_test.cpp: 0.20-0.27 % of the cut's pixels black at 1/1/5 and
+                // 0.57-0.78 % at 1/1/8 with the trim, none without it). An outside pixel takes
+                // the box's exit depth there, where the ray leaves the voxel.
+                if (!Behind && outside) {
+                  // Dropped where the ray then leaves the substance (an open face). Behind a
+                  // closed face the same substance continues, maybe in a voxel never projected
+                  // (one whose open faces all face away): dropped there only where the voxel's
+                  // own surface plane, carried one box deeper (the box's whole depth extent),
+                  // still keeps the ray outside. Keeping every such pixel left a sphere's
+                  // silhouette 0.31 voxel too large at 1/1/1 and 0.95 at 1/1/5; with this,
+                  // box_offset (box_offset.cpp) and the 0.1 px margin 0.075 and 0.19 with
+                  // intensity (Silhouettes.FollowTheSubVoxelSurface). What a misplaced plane drops
+                  // inside the silhouette, refill_enclosed_trims puts back.
+                  const std::uint8_t leaving = ex0 <= ex1 ? (ex0 <= ex2 ? back[0] : back[2])
+                                                          : (ex1 <= ex2 ? back[1] : back[2]);
+                  if ((faces & leaving) != 0 || beyond) {
+                    // A drop onto a pixel still empty is kept for the refill: only a pixel that
+                    // stays empty can open a hole, and one that holds a key now always will.
+                    const std::uint64_t& slot = slot_of(px);
+                    if (slot == kEmptyKey) {
+                      ctx.trimmed->push_back({static_cast<std::uint32_t>(&slot - keys),
+                                              key_at(px, std::clamp(enter, dw, exit))});
+                    }
+                    continue;
+                  }
+                }
+                store(px, std::clamp(enter, dw, exit));
               }
-              store(px, std::clamp(enter, dw, exit));
-            }
-            break;
+              break;
+          }
+        };
+        if (checked) {
+          splat_voxel.template operator()<true>();
+        } else {
+          splat_voxel.template operator()<false>();
         }
-      };
-      if (checked) {
-        splat_voxel.template operator()<true>();
-      } else {
-        splat_voxel.template operator()<false>();
       }
     }
   }
