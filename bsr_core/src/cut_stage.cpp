@@ -45,9 +45,8 @@ void find_cut_open(const Volume& volume, const ClipRaster& clip,
 }
 
 BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, int threads) {
-  assert(in.set && in.substance && in.light && in.vt && in.facing && in.projected &&
-         in.chunk_counts && in.runs && in.footprint && in.clip && in.open && in.front && in.need &&
-         in.scratch);
+  assert(in.set && in.substance && in.light && in.vt && in.projected && in.chunk_counts &&
+         in.runs && in.footprint && in.clip && in.open && in.front && in.need && in.scratch);
   const ClipRaster& clip = *in.clip;
   const CutOpen& open = *in.open;
   const SubstanceBuffer& front = *in.front;
@@ -174,8 +173,8 @@ BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, 
   // Eq. 8 for the needed pixels of the blocks splatted, where the key is not the front's,
   // exactly as shade_buffer() computes it (shading_stage.cpp). A key kept from the last build
   // gets the same shade again.
-  const float* const cos_of = in.facing->data();
-  const std::uint16_t* codes = in.set->normal.data();
+  const glm::vec3 forward = view_forward(vt);
+  const glm::vec3* normals = in.set->unit_normal.data();
   const double front_mm = vt.front_mm;
   const Substance& substance = *in.substance;
   const Light& light = *in.light;
@@ -198,8 +197,8 @@ BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, 
       }
       const auto index = static_cast<std::uint32_t>(key & 0xFFFFFFFFu);
       const float depth = from_ordered_bits(static_cast<std::uint32_t>(key >> 32));
-      bs[i] =
-          shade_eq8(substance, light, cos_of[codes[index]], static_cast<double>(depth) - front_mm);
+      bs[i] = shade_eq8(substance, light, facing_of(normals[index], forward),
+                        static_cast<double>(depth) - front_mm);
     }
   }
   return result;

@@ -81,8 +81,6 @@ struct Renderer::Impl {
   detail::ViewTransform vt;
   std::uint64_t vt_version = 0;
   detail::FootprintTable footprint;
-  std::vector<float> facing;  // stage 4's G.S per normal code, for view facing_view
-  std::uint64_t facing_view = 0;
   Light light;
   std::optional<ClipPolygon> clip;
   detail::ClipRaster clip_raster;
@@ -305,12 +303,6 @@ void Renderer::Impl::run_view_stages() {
     if (project || state[s].shading_dirty) jobs.push_back({s, project});
   }
   if (jobs.empty()) return;
-  if (facing_view != view_version) {
-    const auto t0 = Clock::now();
-    detail::facing_table(vt, options.normal_encoding, facing, threads);
-    facing_view = view_version;
-    stats[Stage::Shading].last_ms += ms_since(t0);
-  }
   // Largest first, so that the dynamic schedule ends on small units.
   std::sort(jobs.begin(), jobs.end(), [this](const Job& a, const Job& b) {
     const std::size_t na = surfaces[a.substance].size(), nb = surfaces[b.substance].size();
@@ -383,7 +375,7 @@ void Renderer::Impl::run_view_stages() {
       for (std::size_t p = 0; p < area; p += kShadeBlock) {
 #pragma omp task firstprivate(p) if (split)
         timed(cpu[j][2], [&] {
-          detail::shade_pixels(surfaces[s], substances[s], light, vt, facing, *buffer, p,
+          detail::shade_pixels(surfaces[s], substances[s], light, vt, *buffer, p,
                                std::min(area, p + kShadeBlock));
         });
       }
@@ -472,7 +464,6 @@ void Renderer::Impl::run_behind_cut() {
     in.substance = &substances[s];
     in.light = &light;
     in.vt = &vt;
-    in.facing = &facing;
     in.splat = splat;
     in.projected = &st.projection.projected;
     in.chunk_counts = &st.projection.chunk_counts;

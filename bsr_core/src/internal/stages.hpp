@@ -2,6 +2,7 @@
 // The pipeline's stage entry points (one source file each). Each validates its inputs
 // with assertions (the Renderer has validated the user's values) and runs parallel passes
 // with OpenMP; none depends on the thread count for its result.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -110,17 +111,22 @@ std::uint64_t splat_rows(const SurfaceSet& set, const SplatOptions& options,
                          int band);
 void splat_finish(const ViewTransform& vt, SubstanceBuffer& buffer);
 
-// Stage 4's view term, G.S = |n . forward| (the normal flipped toward the viewer), for each
-// of the 65536 normal codes: once per view for every substance, so that shading looks it up
-// instead of decoding a normal per pixel.
-void facing_table(const ViewTransform& vt, NormalEncoding encoding, std::vector<float>& out,
-                  int threads);
+// Stage 4's view term, G.S = |n . forward| (the normal flipped toward the viewer), of a
+// surface voxel's decoded normal (SurfaceSet::unit_normal). The view's forward axis is
+// view_forward(vt). Stage 4 and stage 4b (cut_stage.cpp) both shade with it, so that their
+// shades are the same bits.
+inline glm::vec3 view_forward(const ViewTransform& vt) {
+  return glm::vec3(glm::dvec3(vt.rotation[0][2], vt.rotation[1][2], vt.rotation[2][2]));
+}
+inline float facing_of(const glm::vec3& unit_normal, const glm::vec3& forward) {
+  return std::abs(glm::dot(unit_normal, forward));
+}
 
 // Stage 4: eq. 8 for the covered pixels [begin, end) of one substance's buffer (in buffer
-// order; distinct ranges may run at once); facing from facing_table().
+// order; distinct ranges may run at once).
 void shade_pixels(const SurfaceSet& set, const Substance& substance, const Light& light,
-                  const ViewTransform& vt, const std::vector<float>& facing,
-                  SubstanceBuffer& buffer, std::size_t begin, std::size_t end);
+                  const ViewTransform& vt, SubstanceBuffer& buffer, std::size_t begin,
+                  std::size_t end);
 
 // The clip polygon scan-converted for one view (part of stage 5).
 struct ClipRaster {
@@ -219,7 +225,6 @@ struct BehindCutInputs {
   const Substance* substance = nullptr;
   const Light* light = nullptr;
   const ViewTransform* vt = nullptr;
-  const std::vector<float>* facing = nullptr;  // facing_table() of this view
   SplatOptions splat;
   const std::vector<ProjectedVoxel>* projected = nullptr;
   const std::vector<std::uint32_t>* chunk_counts = nullptr;
