@@ -32,8 +32,10 @@ void project_chunk(const SurfaceSet& set, const ViewTransform& vt, const Footpri
   const double hi_u = vt.width + footprint.half_width() + 1.0;
   const double lo_v = -footprint.half_height() - 1.0;
   const double hi_v = vt.height + footprint.half_height() + 1.0;
-  const glm::dmat3& a = vt.a;
   const glm::dvec3& b = vt.b;
+  const glm::dvec3* const tx = vt.axis_terms[0].data();
+  const glm::dvec3* const ty = vt.axis_terms[1].data();
+  const glm::dvec3* const tz = vt.axis_terms[2].data();
   // The list runs along x in rows of increasing y in slices of increasing z. Walked
   // backwards where the depth w falls with z (nearer is smaller), the slices come
   // nearest-first, and so do the voxels whose occluders of the same substance lie in nearer
@@ -41,7 +43,7 @@ void project_chunk(const SurfaceSet& set, const ViewTransform& vt, const Footpri
   // voxels within a slice follow the slices' direction, nearest-first in half the views;
   // walking slices and rows each their own way reads the list in jumps, which measured
   // slower than the better order gains.
-  const bool reverse = a[2][2] < 0.0;
+  const bool reverse = vt.a[2][2] < 0.0;
 
   ProjectionPartial p;
   // Chunk c holds walking positions [begin, end); position j is voxel j, or n - 1 - j.
@@ -80,14 +82,19 @@ void project_chunk(const SurfaceSet& set, const ViewTransform& vt, const Footpri
   for (std::uint32_t k = 0; k < nfacing; ++k) {
     const std::uint32_t i = facing[k];
     const VoxelPos& at = set.pos[i];
-    const double x = at.x, y = at.y, z = at.z;
-    const double u = a[0][0] * x + a[1][0] * y + a[2][0] * z + b.x;
-    const double v = a[0][1] * x + a[1][1] * y + a[2][1] * z + b.y;
+    assert(at.x < vt.axis_terms[0].size() && at.y < vt.axis_terms[1].size() &&
+           at.z < vt.axis_terms[2].size());
+    // Eq. 4: t(p) = A p + b, as ((a[0] x + a[1] y) + a[2] z) + b (ViewTransform::axis_terms).
+    const glm::dvec3& px = tx[at.x];
+    const glm::dvec3& py = ty[at.y];
+    const glm::dvec3& pz = tz[at.z];
+    const double u = px.x + py.x + pz.x + b.x;
+    const double v = px.y + py.y + pz.y + b.y;
     if (u < lo_u || u > hi_u || v < lo_v || v > hi_v) {
       ++p.off;
       continue;
     }
-    const double w = a[0][2] * x + a[1][2] * y + a[2][2] * z + b.z;
+    const double w = px.z + py.z + pz.z + b.z;
     const auto fu = static_cast<float>(u);
     const auto fv = static_cast<float>(v);
     const auto fw = static_cast<float>(w);

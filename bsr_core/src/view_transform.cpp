@@ -46,6 +46,11 @@ ViewTransform ViewTransform::make(const Volume& volume, const View& view) {
     t.front_planes[static_cast<std::size_t>(t.front_plane_count++)] = glm::dvec3(c, p, q);
   }
   t.half_depth_extent_mm = 0.5 * (std::abs(t.a[0][2]) + std::abs(t.a[1][2]) + std::abs(t.a[2][2]));
+  for (int k = 0; k < 3; ++k) {
+    std::vector<glm::dvec3>& terms = t.axis_terms[static_cast<std::size_t>(k)];
+    terms.resize(static_cast<std::size_t>(volume.dims[k]));
+    for (std::size_t i = 0; i < terms.size(); ++i) terms[i] = t.a[k] * static_cast<double>(i);
+  }
   return t;
 }
 

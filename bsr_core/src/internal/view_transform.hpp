@@ -1,6 +1,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -34,6 +35,11 @@ struct ViewTransform {
   // symmetry the exit depth is min_k (-c_k + p_k du + q_k dv).
   std::array<std::uint8_t, 3> back_face{};
   double half_depth_extent_mm = 0.0;  // half the box's extent along w
+  // A's columns times each grid index: axis_terms[k][i] = a[k] * i, so that stage 2 forms
+  // t(p) = ((a[0] x + a[1] y) + a[2] z) + b from three lookups, the same products and sums in
+  // the same order as the product itself (the same bits), without the multiplies and the
+  // integer-to-double conversions (projection_stage.cpp).
+  std::array<std::vector<glm::dvec3>, 3> axis_terms;
 
   static ViewTransform make(const Volume& volume, const View& view);
 
