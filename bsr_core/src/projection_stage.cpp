@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include "internal/stages.hpp"
@@ -67,18 +68,7 @@ void project_chunk(const SurfaceSet& set, const ViewTransform& vt, const Footpri
     nfacing += static_cast<std::uint32_t>((set.faces[i] & visible) != 0);
   }
   p.back = (end - begin) - nfacing;
-  // Pass 2: eq. 4 for those, and the screen test; the bounds of every run of kRunLength
-  // records on the way.
-  ProjectedRun run;
-  ProjectedRun* const run_out = out.runs.data() + c * runs_per_chunk;
-  const auto close_run = [&]() {
-    run_out[(count - 1) / kRunLength] = run;
-    p.u0 = std::min(p.u0, run.u0);
-    p.u1 = std::max(p.u1, run.u1);
-    p.v0 = std::min(p.v0, run.v0);
-    p.v1 = std::max(p.v1, run.v1);
-    run = ProjectedRun{};
-  };
+  // Pass 2: eq. 4 for those, and the screen test.
   for (std::uint32_t k = 0; k < nfacing; ++k) {
     const std::uint32_t i = facing[k];
     const VoxelPos& at = set.pos[i];
@@ -95,19 +85,38 @@ void project_chunk(const SurfaceSet& set, const ViewTransform& vt, const Footpri
       continue;
     }
     const double w = px.z + py.z + pz.z + b.z;
-    const auto fu = static_cast<float>(u);
-    const auto fv = static_cast<float>(v);
-    const auto fw = static_cast<float>(w);
-    dst[count++] = {fu, fv, fw, i};
-    run.u0 = std::min(run.u0, fu);
-    run.u1 = std::max(run.u1, fu);
-    run.v0 = std::min(run.v0, fv);
-    run.v1 = std::max(run.v1, fv);
-    run.w0 = std::min(run.w0, fw);
-    run.w1 = std::max(run.w1, fw);
-    if (count % kRunLength == 0) close_run();
+    dst[count++] = {static_cast<float>(u), static_cast<float>(v), static_cast<float>(w), i};
   }
-  if (count % kRunLength != 0) close_run();
+  // Pass 3: the bounds of every run of kRunLength records, each record's (u, v, w) as three
+  // lanes of one vector min and max (the fourth lane, the index, is not read).
+  using Lanes = float __attribute__((vector_size(16)));
+  static_assert(sizeof(ProjectedVoxel) == sizeof(Lanes) && offsetof(ProjectedVoxel, u) == 0 &&
+                offsetof(ProjectedVoxel, v) == 4 && offsetof(ProjectedVoxel, w) == 8);
+  ProjectedRun* const run_out = out.runs.data() + c * runs_per_chunk;
+  for (std::uint32_t r0 = 0; r0 < count; r0 += kRunLength) {
+    const std::uint32_t r1 = std::min(count, r0 + kRunLength);
+    // Seeded as ProjectedRun is, so that each lane is std::min / std::max in record order.
+    constexpr float kMax = std::numeric_limits<float>::max();
+    Lanes lo = {kMax, kMax, kMax, kMax}, hi = {-kMax, -kMax, -kMax, -kMax};
+    for (std::uint32_t k = r0; k < r1; ++k) {
+      Lanes rec;
+      __builtin_memcpy(&rec, &dst[k], sizeof(rec));
+      lo = rec < lo ? rec : lo;
+      hi = hi < rec ? rec : hi;
+    }
+    ProjectedRun run;
+    run.u0 = lo[0];
+    run.v0 = lo[1];
+    run.w0 = lo[2];
+    run.u1 = hi[0];
+    run.v1 = hi[1];
+    run.w1 = hi[2];
+    run_out[r0 / kRunLength] = run;
+    p.u0 = std::min(p.u0, run.u0);
+    p.u1 = std::max(p.u1, run.u1);
+    p.v0 = std::min(p.v0, run.v0);
+    p.v1 = std::max(p.v1, run.v1);
+  }
   p.projected = count;
   out.chunk_counts[c] = count;
   out.partial[c] = p;
