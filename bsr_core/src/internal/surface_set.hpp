@@ -30,10 +30,10 @@ struct SurfaceSet {
   std::vector<float> offset_mm;
   // The stored normal decoded (NormalDecoder, internal/normal_decode.hpp: the floats every
   // kernel's decode gives), once in stage 1. The splat's per-voxel set-up reads it in list
-  // order instead of decoding the code again for every view: the decode's dependent chain
-  // (int to float, the octahedral fold, a square root and a division) stood before the
-  // voxel's plane, and the frog's new view took 12 % longer with it (splat_stage.cpp). 12
-  // bytes a surface voxel, beside the 13 above.
+  // order, and shading (stages 4 and 4b) takes G.S from it, instead of decoding the code again
+  // for every view: the decode's dependent chain (int to float, the octahedral fold, a square
+  // root and a division) stood before the voxel's plane, and the frog's new view took 12 %
+  // longer with it (splat_stage.cpp). 12 bytes a surface voxel, beside the 13 above.
   std::vector<glm::vec3> unit_normal;
 
   std::size_t size() const { return pos.size(); }
