@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "bsr/shading.hpp"
-#include "internal/normal_decode.hpp"
 #include "internal/stages.hpp"
 
 namespace bsr::detail {
@@ -91,9 +90,8 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
   const float imin = in.intensity_min, iscale = in.intensity_scale;
   const bool paint_colour = in.clip_paint && in.clip_paint->paint == ClipPaint::Colour;
   const glm::vec3 clip_colour = in.clip_paint ? in.clip_paint->colour : glm::vec3(1.0f);
-  const glm::vec3 forward(glm::dvec3(vt.rotation[0][2], vt.rotation[1][2], vt.rotation[2][2]));
+  const glm::vec3 forward = view_forward(vt);
   const glm::vec3 bg = in.background;
-  const NormalDecoder decode(in.normal_encoding);
 
   // Per substance what compositing reads, gathered once per frame: buffer pointers and the
   // premultiplied alpha * colour of eq. 9.
@@ -368,7 +366,7 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
               voxel = at.x +
                       nx * (static_cast<std::int64_t>(at.y) + ny * static_cast<std::int64_t>(at.z));
               if (in.output_normals) {
-                normal = decode(set.normal[index]);
+                normal = set.unit_normal[index];
                 if (glm::dot(normal, forward) > 0.0f) normal = -normal;
               }
             }
@@ -529,7 +527,7 @@ void composite(const CompositeInputs& in, Frame& frame, int threads) {
               front_voxel = at.x + nx * (static_cast<std::int64_t>(at.y) +
                                          ny * static_cast<std::int64_t>(at.z));
               if (in.output_normals) {
-                glm::vec3 n = decode(set.normal[e.index]);
+                glm::vec3 n = set.unit_normal[e.index];
                 if (glm::dot(n, forward) > 0.0f) n = -n;
                 front_normal = n;
               }

@@ -171,7 +171,7 @@ BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, 
   for (const std::uint32_t n : in.scratch->selected_counts) result.splatted += n;
 
   // Eq. 8 for the needed pixels of the blocks splatted, where the key is not the front's,
-  // exactly as shade_buffer() computes it (shading_stage.cpp). A key kept from the last build
+  // exactly as shade_pixels() computes it (shading_stage.cpp). A key kept from the last build
   // gets the same shade again.
   const glm::vec3 forward = view_forward(vt);
   const glm::vec3* normals = in.set->unit_normal.data();

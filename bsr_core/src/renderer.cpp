@@ -246,7 +246,10 @@ void Renderer::set_output_normals(bool on) {
 
 void Renderer::Impl::ensure_view_transform() {
   if (vt_version == view_version) return;
+  // The per-axis tables keep their memory from view to view (no allocation once warm).
+  std::array<std::vector<glm::dvec3>, 3> terms = std::move(vt.axis_terms);
   vt = detail::ViewTransform::make(*volume, view);
+  vt.fill_axis_terms(*volume, terms);
   footprint = detail::FootprintTable::build(vt, options.footprint_phases);
   vt_version = view_version;
 }
@@ -540,7 +543,6 @@ void Renderer::Impl::run_composite() {
   in.clip = &clip_raster;
   in.clip_paint = clip ? &*clip : nullptr;
   in.vt = &vt;
-  in.normal_encoding = options.normal_encoding;
   in.background = background;
   in.output_normals = options.output_normals;
   in.kept = &composite_kept;

@@ -41,7 +41,10 @@ struct SplatContext {
 // |n . view direction| below which a voxel's surface plane may trim its footprint.
 constexpr float kGrazing = 0.5f;
 
-// Voxels whose pixel and phase splat_band finds in one loop before their hidden tests.
+// Voxels whose pixel and phase splat_band finds in one loop before their hidden tests. With
+// that chain inside the hidden tests' loop, the frog's new view took 5.93-6.03 ms against
+// 4.79-5.01 (bsr_io_bench FrogNewView/512/2, alternating runs, 2026-12-24); blocks of 16, 64
+// and 128 voxels measured within 2 % of 32.
 constexpr std::uint32_t kAhead = 32;
 
 // floor() without a libm call on baseline x86-64 (no SSE4.1 round instruction).

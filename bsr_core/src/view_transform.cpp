@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "internal/surface_set.hpp"
 
@@ -46,12 +47,17 @@ ViewTransform ViewTransform::make(const Volume& volume, const View& view) {
     t.front_planes[static_cast<std::size_t>(t.front_plane_count++)] = glm::dvec3(c, p, q);
   }
   t.half_depth_extent_mm = 0.5 * (std::abs(t.a[0][2]) + std::abs(t.a[1][2]) + std::abs(t.a[2][2]));
-  for (int k = 0; k < 3; ++k) {
-    std::vector<glm::dvec3>& terms = t.axis_terms[static_cast<std::size_t>(k)];
-    terms.resize(static_cast<std::size_t>(volume.dims[k]));
-    for (std::size_t i = 0; i < terms.size(); ++i) terms[i] = t.a[k] * static_cast<double>(i);
-  }
   return t;
+}
+
+void ViewTransform::fill_axis_terms(const Volume& volume,
+                                    std::array<std::vector<glm::dvec3>, 3>& storage) {
+  for (int k = 0; k < 3; ++k) {
+    std::vector<glm::dvec3>& terms = axis_terms[static_cast<std::size_t>(k)];
+    terms = std::move(storage[static_cast<std::size_t>(k)]);
+    terms.resize(static_cast<std::size_t>(volume.dims[k]));
+    for (std::size_t i = 0; i < terms.size(); ++i) terms[i] = a[k] * static_cast<double>(i);
+  }
 }
 
 glm::dvec3 ViewTransform::project_world(const glm::dvec3& world) const {

@@ -285,7 +285,6 @@ struct CompositeInputs {
   const ClipRaster* clip = nullptr;
   const ClipPolygon* clip_paint = nullptr;  // paint mode and colour; null without a clip
   const ViewTransform* vt = nullptr;
-  NormalEncoding normal_encoding = NormalEncoding::Octahedral;
   glm::vec3 background{0.0f};
   bool output_normals = false;
   // Kept with the frame from one composite to the next (null: none kept).

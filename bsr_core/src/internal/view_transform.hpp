@@ -39,9 +39,12 @@ struct ViewTransform {
   // t(p) = ((a[0] x + a[1] y) + a[2] z) + b from three lookups, the same products and sums in
   // the same order as the product itself (the same bits), without the multiplies and the
   // integer-to-double conversions (projection_stage.cpp).
+  // Filled by fill_axis_terms(), not by make().
   std::array<std::vector<glm::dvec3>, 3> axis_terms;
 
   static ViewTransform make(const Volume& volume, const View& view);
+  // Fills axis_terms for the volume's grid, taking `storage`'s memory (the last view's tables).
+  void fill_axis_terms(const Volume& volume, std::array<std::vector<glm::dvec3>, 3>& storage);
 
   glm::dvec3 project_world(const glm::dvec3& world) const;      // -> (u px, v px, w mm)
   glm::dvec3 unproject(double u, double v, double w_mm) const;  // -> world
