@@ -16,6 +16,11 @@ struct SplatContext {
   const std::uint32_t* chunk_counts;
   std::size_t chunks, chunk;
   const FootprintTable* footprint;
+  // The bounds of each chunk's runs of kRunLength records (ProjectionOutput::runs), or null
+  // (the layer behind the cut, whose records select_behind_cut chose), and the footprints' row
+  // reach over every phase: a run whose rows all miss the band is skipped whole.
+  const ProjectedRun* runs = nullptr;
+  int reach_dy0 = 0, reach_dy1 = 0;
   const SurfaceSet* set;
   std::uint64_t* keys;
   int x0, y0, bw, bh;
@@ -82,10 +87,28 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
     int iu[kAhead], iv[kAhead], phase[kAhead];
     float fu[kAhead], fv[kAhead];
   } ahead;
+  static_assert(kRunLength % kAhead == 0, "a block of records lies in one run");
+  const ProjectedRun* const runs = ctx.runs;
+  const std::size_t runs_per_chunk = chunk / kRunLength;
+  // A band of every row needs no run test.
+  const bool test_runs = runs != nullptr && (band_lo > 0 || band_hi < ctx.bh);
   for (std::size_t c = 0; c < chunks; ++c) {
     const ProjectedVoxel* src = projected + c * chunk;
     const std::uint32_t count = chunk_counts[c];
     for (std::uint32_t block = 0; block < count; block += kAhead) {
+      if (test_runs && block % kRunLength == 0) {
+        // The voxel test below, by1 < band_lo || by0 >= band_hi, for every record of the run
+        // at once: floor is monotonic, so its rows lie within floor(v0) + reach_dy0 and
+        // floor(v1) + reach_dy1. Without it each band scans all its substance's records: the
+        // gyrified cortex's render() took 1.07x as long (bsr_core/bench/ab.sh, BSR_AB_SCENE=cortex,
+        // two threads, two bands; splatting 1.11x, 2026-12-25).
+        const ProjectedRun& run = runs[c * runs_per_chunk + block / kRunLength];
+        if (floor_to_int(run.v1) + ctx.reach_dy1 - y0 < band_lo ||
+            floor_to_int(run.v0) + ctx.reach_dy0 - y0 >= band_hi) {
+          block += kRunLength - kAhead;
+          continue;
+        }
+      }
       const std::uint32_t nb = std::min(kAhead, count - block);
       // Each voxel's pixel, sub-pixel position and phase, for the block ahead of its hidden
       // tests: a loop with no branch, so that the float-to-int chain of one voxel overlaps the
@@ -312,6 +335,14 @@ SplatContext make_context(const SurfaceSet& set, const SplatOptions& options,
   ctx.chunks = chunk_counts.size();
   ctx.chunk = chunk;
   ctx.footprint = &footprint;
+  ctx.reach_dy0 = 1 << 30;
+  ctx.reach_dy1 = -(1 << 30);
+  for (int phase = 0; phase < footprint.phases() * footprint.phases(); ++phase) {
+    const FootprintTable::Extent& ext = footprint.extent(phase);
+    if (ext.dx1 < ext.dx0) continue;  // an empty phase splats nothing
+    ctx.reach_dy0 = std::min(ctx.reach_dy0, ext.dy0);
+    ctx.reach_dy1 = std::max(ctx.reach_dy1, ext.dy1);
+  }
   ctx.set = &set;
   ctx.keys = buffer.key.data();
   ctx.x0 = buffer.x0;
@@ -385,6 +416,7 @@ std::uint64_t splat_rows(const SurfaceSet& set, const SplatOptions& options,
   SplatContext ctx = make_context(set, options, projection.projected, projection.chunk_counts,
                                   projection.chunk, vt, footprint, buffer);
   ctx.trimmed = &buffer.trim.bands[static_cast<std::size_t>(band)];
+  ctx.runs = projection.runs.data();
   return options.surface ? splat_band<true, false>(ctx, lo, hi)
                          : splat_band<false, false>(ctx, lo, hi);
 }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 namespace bsr_a {
@@ -61,8 +62,12 @@ int main(int argc, char** argv) {
       ratio[i].push_back(ob[i] / oa[i]);
     }
   }
-  std::printf("%s, 256^3 phantom, 512x512, %d thread(s), %d rounds of %d frames, ms:\n",
-              modes[mode], threads, rounds, kFrames);
+  // The scene ab_make chose (ab_variant.cpp).
+  const char* scene = std::getenv("BSR_AB_SCENE");
+  const bool cortex = scene != nullptr && std::string(scene) == "cortex";
+  std::printf("%s, %s, %d thread(s), %d rounds of %d frames, ms:\n", modes[mode],
+              cortex ? "160^3 gyrified cortex, 320x320" : "256^3 phantom, 512x512", threads, rounds,
+              kFrames);
   for (int i = 0; i < kValues; ++i) {
     std::printf("  %-12s A %7.2f  B %7.2f  B/A %.3f\n", names[i], median(va[i]), median(vb[i]),
                 median(ratio[i]));
