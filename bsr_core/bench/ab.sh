@@ -38,5 +38,9 @@ build() {  # build VARIANT TREE
 build a "$tmp/a"
 build b "$root"
 g++ -std=c++20 -O2 "$root/bsr_core/bench/ab/ab_main.cpp" "${objs[@]}" -fopenmp -o "$tmp/ab"
-echo "A: $rev   B: working tree"
+# OpenMP waits as the program's launcher has it wait (bsr_core/launcher/): with the runtime's
+# spinning default, two busy processes made the 256^3 phantom's new view 24-28 ms a frame
+# against 13.4 passive (two threads, 2026-12-25), a figure no user sees.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+echo "A: $rev   B: working tree   OMP_WAIT_POLICY=$OMP_WAIT_POLICY"
 "$tmp/ab" "$rounds" "$threads" "$mode"

@@ -323,14 +323,16 @@ void Renderer::Impl::run_view_stages() {
     into += ms;
   };
   const detail::SplatOptions splat = splat_options();
-  // With enough substances to keep every thread busy, each substance is one task that runs
-  // its stages itself (the inner tasks are undeferred): no thread then waits for another
-  // before the region's end. With fewer, a substance's chunks, bands and blocks are tasks
-  // that any thread takes. A band of the splat scans all its substance's records, so rows
-  // are split into bands only then. Measured with bsr_core/bench/ab.sh under two busy
-  // processes: splitting the 8-substance head too made its frame 1.07x slower; splitting the
-  // 2-substance cortex made its frame 0.77x (and 1.12x on a quiet machine).
-  const bool split = jobs.size() < 2 * static_cast<std::size_t>(threads);
+  // With a substance for every thread, each substance is one task that runs its stages
+  // itself (the inner tasks are undeferred): no thread then waits for another before the
+  // region's end. With fewer, a thread would idle, so a substance's chunks, bands and blocks
+  // are tasks that any thread takes. Splitting costs more than the imbalance it removes even
+  // at two substances for two threads: the gyrified cortex's (64 % and 36 % of its surface
+  // voxels) unsplit frame took 0.96-0.97x the split one's time on a quiet machine and
+  // 0.94x under two busy processes (bsr_core/bench/ab.sh, BSR_AB_SCENE=cortex, two threads,
+  // OpenMP waiting passively, 2026-12-25); splitting the 8-substance head made its frame
+  // 1.07x slower under load.
+  const bool split = jobs.size() < static_cast<std::size_t>(threads);
   const int bands = split ? threads : 1;
   const auto wall0 = Clock::now();
 #pragma omp parallel num_threads(threads)

@@ -100,8 +100,8 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
         // The voxel test below, by1 < band_lo || by0 >= band_hi, for every record of the run
         // at once: floor is monotonic, so its rows lie within floor(v0) + reach_dy0 and
         // floor(v1) + reach_dy1. Without it each band scans all its substance's records: the
-        // gyrified cortex's render() took 1.07x as long (bsr_core/bench/ab.sh, BSR_AB_SCENE=cortex,
-        // two threads, two bands; splatting 1.11x, 2026-12-25).
+        // gyrified cortex split into two bands a substance took 1.07x as long a frame
+        // (bsr_core/bench/ab.sh, BSR_AB_SCENE=cortex, two threads; splatting 1.11x, 2026-12-25).
         const ProjectedRun& run = runs[c * runs_per_chunk + block / kRunLength];
         if (floor_to_int(run.v1) + ctx.reach_dy1 - y0 < band_lo ||
             floor_to_int(run.v0) + ctx.reach_dy0 - y0 >= band_hi) {
