@@ -3,6 +3,7 @@
 # built into one program and run in alternating rounds, so that a shared machine's drift
 # cancels out of the ratio (separate bench runs minutes apart differ by a third here).
 #   bsr_core/bench/ab.sh REV [rounds=16] [threads=2] [mode=0: new view, 1: recomposite, 2: clip move]
+# BSR_AB_SCENE=cortex or skin picks another scene than the 256^3 head (bench/ab/ab_variant.cpp).
 # Needs only g++ with OpenMP and GLM (scripts/deps.sh installs them). Writes under a temporary
 # directory, removed on exit.
 set -euo pipefail

@@ -323,16 +323,23 @@ void Renderer::Impl::run_view_stages() {
     into += ms;
   };
   const detail::SplatOptions splat = splat_options();
-  // With a substance for every thread, each substance is one task that runs its stages
-  // itself (the inner tasks are undeferred): no thread then waits for another before the
-  // region's end. With fewer, a thread would idle, so a substance's chunks, bands and blocks
-  // are tasks that any thread takes. Splitting costs more than the imbalance it removes even
-  // at two substances for two threads: the gyrified cortex's (64 % and 36 % of its surface
-  // voxels) unsplit frame took 0.96-0.97x the split one's time on a quiet machine and
-  // 0.94x under two busy processes (bsr_core/bench/ab.sh, BSR_AB_SCENE=cortex, two threads,
-  // OpenMP waiting passively, 2026-12-25); splitting the 8-substance head made its frame
-  // 1.07x slower under load.
-  const bool split = jobs.size() < static_cast<std::size_t>(threads);
+  // Unsplit, each substance is one task that runs its stages itself (the inner tasks are
+  // undeferred): no thread then waits for another before the region's end, and the frame
+  // takes as long as the largest substance's task. Split, a substance's chunks, bands and
+  // blocks are tasks that any thread takes, at a cost of about a third more work: the
+  // gyrified cortex (64 % and 36 % of its surface voxels) unsplit took 0.96-0.97x the split
+  // frame's time quiet and 0.94x under two busy processes, so 0.64 = 0.965 x 1/2 x 1.33
+  // (bsr_core/bench/ab.sh, BSR_AB_SCENE=cortex, two threads, OpenMP waiting passively,
+  // 2026-12-25). So a frame splits when a thread would idle (fewer substances than threads)
+  // or its largest substance holds more than 4/3 of a thread's share of the voxels. The
+  // head with one substance 97.6 % of three visible (BSR_AB_SCENE=skin) took 1.59x as long
+  // unsplit on a quiet machine (split, 1.06x as long under two busy processes); the
+  // 8-substance head (the largest 38 %) took 1.07x as long split, under load.
+  std::size_t work = 0;
+  for (const Job& j : jobs) work += surfaces[j.substance].size();
+  const std::size_t largest = surfaces[jobs.front().substance].size();
+  const bool split = jobs.size() < static_cast<std::size_t>(threads) ||
+                     3 * static_cast<std::size_t>(threads) * largest > 4 * work;
   const int bands = split ? threads : 1;
   const auto wall0 = Clock::now();
 #pragma omp parallel num_threads(threads)

@@ -64,10 +64,12 @@ int main(int argc, char** argv) {
   }
   // The scene ab_make chose (ab_variant.cpp).
   const char* scene = std::getenv("BSR_AB_SCENE");
-  const bool cortex = scene != nullptr && std::string(scene) == "cortex";
+  const std::string name = scene != nullptr ? scene : "";
   std::printf("%s, %s, %d thread(s), %d rounds of %d frames, ms:\n", modes[mode],
-              cortex ? "160^3 gyrified cortex, 320x320" : "256^3 phantom, 512x512", threads, rounds,
-              kFrames);
+              name == "cortex" ? "160^3 gyrified cortex, 320x320"
+              : name == "skin" ? "256^3 phantom with skin, eyes and lesion visible, 512x512"
+                               : "256^3 phantom, 512x512",
+              threads, rounds, kFrames);
   for (int i = 0; i < kValues; ++i) {
     std::printf("  %-12s A %7.2f  B %7.2f  B/A %.3f\n", names[i], median(va[i]), median(vb[i]),
                 median(ratio[i]));

@@ -23,11 +23,14 @@ struct AbScene {
 
 // The new-view benchmark's scene (bsr_core_bench's BM_NewView/0/512): the 256^3 phantom at
 // 1/1/1 mm, 512x512 output, the fitted 30/20 degree view. With BSR_AB_SCENE=cortex, the
-// gyrified cortex at 160^3 and 320x320 (BM_NewView/2/320): two substances.
+// gyrified cortex at 160^3 and 320x320 (BM_NewView/2/320): two substances. With
+// BSR_AB_SCENE=skin, the head with only its skin, eyes and lesion visible: three substances,
+// one of them 97.6 % of the surface voxels.
 void* ab_make(int threads) {
   auto* s = new AbScene;
   const char* which = std::getenv("BSR_AB_SCENE");
   const bool cortex = which != nullptr && std::string(which) == "cortex";
+  const bool skin = which != nullptr && std::string(which) == "skin";
   const std::int64_t head_dims[3] = {256, 256, 256}, cortex_dims[3] = {160, 160, 160};
   s->scene = cortex ? phantom::make_cortex_scene(cortex_dims, glm::dvec3(1.0))
                     : phantom::make_head_scene(head_dims, glm::dvec3(1.0));
@@ -35,6 +38,13 @@ void* ab_make(int threads) {
   RendererOptions options;
   options.threads = threads;
   s->renderer = std::make_unique<Renderer>(s->scene.volume, s->scene.substances, options);
+  if (skin) {
+    for (std::size_t i = 0; i < s->renderer->substances().size(); ++i) {
+      Substance sub = s->renderer->substances()[i];
+      sub.visible = sub.name == "skin" || sub.name == "eyes" || sub.name == "lesion";
+      s->renderer->set_substance(i, sub);
+    }
+  }
   s->view = View::anterior(side, side, 2.0 * s->scene.volume->bounding_radius_mm() / side)
                 .orbited(30, 20);
   s->renderer->set_view(s->view);
