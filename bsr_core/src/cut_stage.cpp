@@ -176,8 +176,7 @@ BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, 
   const glm::vec3 forward = view_forward(vt);
   const glm::vec3* normals = in.set->unit_normal.data();
   const double front_mm = vt.front_mm;
-  const Substance& substance = *in.substance;
-  const Light& light = *in.light;
+  const Eq8 eq8(*in.substance, *in.light);
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (int y = y0; y < y1; ++y) {
     const std::size_t row = static_cast<std::size_t>(y - behind.y0) * behind.w;
@@ -197,8 +196,7 @@ BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, 
       }
       const auto index = static_cast<std::uint32_t>(key & 0xFFFFFFFFu);
       const float depth = from_ordered_bits(static_cast<std::uint32_t>(key >> 32));
-      bs[i] = shade_eq8(substance, light, facing_of(normals[index], forward),
-                        static_cast<double>(depth) - front_mm);
+      bs[i] = eq8(facing_of(normals[index], forward), static_cast<double>(depth) - front_mm);
     }
   }
   return result;

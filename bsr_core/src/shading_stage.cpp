@@ -17,13 +17,14 @@ void shade_pixels(const SurfaceSet& set, const Substance& substance, const Light
   const std::uint64_t* keys = buffer.key.data();
   float* shade = buffer.shade.data();
   const glm::vec3* normals = set.unit_normal.data();
+  const Eq8 eq8(substance, light);
   for (std::size_t p = begin; p < end; ++p) {
     const std::uint64_t key = keys[p];
     if (key == kEmptyKey) continue;
     const auto index = static_cast<std::uint32_t>(key & 0xFFFFFFFFu);
     const float cos_theta = facing_of(normals[index], forward);
     const float depth = from_ordered_bits(static_cast<std::uint32_t>(key >> 32));
-    shade[p] = shade_eq8(substance, light, cos_theta, static_cast<double>(depth) - front);
+    shade[p] = eq8(cos_theta, static_cast<double>(depth) - front);
   }
 }
 
