@@ -333,8 +333,8 @@ void Renderer::Impl::run_view_stages() {
   // 2026-12-25). So a frame splits when a thread would idle (fewer substances than threads)
   // or its largest substance holds more than 4/3 of a thread's share of the voxels. The
   // head with one substance 97.6 % of three visible (BSR_AB_SCENE=skin) took 1.59x as long
-  // unsplit on a quiet machine (split, 1.06x as long under two busy processes); the
-  // 8-substance head (the largest 38 %) took 1.07x as long split, under load.
+  // unsplit on a quiet machine (under two busy processes, split took 1.06x the unsplit time);
+  // the 8-substance head (the largest 38 %) took 1.07x as long split, under load.
   std::size_t work = 0;
   for (const Job& j : jobs) work += surfaces[j.substance].size();
   const std::size_t largest = surfaces[jobs.front().substance].size();
