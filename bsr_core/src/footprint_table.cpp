@@ -140,6 +140,11 @@ FootprintTable FootprintTable::build(const ViewTransform& vt, int phases) {
   for (int ph = 0; ph < nphases; ++ph) {
     t.padded_count_ = std::max(t.padded_count_, static_cast<int>(t.end(ph) - t.begin(ph)));
     t.has_empty_phase_ = t.has_empty_phase_ || t.end(ph) == t.begin(ph);
+    const Extent& ext = t.extents_[static_cast<std::size_t>(ph)];
+    if (ext.dx1 >= ext.dx0) {  // an empty phase splats nothing
+      t.dy_min_ = std::min(t.dy_min_, ext.dy0);
+      t.dy_max_ = std::max(t.dy_max_, ext.dy1);
+    }
   }
   // Long lists (a voxel many pixels wide) gain nothing from padding, whose copy they would
   // double in memory: the loop's one mispredicted exit is then small against its length.

@@ -17,10 +17,9 @@ struct SplatContext {
   std::size_t chunks, chunk;
   const FootprintTable* footprint;
   // The bounds of each chunk's runs of kRunLength records (ProjectionOutput::runs), or null
-  // (the layer behind the cut, whose records select_behind_cut chose), and the footprints' row
-  // reach over every phase: a run whose rows all miss the band is skipped whole.
+  // (the layer behind the cut, whose records select_behind_cut chose): a run whose rows all
+  // miss the band is skipped whole.
   const ProjectedRun* runs = nullptr;
-  int reach_dy0 = 0, reach_dy1 = 0;
   const SurfaceSet* set;
   std::uint64_t* keys;
   int x0, y0, bw, bh;
@@ -98,13 +97,13 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
     for (std::uint32_t block = 0; block < count; block += kAhead) {
       if (test_runs && block % kRunLength == 0) {
         // The voxel test below, by1 < band_lo || by0 >= band_hi, for every record of the run
-        // at once: floor is monotonic, so its rows lie within floor(v0) + reach_dy0 and
-        // floor(v1) + reach_dy1. Without it each band scans all its substance's records: the
-        // gyrified cortex split into two bands a substance took 1.07x as long a frame
+        // at once: floor is monotonic, so its rows lie within floor(v0) + dy_min() and
+        // floor(v1) + dy_max() (FootprintTable). Without it each band scans all its substance's
+        // records: the gyrified cortex split into two bands a substance took 1.07x as long a frame
         // (bsr_core/bench/ab.sh, BSR_AB_SCENE=cortex, two threads; splatting 1.11x, 2026-12-25).
         const ProjectedRun& run = runs[c * runs_per_chunk + block / kRunLength];
-        if (floor_to_int(run.v1) + ctx.reach_dy1 - y0 < band_lo ||
-            floor_to_int(run.v0) + ctx.reach_dy0 - y0 >= band_hi) {
+        if (floor_to_int(run.v1) + footprint.dy_max() - y0 < band_lo ||
+            floor_to_int(run.v0) + footprint.dy_min() - y0 >= band_hi) {
           block += kRunLength - kAhead;
           continue;
         }
@@ -335,14 +334,6 @@ SplatContext make_context(const SurfaceSet& set, const SplatOptions& options,
   ctx.chunks = chunk_counts.size();
   ctx.chunk = chunk;
   ctx.footprint = &footprint;
-  ctx.reach_dy0 = 1 << 30;
-  ctx.reach_dy1 = -(1 << 30);
-  for (int phase = 0; phase < footprint.phases() * footprint.phases(); ++phase) {
-    const FootprintTable::Extent& ext = footprint.extent(phase);
-    if (ext.dx1 < ext.dx0) continue;  // an empty phase splats nothing
-    ctx.reach_dy0 = std::min(ctx.reach_dy0, ext.dy0);
-    ctx.reach_dy1 = std::max(ctx.reach_dy1, ext.dy1);
-  }
   ctx.set = &set;
   ctx.keys = buffer.key.data();
   ctx.x0 = buffer.x0;

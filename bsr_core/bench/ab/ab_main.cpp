@@ -6,15 +6,16 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <string>
 #include <vector>
 
 namespace bsr_a {
+const char* ab_scene();
 void* ab_make(int threads);
 void ab_run(void* scene, int mode, int frames, double* out, std::uint64_t* hash);
 void ab_free(void* scene);
 }  // namespace bsr_a
 namespace bsr_b {
+const char* ab_scene();
 void* ab_make(int threads);
 void ab_run(void* scene, int mode, int frames, double* out, std::uint64_t* hash);
 void ab_free(void* scene);
@@ -62,13 +63,7 @@ int main(int argc, char** argv) {
       ratio[i].push_back(ob[i] / oa[i]);
     }
   }
-  // The scene ab_make chose (ab_variant.cpp).
-  const char* scene = std::getenv("BSR_AB_SCENE");
-  const std::string name = scene != nullptr ? scene : "";
-  std::printf("%s, %s, %d thread(s), %d rounds of %d frames, ms:\n", modes[mode],
-              name == "cortex" ? "160^3 gyrified cortex, 320x320"
-              : name == "skin" ? "256^3 phantom with skin, eyes and lesion visible, 512x512"
-                               : "256^3 phantom, 512x512",
+  std::printf("%s, %s, %d thread(s), %d rounds of %d frames, ms:\n", modes[mode], bsr_b::ab_scene(),
               threads, rounds, kFrames);
   for (int i = 0; i < kValues; ++i) {
     std::printf("  %-12s A %7.2f  B %7.2f  B/A %.3f\n", names[i], median(va[i]), median(vb[i]),

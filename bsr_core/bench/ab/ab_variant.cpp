@@ -26,11 +26,25 @@ struct AbScene {
 // gyrified cortex at 160^3 and 320x320 (BM_NewView/2/320): two substances. With
 // BSR_AB_SCENE=skin, the head with only its skin, eyes and lesion visible: three substances,
 // one of them 97.6 % of the surface voxels.
+namespace {
+std::string scene_choice() {
+  const char* which = std::getenv("BSR_AB_SCENE");
+  return which != nullptr ? which : "";
+}
+}  // namespace
+
+const char* ab_scene() {
+  const std::string which = scene_choice();
+  return which == "cortex" ? "160^3 gyrified cortex, 320x320"
+         : which == "skin" ? "256^3 phantom with skin, eyes and lesion visible, 512x512"
+                           : "256^3 phantom, 512x512";
+}
+
 void* ab_make(int threads) {
   auto* s = new AbScene;
-  const char* which = std::getenv("BSR_AB_SCENE");
-  const bool cortex = which != nullptr && std::string(which) == "cortex";
-  const bool skin = which != nullptr && std::string(which) == "skin";
+  const std::string which = scene_choice();
+  const bool cortex = which == "cortex";
+  const bool skin = which == "skin";
   const std::int64_t head_dims[3] = {256, 256, 256}, cortex_dims[3] = {160, 160, 160};
   s->scene = cortex ? phantom::make_cortex_scene(cortex_dims, glm::dvec3(1.0))
                     : phantom::make_head_scene(head_dims, glm::dvec3(1.0));

@@ -52,6 +52,10 @@ class FootprintTable {
     return padded_.data() + static_cast<std::size_t>(phase) * padded_count_;
   }
   const Extent& extent(int phase) const { return extents_[static_cast<std::size_t>(phase)]; }
+  // The rows every non-empty phase's pixels lie within, dy_min() <= dy <= dy_max() (empty when
+  // every phase is: dy_min() > dy_max()).
+  int dy_min() const { return dy_min_; }
+  int dy_max() const { return dy_max_; }
 
  private:
   int phases_ = 1;
@@ -60,6 +64,7 @@ class FootprintTable {
   std::vector<Pixel> pixels_;
   int padded_count_ = 0;
   bool has_empty_phase_ = false;
+  int dy_min_ = 1 << 30, dy_max_ = -(1 << 30);
   std::vector<Pixel> padded_;
   std::vector<std::uint32_t> start_;
   std::vector<Extent> extents_;
