@@ -3,6 +3,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 
 #include "internal/stages.hpp"
 #include "internal/trim_refill.hpp"
@@ -27,6 +28,9 @@ struct SplatContext {
   // and the face each plane's axis is left through.
   float pp[3], pq[3];
   std::uint8_t back[3];
+  // The view's front faces (ViewTransform::visible_faces): a voxel with one of them open is
+  // projected.
+  std::uint8_t visible;
   float half_depth, pixel_mm, margin_mm;
   glm::mat3 to_view;
   // The layer behind the cut (splat_behind_cut only): the plane's depth at buffer pixel
@@ -51,6 +55,17 @@ constexpr float kGrazing = 0.5f;
 // and 128 voxels measured within 2 % of 32.
 constexpr std::uint32_t kAhead = 32;
 
+// Bit f set where across[f] shares a face with `mask`, for the six bytes at once: each byte
+// masked is below 0x40, so adding 0x7f sets its top bit exactly when it is not zero, and the
+// multiply gathers the six top bits into the top byte, byte f to bit f.
+inline std::uint8_t faces_toward(const std::array<std::uint8_t, 6>& across, std::uint8_t mask) {
+  std::uint64_t bytes = 0;
+  std::memcpy(&bytes, across.data(), across.size());
+  const std::uint64_t hit = bytes & (std::uint64_t{mask} * 0x010101010101ull);
+  const std::uint64_t top = (hit + 0x7f7f7f7f7f7full) & 0x808080808080ull;
+  return static_cast<std::uint8_t>(((top >> 7) * 0x0102040810204080ull) >> 56);
+}
+
 // floor() without a libm call on baseline x86-64 (no SSE4.1 round instruction).
 inline int floor_to_int(float f) {
   const int i = static_cast<int>(f);
@@ -74,6 +89,7 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
   const float pp[3] = {ctx.pp[0], ctx.pp[1], ctx.pp[2]};
   const float pq[3] = {ctx.pq[0], ctx.pq[1], ctx.pq[2]};
   const std::uint8_t back[3] = {ctx.back[0], ctx.back[1], ctx.back[2]};
+  const std::uint8_t visible = ctx.visible;
   const float half_depth = ctx.half_depth, r = ctx.pixel_mm, margin_mm = ctx.margin_mm;
   const glm::mat3 to_view = ctx.to_view;
   const FootprintTable& footprint = *ctx.footprint;
@@ -183,7 +199,8 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
           // met by the pixel's ray at depth (delta - a) / n_w, a = (n_u du + n_v dv) r_V.
           float nu = 0.0f, nv = 0.0f, inv_nw = 0.0f, delta = 0.0f;
           int plane_kind = 0;  // 0 faces the viewer, 1 faces away, 2 edge-on
-          std::uint8_t faces = 0;
+          // The faces through which a ray leaving the box has its pixel dropped (below).
+          std::uint8_t drop_faces = 0;
           bool may_trim = false;
           if constexpr (Surface) {
             const glm::vec3 n = to_view * set.unit_normal[pv.index];
@@ -196,7 +213,19 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
             // nothing and a wrong plane estimate (a thin layer, a noisy voxel) would open a hole.
             may_trim = std::abs(n.z) < kGrazing;
             inv_nw = plane_kind == 2 ? 0.0f : 1.0f / n.z;
-            faces = set.faces[pv.index];
+            drop_faces = set.faces[pv.index];
+            if (may_trim) {
+              // The rim test below drops a pixel whose ray leaves the box through one of
+              // these faces. An open face: the ray leaves the substance. A closed face whose
+              // neighbour is projected itself (an open face toward the viewer, across): the
+              // ray passes through that neighbour's box, so its own footprint covers the pixel
+              // and its own plane decides there, as this voxel's does here. Carrying this
+              // voxel's plane into that box instead (the test `beyond` below, which still
+              // serves a neighbour never projected) kept pixels the surface curves away from:
+              // Silhouettes.FollowTheSubVoxelSurface's sphere at 1/1/2.5 was 0.105 mm too
+              // large label-only and 0.122 with intensity, and is 0.053 and 0.086.
+              drop_faces |= faces_toward(set.across[pv.index], visible);
+            }
           }
           // Per voxel, one of three per-pixel depths: the plane's (a surface facing the viewer,
           // well conditioned across the footprint), the box's entry (no surface plane, or one
@@ -283,18 +312,20 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                 // 0.57-0.78 % at 1/1/8 with the trim, none without it). An outside pixel takes
                 // the box's exit depth there, where the ray leaves the voxel.
                 if (!Behind && outside) {
-                  // Dropped where the ray then leaves the substance (an open face). Behind a
-                  // closed face the same substance continues, maybe in a voxel never projected
-                  // (one whose open faces all face away): dropped there only where the voxel's
+                  // Dropped where the ray then leaves the substance (an open face), or enters a
+                  // neighbour projected itself (drop_faces, above). Behind another closed face
+                  // the same substance continues in a voxel never projected (an interior one, or
+                  // one whose open faces all face away): dropped there only where the voxel's
                   // own surface plane, carried one box deeper (the box's whole depth extent),
                   // still keeps the ray outside. Keeping every such pixel left a sphere's
-                  // silhouette 0.31 voxel too large at 1/1/1 and 0.95 at 1/1/5; with this,
-                  // box_offset (box_offset.cpp) and the 0.1 px margin 0.075 and 0.19 with
-                  // intensity (Silhouettes.FollowTheSubVoxelSurface). What a misplaced plane drops
+                  // silhouette 0.31 voxel too large at 1/1/1 and 0.95 at 1/1/5; with the plane
+                  // carried into every closed neighbour, box_offset (box_offset.cpp) and the
+                  // 0.1 px margin 0.075 and 0.19 with intensity, and with drop_faces 0.055 and
+                  // 0.136 (Silhouettes.FollowTheSubVoxelSurface). What a misplaced plane drops
                   // inside the silhouette, refill_enclosed_trims puts back.
                   const std::uint8_t leaving = ex0 <= ex1 ? (ex0 <= ex2 ? back[0] : back[2])
                                                           : (ex1 <= ex2 ? back[1] : back[2]);
-                  if ((faces & leaving) != 0 || beyond) {
+                  if ((drop_faces & leaving) != 0 || beyond) {
                     // A drop onto a pixel still empty is kept for the refill: only a pixel that
                     // stays empty can open a hole, and one that holds a key now always will.
                     const std::uint64_t& slot = slot_of(px);
@@ -352,6 +383,7 @@ SplatContext make_context(const SurfaceSet& set, const SplatOptions& options,
     }
   }
   ctx.half_depth = static_cast<float>(vt.half_depth_extent_mm);
+  ctx.visible = vt.visible_faces;
   ctx.pixel_mm = static_cast<float>(vt.pixel_mm);
   ctx.margin_mm = static_cast<float>(options.margin_px * vt.pixel_mm);
   ctx.to_view = glm::mat3(vt.rotation);

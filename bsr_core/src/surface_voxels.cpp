@@ -1,6 +1,7 @@
 // Stage 1: the surface voxels of every substance and their six-face masks (the normals and
 // offsets: surface_stage.cpp).
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cstdlib>
 #include <limits>
@@ -17,6 +18,7 @@ struct Found {
   VoxelPos pos;
   std::uint16_t substance;
   std::uint8_t faces;
+  std::array<std::uint8_t, 6> across;  // SurfaceSet::across
 };
 
 // One z-slab of the label volume. A voxel belongs to V_S when some voxel of its 26-
@@ -39,6 +41,18 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
     }
   }
   assert(nd == 20);
+  // The faces of voxel (x, y, z) whose neighbour does not hold label l (or lies off the grid).
+  const auto open_faces = [&](std::int64_t x, std::int64_t y, std::int64_t z, std::uint16_t l) {
+    const std::int64_t idx = x + y * sy + z * sz;
+    std::uint8_t open = 0;
+    if (x + 1 >= nx || lab[idx + 1] != l) open |= face_bit(0, false);
+    if (x == 0 || lab[idx - 1] != l) open |= face_bit(0, true);
+    if (y + 1 >= ny || lab[idx + sy] != l) open |= face_bit(1, false);
+    if (y == 0 || lab[idx - sy] != l) open |= face_bit(1, true);
+    if (z + 1 >= nz || lab[idx + sz] != l) open |= face_bit(2, false);
+    if (z == 0 || lab[idx - sz] != l) open |= face_bit(2, true);
+    return open;
+  };
   for (std::int64_t z = z0; z < z1; ++z) {
     for (std::int64_t y = 0; y < ny; ++y) {
       const std::int64_t row = y * sy + z * sz;
@@ -47,13 +61,7 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
         const std::uint16_t l = lab[idx];
         const std::uint16_t s = lut[l];
         if (s == kNoSubstanceIndex) continue;
-        std::uint8_t open = 0;
-        if (x + 1 >= nx || lab[idx + 1] != l) open |= face_bit(0, false);
-        if (x == 0 || lab[idx - 1] != l) open |= face_bit(0, true);
-        if (y + 1 >= ny || lab[idx + sy] != l) open |= face_bit(1, false);
-        if (y == 0 || lab[idx - sy] != l) open |= face_bit(1, true);
-        if (z + 1 >= nz || lab[idx + sz] != l) open |= face_bit(2, false);
-        if (z == 0 || lab[idx - sz] != l) open |= face_bit(2, true);
+        const std::uint8_t open = open_faces(x, y, z, l);
         bool surface = open != 0;
         if (!surface) {
           // All six face neighbours exist, so all 26 do.
@@ -65,10 +73,19 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
           }
         }
         if (!surface) continue;
+        // Across each closed face, the neighbour's own open faces (SurfaceSet::across).
+        std::array<std::uint8_t, 6> across{};
+        if ((open & face_bit(0, false)) == 0) across[0] = open_faces(x + 1, y, z, l);
+        if ((open & face_bit(0, true)) == 0) across[1] = open_faces(x - 1, y, z, l);
+        if ((open & face_bit(1, false)) == 0) across[2] = open_faces(x, y + 1, z, l);
+        if ((open & face_bit(1, true)) == 0) across[3] = open_faces(x, y - 1, z, l);
+        if ((open & face_bit(2, false)) == 0) across[4] = open_faces(x, y, z + 1, l);
+        if ((open & face_bit(2, true)) == 0) across[5] = open_faces(x, y, z - 1, l);
         found.push_back({{static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y),
                           static_cast<std::uint16_t>(z)},
                          s,
-                         open});
+                         open,
+                         across});
         ++count[s];
       }
     }
@@ -117,6 +134,7 @@ OccupiedBox determine_surfaces(const Volume& volume, const std::vector<std::uint
     dst.normal.resize(total);
     dst.offset_mm.resize(total);
     dst.unit_normal.resize(total);
+    dst.across.resize(total);
   }
   // Each slab's box, then their union; `none` holds nothing and adds nothing to a union.
   const OccupiedBox none{glm::ivec3(std::numeric_limits<int>::max()),
@@ -134,6 +152,7 @@ OccupiedBox determine_surfaces(const Volume& volume, const std::vector<std::uint
       const std::size_t i = cursor[f.substance]++;
       out[f.substance].pos[i] = f.pos;
       out[f.substance].faces[i] = f.faces;
+      out[f.substance].across[i] = f.across;
       const glm::ivec3 p(f.pos.x, f.pos.y, f.pos.z);
       add(box, p, p);
     }

@@ -78,20 +78,21 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
   return sum / kViews;
 }
 
-// The accuracy issue asks at most 0.1 voxel at every spacing: met at 1/1/1 (0.075-0.086
-// mm), not at 1/1/2.5 and 1/1/5. Each case is held to
-// its figure measured on 2026-12-24 with kMargin, so that a regression fails: mm, label-only
-// and with intensity, at 1/1/1, 1/1/2.5 and 1/1/5.
+// The accuracy issue asks at most 0.1 voxel at every spacing: met at 1/1/1 (0.055-0.070 mm)
+// and 1/1/2.5 (-0.006 to +0.096), where each case is held to that bound; not at 1/1/5, where
+// each case is held to its figure measured on 2026-12-25 with kMargin, so that a regression
+// fails: mm, label-only and with intensity.
 //
 // The sub-voxel offset inverts the box's own distribution along the normal (box_offset in
-// box_offset.cpp) instead of the line (f - 1/2) w, and the rim test drops a grazing pixel
-// behind a closed face too where the voxel's plane, carried one box deeper, still keeps the
-// ray outside (splat_stage.cpp), and the margin the plane allows is 0.1 px (it was 0.25:
-// RendererOptions::surface_margin_px). That took these biases from 0.283-0.317 mm at 1/1/1,
-// 0.486-0.677 at 1/1/2.5 and 0.941-1.175 at 1/1/5 to the figures below (with the 0.25 px
-// margin, 0.116-0.125, 0.155-0.590 and 0.222-1.127), and label-only the mask's block is
-// near-isotropic in mm on thick slices (surface_stage.cpp; 0.187-0.212 and 0.515-0.629
-// label-only at 1/1/2.5 and 1/1/5 with 3x3x3). Tried first on
+// box_offset.cpp) instead of the line (f - 1/2) w, the rim test drops a grazing pixel behind a
+// closed face too where the neighbour there is projected itself, or where the voxel's plane,
+// carried one box deeper, still keeps the ray outside (splat_stage.cpp), and the margin the
+// plane allows is 0.1 px (it was 0.25: RendererOptions::surface_margin_px). That took these
+// biases from 0.283-0.317 mm at 1/1/1, 0.486-0.677 at 1/1/2.5 and 0.941-1.175 at 1/1/5 to the
+// figures below (with the plane carried into every closed neighbour, 0.075-0.086, 0.036-0.134
+// and 0.188-0.671; with the 0.25 px margin as well, 0.116-0.125, 0.155-0.590 and 0.222-1.127),
+// and label-only the mask's block is near-isotropic in mm on thick slices (surface_stage.cpp;
+// 0.187-0.212 and 0.515-0.629 label-only at 1/1/2.5 and 1/1/5 with 3x3x3). Tried first on
 // 2026-12-23 and taken out then: per-voxel planes that follow the surface closely leave
 // cracks between neighbours' planes, and it opened 8, 12, 667 and 6,616 holes over
 // NoHolesTenThousand's views (footprint_test.cpp) at z/x 1, 2.5, 5 and 8. Since stage 3
@@ -102,16 +103,20 @@ constexpr double kMargin = 1.25;
 struct Measured {
   double label_only, intensity;
 };
-constexpr Measured kSphere[3] = {{0.086, 0.075}, {0.105, 0.122}, {0.273, 0.188}};
-constexpr Measured kEllipsoid[3] = {{0.079, 0.079}, {0.113, 0.134}, {0.342, 0.244}};
+// At 1/1/5, 2026-12-25 (1/1/1 and 1/1/2.5 for the record: their bound is the issue's).
+constexpr Measured kSphere[3] = {{0.070, 0.055}, {0.053, 0.086}, {0.203, 0.136}};
+constexpr Measured kEllipsoid[3] = {{0.057, 0.055}, {0.052, 0.096}, {0.261, 0.183}};
 // The thin shell with intensity: its 4 mm wall's intensity never reaches the plateau across a
 // normal whose width is 3 mm or more, so the sample 1.5 widths inside reads the hollow's ramp
 // and the sub-voxel plane was placed outward: 0.577 and 1.105 mm at 1/1/2.5 and 1/1/5 with
-// that sample, 0.397 and 0.917 with samples nearer the wall, and the figures below since a
-// hollow wall takes its substance's interior mean (inside_intensity, surface_stage.cpp).
-constexpr Measured kShell[3] = {{0.086, 0.081}, {0.036, 0.132}, {0.356, 0.671}};
-// Met at 1/1/1, and held there to the issue's bound itself.
+// that sample, 0.397 and 0.917 with samples nearer the wall, 0.132 and 0.671 since a hollow
+// wall takes its substance's interior mean (inside_intensity, surface_stage.cpp), and the
+// figures below since the rim test leaves a pixel to a projected neighbour.
+constexpr Measured kShell[3] = {{0.070, 0.061}, {-0.006, 0.090}, {0.265, 0.611}};
+// The issue's bound, in voxels of the finest spacing (1 mm here).
 constexpr double kIssueBoundVoxel = 0.1;
+// The spacings (by index) where every case meets it.
+constexpr int kIssueBoundMetBelow = 2;
 
 TEST(Silhouettes, FollowTheSubVoxelSurface) {
   const Shape shapes[] = {{"sphere", {glm::dvec3(40.0)}},
@@ -129,13 +134,11 @@ TEST(Silhouettes, FollowTheSubVoxelSurface) {
                     spacing.z, shape.name, with_intensity ? "intensity" : "label-only", bias,
                     bias * kPxPerMm, bias / spacing.x);
         const Measured& m = measured[si][zi];
-        const double bound = kMargin * (with_intensity ? m.intensity : m.label_only);
+        const double bound = zi < kIssueBoundMetBelow
+                                 ? kIssueBoundVoxel * spacing.x
+                                 : kMargin * std::abs(with_intensity ? m.intensity : m.label_only);
         EXPECT_LT(std::abs(bias), bound) << shape.name << " at 1/1/" << spacing.z
                                          << (with_intensity ? " with intensity" : " label-only");
-        if (zi == 0) {
-          EXPECT_LT(std::abs(bias), kIssueBoundVoxel * spacing.x)
-              << shape.name << (with_intensity ? " with intensity" : " label-only");
-        }
       }
     }
   }

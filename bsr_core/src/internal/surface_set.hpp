@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -35,6 +36,12 @@ struct SurfaceSet {
   // root and a division) stood before the voxel's plane, and the frog's new view took 12 %
   // longer with it (splat_stage.cpp). 12 bytes a surface voxel, beside the 13 above.
   std::vector<glm::vec3> unit_normal;
+  // Across each closed face (indexed by its face bit's position, face_bit), the open-face mask
+  // of the neighbour there, a voxel of the same substance; 0 across an open face. The splat's
+  // rim test reads it where a pixel's ray leaves the voxel through a closed face: a neighbour
+  // with an open face toward the viewer is projected itself, and its own footprint and plane
+  // decide that pixel (splat_stage.cpp). 6 bytes a surface voxel.
+  std::vector<std::array<std::uint8_t, 6>> across;
 
   std::size_t size() const { return pos.size(); }
   void clear() {
@@ -43,6 +50,7 @@ struct SurfaceSet {
     faces.clear();
     offset_mm.clear();
     unit_normal.clear();
+    across.clear();
   }
 };
 
