@@ -359,6 +359,7 @@ SplatContext make_context(const SurfaceSet& set, const SplatOptions& options,
                           const std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
                           const ViewTransform& vt, const FootprintTable& footprint,
                           SubstanceBuffer& buffer) {
+  assert(set.across.size() == set.size() && set.unit_normal.size() == set.size());
   SplatContext ctx;
   ctx.projected = projected.data();
   ctx.chunk_counts = chunk_counts.data();

@@ -36,11 +36,14 @@ struct SurfaceSet {
   // root and a division) stood before the voxel's plane, and the frog's new view took 12 %
   // longer with it (splat_stage.cpp). 12 bytes a surface voxel, beside the 13 above.
   std::vector<glm::vec3> unit_normal;
-  // Across each closed face (indexed by its face bit's position, face_bit), the open-face mask
-  // of the neighbour there, a voxel of the same substance; 0 across an open face. The splat's
-  // rim test reads it where a pixel's ray leaves the voxel through a closed face: a neighbour
-  // with an open face toward the viewer is projected itself, and its own footprint and plane
-  // decide that pixel (splat_stage.cpp). 6 bytes a surface voxel.
+  // Across each closed face (indexed by its face bit's position, face_bit), the open faces of
+  // the neighbour there, a voxel of the same substance, on the two axes off that face's; 0
+  // across an open face. The splat's rim test reads it where a pixel's ray leaves the voxel
+  // through a closed face: a neighbour with an open face toward the viewer is projected
+  // itself, and its own footprint and plane decide that pixel (splat_stage.cpp). On the face's
+  // own axis the neighbour's face toward this voxel is closed, and its other faces the way
+  // the face the ray leaves by does, away from the viewer, so neither can be one toward the
+  // viewer. 6 bytes a surface voxel.
   std::vector<std::array<std::uint8_t, 6>> across;
 
   std::size_t size() const { return pos.size(); }
