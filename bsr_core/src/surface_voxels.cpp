@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cassert>
-#include <cstdlib>
 #include <limits>
 #include <vector>
 
@@ -24,23 +23,23 @@ struct Found {
 // One z-slab of the label volume. A voxel belongs to V_S when some voxel of its 26-
 // neighbourhood has another label; voxels on the grid's border count as bordering the
 // outside. The face test comes first because it also yields the open-face mask, and only a
-// voxel with all six faces closed needs the 20 edge and corner neighbours. The slab's voxels
-// go to one list whatever their substance, and count[s] counts substance s's.
+// voxel with all six faces closed needs the 20 edge and corner neighbours (`whole`). The slab's
+// voxels go to one list whatever their substance, and count[s] counts substance s's.
 void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, std::int64_t z0,
                       std::int64_t z1, std::vector<Found>& found, std::size_t* count) {
   const std::int64_t nx = vol.dims[0], ny = vol.dims[1], nz = vol.dims[2];
   const std::int64_t sy = nx, sz = nx * ny;
   const std::uint16_t* lab = vol.labels.data();
-  std::int64_t diag[20];
-  int nd = 0;
-  for (int dz = -1; dz <= 1; ++dz) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (std::abs(dx) + std::abs(dy) + std::abs(dz) >= 2) diag[nd++] = dx + dy * sy + dz * sz;
-      }
-    }
-  }
-  assert(nd == 20);
+  // Whether the eight voxels around voxel idx in its x = const cross-section hold label l. A
+  // voxel with six closed faces is interior exactly when this holds at x - 1, x and x + 1 (its
+  // x neighbours hold its label, so their cross-sections with its own are its 26-
+  // neighbourhood): along a run of such voxels each cross-section is compared once, 8
+  // comparisons a voxel against the 20 edge and corner neighbours read for each before.
+  const auto whole = [&](std::int64_t idx, std::uint16_t l) {
+    const std::uint16_t* c = lab + idx;
+    return ((c[-sy - sz] == l) & (c[-sz] == l) & (c[sy - sz] == l) & (c[-sy] == l) & (c[sy] == l) &
+            (c[sz - sy] == l) & (c[sz] == l) & (c[sy + sz] == l)) != 0;
+  };
   // The faces of voxel (x, y, z) whose neighbour does not hold label l (or lies off the grid).
   const auto open_faces = [&](std::int64_t x, std::int64_t y, std::int64_t z, std::uint16_t l) {
     const std::int64_t idx = x + y * sy + z * sz;
@@ -75,23 +74,29 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
   for (std::int64_t z = z0; z < z1; ++z) {
     for (std::int64_t y = 0; y < ny; ++y) {
       const std::int64_t row = y * sy + z * sz;
+      // The cross-sections at x - 1, x and x + 1 of the last voxel tested with six closed
+      // faces, at x = at (none yet in this row: at = -2).
+      std::int64_t at = -2;
+      bool w_lo = false, w_mid = false, w_hi = false;
       for (std::int64_t x = 0; x < nx; ++x) {
         const std::int64_t idx = row + x;
         const std::uint16_t l = lab[idx];
         const std::uint16_t s = lut[l];
         if (s == kNoSubstanceIndex) continue;
         const std::uint8_t open = open_faces(x, y, z, l);
-        bool surface = open != 0;
-        if (!surface) {
-          // All six face neighbours exist, so all 26 do.
-          for (int d = 0; d < 20; ++d) {
-            if (lab[idx + diag[d]] != l) {
-              surface = true;
-              break;
-            }
+        if (open == 0) {
+          // Six closed faces: all 26 neighbours lie on the grid.
+          if (at == x - 1) {
+            w_lo = w_mid;
+            w_mid = w_hi;
+          } else {
+            w_lo = whole(idx - 1, l);
+            w_mid = whole(idx, l);
           }
+          w_hi = whole(idx + 1, l);
+          at = x;
+          if (w_lo && w_mid && w_hi) continue;
         }
-        if (!surface) continue;
         // Across each closed face, the neighbour's own open faces off that face's axis
         // (SurfaceSet::across).
         std::array<std::uint8_t, 6> across{};
