@@ -318,8 +318,9 @@ TEST_P(NoHolesTenThousand, SeededViewsOnShapesAndThePhantom) {
 // The refill in the `core` run (the sweep above is outside it): the thin shell (20/17 mm)
 // with intensity on 5 and 8 mm slices, where the trim's planes misplace the sieve of patches
 // that a 3 mm wall leaves. 400 seeded views each, zero holes. With the refill taken out of
-// splat_finish (splat_stage.cpp), 148 holes at z/x 5 (2026-12-24); with the refill opening a
-// whole chain that reaches an uncovered pixel, not only within the trim's reach of one,
+// splat_finish (splat_stage.cpp), 148 holes at z/x 5 (2026-12-24), and 363 at z/x 5 and 1,420
+// at z/x 8 since the boxes are sampled 0.25 mm apart (box_sampled, 2026-12-25); with the refill
+// opening a whole chain that reaches an uncovered pixel, not only within the trim's reach of one,
 // 56 at z/x 8 (2026-12-24).
 class NoHolesThinShell : public ::testing::TestWithParam<double> {};
 

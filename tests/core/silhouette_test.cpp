@@ -1,6 +1,7 @@
 // Silhouettes against analytic ones: a sphere (radius 40 mm), an ellipsoid (40/30/24 mm) and a
-// thin shell (40/36 mm), box-sampled (each voxel the fraction of its box inside, 4^3
-// sub-samples; labels by majority), label-only and with that fraction as intensity, at
+// thin shell (40/36 mm), box-sampled (each voxel the fraction of its box inside, from
+// sub-samples about 0.25 mm apart on every axis, box_sampled in scene.hpp; labels by
+// majority), label-only and with that fraction as intensity, at
 // 1/1/1, 1/1/2.5 and 1/1/5 mm, seen in 8 seeded views at 3.3 px/mm. The bias is the mean
 // outward displacement of BSR's silhouette: the covered area's excess over the analytic
 // projection's, divided by that projection's perimeter (for a circle, the radius bias).
@@ -79,9 +80,15 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
 }
 
 // The accuracy issue asks at most 0.1 voxel at every spacing: met at 1/1/1 (0.055-0.070 mm)
-// and 1/1/2.5 (-0.006 to +0.096), where each case is held to that bound; not at 1/1/5, where
-// each case is held to its figure measured on 2026-12-25 with kMargin, so that a regression
-// fails: mm, label-only and with intensity.
+// and 1/1/2.5 (-0.020 to +0.071), where each case is held to that bound; at 1/1/5 met by the
+// sphere (0.099 label-only, 0.072 with intensity), not by the ellipsoid and the shell, and
+// each case there is held to its figure measured on 2026-12-25 with kMargin, so that a
+// regression fails: mm, label-only and with intensity.
+//
+// Until 2026-12-25 the boxes were sampled 4 x 4 x 4 whatever the spacing: 1.25 mm apart
+// across a 5 mm slice, where a fraction quantised to 1/8 of the slab moves an axis-aligned
+// boundary by up to 0.6 mm, so the data missed the 0.1 mm that is measured. With those
+// volumes: 0.053-0.096 mm at 1/1/2.5 (the shell label-only -0.006) and 0.136-0.611 at 1/1/5.
 //
 // The sub-voxel offset inverts the box's own distribution along the normal (box_offset in
 // box_offset.cpp) instead of the line (f - 1/2) w, the rim test drops a grazing pixel behind a
@@ -104,15 +111,16 @@ struct Measured {
   double label_only, intensity;
 };
 // At 1/1/5, 2026-12-25 (1/1/1 and 1/1/2.5 for the record: their bound is the issue's).
-constexpr Measured kSphere[3] = {{0.070, 0.055}, {0.053, 0.086}, {0.203, 0.136}};
-constexpr Measured kEllipsoid[3] = {{0.057, 0.055}, {0.052, 0.096}, {0.261, 0.183}};
+constexpr Measured kSphere[3] = {{0.070, 0.055}, {0.039, 0.060}, {0.099, 0.072}};
+constexpr Measured kEllipsoid[3] = {{0.057, 0.055}, {0.022, 0.071}, {0.153, 0.112}};
 // The thin shell with intensity: its 4 mm wall's intensity never reaches the plateau across a
 // normal whose width is 3 mm or more, so the sample 1.5 widths inside reads the hollow's ramp
 // and the sub-voxel plane was placed outward: 0.577 and 1.105 mm at 1/1/2.5 and 1/1/5 with
 // that sample, 0.397 and 0.917 with samples nearer the wall, 0.132 and 0.671 since a hollow
 // wall takes its substance's interior mean (inside_intensity, surface_stage.cpp), and the
-// figures below since the rim test leaves a pixel to a projected neighbour.
-constexpr Measured kShell[3] = {{0.070, 0.061}, {-0.006, 0.090}, {0.265, 0.611}};
+// figures below since the rim test leaves a pixel to a projected neighbour (and the boxes
+// are sampled finely).
+constexpr Measured kShell[3] = {{0.070, 0.061}, {-0.020, 0.066}, {0.214, 0.582}};
 // The issue's bound, in voxels of the finest spacing (1 mm here).
 constexpr double kIssueBoundVoxel = 0.1;
 // The spacings (by index) where every case meets it.
