@@ -223,7 +223,9 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
               // voxel's plane into that box instead (the test `beyond` below, which still
               // serves a neighbour never projected) kept pixels the surface curves away from:
               // Silhouettes.FollowTheSubVoxelSurface's sphere at 1/1/2.5 was 0.105 mm too
-              // large label-only and 0.122 with intensity, and is 0.053 and 0.086.
+              // large label-only and 0.122 with intensity, and became 0.053 and 0.086 (on the
+              // test's volumes of 2026-12-25, sampled 4 x 4 x 4 a voxel before they were
+              // sampled finer).
               drop_faces |= faces_toward(set.across[pv.index], visible);
             }
           }
@@ -321,7 +323,8 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                   // silhouette 0.31 voxel too large at 1/1/1 and 0.95 at 1/1/5; with the plane
                   // carried into every closed neighbour, box_offset (box_offset.cpp) and the
                   // 0.1 px margin 0.075 and 0.19 with intensity, and with drop_faces 0.055 and
-                  // 0.136 (Silhouettes.FollowTheSubVoxelSurface). What a misplaced plane drops
+                  // 0.136 (Silhouettes.FollowTheSubVoxelSurface, on its 4 x 4 x 4-sampled
+                  // volumes). What a misplaced plane drops
                   // inside the silhouette, refill_enclosed_trims puts back.
                   const std::uint8_t leaving = ex0 <= ex1 ? (ex0 <= ex2 ? back[0] : back[2])
                                                           : (ex1 <= ex2 ? back[1] : back[2]);
