@@ -40,32 +40,21 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
     return ((c[-sy - sz] == l) & (c[-sz] == l) & (c[sy - sz] == l) & (c[-sy] == l) & (c[sy] == l) &
             (c[sz - sy] == l) & (c[sz] == l) & (c[sy + sz] == l)) != 0;
   };
-  // The faces of voxel (x, y, z) whose neighbour does not hold label l (or lies off the grid).
-  const auto open_faces = [&](std::int64_t x, std::int64_t y, std::int64_t z, std::uint16_t l) {
+  // The faces of voxel (x, y, z) whose neighbour does not hold label l (or lies off the grid),
+  // on every axis but `skip` (-1: all six; an axis: the four SurfaceSet::across keeps).
+  const auto open_faces = [&](std::int64_t x, std::int64_t y, std::int64_t z, std::uint16_t l,
+                              int skip) {
     const std::int64_t idx = x + y * sy + z * sz;
     std::uint8_t open = 0;
-    if (x + 1 >= nx || lab[idx + 1] != l) open |= face_bit(0, false);
-    if (x == 0 || lab[idx - 1] != l) open |= face_bit(0, true);
-    if (y + 1 >= ny || lab[idx + sy] != l) open |= face_bit(1, false);
-    if (y == 0 || lab[idx - sy] != l) open |= face_bit(1, true);
-    if (z + 1 >= nz || lab[idx + sz] != l) open |= face_bit(2, false);
-    if (z == 0 || lab[idx - sz] != l) open |= face_bit(2, true);
-    return open;
-  };
-  // The same for the four faces off `axis` only (SurfaceSet::across).
-  const auto lateral_open = [&](std::int64_t x, std::int64_t y, std::int64_t z, std::uint16_t l,
-                                int axis) {
-    const std::int64_t idx = x + y * sy + z * sz;
-    std::uint8_t open = 0;
-    if (axis != 0) {
+    if (skip != 0) {
       if (x + 1 >= nx || lab[idx + 1] != l) open |= face_bit(0, false);
       if (x == 0 || lab[idx - 1] != l) open |= face_bit(0, true);
     }
-    if (axis != 1) {
+    if (skip != 1) {
       if (y + 1 >= ny || lab[idx + sy] != l) open |= face_bit(1, false);
       if (y == 0 || lab[idx - sy] != l) open |= face_bit(1, true);
     }
-    if (axis != 2) {
+    if (skip != 2) {
       if (z + 1 >= nz || lab[idx + sz] != l) open |= face_bit(2, false);
       if (z == 0 || lab[idx - sz] != l) open |= face_bit(2, true);
     }
@@ -83,7 +72,7 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
         const std::uint16_t l = lab[idx];
         const std::uint16_t s = lut[l];
         if (s == kNoSubstanceIndex) continue;
-        const std::uint8_t open = open_faces(x, y, z, l);
+        const std::uint8_t open = open_faces(x, y, z, l, -1);
         if (open == 0) {
           // Six closed faces: all 26 neighbours lie on the grid.
           if (at == x - 1) {
@@ -100,12 +89,12 @@ void surfaces_in_slab(const Volume& vol, const std::vector<std::uint16_t>& lut, 
         // Across each closed face, the neighbour's own open faces off that face's axis
         // (SurfaceSet::across).
         std::array<std::uint8_t, 6> across{};
-        if ((open & face_bit(0, false)) == 0) across[0] = lateral_open(x + 1, y, z, l, 0);
-        if ((open & face_bit(0, true)) == 0) across[1] = lateral_open(x - 1, y, z, l, 0);
-        if ((open & face_bit(1, false)) == 0) across[2] = lateral_open(x, y + 1, z, l, 1);
-        if ((open & face_bit(1, true)) == 0) across[3] = lateral_open(x, y - 1, z, l, 1);
-        if ((open & face_bit(2, false)) == 0) across[4] = lateral_open(x, y, z + 1, l, 2);
-        if ((open & face_bit(2, true)) == 0) across[5] = lateral_open(x, y, z - 1, l, 2);
+        if ((open & face_bit(0, false)) == 0) across[0] = open_faces(x + 1, y, z, l, 0);
+        if ((open & face_bit(0, true)) == 0) across[1] = open_faces(x - 1, y, z, l, 0);
+        if ((open & face_bit(1, false)) == 0) across[2] = open_faces(x, y + 1, z, l, 1);
+        if ((open & face_bit(1, true)) == 0) across[3] = open_faces(x, y - 1, z, l, 1);
+        if ((open & face_bit(2, false)) == 0) across[4] = open_faces(x, y, z + 1, l, 2);
+        if ((open & face_bit(2, true)) == 0) across[5] = open_faces(x, y, z - 1, l, 2);
         found.push_back({{static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y),
                           static_cast<std::uint16_t>(z)},
                          s,

@@ -110,17 +110,14 @@ constexpr double kMargin = 1.25;
 struct Measured {
   double label_only, intensity;
 };
-// At 1/1/5, 2026-12-25 (1/1/1 and 1/1/2.5 for the record: their bound is the issue's).
-constexpr Measured kSphere[3] = {{0.070, 0.055}, {0.039, 0.060}, {0.099, 0.072}};
-constexpr Measured kEllipsoid[3] = {{0.057, 0.055}, {0.022, 0.071}, {0.153, 0.112}};
-// The thin shell with intensity: its 4 mm wall's intensity never reaches the plateau across a
-// normal whose width is 3 mm or more, so the sample 1.5 widths inside reads the hollow's ramp
-// and the sub-voxel plane was placed outward: 0.577 and 1.105 mm at 1/1/2.5 and 1/1/5 with
-// that sample, 0.397 and 0.917 with samples nearer the wall, 0.132 and 0.671 since a hollow
-// wall takes its substance's interior mean (inside_intensity, surface_stage.cpp), and the
-// figures below since the rim test leaves a pixel to a projected neighbour (and the boxes
-// are sampled finely).
-constexpr Measured kShell[3] = {{0.070, 0.061}, {-0.020, 0.066}, {0.214, 0.582}};
+// Measured at 1/1/5 on 2026-12-25, the sphere, the ellipsoid and the shell. The thin shell with
+// intensity: its 4 mm wall's intensity never reaches the plateau across a normal whose width
+// is 3 mm or more, so the sample 1.5 widths inside reads the hollow's ramp and the sub-voxel
+// plane was placed outward: 1.105 mm with that sample, 0.917 with samples nearer the wall,
+// 0.671 since a hollow wall takes its substance's interior mean (inside_intensity,
+// surface_stage.cpp), and the figure below since the rim test leaves a pixel to a projected
+// neighbour and the boxes are sampled finely.
+constexpr Measured kAt1_1_5[3] = {{0.099, 0.072}, {0.153, 0.112}, {0.214, 0.582}};
 // The issue's bound, in voxels of the finest spacing (1 mm here).
 constexpr double kIssueBoundVoxel = 0.1;
 // The spacings (by index) where every case meets it.
@@ -130,7 +127,6 @@ TEST(Silhouettes, FollowTheSubVoxelSurface) {
   const Shape shapes[] = {{"sphere", {glm::dvec3(40.0)}},
                           {"ellipsoid", {glm::dvec3(40.0, 30.0, 24.0)}},
                           {"shell", {glm::dvec3(40.0), 36.0}}};
-  const Measured* measured[] = {kSphere, kEllipsoid, kShell};
   const double spacings[] = {1.0, 2.5, 5.0};
   for (int zi = 0; zi < 3; ++zi) {
     const glm::dvec3 spacing(1.0, 1.0, spacings[zi]);
@@ -141,10 +137,10 @@ TEST(Silhouettes, FollowTheSubVoxelSurface) {
         std::printf("1/1/%.1f %-9s %-10s: silhouette bias %+.3f mm = %+.2f px = %+.3f voxel\n",
                     spacing.z, shape.name, with_intensity ? "intensity" : "label-only", bias,
                     bias * kPxPerMm, bias / spacing.x);
-        const Measured& m = measured[si][zi];
+        const Measured& m = kAt1_1_5[si];
         const double bound = zi < kIssueBoundMetBelow
                                  ? kIssueBoundVoxel * spacing.x
-                                 : kMargin * std::abs(with_intensity ? m.intensity : m.label_only);
+                                 : kMargin * (with_intensity ? m.intensity : m.label_only);
         EXPECT_LT(std::abs(bias), bound) << shape.name << " at 1/1/" << spacing.z
                                          << (with_intensity ? " with intensity" : " label-only");
       }
