@@ -32,6 +32,11 @@ struct SplatContext {
   // projected.
   std::uint8_t visible;
   float half_depth, pixel_mm, margin_mm;
+  // The largest curvature the rim test takes (1/mm): a sphere as wide as the box is deep.
+  float max_curvature;
+  // The least curvature the rim test takes: below it the sphere departs from the plane by
+  // less than kMinSagittaPx over the box's half depth, kappa half_depth^2 / 2.
+  float min_curvature;
   glm::mat3 to_view;
   // The layer behind the cut (splat_behind_cut only): the plane's depth at buffer pixel
   // (bx, by) is cut_depth[(by + cut_oy) * cut_stride + bx + cut_ox] (the clip raster, NaN
@@ -48,6 +53,18 @@ struct SplatContext {
 
 // |n . view direction| below which a voxel's surface plane may trim its footprint.
 constexpr float kGrazing = 0.5f;
+
+// The rim test's sphere replaces the plane only where it departs from it by this much of a
+// pixel within the box (SplatContext::min_curvature). On 5 mm slices at 3.3 px/mm the
+// ellipsoid's silhouette bias is 0.063 mm with it and 0.056 with the sphere wherever the
+// curvature is positive (Silhouettes.FollowTheSubVoxelSurface). On 1 mm grids seen at about a
+// pixel a voxel few voxels reach it: 0.1 % of the 256^3 head's grazing voxels at 512x512 and
+// 1.2 % of the gyrified cortex's at 320x320, so those frames keep nearly all the plane's bits
+// and its cost (bsr_core/bench/ab.sh, splatting B/A 1.03 and 1.04; the frog's new view
+// 4.59-4.61 ms against 4.50-4.56 in alternating runs of bsr_io_bench, 2026-12-25). At 0.03 px
+// the cortex's substance mismatch fell from 0.297 % to 0.273 % (Accuracy), but the frog's new
+// view took 4.77-4.84 ms against 4.49-4.54.
+constexpr double kMinSagittaPx = 0.1;
 
 // Voxels whose pixel and phase splat_band finds in one loop before their hidden tests. With
 // that chain inside the hidden tests' loop, the frog's new view took 5.93-6.03 ms against
@@ -91,6 +108,7 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
   const std::uint8_t back[3] = {ctx.back[0], ctx.back[1], ctx.back[2]};
   const std::uint8_t visible = ctx.visible;
   const float half_depth = ctx.half_depth, r = ctx.pixel_mm, margin_mm = ctx.margin_mm;
+  const float max_curvature = ctx.max_curvature, min_curvature = ctx.min_curvature;
   const glm::mat3 to_view = ctx.to_view;
   const FootprintTable& footprint = *ctx.footprint;
   const SurfaceSet& set = *ctx.set;
@@ -202,9 +220,24 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
           // The faces through which a ray leaving the box has its pixel dropped (below).
           std::uint8_t drop_faces = 0;
           bool may_trim = false;
+          // The rim test's sphere, for a convex surface (SurfacePlane::curvature), which
+          // curves away from its tangent plane: inside where s(x) + kappa/2 |x - p0|^2 <= 0,
+          // s(x) = n . x - delta - margin (x in mm from the voxel's centre, view space; s <= 0
+          // alone is the plane's test) and p0 = delta n the plane's foot. Along a pixel's ray
+          // x = o + t z, o = (dx r, dy r, 0) the pixel's offset from the centre, that is the
+          // quadratic hk t^2 + b t + C <= 0 with hk = kappa/2, b = n_z (1 - kappa delta) and
+          // C = a (1 - kappa delta) + hk |o|^2 + hk delta^2 - delta - margin (a = n . o). Its
+          // least value over a depth interval is at t_least = -b / kappa clamped into the
+          // interval, so the test takes no root. On 5 mm slices, where a grazing ray crosses a
+          // box 5 mm deep, the flat plane held a sphere's silhouette 0.099 mm too large and an
+          // ellipsoid's 0.153 (Silhouettes.FollowTheSubVoxelSurface, label-only). A voxel
+          // whose sphere parts from its plane by less than kMinSagittaPx keeps the plane
+          // (curved = false).
+          float kappa = 0.0f;
           if constexpr (Surface) {
             const glm::vec3 n = to_view * set.unit_normal[pv.index];
-            delta = set.offset_mm[pv.index];
+            const SurfacePlane plane = set.plane[pv.index];
+            delta = plane.offset_mm;
             nu = n.x * r;
             nv = n.y * r;
             plane_kind = n.z < -1e-6f ? 0 : (n.z > 1e-6f ? 1 : 2);
@@ -227,6 +260,8 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
               // test's volumes of 2026-12-25, sampled 4 x 4 x 4 a voxel before they were
               // sampled finer).
               drop_faces |= faces_toward(set.across[pv.index], visible);
+              const float curvature = plane.curvature;
+              if (curvature >= min_curvature) kappa = std::min(curvature, max_curvature);
             }
           }
           // Per voxel, one of three per-pixel depths: the plane's (a surface facing the viewer,
@@ -284,18 +319,38 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                 store(px, box_entry(px));
               }
               break;
-            case Mode::Trim:
+            case Mode::Trim: {
+              const bool curved = kappa > 0.0f;
+              struct {
+                float hk = 0.0f, b = 0.0f, k1 = 1.0f, hk_r2 = 0.0f, c0 = 0.0f, t_least = 0.0f;
+              } rim;
+              if (curved) {
+                const float n_z = plane_kind == 2 ? 0.0f : 1.0f / inv_nw;  // n.z, to an ulp
+                rim.hk = 0.5f * kappa;
+                rim.k1 = 1.0f - kappa * delta;
+                rim.b = n_z * rim.k1;
+                rim.hk_r2 = rim.hk * r * r;
+                rim.c0 = rim.hk * delta * delta - delta - margin_mm;
+                rim.t_least = -rim.b / kappa;
+              }
               for (const FootprintTable::Pixel* px = first; px != last; ++px) {
                 if (!inside(px)) continue;
                 const float dw = box_entry(px);
                 const float ex0 = px->exit[0] - v0, ex1 = px->exit[1] - v1, ex2 = px->exit[2] - v2;
                 const float exit = std::clamp(std::min({ex0, ex1, ex2}), dw, half_depth);
-                const float a = nu * (px->ox - fu) + nv * (px->oy - fv);
+                const float dxo = px->ox - fu, dyo = px->oy - fv;
+                const float a = nu * dxo + nv * dyo;
                 bool outside;  // the ray misses the surface's inside within this box
                 bool beyond;   // ... and within the next box's depth too
-                float enter = dw;
-                if (plane_kind == 0) {
-                  enter = (delta - a) * inv_nw;
+                float cq = 0.0f;
+                if (curved) {
+                  // The quadric's least value over the box's depth interval (set-up above)
+                  // is above zero; beyond is found below, where it is needed.
+                  cq = a * rim.k1 + rim.hk_r2 * (dxo * dxo + dyo * dyo) + rim.c0;
+                  const float t_in = std::clamp(rim.t_least, dw, exit);
+                  outside = (rim.hk * t_in + rim.b) * t_in + cq > 0.0f;
+                  beyond = true;
+                } else if (plane_kind == 0) {
                   const float meets = (delta + margin_mm - a) * inv_nw;
                   outside = meets > exit;
                   beyond = meets > exit + 2.0f * half_depth;
@@ -306,6 +361,7 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                   outside = a > delta + margin_mm;
                   beyond = outside;
                 }
+                const float enter = plane_kind == 0 ? (delta - a) * inv_nw : dw;
                 // The layer behind the cut keeps every pixel: it is re-splatted block by block
                 // as the plane moves, so no refill could tell a hole the trim opened from
                 // silhouette there, and the trim's holes showed the background through the
@@ -318,16 +374,20 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                   // neighbour projected itself (drop_faces, above). Behind another closed face
                   // the same substance continues in a voxel never projected (an interior one, or
                   // one whose open faces all face away): dropped there only where the voxel's
-                  // own surface plane, carried one box deeper (the box's whole depth extent),
-                  // still keeps the ray outside. Keeping every such pixel left a sphere's
-                  // silhouette 0.31 voxel too large at 1/1/1 and 0.95 at 1/1/5; with the plane
-                  // carried into every closed neighbour, box_offset (box_offset.cpp) and the
+                  // own surface plane (or sphere), carried one box deeper (the box's whole
+                  // depth extent), still keeps the ray outside. Keeping every such pixel left a
+                  // sphere's silhouette 0.31 voxel too large at 1/1/1 and 0.95 at 1/1/5; with the
+                  // plane carried into every closed neighbour, box_offset (box_offset.cpp) and the
                   // 0.1 px margin 0.075 and 0.19 with intensity, and with drop_faces 0.055 and
                   // 0.136 (Silhouettes.FollowTheSubVoxelSurface, on its 4 x 4 x 4-sampled
                   // volumes). What a misplaced plane drops
                   // inside the silhouette, refill_enclosed_trims puts back.
                   const std::uint8_t leaving = ex0 <= ex1 ? (ex0 <= ex2 ? back[0] : back[2])
                                                           : (ex1 <= ex2 ? back[1] : back[2]);
+                  if (curved) {
+                    const float t_far = std::clamp(rim.t_least, dw, exit + 2.0f * half_depth);
+                    beyond = (rim.hk * t_far + rim.b) * t_far + cq > 0.0f;
+                  }
                   if ((drop_faces & leaving) != 0 || beyond) {
                     // A drop onto a pixel still empty is kept for the refill: only a pixel that
                     // stays empty can open a hole, and one that holds a key now always will.
@@ -342,6 +402,7 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                 store(px, std::clamp(enter, dw, exit));
               }
               break;
+            }
           }
         };
         if (checked) {
@@ -362,7 +423,8 @@ SplatContext make_context(const SurfaceSet& set, const SplatOptions& options,
                           const std::vector<std::uint32_t>& chunk_counts, std::size_t chunk,
                           const ViewTransform& vt, const FootprintTable& footprint,
                           SubstanceBuffer& buffer) {
-  assert(set.across.size() == set.size() && set.unit_normal.size() == set.size());
+  assert(set.across.size() == set.size() && set.unit_normal.size() == set.size() &&
+         set.plane.size() == set.size());
   SplatContext ctx;
   ctx.projected = projected.data();
   ctx.chunk_counts = chunk_counts.data();
@@ -390,6 +452,9 @@ SplatContext make_context(const SurfaceSet& set, const SplatOptions& options,
   ctx.visible = vt.visible_faces;
   ctx.pixel_mm = static_cast<float>(vt.pixel_mm);
   ctx.margin_mm = static_cast<float>(options.margin_px * vt.pixel_mm);
+  ctx.max_curvature = static_cast<float>(0.5 / vt.half_depth_extent_mm);
+  ctx.min_curvature = static_cast<float>(2.0 * kMinSagittaPx * vt.pixel_mm /
+                                         (vt.half_depth_extent_mm * vt.half_depth_extent_mm));
   ctx.to_view = glm::mat3(vt.rotation);
   return ctx;
 }

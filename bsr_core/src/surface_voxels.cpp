@@ -146,7 +146,7 @@ OccupiedBox determine_surfaces(const Volume& volume, const std::vector<std::uint
     dst.pos.resize(total);
     dst.faces.resize(total);
     dst.normal.resize(total);
-    dst.offset_mm.resize(total);
+    dst.plane.resize(total);
     dst.unit_normal.resize(total);
     dst.across.resize(total);
   }

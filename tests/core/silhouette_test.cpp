@@ -1,10 +1,10 @@
-// Silhouettes against analytic ones: a sphere (radius 40 mm), an ellipsoid (40/30/24 mm) and a
-// thin shell (40/36 mm), box-sampled (each voxel the fraction of its box inside, from
-// sub-samples about 0.25 mm apart on every axis, box_sampled in scene.hpp; labels by
-// majority), label-only and with that fraction as intensity, at
-// 1/1/1, 1/1/2.5 and 1/1/5 mm, seen in 8 seeded views at 3.3 px/mm. The bias is the mean
-// outward displacement of BSR's silhouette: the covered area's excess over the analytic
-// projection's, divided by that projection's perimeter (for a circle, the radius bias).
+// Silhouettes against analytic ones: a sphere (radius 40 mm), an ellipsoid (40/30/24 mm), a
+// thin shell (40/36 mm) and a shell with a 7 mm wall (40/33 mm), box-sampled (each voxel the
+// fraction of its box inside, from sub-samples about 0.25 mm apart on every axis, box_sampled in
+// scene.hpp; labels by majority), label-only and with that fraction as intensity, at 1/1/1, 1/1/2.5
+// and 1/1/5 mm, seen in 8 seeded views at 3.3 px/mm. The bias is the mean outward displacement of
+// BSR's silhouette: the covered area's excess over the analytic projection's, divided by that
+// projection's perimeter (for a circle, the radius bias).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -79,11 +79,27 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
   return sum / kViews;
 }
 
-// The accuracy issue asks at most 0.1 voxel at every spacing: met at 1/1/1 (0.055-0.070 mm)
-// and 1/1/2.5 (-0.020 to +0.071), where each case is held to that bound; at 1/1/5 met by the
-// sphere (0.099 label-only, 0.072 with intensity), not by the ellipsoid and the shell, and
-// each case there is held to its figure measured on 2026-12-25 with kMargin, so that a
-// regression fails: mm, label-only and with intensity.
+// The accuracy issue asks at most 0.1 voxel (of the finest spacing, 1 mm here) at every spacing,
+// and every case is held to that bound but one: the thin shell at 1/1/5, whose 4 mm wall is
+// thinner than a slice, held to its figures measured on 2026-12-25 with kMargin, so that a
+// regression fails. The shell whose 7 mm wall is thicker than a slice meets the bound at 1/1/5
+// (+0.009 mm label-only and +0.017 with intensity; 0.083 and 0.062 with the flat plane below),
+// as the sphere and the ellipsoid do: across a slice thinner than its wall, a box straddles one
+// of the wall's surfaces at a time, and the sub-voxel plane stands for it; across a slice
+// thicker than the wall, a box holds both surfaces and the hollow, which one plane per voxel
+// cannot stand for.
+//
+// On 5 mm slices a grazing ray crosses a box 5 mm deep, over which a convex surface curves
+// away from the voxel's flat sub-voxel plane by its sagitta, kappa (2.5 mm)^2 / 2: 0.08 mm on
+// the 40 mm sphere, 0.22 mm where the ellipsoid's radius of curvature is 14.4 mm. The rim test
+// takes the sphere of the surface's curvature through the plane's foot instead
+// (splat_stage.cpp; SurfacePlane::curvature, estimated from the neighbours' normals in
+// surface_stage.cpp) where its sagitta reaches a tenth of a pixel: at 1/1/5, the sphere
+// 0.099 -> 0.055 mm label-only and 0.072 -> 0.036 with intensity, the ellipsoid 0.153 -> 0.063
+// and 0.112 -> 0.014, the thin shell 0.214 -> 0.163 and 0.582 -> 0.553 (with the sphere in
+// every grazing voxel, whatever its sagitta: 0.041, 0.012, 0.056, 0.005, 0.154 and 0.549).
+// With every voxel's curvature set to the 40 mm sphere's 0.025 / mm instead, the sphere gave
+// 0.000 and -0.013 mm, which located the fault.
 //
 // Until 2026-12-25 the boxes were sampled 4 x 4 x 4 whatever the spacing: 1.25 mm apart
 // across a 5 mm slice, where a fraction quantised to 1/8 of the slab moves an axis-aligned
@@ -95,53 +111,55 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
 // closed face too where the neighbour there is projected itself, or where the voxel's plane,
 // carried one box deeper, still keeps the ray outside (splat_stage.cpp), and the margin the
 // plane allows is 0.1 px (it was 0.25: RendererOptions::surface_margin_px). That took these
-// biases from 0.283-0.317 mm at 1/1/1, 0.486-0.677 at 1/1/2.5 and 0.941-1.175 at 1/1/5 to the
-// figures below (with the plane carried into every closed neighbour, 0.075-0.086, 0.036-0.134
-// and 0.188-0.671; with the 0.25 px margin as well, 0.116-0.125, 0.155-0.590 and 0.222-1.127),
-// and label-only the mask's block is near-isotropic in mm on thick slices (surface_stage.cpp;
-// 0.187-0.212 and 0.515-0.629 label-only at 1/1/2.5 and 1/1/5 with 3x3x3). Tried first on
-// 2026-12-23 and taken out then: per-voxel planes that follow the surface closely leave
-// cracks between neighbours' planes, and it opened 8, 12, 667 and 6,616 holes over
-// NoHolesTenThousand's views (footprint_test.cpp) at z/x 1, 2.5, 5 and 8. Since stage 3
-// refills the trimmed pixels that covered ones enclose, it opens 0, 0, 0 and 97, and 0, 0, 0
-// and 0 since the refill empties a trimmed chain only within the trim's reach of an uncovered
-// pixel.
+// biases from 0.283-0.317 mm at 1/1/1, 0.486-0.677 at 1/1/2.5 and 0.941-1.175 at 1/1/5 to
+// 0.055-0.070, -0.020-0.071 and 0.072-0.582 before the sphere (with the plane carried into
+// every closed neighbour, 0.075-0.086, 0.036-0.134 and 0.188-0.671; with the 0.25 px margin as
+// well, 0.116-0.125, 0.155-0.590 and 0.222-1.127), and label-only the mask's block is
+// near-isotropic in mm on thick slices (surface_stage.cpp; 0.187-0.212 and 0.515-0.629
+// label-only at 1/1/2.5 and 1/1/5 with 3x3x3). Tried first on 2026-12-23 and taken out then:
+// per-voxel planes that follow the surface closely leave cracks between neighbours' planes,
+// and it opened 8, 12, 667 and 6,616 holes over NoHolesTenThousand's views (footprint_test.cpp)
+// at z/x 1, 2.5, 5 and 8. Since stage 3 refills the trimmed pixels that covered ones enclose,
+// it opens 0, 0, 0 and 97, and 0, 0, 0 and 0 since the refill empties a trimmed chain only
+// within the trim's reach of an uncovered pixel.
 constexpr double kMargin = 1.25;
 struct Measured {
   double label_only, intensity;
 };
-// Measured at 1/1/5 on 2026-12-25, the sphere, the ellipsoid and the shell. The thin shell with
-// intensity: its 4 mm wall's intensity never reaches the plateau across a normal whose width
-// is 3 mm or more, so the sample 1.5 widths inside reads the hollow's ramp and the sub-voxel
-// plane was placed outward: 1.105 mm with that sample, 0.917 with samples nearer the wall,
-// 0.671 since a hollow wall takes its substance's interior mean (inside_intensity,
-// surface_stage.cpp), and the figure below since the rim test leaves a pixel to a projected
-// neighbour and the boxes are sampled finely.
-constexpr Measured kAt1_1_5[3] = {{0.099, 0.072}, {0.153, 0.112}, {0.214, 0.582}};
-// The issue's bound, in voxels of the finest spacing (1 mm here).
+// The thin shell at 1/1/5, measured on 2026-12-25. With intensity: its 4 mm wall's intensity
+// never reaches the plateau across a normal whose width is 3 mm or more, so the sample 1.5
+// widths inside reads the hollow's ramp and the sub-voxel plane was placed outward: 1.105 mm
+// with that sample, 0.917 with samples nearer the wall, 0.671 since a hollow wall takes its
+// substance's interior mean (inside_intensity, surface_stage.cpp), 0.582 since the rim test
+// leaves a pixel to a projected neighbour and the boxes are sampled finely, and the figure
+// below with the rim test's sphere.
+constexpr Measured kThinShellAt1_1_5 = {0.163, 0.553};
+// The issue's bound, in voxels of the finest spacing.
 constexpr double kIssueBoundVoxel = 0.1;
-// The spacings (by index) where every case meets it.
-constexpr int kIssueBoundMetBelow = 2;
 
 TEST(Silhouettes, FollowTheSubVoxelSurface) {
-  const Shape shapes[] = {{"sphere", {glm::dvec3(40.0)}},
-                          {"ellipsoid", {glm::dvec3(40.0, 30.0, 24.0)}},
-                          {"shell", {glm::dvec3(40.0), 36.0}}};
+  struct Case {
+    Shape shape;
+    bool wall_thinner_than_5mm;
+  };
+  const Case cases[] = {{{"sphere", {glm::dvec3(40.0)}}, false},
+                        {{"ellipsoid", {glm::dvec3(40.0, 30.0, 24.0)}}, false},
+                        {{"shell", {glm::dvec3(40.0), 36.0}}, true},
+                        {{"shell 7mm", {glm::dvec3(40.0), 33.0}}, false}};
   const double spacings[] = {1.0, 2.5, 5.0};
-  for (int zi = 0; zi < 3; ++zi) {
-    const glm::dvec3 spacing(1.0, 1.0, spacings[zi]);
-    for (int si = 0; si < 3; ++si) {
-      const Shape& shape = shapes[si];
+  for (const double z : spacings) {
+    const glm::dvec3 spacing(1.0, 1.0, z);
+    for (const Case& c : cases) {
       for (const bool with_intensity : {false, true}) {
-        const double bias = silhouette_bias_mm(shape, spacing, with_intensity);
+        const double bias = silhouette_bias_mm(c.shape, spacing, with_intensity);
         std::printf("1/1/%.1f %-9s %-10s: silhouette bias %+.3f mm = %+.2f px = %+.3f voxel\n",
-                    spacing.z, shape.name, with_intensity ? "intensity" : "label-only", bias,
+                    spacing.z, c.shape.name, with_intensity ? "intensity" : "label-only", bias,
                     bias * kPxPerMm, bias / spacing.x);
-        const Measured& m = kAt1_1_5[si];
-        const double bound = zi < kIssueBoundMetBelow
-                                 ? kIssueBoundVoxel * spacing.x
-                                 : kMargin * (with_intensity ? m.intensity : m.label_only);
-        EXPECT_LT(std::abs(bias), bound) << shape.name << " at 1/1/" << spacing.z
+        const bool measured = c.wall_thinner_than_5mm && z >= 5.0;
+        const double bound = measured ? kMargin * (with_intensity ? kThinShellAt1_1_5.intensity
+                                                                  : kThinShellAt1_1_5.label_only)
+                                      : kIssueBoundVoxel * spacing.x;
+        EXPECT_LT(std::abs(bias), bound) << c.shape.name << " at 1/1/" << spacing.z
                                          << (with_intensity ? " with intensity" : " label-only");
       }
     }

@@ -18,6 +18,19 @@ struct VoxelPos {
   std::uint16_t x, y, z;
 };
 
+// A surface voxel's sub-voxel surface.
+struct SurfacePlane {
+  // The surface plane (normal = the stored normal, which points out of the substance) lies
+  // offset_mm along it from the voxel centre, between zero (the centre is inside) and half the
+  // box's extent along the normal.
+  float offset_mm = 0.0f;
+  // The surface's curvature there, in 1/mm, from the face neighbours' normals
+  // (estimate_curvature, surface_stage.cpp): positive where the substance is convex. The rim
+  // test of a grazing voxel takes the sphere of this curvature through the plane's foot
+  // instead of the flat plane where the two part by a tenth of a pixel (splat_stage.cpp).
+  float curvature = 0.0f;
+};
+
 // Stage 1's output for one substance: its surface voxels V_S (26-neighbourhood rule), in
 // increasing linear index, with the 16-bit encoded normal and the open-face mask (a face is
 // open when the neighbour across it is not the same substance).
@@ -25,16 +38,12 @@ struct SurfaceSet {
   std::vector<VoxelPos> pos;
   std::vector<std::uint16_t> normal;
   std::vector<std::uint8_t> faces;
-  // Sub-voxel surface position: the surface plane (normal = the stored normal, which points
-  // out of the substance) lies offset_mm along it from the voxel centre, between zero (the
-  // centre is inside) and half the box's extent along the normal.
-  std::vector<float> offset_mm;
   // The stored normal decoded (NormalDecoder, internal/normal_decode.hpp: the floats every
   // kernel's decode gives), once in stage 1. The splat's per-voxel set-up reads it in list
   // order, and shading (stages 4 and 4b) takes G.S from it, instead of decoding the code again
   // for every view: the decode's dependent chain (int to float, the octahedral fold, a square
   // root and a division) stood before the voxel's plane, and the frog's new view took 12 %
-  // longer with it (splat_stage.cpp). 12 bytes a surface voxel, beside the 13 above.
+  // longer with it (splat_stage.cpp). 12 bytes a surface voxel, beside the 9 above.
   std::vector<glm::vec3> unit_normal;
   // Across each closed face (indexed by its face bit's position, face_bit), the open faces of
   // the neighbour there, a voxel of the same substance, on the two axes off that face's; 0
@@ -45,15 +54,18 @@ struct SurfaceSet {
   // the face the ray leaves by does, away from the viewer, so neither can be one toward the
   // viewer. 6 bytes a surface voxel.
   std::vector<std::array<std::uint8_t, 6>> across;
+  // The surface near the voxel, one record a voxel since the splat's set-up reads both
+  // (SurfacePlane). 8 bytes a surface voxel.
+  std::vector<SurfacePlane> plane;
 
   std::size_t size() const { return pos.size(); }
   void clear() {
     pos.clear();
     normal.clear();
     faces.clear();
-    offset_mm.clear();
     unit_normal.clear();
     across.clear();
+    plane.clear();
   }
 };
 
