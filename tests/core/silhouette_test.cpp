@@ -84,10 +84,10 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
 // thinner than a slice, held to its figures measured on 2026-12-25 with kMargin, so that a
 // regression fails. The shell whose 7 mm wall is thicker than a slice meets the bound at 1/1/5
 // (+0.009 mm label-only and +0.017 with intensity; 0.083 and 0.062 with the flat plane below),
-// as the sphere and the ellipsoid do: across a slice thinner than its wall, a box straddles one
-// of the wall's surfaces at a time, and the sub-voxel plane stands for it; across a slice
-// thicker than the wall, a box holds both surfaces and the hollow, which one plane per voxel
-// cannot stand for.
+// as the sphere and the ellipsoid do. Across a slice thicker than the wall, every neighbourhood
+// the normal is estimated from holds both of the wall's faces: with the sphere's exact normals
+// in place of the estimated ones (a throwaway change) the thin shell gives 0.009 mm with
+// intensity and -0.107 label-only at 1/1/5.
 //
 // On 5 mm slices a grazing ray crosses a box 5 mm deep, over which a convex surface curves
 // away from the voxel's flat sub-voxel plane by its sagitta, kappa (2.5 mm)^2 / 2: 0.08 mm on
