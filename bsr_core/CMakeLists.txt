@@ -9,6 +9,7 @@ add_library(bsr_core
   src/view_transform.cpp
   src/footprint_table.cpp
   src/surface_stage.cpp
+  src/surface_curvature.cpp
   src/surface_voxels.cpp
   src/box_offset.cpp
   src/projection_stage.cpp

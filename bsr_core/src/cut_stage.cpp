@@ -202,4 +202,141 @@ BehindCutResult build_behind_cut(const BehindCutInputs& in, BehindLayer& layer, 
   return result;
 }
 
+// The projected voxels that may change a needed pixel of the layer behind the cut, in their
+// projection order (nearest slices first, which the occlusion test relies on), laid out in
+// chunks like the projection's. A voxel is kept when it does not lie wholly in front of the
+// plane and its footprint meets a block found from nothing (need.blocks), or meets a block
+// where the plane came nearer (need.add_blocks) and does not lie wholly behind the last plane
+// `before` there. Whole runs are dropped by their bounds first.
+void select_behind_cut(const std::vector<ProjectedVoxel>& projected,
+                       const std::vector<std::uint32_t>& chunk_counts,
+                       const std::vector<ProjectedRun>& runs, std::size_t chunk,
+                       const ViewTransform& vt, const FootprintTable& footprint,
+                       const ClipRaster& clip, const PlaneDepth& before, const CutNeed& need,
+                       BehindCutScratch& scratch, int threads) {
+  const std::size_t chunks = chunk_counts.size();
+  const std::size_t runs_per_chunk = chunk / kRunLength;
+  std::vector<ProjectedVoxel>& out = scratch.selected;
+  std::vector<std::uint32_t>& out_counts = scratch.selected_counts;
+  // Grown only: the scratch serves substances of every size in turn, and growing it again
+  // after a smaller one value-initialises the difference (measured 0.8 ms a clip move for the
+  // phantom's skin).
+  if (out.size() < projected.size()) out.resize(projected.size());
+  out_counts.assign(chunks, 0);
+  // Every phase's footprint lies within half_width + 1 pixels of its centre (FootprintTable).
+  const float reach_u = static_cast<float>(footprint.half_width()) + 1.0f;
+  const float reach_v = static_cast<float>(footprint.half_height()) + 1.0f;
+  // The needed blocks grown by the footprint's reach, so that one look-up at a voxel's centre
+  // pixel answers whether its footprint meets a needed block.
+  const int bw = need.blocks_x, bh = need.blocks_y;
+  const int grow_x = static_cast<int>(std::ceil(reach_u / kCutBlock));
+  const int grow_y = static_cast<int>(std::ceil(reach_v / kCutBlock));
+  // Only blocks in need's rectangle are marked (build_behind_cut clears the rest), so the grown
+  // ones lie within its block range widened by the growth, [gx0, gx1] x [gy0, gy1]: the masks are
+  // cleared and grown there only, and a voxel whose centre block lies outside is needed by none.
+  const int nbx0 = need.x0 / kCutBlock, nbx1 = (need.x1 - 1) / kCutBlock;
+  const int nby0 = need.y0 / kCutBlock, nby1 = (need.y1 - 1) / kCutBlock;
+  const int gx0 = std::max(0, nbx0 - grow_x), gx1 = std::min(bw - 1, nbx1 + grow_x);
+  const int gy0 = std::max(0, nby0 - grow_y), gy1 = std::min(bh - 1, nby1 + grow_y);
+  const auto grow = [&](const std::vector<std::uint8_t>& blocks, std::vector<std::uint8_t>& grown) {
+    std::vector<std::uint8_t>& rows = scratch.grown_rows;
+    resize_buffer(rows, blocks.size());
+    resize_buffer(grown, blocks.size());
+    bool any = false;
+    for (int by = gy0; by <= gy1; ++by) {
+      const std::size_t row = static_cast<std::size_t>(by) * bw;
+      std::fill(rows.begin() + static_cast<std::ptrdiff_t>(row + gx0),
+                rows.begin() + static_cast<std::ptrdiff_t>(row + gx1 + 1), std::uint8_t{0});
+      std::fill(grown.begin() + static_cast<std::ptrdiff_t>(row + gx0),
+                grown.begin() + static_cast<std::ptrdiff_t>(row + gx1 + 1), std::uint8_t{0});
+    }
+    for (int by = nby0; by <= nby1; ++by) {
+      const std::uint8_t* src = blocks.data() + static_cast<std::size_t>(by) * bw;
+      std::uint8_t* dst = rows.data() + static_cast<std::size_t>(by) * bw;
+      for (int bx = nbx0; bx <= nbx1; ++bx) {
+        if (src[bx] == 0) continue;
+        any = true;
+        for (int g = std::max(0, bx - grow_x); g <= std::min(bw - 1, bx + grow_x); ++g) dst[g] = 1;
+      }
+    }
+    if (!any) return false;
+    for (int by = nby0; by <= nby1; ++by) {
+      const std::uint8_t* src = rows.data() + static_cast<std::size_t>(by) * bw;
+      for (int g = std::max(0, by - grow_y); g <= std::min(bh - 1, by + grow_y); ++g) {
+        std::uint8_t* dst = grown.data() + static_cast<std::size_t>(g) * bw;
+        for (int bx = gx0; bx <= gx1; ++bx) dst[bx] |= src[bx];
+      }
+    }
+    return true;
+  };
+  const bool any_fresh = grow(need.blocks, scratch.grown);
+  const bool any_add = grow(need.add_blocks, scratch.grown_add);
+  const std::uint8_t* const fresh = scratch.grown.data();
+  const std::uint8_t* const add = scratch.grown_add.data();
+  const float half_depth = static_cast<float>(vt.half_depth_extent_mm);
+  // The plane w = w00 + w_du u + w_dv v comes nearer under a footprint than at its centre by
+  // at most |w_du| reach_u + |w_dv| reach_v; a millimetre more covers the floats' rounding.
+  // The same bound, the other way, for the last plane.
+  const auto w00 = static_cast<float>(clip.w00), du = static_cast<float>(clip.w_du),
+             dv = static_cast<float>(clip.w_dv);
+  const float slack = std::abs(du) * reach_u + std::abs(dv) * reach_v + 1.0f;
+  const auto b00 = static_cast<float>(before.w00), bdu = static_cast<float>(before.w_du),
+             bdv = static_cast<float>(before.w_dv);
+  const float before_slack = std::abs(bdu) * reach_u + std::abs(bdv) * reach_v + 1.0f;
+  const auto lo_u = static_cast<float>(need.x0), hi_u = static_cast<float>(need.x1);
+  const auto lo_v = static_cast<float>(need.y0), hi_v = static_cast<float>(need.y1);
+  // A screen position's block, clamped into the grown range (a position outside it lies
+  // beyond every needed block's reach, and the run and voxel tests below first test that).
+  const auto block_x = [&](float u) {
+    return std::clamp(std::clamp(floor_to_int(u), 0, vt.width - 1) / kCutBlock, gx0, gx1);
+  };
+  const auto block_y = [&](float v) {
+    return std::clamp(std::clamp(floor_to_int(v), 0, vt.height - 1) / kCutBlock, gy0, gy1);
+  };
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const ProjectedVoxel* src = projected.data() + c * chunk;
+    ProjectedVoxel* dst = out.data() + c * chunk;
+    std::uint32_t kept = 0;
+    for (std::uint32_t r0 = 0; r0 < chunk_counts[c]; r0 += kRunLength) {
+      // A run whose bounds miss the rectangle to splat, lie wholly in front of the plane (its
+      // nearest point under the run's box), or meet no block that needs them is skipped whole.
+      const ProjectedRun& run = runs[c * runs_per_chunk + r0 / kRunLength];
+      if (run.u1 + reach_u < lo_u || run.u0 - reach_u > hi_u || run.v1 + reach_v < lo_v ||
+          run.v0 - reach_v > hi_v) {
+        continue;
+      }
+      const float plane_nearest =
+          w00 + std::min(du * run.u0, du * run.u1) + std::min(dv * run.v0, dv * run.v1) - slack;
+      if (run.w1 + half_depth < plane_nearest) continue;
+      const float before_farthest = b00 + std::max(bdu * run.u0, bdu * run.u1) +
+                                    std::max(bdv * run.v0, bdv * run.v1) + before_slack;
+      const bool run_add = any_add && run.w0 - half_depth < before_farthest;
+      bool run_needed = false;
+      for (int by = block_y(run.v0); by <= block_y(run.v1) && !run_needed; ++by) {
+        for (int bx = block_x(run.u0); bx <= block_x(run.u1); ++bx) {
+          const std::size_t b = static_cast<std::size_t>(by) * bw + bx;
+          run_needed = run_needed || (any_fresh && fresh[b] != 0) || (run_add && add[b] != 0);
+        }
+      }
+      if (!run_needed) continue;
+      const std::uint32_t r1 = std::min(chunk_counts[c], r0 + kRunLength);
+      for (std::uint32_t i = r0; i < r1; ++i) {
+        const ProjectedVoxel& pv = src[i];
+        if (pv.w + half_depth < w00 + du * pv.u + dv * pv.v - slack) continue;
+        if (pv.u + reach_u < lo_u || pv.u - reach_u > hi_u || pv.v + reach_v < lo_v ||
+            pv.v - reach_v > hi_v) {
+          continue;
+        }
+        const std::size_t b = static_cast<std::size_t>(block_y(pv.v)) * bw + block_x(pv.u);
+        if (fresh[b] != 0 ||
+            (add[b] != 0 && pv.w - half_depth < b00 + bdu * pv.u + bdv * pv.v + before_slack)) {
+          dst[kept++] = pv;
+        }
+      }
+    }
+    out_counts[c] = kept;
+  }
+}
+
 }  // namespace bsr::detail

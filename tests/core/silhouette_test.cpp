@@ -94,7 +94,7 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
 // the 40 mm sphere, 0.22 mm where the ellipsoid's radius of curvature is 14.4 mm. The rim test
 // takes the sphere of the surface's curvature through the plane's foot instead
 // (splat_stage.cpp; SurfacePlane::curvature, estimated from the neighbours' normals in
-// surface_stage.cpp) where its sagitta reaches a tenth of a pixel: at 1/1/5, the sphere
+// surface_curvature.cpp) where its sagitta reaches a tenth of a pixel: at 1/1/5, the sphere
 // 0.099 -> 0.055 mm label-only and 0.072 -> 0.036 with intensity, the ellipsoid 0.153 -> 0.063
 // and 0.112 -> 0.014, the thin shell 0.214 -> 0.163 and 0.582 -> 0.553 (with the sphere in
 // every grazing voxel, whatever its sagitta: 0.041, 0.012, 0.056, 0.005, 0.154 and 0.549).

@@ -58,6 +58,11 @@ struct NormalRequest {
 void compute_normals(const Volume& volume, const NormalRequest* requests, std::size_t count,
                      NormalEncoding encoding, int threads, std::vector<double>& plateaus);
 
+// Stage 1c, run by compute_normals once every normal of the set is known:
+// SurfacePlane::curvature of the voxels set[begin, end), one slice's run of the set
+// (surface_curvature.cpp).
+void estimate_curvature(const Volume& volume, SurfaceSet& set, std::size_t begin, std::size_t end);
+
 struct ProjectionResult {
   std::uint64_t projected = 0;
   std::uint64_t back_facing = 0;
@@ -110,6 +115,13 @@ std::uint64_t splat_rows(const SurfaceSet& set, const SplatOptions& options,
                          const FootprintTable& footprint, SubstanceBuffer& buffer, int lo, int hi,
                          int band);
 void splat_finish(const ViewTransform& vt, SubstanceBuffer& buffer);
+
+// floor() without a libm call on baseline x86-64 (no SSE4.1 round instruction): the splat's and
+// stage 4b's voxel selection's screen positions.
+inline int floor_to_int(float f) {
+  const int i = static_cast<int>(f);
+  return i - (static_cast<float>(i) > f ? 1 : 0);
+}
 
 // Stage 4's view term, G.S = |n . forward| (the normal flipped toward the viewer), of a
 // surface voxel's decoded normal (SurfaceSet::unit_normal). The view's forward axis is
@@ -257,6 +269,15 @@ void splat_behind_cut(const SurfaceSet& set, const SplatOptions& options,
                       const ClipRaster& clip, const PlaneDepth& before, const CutNeed& need,
                       const SubstanceBuffer& front, BehindLayer& layer, BehindCutScratch& scratch,
                       int threads);
+
+// The projected voxels that may change a needed pixel of the layer behind the cut, into
+// scratch.selected and scratch.selected_counts (cut_stage.cpp; splat_behind_cut splats them).
+void select_behind_cut(const std::vector<ProjectedVoxel>& projected,
+                       const std::vector<std::uint32_t>& chunk_counts,
+                       const std::vector<ProjectedRun>& runs, std::size_t chunk,
+                       const ViewTransform& vt, const FootprintTable& footprint,
+                       const ClipRaster& clip, const PlaneDepth& before, const CutNeed& need,
+                       BehindCutScratch& scratch, int threads);
 
 // What compositing leaves in the frame for the next composite into it: the screen tiles it
 // wrote whole as background (no substance covered them and no cut was painted there), for

@@ -25,7 +25,7 @@ struct SurfacePlane {
   // box's extent along the normal.
   float offset_mm = 0.0f;
   // The surface's curvature there, in 1/mm, from the face neighbours' normals
-  // (estimate_curvature, surface_stage.cpp): positive where the substance is convex. The rim
+  // (estimate_curvature, surface_curvature.cpp): positive where the substance is convex. The rim
   // test of a grazing voxel takes the sphere of this curvature through the plane's foot
   // instead of the flat plane where the two part by a tenth of a pixel (splat_stage.cpp).
   float curvature = 0.0f;
