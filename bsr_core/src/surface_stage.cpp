@@ -270,6 +270,17 @@ inline auto not_label(const std::uint16_t* labels, std::uint16_t label) {
 // substance's where it lies inside (along the gradient of "not the outside material"), the
 // outside's where it lies beyond. The plateaus are then the two materials' interior means,
 // not samples along the stencil's normal, which the third material reaches too.
+//
+// A wall thinner than the fit's reach with the same material on both sides (a hollow shell, a
+// cyst, a 4 mm wall in 5 mm slices, where the fit reaches 4 mm in plane) breaks it the same
+// way: the wall's far side reads as the ramp going back down, and the fitted normal turns
+// toward the wall's own plane. There the outside material's samples that lie across the wall,
+// more than 1.5 widths inside along the stencil's normal (past the near side's ramp, as
+// across_boundary's samples are), count as the substance's plateau, and the plateaus are the
+// two materials' interior means (the samples along the normal reach the far side too).
+// Silhouettes.FollowTheSubVoxelSurface, the thin shell (40/36 mm) at 1/1/5 with intensity,
+// 2026-12-25: 0.553 -> 0.334 mm (the 7 mm wall 0.017 -> 0.012, the sphere and the ellipsoid
+// unchanged); with a one-voxel layer read as label-only as well (normal_of_voxel), 0.284.
 glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::uint16_t label,
                          std::int64_t i, std::int64_t j, std::int64_t k,
                          const std::vector<double>& plateaus, const glm::dvec3& g,
@@ -280,6 +291,15 @@ glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::ui
   const std::int64_t* dims = volume.dims;
   const std::uint16_t outside = outside_label(volume, label, i, j, k);
   bool third = false;
+  bool hollow = false;
+  // Into the substance along the stencil's gradient, and the distance along it past which a
+  // sample of the outside material lies across the wall.
+  const double g_len = glm::length(g);
+  const glm::dvec3 in_dir =
+      g_len > 0.0 ? (glm::dot(g, toward) > 0.0 ? g : -g) / g_len : glm::dvec3(0.0);
+  const double across = 1.5 * glm::dot(glm::abs(in_dir), volume.spacing);
+  const std::vector<RampFit::Tap>& taps = kern.ramp.taps;
+  const auto across_wall = [&](std::size_t t) { return glm::dot(taps[t].q, in_dir) > across; };
   if (outside != label && !plateaus.empty()) {
     const RampFit& f = kern.ramp;
     const bool interior = i >= f.radius[0] && j >= f.radius[1] && k >= f.radius[2] &&
@@ -296,11 +316,23 @@ glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::ui
         at = x + dims[0] * (y + dims[1] * z);
       }
       third = labels[at] != label && labels[at] != outside;
+      hollow = hollow || (labels[at] == outside && across_wall(t));
     }
   }
   glm::dvec3 fitted;
   glm::dvec3 into = toward;
-  if (!third) {
+  const bool hollow_fit =
+      hollow && !third && std::isfinite(plateaus[label]) && std::isfinite(plateaus[outside]) &&
+      std::abs(plateaus[label] - plateaus[outside]) >
+          1e-6 * (std::abs(plateaus[label]) + std::abs(plateaus[outside]) + 1.0);
+  if (hollow_fit) {
+    const double p_in = plateaus[label];
+    const auto sample = [&](std::int64_t idx, std::size_t t) {
+      return labels[idx] == outside && across_wall(t) ? p_in : static_cast<double>(data[idx]);
+    };
+    fitted = kern.ramp.apply(dims, i, j, k, sample, std::min(p_in, plateaus[outside]),
+                             std::max(p_in, plateaus[outside]), g, scratch);
+  } else if (!third) {
     const double lo = std::min(i_in, i_out), hi = std::max(i_in, i_out);
     if (!(hi - lo > 1e-6 * (std::abs(lo) + std::abs(hi) + 1.0))) return fallback;
     fitted = kern.ramp.apply(
@@ -320,7 +352,6 @@ glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::ui
       into = kern.diagonal.apply(dims, i, j, k, not_outside, kern.diagonal_linear.data());
     }
     if (!(glm::length(into) > 0.0)) return fallback;
-    const std::vector<RampFit::Tap>& taps = kern.ramp.taps;
     const auto sample = [&](std::int64_t idx, std::size_t t) {
       const std::uint16_t l = labels[idx];
       if (l == label || l == outside) return static_cast<double>(data[idx]);
@@ -398,11 +429,36 @@ double inside_intensity(const Volume& volume, std::uint16_t label, std::int64_t 
 // The encoded normal and sub-voxel offset of the surface voxel (i, j, k) of the substance
 // with `label`. scratch: 4 kern.ramp.taps.size() values. `plateaus`: interior_means() where the
 // volume has intensity, else empty.
+// Whether surface voxel (i, j, k) of `label` is a layer one voxel thick along some axis, with
+// one material on both sides of it there: a 4 mm wall in 5 mm slices near a shell's pole, or
+// a one-voxel septum. Its intensity holds both of the layer's faces, so that the gradient
+// across the layer cancels and what is left lies in the layer's plane (normal_of_voxel reads
+// such a voxel as label-only). The thin shell (40/36 mm) at 1/1/5 with intensity,
+// Silhouettes.FollowTheSubVoxelSurface, 2026-12-25: 0.553 -> 0.399 mm with this alone, 0.334
+// -> 0.284 with the hollow wall's fit (fitted_normal); the 7 mm wall 0.012 -> 0.006. Two
+// different materials either side (the phantom's 3 mm skin at the crown, air above and skull
+// below) keep the intensity, whose third-material fit follows the layer
+// (Normals.ThickSlicesFollowALayerThinnerThanASlice: read label-only, 6.91 -> 11.65 degrees
+// mean at z/x 5).
+bool one_voxel_layer(const Volume& volume, std::uint16_t label, std::int64_t i, std::int64_t j,
+                     std::int64_t k) {
+  const std::uint16_t* labels = volume.labels.data();
+  const std::int64_t stride[3] = {1, volume.dims[0], volume.dims[0] * volume.dims[1]};
+  const std::int64_t at[3] = {i, j, k};
+  const std::int64_t idx = i + stride[1] * j + stride[2] * k;
+  for (int a = 0; a < 3; ++a) {
+    if (at[a] == 0 || at[a] + 1 >= volume.dims[a]) continue;
+    const std::uint16_t below = labels[idx - stride[a]];
+    if (below != label && labels[idx + stride[a]] == below) return true;
+  }
+  return false;
+}
+
 void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::dmat3& to_world,
                      NormalEncoding encoding, std::uint16_t label, std::int64_t i, std::int64_t j,
                      std::int64_t k, const std::vector<double>& plateaus, double* scratch,
                      std::uint16_t& normal_out, float& offset_out) {
-  const bool has_intensity = volume.has_intensity();
+  const bool has_intensity = volume.has_intensity() && !one_voxel_layer(volume, label, i, j, k);
   const float* data = has_intensity ? volume.intensity.data() : nullptr;
   const std::uint16_t* labels = volume.labels.data();
   const auto inside = [labels, label](std::int64_t idx) {

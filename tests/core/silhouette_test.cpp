@@ -132,8 +132,15 @@ struct Measured {
 // with that sample, 0.917 with samples nearer the wall, 0.671 since a hollow wall takes its
 // substance's interior mean (inside_intensity, surface_stage.cpp), 0.582 since the rim test
 // leaves a pixel to a projected neighbour and the boxes are sampled finely, and the figure
-// below with the rim test's sphere.
-constexpr Measured kThinShellAt1_1_5 = {0.163, 0.553};
+// below with the rim test's sphere, 0.553. Since the hollow wall's ramp fit counts the outside
+// material across the wall as the substance (fitted_normal) and a one-voxel layer between one
+// material is read label-only (one_voxel_layer, both in surface_stage.cpp), the figure below:
+// 0.334 with the fit alone, 0.399 with the layer alone. Label-only the data itself falls short:
+// the majority labels of a 4 mm wall in 5 mm slices leave 256 of the 2,828 columns over the
+// shell's upper cap within 30 mm of its axis with no voxel of the wall at all (between 2.9 and
+// 19.8 mm from the axis, where no slice holds half the wall; a throwaway count, 2026-12-25),
+// and 0 at 1/1/2.5 or with the 7 mm wall.
+constexpr Measured kThinShellAt1_1_5 = {0.163, 0.284};
 // The issue's bound, in voxels of the finest spacing.
 constexpr double kIssueBoundVoxel = 0.1;
 
