@@ -86,10 +86,13 @@ void label(benchmark::State& state, int which, int side) {
                  std::to_string(state.range(2)));
 }
 
+// Arguments: the dataset, the footprint (0 Surface, 1 Box: a Box renderer's stage 1 skips the
+// curvatures only the Surface rim test reads), the threads.
 void BM_SurfaceDetermination(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
   const auto& d = dataset(which);
   bsr::RendererOptions opt;
+  opt.footprint = state.range(1) == 1 ? bsr::Footprint::Box : bsr::Footprint::Surface;
   opt.threads = static_cast<int>(state.range(2));
   std::size_t voxels = 0;
   for (auto _ : state) {
@@ -241,6 +244,8 @@ void view_args(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_SurfaceDetermination)
     ->Args({0, 0, 1})
     ->Args({0, 0, 2})
+    ->Args({0, 1, 1})
+    ->Args({0, 1, 2})
     ->Args({1, 0, 1})
     ->Args({1, 0, 2})
     ->Args({3, 0, 1})

@@ -269,7 +269,7 @@ void Renderer::Impl::run_surfaces() {
   if (requests.empty()) return;
   const auto t0 = Clock::now();
   detail::compute_normals(*volume, requests.data(), requests.size(), options.normal_encoding,
-                          threads, plateaus);
+                          options.footprint == Footprint::Surface, threads, plateaus);
   for (std::size_t s = 0; s < substances.size(); ++s) {
     if (state[s].normals_valid) continue;
     state[s].normals_valid = true;

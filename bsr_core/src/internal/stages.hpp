@@ -55,8 +55,11 @@ struct NormalRequest {
 // wall's sub-voxel offset need; an empty vector is filled on first need (a volume with
 // intensity) and then reused, so a later request (one substance's
 // surface character changed) does not pass over the volume again. It belongs to `volume`.
+// `curvature`: whether to estimate SurfacePlane::curvature too (stage 1c), which only the
+// Surface footprint's rim test reads; without it the curvatures are left as they are.
 void compute_normals(const Volume& volume, const NormalRequest* requests, std::size_t count,
-                     NormalEncoding encoding, int threads, std::vector<double>& plateaus);
+                     NormalEncoding encoding, bool curvature, int threads,
+                     std::vector<double>& plateaus);
 
 // Stage 1c, run by compute_normals once every normal of the set is known:
 // SurfacePlane::curvature of the voxels set[begin, end), one slice's run of the set
