@@ -426,20 +426,14 @@ double inside_intensity(const Volume& volume, std::uint16_t label, std::int64_t 
   return best;
 }
 
-// The encoded normal and sub-voxel offset of the surface voxel (i, j, k) of the substance
-// with `label`. scratch: 4 kern.ramp.taps.size() values. `plateaus`: interior_means() where the
-// volume has intensity, else empty.
 // Whether surface voxel (i, j, k) of `label` is a layer one voxel thick along some axis, with
 // one material on both sides of it there: a 4 mm wall in 5 mm slices near a shell's pole, or
-// a one-voxel septum. Its intensity holds both of the layer's faces, so that the gradient
-// across the layer cancels and what is left lies in the layer's plane (normal_of_voxel reads
-// such a voxel as label-only). The thin shell (40/36 mm) at 1/1/5 with intensity,
-// Silhouettes.FollowTheSubVoxelSurface, 2026-12-25: 0.553 -> 0.399 mm with this alone, 0.334
-// -> 0.284 with the hollow wall's fit (fitted_normal); the 7 mm wall 0.012 -> 0.006. Two
-// different materials either side (the phantom's 3 mm skin at the crown, air above and skull
-// below) keep the intensity, whose third-material fit follows the layer
-// (Normals.ThickSlicesFollowALayerThinnerThanASlice: read label-only, 6.91 -> 11.65 degrees
-// mean at z/x 5).
+// a one-voxel septum. Such a voxel holds both of the layer's faces, so that its gradients,
+// of the intensity or of the mask, cancel across the layer and what is left lies in the
+// layer's plane, whatever the layer's tilt. Two different materials either side (the
+// phantom's 3 mm skin at the crown, air above and skull below) are not such a layer: the
+// gradient of "not the faced material" and the third-material fit follow it
+// (Normals.ThickSlicesFollowALayerThinnerThanASlice).
 bool one_voxel_layer(const Volume& volume, std::uint16_t label, std::int64_t i, std::int64_t j,
                      std::int64_t k) {
   const std::uint16_t* labels = volume.labels.data();
@@ -454,11 +448,125 @@ bool one_voxel_layer(const Volume& volume, std::uint16_t label, std::int64_t i, 
   return false;
 }
 
+// The unit eigenvector of the least eigenvalue of the symmetric 3x3 matrix `a` (overwritten,
+// its diagonal left holding the eigenvalues), with the least and the middle eigenvalue,
+// by cyclic Jacobi rotations: each zeroes one off-diagonal element a_pq by the rotation of
+// tan t = sgn(theta) / (|theta| + sqrt(theta^2 + 1)), theta = (a_qq - a_pp) / (2 a_pq)
+// (Golub and Van Loan, Matrix Computations, section 8.5). A fixed number of sweeps, so that
+// the bits depend on nothing but `a`; eight sweeps leave a 3x3's off-diagonal at rounding.
+glm::dvec3 least_eigenvector(double a[3][3], double& least, double& middle) {
+  double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  constexpr int kSweeps = 8;
+  constexpr int kPairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  for (int sweep = 0; sweep < kSweeps; ++sweep) {
+    for (const auto& pq : kPairs) {
+      const int p = pq[0], q = pq[1];
+      if (!(std::abs(a[p][q]) > 1e-300)) continue;
+      const double theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+      const double t =
+          (theta >= 0.0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+      const double c = 1.0 / std::sqrt(t * t + 1.0), sn = t * c;
+      // a <- J^T a J and v <- v J, J the rotation in the (p, q) plane.
+      for (int k = 0; k < 3; ++k) {
+        const double kp = a[k][p], kq = a[k][q];
+        a[k][p] = c * kp - sn * kq;
+        a[k][q] = sn * kp + c * kq;
+      }
+      for (int k = 0; k < 3; ++k) {
+        const double pk = a[p][k], qk = a[q][k];
+        a[p][k] = c * pk - sn * qk;
+        a[q][k] = sn * pk + c * qk;
+      }
+      for (int k = 0; k < 3; ++k) {
+        const double kp = v[k][p], kq = v[k][q];
+        v[k][p] = c * kp - sn * kq;
+        v[k][q] = sn * kp + c * kq;
+      }
+    }
+  }
+  int m = 0;
+  for (int d = 1; d < 3; ++d) {
+    if (a[d][d] < a[m][m]) m = d;
+  }
+  least = a[m][m];
+  middle = std::min(a[(m + 1) % 3][(m + 1) % 3], a[(m + 2) % 3][(m + 2) % 3]);
+  return {v[0][m], v[1][m], v[2][m]};
+}
+
+// The normal of a one-voxel layer (one_voxel_layer) from the layer's shape rather than from a
+// gradient across it: the direction of least spread of the substance's voxel centres within
+// a ball about the voxel (the least eigenvector of their positions' covariance, in mm), the
+// normal of the sheet they form. Of its two senses it takes the one toward the side of the
+// sheet's middle the voxel's centre lies on (the centre against the ball's centroid), so that
+// the voxel shows the face it is nearer: the outer one where the layer's voxels step outward,
+// the inner one where they step in. The ball must reach the next slices' voxels of the sheet
+// to see its tilt: radius 1.5 coarsest spacings (7.5 mm at 1/1/5: the slices either side and
+// 7 voxels in plane), at least 3 finest (3 mm at 1/1/1), and at most 8 voxels along an axis
+// (at most 17 x 17 x 3 voxels on thick slices). On the thin shell (40/36 mm) at 1/1/5,
+// Silhouettes.FollowTheSubVoxelSurface, 2026-12-25: 0.163 -> -0.074 mm label-only and 0.284
+// -> 0.048 with intensity (the ball 1 coarsest spacing: 0.311 and 0.408, as it reaches only
+// the voxels straight above and below; 2 spacings: -0.097 and 0.028); the analytic normals in
+// these voxels alone gave -0.065 and 0.057. False where the ball holds too few voxels or
+// they do not form a sheet.
+bool layer_normal(const Volume& volume, std::uint16_t label, std::int64_t i, std::int64_t j,
+                  std::int64_t k, glm::dvec3& out) {
+  const glm::dvec3& h = volume.spacing;
+  const double radius = std::max(1.5 * std::max({h.x, h.y, h.z}), 3.0 * std::min({h.x, h.y, h.z}));
+  constexpr int kMaxReach = 8;
+  int reach[3];
+  for (int a = 0; a < 3; ++a) {
+    reach[a] = std::min(kMaxReach, static_cast<int>(std::floor(radius / h[a] + 1e-9)));
+  }
+  const std::uint16_t* labels = volume.labels.data();
+  double n = 0.0, sum[3] = {0, 0, 0}, sum2[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (int dz = -reach[2]; dz <= reach[2]; ++dz) {
+    const std::int64_t z = k + dz;
+    if (z < 0 || z >= volume.dims[2]) continue;
+    for (int dy = -reach[1]; dy <= reach[1]; ++dy) {
+      const std::int64_t y = j + dy;
+      if (y < 0 || y >= volume.dims[1]) continue;
+      for (int dx = -reach[0]; dx <= reach[0]; ++dx) {
+        const std::int64_t x = i + dx;
+        if (x < 0 || x >= volume.dims[0]) continue;
+        const double q[3] = {dx * h.x, dy * h.y, dz * h.z};
+        if (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] > radius * radius) continue;
+        if (labels[x + volume.dims[0] * (y + volume.dims[1] * z)] != label) continue;
+        n += 1.0;
+        for (int a = 0; a < 3; ++a) {
+          sum[a] += q[a];
+          for (int b = 0; b < 3; ++b) sum2[a][b] += q[a] * q[b];
+        }
+      }
+    }
+  }
+  // A plane needs three points off a line; four voxels at least.
+  if (n < 4.0) return false;
+  constexpr double kSheetSpread = 0.5;
+  double cov[3][3];
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) cov[a][b] = sum2[a][b] / n - (sum[a] / n) * (sum[b] / n);
+  }
+  double least = 0.0, middle = 0.0;
+  glm::dvec3 e = least_eigenvector(cov, least, middle);
+  const double len = glm::length(e);
+  // A sheet spreads at least twice as far along its second direction as along its normal; a
+  // line or a blob has no normal of its own.
+  if (!(len > 0.0) || !(least < kSheetSpread * middle)) return false;
+  e /= len;
+  // The centre's offset from the centroid along e: -e . mean(q).
+  const double side = -(e.x * sum[0] + e.y * sum[1] + e.z * sum[2]);
+  out = side >= 0.0 ? e : -e;
+  return true;
+}
+
+// The encoded normal and sub-voxel offset of the surface voxel (i, j, k) of the substance
+// with `label`. scratch: 4 kern.ramp.taps.size() values. `plateaus`: interior_means() where the
+// volume has intensity, else empty.
 void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::dmat3& to_world,
                      NormalEncoding encoding, std::uint16_t label, std::int64_t i, std::int64_t j,
                      std::int64_t k, const std::vector<double>& plateaus, double* scratch,
                      std::uint16_t& normal_out, float& offset_out) {
-  const bool has_intensity = volume.has_intensity() && !one_voxel_layer(volume, label, i, j, k);
+  const bool has_intensity = volume.has_intensity();
   const float* data = has_intensity ? volume.intensity.data() : nullptr;
   const std::uint16_t* labels = volume.labels.data();
   const auto inside = [labels, label](std::int64_t idx) {
@@ -581,6 +689,12 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   // The centre is inside (labels are by majority), so the surface is not behind it.
   t = std::clamp(t, 0.0, 0.5);
   offset_out = static_cast<float>(t * width);
+  // A layer one voxel thick shades by its sheet's normal (layer_normal); the sub-voxel offset
+  // above stays the gradient's, along its direction.
+  glm::dvec3 sheet;
+  if (one_voxel_layer(volume, label, i, j, k) && layer_normal(volume, label, i, j, k, sheet)) {
+    n_shade = sheet;
+  }
   normal_out = encode_normal(to_world * n_shade, encoding);
 }
 

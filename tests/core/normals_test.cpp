@@ -362,6 +362,62 @@ TEST(Normals, ThickSlicesFollowALayerThinnerThanASlice) {
   }
 }
 
+// A wall thinner than a slice with one material on both sides: the thin shell of the silhouette
+// test (40/36 mm, box-sampled, silhouette_test.cpp) at 1/1/5, label-only and with intensity.
+// Near its poles the wall lies in one slice, a layer one voxel thick with the hollow below and
+// the air above, and every gradient across it cancels. Its voxels must still show the face
+// they are nearer (its outward normal: the sphere's outward at the outer face, inward at the
+// inner), in sense as well as line, since the splat's rim test keeps the side of the plane
+// the normal points away from. Measured on 2026-12-25 (mean error, share more than 90 degrees
+// off): 33.1 degrees and 17.2 % label-only and with intensity alike, since the sheet's normal
+// (layer_normal in surface_stage.cpp) reads the labels alone; with the gradient's normal, as
+// before it, 42.7 and 6.7 % label-only, 73.6 and 46.2 % with intensity. The bound is the
+// figure with kLayerMargin, so that either old figure fails. Its sense is the side of the
+// sheet's middle the voxel lies on, wrong on more label-only voxels than the mask gradient's
+// was (which took the silhouette bias to -0.073 mm label-only but 0.318 with intensity,
+// Silhouettes.FollowTheSubVoxelSurface), so the share is printed and not bounded: the
+// silhouettes, which the sense decides, are bounded there.
+TEST(Normals, AOneVoxelLayerShowsTheFaceItIsNearer) {
+  const Ellipsoid shell{glm::dvec3(40.0), 36.0};
+  for (const bool with_intensity : {false, true}) {
+    const auto v = box_sampled(shell, glm::dvec3(1.0, 1.0, 5.0), with_intensity, 12.0);
+    Substance s;
+    s.name = "shell";
+    s.label = 1;
+    Renderer r(v, {s});
+    const std::int64_t nx = v->dims[0], ny = v->dims[1], nz = v->dims[2];
+    const auto label = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+      return v->labels[static_cast<std::size_t>(i + nx * (j + ny * k))];
+    };
+    double sum = 0.0;
+    int count = 0, reversed = 0;
+    for (std::int64_t k = 1; k + 1 < nz; ++k) {
+      for (std::int64_t j = 1; j + 1 < ny; ++j) {
+        for (std::int64_t i = 1; i + 1 < nx; ++i) {
+          if (label(i, j, k) != 1 || label(i, j, k - 1) != 0 || label(i, j, k + 1) != 0) continue;
+          const glm::dvec3 c = v->index_to_world(glm::dvec3(i, j, k));
+          const double radius = glm::length(c);
+          const glm::dvec3 truth =
+              std::abs(radius - 40.0) < std::abs(radius - 36.0) ? c / radius : -c / radius;
+          const double e = angle_deg(r.stored_normal(0, i + nx * (j + ny * k)), glm::vec3(truth));
+          sum += e;
+          ++count;
+          if (e > 90.0) ++reversed;
+        }
+      }
+    }
+    ASSERT_GT(count, 500);
+    const double mean = sum / count, share = static_cast<double>(reversed) / count;
+    std::printf(
+        "thin shell at 1/1/5 %s: %d one-voxel layer voxels, normal error mean %.1f deg, "
+        "%.1f %% reversed\n",
+        with_intensity ? "with intensity" : "label-only", count, mean, 100.0 * share);
+    constexpr double kMeasuredMeanDeg = 33.1, kLayerMargin = 1.1;
+    EXPECT_LT(mean, kLayerMargin * kMeasuredMeanDeg)
+        << (with_intensity ? "with intensity" : "label-only");
+  }
+}
+
 // After a change of one substance's surface character, the frame must be the bits of a
 // renderer built with that character from the start: the normals are recomputed and, since
 // the Surface footprint splats by them, that substance is splatted again (renderer.cpp). On
