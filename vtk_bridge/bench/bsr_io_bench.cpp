@@ -47,6 +47,26 @@ std::unique_ptr<bsr::Renderer> frog_renderer(benchmark::State& state) {
   return r;
 }
 
+// Stage 1 on the frog (15 label-only substances, 500 x 470 x 136 voxels): a fresh
+// renderer's surface voxels, normals and curvatures, timed by the renderer's own stage clock.
+void BM_FrogSurfaceDetermination(benchmark::State& state) {
+  const bsr::io::LoadedScene* scene = frog();
+  if (scene == nullptr) {
+    state.SkipWithError("../shared/data is absent");
+    return;
+  }
+  bsr::RendererOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  std::size_t voxels = 0;
+  for (auto _ : state) {
+    bsr::Renderer r(scene->volume, scene->substances, options);
+    voxels = bsr::bench::surface_voxels(r);  // runs stage 1 for every substance
+    state.SetIterationTime(r.stats()[bsr::Stage::Surfaces].last_ms / 1000.0);
+  }
+  state.counters["surface_Mvox"] = static_cast<double>(voxels) / 1e6;
+  state.SetLabel("frog, " + std::to_string(state.range(0)) + " threads");
+}
+
 // An opacity change of the frog's first substance, toggled each frame: compositing only.
 void BM_FrogRecomposite(benchmark::State& state) {
   const std::unique_ptr<bsr::Renderer> renderer = frog_renderer(state);
@@ -129,6 +149,12 @@ BENCHMARK(BM_FrogPlaneDrag)
     ->Args({512, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(BM_FrogSurfaceDetermination)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 BENCHMARK(BM_FrogRecomposite)->Args({512, 1})->Args({512, 2})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Load, frog_seg_nrrd, "frog/frog.seg.nrrd")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Load, frog_vti, "frog/frog_labels.vti")->Unit(benchmark::kMillisecond);
