@@ -107,10 +107,12 @@ BoundKernels bind_kernels(const Volume& volume, SurfaceCharacter character) {
   k.intensity_linear = k.intensity.linear_offsets(volume.dims);
   k.label_linear = k.label.linear_offsets(volume.dims);
   k.mask_linear = k.mask.linear_offsets(volume.dims);
-  // About one coarsest spacing each side on every axis, at most 3 voxels (normal_of_voxel).
+  // About one coarsest spacing each side on every axis, and at least two finest, at most 3
+  // voxels (normal_of_voxel).
   const double coarsest = std::max({h.x, h.y, h.z});
+  const double block_reach = std::max(coarsest, 2.0 * std::min({h.x, h.y, h.z}));
   for (int a = 0; a < 3; ++a) {
-    k.mask_block[a] = std::clamp(static_cast<int>(std::lround(coarsest / h[a])), 1, 3);
+    k.mask_block[a] = std::clamp(static_cast<int>(std::lround(block_reach / h[a])), 1, 3);
   }
   // The layer's ball (layer_normal): radius 1.5 coarsest spacings, at least 3 finest, at most
   // kMaxReach voxels along an axis.
@@ -680,12 +682,18 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
       // 3 each side to bound the cost), not 3x3x3 voxels that reach 2.5-5x farther across the
       // slices. Silhouettes.FollowTheSubVoxelSurface, label-only, 2026-12-24: 0.036-0.113 mm at
       // 1/1/2.5 (0.187-0.212 with 3x3x3) and 0.273-0.474 at 1/1/5 (0.515-0.629), 0.273-0.356
-      // since a one-slice layer is oriented by the faced material (above); 1/1/1 keeps 3x3x3. The
-      // cap bounds the loop at 147 mask reads a label-only surface voxel (27 with 3x3x3; uncapped,
-      // 0.9/0.9/5 would take 13x13x3 = 507 for 0.206-0.255 mm at 1/1/5). Stage 1 whole on the
-      // head's labels at 0.7/0.7/5 (BM_SurfaceDetermination/4, bsr_core_bench), two alternating
-      // runs of each: 814/748 ms on one thread and 405/410 on two, against 723/782 and 428/361 with
-      // 3x3x3, about 4 % (2026-12-24).
+      // since a one-slice layer is oriented by the faced material (above). It reaches two finest
+      // spacings at least, 5x5x5 on isotropic grids: with 3x3x3 there the block's fraction, in
+      // steps of 1/27, left the silhouettes label-only at 0.057-0.070 mm at 1/1/1 and
+      // 0.113-0.115 voxel at 0.5/0.5/0.5, and with 5x5x5 they are -0.011 to +0.011 mm and
+      // 0.053-0.064 voxel (2026-12-25; the label-only normals test's mean error at 1/1/1 1.82 ->
+      // 2.01 degrees, the isotropic balls' stage 1, BM_SurfaceDeterminationLabels/3/, 439-440
+      // -> 466-469 ms on one thread with the day's other changes). The cap bounds the loop at 147
+      // mask reads a label-only surface voxel (27 with 3x3x3; uncapped, 0.9/0.9/5 would take
+      // 13x13x3 = 507 for 0.206-0.255 mm at 1/1/5). Stage 1 whole on the head's labels at 0.7/0.7/5
+      // (BM_SurfaceDetermination/4, bsr_core_bench), two alternating runs of each: 814/748 ms on
+      // one thread and 405/410 on two, against 723/782 and 428/361 with 3x3x3, about 4 %
+      // (2026-12-24).
       double sum = 0.0;
       int count = 0;
       const int rx = kern.mask_block[0], ry = kern.mask_block[1], rz = kern.mask_block[2];

@@ -79,8 +79,9 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
   return sum / kViews;
 }
 
-// The bound is 0.1 voxel (of the finest spacing) at every spacing, for every case but one
-// (below). The
+// The bound is 0.1 voxel (of the finest spacing) at every spacing, for every case. Label-only at
+// 0.5/0.5/0.5 was the last to meet it: 0.113-0.115 voxel with the label-only offset's block
+// 3x3x3 there, 0.053-0.064 since it reaches two finest spacings (surface_stage.cpp). The
 // thin shell at 1/1/5 was the last to meet it: its 4 mm wall is thinner than a slice, so that near
 // its poles the wall lies in one slice, a layer one voxel thick between the hollow and the air,
 // where every gradient across the layer cancels and the estimated normal lay in the slice's plane
@@ -130,14 +131,6 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
 
 // The bound, in voxels of the finest spacing.
 constexpr double kIssueBoundVoxel = 0.1;
-// But one case: label-only at 0.5/0.5/0.5, measured on 2026-12-25 at 0.113-0.115 voxel
-// (0.056-0.058 mm; 0.081-0.091 with intensity), held to that with kHalfMmMargin. There a voxel
-// is 1.65 px, and the rim's coverage margin of 0.1 px (RendererOptions::surface_margin_px) is
-// 0.06 voxel of it by itself: with a margin of 0.05 px, 0.083-0.087 voxel, with none
-// 0.055-0.064; but the margin is chosen for depth at grazing pixels, one pixel a voxel in the
-// Accuracy test, where 0.05 px took its depth RMSE at 1/1/2.5 from 0.547 to 0.602 voxel and 0
-// to 0.665 (throwaway changes, 2026-12-25).
-constexpr double kHalfMmLabelOnlyVoxel = 0.115, kHalfMmMargin = 1.1;
 
 TEST(Silhouettes, FollowTheSubVoxelSurface) {
   const Shape shapes[] = {{"sphere", {glm::dvec3(40.0)}},
@@ -154,10 +147,7 @@ TEST(Silhouettes, FollowTheSubVoxelSurface) {
             "%.1f/%.1f/%.1f %-9s %-10s: silhouette bias %+.3f mm = %+.2f px = %+.3f voxel\n",
             spacing.x, spacing.y, spacing.z, shape.name,
             with_intensity ? "intensity" : "label-only", bias, bias * kPxPerMm, bias / spacing.x);
-        const bool half_mm_label_only = spacing.z < 1.0 && !with_intensity;
-        const double bound =
-            half_mm_label_only ? kHalfMmMargin * kHalfMmLabelOnlyVoxel : kIssueBoundVoxel;
-        EXPECT_LT(std::abs(bias), bound * spacing.x)
+        EXPECT_LT(std::abs(bias), kIssueBoundVoxel * spacing.x)
             << shape.name << " at " << spacing.x << "/" << spacing.y << "/" << spacing.z
             << (with_intensity ? " with intensity" : " label-only");
       }
