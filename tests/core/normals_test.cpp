@@ -524,8 +524,10 @@ TEST(Normals, AOneSliceLabelLayerPointsTowardWhatItFaces) {
 TEST(Normals, LabelOnlyVolumesGetSmoothMaskNormals) {
   // The Gaussian mask operator (GradientKernel::for_mask) of "not the material the voxel
   // faces" (surface_stage.cpp). The accuracy issue's bounds, 3 degrees at 1/1/1 and 6 at
-  // 1/1/5. Measured on 2026-12-24: 1.86 and 4.35 (4.31 before a one-slice layer's normals were
-  // oriented by the faced material, 4.08 when first measured, on 12-23); with the
+  // 1/1/5. Measured on 2026-12-25: 2.01 and 4.52, where the pixels' winners move with the
+  // label-only offsets (their block 5x5x5 on isotropic grids, not 3x3x3) and a one-voxel layer
+  // shades by its sheet's normal; on 2026-12-24: 1.86 and 4.35 (4.31 before a one-slice layer's
+  // normals were oriented by the faced material, 4.08 when first measured, on 12-23); with the
   // substance's own mask, as before, 2.84 and 8.61, the 3 mm skin at the crown, a single 5 mm
   // slice, taking its normals in the slice plane; with the 5x5x5 Zucker-Hummel operator before
   // that, 5.43 and 14.21 (2.7 at 1/1/1 from intensities).
