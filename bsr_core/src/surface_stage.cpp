@@ -67,6 +67,15 @@ namespace {
 // (BM_SurfaceDetermination/3). At z/x 5 the stencil alone misses them.
 constexpr double kThickSliceRatio = 3.0;
 
+// A one-voxel layer takes its sheet's normal (layer_normal) only across slices at least this
+// many times thicker than the finest spacing, where a wall thinner than a slice lies in one
+// slice over a wide patch (the 4 mm shell at 1/1/5). On the frog (1/1/1.5, 15 label-only
+// tissues) its thin tissues' one-voxel steps took it too, at 8 % more stage 1, and moved its
+// picture away from VTK's (the luminance RMSE of ImageBaselines.FrogEveryMethod's BSR frame
+// against the ray cast's 40.5 -> 41.4 levels, against the surfaces' 44.6 -> 46.2; SSIM against
+// its own baseline 0.978, 2026-12-25).
+constexpr double kLayerAxisRatio = 2.0;
+
 // One request's kernels, bound to the grid: the intensity operator of its surface
 // character, the next wider one for the label mask, the central difference that orients (and
 // ZH 3x3x3 of the mask where it vanishes), and on thick slices the ramp fit that refines the
@@ -84,6 +93,9 @@ struct BoundKernels {
   std::vector<std::array<int, 3>> layer_offsets;
   std::vector<std::int64_t> layer_linear;
   int layer_reach[3] = {1, 1, 1};
+  // The axes along which a one-voxel layer takes its sheet's normal (one_voxel_layer): those
+  // whose spacing is at least kLayerAxisRatio times the finest.
+  bool layer_axis[3] = {false, false, false};
 };
 
 BoundKernels bind_kernels(const Volume& volume, SurfaceCharacter character) {
@@ -114,12 +126,15 @@ BoundKernels bind_kernels(const Volume& volume, SurfaceCharacter character) {
   for (int a = 0; a < 3; ++a) {
     k.mask_block[a] = std::clamp(static_cast<int>(std::lround(block_reach / h[a])), 1, 3);
   }
-  // The layer's ball (layer_normal): radius 1.5 coarsest spacings, at least 3 finest, at most
-  // kMaxReach voxels along an axis.
+  // The layer's ball (layer_normal): radius 1.5 coarsest spacings, at most kMaxReach voxels
+  // along an axis.
   constexpr int kMaxReach = 8;
-  const double radius = std::max(1.5 * coarsest, 3.0 * std::min({h.x, h.y, h.z}));
+  const double radius = 1.5 * coarsest;
   for (int a = 0; a < 3; ++a) {
     k.layer_reach[a] = std::min(kMaxReach, static_cast<int>(std::floor(radius / h[a] + 1e-9)));
+  }
+  for (int a = 0; a < 3; ++a) {
+    k.layer_axis[a] = h[a] >= kLayerAxisRatio * std::min({h.x, h.y, h.z});
   }
   const int* r = k.layer_reach;
   for (int dz = -r[2]; dz <= r[2]; ++dz) {
@@ -454,7 +469,8 @@ double inside_intensity(const Volume& volume, std::uint16_t label, std::int64_t 
   return best;
 }
 
-// Whether surface voxel (i, j, k) of `label` is a layer one voxel thick along some axis, with
+// Whether surface voxel (i, j, k) of `label` is a layer one voxel thick along some axis of
+// `axes` (BoundKernels::layer_axis), with
 // one material on both sides of it there: a 4 mm wall in 5 mm slices near a shell's pole, or
 // a one-voxel septum. Such a voxel holds both of the layer's faces, so that its gradients,
 // of the intensity or of the mask, cancel across the layer and what is left lies in the
@@ -462,14 +478,14 @@ double inside_intensity(const Volume& volume, std::uint16_t label, std::int64_t 
 // phantom's 3 mm skin at the crown, air above and skull below) are not such a layer: the
 // gradient of "not the faced material" and the third-material fit follow it
 // (Normals.ThickSlicesFollowALayerThinnerThanASlice).
-bool one_voxel_layer(const Volume& volume, std::uint16_t label, std::int64_t i, std::int64_t j,
-                     std::int64_t k) {
+bool one_voxel_layer(const Volume& volume, const bool axes[3], std::uint16_t label, std::int64_t i,
+                     std::int64_t j, std::int64_t k) {
   const std::uint16_t* labels = volume.labels.data();
   const std::int64_t stride[3] = {1, volume.dims[0], volume.dims[0] * volume.dims[1]};
   const std::int64_t at[3] = {i, j, k};
   const std::int64_t idx = i + stride[1] * j + stride[2] * k;
   for (int a = 0; a < 3; ++a) {
-    if (at[a] == 0 || at[a] + 1 >= volume.dims[a]) continue;
+    if (!axes[a] || at[a] == 0 || at[a] + 1 >= volume.dims[a]) continue;
     const std::uint16_t below = labels[idx - stride[a]];
     if (below != label && labels[idx + stride[a]] == below) return true;
   }
@@ -522,8 +538,8 @@ bool least_eigenvector(const double a[3][3], glm::dvec3& vec, double& least, dou
 // the voxel shows the face it is nearer: the outer one where the layer's voxels step outward,
 // the inner one where they step in. The ball must reach the next slices' voxels of the sheet
 // to see its tilt: radius 1.5 coarsest spacings (7.5 mm at 1/1/5: the slices either side and
-// 7 voxels in plane), at least 3 finest (3 mm at 1/1/1), and at most 8 voxels along an axis
-// (at most 17 x 17 x 3 voxels on thick slices; BoundKernels::layer_moments). On the thin shell
+// 7 voxels in plane), and at most 8 voxels along an axis (at most 17 x 17 x 3 voxels;
+// BoundKernels::layer_moments). On the thin shell
 // (40/36 mm) at 1/1/5, Silhouettes.FollowTheSubVoxelSurface, 2026-12-25: 0.163 -> -0.074 mm
 // label-only and 0.284
 // -> 0.048 with intensity (the ball 1 coarsest spacing: 0.311 and 0.408, as it reaches only
@@ -721,7 +737,7 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
   // A layer one voxel thick shades by its sheet's normal (layer_normal); the sub-voxel offset
   // above stays the gradient's, along its direction.
   glm::dvec3 sheet;
-  if (one_voxel_layer(volume, label, i, j, k) &&
+  if (one_voxel_layer(volume, kern.layer_axis, label, i, j, k) &&
       layer_normal(volume, kern, label, i, j, k, sheet)) {
     n_shade = sheet;
   }
