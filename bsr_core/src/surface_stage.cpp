@@ -323,7 +323,8 @@ inline auto not_label(const std::uint16_t* labels, std::uint16_t label) {
 // two materials' interior means (the samples along the normal reach the far side too).
 // Silhouettes.FollowTheSubVoxelSurface, the thin shell (40/36 mm) at 1/1/5 with intensity,
 // 2026-12-25: 0.553 -> 0.334 mm (the 7 mm wall 0.017 -> 0.012, the sphere and the ellipsoid
-// unchanged); with a one-voxel layer read as label-only as well (normal_of_voxel), 0.284.
+// unchanged); with the sheet's normal of a one-voxel layer as well (layer_normal), 0.048, and
+// 0.164 with that alone.
 glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::uint16_t label,
                          std::int64_t i, std::int64_t j, std::int64_t k,
                          const std::vector<double>& plateaus, const glm::dvec3& g,
@@ -470,14 +471,13 @@ double inside_intensity(const Volume& volume, std::uint16_t label, std::int64_t 
 }
 
 // Whether surface voxel (i, j, k) of `label` is a layer one voxel thick along some axis of
-// `axes` (BoundKernels::layer_axis), with
-// one material on both sides of it there: a 4 mm wall in 5 mm slices near a shell's pole, or
-// a one-voxel septum. Such a voxel holds both of the layer's faces, so that its gradients,
-// of the intensity or of the mask, cancel across the layer and what is left lies in the
-// layer's plane, whatever the layer's tilt. Two different materials either side (the
-// phantom's 3 mm skin at the crown, air above and skull below) are not such a layer: the
-// gradient of "not the faced material" and the third-material fit follow it
-// (Normals.ThickSlicesFollowALayerThinnerThanASlice).
+// `axes` (BoundKernels::layer_axis), with one material on both sides of it there: a 4 mm wall
+// in 5 mm slices near a shell's pole, or a one-slice septum. Such a voxel holds both of the
+// layer's faces, so that its gradients, of the intensity or of the mask, cancel across the
+// layer and what is left lies in the layer's plane, whatever the layer's tilt. Two different
+// materials either side (the phantom's 3 mm skin at the crown, air above and skull below) are
+// not such a layer: the gradient of "not the faced material" and the third-material fit
+// follow it (Normals.ThickSlicesFollowALayerThinnerThanASlice).
 bool one_voxel_layer(const Volume& volume, const bool axes[3], std::uint16_t label, std::int64_t i,
                      std::int64_t j, std::int64_t k) {
   const std::uint16_t* labels = volume.labels.data();
@@ -539,13 +539,12 @@ bool least_eigenvector(const double a[3][3], glm::dvec3& vec, double& least, dou
 // the inner one where they step in. The ball must reach the next slices' voxels of the sheet
 // to see its tilt: radius 1.5 coarsest spacings (7.5 mm at 1/1/5: the slices either side and
 // 7 voxels in plane), and at most 8 voxels along an axis (at most 17 x 17 x 3 voxels;
-// BoundKernels::layer_moments). On the thin shell
-// (40/36 mm) at 1/1/5, Silhouettes.FollowTheSubVoxelSurface, 2026-12-25: 0.163 -> -0.074 mm
-// label-only and 0.284
+// BoundKernels::layer_moments). On the thin shell (40/36 mm) at 1/1/5,
+// Silhouettes.FollowTheSubVoxelSurface, 2026-12-25: 0.163 -> -0.074 mm label-only and 0.284
 // -> 0.048 with intensity (the ball 1 coarsest spacing: 0.311 and 0.408, as it reaches only
 // the voxels straight above and below; 2 spacings: -0.097 and 0.028); the analytic normals in
-// these voxels alone gave -0.065 and 0.057. False where the ball holds too few voxels or
-// they do not form a sheet.
+// these voxels alone gave -0.065 and 0.057. False where the ball holds too few voxels or they
+// do not form a sheet.
 bool layer_normal(const Volume& volume, const BoundKernels& kern, std::uint16_t label,
                   std::int64_t i, std::int64_t j, std::int64_t k, glm::dvec3& out) {
   const std::uint16_t* labels = volume.labels.data();
@@ -555,7 +554,7 @@ bool layer_normal(const Volume& volume, const BoundKernels& kern, std::uint16_t 
                         j + reach[1] < dims[1] && k + reach[2] < dims[2];
   const std::int64_t base = i + dims[0] * (j + dims[1] * k);
   // The moments of the substance's voxels in the ball, in index units: integers, exact in any
-  // order, and without a branch per voxel (taken so: the frog's stage 1, 2026-12-25).
+  // order.
   std::int64_t m[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   const std::size_t taps = kern.layer_linear.size();
   for (std::size_t t = 0; t < taps; ++t) {

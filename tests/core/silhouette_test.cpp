@@ -79,13 +79,13 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
   return sum / kViews;
 }
 
-// The bound is 0.1 voxel (of the finest spacing) at every spacing, for every case. Label-only at
-// 0.5/0.5/0.5 was the last to meet it: 0.113-0.115 voxel with the label-only offset's block
-// 3x3x3 there, 0.053-0.064 since it reaches two finest spacings (surface_stage.cpp). The
-// thin shell at 1/1/5 was the last to meet it: its 4 mm wall is thinner than a slice, so that near
-// its poles the wall lies in one slice, a layer one voxel thick between the hollow and the air,
-// where every gradient across the layer cancels and the estimated normal lay in the slice's plane
-// whatever the wall's tilt. Such a voxel now takes its sheet's normal, from the spread of the
+// The bound is 0.1 voxel (of the finest spacing) at every spacing, for every case. Two cases met
+// it last, on 2026-12-25. Label-only at 0.5/0.5/0.5: 0.113-0.115 voxel with the label-only
+// offset's block 3x3x3 there, 0.053-0.064 since it reaches two finest spacings
+// (surface_stage.cpp). And the thin shell at 1/1/5: its 4 mm wall is thinner than a slice, so that
+// near its poles the wall lies in one slice, a layer one voxel thick between the hollow and the
+// air, where every gradient across the layer cancels and the estimated normal lay in the slice's
+// plane whatever the wall's tilt. Such a voxel now takes its sheet's normal, from the spread of the
 // substance's voxels about it (layer_normal, surface_stage.cpp): 0.163 -> -0.074 mm label-only,
 // 0.284 -> 0.048 with intensity (2026-12-25; the analytic normals in those voxels alone gave -0.065
 // and 0.057). Before it, with intensity, where the ramp fit's 4 mm reach in plane crosses the wall
