@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstddef>
 #include <utility>
 #include <vector>
 
@@ -125,7 +126,8 @@ class OffsetTable {
           const double u = static_cast<double>(k) / (kN - 1);
           const double a[3] = {1.0, r1, r1 * r2};
           const double f = 1.0 - 0.5 * u * u * u;
-          g_[static_cast<std::size_t>((k * kN + j) * kN + i)] =
+          g_[(static_cast<std::size_t>(k) * kN + static_cast<std::size_t>(j)) * kN +
+             static_cast<std::size_t>(i)] =
               static_cast<float>(box_offset_exact(f, a) / (a[0] + a[1] + a[2]));
         }
       }
@@ -138,11 +140,12 @@ class OffsetTable {
     const int j = std::min(static_cast<int>(y), kN - 2);
     const int k = std::min(static_cast<int>(z), kN - 2);
     const double fx = x - i, fy = y - j, fz = z - k;
-    const float* g = g_.data() + (k * kN + j) * kN + i;
+    const float* g = g_.data() + (static_cast<std::ptrdiff_t>(k) * kN + j) * kN + i;
+    constexpr std::ptrdiff_t kSlab = static_cast<std::ptrdiff_t>(kN) * kN;
     const auto lerp = [](double p, double q, double t) { return p + (q - p) * t; };
     const double c00 = lerp(g[0], g[1], fx), c10 = lerp(g[kN], g[kN + 1], fx);
-    const double c01 = lerp(g[kN * kN], g[kN * kN + 1], fx);
-    const double c11 = lerp(g[kN * kN + kN], g[kN * kN + kN + 1], fx);
+    const double c01 = lerp(g[kSlab], g[kSlab + 1], fx);
+    const double c11 = lerp(g[kSlab + kN], g[kSlab + kN + 1], fx);
     return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
   }
 

@@ -62,13 +62,14 @@ void prepare_reach(const ViewTransform& vt, TrimScratch& t) {
   };
   std::sort(t.near.begin(), t.near.end(), nearer);
   // dx^2 + dy^2 <= r_sq: |dx| up to the largest k with k^2 <= r_sq - dy^2.
-  t.half_width.assign(static_cast<std::size_t>(2 * n + 1), 0);
+  t.half_width.assign(2 * static_cast<std::size_t>(n) + 1, 0);
   for (int dy = -n; dy <= n; ++dy) {
     const long rest = r_sq - static_cast<long>(dy) * dy;
     auto k = static_cast<long>(std::sqrt(static_cast<double>(rest)));
     while (k * k > rest) --k;
     while ((k + 1) * (k + 1) <= rest) ++k;
-    t.half_width[static_cast<std::size_t>(dy + n)] = static_cast<std::int32_t>(k);
+    const int slot = dy + n;
+    t.half_width[static_cast<std::size_t>(slot)] = static_cast<std::int32_t>(k);
   }
 }
 
@@ -117,7 +118,8 @@ void empty_deep_within_reach(const ViewTransform& vt, SubstanceBuffer& buffer) {
   y0 = std::max(y0 - n, -buffer.y0);
   x1 = std::min(x1 + n, vt.width - 1 - buffer.x0);
   y1 = std::min(y1 + n, vt.height - 1 - buffer.y0);
-  const auto cols = static_cast<std::size_t>(x1 - x0 + 2);
+  const int width_cols = x1 - x0 + 2;
+  const auto cols = static_cast<std::size_t>(width_cols);
   assert(cols <= 65536);
   t.prefix.resize(cols * static_cast<std::size_t>(y1 - y0 + 1));
   for (int y = y0; y <= y1; ++y) {
@@ -134,7 +136,8 @@ void empty_deep_within_reach(const ViewTransform& vt, SubstanceBuffer& buffer) {
     for (int dy = -n; dy <= n; ++dy) {
       const int yy = y + dy;
       if (yy < y0 || yy > y1) continue;
-      const int hw = t.half_width[static_cast<std::size_t>(dy + n)];
+      const int slot = dy + n;
+      const int hw = t.half_width[static_cast<std::size_t>(slot)];
       const int xa = std::max(x - hw, x0), xb = std::min(x + hw, x1);
       if (xa > xb) continue;
       const std::uint16_t* row = t.prefix.data() + static_cast<std::size_t>(yy - y0) * cols;
