@@ -10,6 +10,7 @@ add_library(bsr_core
   src/footprint_table.cpp
   src/surface_stage.cpp
   src/surface_curvature.cpp
+  src/sheet_normal.cpp
   src/surface_voxels.cpp
   src/box_offset.cpp
   src/projection_stage.cpp
