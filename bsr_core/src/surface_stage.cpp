@@ -254,6 +254,12 @@ std::uint16_t outside_label(const Volume& volume, std::uint16_t label, std::int6
   return seen[best];
 }
 
+// Whether two intensities differ by more than rounding: the contrast a ramp fit (fitted_normal)
+// or a sub-voxel offset (normal_of_voxel) divides by. False where either is NaN.
+inline bool distinct_intensities(double a, double b) {
+  return std::abs(a - b) > 1e-6 * (std::abs(a) + std::abs(b) + 1.0);
+}
+
 // The mask "not `label`" over the grid's labels, for the gradient operators: the outside
 // material's complement, whose boundary is the one a voxel facing that material shows.
 inline auto not_label(const std::uint16_t* labels, std::uint16_t label) {
@@ -328,10 +334,9 @@ glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::ui
   }
   glm::dvec3 fitted;
   glm::dvec3 into = toward;
-  const bool hollow_fit =
-      hollow && !third && std::isfinite(plateaus[label]) && std::isfinite(plateaus[outside]) &&
-      std::abs(plateaus[label] - plateaus[outside]) >
-          1e-6 * (std::abs(plateaus[label]) + std::abs(plateaus[outside]) + 1.0);
+  const bool hollow_fit = hollow && !third && std::isfinite(plateaus[label]) &&
+                          std::isfinite(plateaus[outside]) &&
+                          distinct_intensities(plateaus[label], plateaus[outside]);
   if (hollow_fit) {
     const double p_in = plateaus[label];
     const auto sample = [&](std::int64_t idx, std::size_t t) {
@@ -340,8 +345,8 @@ glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::ui
     fitted = kern.ramp.apply(dims, i, j, k, sample, std::min(p_in, plateaus[outside]),
                              std::max(p_in, plateaus[outside]), g, scratch);
   } else if (!third) {
+    if (!distinct_intensities(i_in, i_out)) return fallback;
     const double lo = std::min(i_in, i_out), hi = std::max(i_in, i_out);
-    if (!(hi - lo > 1e-6 * (std::abs(lo) + std::abs(hi) + 1.0))) return fallback;
     fitted = kern.ramp.apply(
         dims, i, j, k,
         [data](std::int64_t idx, std::size_t) { return static_cast<double>(data[idx]); }, lo, hi, g,
@@ -349,8 +354,8 @@ glm::dvec3 fitted_normal(const Volume& volume, const BoundKernels& kern, std::ui
   } else {
     const double p_in = plateaus[label], p_out = plateaus[outside];
     if (!(std::isfinite(p_in) && std::isfinite(p_out))) return fallback;
+    if (!distinct_intensities(p_in, p_out)) return fallback;
     const double lo = std::min(p_in, p_out), hi = std::max(p_in, p_out);
-    if (!(hi - lo > 1e-6 * (std::abs(lo) + std::abs(hi) + 1.0))) return fallback;
     // Into the substance: up the gradient of "not the outside material", by central
     // difference, or by ZH 3x3x3 where that vanishes.
     const auto not_outside = not_label(labels, outside);
@@ -524,7 +529,7 @@ void normal_of_voxel(const Volume& volume, const BoundKernels& kern, const glm::
       const double i_c = data[i + volume.dims[0] * (j + volume.dims[1] * k)];
       const double i_sub =
           inside_intensity(volume, label, i, j, k, n_grid, width, i_in, i_out, plateaus);
-      if (std::abs(i_sub - i_out) > 1e-6 * (std::abs(i_sub) + std::abs(i_out) + 1.0)) {
+      if (distinct_intensities(i_sub, i_out)) {
         t = box_offset((i_c - i_out) / (i_sub - i_out), extent) / width;
       }
     } else {
