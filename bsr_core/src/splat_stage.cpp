@@ -314,6 +314,15 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
               }
               break;
             case Mode::Trim: {
+              // The phase's own pixels, not the padded list: the rim test's body is long enough
+              // that the padding's extra passes cost more than the loop count's mispredicted
+              // exit. The frog's new view at 512x512, where a voxel covers 1.25-1.47 pixels and
+              // the lists are padded to 2-3: 4.72-4.74 ms against 4.88-4.92 (bsr_io_bench
+              // FrogNewView/512/2, three alternating runs, 2026-12-25); the 256^3 head's
+              // splatting B/A 0.993 (bsr_core/bench/ab.sh), the same bits either way, since a
+              // padding pixel's store is a no-op and its drop repeats its original's.
+              const FootprintTable::Pixel* const own_first = footprint.begin(phase);
+              const FootprintTable::Pixel* const own_last = footprint.end(phase);
               const bool curved = kappa > 0.0f;
               struct {
                 float hk = 0.0f, b = 0.0f, k1 = 1.0f, hk_r2 = 0.0f, c0 = 0.0f, t_least = 0.0f;
@@ -327,7 +336,7 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
                 rim.c0 = rim.hk * delta * delta - delta - margin_mm;
                 rim.t_least = -rim.b / kappa;
               }
-              for (const FootprintTable::Pixel* px = first; px != last; ++px) {
+              for (const FootprintTable::Pixel* px = own_first; px != own_last; ++px) {
                 if (!inside(px)) continue;
                 const float dw = box_entry(px);
                 const float ex0 = px->exit[0] - v0, ex1 = px->exit[1] - v1, ex2 = px->exit[2] - v2;
