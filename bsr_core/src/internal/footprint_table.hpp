@@ -26,8 +26,9 @@ class FootprintTable {
     float entry[3];  // c_k + p_k ox + q_k oy
     float exit[3];   // -c_k + p_k ox + q_k oy
     // All ones on the padding that makes every phase's list equally long (a copy of one of
-    // its pixels, whose key this turns into the empty key): the splat loop then runs the
-    // same number of times for every voxel, a branch the CPU predicts.
+    // its pixels, whose key this turns into the empty key): the splat's hidden test and its
+    // plane and box loops then run the same number of times for every voxel, a branch the CPU
+    // predicts. The rim test's longer body takes the phase's own pixels (splat_stage.cpp).
     std::uint64_t pad;
   };
   struct Extent {
