@@ -314,13 +314,14 @@ std::uint64_t splat_band(const SplatContext& ctx, const int band_lo, const int b
               }
               break;
             case Mode::Trim: {
-              // The phase's own pixels, not the padded list: the rim test's body is long enough
-              // that the padding's extra passes cost more than the loop count's mispredicted
-              // exit. The frog's new view at 512x512, where a voxel covers 1.25-1.47 pixels and
-              // the lists are padded to 2-3: 4.72-4.74 ms against 4.88-4.92 (bsr_io_bench
-              // FrogNewView/512/2, three alternating runs, 2026-12-25); the 256^3 head's
-              // splatting B/A 0.993 (bsr_core/bench/ab.sh), the same bits either way, since a
-              // padding pixel's store is a no-op and its drop repeats its original's.
+              // The phase's own pixels, not the padded list: through the rim test's longer body
+              // the padding's extra passes cost more than the fixed count saves. The frog's new
+              // view at 512x512, where a voxel covers 1.25-1.47 pixels and the lists are padded
+              // to 2-3: 4.62-4.89 ms (median 4.68) against 4.77-4.84 (bsr_io_bench
+              // FrogNewView/512/2, five alternating runs, 2026-12-25); splatting B/A 0.99 on the
+              // 256^3 head and 0.98 on the cortex (bsr_core/bench/ab.sh), the same bits either
+              // way, since a padding pixel's store is a no-op and its drop repeats its
+              // original's.
               const FootprintTable::Pixel* const own_first = footprint.begin(phase);
               const FootprintTable::Pixel* const own_last = footprint.end(phase);
               const bool curved = kappa > 0.0f;
