@@ -9,6 +9,7 @@ add_library(bsr_core
   src/view_transform.cpp
   src/footprint_table.cpp
   src/surface_stage.cpp
+  src/interior_means.cpp
   src/surface_curvature.cpp
   src/sheet_normal.cpp
   src/surface_voxels.cpp

@@ -370,7 +370,7 @@ TEST(Normals, ThickSlicesFollowALayerThinnerThanASlice) {
 // inner), in sense as well as line, since the splat's rim test keeps the side of the plane
 // the normal points away from. Measured on 2026-12-25 (mean error, share more than 90 degrees
 // off): 33.1 degrees and 17.2 % label-only and with intensity alike, since the sheet's normal
-// (layer_normal in surface_stage.cpp) reads the labels alone; with the gradient's normal, as
+// (layer_normal in sheet_normal.cpp) reads the labels alone; with the gradient's normal, as
 // before it, 42.7 and 6.7 % label-only, 73.6 and 46.2 % with intensity. The bound is the
 // figure with kLayerMargin, so that either old figure fails. Its sense is the side of the
 // sheet's middle the voxel lies on, wrong on more label-only voxels than the mask gradient's

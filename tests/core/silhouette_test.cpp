@@ -86,7 +86,7 @@ double silhouette_bias_mm(const Shape& shape, const glm::dvec3& spacing, bool wi
 // near its poles the wall lies in one slice, a layer one voxel thick between the hollow and the
 // air, where every gradient across the layer cancels and the estimated normal lay in the slice's
 // plane whatever the wall's tilt. Such a voxel now takes its sheet's normal, from the spread of the
-// substance's voxels about it (layer_normal, surface_stage.cpp): 0.163 -> -0.074 mm label-only,
+// substance's voxels about it (layer_normal, sheet_normal.cpp): 0.163 -> -0.074 mm label-only,
 // 0.284 -> 0.048 with intensity (2026-12-25; the analytic normals in those voxels alone gave -0.065
 // and 0.057). Before it, with intensity, where the ramp fit's 4 mm reach in plane crosses the wall
 // its samples of the outside material across the wall count as the substance's plateau

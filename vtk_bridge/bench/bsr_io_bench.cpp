@@ -47,7 +47,8 @@ std::unique_ptr<bsr::Renderer> frog_renderer(benchmark::State& state) {
   return r;
 }
 
-// Stage 1 on the frog (15 label-only substances, 500 x 470 x 136 voxels): a fresh
+// Stage 1 on the frog (label-only, 500 x 470 x 136 voxels; its 15 named tissues and stray
+// labels give 25 substances with surface voxels): a fresh
 // renderer's surface voxels, normals and curvatures, timed by the renderer's own stage clock.
 void BM_FrogSurfaceDetermination(benchmark::State& state) {
   const bsr::io::LoadedScene* scene = frog();
