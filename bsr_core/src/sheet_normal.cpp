@@ -73,6 +73,9 @@ LayerBall LayerBall::for_grid(const Volume& volume) {
   for (int a = 0; a < 3; ++a) {
     ball.axis[a] = h[a] >= kLayerAxisRatio * std::min({h.x, h.y, h.z});
   }
+  // No layer axis (isotropic and near-isotropic grids): one_voxel_layer never holds, so the
+  // ball is never built: it would be read by no voxel, and each request (each label) binds one.
+  if (!ball.axis[0] && !ball.axis[1] && !ball.axis[2]) return ball;
   const int* r = ball.reach;
   for (int dz = -r[2]; dz <= r[2]; ++dz) {
     for (int dy = -r[1]; dy <= r[1]; ++dy) {
