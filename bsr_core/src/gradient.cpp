@@ -18,17 +18,20 @@ namespace {
 
 // The operator over the box of half-extents rad with tap weights weight(dx, dy, dz) (0 leaves
 // a tap out), normalised per axis as zucker_hummel's comment derives, so that a ramp gives
-// its gradient exactly.
+// its gradient exactly. Along axis a the taps lie at multiples of step[a] (1: every voxel);
+// rad[a] is a multiple of step[a].
 template <typename Weight>
-GradientKernel weighted_taps(const int rad[3], const glm::dvec3& spacing, Weight&& weight) {
+GradientKernel weighted_taps(const int rad[3], const int step[3], const glm::dvec3& spacing,
+                             Weight&& weight) {
+  assert(rad[0] % step[0] == 0 && rad[1] % step[1] == 0 && rad[2] % step[2] == 0);
   GradientKernel k;
   k.radius = std::max({rad[0], rad[1], rad[2]});
   glm::dvec3 denom(0.0);
   std::vector<std::array<int, 3>> offsets;
   std::vector<double> weights;
-  for (int dz = -rad[2]; dz <= rad[2]; ++dz) {
-    for (int dy = -rad[1]; dy <= rad[1]; ++dy) {
-      for (int dx = -rad[0]; dx <= rad[0]; ++dx) {
+  for (int dz = -rad[2]; dz <= rad[2]; dz += step[2]) {
+    for (int dy = -rad[1]; dy <= rad[1]; dy += step[1]) {
+      for (int dx = -rad[0]; dx <= rad[0]; dx += step[0]) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
         const double w = weight(dx, dy, dz);
         if (!(w > 0.0)) continue;
@@ -56,7 +59,8 @@ GradientKernel weighted_taps(const int rad[3], const glm::dvec3& spacing, Weight
 // every normal toward the fine axes (about 19 degrees on 1/1/2.5 for 3x3x3).
 GradientKernel GradientKernel::zucker_hummel(int radius, const glm::dvec3& spacing) {
   const int rad[3] = {radius, radius, radius};
-  return weighted_taps(rad, spacing, [&spacing](int dx, int dy, int dz) {
+  const int step[3] = {1, 1, 1};
+  return weighted_taps(rad, step, spacing, [&spacing](int dx, int dy, int dz) {
     return 1.0 / glm::length(spacing * glm::dvec3(dx, dy, dz));
   });
 }
@@ -74,19 +78,32 @@ GradientKernel GradientKernel::zucker_hummel(int radius, const glm::dvec3& spaci
 // with the 5x5x5 ZH operator; the gyrified cortex 8.9 against 11.8. A wider reach (3 sigma)
 // gained 0.2 deg for 1.7x the taps. At 1/1/5 (Normals.LabelOnlyVolumesGetSmoothMaskNormals):
 // 14.21 with ZH, 11.43 at sigma 1.5, 8.61 widened to 2.5 (8.28 at 3.5, for twice the taps).
+//
+// The reach in voxels grows with the grid's anisotropy (1.25 z/x voxels in plane), so a file
+// may ask for any number of taps by its spacings alone: 1000/0.001/1 mm asked for 2.5 million
+// a row, and an 8^3 volume took minutes and gigabytes before its first normal. Beyond
+// kMaxSteps taps either side of the centre an axis is sampled every step voxels instead, the
+// fit's reach kept (as RampFit samples its reach): the least squares stays exact on a ramp,
+// and every grid up to z/x 10 (rad <= 12) keeps every voxel's tap and its bits.
 GradientKernel GradientKernel::gaussian(double sigma_voxels, const glm::dvec3& spacing) {
   assert(sigma_voxels > 0.0);
+  assert(spacing.x > 0.0 && spacing.y > 0.0 && spacing.z > 0.0);
   constexpr double kReach = 2.5, kAxisFloor = 0.7;
+  constexpr int kMaxSteps = 12;
   const double finest = std::min({spacing.x, spacing.y, spacing.z});
   const double coarsest = std::max({spacing.x, spacing.y, spacing.z});
   const double width = std::max(sigma_voxels * finest, 0.5 * coarsest);
   glm::dvec3 sigma;
-  int rad[3];
+  int rad[3], step[3];
   for (int a = 0; a < 3; ++a) {
     sigma[a] = std::max(width, kAxisFloor * spacing[a]);
-    rad[a] = std::max(1, static_cast<int>(std::floor(kReach * sigma[a] / spacing[a])));
+    // In double until it is known to fit an int: the reach of 1e-10 mm voxels does not.
+    const double reach = std::min(std::floor(kReach * sigma[a] / spacing[a]), 1e9);
+    const int r = std::max(1, static_cast<int>(reach));
+    step[a] = (r + kMaxSteps - 1) / kMaxSteps;
+    rad[a] = r / step[a] * step[a];
   }
-  return weighted_taps(rad, spacing, [&](int dx, int dy, int dz) {
+  return weighted_taps(rad, step, spacing, [&](int dx, int dy, int dz) {
     const glm::dvec3 q = spacing * glm::dvec3(dx, dy, dz) / sigma;
     const double r2 = glm::dot(q, q);
     return r2 > kReach * kReach ? 0.0 : std::exp(-0.5 * r2);
@@ -126,8 +143,9 @@ RampFit RampFit::for_spacing(const glm::dvec3& spacing, const std::int64_t dims[
     // 95th percentile at z/x 5 from 15.3 to 13.2 degrees and at z/x 8 from 8.6 to 6.6 (every
     // voxel sampled, as the fit was first built).
     const double finer = spacing[a] < coarsest ? 1.0 : 0.0;
-    const int r =
-        std::max(1, static_cast<int>(std::ceil(0.5 * coarsest / spacing[a] + finer - 1e-9)));
+    // In double until it fits an int (the taps are kSamples per axis whatever the reach).
+    const int r = std::max(
+        1, static_cast<int>(std::min(std::ceil(0.5 * coarsest / spacing[a] + finer - 1e-9), 1e9)));
     f.radius[a] = r;
     for (int step = 0; step < kSamples; ++step) {
       const double t = -1.0 + 2.0 * step / (kSamples - 1);

@@ -68,7 +68,8 @@ LayerBall LayerBall::for_grid(const Volume& volume) {
   constexpr int kMaxReach = 8;
   const double radius = 1.5 * coarsest;
   for (int a = 0; a < 3; ++a) {
-    ball.reach[a] = std::min(kMaxReach, static_cast<int>(std::floor(radius / h[a] + 1e-9)));
+    // The minimum in double: radius / h of a 1e-10 mm axis does not fit an int.
+    ball.reach[a] = static_cast<int>(std::min<double>(kMaxReach, std::floor(radius / h[a] + 1e-9)));
   }
   for (int a = 0; a < 3; ++a) {
     ball.axis[a] = h[a] >= kLayerAxisRatio * std::min({h.x, h.y, h.z});

@@ -1,5 +1,6 @@
 // Stage 1 normals: exact operators on a ramp, the two 16-bit encodings, degenerate input.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -13,6 +14,14 @@
 
 namespace bsr::test {
 namespace {
+
+// The process's peak resident memory in MiB. CTest runs each test in a process of its own
+// (gtest_discover_tests), so the growth over a test is the test's own.
+double peak_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
 
 // I = a . (S ijk - centre): kept small near the centre so float storage of I does not
 // limit the check of the operators' scaling.
@@ -539,6 +548,53 @@ TEST(Normals, LabelOnlyVolumesGetSmoothMaskNormals) {
       e1, e5);
   EXPECT_LT(e1, 3.0);
   EXPECT_LT(e5, 6.0);
+}
+
+// The mask operator's reach grows with the slice thickness (1.25 z/x voxels in plane,
+// GradientKernel::gaussian), so the spacings alone could ask for any number of taps. Beyond
+// 12 voxels either side an axis is sampled at a stride instead (every grid up to z/x 10 keeps
+// every tap). At 0.5/0.5/12 (z/x 24, every third voxel in plane) the label-only phantom's
+// normals are held to the figure measured with every tap.
+TEST(Normals, SlicesThickerThanTheOperatorsReachTakeAStride) {
+  const std::int64_t dims[3] = {192, 224, 9};
+  const double e24 = label_only_normal_error(dims, glm::dvec3(0.5, 0.5, 12.0));
+  std::printf("label-only normals at 0.5/0.5/12: mean error %.2f deg\n", e24);
+  // Measured 2026-12-25: 4.86 degrees, and 4.86 with every tap (the test then took 1.15 s,
+  // against 0.26).
+  EXPECT_LT(e24, 5.0);
+}
+
+// An 8^3 volume at 1000/0.001/1 mm asked for 2.5 million taps a row of its operator and took
+// minutes and gigabytes before its first normal (2026-12-25). An 8^3 ball at 1000/1000/0.001
+// (a disc 8000 mm wide and 8 um thick, 22 million taps a voxel before) must take memory that
+// grows with its 512 voxels, not with its spacings.
+TEST(Normals, AMillionToOneSpacingTakesBoundedMemory) {
+  auto v = std::make_shared<Volume>();
+  v->dims[0] = v->dims[1] = v->dims[2] = 8;
+  v->spacing = glm::dvec3(1000.0, 1000.0, 0.001);
+  v->labels.assign(512, 0);
+  for (int k = 0; k < 8; ++k) {
+    for (int j = 0; j < 8; ++j) {
+      for (int i = 0; i < 8; ++i) {
+        const double r2 = (i - 3.5) * (i - 3.5) + (j - 3.5) * (j - 3.5) + (k - 3.5) * (k - 3.5);
+        v->labels[static_cast<std::size_t>(i + 8 * (j + 8 * k))] = r2 < 9.0 ? 1 : 0;
+      }
+    }
+  }
+  Substance s;
+  s.label = 1;
+  const double before = peak_mib();
+  Renderer r(v, {s});
+  // Seen along the 0.001 mm axis, the disc is 200 pixels wide.
+  r.set_view(View::anterior(256, 256, 8000.0 / 200.0).orbited(0, 90));
+  const Frame& f = r.render();
+  const double growth = peak_mib() - before;
+  int covered = 0;
+  for (std::size_t p = 0; p < f.pixel_count(); ++p) covered += f.substance[p] >= 0 ? 1 : 0;
+  std::printf("8^3 ball at 1000/1000/0.001 mm: %d px covered, peak memory +%.1f MiB\n", covered,
+              growth);
+  EXPECT_GT(covered, 100);
+  EXPECT_LT(growth, 64.0);
 }
 
 }  // namespace
