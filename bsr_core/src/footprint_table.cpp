@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "bsr/error.hpp"
@@ -40,7 +41,6 @@ std::vector<glm::dvec2> convex_hull(std::vector<glm::dvec2> pts) {
 FootprintTable FootprintTable::build(const ViewTransform& vt, int phases) {
   if (phases < 1 || phases > 64) throw Error("footprint: phases must be 1..64");
   FootprintTable t;
-  t.phases_ = phases;
 
   // The voxel box's eight corners on the screen, relative to its centre.
   std::vector<glm::dvec2> corners;
@@ -70,12 +70,33 @@ FootprintTable FootprintTable::build(const ViewTransform& vt, int phases) {
     n /= len;
     planes.push_back({n, glm::dot(n, a)});
   }
+  // The table's size is the view's, not the file's alone: a volume of few voxels fitted to
+  // the screen makes each voxel hundreds of pixels wide, and phases^2 lists of its pixels
+  // took 0.49 GB and 1.5 s for a one-voxel volume at 512x512, and bad_alloc after 75 s
+  // (12.7 GB) at 4x zoom or at 2048x2048 (2026-12-25). So one phase's list may hold at most
+  // kMaxEntries pixels (bounded by the box the search below scans), and the phases shrink
+  // until all the lists together hold at most as many. The coverage overshoots by half a
+  // phase cell's diagonal, which matters against a voxel a pixel wide, not against one a
+  // hundred wide; every voxel under about 125 pixels across keeps the phases asked for, so
+  // the figures measured at about a pixel a voxel keep their bits.
+  const double box_x = 2.0 * std::ceil(t.half_w_ + 1.0) + 1.0;
+  const double box_y = 2.0 * std::ceil(t.half_h_ + 1.0) + 1.0;
+  // A row of the box must also fit Pixel's int16 offsets.
+  if (!(box_x * box_y <= kMaxEntries && box_x <= 32767.0 && box_y <= 32767.0)) {
+    throw Error("a voxel of this view would cover about " +
+                std::to_string(static_cast<long long>(std::min(box_x * box_y, 1e18))) +
+                " pixels; BSR splats at most " + std::to_string(kMaxEntries) +
+                " a voxel: zoom out or use a smaller view");
+  }
+  while (phases > 1 && static_cast<double>(phases) * phases * box_x * box_y > kMaxEntries) {
+    --phases;
+  }
+  t.phases_ = phases;
   const double cell = 1.0 / phases;
   const double half_cell = 0.5 * cell;
   const double eps = 1e-9;
   const int reach_x = static_cast<int>(std::ceil(t.half_w_ + 1.0));
   const int reach_y = static_cast<int>(std::ceil(t.half_h_ + 1.0));
-  assert(reach_x < 30000 && reach_y < 30000);
 
   t.start_.assign(static_cast<std::size_t>(phases) * static_cast<std::size_t>(phases) + 1, 0);
   for (int pv = 0; pv < phases; ++pv) {

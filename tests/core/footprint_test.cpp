@@ -1,5 +1,6 @@
 // Stages 2-3: the footprint leaves no holes for any rotation, zoom and anisotropy.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "bsr/error.hpp"
 #include "scene.hpp"
 
 // Readable parameters in test listings (GoogleTest would print raw bytes).
@@ -362,6 +364,92 @@ INSTANTIATE_TEST_SUITE_P(SliceSpacings, NoHolesTenThousand, ::testing::Values(1.
                            return "z_over_x_" + std::to_string(static_cast<int>(r)) +
                                   (r != std::floor(r) ? "_5" : "");
                          });
+
+// A volume of a few voxels fitted to the screen makes each voxel hundreds of pixels wide. The
+// footprint table then takes fewer sub-pixel phases, so that its lists hold at most
+// FootprintTable::kMaxEntries pixels (bsr_core/src/footprint_table.cpp): one voxel at 512x512
+// had taken 0.49 GB and 1.5 s, and bad_alloc after 75 s at 4x zoom (2026-12-25). The coverage
+// must stay exact: a 2x2x2 checker at 20 seeded rotations, each voxel 120-250 pixels wide.
+std::shared_ptr<const Volume> checker_2x2x2() {
+  auto v = std::make_shared<Volume>();
+  v->dims[0] = v->dims[1] = v->dims[2] = 2;
+  v->spacing = glm::dvec3(1.0);
+  v->labels = {1, 0, 0, 1, 0, 1, 1, 0};
+  return v;
+}
+
+TEST(BigVoxels, HundredsOfPixelsWideLeaveNoHoles) {
+  const auto vol = checker_2x2x2();
+  Substance sub;
+  sub.label = 1;
+  RendererOptions opt;
+  opt.footprint = Footprint::Box;
+  Renderer r(vol, {sub}, opt);
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> width_px(120.0, 250.0);
+  int holes = 0, overshoot = 0;
+  long inside = 0;
+  for (int i = 0; i < 20; ++i) {
+    View view = View::anterior(384, 384, 1.0 / width_px(rng));
+    view.rotation = random_rotation(rng);
+    const Coverage c = check_view(*vol, r, view, Footprint::Box, TruthMask{});
+    holes += c.holes;
+    overshoot += c.overshoot;
+    inside += c.inside;
+  }
+  std::printf(
+      "2x2x2 checker, voxels 120-250 px: 20 views, %ld silhouette px, %d holes, %d px "
+      "beyond 1 px\n",
+      inside, holes, overshoot);
+  EXPECT_EQ(holes, 0);
+  EXPECT_EQ(overshoot, 0);
+  EXPECT_GT(inside, 20 * 20000);
+}
+
+// The table's memory, one voxel 295 pixels wide (the one-voxel volume fitted to 512x512): at
+// most kMaxEntries pixels of 48 bytes (48 MiB), against 0.49 GB before. Skipped under
+// AddressSanitizer, whose quarantine keeps the table's freed growth resident.
+TEST(BigVoxels, AVoxelFittedToTheScreenTakesABoundedTable) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "peak memory is the sanitizer's, not the table's";
+#endif
+  auto vol = std::make_shared<Volume>();
+  vol->dims[0] = vol->dims[1] = vol->dims[2] = 1;
+  vol->labels = {1};
+  Substance sub;
+  sub.label = 1;
+  Renderer r(vol, {sub});
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  const double before = static_cast<double>(u.ru_maxrss) / 1024.0;
+  r.set_view(View::anterior(512, 512, 2.0 * vol->bounding_radius_mm() / 512.0).orbited(30, 20));
+  const Frame& f = r.render();
+  getrusage(RUSAGE_SELF, &u);
+  const double growth = static_cast<double>(u.ru_maxrss) / 1024.0 - before;
+  int covered = 0;
+  for (std::size_t p = 0; p < f.pixel_count(); ++p) covered += f.substance[p] >= 0 ? 1 : 0;
+  std::printf("one voxel at 512x512: %d px covered, peak memory +%.1f MiB\n", covered, growth);
+  EXPECT_GT(covered, 50000);
+  EXPECT_LT(growth, 96.0);  // the table's 48 MiB bound, twice for its vector's growth
+}
+
+// Where one voxel alone would cover more than kMaxEntries pixels (the same voxel at 4x zoom),
+// the view is refused by name, before any memory is taken.
+TEST(BigVoxels, AVoxelOverAMillionPixelsIsRefusedWithWhatToDo) {
+  auto vol = std::make_shared<Volume>();
+  vol->dims[0] = vol->dims[1] = vol->dims[2] = 1;
+  vol->labels = {1};
+  Substance sub;
+  sub.label = 1;
+  Renderer r(vol, {sub});
+  r.set_view(View::anterior(512, 512, 0.25 * 2.0 * vol->bounding_radius_mm() / 512.0));
+  try {
+    r.render();
+    ADD_FAILURE() << "rendered a voxel of more than a million pixels";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("zoom out"), std::string::npos) << e.what();
+  }
+}
 
 }  // namespace
 }  // namespace bsr::test

@@ -35,7 +35,11 @@ class FootprintTable {
     int dx0, dx1, dy0, dy1;  // inclusive; empty when dx1 < dx0
   };
 
+  // phases per pixel axis is asked for; fewer are taken where the voxel is so many pixels wide
+  // that the lists would hold more than kMaxEntries pixels (phases() says which). Throws
+  // bsr::Error where one voxel alone covers more than kMaxEntries pixels.
   static FootprintTable build(const ViewTransform& vt, int phases);
+  static constexpr int kMaxEntries = 1 << 20;  // 48 MB of Pixel
 
   int phases() const { return phases_; }
   double half_width() const { return half_w_; }
