@@ -47,6 +47,20 @@ TEST_F(ColourTables, ItkSnapAndSlicerFilesNameTheLabels) {
   EXPECT_EQ(volume.segments[2].name, "label 9");  // in the data, not in the table
 }
 
+// A table's names reach the terminal, the substance table and saved sessions as
+// io::display_text makes them: control characters and bytes that are not UTF-8 as U+FFFD.
+TEST_F(ColourTables, NamesAreShownAsUtf8WithoutControlCharacters) {
+  const std::string r = "\xEF\xBF\xBD";
+  const auto snap = io::read_colour_table(
+      write("snap.txt", "    1   255    0    0        1  1  1    \"\x1b]0;x\x07gr\xe9y\"\n"));
+  ASSERT_EQ(snap.size(), 1u);
+  EXPECT_EQ(snap[0].name, r + "]0;x" + r + "gr" + r + "y");
+  const auto slicer =
+      io::read_colour_table(write("table.ctbl", "4 wh\xc3\xadte\x1b[2J 250 250 225 255\n"));
+  ASSERT_EQ(slicer.size(), 1u);
+  EXPECT_EQ(slicer[0].name, "wh\xc3\xadte" + r + "[2J");
+}
+
 TEST_F(ColourTables, DefaultPaletteIsDeterministicAndDistinct) {
   auto a = labels({1, 2, 3, 1000});
   auto b = labels({1000, 3, 2, 1});

@@ -14,6 +14,7 @@
 #include <vtkSmartPointer.h>
 
 #include "bsr/error.hpp"
+#include "bsr_io/file_gate.hpp"
 #include "bsr_io/nrrd_reader.hpp"
 #include "io_test_support.hpp"
 
@@ -151,6 +152,95 @@ TEST_F(BadNrrd, RefusedWithAClearMessage) {
                        "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\n"
                        "encoding: ascii\n\n1 2 3 4 5 6 7 8\n"),
                  "integer data");
+}
+
+// A segment's layer and value must be ones the file holds, and tell it apart from the others:
+// a 3-D label map has one layer, 0, and two segments with one value on one layer would share
+// its voxels. Each was read before 2026-12-25 (the 3-D file's layer 7 shown as layer 0's; the
+// shared value refused later by the renderer, in a line that did not name the file).
+TEST_F(BadNrrd, SegmentLayersAndValuesMustBeTheFilesOwn) {
+  const std::string seg = "encoding: raw\nSegment0_Name:=A\nSegment0_LabelValue:=1\n";
+  const std::string data = "\n" + std::string(1000, '\1');
+  for (const char* layer : {"7", "-1", "1x", "99999999999999999999"}) {
+    expect_refused(write("layer.seg.nrrd", kHead + seg + "Segment0_Layer:=" + layer + "\n" + data),
+                   std::string("is on layer '") + layer + "', but the file holds one layer");
+  }
+  expect_refused(
+      write("shared.seg.nrrd", kHead + seg + "Segment1_Name:=B\nSegment1_LabelValue:=1\n" + data),
+      "segments 'A' and 'B' both take value 1 on layer 0");
+  const std::string layered =
+      "NRRD0004\ntype: unsigned char\ndimension: 4\nsizes: 2 10 10 10\nkinds: list domain "
+      "domain domain\n";
+  expect_refused(
+      write("layered.seg.nrrd", layered + seg + "Segment0_Layer:=2\n\n" + std::string(2000, '\1')),
+      "is on layer '2', but the file holds layers 0..1");
+  // The same value on two layers is two segments (3D Slicer's overlapping segments).
+  const std::string two =
+      write("two.seg.nrrd", layered + seg +
+                                "Segment0_Layer:=0\nSegment1_Name:=B\n"
+                                "Segment1_LabelValue:=1\nSegment1_Layer:=1\n\n" +
+                                std::string(2000, '\1'));
+  const io::LoadedVolume v = io::read_nrrd(two);
+  ASSERT_EQ(v.segments.size(), 2u);
+  EXPECT_NE(v.segments[0].label, v.segments[1].label);
+}
+
+// A space must place the three axes: one of 2 dimensions cannot, and one of 4 (a "-time"
+// space) only where no axis moves along the fourth. Before 2026-12-25 both were read with
+// their directions dropped, as unit spacing on the identity.
+TEST_F(BadNrrd, SpacesThatCannotPlaceThreeAxesAreRefused) {
+  const std::string data = "encoding: raw\n\n" + std::string(1000, '\1');
+  expect_refused(write("2d.nrrd", kHead +
+                                      "space dimension: 2\n"
+                                      "space directions: (1,0) (0,1) (1,1)\n" +
+                                      data),
+                 "places its axes in a 2-dimensional space");
+  expect_refused(write("4d.nrrd", kHead +
+                                      "space: left-posterior-superior-time\n"
+                                      "space directions: (1,0,0,0) (0,1,0,0) (0,0,1,2)\n" +
+                                      data),
+                 "moves its axes along the fourth dimension");
+  const io::LoadedVolume v =
+      io::read_nrrd(write("time.nrrd", kHead +
+                                           "space: right-anterior-superior-time\n"
+                                           "space directions: (2,0,0,0) (0,3,0,0) (0,0,4,0)\n"
+                                           "space origin: (10,20,30,0)\n" +
+                                           data));
+  EXPECT_DOUBLE_EQ(v.volume.spacing.x, 2.0);
+  EXPECT_DOUBLE_EQ(v.volume.spacing.y, 3.0);
+  EXPECT_DOUBLE_EQ(v.volume.spacing.z, 4.0);
+  // RAS to LPS, as for a 3-D right-anterior-superior space.
+  EXPECT_DOUBLE_EQ(v.volume.direction[0].x, -1.0);
+  EXPECT_DOUBLE_EQ(v.volume.origin.x, -10.0);
+  EXPECT_DOUBLE_EQ(v.volume.origin.z, 30.0);
+}
+
+// Names are shown in a terminal and a Qt table, and saved in JSON sessions: a name's control
+// characters (an escape sequence) and its bytes that are not UTF-8 (Latin-1) become U+FFFD,
+// and valid UTF-8 is kept. The raw name had recoloured `bsr-viewer info`'s terminal.
+TEST_F(BadNrrd, SegmentNamesAreShownAsUtf8WithoutControlCharacters) {
+  const std::string name = "\x1b[31mA\x07 \xe9t\xc3\xa9 \xf0\x9f\xa7\xa0 \xc2\x9b";
+  const std::string path =
+      write("names.seg.nrrd", kHead + "encoding: raw\nSegment0_Name:=" + name +
+                                  "\nSegment0_LabelValue:=1\n\n" + std::string(1000, '\1'));
+  const io::LoadedVolume v = io::read_nrrd(path);
+  ASSERT_EQ(v.segments.size(), 1u);
+  const std::string r = "\xEF\xBF\xBD";
+  EXPECT_EQ(v.segments[0].name, r + "[31mA" + r + " " + r + "t\xc3\xa9 \xf0\x9f\xa7\xa0 " + r);
+  EXPECT_NO_THROW(static_cast<void>(nlohmann::json(v.segments[0].name).dump()));
+}
+
+TEST(DisplayText, KeepsUtf8AndReplacesWhatIsNot) {
+  const std::string r = "\xEF\xBF\xBD";
+  EXPECT_EQ(io::display_text("plain text"), "plain text");
+  EXPECT_EQ(io::display_text("\xc3\xa9\xe2\x82\xac\xf0\x9f\xa7\xa0"),
+            "\xc3\xa9\xe2\x82\xac\xf0\x9f\xa7\xa0");               // e acute, euro, brain
+  EXPECT_EQ(io::display_text("\xc0\xaf"), r + r);                  // overlong '/'
+  EXPECT_EQ(io::display_text("\xed\xa0\x80"), r + r + r);          // a surrogate
+  EXPECT_EQ(io::display_text("\xf4\x90\x80\x80"), r + r + r + r);  // past U+10FFFF
+  EXPECT_EQ(io::display_text("a\xe2\x82"), "a" + r + r);           // cut at the end
+  EXPECT_EQ(io::display_text(std::string("a\0b\tc\x7f", 6)), "a" + r + "b" + r + "c" + r);
+  EXPECT_EQ(io::display_text("\xc2\x85"), r);  // C1 NEL, one character
 }
 
 }  // namespace

@@ -93,11 +93,12 @@ std::vector<Segment> read_colour_table(const std::string& path) {
         }
         const auto end = text.find('"', quote + 1);
         if (end == std::string::npos) bad_line(path, line, "name has no closing quote");
-        s.name = text.substr(quote + 1, end - quote - 1);
+        s.name = display_text(text.substr(quote + 1, end - quote - 1));
         s.colour = {channel(path, line, r), channel(path, line, g), channel(path, line, b)};
       } else {  // 3D Slicer: IDX NAME R G B A
         double r, g, b, a;
         if (!(w >> s.name >> r >> g >> b >> a)) bad_line(path, line, "expected IDX NAME R G B A");
+        s.name = display_text(s.name);
         s.colour = {channel(path, line, r), channel(path, line, g), channel(path, line, b)};
       }
       if (s.label == 0) continue;  // the background carries no substance

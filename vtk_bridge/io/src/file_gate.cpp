@@ -47,6 +47,54 @@ std::string quote(std::string_view value, std::size_t max) {
   return out;
 }
 
+std::string display_text(std::string_view value) {
+  static constexpr char kReplacement[] = "\xEF\xBF\xBD";  // U+FFFD
+  std::string out;
+  out.reserve(value.size());
+  const auto* b = reinterpret_cast<const unsigned char*>(value.data());
+  const std::size_t n = value.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = b[i];
+    if (c < 0x80) {
+      if (c < 0x20 || c == 0x7f) {
+        out += kReplacement;
+      } else {
+        out += static_cast<char>(c);
+      }
+      ++i;
+      continue;
+    }
+    // The sequence's length and its first continuation byte's range (RFC 3629, table 3-7 of
+    // the Unicode standard): this is what rules out overlong forms, surrogates and code points
+    // past U+10FFFF.
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;
+    if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    }
+    bool valid = len > 0 && i + len <= n && b[i + 1] >= lo && b[i + 1] <= hi;
+    for (std::size_t k = 2; valid && k < len; ++k) valid = b[i + k] >= 0x80 && b[i + k] <= 0xBF;
+    // C1 controls (U+0080-U+009F, C2 80-9F) act as controls in terminals too.
+    if (valid && len == 2 && c == 0xC2 && b[i + 1] <= 0x9F) valid = false;
+    if (valid) {
+      out.append(value.data() + i, len);
+      i += len;
+    } else {
+      out += kReplacement;
+      i += len == 2 && c == 0xC2 && i + 1 < n && b[i + 1] >= 0x80 && b[i + 1] <= 0x9F ? 2 : 1;
+    }
+  }
+  return out;
+}
+
 void fail(const std::string& path, const std::string& what) {
   // A name longer than a line is a fault of its own; show its start.
   const std::string name = path.size() > 400 ? quote(path, 80) : path;

@@ -22,6 +22,7 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <unordered_map>
 #include <vector>
 
 #include "bsr/error.hpp"
@@ -238,14 +239,6 @@ std::string teem_error() {
   return msg;
 }
 
-std::string key_value(const Nrrd* n, const std::string& key) {
-  char* v = nrrdKeyValueGet(n, key.c_str());
-  if (!v) return {};
-  std::string s(v);
-  std::free(v);
-  return s;
-}
-
 bool has_key(const Nrrd* n, const std::string& key) {
   char* v = nrrdKeyValueGet(n, key.c_str());
   const bool found = v != nullptr;
@@ -312,7 +305,20 @@ bool finite3(const double* v) {
 void read_grid(const std::string& path, const Nrrd* n, unsigned first, LoadedVolume& out) {
   Volume& v = out.volume;
   for (int a = 0; a < 3; ++a) v.dims[a] = static_cast<std::int64_t>(n->axis[first + a].size);
-  if (n->spaceDim == 3) {
+  // A space of 3 dimensions places the axes; so does one of 4 whose fourth (3D Slicer's and
+  // Teem's "-time" spaces) no axis and not the origin moves along. Any other space cannot
+  // place a volume's three axes, and its directions are not dropped for unit spacings.
+  const unsigned sd = n->spaceDim;
+  bool placed = sd == 3;
+  if (sd == 4) {
+    placed = n->spaceOrigin[3] == 0.0 || std::isnan(n->spaceOrigin[3]);
+    for (int a = 0; a < 3; ++a) placed = placed && n->axis[first + a].spaceDirection[3] == 0.0;
+    if (!placed) fail(path, "moves its axes along the fourth dimension of its 4-D space");
+  } else if (sd != 0 && sd != 3) {
+    fail(path, "places its axes in a " + std::to_string(sd) +
+                   "-dimensional space; a volume's three need 3");
+  }
+  if (placed) {
     for (int a = 0; a < 3; ++a) {
       const double* d = n->axis[first + a].spaceDirection;
       if (!finite3(d))
@@ -328,7 +334,8 @@ void read_grid(const std::string& path, const Nrrd* n, unsigned first, LoadedVol
     if (!finite3(o) && !(std::isnan(o[0]) && std::isnan(o[1]) && std::isnan(o[2]))) {
       fail(path, "space origin is not finite");
     }
-    if (n->space == nrrdSpaceRightAnteriorSuperior) {
+    if (n->space == nrrdSpaceRightAnteriorSuperior ||
+        n->space == nrrdSpaceRightAnteriorSuperiorTime) {
       // RAS -> LPS: x and y change sign.
       for (int a = 0; a < 3; ++a) {
         v.direction[a].x = -v.direction[a].x;
@@ -355,39 +362,72 @@ void read_grid(const std::string& path, const Nrrd* n, unsigned first, LoadedVol
   out.space = n->space ? airEnumStr(nrrdSpace, n->space) : "";
 }
 
-void read_segments(const std::string& path, const Nrrd* n, LoadedVolume& out) {
+void read_segments(const std::string& path, const Nrrd* n, std::uint64_t layers,
+                   LoadedVolume& out) {
+  // The header's key/value pairs, looked up by hashing: Teem's nrrdKeyValueGet compares every
+  // key in turn, so four lookups a segment took 14 s for the 33,000 segments a 1 MiB header
+  // holds (2026-12-25).
+  std::unordered_map<std::string, std::string> keys;
+  const unsigned count = nrrdKeyValueSize(n);
+  for (unsigned k = 0; k < count; ++k) {
+    char* key = nullptr;
+    char* value = nullptr;
+    nrrdKeyValueIndex(n, &key, &value, k);
+    if (key != nullptr && value != nullptr) keys.emplace(key, value);
+    std::free(key);
+    std::free(value);
+  }
+  const auto value_of = [&keys](const std::string& key) {
+    const auto it = keys.find(key);
+    return it == keys.end() ? std::string() : it->second;
+  };
+  std::unordered_map<std::uint32_t, std::size_t> taken;  // (layer, value) -> segment
   for (int i = 0;; ++i) {
     const std::string p = "Segment" + std::to_string(i) + "_";
-    if (!has_key(n, p + "LabelValue") && !has_key(n, p + "Name")) break;
+    if (keys.count(p + "LabelValue") == 0 && keys.count(p + "Name") == 0) break;
     Segment s;
-    s.id = key_value(n, p + "ID");
-    s.name = key_value(n, p + "Name");
-    const std::string label = key_value(n, p + "LabelValue");
+    s.id = display_text(value_of(p + "ID"));
+    s.name = display_text(value_of(p + "Name"));
+    const std::string label = value_of(p + "LabelValue");
     char* end = nullptr;
     const long value = std::strtol(label.c_str(), &end, 10);
     if (label.empty() || *end != '\0' || value < 1 || value > 65535) {
-      std::ostringstream os;
-      os << p << "LabelValue '" << label << "' is not a label value (1..65535)";
-      fail(path, os.str());
+      fail(path, p + "LabelValue " + quote(label) + " is not a label value (1..65535)");
     }
     s.label = s.file_label = static_cast<std::uint16_t>(value);
-    const std::string layer = key_value(n, p + "Layer");
-    if (!layer.empty()) s.layer = std::atoi(layer.c_str());
-    const std::string colour = key_value(n, p + "Color");
+    if (s.name.empty()) s.name = "segment " + std::to_string(s.label);
+    // The layer a segment's value is read from: 0 in a 3-D file, one of the list axis's
+    // entries in a layered one (merge_layers); a number and nothing else, as the label.
+    const std::string layer = value_of(p + "Layer");
+    if (!layer.empty()) {
+      const long l = std::strtol(layer.c_str(), &end, 10);
+      if (*end != '\0' || l < 0 || l >= static_cast<long>(layers)) {
+        fail(path, "segment " + quote(s.name) + " is on layer " + quote(layer) + ", but the file " +
+                       (layers == 1 ? std::string("holds one layer (a 3-D label map)")
+                                    : "holds layers 0.." + std::to_string(layers - 1)));
+      }
+      s.layer = static_cast<int>(l);
+    }
+    // Two segments with one value on one layer cannot be told apart in its voxels.
+    const auto [at, fresh] = taken.emplace(
+        (static_cast<std::uint32_t>(s.layer) << 16) | s.file_label, out.segments.size());
+    if (!fresh) {
+      fail(path, "segments " + quote(out.segments[at->second].name) + " and " + quote(s.name) +
+                     " both take value " + std::to_string(value) + " on layer " +
+                     std::to_string(s.layer));
+    }
+    const std::string colour = value_of(p + "Color");
     if (!colour.empty()) {
       std::istringstream in(colour);
       for (int c = 0; c < 3; ++c) {
         double x = std::numeric_limits<double>::quiet_NaN();
         in >> x;
         if (!(x >= 0.0 && x <= 1.0)) {
-          std::ostringstream os;
-          os << p << "Color '" << colour << "' must be three numbers in [0, 1]";
-          fail(path, os.str());
+          fail(path, p + "Color " + quote(colour) + " must be three numbers in [0, 1]");
         }
         s.colour[c] = static_cast<float>(x);
       }
     }
-    if (s.name.empty()) s.name = "segment " + std::to_string(s.label);
     out.segments.push_back(s);
   }
 }
@@ -528,7 +568,7 @@ LoadedVolume read_nrrd(const std::string& path, const ReadOptions& options) {
         detail::read_nrrd_data(path, nio.get(), h->type, files, count * layers);
     const void* data = bytes.data();
 
-    read_segments(path, h, out);
+    read_segments(path, h, layers, out);
     out.is_label_map = layered || options.role == Role::Labels ||
                        (options.role == Role::Auto && (!out.segments.empty() || seg_name));
     out.format = seg_name || !out.segments.empty() ? "seg.nrrd" : "nrrd";

@@ -31,6 +31,13 @@ inline constexpr std::uint64_t kMaxVoxels = std::uint64_t{1} << 31;
 // cut to `max` characters with "..." when longer.
 std::string quote(std::string_view value, std::size_t max = 80);
 
+// A name from a file (a segment's, a colour table's label) as the viewer shows and saves it:
+// valid UTF-8 with every control character, and every byte that is not UTF-8 (a Latin-1
+// name, a cut sequence, an overlong form or a surrogate), replaced by U+FFFD. A raw name
+// could move a terminal's cursor or recolour it, and nlohmann-json refuses to write a
+// session holding bytes that are not UTF-8.
+std::string display_text(std::string_view value);
+
 // Throws bsr::Error("PATH: WHAT"); PATH is cut like a quoted value when absurdly long.
 [[noreturn]] void fail(const std::string& path, const std::string& what);
 
