@@ -308,6 +308,14 @@ TEST_F(Hostile, MetaImageKeysAreTakenAsMetaIoTakesThem) {
                                "ElementDataFile = LOCAL\n" +
                                std::string(24, '\1')),
           "is not three numbers");
+  // A spacing of 0 or below is no grid: -1 was read as 1 mm, with no word (2026-12-25).
+  for (const char* key :
+       {"ElementSpacing = 1 -1 1", "ElementSpacing = 0 1 1", "ElementSize = 1 1 -2.5"}) {
+    refused(
+        write("spacing.mha", head + key + "\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
+                                 std::string(24, '\1')),
+        "is not positive");
+  }
 }
 
 // What MetaIO writes on std::cerr while a StderrCapture lives is kept, not printed; the

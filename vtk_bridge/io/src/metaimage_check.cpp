@@ -223,7 +223,13 @@ MetaInfo check_metaimage(const File& file, const ReadOptions& options) {
   for (const char* k : {"elementspacing", "elementsize", "offset", "position", "origin"}) {
     const auto w = words(get(k));
     if (!w.empty() && w.size() != 3) fail(path, std::string(k) + " is not three numbers");
-    for (const auto& x : w) real(path, x, k);
+    const bool size = k[0] == 'e';  // elementspacing, elementsize
+    for (const auto& x : w) {
+      // A spacing of 0 or below is no grid; this build's reader showed -1 as 1 mm, silently.
+      if (!(real(path, x, k) > 0.0) && size) {
+        fail(path, std::string(k) + " " + quote(x) + " is not positive");
+      }
+    }
   }
   for (const char* k : {"transformmatrix", "orientation", "rotation"}) {
     const auto w = words(get(k));
