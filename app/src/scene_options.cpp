@@ -47,7 +47,9 @@ AppScene load_app_scene(const std::string& command, const SceneOptions& o) {
   }
   if (o.files.size() > 1) throw Error(command + ": one label map at a time");
   if (!(o.zoom > 0.0) || o.zoom > 1000.0) {
-    throw Error(command + ": --zoom " + std::to_string(o.zoom) + " must be in (0, 1000]");
+    char shown[32];
+    std::snprintf(shown, sizeof shown, "%g", o.zoom);  // 1e300, not its 301 digits
+    throw Error(command + ": --zoom " + shown + " must be in (0, 1000]");
   }
   const ClipExtent extent = parse_cut(command + ": --cut", o.cut);
   const auto size = parse_size("--size", o.size);

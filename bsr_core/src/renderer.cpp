@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <string>
 #include <tuple>
 
 #include "bsr/error.hpp"
@@ -113,8 +114,15 @@ struct Renderer::Impl {
 
 namespace {
 
+// More threads than any machine has cores gain nothing, and libgomp crashed (SIGSEGV) making
+// 100,000 of them for `bsr-viewer render --threads 100000` (2026-12-25).
+constexpr int kMaxThreads = 1024;
+
 int resolve_threads(int requested) {
-  if (requested < 0) throw Error("renderer: thread count must be >= 0");
+  if (requested < 0 || requested > kMaxThreads) {
+    throw Error("renderer: thread count " + std::to_string(requested) + " is not 0 (all) to " +
+                std::to_string(kMaxThreads));
+  }
   return requested == 0 ? std::max(1, omp_get_max_threads()) : requested;
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "bsr/error.hpp"
 #include "bsr/shading.hpp"  // apply_window (the cut's center/window)
@@ -285,6 +286,15 @@ Volume Phantom::rasterise(const std::int64_t dims[3], const glm::dvec3& spacing,
   for (int a = 0; a < 3; ++a) {
     if (dims[a] <= 0 || dims[a] > 65535) throw Error("phantom: dims must be 1..65535");
     if (!(spacing[a] > 0.0) || !std::isfinite(spacing[a])) throw Error("phantom: bad spacing");
+  }
+  // The readers' bound (bsr_io's kMaxVoxels, 2^31): 2000^3 voxels would take 48 GB here.
+  constexpr std::int64_t kMaxVoxels = std::int64_t{1} << 31;
+  if (v.voxel_count() > kMaxVoxels) {
+    throw Error("phantom: " + std::to_string(v.voxel_count()) + " voxels is over the limit of " +
+                std::to_string(kMaxVoxels));
+  }
+  if (!(options.noise_fraction >= 0.0 && options.noise_fraction <= 1.0)) {
+    throw Error("phantom: noise must be a fraction of the intensity range, 0..1");
   }
   const auto n = static_cast<std::size_t>(v.voxel_count());
   v.labels.assign(n, 0);

@@ -92,6 +92,31 @@ TEST(Validation, RefusesBadSubstances) {
   expect_error([&] { Renderer r(vol, subs); }, "share label 1");
 }
 
+// libgomp crashed making 100,000 threads (`render --threads 100000`, SIGSEGV): the count is
+// held to 0 (all) .. 1024 where the renderer is made, before any thread exists.
+TEST(Validation, RefusesThreadCountsNoMachineHas) {
+  auto vol = std::make_shared<const Volume>(small_volume());
+  for (int bad : {-1, 1025, 100000}) {
+    RendererOptions o;
+    o.threads = bad;
+    expect_error([&] { Renderer r(vol, one_substance(), o); }, "thread count");
+  }
+  RendererOptions o;
+  o.threads = 1024;
+  EXPECT_NO_THROW(Renderer(vol, one_substance(), o));
+}
+
+// The phantom is bounded as a file is: 2000^3 voxels (48 GB) is refused before any memory is
+// taken, and a noise that is no fraction of the range (NaN rendered, and -1) is refused.
+TEST(Validation, PhantomsAreBoundedAsFilesAre) {
+  expect_error([] { make_scene(2000, 2000, 2000, glm::dvec3(1.0)); }, "over the limit");
+  for (double bad : {kNaN, -1.0, 2.0}) {
+    phantom::RasterOptions ro;
+    ro.noise_fraction = bad;
+    expect_error([&] { make_scene(8, 8, 8, glm::dvec3(1.0), ro); }, "noise");
+  }
+}
+
 class ViewValidation : public ::testing::Test {
  protected:
   void SetUp() override {
