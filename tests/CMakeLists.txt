@@ -253,6 +253,13 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
                            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png
                    CHECK_ARGS --panes 3 ${png_check_gui}
                    EXPECT "wrote .*gui_screenshot.png")
+  # The same at once after opening a small label map, whose views were ready before Qt had
+  # given the panes their windows (tests/app/screenshot_small_label_map.sh). Measured
+  # (2026-12-25): 20 % lit in each pane, 162-178 colours, centroids 0.011-0.015 off centre.
+  bsr_test(NAME app.gui_screenshot_small_label_map LABELS app render NEEDS python3
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/screenshot_small_label_map.sh
+                   $<TARGET_FILE:bsr-viewer> $<TARGET_FILE:bsr_png_check>
+                   ${CMAKE_CURRENT_BINARY_DIR}/small_label_map ${png_check_gui})
   # The window's drag benchmark runs (a layout change once broke it unnoticed) and does what
   # its figure assumes: each step of the drag renders one BSR frame and no VTK frame. With the
   # VTK views hidden, the window fits the suite's 1280x1024 screen.

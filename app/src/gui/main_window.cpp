@@ -7,6 +7,7 @@
 #include <QAction>
 #include <QCoreApplication>
 #include <QDockWidget>
+#include <QElapsedTimer>
 #include <QEventLoop>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -513,6 +514,22 @@ const vtk::VtkViewOptions& MainWindow::vtk_options(int view) const {
 
 void MainWindow::wait_for_views() {
   while (view_set_->rebuilds_pending()) {
+    QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 50);
+  }
+  // A pane's render window has no size until Qt first shows its widget (its GL context made):
+  // a --screenshot of a small volume, whose VTK views built before that, read a 0x0 BSR
+  // window ("the window has no pixels") for 128x128x16 label maps at 0.5/0.5/5 and other
+  // spacings (2026-12-25). Wait for every shown pane, for at most 10 s.
+  QElapsedTimer waited;
+  waited.start();
+  const auto sized = [this] {
+    for (ViewPane* pane : panes_) {
+      const int* size = pane->window()->GetSize();
+      if (pane->isVisible() && (size[0] <= 0 || size[1] <= 0)) return false;
+    }
+    return true;
+  };
+  while (!sized() && waited.elapsed() < 10000) {
     QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 50);
   }
 }
