@@ -38,5 +38,29 @@ TEST(VolumeLoader, PairsLabelsWithIntensitiesOfTheSameGridAndRefusesOthers) {
   EXPECT_THROW(io::load_volume("scan.dcm"), Error);
 }
 
+// Two grids that differ only in their axes' directions: the refusal says how (the sizes,
+// spacings and origins it printed were the same, 2026-12-25).
+TEST(VolumeLoader, GridsThatDifferInTheirAxesSaySo) {
+  io::LoadedVolume labels, intensity;
+  labels.path = "labels.nrrd";
+  labels.is_label_map = true;
+  intensity.path = "intensity.nrrd";
+  for (io::LoadedVolume* v : {&labels, &intensity}) {
+    v->volume.dims[0] = v->volume.dims[1] = v->volume.dims[2] = 2;
+  }
+  labels.volume.labels.assign(8, 1);
+  intensity.volume.intensity.assign(8, 1.0f);
+  intensity.volume.direction =
+      glm::dmat3(glm::dvec3(0, 1, 0), glm::dvec3(1, 0, 0), glm::dvec3(0, 0, 1));
+  try {
+    io::pair_volumes(labels, intensity);
+    ADD_FAILURE() << "grids with other axes were paired";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("axes LPS) and intensities"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("axes PLS) are not on the same grid"), std::string::npos) << msg;
+  }
+}
+
 }  // namespace
 }  // namespace bsr::test

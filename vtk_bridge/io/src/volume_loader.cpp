@@ -8,6 +8,7 @@
 #include "bsr_io/colour_table.hpp"
 #include "bsr_io/dicom_reader.hpp"
 #include "bsr_io/file_gate.hpp"
+#include "bsr_io/orientation.hpp"
 #include "bsr_io/vtk_image_reader.hpp"
 #include "internal/reader_support.hpp"
 
@@ -21,7 +22,7 @@ std::string describe(const Volume& v) {
   std::ostringstream os;
   os << v.dims[0] << "x" << v.dims[1] << "x" << v.dims[2] << " at " << v.spacing.x << "/"
      << v.spacing.y << "/" << v.spacing.z << " mm, origin (" << v.origin.x << ", " << v.origin.y
-     << ", " << v.origin.z << ")";
+     << ", " << v.origin.z << "), axes " << axis_letters(v.direction);
   return os.str();
 }
 
