@@ -85,6 +85,45 @@ struct JsonReader {
     }
     return out;
   }
+  // A file name written by file_name_json: a string, or {"bytes": HEX} for one that is not
+  // UTF-8.
+  std::string file_name(const json& j, const char* key, const std::string& where) const {
+    const json& v = at(j, key, where);
+    if (v.is_string()) return v.get<std::string>();
+    if (!v.is_object()) throw Error(path + ": " + where + "." + key + " is not a string");
+    const std::string bad = path + ": " + where + "." + key + " is not a file name";
+    if (v.size() != 1 || !v.contains("bytes") || !v["bytes"].is_string()) {
+      throw Error(bad + " (a string, or {\"bytes\": HEX})");
+    }
+    const std::string hex = v["bytes"].get<std::string>();
+    if (hex.size() % 2 != 0) throw Error(bad + " (an odd count of hex digits)");
+    const auto digit = [&](char c) {
+      if (c >= '0' && c <= '9') return c - '0';
+      if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+      throw Error(bad + " (" + io::quote(hex) + " is not lower-case hex)");
+    };
+    std::string out;
+    for (std::size_t i = 0; i < hex.size(); i += 2) {
+      out += static_cast<char>(digit(hex[i]) * 16 + digit(hex[i + 1]));
+    }
+    return out;
+  }
 };
+
+// A file name as a document keeps it. JSON strings are UTF-8, and nlohmann-json refuses to
+// write bytes that are not: a label map named in Latin-1 (an old archive's "caf\xe9.nrrd")
+// made every save of the session and of the recent files fail (2026-12-25). Such a name, or
+// one with control characters, is kept whole as {"bytes": "<lower-case hex>"}.
+inline json file_name_json(const std::string& name) {
+  if (io::display_text(name) == name) return name;
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  for (const char c : name) {
+    const auto b = static_cast<unsigned char>(c);
+    hex += kHex[b >> 4];
+    hex += kHex[b & 15];
+  }
+  return json{{"bytes", hex}};
+}
 
 }  // namespace bsr::app::detail

@@ -78,11 +78,11 @@ void RecentFiles::load() {
     const std::string where = "recent[" + std::to_string(i) + "]";
     RecentEntry e;
     if (list[i].is_object() && list[i].contains("session")) {
-      e.session = r.string(list[i], "session", where);
+      e.session = r.file_name(list[i], "session", where);
       if (e.session.empty()) throw Error(path_ + ": " + where + ".session is empty");
     } else {
-      e.labels = r.string(list[i], "labels", where);
-      e.intensity = r.string(list[i], "intensity", where);
+      e.labels = r.file_name(list[i], "labels", where);
+      e.intensity = r.file_name(list[i], "intensity", where);
       if (e.labels.empty()) throw Error(path_ + ": " + where + ".labels is empty");
       if (list[i].contains("dicom_series")) {
         e.dicom_series = r.string(list[i], "dicom_series", where);
@@ -110,9 +110,10 @@ void RecentFiles::save() const {
   json list = json::array();
   for (const RecentEntry& e : entries_) {
     if (!e.session.empty()) {
-      list.push_back({{"session", e.session}});
+      list.push_back({{"session", detail::file_name_json(e.session)}});
     } else {
-      json entry = {{"labels", e.labels}, {"intensity", e.intensity}};
+      json entry = {{"labels", detail::file_name_json(e.labels)},
+                    {"intensity", detail::file_name_json(e.intensity)}};
       if (!e.dicom_series.empty()) entry["dicom_series"] = e.dicom_series;
       list.push_back(entry);
     }

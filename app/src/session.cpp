@@ -37,10 +37,10 @@ void save_session(const Session& s, const std::string& path) {
   j["bsr_viewer_session"] = Session::kVersion;
   json scene;
   scene["phantom"] = s.scene.phantom;
-  scene["labels"] = s.scene.files.empty() ? "" : s.scene.files[0];
-  scene["intensity"] = s.scene.intensity;
+  scene["labels"] = detail::file_name_json(s.scene.files.empty() ? "" : s.scene.files[0]);
+  scene["intensity"] = detail::file_name_json(s.scene.intensity);
   if (!s.scene.dicom_series.empty()) scene["dicom_series"] = s.scene.dicom_series;
-  scene["colours"] = s.scene.colours;
+  scene["colours"] = detail::file_name_json(s.scene.colours);
   scene["thresholds"] = s.scene.thresholds;
   scene["phantom_dims"] = s.scene.phantom_dims;
   scene["spacing"] = s.scene.spacing;
@@ -122,13 +122,13 @@ Session read_session(const std::string& path) {
   s.source = path;
   const json& scene = r.at(j, "scene", "session");
   s.scene.phantom = r.boolean(scene, "phantom", "scene");
-  const std::string labels = r.string(scene, "labels", "scene");
+  const std::string labels = r.file_name(scene, "labels", "scene");
   if (!labels.empty()) s.scene.files = {labels};
-  s.scene.intensity = r.string(scene, "intensity", "scene");
+  s.scene.intensity = r.file_name(scene, "intensity", "scene");
   if (scene.contains("dicom_series")) {
     s.scene.dicom_series = r.string(scene, "dicom_series", "scene");
   }
-  s.scene.colours = r.string(scene, "colours", "scene");
+  s.scene.colours = r.file_name(scene, "colours", "scene");
   const json& th = r.at(scene, "thresholds", "scene");
   if (!th.is_array()) throw Error(path + ": scene.thresholds is not a list");
   for (const auto& t : th) {

@@ -105,6 +105,18 @@ TEST_F(HostileDocuments, RecentFilesListsAreRefusedByName) {
           "recent is not a list");
   refused(recent, write("num.json", R"({"bsr_viewer_recent": 1, "recent": [{"labels": 7}]})"),
           "recent[0].labels is not a string");
+  // A name kept as bytes (app/src/json_reader.hpp, file_name_json): hex, lower case, whole.
+  refused(
+      recent,
+      write("hex.json", R"({"bsr_viewer_recent": 1, "recent": [{"labels": {"bytes": "2fzz"}}]})"),
+      "'2fzz' is not lower-case hex");
+  refused(
+      recent,
+      write("odd.json", R"({"bsr_viewer_recent": 1, "recent": [{"labels": {"bytes": "2f6"}}]})"),
+      "an odd count of hex digits");
+  refused(recent,
+          write("obj.json", R"({"bsr_viewer_recent": 1, "recent": [{"labels": {"x": 1}}]})"),
+          "recent[0].labels is not a file name");
   refused(recent, write("empty.json", R"({"bsr_viewer_recent": 1, "recent": [{"session": ""}]})"),
           "recent[0].session is empty");
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));

@@ -43,6 +43,23 @@ TEST_F(Recent, NewestFirstWithoutDuplicatesAndAtMostTen) {
   EXPECT_EQ(r.entries()[1].label(), "scan5.nrrd");
 }
 
+// A name that is not UTF-8 (Latin-1 "caf\xe9") is kept whole: before 2026-12-25 its entry
+// made every later save of the list fail.
+TEST_F(Recent, NamesThatAreNotUtf8AreKeptWhole) {
+  const std::string path = (dir / "recent.json").string();
+  {
+    RecentFiles r(path);
+    r.add(scene("/data/caf\xe9.nrrd", "/data/t\xc3\xa9.nii"));
+    r.add(scene("/data/plain.nrrd"));
+  }
+  RecentFiles back(path);
+  back.load();
+  ASSERT_EQ(back.entries().size(), 2u);
+  EXPECT_EQ(back.entries()[0].labels, "/data/plain.nrrd");
+  EXPECT_EQ(back.entries()[1].labels, "/data/caf\xe9.nrrd");
+  EXPECT_EQ(back.entries()[1].intensity, "/data/t\xc3\xa9.nii");
+}
+
 TEST_F(Recent, KeptAcrossRunsInItsFile) {
   const std::string path = (dir / "config" / "bsr-viewer" / "recent.json").string();
   {

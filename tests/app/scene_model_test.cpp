@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "bsr/error.hpp"
+#include "bsr_io/file_gate.hpp"
 #include "bsr_phantom/phantom.hpp"
 #include "model/ortho_slices.hpp"
 #include "model/scene_model.hpp"
@@ -210,6 +212,35 @@ TEST(SceneModel, ASessionGoesOutAndBackWholeThroughAFile) {
 
 // The slices' window/level opens as the intensities' full range, is refused when it is not a
 // window, says once that it changed, and counts as an edit.
+// File names are bytes on Linux and JSON strings UTF-8: a label map named in Latin-1 made
+// every save of the session fail (nlohmann-json refuses such bytes, 2026-12-25). Such names
+// are kept whole as {"bytes": HEX}; UTF-8 ones stay strings, as before.
+TEST(SceneModel, FileNamesThatAreNotUtf8GoOutAndBackWhole) {
+  SceneModel model = small_head();
+  CameraState cam;
+  cam.position = {10, -300, 20};
+  cam.parallel_scale = 55;
+  model.set_camera(cam);
+  Session s = model.to_session();
+  s.scene.phantom = false;
+  s.scene.files = {"/data/caf\xe9.nrrd"};
+  s.scene.intensity = "/data/t1 \xc3\xa9t\xc3\xa9.nii.gz";
+  s.scene.colours = "/data/\x01table.txt";
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "bsr_latin1_session.json").string();
+  save_session(s, path);
+  const Session back = load_session(path);
+  const std::string text = io::read_text_file(path, "session");
+  std::filesystem::remove(path);
+  ASSERT_EQ(back.scene.files.size(), 1u);
+  EXPECT_EQ(back.scene.files[0], s.scene.files[0]);
+  EXPECT_EQ(back.scene.intensity, s.scene.intensity);
+  EXPECT_EQ(back.scene.colours, s.scene.colours);
+  EXPECT_NE(text.find("\"bytes\": \"2f646174612f636166e92e6e727264\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"intensity\": \"/data/t1 \xc3\xa9t\xc3\xa9.nii.gz\""), std::string::npos)
+      << text;
+}
+
 TEST(SceneModel, TheWindowLevelStartsAsTheFullRangeAndIsChecked) {
   SceneModel model = small_head();
   const auto [lo, hi] =
