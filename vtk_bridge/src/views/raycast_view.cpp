@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "bsr/error.hpp"
 #include "internal/prism_cut.hpp"
@@ -207,6 +208,57 @@ class LabelRaycast final : public RaycastView {
 
  private:
   void update_transfer_functions() {
+    if (scene_.substances.size() > kTableSubstances) {
+      tabulated_transfer_functions();
+    } else {
+      stepped_transfer_functions();
+    }
+    const bool identity = scene_.options.identity_colours;
+    property_->SetShade(identity ? 0 : 1);
+    if (!scene_.substances.empty()) {
+      // One lighting set per volume: the first substance's Table 1 terms.
+      const Substance& s = scene_.substances.front();
+      property_->SetAmbient(s.ambient);
+      property_->SetDiffuse(s.diffuse);
+      property_->SetSpecular(s.specular);
+      property_->SetSpecularPower(s.specular_exponent);
+    }
+  }
+
+  // VTK sorts a transfer function's points on every AddPoint, so the steps below cost the
+  // square of the substance count: the CPU ray cast's render took 1.0 s with 4,000
+  // substances, 2.7 with 8,000, 11.4 with 16,000 and over a minute with 64,000 (2026-12-25).
+  // Above kTableSubstances each function is built from an evenly spaced table instead, sorted
+  // once: kPerLabel samples a label, so a label's own value reads its colour exactly
+  // (nearest sampling, the default for label maps) and a step between labels ramps over
+  // 1/kPerLabel of a label, not 1/1000.
+  static constexpr std::size_t kTableSubstances = 4096;
+  static constexpr int kPerLabel = 8;
+  void tabulated_transfer_functions() {
+    const bool identity = scene_.options.identity_colours;
+    int top = 0;
+    for (const Substance& s : scene_.substances) top = std::max(top, static_cast<int>(s.label));
+    const auto n = static_cast<std::size_t>(top + 1) * kPerLabel;
+    std::vector<double> rgb(3 * n, 0.0), alpha(n, 0.0);
+    for (std::size_t i = 0; i < scene_.substances.size(); ++i) {
+      const Substance& s = scene_.substances[i];
+      double c[3] = {s.colour.r, s.colour.g, s.colour.b};
+      if (identity) VtkView::identity_colour(i, c);
+      const double a = s.visible ? (identity ? 1.0 : s.opacity) : 0.0;
+      for (int j = 0; j < kPerLabel; ++j) {
+        const std::size_t at = static_cast<std::size_t>(s.label) * kPerLabel + j;
+        for (int k = 0; k < 3; ++k) rgb[3 * at + k] = c[k];
+        alpha[at] = a;
+      }
+    }
+    // Sample m of the table lies at -1/2 + (m + 1/2) / kPerLabel.
+    const double half = 0.5 / kPerLabel;
+    const double x0 = -0.5 + half, x1 = top + 0.5 - half;
+    colours_->BuildFunctionFromTable(x0, x1, static_cast<int>(n), rgb.data());
+    opacities_->BuildFunctionFromTable(x0, x1, static_cast<int>(n), alpha.data());
+  }
+
+  void stepped_transfer_functions() {
     colours_->RemoveAllPoints();
     opacities_->RemoveAllPoints();
     opacities_->AddPoint(0.0, 0.0);
@@ -230,15 +282,6 @@ class LabelRaycast final : public RaycastView {
       // Transparent at once beyond a side no other substance's step continues.
       if (s.label == 0 || !listed[s.label - 1u]) opacities_->AddPoint(lo - kInside, 0.0);
       if (!listed[s.label + 1u]) opacities_->AddPoint(s.label + 0.5, 0.0);
-    }
-    property_->SetShade(identity ? 0 : 1);
-    if (!scene_.substances.empty()) {
-      // One lighting set per volume: the first substance's Table 1 terms.
-      const Substance& s = scene_.substances.front();
-      property_->SetAmbient(s.ambient);
-      property_->SetDiffuse(s.diffuse);
-      property_->SetSpecular(s.specular);
-      property_->SetSpecularPower(s.specular_exponent);
     }
   }
 };
