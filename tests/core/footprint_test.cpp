@@ -86,8 +86,15 @@ bool ray_hits_labels(const Volume& v, const glm::dvec3& origin_world, const glm:
 struct Coverage {
   int holes = 0;      // inside the exact silhouette, not covered
   int overshoot = 0;  // covered, but no silhouette pixel within one pixel
-  int inside = 0;
+  long inside = 0;
   int rim_dropped = 0;  // Surface footprint: uncovered on the silhouette's edge (by design)
+  Coverage& operator+=(const Coverage& o) {
+    holes += o.holes;
+    overshoot += o.overshoot;
+    inside += o.inside;
+    rim_dropped += o.rim_dropped;
+    return *this;
+  }
 };
 
 // Box footprint: the silhouette is that of the voxel boxes, exactly; no pixel in it may be
@@ -387,42 +394,45 @@ TEST(BigVoxels, HundredsOfPixelsWideLeaveNoHoles) {
   Renderer r(vol, {sub}, opt);
   std::mt19937_64 rng(20261225);
   std::uniform_real_distribution<double> width_px(120.0, 250.0);
-  int holes = 0, overshoot = 0;
-  long inside = 0;
+  Coverage all;
   for (int i = 0; i < 20; ++i) {
     View view = View::anterior(384, 384, 1.0 / width_px(rng));
     view.rotation = random_rotation(rng);
-    const Coverage c = check_view(*vol, r, view, Footprint::Box, TruthMask{});
-    holes += c.holes;
-    overshoot += c.overshoot;
-    inside += c.inside;
+    all += check_view(*vol, r, view, Footprint::Box, TruthMask{});
   }
   std::printf(
       "2x2x2 checker, voxels 120-250 px: 20 views, %ld silhouette px, %d holes, %d px "
       "beyond 1 px\n",
-      inside, holes, overshoot);
-  EXPECT_EQ(holes, 0);
-  EXPECT_EQ(overshoot, 0);
-  EXPECT_GT(inside, 20 * 20000);
+      all.inside, all.holes, all.overshoot);
+  EXPECT_EQ(all.holes, 0);
+  EXPECT_EQ(all.overshoot, 0);
+  EXPECT_GT(all.inside, 20 * 20000);
 }
 
 // The table's memory, one voxel 295 pixels wide (the one-voxel volume fitted to 512x512): at
-// most kMaxEntries pixels of 48 bytes (48 MiB), against 0.49 GB before. Skipped under
+// most kMaxEntries pixels of 48 bytes (48 MiB): +48.6 MiB, against +768.7 MiB with every phase
+// (2026-12-25). Skipped under
 // AddressSanitizer, whose quarantine keeps the table's freed growth resident.
-TEST(BigVoxels, AVoxelFittedToTheScreenTakesABoundedTable) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "peak memory is the sanitizer's, not the table's";
-#endif
+// A volume of one voxel, label 1, as its only substance renders it.
+Renderer one_voxel() {
   auto vol = std::make_shared<Volume>();
   vol->dims[0] = vol->dims[1] = vol->dims[2] = 1;
   vol->labels = {1};
   Substance sub;
   sub.label = 1;
-  Renderer r(vol, {sub});
+  return Renderer(vol, {sub});
+}
+
+TEST(BigVoxels, AVoxelFittedToTheScreenTakesABoundedTable) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "peak memory is the sanitizer's, not the table's";
+#endif
+  Renderer r = one_voxel();
+  const double radius = r.volume().bounding_radius_mm();
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   const double before = static_cast<double>(u.ru_maxrss) / 1024.0;
-  r.set_view(View::anterior(512, 512, 2.0 * vol->bounding_radius_mm() / 512.0).orbited(30, 20));
+  r.set_view(View::anterior(512, 512, 2.0 * radius / 512.0).orbited(30, 20));
   const Frame& f = r.render();
   getrusage(RUSAGE_SELF, &u);
   const double growth = static_cast<double>(u.ru_maxrss) / 1024.0 - before;
@@ -436,13 +446,8 @@ TEST(BigVoxels, AVoxelFittedToTheScreenTakesABoundedTable) {
 // Where one voxel alone would cover more than kMaxEntries pixels (the same voxel at 4x zoom),
 // the view is refused by name, before any memory is taken.
 TEST(BigVoxels, AVoxelOverAMillionPixelsIsRefusedWithWhatToDo) {
-  auto vol = std::make_shared<Volume>();
-  vol->dims[0] = vol->dims[1] = vol->dims[2] = 1;
-  vol->labels = {1};
-  Substance sub;
-  sub.label = 1;
-  Renderer r(vol, {sub});
-  r.set_view(View::anterior(512, 512, 0.25 * 2.0 * vol->bounding_radius_mm() / 512.0));
+  Renderer r = one_voxel();
+  r.set_view(View::anterior(512, 512, 0.25 * 2.0 * r.volume().bounding_radius_mm() / 512.0));
   try {
     r.render();
     ADD_FAILURE() << "rendered a voxel of more than a million pixels";
