@@ -226,8 +226,9 @@ class LabelRaycast final : public RaycastView {
   }
 
   // VTK sorts a transfer function's points on every AddPoint, so the steps below cost the
-  // square of the substance count: the CPU ray cast's render took 1.0 s with 4,000
-  // substances, 2.7 with 8,000, 11.4 with 16,000 and over a minute with 64,000 (2026-12-25).
+  // square of the substance count: `bsr-viewer render --method raycast-cpu` on 40^3 voxels
+  // took 1.0 s with 4,000 substances, 2.7 with 8,000, 11.4 with 16,000 and over a minute with
+  // 64,000; with the tables 0.65-0.90 s from 8,000 to 64,000 (2026-12-25).
   // Above kTableSubstances each function is built from an evenly spaced table instead, sorted
   // once: kPerLabel samples a label, so a label's own value reads its colour exactly
   // (nearest sampling, the default for label maps) and a step between labels ramps over
