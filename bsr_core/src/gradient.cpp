@@ -37,7 +37,12 @@ GradientKernel weighted_taps(const int rad[3], const int step[3], const glm::dve
         if (!(w > 0.0)) continue;
         offsets.push_back({dx, dy, dz});
         weights.push_back(w);
-        denom += w * glm::dvec3(dx * dx, dy * dy, dz * dz) * spacing;
+        // The squares in double (exact below 2^53, so the same values as in int before): a
+        // strided reach (gaussian) may be a million voxels, whose square no int holds (UBSan,
+        // 1000/1000/0.001 mm).
+        const glm::dvec3 squares(static_cast<double>(dx) * dx, static_cast<double>(dy) * dy,
+                                 static_cast<double>(dz) * dz);
+        denom += w * squares * spacing;
       }
     }
   }
