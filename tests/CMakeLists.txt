@@ -131,6 +131,7 @@ if(BSR_WITH_VTK AND BSR_WITH_APP)
   # Layer `render`: VTK's views beside BSR, under an X display (xvfb-run in ./test.sh).
   add_executable(bsr_render_tests core/test_main.cpp render/agreement_test.cpp render/polygon_cut_test.cpp render/vtk_settings_test.cpp
                                   render/depth_composite_test.cpp render/many_labels_test.cpp
+                                  render/thin_volume_test.cpp
                                   render/baseline_test.cpp render/offscreen_window_test.cpp
                                   render/cut_opacity_test.cpp render/geometry_pass_test.cpp
                                   support/image_compare.cpp)

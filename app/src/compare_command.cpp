@@ -79,7 +79,7 @@ void run_compare(const CompareOptions& o) {
     tv[i].first_ms = ms(t0, Clock::now());
     view.set_view(s.view);
     frames[i] = view.render_offscreen(&tv[i].new_view_ms);
-    notes[i] = view.cut_notes();
+    notes[i] = view.notes();
   }
   // The surfaces as they were made: which contouring, how much smoothing.
   const vtk::VtkViewOptions so = make_vtk_options(vtk::VtkMethod::Surface, o.vtk);

@@ -284,10 +284,16 @@ bool VtkView::clip_ignores_permeability() const {
   return impl_->method->cut_ignores_permeability();
 }
 
-std::string VtkView::cut_notes() const {
+std::string VtkView::notes() const {
   std::string out;
   if (clip_ignores_permeability())
     out += "  (one volume: the plane cuts non-permeable substances too)";
+  const Volume& v = *impl_->volume;
+  const bool raycast = impl_->options.method == VtkMethod::RaycastCpu ||
+                       impl_->options.method == VtkMethod::RaycastGpu;
+  if (raycast && (v.dims[0] == 1 || v.dims[1] == 1 || v.dims[2] == 1)) {
+    out += "  (one voxel thick: the ray cast has no depth to sample)";
+  }
   return out;
 }
 

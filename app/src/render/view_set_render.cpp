@@ -239,7 +239,7 @@ std::string ViewSet::caption(ViewId view) const {
   std::snprintf(text, sizeof text, "%s  %.1f ms", kViewNames[i], frame_ms_[i]);
   std::string out = text;
   if (rebuilds_pending_[i] > 0) out += "  (rebuilding ...)";
-  if (view != ViewId::Bsr) out += vtk_views_[i]->cut_notes();  // BSR cuts as asked
+  if (view != ViewId::Bsr) out += vtk_views_[i]->notes();  // BSR shows as asked
   return out;
 }
 

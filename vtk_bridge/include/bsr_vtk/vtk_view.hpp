@@ -88,9 +88,11 @@ class VtkView {
   // true when that differs from what BSR shows (a clip is set and some substance is not
   // permeable), for the view to say so.
   bool clip_ignores_permeability() const;
-  // What a caption adds where the view cuts otherwise than BSR (the above), each note as
-  // "  (...)"; empty where it cuts as BSR does. The window's captions and compare's.
-  std::string cut_notes() const;
+  // What a caption adds where the view shows otherwise than BSR, each note as "  (...)":
+  // where it cuts otherwise (the above), and where a ray cast has no depth to sample (a
+  // volume one voxel thick along an axis: VTK's volume spans the voxel centres, BSR draws the
+  // voxels' boxes). Empty where it shows as BSR does. The window's captions and compare's.
+  std::string notes() const;
 
   // Time spent building the VTK pipeline's data (surface extraction, ms).
   double preparation_ms() const;
