@@ -210,17 +210,12 @@ TEST(SceneModel, ASessionGoesOutAndBackWholeThroughAFile) {
   EXPECT_EQ(other.view_options(ViewId::Surface).smoothing_iterations, 20);
 }
 
-// The slices' window/level opens as the intensities' full range, is refused when it is not a
-// window, says once that it changed, and counts as an edit.
 // File names are bytes on Linux and JSON strings UTF-8: a label map named in Latin-1 made
 // every save of the session fail (nlohmann-json refuses such bytes, 2026-12-25). Such names
 // are kept whole as {"bytes": HEX}; UTF-8 ones stay strings, as before.
 TEST(SceneModel, FileNamesThatAreNotUtf8GoOutAndBackWhole) {
   SceneModel model = small_head();
-  CameraState cam;
-  cam.position = {10, -300, 20};
-  cam.parallel_scale = 55;
-  model.set_camera(cam);
+  model.set_camera(model.standard_camera(StandardView::Anterior));  // a session needs one
   Session s = model.to_session();
   s.scene.phantom = false;
   s.scene.files = {"/data/caf\xe9.nrrd"};
@@ -241,6 +236,8 @@ TEST(SceneModel, FileNamesThatAreNotUtf8GoOutAndBackWhole) {
       << text;
 }
 
+// The slices' window/level opens as the intensities' full range, is refused when it is not a
+// window, says once that it changed, and counts as an edit.
 TEST(SceneModel, TheWindowLevelStartsAsTheFullRangeAndIsChecked) {
   SceneModel model = small_head();
   const auto [lo, hi] =
